@@ -1,0 +1,33 @@
+//! Maps every variant of `freefloat::Error` to a Python exception class of `freefloat.errors`.
+//! The classes are defined in Python so that bad-argument errors can subclass both
+//! `freefloat.FreefloatError` and `ValueError`; this file only picks the class by name.
+
+use freefloat::Error;
+use pyo3::prelude::*;
+use pyo3::types::PyType;
+
+/// The name of the `freefloat.errors` class raised for `err`.
+fn class_name(err: &Error) -> &'static str {
+    match err {
+        Error::InvalidParameter { .. } => "InvalidParameterError",
+        Error::NonFinite { .. } => "NonFiniteError",
+        Error::DimensionMismatch { .. } => "DimensionMismatchError",
+    }
+}
+
+/// Converts a core error into the matching Python exception (message = the core's message).
+#[allow(dead_code)] // used by the binding modules as they are added
+pub fn to_py(err: Error) -> PyErr {
+    let message = err.to_string();
+    Python::with_gil(|py| {
+        let class = py
+            .import("freefloat.errors")
+            .and_then(|module| module.getattr(class_name(&err)))
+            .and_then(|class| Ok(class.downcast_into::<PyType>()?));
+        match class {
+            Ok(class) => PyErr::from_type(class, message),
+            // The Python package is missing or broken: report that rather than hide the error.
+            Err(lookup_error) => lookup_error,
+        }
+    })
+}

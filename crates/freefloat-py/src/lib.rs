@@ -1,0 +1,13 @@
+//! Python bindings of freefloat: conversions and error mapping only, no algorithms.
+//! The Python package `freefloat` wraps this module (`freefloat._core`).
+
+use pyo3::prelude::*;
+
+mod error;
+
+/// The native module `freefloat._core`.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,85 @@
+//! The one error type of freefloat. `Err` is for bad input and misuse only: planner outcomes
+//! (timeout, no solution) are statuses, not errors. Every variant carries the offending values so
+//! that the message names the field, the value and what is allowed.
+
+use crate::math::Real;
+
+/// Everything that can go wrong because of the caller's input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A parameter outside its allowed range (non-positive step, negative time limit, ...).
+    #[error("invalid value for `{field}`: {value}; allowed: {allowed}")]
+    InvalidParameter {
+        /// The parameter name as the user spells it (options field, TOML key, Python keyword).
+        field: String,
+        /// The value given, formatted.
+        value: String,
+        /// What would have been accepted.
+        allowed: String,
+    },
+    /// A NaN or infinite number where a finite one is needed.
+    #[error("`{field}` must be finite, got {value} at index {index}")]
+    NonFinite {
+        /// The field holding the bad number.
+        field: String,
+        /// Index of the bad entry inside the field (0 for scalars).
+        index: usize,
+        /// The bad value.
+        value: Real,
+    },
+    /// A vector or matrix of the wrong size.
+    #[error("`{field}` has length {got}, expected {expected}")]
+    DimensionMismatch {
+        /// The field with the wrong size.
+        field: String,
+        /// The size that was expected.
+        expected: usize,
+        /// The size that was given.
+        got: usize,
+    },
+}
+
+/// `Result` with freefloat's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// Shorthand for [`Error::InvalidParameter`].
+    pub fn invalid(field: impl Into<String>, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
+        Error::InvalidParameter { field: field.into(), value: value.to_string(), allowed: allowed.into() }
+    }
+}
+
+/// Checks that every entry of `values` is finite; the error names `field` and the first bad index.
+pub fn ensure_finite(field: &str, values: &[Real]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NonFinite { field: field.to_string(), index, value: values[index] }),
+    }
+}
+
+/// Checks that a slice has the expected length.
+pub fn ensure_len(field: &str, expected: usize, got: usize) -> Result<()> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(Error::DimensionMismatch { field: field.to_string(), expected, got })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_names_first_bad_index() {
+        let err = ensure_finite("start", &[1.0, Real::NAN, Real::INFINITY]).unwrap_err();
+        assert!(matches!(err, Error::NonFinite { index: 1, .. }));
+        assert_eq!(err.to_string(), "`start` must be finite, got NaN at index 1");
+    }
+
+    #[test]
+    fn length_check() {
+        assert!(ensure_len("q", 6, 6).is_ok());
+        assert_eq!(ensure_len("q", 6, 5).unwrap_err().to_string(), "`q` has length 5, expected 6");
+    }
+}

@@ -1,0 +1,1 @@
+//! The planner interface, problems, validity checkers, termination, statuses and statistics, and the planners.

@@ -1,0 +1,1 @@
+//! Time laws, free-floating tracking, simulation of the full dynamics, and trajectory metrics.

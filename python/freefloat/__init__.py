@@ -1,0 +1,27 @@
+"""freefloat: motion planning for free-floating space robots.
+
+The heavy computation lives in the Rust core (``freefloat._core``); this package adds scenario
+files, plotting, the command line and reports. Units are SI and every array names its frame.
+"""
+
+from __future__ import annotations
+
+from freefloat._core import __version__
+from freefloat.errors import (
+    DimensionMismatchError,
+    FreefloatError,
+    InvalidInputError,
+    InvalidParameterError,
+    NonFiniteError,
+    ScenarioError,
+)
+
+__all__ = [
+    "__version__",
+    "DimensionMismatchError",
+    "FreefloatError",
+    "InvalidInputError",
+    "InvalidParameterError",
+    "NonFiniteError",
+    "ScenarioError",
+]

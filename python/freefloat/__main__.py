@@ -1,0 +1,3 @@
+from freefloat.cli import main
+
+main()

@@ -1,0 +1,33 @@
+"""The ``freefloat`` command line.
+
+Each capability registers its commands on :data:`app` in its own section below. Errors caused by
+bad input are printed as one clear line and exit with status 2; planner outcomes are statuses.
+"""
+
+from __future__ import annotations
+
+import typer
+
+from freefloat import __version__
+
+app = typer.Typer(
+    name="freefloat",
+    help="Motion planning for free-floating space robots.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+@app.callback(invoke_without_command=True)
+def _main(
+    version: bool = typer.Option(False, "--version", help="Print the version and exit."),
+) -> None:
+    if version:
+        typer.echo(f"freefloat {__version__}")
+        raise typer.Exit()
+
+
+def main() -> None:
+    """Entry point used by ``python -m freefloat``."""
+    app()

@@ -1,0 +1,42 @@
+"""Exceptions raised by freefloat.
+
+Every error freefloat raises is a :class:`FreefloatError`. Errors caused by bad arguments or bad
+files also subclass :class:`ValueError`, so ``except ValueError`` keeps working. Planner outcomes
+(timeout, no solution) are never exceptions: they are the ``status`` of a result.
+
+The native module maps each variant of the Rust ``freefloat::Error`` enum to the class of the
+same role here, by name (see ``crates/freefloat-py/src/error.rs``).
+"""
+
+from __future__ import annotations
+
+
+class FreefloatError(Exception):
+    """Base class of every exception raised by freefloat."""
+
+
+class InvalidInputError(FreefloatError, ValueError):
+    """An argument, option or file value is not allowed (base of the specific input errors)."""
+
+
+class InvalidParameterError(InvalidInputError):
+    """A parameter is outside its allowed range; the message names the field, value and range."""
+
+
+class NonFiniteError(InvalidInputError):
+    """A NaN or infinite number was given where a finite one is needed."""
+
+
+class DimensionMismatchError(InvalidInputError):
+    """An array has the wrong length or shape."""
+
+
+class ScenarioError(InvalidInputError):
+    """A scenario or robot file is malformed: the message names the file, the key path and the value."""
+
+    def __init__(self, file: str, key_path: str, value: object, problem: str) -> None:
+        self.file = file
+        self.key_path = key_path
+        self.value = value
+        self.problem = problem
+        super().__init__(f"{file}: `{key_path}` = {value!r}: {problem}")
