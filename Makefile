@@ -33,7 +33,7 @@ test: build-test
 
 bench: build
 	cargo bench -p freefloat
-	$(BIN)/python -m freefloat.bench_all
+	# each capability adds its own benchmark command below (see docs/benchmarks.md)
 
 lint: build-test
 	cargo fmt --all --check

@@ -1,0 +1,115 @@
+"""Loading TOML files into pydantic v2 models, with errors that name the file, key path and value.
+
+Every file format of freefloat (scenarios, robots) is a pydantic model with ``extra="forbid"``;
+:func:`load_model` reads the file and turns the first validation problem into a
+:class:`freefloat.ScenarioError`, so a misspelled key or a bad value is reported as
+``file: `obstacles[2].radius` = -1.0: Input should be greater than 0``.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Any, TypeVar
+
+import pydantic
+
+from freefloat.errors import ScenarioError
+
+M = TypeVar("M", bound=pydantic.BaseModel)
+
+
+class StrictModel(pydantic.BaseModel):
+    """Base of every file model: unknown keys are errors, values are not coerced from strings."""
+
+    model_config = pydantic.ConfigDict(extra="forbid", strict=False, frozen=True)
+
+
+def key_path(loc: tuple[int | str, ...]) -> str:
+    """Formats a pydantic error location as a TOML key path: ``obstacles[2].radius``."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += f".{part}" if out else str(part)
+    return out or "<root>"
+
+
+def _value_at(data: Any, loc: tuple[int | str, ...]) -> Any:
+    """The raw value at ``loc`` in the parsed document, or ``<missing>`` when absent."""
+    for part in loc:
+        try:
+            data = data[part]
+        except (KeyError, IndexError, TypeError):
+            return "<missing>"
+    return data
+
+
+def validate(model: type[M], data: dict[str, Any], file: str) -> M:
+    """Validates an already parsed document; ``file`` is used in the error message only."""
+    try:
+        return model.model_validate(data)
+    except pydantic.ValidationError as err:
+        # A misspelled key shows up twice (extra key + missing field): report the spelling first.
+        errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
+        first = errors[0]
+        # pydantic appends the union member / tag name to the location; drop non-key parts.
+        loc = tuple(p for p in first["loc"] if isinstance(p, int) or p in _keys_along(data, first["loc"]))
+        problem = first["msg"]
+        if first["type"] == "extra_forbidden":
+            allowed = ", ".join(sorted(_fields_at(model, loc[:-1])))
+            problem = f"unknown key; allowed keys here: {allowed}"
+        raise ScenarioError(file, key_path(loc), _value_at(data, loc), problem) from None
+
+
+def _fields_at(model: type[pydantic.BaseModel], loc: tuple[int | str, ...]) -> list[str]:
+    """Field names of the (sub)model reached by following ``loc`` from ``model``."""
+    current: Any = model
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        field = current.model_fields.get(part) if hasattr(current, "model_fields") else None
+        if field is None:
+            return []
+        current = _model_in(field.annotation)
+    return list(current.model_fields) if hasattr(current, "model_fields") else []
+
+
+def _model_in(annotation: Any) -> Any:
+    """The pydantic model inside ``list[Model]``, ``Model | None``, ... (first one found)."""
+    if isinstance(annotation, type) and issubclass(annotation, pydantic.BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()):
+        found = _model_in(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _keys_along(data: Any, loc: tuple[int | str, ...]) -> set[str]:
+    """The string keys that really exist (or are being reported missing) along ``loc``."""
+    keys: set[str] = set()
+    for part in loc:
+        if isinstance(part, int):
+            if isinstance(data, list) and 0 <= part < len(data):
+                data = data[part]
+            continue
+        if isinstance(data, dict):
+            keys.add(part)
+            data = data.get(part)
+    return keys
+
+
+def load_model(model: type[M], path: str | Path) -> M:
+    """Reads the TOML file at ``path`` and validates it against ``model``."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise ScenarioError(str(path), "<file>", str(path), f"cannot be read: {err.strerror}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ScenarioError(str(path), "<file>", str(path), f"is not valid TOML: {err}") from None
+    return validate(model, data, str(path))
