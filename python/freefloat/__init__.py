@@ -11,17 +11,31 @@ from freefloat.errors import (
     DimensionMismatchError,
     FreefloatError,
     InvalidInputError,
+    InvalidInertiaError,
+    InvalidMassError,
     InvalidParameterError,
+    JointOutOfLimitsError,
     NonFiniteError,
+    NotPositiveDefiniteError,
     ScenarioError,
+    UnknownJointKindError,
+    UnknownParentError,
 )
+from freefloat.robot import Robot
 
 __all__ = [
     "__version__",
     "DimensionMismatchError",
     "FreefloatError",
     "InvalidInputError",
+    "InvalidInertiaError",
+    "InvalidMassError",
     "InvalidParameterError",
+    "JointOutOfLimitsError",
     "NonFiniteError",
+    "NotPositiveDefiniteError",
+    "Robot",
     "ScenarioError",
+    "UnknownJointKindError",
+    "UnknownParentError",
 ]

@@ -40,3 +40,27 @@ class ScenarioError(InvalidInputError):
         self.value = value
         self.problem = problem
         super().__init__(f"{file}: `{key_path}` = {value!r}: {problem}")
+
+
+class InvalidMassError(InvalidInputError):
+    """A body mass is not a finite number > 0 kg; the message names the field and the value."""
+
+
+class InvalidInertiaError(InvalidInputError):
+    """An inertia tensor is not symmetric positive definite or violates the triangle inequality."""
+
+
+class UnknownJointKindError(InvalidInputError):
+    """A joint kind other than revolute, prismatic or fixed."""
+
+
+class UnknownParentError(InvalidInputError):
+    """A joint or the end effector names a parent that is not ``base`` nor an earlier joint."""
+
+
+class JointOutOfLimitsError(InvalidInputError):
+    """A joint position is outside its position limits."""
+
+
+class NotPositiveDefiniteError(FreefloatError):
+    """A mass matrix (H or H_b) is not positive definite: a degenerate model or a numerical breakdown."""

@@ -12,11 +12,16 @@ fn class_name(err: &Error) -> &'static str {
         Error::InvalidParameter { .. } => "InvalidParameterError",
         Error::NonFinite { .. } => "NonFiniteError",
         Error::DimensionMismatch { .. } => "DimensionMismatchError",
+        Error::InvalidMass { .. } => "InvalidMassError",
+        Error::InvalidInertia { .. } => "InvalidInertiaError",
+        Error::UnknownJointKind { .. } => "UnknownJointKindError",
+        Error::UnknownParent { .. } => "UnknownParentError",
+        Error::JointOutOfLimits { .. } => "JointOutOfLimitsError",
+        Error::NotPositiveDefinite { .. } => "NotPositiveDefiniteError",
     }
 }
 
 /// Converts a core error into the matching Python exception (message = the core's message).
-#[allow(dead_code)] // used by the binding modules as they are added
 pub fn to_py(err: Error) -> PyErr {
     let message = err.to_string();
     Python::with_gil(|py| {

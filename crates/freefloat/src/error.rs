@@ -37,6 +37,70 @@ pub enum Error {
         /// The size that was given.
         got: usize,
     },
+    /// A mass that is not strictly positive and finite.
+    #[error("`{field}` (mass of `{link}`) must be > 0 kg, got {value}")]
+    InvalidMass {
+        /// The body whose mass is wrong (`base` or the joint name).
+        link: String,
+        /// The field as the file spells it (`joints[2].link.mass_kg`).
+        field: String,
+        /// The mass given, in kg.
+        value: Real,
+    },
+    /// An inertia tensor that is not symmetric positive definite or violates the triangle inequality.
+    #[error("`{field}` (inertia of `{link}`) is not a physical inertia tensor: {reason}; got {value}")]
+    InvalidInertia {
+        /// The body whose inertia is wrong.
+        link: String,
+        /// The field as the file spells it.
+        field: String,
+        /// Why it is rejected (asymmetric, not positive definite, triangle inequality).
+        reason: String,
+        /// The tensor given (row-major, kg m^2), formatted.
+        value: String,
+    },
+    /// A joint kind other than `revolute`, `prismatic` or `fixed`.
+    #[error("`{field}` of joint `{joint}` is `{kind}`; allowed: revolute, prismatic, fixed")]
+    UnknownJointKind {
+        /// The joint name.
+        joint: String,
+        /// The field as the file spells it.
+        field: String,
+        /// The kind given.
+        kind: String,
+    },
+    /// A joint (or the end effector) whose parent is neither `base` nor an earlier joint.
+    #[error("`{field}` of `{joint}` names parent `{parent}`, which is not `base` nor a joint defined before it")]
+    UnknownParent {
+        /// The joint (or `ee`) name.
+        joint: String,
+        /// The field as the file spells it.
+        field: String,
+        /// The parent given.
+        parent: String,
+    },
+    /// A joint position outside its limits.
+    #[error("joint `{joint}` at {value} is outside its limits [{min}, {max}]")]
+    JointOutOfLimits {
+        /// The joint name.
+        joint: String,
+        /// The position given (rad or m).
+        value: Real,
+        /// Lower limit.
+        min: Real,
+        /// Upper limit.
+        max: Real,
+    },
+    /// A mass matrix that is not positive definite (degenerate model, or a numerical breakdown).
+    #[error("`{field}` is not positive definite (pivot {pivot} = {value})")]
+    NotPositiveDefinite {
+        /// The matrix (`H`, `H_b`).
+        field: String,
+        /// Index of the failing pivot.
+        pivot: usize,
+        /// The pivot value.
+        value: Real,
+    },
 }
 
 /// `Result` with freefloat's [`Error`].

@@ -1,1 +1,3 @@
 //! Time laws, free-floating tracking, simulation of the full dynamics, and trajectory metrics.
+
+pub mod simulation;

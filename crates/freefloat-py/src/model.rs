@@ -1,0 +1,542 @@
+//! Bindings of the robot model (`freefloat._core.Robot`): numpy in, numpy out. Conversions only;
+//! every algorithm lives in `freefloat::model` / `freefloat::trajectory::simulation`. The Python
+//! wrapper (`freefloat.robot.Robot`) makes inputs contiguous float64 and documents units/frames.
+
+use std::sync::Arc;
+
+use freefloat::math::Real;
+use freefloat::model::{self, batch::for_each_row, Data, JointKind, Robot, RobotSpec};
+use freefloat::trajectory::simulation::{self, Integrator, SimulationOptions};
+use freefloat::Error;
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::error::to_py;
+
+type Arr<'py> = Bound<'py, PyAny>;
+
+fn core<T>(r: freefloat::Result<T>) -> PyResult<T> {
+    r.map_err(to_py)
+}
+
+fn vec1<'py>(py: Python<'py>, x: &[Real]) -> Arr<'py> {
+    PyArray1::from_slice(py, x).into_any()
+}
+
+fn arr<'py>(py: Python<'py>, x: Vec<Real>, shape: &[usize]) -> PyResult<Arr<'py>> {
+    Ok(PyArray1::from_vec(py, x).reshape(shape.to_vec())?.into_any())
+}
+
+fn mat_to_vec(m: &freefloat::math::DMatrix) -> Vec<Real> {
+    // Row-major copy (nalgebra stores column-major).
+    let mut out = Vec::with_capacity(m.len());
+    for r in 0..m.nrows() {
+        for c in 0..m.ncols() {
+            out.push(m[(r, c)]);
+        }
+    }
+    out
+}
+
+/// A 2-D batch input as (rows, cols, contiguous slice).
+fn rows2<'a>(name: &str, a: &'a PyReadonlyArray2<'_, Real>, cols: usize) -> PyResult<(usize, &'a [Real])> {
+    let shape = a.shape();
+    if shape[1] != cols {
+        return Err(to_py(Error::DimensionMismatch { field: format!("{name} columns"), expected: cols, got: shape[1] }));
+    }
+    Ok((shape[0], a.as_slice()?))
+}
+
+fn same_rows(name: &str, expected: usize, got: usize) -> PyResult<()> {
+    core(freefloat::error::ensure_len(&format!("{name} rows"), expected, got))
+}
+
+fn wrench(w: Option<PyReadonlyArray1<'_, Real>>) -> PyResult<Option<[Real; 6]>> {
+    match w {
+        None => Ok(None),
+        Some(w) => {
+            let s = w.as_slice()?;
+            core(freefloat::error::ensure_len("ee_wrench", 6, s.len()))?;
+            let mut out = [0.0; 6];
+            out.copy_from_slice(s);
+            Ok(Some(out))
+        }
+    }
+}
+
+/// The native robot model: an immutable `Robot` and its workspace.
+#[pyclass(name = "Robot", module = "freefloat._core")]
+pub struct PyRobot {
+    robot: Arc<Robot>,
+    data: Data,
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Builds and validates a robot from the JSON text of a robot description (docs/robot-format.md).
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        let spec: RobotSpec = serde_json::from_str(text)
+            .map_err(|e| to_py(Error::invalid("robot description", e.to_string(), "a robot description (docs/robot-format.md)")))?;
+        let robot = core(Robot::from_spec(&spec))?;
+        let data = Data::new(&robot);
+        Ok(PyRobot { robot: Arc::new(robot), data })
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.robot.name.clone()
+    }
+    #[getter]
+    fn kind(&self) -> &'static str {
+        match self.robot.base_kind {
+            model::BaseKind::Planar => "planar",
+            model::BaseKind::Spatial => "spatial",
+        }
+    }
+    #[getter]
+    fn nq(&self) -> usize {
+        self.robot.nq()
+    }
+    #[getter]
+    fn nv(&self) -> usize {
+        self.robot.nv()
+    }
+    #[getter]
+    fn nq_base(&self) -> usize {
+        self.robot.nq_base()
+    }
+    #[getter]
+    fn nv_base(&self) -> usize {
+        self.robot.nv_base()
+    }
+    #[getter]
+    fn n_joints(&self) -> usize {
+        self.robot.n_joints()
+    }
+    #[getter]
+    fn task_dim(&self) -> usize {
+        self.robot.task_dim()
+    }
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.robot.joint_names()
+    }
+    #[getter]
+    fn total_mass(&self) -> Real {
+        self.robot.total_mass
+    }
+
+    /// One dict per body (base first): name, parent, joint kind, mass, com, inertia, limits.
+    fn bodies<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let mut out = Vec::new();
+        for b in &self.robot.bodies {
+            let d = PyDict::new(py);
+            d.set_item("name", &b.name)?;
+            let parent = if b.parent == usize::MAX { None } else { Some(self.robot.bodies[b.parent].name.clone()) };
+            d.set_item("parent", parent)?;
+            let kind = match (b.parent, b.kind) {
+                (usize::MAX, _) => "base",
+                (_, JointKind::Revolute) => "revolute",
+                (_, JointKind::Prismatic) => "prismatic",
+                (_, JointKind::Fixed) => "fixed",
+            };
+            d.set_item("kind", kind)?;
+            d.set_item("mass_kg", b.mass)?;
+            d.set_item("com_m", b.com.as_slice().to_vec())?;
+            let i = &b.inertia;
+            d.set_item("inertia_kg_m2", (0..3).map(|r| (0..3).map(|c| i[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>())?;
+            d.set_item("axis", b.axis.as_slice().to_vec())?;
+            d.set_item("position_limits", b.position_limits.to_vec())?;
+            d.set_item("velocity_limit", b.velocity_limit)?;
+            d.set_item("torque_limit", b.torque_limit)?;
+            out.push(d);
+        }
+        Ok(out)
+    }
+
+    fn check_limits(&self, q: PyReadonlyArray1<'_, Real>) -> PyResult<()> {
+        let q = q.as_slice()?;
+        core(self.robot.check_q("q", q))?;
+        core(self.robot.check_limits(q))
+    }
+
+    fn mass_matrix<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
+        core(model::crba(&self.robot, &mut self.data, q.as_slice()?))?;
+        let nv = self.robot.nv();
+        arr(py, mat_to_vec(&self.data.h), &[nv, nv])
+    }
+
+    fn nonlinear_effects<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>, v: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
+        core(model::nonlinear_effects(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?))?;
+        Ok(vec1(py, self.data.nle.as_slice()))
+    }
+
+    fn rnea<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+        v: PyReadonlyArray1<'_, Real>,
+        a: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        core(model::rnea(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?, a.as_slice()?))?;
+        Ok(vec1(py, self.data.tau.as_slice()))
+    }
+
+    fn momentum<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>, v: PyReadonlyArray1<'_, Real>) -> PyResult<Bound<'py, PyDict>> {
+        let m = core(model::momentum(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?))?;
+        let d = PyDict::new(py);
+        d.set_item("linear", vec1(py, m.linear.as_slice()))?;
+        d.set_item("angular_origin", vec1(py, m.angular_origin.as_slice()))?;
+        d.set_item("angular_com", vec1(py, m.angular_com.as_slice()))?;
+        d.set_item("com", vec1(py, m.com.as_slice()))?;
+        d.set_item("com_velocity", vec1(py, m.com_velocity.as_slice()))?;
+        Ok(d)
+    }
+
+    fn kinetic_energy(&mut self, q: PyReadonlyArray1<'_, Real>, v: PyReadonlyArray1<'_, Real>) -> PyResult<Real> {
+        core(model::kinetic_energy(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?))
+    }
+
+    fn ee_jacobian<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
+        core(model::ee_jacobian(&self.robot, &mut self.data, q.as_slice()?))?;
+        arr(py, mat_to_vec(&self.data.jac), &[6, self.robot.nv()])
+    }
+
+    fn ee_jacobian_dot<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>, v: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
+        core(model::ee_jacobian_time_derivative(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?))?;
+        arr(py, mat_to_vec(&self.data.jac_dot), &[6, self.robot.nv()])
+    }
+
+    fn generalized_jacobian<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
+        core(model::generalized_jacobian(&self.robot, &mut self.data, q.as_slice()?))?;
+        arr(py, mat_to_vec(&self.data.jstar), &[self.robot.task_dim(), self.robot.n_joints()])
+    }
+
+    fn generalized_inertia<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
+        core(model::generalized_inertia(&self.robot, &mut self.data, q.as_slice()?))?;
+        let n = self.robot.n_joints();
+        arr(py, mat_to_vec(&self.data.hstar), &[n, n])
+    }
+
+    fn base_reaction_map<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
+        core(model::base_reaction_map(&self.robot, &mut self.data, q.as_slice()?))?;
+        let m: Vec<Real> = mat_to_vec(&self.data.base_map).into_iter().map(|x| -x).collect();
+        arr(py, m, &[self.robot.nv_base(), self.robot.n_joints()])
+    }
+
+    fn forward_kinematics<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Bound<'py, PyDict>> {
+        core(model::forward_kinematics(&self.robot, &mut self.data, q.as_slice()?))?;
+        let nb = self.robot.bodies.len();
+        let mut pos = Vec::with_capacity(nb * 3);
+        let mut rot = Vec::with_capacity(nb * 9);
+        let mut com = Vec::with_capacity(nb * 3);
+        for k in 0..nb {
+            let b = &self.data.body[k];
+            pos.extend_from_slice(b.pos.as_slice());
+            for r in 0..3 {
+                for c in 0..3 {
+                    rot.push(b.rot[(r, c)]);
+                }
+            }
+            com.extend_from_slice(self.data.com[k].as_slice());
+        }
+        let d = PyDict::new(py);
+        d.set_item("body_names", self.robot.bodies.iter().map(|b| b.name.clone()).collect::<Vec<_>>())?;
+        d.set_item("body_positions", arr(py, pos, &[nb, 3])?)?;
+        d.set_item("body_rotations", arr(py, rot, &[nb, 3, 3])?)?;
+        d.set_item("link_coms", arr(py, com, &[nb, 3])?)?;
+        d.set_item("ee_position", vec1(py, self.data.ee.pos.as_slice()))?;
+        let e = &self.data.ee.rot;
+        d.set_item("ee_rotation", arr(py, (0..9).map(|i| e[(i / 3, i % 3)]).collect(), &[3, 3])?)?;
+        d.set_item("com", vec1(py, self.data.com_system.as_slice()))?;
+        Ok(d)
+    }
+
+    #[pyo3(signature = (q, v, tau, ee_wrench=None))]
+    fn forward_dynamics<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+        v: PyReadonlyArray1<'_, Real>,
+        tau: PyReadonlyArray1<'_, Real>,
+        ee_wrench: Option<PyReadonlyArray1<'_, Real>>,
+    ) -> PyResult<Arr<'py>> {
+        let w = wrench(ee_wrench)?;
+        core(model::forward_dynamics(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?, tau.as_slice()?, w.as_ref()))?;
+        Ok(vec1(py, self.data.a.as_slice()))
+    }
+
+    #[pyo3(signature = (q, v, a_joints, ee_wrench=None))]
+    fn inverse_dynamics<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+        v: PyReadonlyArray1<'_, Real>,
+        a_joints: PyReadonlyArray1<'_, Real>,
+        ee_wrench: Option<PyReadonlyArray1<'_, Real>>,
+    ) -> PyResult<(Arr<'py>, Arr<'py>)> {
+        let w = wrench(ee_wrench)?;
+        core(model::inverse_dynamics(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?, a_joints.as_slice()?, w.as_ref()))?;
+        Ok((vec1(py, self.data.tau_joints.as_slice()), vec1(py, self.data.a.as_slice())))
+    }
+
+    // ---- batches: (N, ·) arrays, looped in Rust (rayon), GIL released ----
+
+    fn mass_matrix_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+        let (nq, nv) = (self.robot.nq(), self.robot.nv());
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * nv * nv];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, nv * nv, |data, r, o| {
+                model::crba(&robot, data, &qs[r * nq..(r + 1) * nq])?;
+                o.copy_from_slice(&mat_to_vec(&data.h));
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        arr(py, out, &[rows, nv, nv])
+    }
+
+    fn nonlinear_effects_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>, vs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+        let (nq, nv) = (self.robot.nq(), self.robot.nv());
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let (rows_v, vs) = rows2("vs", &vs, nv)?;
+        same_rows("vs", rows, rows_v)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * nv];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, nv, |data, r, o| {
+                model::nonlinear_effects(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv])?;
+                o.copy_from_slice(data.nle.as_slice());
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        arr(py, out, &[rows, nv])
+    }
+
+    fn kinetic_energy_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>, vs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+        let (nq, nv) = (self.robot.nq(), self.robot.nv());
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let (rows_v, vs) = rows2("vs", &vs, nv)?;
+        same_rows("vs", rows, rows_v)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, 1, |data, r, o| {
+                o[0] = model::kinetic_energy(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv])?;
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        arr(py, out, &[rows])
+    }
+
+    fn momentum_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>, vs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+        let (nq, nv) = (self.robot.nq(), self.robot.nv());
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let (rows_v, vs) = rows2("vs", &vs, nv)?;
+        same_rows("vs", rows, rows_v)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * 6];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, 6, |data, r, o| {
+                let m = model::momentum(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv])?;
+                o[..3].copy_from_slice(m.linear.as_slice());
+                o[3..].copy_from_slice(m.angular_origin.as_slice());
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        arr(py, out, &[rows, 6])
+    }
+
+    fn generalized_jacobian_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+        let (nq, td, n) = (self.robot.nq(), self.robot.task_dim(), self.robot.n_joints());
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * td * n];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, td * n, |data, r, o| {
+                model::generalized_jacobian(&robot, data, &qs[r * nq..(r + 1) * nq])?;
+                for i in 0..td {
+                    for j in 0..n {
+                        o[i * n + j] = data.jstar[(i, j)];
+                    }
+                }
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        arr(py, out, &[rows, td, n])
+    }
+
+    fn ee_position_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+        let nq = self.robot.nq();
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * 3];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, 3, |data, r, o| {
+                model::forward_kinematics(&robot, data, &qs[r * nq..(r + 1) * nq])?;
+                o.copy_from_slice(data.ee.pos.as_slice());
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        arr(py, out, &[rows, 3])
+    }
+
+    fn forward_dynamics_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+        vs: PyReadonlyArray2<'_, Real>,
+        taus: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        let (nq, nv, n) = (self.robot.nq(), self.robot.nv(), self.robot.n_joints());
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let (rows_v, vs) = rows2("vs", &vs, nv)?;
+        let (rows_t, taus) = rows2("taus", &taus, n)?;
+        same_rows("vs", rows, rows_v)?;
+        same_rows("taus", rows, rows_t)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * nv];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, nv, |data, r, o| {
+                model::forward_dynamics(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv], &taus[r * n..(r + 1) * n], None)?;
+                o.copy_from_slice(data.a.as_slice());
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        arr(py, out, &[rows, nv])
+    }
+
+    fn inverse_dynamics_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+        vs: PyReadonlyArray2<'_, Real>,
+        a_joints: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<(Arr<'py>, Arr<'py>)> {
+        let (nq, nv, n) = (self.robot.nq(), self.robot.nv(), self.robot.n_joints());
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let (rows_v, vs) = rows2("vs", &vs, nv)?;
+        let (rows_a, aj) = rows2("a_joints", &a_joints, n)?;
+        same_rows("vs", rows, rows_v)?;
+        same_rows("a_joints", rows, rows_a)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * (n + nv)];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, n + nv, |data, r, o| {
+                model::inverse_dynamics(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv], &aj[r * n..(r + 1) * n], None)?;
+                o[..n].copy_from_slice(data.tau_joints.as_slice());
+                o[n..].copy_from_slice(data.a.as_slice());
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        let mut taus = Vec::with_capacity(rows * n);
+        let mut accs = Vec::with_capacity(rows * nv);
+        for row in out.chunks(n + nv) {
+            taus.extend_from_slice(&row[..n]);
+            accs.extend_from_slice(&row[n..]);
+        }
+        Ok((arr(py, taus, &[rows, n])?, arr(py, accs, &[rows, nv])?))
+    }
+
+    // ---- simulation ----
+
+    /// Full dynamics under joint torques `tau`: shape (n,) constant, or (steps, n) held over step i.
+    #[pyo3(signature = (q0, v0, tau, dt_s, duration_s, integrator="rk4", record_every=1))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        q0: PyReadonlyArray1<'_, Real>,
+        v0: PyReadonlyArray1<'_, Real>,
+        tau: PyReadonlyArray2<'_, Real>,
+        dt_s: Real,
+        duration_s: Real,
+        integrator: &str,
+        record_every: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.robot.n_joints();
+        let (rows, tau) = rows2("tau", &tau, n)?;
+        let integrator: Integrator = core(integrator.parse())?;
+        let options = SimulationOptions { dt_s, duration_s, integrator, record_every };
+        let (q0, v0) = (q0.as_slice()?.to_vec(), v0.as_slice()?.to_vec());
+        if rows == 0 {
+            return Err(to_py(Error::invalid("tau", "0 rows", "(n_joints,) or (steps, n_joints)")));
+        }
+        let table = tau.to_vec();
+        let robot = self.robot.clone();
+        let result = py.allow_threads(move || {
+            // Zero-order hold of row floor(t / dt) (the last row beyond the table); the 1e-9 guard
+            // keeps RK4's end-of-step stage on the step it belongs to.
+            let mut law = |t: Real, _q: &[Real], _v: &[Real], out: &mut [Real]| {
+                let step = if rows == 1 { 0 } else { (((t / dt_s) * (1.0 - 1e-12)).floor().max(0.0) as usize).min(rows - 1) };
+                out.copy_from_slice(&table[step * n..(step + 1) * n]);
+            };
+            simulation::simulate(&robot, &q0, &v0, &mut law, &options)
+        });
+        let r = core(result)?;
+        let samples = r.t.len();
+        let d = PyDict::new(py);
+        d.set_item("t", arr(py, r.t, &[samples])?)?;
+        d.set_item("q", arr(py, r.q, &[samples, self.robot.nq()])?)?;
+        d.set_item("v", arr(py, r.v, &[samples, self.robot.nv()])?)?;
+        d.set_item("ee", arr(py, r.ee, &[samples, 3])?)?;
+        d.set_item("com", arr(py, r.com, &[samples, 3])?)?;
+        d.set_item("linear_momentum", arr(py, r.linear_momentum, &[samples, 3])?)?;
+        d.set_item("angular_momentum", arr(py, r.angular_momentum, &[samples, 3])?)?;
+        d.set_item("energy", arr(py, r.energy, &[samples])?)?;
+        d.set_item("work", arr(py, r.work, &[samples])?)?;
+        d.set_item("drift", drift_dict(py, &r.drift)?)?;
+        Ok(d)
+    }
+
+    /// Zero-momentum reduced kinematics from joint samples (rows of n at t = 0, dt, 2 dt, ...).
+    fn reduced_kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        q0: PyReadonlyArray1<'_, Real>,
+        joint_q: PyReadonlyArray2<'_, Real>,
+        joint_v: PyReadonlyArray2<'_, Real>,
+        dt_s: Real,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.robot.n_joints();
+        let (rows, jq) = rows2("joint_q", &joint_q, n)?;
+        let (rows_v, jv) = rows2("joint_v", &joint_v, n)?;
+        same_rows("joint_v", rows, rows_v)?;
+        let q0 = q0.as_slice()?;
+        let r = core(simulation::reduced_kinematics(&self.robot, q0, jq, jv, dt_s))?;
+        let samples = r.t.len();
+        let d = PyDict::new(py);
+        d.set_item("t", arr(py, r.t, &[samples])?)?;
+        d.set_item("q", arr(py, r.q, &[samples, self.robot.nq()])?)?;
+        d.set_item("v", arr(py, r.v, &[samples, self.robot.nv()])?)?;
+        d.set_item("ee", arr(py, r.ee, &[samples, 3])?)?;
+        d.set_item("drift", drift_dict(py, &r.drift)?)?;
+        Ok(d)
+    }
+}
+
+fn drift_dict<'py>(py: Python<'py>, d: &simulation::Drift) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("linear_momentum", d.linear_momentum)?;
+    out.set_item("angular_momentum", d.angular_momentum)?;
+    out.set_item("energy", d.energy)?;
+    out.set_item("energy_relative", d.energy_relative)?;
+    out.set_item("com", d.com)?;
+    Ok(out)
+}
+
+/// Adds the model classes to `freefloat._core`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyRobot>()
+}

@@ -1,0 +1,299 @@
+"""The free-floating robot model from Python: numpy in, numpy out.
+
+A :class:`Robot` is built from a robot TOML file (:meth:`Robot.from_file`), a dict with the same
+keys (:meth:`Robot.from_dict`) or DH rows (:meth:`Robot.from_dh`). All computation runs in the
+Rust core; batch methods take ``(N, nq)`` arrays and loop in Rust (in parallel).
+
+Conventions (docs/conventions.md). SI units; every vector is in the inertial frame unless noted.
+
+- planar robot: ``q = [x0, y0, θ0, q1..qn]`` (base centre of mass and attitude, then joints),
+  ``v = q̇``; end-effector task rows ``[vx, vy, ωz]``;
+- spatial robot: ``q = [x0, y0, z0, qx, qy, qz, qw, q1..qn]`` (base CoM, unit quaternion
+  base→inertial, scalar last), ``v = [v0; ω0; q̇1..q̇n]`` with the base CoM velocity ``v0`` and
+  angular velocity ``ω0`` both in inertial axes; task rows ``[v; ω]``.
+
+Accelerations ``a`` are ``v̇`` in the same order. Torques are N m (revolute) or N (prismatic).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from freefloat import _core
+from freefloat._toml import load_model, validate
+from freefloat.errors import DimensionMismatchError, InvalidInputError
+from freefloat.robot_file import RobotFile
+
+Array = npt.NDArray[np.float64]
+
+
+def _vec(name: str, x: npt.ArrayLike) -> Array:
+    a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
+    if a.ndim != 1:
+        raise DimensionMismatchError(f"`{name}` must be a 1-D array, got shape {a.shape}")
+    return a
+
+
+def _rows(name: str, x: npt.ArrayLike) -> Array:
+    a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
+    if a.ndim != 2:
+        raise DimensionMismatchError(f"`{name}` must be a 2-D (N, ·) array, got shape {a.shape}")
+    return a
+
+
+class Robot:
+    """A free-floating robot (immutable model + its workspace). Not thread-safe per instance:
+    use the batch methods (parallel in Rust) or one instance per thread."""
+
+    def __init__(self, spec: RobotFile, source: str = "<dict>") -> None:
+        self.spec = spec
+        self.source = source
+        try:
+            self._core = _core.Robot.from_json(json.dumps(spec.to_core_dict()))
+        except InvalidInputError as err:
+            # Name the file (or dict) the error comes from; the message already names the key path.
+            raise type(err)(f"{source}: {err}") from None
+
+    # ---- construction ----
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> Robot:
+        """Loads a robot TOML file (docs/robot-format.md)."""
+        return cls(load_model(RobotFile, path), str(path))
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], name: str = "<dict>") -> Robot:
+        """Builds a robot from a dict with the keys of a robot file."""
+        return cls(validate(RobotFile, dict(data), name), name)
+
+    @classmethod
+    def from_dh(
+        cls,
+        rows: Sequence[Mapping[str, Any]],
+        base: Mapping[str, Any],
+        kind: str = "planar",
+        mount_xyz_m: Sequence[float] = (0.0, 0.0, 0.0),
+        mount_rpy_rad: Sequence[float] = (0.0, 0.0, 0.0),
+        name: str = "dh_robot",
+    ) -> Robot:
+        """Builds a serial robot from standard DH rows (``a_m``, ``alpha_rad``, ``d_m``,
+        ``theta_rad`` and a ``link`` table each; see docs/robot-format.md) on a base."""
+        data = {
+            "name": name,
+            "kind": kind,
+            "base": dict(base),
+            "dh": {"mount_xyz_m": list(mount_xyz_m), "mount_rpy_rad": list(mount_rpy_rad), "rows": [dict(r) for r in rows]},
+        }
+        return cls.from_dict(data, name)
+
+    # ---- sizes and description ----
+
+    @property
+    def name(self) -> str:
+        return str(self._core.name)
+
+    @property
+    def kind(self) -> str:
+        """``planar`` or ``spatial``."""
+        return str(self._core.kind)
+
+    @property
+    def nq(self) -> int:
+        """Length of q (3 + n planar, 7 + n spatial)."""
+        return int(self._core.nq)
+
+    @property
+    def nv(self) -> int:
+        """Length of v (3 + n planar, 6 + n spatial)."""
+        return int(self._core.nv)
+
+    @property
+    def nv_base(self) -> int:
+        return int(self._core.nv_base)
+
+    @property
+    def nq_base(self) -> int:
+        return int(self._core.nq_base)
+
+    @property
+    def n_joints(self) -> int:
+        """Number of moving joints (revolute + prismatic)."""
+        return int(self._core.n_joints)
+
+    @property
+    def task_dim(self) -> int:
+        """Rows of the end-effector Jacobians: 3 planar ``[vx, vy, ωz]``, 6 spatial ``[v; ω]``."""
+        return int(self._core.task_dim)
+
+    @property
+    def joint_names(self) -> list[str]:
+        return list(self._core.joint_names)
+
+    @property
+    def total_mass(self) -> float:
+        """kg."""
+        return float(self._core.total_mass)
+
+    def bodies(self) -> list[dict[str, Any]]:
+        """One dict per body (base first): name, parent, kind, mass_kg, com_m, inertia_kg_m2, limits."""
+        return list(self._core.bodies())
+
+    def neutral_configuration(self) -> Array:
+        """q with the base at the origin, identity attitude, joints at 0."""
+        q = np.zeros(self.nq)
+        if self.kind == "spatial":
+            q[6] = 1.0
+        return q
+
+    def check_limits(self, q: npt.ArrayLike) -> None:
+        """Raises :class:`freefloat.JointOutOfLimitsError` if a joint of q is outside its limits."""
+        self._core.check_limits(_vec("q", q))
+
+    # ---- single-state algorithms ----
+
+    def mass_matrix(self, q: npt.ArrayLike) -> Array:
+        """Joint-space inertia matrix H(q), (nv, nv), kg / kg m / kg m²; blocks ``H[:b, :b] = H_b``,
+        ``H[:b, b:] = H_bm``, ``H[b:, b:] = H_m`` with ``b = nv_base`` (composite rigid body)."""
+        return self._core.mass_matrix(_vec("q", q))
+
+    def nonlinear_effects(self, q: npt.ArrayLike, v: npt.ArrayLike) -> Array:
+        """C(q, v) v, (nv,): Coriolis and centrifugal generalized forces (no gravity in orbit)."""
+        return self._core.nonlinear_effects(_vec("q", q), _vec("v", v))
+
+    def rnea(self, q: npt.ArrayLike, v: npt.ArrayLike, a: npt.ArrayLike) -> Array:
+        """H(q) a + C(q, v) v, (nv,) (recursive Newton–Euler; base rows are the base wrench needed)."""
+        return self._core.rnea(_vec("q", q), _vec("v", v), _vec("a", a))
+
+    def momentum(self, q: npt.ArrayLike, v: npt.ArrayLike) -> dict[str, Array]:
+        """System momentum, inertial frame: ``linear`` (kg m/s), ``angular_origin`` (about the
+        inertial origin, kg m²/s), ``angular_com`` (about the system CoM), ``com`` (m),
+        ``com_velocity`` (m/s)."""
+        return dict(self._core.momentum(_vec("q", q), _vec("v", v)))
+
+    def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
+        """Kinetic energy (paper eq. 13), J, summed body by body."""
+        return float(self._core.kinetic_energy(_vec("q", q), _vec("v", v)))
+
+    def ee_jacobian(self, q: npt.ArrayLike) -> Array:
+        """``[J_b J_m]`` (6, nv): rows ``[v_e; ω_e]`` of the end-effector point, inertial frame (eq. 4)."""
+        return self._core.ee_jacobian(_vec("q", q))
+
+    def ee_jacobian_dot(self, q: npt.ArrayLike, v: npt.ArrayLike) -> Array:
+        """Time derivative of :meth:`ee_jacobian` along v, (6, nv)."""
+        return self._core.ee_jacobian_dot(_vec("q", q), _vec("v", v))
+
+    def generalized_jacobian(self, q: npt.ArrayLike) -> Array:
+        """J* = J_m − J_b H_b⁻¹ H_bm, (task_dim, n_joints): EE velocity (inertial frame; planar rows
+        ``[vx, vy, ωz]``, spatial ``[v; ω]``) per joint rate at zero system momentum."""
+        return self._core.generalized_jacobian(_vec("q", q))
+
+    def generalized_inertia(self, q: npt.ArrayLike) -> Array:
+        """H* = H_m − H_bmᵀ H_b⁻¹ H_bm, (n_joints, n_joints): T = ½ q̇_mᵀ H* q̇_m at zero momentum."""
+        return self._core.generalized_inertia(_vec("q", q))
+
+    def base_reaction_map(self, q: npt.ArrayLike) -> Array:
+        """−H_b⁻¹ H_bm, (nv_base, n_joints): base velocity (v order) per joint rate at zero momentum."""
+        return self._core.base_reaction_map(_vec("q", q))
+
+    def forward_kinematics(self, q: npt.ArrayLike) -> dict[str, Any]:
+        """Placements in the inertial frame: ``body_positions`` (nb, 3) joint-frame origins (base: CoM),
+        ``body_rotations`` (nb, 3, 3) body→inertial, ``link_coms`` (nb, 3), ``ee_position`` (3,),
+        ``ee_rotation`` (3, 3), ``com`` system centre of mass (3,), ``body_names``; metres."""
+        return dict(self._core.forward_kinematics(_vec("q", q)))
+
+    def forward_dynamics(
+        self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, ee_wrench: npt.ArrayLike | None = None
+    ) -> Array:
+        """Accelerations a = v̇ (nv,) for joint torques ``tau`` (n_joints,), no base wrench, and an
+        optional end-effector wrench ``[f; n]`` (N, N m, inertial frame, applied at the EE point)."""
+        w = None if ee_wrench is None else _vec("ee_wrench", ee_wrench)
+        return self._core.forward_dynamics(_vec("q", q), _vec("v", v), _vec("tau", tau), w)
+
+    def inverse_dynamics(
+        self, q: npt.ArrayLike, v: npt.ArrayLike, a_joints: npt.ArrayLike, ee_wrench: npt.ArrayLike | None = None
+    ) -> tuple[Array, Array]:
+        """Free-floating inverse dynamics: for joint accelerations ``a_joints`` (n_joints,), returns
+        ``(tau, a)``: the joint torques (n_joints,) and the full acceleration (nv,) whose base part
+        is what the free base does (no base wrench)."""
+        w = None if ee_wrench is None else _vec("ee_wrench", ee_wrench)
+        tau, a = self._core.inverse_dynamics(_vec("q", q), _vec("v", v), _vec("a_joints", a_joints), w)
+        return tau, a
+
+    # ---- batches: (N, ·) arrays looped in Rust ----
+
+    def mass_matrix_batch(self, qs: npt.ArrayLike) -> Array:
+        """H for each row of ``qs`` (N, nq) → (N, nv, nv)."""
+        return self._core.mass_matrix_batch(_rows("qs", qs))
+
+    def nonlinear_effects_batch(self, qs: npt.ArrayLike, vs: npt.ArrayLike) -> Array:
+        """C v for each row → (N, nv)."""
+        return self._core.nonlinear_effects_batch(_rows("qs", qs), _rows("vs", vs))
+
+    def kinetic_energy_batch(self, qs: npt.ArrayLike, vs: npt.ArrayLike) -> Array:
+        """Kinetic energy (J) for each row → (N,)."""
+        return self._core.kinetic_energy_batch(_rows("qs", qs), _rows("vs", vs))
+
+    def momentum_batch(self, qs: npt.ArrayLike, vs: npt.ArrayLike) -> Array:
+        """``[linear; angular about the inertial origin]`` for each row → (N, 6)."""
+        return self._core.momentum_batch(_rows("qs", qs), _rows("vs", vs))
+
+    def generalized_jacobian_batch(self, qs: npt.ArrayLike) -> Array:
+        """J* for each row of ``qs`` → (N, task_dim, n_joints)."""
+        return self._core.generalized_jacobian_batch(_rows("qs", qs))
+
+    def ee_position_batch(self, qs: npt.ArrayLike) -> Array:
+        """End-effector position (inertial frame, m) for each row → (N, 3)."""
+        return self._core.ee_position_batch(_rows("qs", qs))
+
+    def forward_dynamics_batch(self, qs: npt.ArrayLike, vs: npt.ArrayLike, taus: npt.ArrayLike) -> Array:
+        """Forward dynamics for each row → (N, nv)."""
+        return self._core.forward_dynamics_batch(_rows("qs", qs), _rows("vs", vs), _rows("taus", taus))
+
+    def inverse_dynamics_batch(self, qs: npt.ArrayLike, vs: npt.ArrayLike, a_joints: npt.ArrayLike) -> tuple[Array, Array]:
+        """Inverse dynamics for each row → (taus (N, n_joints), accelerations (N, nv))."""
+        taus, accs = self._core.inverse_dynamics_batch(_rows("qs", qs), _rows("vs", vs), _rows("a_joints", a_joints))
+        return taus, accs
+
+    # ---- simulation ----
+
+    def simulate(
+        self,
+        q0: npt.ArrayLike,
+        v0: npt.ArrayLike | None = None,
+        tau: npt.ArrayLike | None = None,
+        *,
+        dt_s: float = 1e-3,
+        duration_s: float = 1.0,
+        integrator: str = "rk4",
+        record_every: int = 1,
+    ) -> dict[str, Any]:
+        """Integrates the full free-floating dynamics from (q0, v0) (v0 = 0 by default).
+
+        ``tau`` is the joint torque: None (zero), shape (n_joints,) constant, or (steps, n_joints)
+        with row i held over step i (the last row afterwards). ``integrator`` is ``rk4`` or
+        ``rk4_projected`` (RK4 + projection onto momentum and the energy balance). Returns arrays
+        ``t`` (s), ``q``, ``v``, ``ee`` and ``com`` (m, inertial), ``linear_momentum``,
+        ``angular_momentum`` (about the inertial origin), ``energy`` and ``work`` (J), and
+        ``drift``: the largest deviation of each invariant over the run.
+        """
+        q0a = _vec("q0", q0)
+        v0a = np.zeros(self.nv) if v0 is None else _vec("v0", v0)
+        t = np.zeros((1, self.n_joints)) if tau is None else np.asarray(tau, dtype=np.float64)
+        if t.ndim == 1:
+            t = t.reshape(1, -1)
+        return dict(self._core.simulate(q0a, v0a, _rows("tau", t), float(dt_s), float(duration_s), integrator, int(record_every)))
+
+    def reduced_kinematics(self, q0: npt.ArrayLike, joint_q: npt.ArrayLike, joint_v: npt.ArrayLike, dt_s: float) -> dict[str, Any]:
+        """Zero-momentum base motion for a prescribed joint motion: ``joint_q``, ``joint_v`` (N, n)
+        sampled every ``dt_s`` from t = 0; the base starts at the base part of q0. Returns ``t``,
+        ``q``, ``v``, ``ee`` and the momentum/CoM ``drift``."""
+        return dict(self._core.reduced_kinematics(_vec("q0", q0), _rows("joint_q", joint_q), _rows("joint_v", joint_v), float(dt_s)))
+
+    def __repr__(self) -> str:
+        return f"Robot({self.name!r}, kind={self.kind!r}, n_joints={self.n_joints}, total_mass={self.total_mass:.6g} kg)"
