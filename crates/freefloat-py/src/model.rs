@@ -25,7 +25,9 @@ fn vec1<'py>(py: Python<'py>, x: &[Real]) -> Arr<'py> {
 }
 
 fn arr<'py>(py: Python<'py>, x: Vec<Real>, shape: &[usize]) -> PyResult<Arr<'py>> {
-    Ok(PyArray1::from_vec(py, x).reshape(shape.to_vec())?.into_any())
+    Ok(PyArray1::from_vec(py, x)
+        .reshape(shape.to_vec())?
+        .into_any())
 }
 
 fn mat_to_vec(m: &freefloat::math::DMatrix) -> Vec<Real> {
@@ -40,16 +42,28 @@ fn mat_to_vec(m: &freefloat::math::DMatrix) -> Vec<Real> {
 }
 
 /// A 2-D batch input as (rows, cols, contiguous slice).
-fn rows2<'a>(name: &str, a: &'a PyReadonlyArray2<'_, Real>, cols: usize) -> PyResult<(usize, &'a [Real])> {
+fn rows2<'a>(
+    name: &str,
+    a: &'a PyReadonlyArray2<'_, Real>,
+    cols: usize,
+) -> PyResult<(usize, &'a [Real])> {
     let shape = a.shape();
     if shape[1] != cols {
-        return Err(to_py(Error::DimensionMismatch { field: format!("{name} columns"), expected: cols, got: shape[1] }));
+        return Err(to_py(Error::DimensionMismatch {
+            field: format!("{name} columns"),
+            expected: cols,
+            got: shape[1],
+        }));
     }
     Ok((shape[0], a.as_slice()?))
 }
 
 fn same_rows(name: &str, expected: usize, got: usize) -> PyResult<()> {
-    core(freefloat::error::ensure_len(&format!("{name} rows"), expected, got))
+    core(freefloat::error::ensure_len(
+        &format!("{name} rows"),
+        expected,
+        got,
+    ))
 }
 
 fn wrench(w: Option<PyReadonlyArray1<'_, Real>>) -> PyResult<Option<[Real; 6]>> {
@@ -77,11 +91,19 @@ impl PyRobot {
     /// Builds and validates a robot from the JSON text of a robot description (docs/robot-format.md).
     #[staticmethod]
     fn from_json(text: &str) -> PyResult<Self> {
-        let spec: RobotSpec = serde_json::from_str(text)
-            .map_err(|e| to_py(Error::invalid("robot description", e.to_string(), "a robot description (docs/robot-format.md)")))?;
+        let spec: RobotSpec = serde_json::from_str(text).map_err(|e| {
+            to_py(Error::invalid(
+                "robot description",
+                e.to_string(),
+                "a robot description (docs/robot-format.md)",
+            ))
+        })?;
         let robot = core(Robot::from_spec(&spec))?;
         let data = Data::new(&robot);
-        Ok(PyRobot { robot: Arc::new(robot), data })
+        Ok(PyRobot {
+            robot: Arc::new(robot),
+            data,
+        })
     }
 
     #[getter]
@@ -134,7 +156,11 @@ impl PyRobot {
         for b in &self.robot.bodies {
             let d = PyDict::new(py);
             d.set_item("name", &b.name)?;
-            let parent = if b.parent == usize::MAX { None } else { Some(self.robot.bodies[b.parent].name.clone()) };
+            let parent = if b.parent == usize::MAX {
+                None
+            } else {
+                Some(self.robot.bodies[b.parent].name.clone())
+            };
             d.set_item("parent", parent)?;
             let kind = match (b.parent, b.kind) {
                 (usize::MAX, _) => "base",
@@ -146,7 +172,12 @@ impl PyRobot {
             d.set_item("mass_kg", b.mass)?;
             d.set_item("com_m", b.com.as_slice().to_vec())?;
             let i = &b.inertia;
-            d.set_item("inertia_kg_m2", (0..3).map(|r| (0..3).map(|c| i[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>())?;
+            d.set_item(
+                "inertia_kg_m2",
+                (0..3)
+                    .map(|r| (0..3).map(|c| i[(r, c)]).collect::<Vec<_>>())
+                    .collect::<Vec<_>>(),
+            )?;
             d.set_item("axis", b.axis.as_slice().to_vec())?;
             d.set_item("position_limits", b.position_limits.to_vec())?;
             d.set_item("velocity_limit", b.velocity_limit)?;
@@ -162,14 +193,28 @@ impl PyRobot {
         core(self.robot.check_limits(q))
     }
 
-    fn mass_matrix<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
+    fn mass_matrix<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
         core(model::crba(&self.robot, &mut self.data, q.as_slice()?))?;
         let nv = self.robot.nv();
         arr(py, mat_to_vec(&self.data.h), &[nv, nv])
     }
 
-    fn nonlinear_effects<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>, v: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
-        core(model::nonlinear_effects(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?))?;
+    fn nonlinear_effects<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+        v: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        core(model::nonlinear_effects(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+            v.as_slice()?,
+        ))?;
         Ok(vec1(py, self.data.nle.as_slice()))
     }
 
@@ -180,12 +225,28 @@ impl PyRobot {
         v: PyReadonlyArray1<'_, Real>,
         a: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
-        core(model::rnea(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?, a.as_slice()?))?;
+        core(model::rnea(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+            v.as_slice()?,
+            a.as_slice()?,
+        ))?;
         Ok(vec1(py, self.data.tau.as_slice()))
     }
 
-    fn momentum<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>, v: PyReadonlyArray1<'_, Real>) -> PyResult<Bound<'py, PyDict>> {
-        let m = core(model::momentum(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?))?;
+    fn momentum<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+        v: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let m = core(model::momentum(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+            v.as_slice()?,
+        ))?;
         let d = PyDict::new(py);
         d.set_item("linear", vec1(py, m.linear.as_slice()))?;
         d.set_item("angular_origin", vec1(py, m.angular_origin.as_slice()))?;
@@ -195,39 +256,105 @@ impl PyRobot {
         Ok(d)
     }
 
-    fn kinetic_energy(&mut self, q: PyReadonlyArray1<'_, Real>, v: PyReadonlyArray1<'_, Real>) -> PyResult<Real> {
-        core(model::kinetic_energy(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?))
+    fn kinetic_energy(
+        &mut self,
+        q: PyReadonlyArray1<'_, Real>,
+        v: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Real> {
+        core(model::kinetic_energy(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+            v.as_slice()?,
+        ))
     }
 
-    fn ee_jacobian<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
-        core(model::ee_jacobian(&self.robot, &mut self.data, q.as_slice()?))?;
+    fn ee_jacobian<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        core(model::ee_jacobian(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+        ))?;
         arr(py, mat_to_vec(&self.data.jac), &[6, self.robot.nv()])
     }
 
-    fn ee_jacobian_dot<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>, v: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
-        core(model::ee_jacobian_time_derivative(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?))?;
+    fn ee_jacobian_dot<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+        v: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        core(model::ee_jacobian_time_derivative(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+            v.as_slice()?,
+        ))?;
         arr(py, mat_to_vec(&self.data.jac_dot), &[6, self.robot.nv()])
     }
 
-    fn generalized_jacobian<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
-        core(model::generalized_jacobian(&self.robot, &mut self.data, q.as_slice()?))?;
-        arr(py, mat_to_vec(&self.data.jstar), &[self.robot.task_dim(), self.robot.n_joints()])
+    fn generalized_jacobian<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        core(model::generalized_jacobian(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+        ))?;
+        arr(
+            py,
+            mat_to_vec(&self.data.jstar),
+            &[self.robot.task_dim(), self.robot.n_joints()],
+        )
     }
 
-    fn generalized_inertia<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
-        core(model::generalized_inertia(&self.robot, &mut self.data, q.as_slice()?))?;
+    fn generalized_inertia<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        core(model::generalized_inertia(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+        ))?;
         let n = self.robot.n_joints();
         arr(py, mat_to_vec(&self.data.hstar), &[n, n])
     }
 
-    fn base_reaction_map<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Arr<'py>> {
-        core(model::base_reaction_map(&self.robot, &mut self.data, q.as_slice()?))?;
-        let m: Vec<Real> = mat_to_vec(&self.data.base_map).into_iter().map(|x| -x).collect();
+    fn base_reaction_map<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        core(model::base_reaction_map(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+        ))?;
+        let m: Vec<Real> = mat_to_vec(&self.data.base_map)
+            .into_iter()
+            .map(|x| -x)
+            .collect();
         arr(py, m, &[self.robot.nv_base(), self.robot.n_joints()])
     }
 
-    fn forward_kinematics<'py>(&mut self, py: Python<'py>, q: PyReadonlyArray1<'_, Real>) -> PyResult<Bound<'py, PyDict>> {
-        core(model::forward_kinematics(&self.robot, &mut self.data, q.as_slice()?))?;
+    fn forward_kinematics<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: PyReadonlyArray1<'_, Real>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        core(model::forward_kinematics(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+        ))?;
         let nb = self.robot.bodies.len();
         let mut pos = Vec::with_capacity(nb * 3);
         let mut rot = Vec::with_capacity(nb * 9);
@@ -243,13 +370,23 @@ impl PyRobot {
             com.extend_from_slice(self.data.com[k].as_slice());
         }
         let d = PyDict::new(py);
-        d.set_item("body_names", self.robot.bodies.iter().map(|b| b.name.clone()).collect::<Vec<_>>())?;
+        d.set_item(
+            "body_names",
+            self.robot
+                .bodies
+                .iter()
+                .map(|b| b.name.clone())
+                .collect::<Vec<_>>(),
+        )?;
         d.set_item("body_positions", arr(py, pos, &[nb, 3])?)?;
         d.set_item("body_rotations", arr(py, rot, &[nb, 3, 3])?)?;
         d.set_item("link_coms", arr(py, com, &[nb, 3])?)?;
         d.set_item("ee_position", vec1(py, self.data.ee.pos.as_slice()))?;
         let e = &self.data.ee.rot;
-        d.set_item("ee_rotation", arr(py, (0..9).map(|i| e[(i / 3, i % 3)]).collect(), &[3, 3])?)?;
+        d.set_item(
+            "ee_rotation",
+            arr(py, (0..9).map(|i| e[(i / 3, i % 3)]).collect(), &[3, 3])?,
+        )?;
         d.set_item("com", vec1(py, self.data.com_system.as_slice()))?;
         Ok(d)
     }
@@ -264,7 +401,14 @@ impl PyRobot {
         ee_wrench: Option<PyReadonlyArray1<'_, Real>>,
     ) -> PyResult<Arr<'py>> {
         let w = wrench(ee_wrench)?;
-        core(model::forward_dynamics(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?, tau.as_slice()?, w.as_ref()))?;
+        core(model::forward_dynamics(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+            v.as_slice()?,
+            tau.as_slice()?,
+            w.as_ref(),
+        ))?;
         Ok(vec1(py, self.data.a.as_slice()))
     }
 
@@ -278,13 +422,27 @@ impl PyRobot {
         ee_wrench: Option<PyReadonlyArray1<'_, Real>>,
     ) -> PyResult<(Arr<'py>, Arr<'py>)> {
         let w = wrench(ee_wrench)?;
-        core(model::inverse_dynamics(&self.robot, &mut self.data, q.as_slice()?, v.as_slice()?, a_joints.as_slice()?, w.as_ref()))?;
-        Ok((vec1(py, self.data.tau_joints.as_slice()), vec1(py, self.data.a.as_slice())))
+        core(model::inverse_dynamics(
+            &self.robot,
+            &mut self.data,
+            q.as_slice()?,
+            v.as_slice()?,
+            a_joints.as_slice()?,
+            w.as_ref(),
+        ))?;
+        Ok((
+            vec1(py, self.data.tau_joints.as_slice()),
+            vec1(py, self.data.a.as_slice()),
+        ))
     }
 
     // ---- batches: (N, ·) arrays, looped in Rust (rayon), GIL released ----
 
-    fn mass_matrix_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+    fn mass_matrix_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
         let (nq, nv) = (self.robot.nq(), self.robot.nv());
         let (rows, qs) = rows2("qs", &qs, nq)?;
         let robot = self.robot.clone();
@@ -300,7 +458,12 @@ impl PyRobot {
         arr(py, out, &[rows, nv, nv])
     }
 
-    fn nonlinear_effects_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>, vs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+    fn nonlinear_effects_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+        vs: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
         let (nq, nv) = (self.robot.nq(), self.robot.nv());
         let (rows, qs) = rows2("qs", &qs, nq)?;
         let (rows_v, vs) = rows2("vs", &vs, nv)?;
@@ -309,7 +472,12 @@ impl PyRobot {
         let mut out = vec![0.0; rows * nv];
         py.allow_threads(|| {
             for_each_row(&robot, rows, &mut out, nv, |data, r, o| {
-                model::nonlinear_effects(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv])?;
+                model::nonlinear_effects(
+                    &robot,
+                    data,
+                    &qs[r * nq..(r + 1) * nq],
+                    &vs[r * nv..(r + 1) * nv],
+                )?;
                 o.copy_from_slice(data.nle.as_slice());
                 Ok(())
             })
@@ -318,7 +486,12 @@ impl PyRobot {
         arr(py, out, &[rows, nv])
     }
 
-    fn kinetic_energy_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>, vs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+    fn kinetic_energy_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+        vs: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
         let (nq, nv) = (self.robot.nq(), self.robot.nv());
         let (rows, qs) = rows2("qs", &qs, nq)?;
         let (rows_v, vs) = rows2("vs", &vs, nv)?;
@@ -327,7 +500,12 @@ impl PyRobot {
         let mut out = vec![0.0; rows];
         py.allow_threads(|| {
             for_each_row(&robot, rows, &mut out, 1, |data, r, o| {
-                o[0] = model::kinetic_energy(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv])?;
+                o[0] = model::kinetic_energy(
+                    &robot,
+                    data,
+                    &qs[r * nq..(r + 1) * nq],
+                    &vs[r * nv..(r + 1) * nv],
+                )?;
                 Ok(())
             })
         })
@@ -335,7 +513,12 @@ impl PyRobot {
         arr(py, out, &[rows])
     }
 
-    fn momentum_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>, vs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+    fn momentum_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+        vs: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
         let (nq, nv) = (self.robot.nq(), self.robot.nv());
         let (rows, qs) = rows2("qs", &qs, nq)?;
         let (rows_v, vs) = rows2("vs", &vs, nv)?;
@@ -344,7 +527,12 @@ impl PyRobot {
         let mut out = vec![0.0; rows * 6];
         py.allow_threads(|| {
             for_each_row(&robot, rows, &mut out, 6, |data, r, o| {
-                let m = model::momentum(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv])?;
+                let m = model::momentum(
+                    &robot,
+                    data,
+                    &qs[r * nq..(r + 1) * nq],
+                    &vs[r * nv..(r + 1) * nv],
+                )?;
                 o[..3].copy_from_slice(m.linear.as_slice());
                 o[3..].copy_from_slice(m.angular_origin.as_slice());
                 Ok(())
@@ -354,8 +542,16 @@ impl PyRobot {
         arr(py, out, &[rows, 6])
     }
 
-    fn generalized_jacobian_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
-        let (nq, td, n) = (self.robot.nq(), self.robot.task_dim(), self.robot.n_joints());
+    fn generalized_jacobian_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
+        let (nq, td, n) = (
+            self.robot.nq(),
+            self.robot.task_dim(),
+            self.robot.n_joints(),
+        );
         let (rows, qs) = rows2("qs", &qs, nq)?;
         let robot = self.robot.clone();
         let mut out = vec![0.0; rows * td * n];
@@ -374,7 +570,11 @@ impl PyRobot {
         arr(py, out, &[rows, td, n])
     }
 
-    fn ee_position_batch<'py>(&self, py: Python<'py>, qs: PyReadonlyArray2<'_, Real>) -> PyResult<Arr<'py>> {
+    fn ee_position_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<Arr<'py>> {
         let nq = self.robot.nq();
         let (rows, qs) = rows2("qs", &qs, nq)?;
         let robot = self.robot.clone();
@@ -407,7 +607,14 @@ impl PyRobot {
         let mut out = vec![0.0; rows * nv];
         py.allow_threads(|| {
             for_each_row(&robot, rows, &mut out, nv, |data, r, o| {
-                model::forward_dynamics(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv], &taus[r * n..(r + 1) * n], None)?;
+                model::forward_dynamics(
+                    &robot,
+                    data,
+                    &qs[r * nq..(r + 1) * nq],
+                    &vs[r * nv..(r + 1) * nv],
+                    &taus[r * n..(r + 1) * n],
+                    None,
+                )?;
                 o.copy_from_slice(data.a.as_slice());
                 Ok(())
             })
@@ -433,7 +640,14 @@ impl PyRobot {
         let mut out = vec![0.0; rows * (n + nv)];
         py.allow_threads(|| {
             for_each_row(&robot, rows, &mut out, n + nv, |data, r, o| {
-                model::inverse_dynamics(&robot, data, &qs[r * nq..(r + 1) * nq], &vs[r * nv..(r + 1) * nv], &aj[r * n..(r + 1) * n], None)?;
+                model::inverse_dynamics(
+                    &robot,
+                    data,
+                    &qs[r * nq..(r + 1) * nq],
+                    &vs[r * nv..(r + 1) * nv],
+                    &aj[r * n..(r + 1) * n],
+                    None,
+                )?;
                 o[..n].copy_from_slice(data.tau_joints.as_slice());
                 o[n..].copy_from_slice(data.a.as_slice());
                 Ok(())
@@ -468,10 +682,19 @@ impl PyRobot {
         let n = self.robot.n_joints();
         let (rows, tau) = rows2("tau", &tau, n)?;
         let integrator: Integrator = core(integrator.parse())?;
-        let options = SimulationOptions { dt_s, duration_s, integrator, record_every };
+        let options = SimulationOptions {
+            dt_s,
+            duration_s,
+            integrator,
+            record_every,
+        };
         let (q0, v0) = (q0.as_slice()?.to_vec(), v0.as_slice()?.to_vec());
         if rows == 0 {
-            return Err(to_py(Error::invalid("tau", "0 rows", "(n_joints,) or (steps, n_joints)")));
+            return Err(to_py(Error::invalid(
+                "tau",
+                "0 rows",
+                "(n_joints,) or (steps, n_joints)",
+            )));
         }
         let table = tau.to_vec();
         let robot = self.robot.clone();
@@ -479,7 +702,11 @@ impl PyRobot {
             // Zero-order hold of row floor(t / dt) (the last row beyond the table); the 1e-9 guard
             // keeps RK4's end-of-step stage on the step it belongs to.
             let mut law = |t: Real, _q: &[Real], _v: &[Real], out: &mut [Real]| {
-                let step = if rows == 1 { 0 } else { (((t / dt_s) * (1.0 - 1e-12)).floor().max(0.0) as usize).min(rows - 1) };
+                let step = if rows == 1 {
+                    0
+                } else {
+                    (((t / dt_s) * (1.0 - 1e-12)).floor().max(0.0) as usize).min(rows - 1)
+                };
                 out.copy_from_slice(&table[step * n..(step + 1) * n]);
             };
             simulation::simulate(&robot, &q0, &v0, &mut law, &options)
@@ -492,8 +719,14 @@ impl PyRobot {
         d.set_item("v", arr(py, r.v, &[samples, self.robot.nv()])?)?;
         d.set_item("ee", arr(py, r.ee, &[samples, 3])?)?;
         d.set_item("com", arr(py, r.com, &[samples, 3])?)?;
-        d.set_item("linear_momentum", arr(py, r.linear_momentum, &[samples, 3])?)?;
-        d.set_item("angular_momentum", arr(py, r.angular_momentum, &[samples, 3])?)?;
+        d.set_item(
+            "linear_momentum",
+            arr(py, r.linear_momentum, &[samples, 3])?,
+        )?;
+        d.set_item(
+            "angular_momentum",
+            arr(py, r.angular_momentum, &[samples, 3])?,
+        )?;
         d.set_item("energy", arr(py, r.energy, &[samples])?)?;
         d.set_item("work", arr(py, r.work, &[samples])?)?;
         d.set_item("drift", drift_dict(py, &r.drift)?)?;
@@ -514,7 +747,13 @@ impl PyRobot {
         let (rows_v, jv) = rows2("joint_v", &joint_v, n)?;
         same_rows("joint_v", rows, rows_v)?;
         let q0 = q0.as_slice()?;
-        let r = core(simulation::reduced_kinematics(&self.robot, q0, jq, jv, dt_s))?;
+        let r = core(simulation::reduced_kinematics(
+            &self.robot,
+            q0,
+            jq,
+            jv,
+            dt_s,
+        ))?;
         let samples = r.t.len();
         let d = PyDict::new(py);
         d.set_item("t", arr(py, r.t, &[samples])?)?;

@@ -131,6 +131,7 @@ pub fn ensure_len(field: &str, expected: usize, got: usize) -> Result<()> {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 

@@ -13,7 +13,13 @@ const ROWS_PER_TASK: usize = 512;
 
 /// Runs `f(data, row, out_row)` for every row `0..rows`, where `out` holds `rows` rows of
 /// `out_stride` values. Errors name the row (`q` becomes `q[row 17]`); the first error is returned.
-pub fn for_each_row<F>(robot: &Robot, rows: usize, out: &mut [Real], out_stride: usize, f: F) -> Result<()>
+pub fn for_each_row<F>(
+    robot: &Robot,
+    rows: usize,
+    out: &mut [Real],
+    out_stride: usize,
+    f: F,
+) -> Result<()>
 where
     F: Fn(&mut Data, usize, &mut [Real]) -> Result<()> + Sync,
 {
@@ -25,24 +31,58 @@ where
         let mut data = Data::new(robot);
         return (0..rows).try_for_each(|r| f(&mut data, r, &mut []).map_err(|e| with_row(e, r)));
     }
-    out.par_chunks_mut(out_stride * ROWS_PER_TASK).enumerate().try_for_each(|(chunk, block)| {
-        let mut data = Data::new(robot);
-        for (i, row) in block.chunks_mut(out_stride).enumerate() {
-            let r = chunk * ROWS_PER_TASK + i;
-            f(&mut data, r, row).map_err(|e| with_row(e, r))?;
-        }
-        Ok(())
-    })
+    out.par_chunks_mut(out_stride * ROWS_PER_TASK)
+        .enumerate()
+        .try_for_each(|(chunk, block)| {
+            let mut data = Data::new(robot);
+            for (i, row) in block.chunks_mut(out_stride).enumerate() {
+                let r = chunk * ROWS_PER_TASK + i;
+                f(&mut data, r, row).map_err(|e| with_row(e, r))?;
+            }
+            Ok(())
+        })
 }
 
 /// Adds the batch row to the field an error names.
 pub fn with_row(err: Error, row: usize) -> Error {
     let tag = |field: String| format!("{field}[row {row}]");
     match err {
-        Error::InvalidParameter { field, value, allowed } => Error::InvalidParameter { field: tag(field), value, allowed },
-        Error::NonFinite { field, index, value } => Error::NonFinite { field: tag(field), index, value },
-        Error::DimensionMismatch { field, expected, got } => Error::DimensionMismatch { field: tag(field), expected, got },
-        Error::NotPositiveDefinite { field, pivot, value } => Error::NotPositiveDefinite { field: tag(field), pivot, value },
+        Error::InvalidParameter {
+            field,
+            value,
+            allowed,
+        } => Error::InvalidParameter {
+            field: tag(field),
+            value,
+            allowed,
+        },
+        Error::NonFinite {
+            field,
+            index,
+            value,
+        } => Error::NonFinite {
+            field: tag(field),
+            index,
+            value,
+        },
+        Error::DimensionMismatch {
+            field,
+            expected,
+            got,
+        } => Error::DimensionMismatch {
+            field: tag(field),
+            expected,
+            got,
+        },
+        Error::NotPositiveDefinite {
+            field,
+            pivot,
+            value,
+        } => Error::NotPositiveDefinite {
+            field: tag(field),
+            pivot,
+            value,
+        },
         other => other,
     }
 }

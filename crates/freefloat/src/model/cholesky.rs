@@ -13,8 +13,13 @@ pub fn factor_in_place(m: &mut DMatrix, n: usize, field: &str) -> Result<()> {
         for k in 0..j {
             d -= m[(j, k)] * m[(j, k)];
         }
-        if !(d > 0.0) || !d.is_finite() {
-            return Err(Error::NotPositiveDefinite { field: field.to_string(), pivot: j, value: d });
+        // NaN fails `d > 0.0` too.
+        if d.is_nan() || d <= 0.0 || !d.is_finite() {
+            return Err(Error::NotPositiveDefinite {
+                field: field.to_string(),
+                pivot: j,
+                value: d,
+            });
         }
         let d = d.sqrt();
         m[(j, j)] = d;
@@ -68,6 +73,7 @@ pub fn solve_matrix_in_place(l: &DMatrix, n: usize, b: &mut DMatrix) {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
@@ -89,4 +95,3 @@ mod tests {
         assert!(matches!(err, Error::NotPositiveDefinite { pivot: 1, .. }));
     }
 }
-

@@ -44,7 +44,11 @@ pub fn integrate(robot: &Robot, q: &[Real], v: &[Real], dt: Real, out: &mut [Rea
             let (wx, wy, wz) = (v[3] * dt, v[4] * dt, v[5] * dt);
             let angle = (wx * wx + wy * wy + wz * wz).sqrt();
             // dq = [sin(θ/2) ω̂, cos(θ/2)]; sin(θ/2)/θ → 1/2 as θ → 0.
-            let (s, c) = if angle < 1e-12 { (0.5, 1.0) } else { ((0.5 * angle).sin() / angle, (0.5 * angle).cos()) };
+            let (s, c) = if angle < 1e-12 {
+                (0.5, 1.0)
+            } else {
+                ((0.5 * angle).sin() / angle, (0.5 * angle).cos())
+            };
             let (dx, dy, dz, dw) = (wx * s, wy * s, wz * s, c);
             let (x, y, z, w) = (q[3], q[4], q[5], q[6]);
             let mut r = [

@@ -29,7 +29,9 @@ pub(crate) fn crba_after_kinematics(robot: &Robot, data: &mut Data) {
         data.composite[robot.bodies[k].parent].add_assign(&child);
     }
     for k in 1..nb {
-        let Some(j) = robot.bodies[k].dof else { continue };
+        let Some(j) = robot.bodies[k].dof else {
+            continue;
+        };
         let col = nvb + j;
         let f = data.composite[k].mul(&data.s[col]);
         for &i in &robot.support[k] {
@@ -46,9 +48,13 @@ pub(crate) fn crba_after_kinematics(robot: &Robot, data: &mut Data) {
     // Entries between joints on different branches are zero; clear them once per call so a Data
     // can be reused (cheap: only pairs that are not ancestor/descendant).
     for k in 1..nb {
-        let Some(j) = robot.bodies[k].dof else { continue };
+        let Some(j) = robot.bodies[k].dof else {
+            continue;
+        };
         for l in (k + 1)..nb {
-            let Some(i) = robot.bodies[l].dof else { continue };
+            let Some(i) = robot.bodies[l].dof else {
+                continue;
+            };
             if !robot.support[l].contains(&j) {
                 data.h[(nvb + i, nvb + j)] = 0.0;
                 data.h[(nvb + j, nvb + i)] = 0.0;

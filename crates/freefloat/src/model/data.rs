@@ -106,4 +106,3 @@ pub(crate) fn task_rows(robot: &Robot) -> &'static [usize] {
         super::robot::BaseKind::Spatial => &[0, 1, 2, 3, 4, 5],
     }
 }
-

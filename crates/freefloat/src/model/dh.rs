@@ -20,18 +20,27 @@ pub struct Placement {
 impl Placement {
     /// The identity placement.
     pub fn identity() -> Self {
-        Placement { rot: Matrix3::identity(), pos: Vector3::zeros() }
+        Placement {
+            rot: Matrix3::identity(),
+            pos: Vector3::zeros(),
+        }
     }
 
     /// From a translation and roll-pitch-yaw angles, `R = Rz(yaw) Ry(pitch) Rx(roll)`.
     pub fn from_xyz_rpy(xyz: [Real; 3], rpy: [Real; 3]) -> Self {
         let rot = rot_z(rpy[2]) * rot_y(rpy[1]) * rot_x(rpy[0]);
-        Placement { rot, pos: Vector3::new(xyz[0], xyz[1], xyz[2]) }
+        Placement {
+            rot,
+            pos: Vector3::new(xyz[0], xyz[1], xyz[2]),
+        }
     }
 
     /// `self ∘ other`: the placement of other's child frame in self's parent frame.
     pub fn compose(&self, other: &Placement) -> Placement {
-        Placement { rot: self.rot * other.rot, pos: self.pos + self.rot * other.pos }
+        Placement {
+            rot: self.rot * other.rot,
+            pos: self.pos + self.rot * other.pos,
+        }
     }
 
     /// Roll-pitch-yaw angles of the rotation (inverse of [`Placement::from_xyz_rpy`]).
@@ -39,7 +48,11 @@ impl Placement {
         let r = &self.rot;
         let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
         if r[(2, 0)].abs() < 1.0 - 1e-12 {
-            [r[(2, 1)].atan2(r[(2, 2)]), pitch, r[(1, 0)].atan2(r[(0, 0)])]
+            [
+                r[(2, 1)].atan2(r[(2, 2)]),
+                pitch,
+                r[(1, 0)].atan2(r[(0, 0)]),
+            ]
         } else {
             // Gimbal lock: put the whole rotation about the vertical into yaw.
             [0.0, pitch, (-r[(0, 1)]).atan2(r[(1, 1)])]
@@ -68,7 +81,10 @@ pub fn rot_z(a: Real) -> Matrix3 {
 /// `Rz(θ) Tz(d) Tx(a) Rx(α)`: the distal part of a DH row (everything but the joint rotation).
 pub fn dh_distal(a: Real, alpha: Real, d: Real, theta: Real) -> Placement {
     let rz = rot_z(theta);
-    Placement { rot: rz * rot_x(alpha), pos: rz * Vector3::new(a, 0.0, d) }
+    Placement {
+        rot: rz * rot_x(alpha),
+        pos: rz * Vector3::new(a, 0.0, d),
+    }
 }
 
 /// Converts DH rows into a serial chain of explicit revolute joints and the default end effector

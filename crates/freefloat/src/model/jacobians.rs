@@ -42,7 +42,12 @@ pub(crate) fn ee_jacobian_after_kinematics(robot: &Robot, data: &mut Data) {
 }
 
 /// Computes `data.jac` and its time derivative `data.jac_dot` at (q, v). Runs kinematics.
-pub fn ee_jacobian_time_derivative(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real]) -> Result<()> {
+pub fn ee_jacobian_time_derivative(
+    robot: &Robot,
+    data: &mut Data,
+    q: &[Real],
+    v: &[Real],
+) -> Result<()> {
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     forward_kinematics_unchecked(robot, data, q);

@@ -46,10 +46,14 @@ pub(crate) fn forward_kinematics_unchecked(robot: &Robot, data: &mut Data, q: &[
     let nqb = robot.nq_base();
     let nvb = robot.nv_base();
     data.body[0] = match robot.base_kind {
-        BaseKind::Planar => Placement { rot: rot_z(q[2]), pos: Vector3::new(q[0], q[1], 0.0) },
-        BaseKind::Spatial => {
-            Placement { rot: quaternion_to_matrix(q[3], q[4], q[5], q[6]), pos: Vector3::new(q[0], q[1], q[2]) }
-        }
+        BaseKind::Planar => Placement {
+            rot: rot_z(q[2]),
+            pos: Vector3::new(q[0], q[1], 0.0),
+        },
+        BaseKind::Spatial => Placement {
+            rot: quaternion_to_matrix(q[3], q[4], q[5], q[6]),
+            pos: Vector3::new(q[0], q[1], q[2]),
+        },
     };
     for k in 1..robot.bodies.len() {
         let b = &robot.bodies[k];
@@ -59,12 +63,24 @@ pub(crate) fn forward_kinematics_unchecked(robot: &Robot, data: &mut Data, q: &[
         data.body[k] = match (b.kind, b.dof) {
             (JointKind::Revolute, Some(d)) => {
                 let angle = q[nqb + d];
-                data.s[nvb + d] = Motion { ang: axis_w, lin: joint.pos.cross(&axis_w) };
-                Placement { rot: joint.rot * axis_angle(&b.axis, angle), pos: joint.pos }
+                data.s[nvb + d] = Motion {
+                    ang: axis_w,
+                    lin: joint.pos.cross(&axis_w),
+                };
+                Placement {
+                    rot: joint.rot * axis_angle(&b.axis, angle),
+                    pos: joint.pos,
+                }
             }
             (JointKind::Prismatic, Some(d)) => {
-                data.s[nvb + d] = Motion { ang: Vector3::zeros(), lin: axis_w };
-                Placement { rot: joint.rot, pos: joint.pos + axis_w * q[nqb + d] }
+                data.s[nvb + d] = Motion {
+                    ang: Vector3::zeros(),
+                    lin: axis_w,
+                };
+                Placement {
+                    rot: joint.rot,
+                    pos: joint.pos + axis_w * q[nqb + d],
+                }
             }
             _ => joint,
         };
@@ -86,14 +102,29 @@ pub(crate) fn forward_kinematics_unchecked(robot: &Robot, data: &mut Data, q: &[
     let e = [Vector3::x(), Vector3::y(), Vector3::z()];
     match robot.base_kind {
         BaseKind::Planar => {
-            data.s[0] = Motion { ang: Vector3::zeros(), lin: e[0] };
-            data.s[1] = Motion { ang: Vector3::zeros(), lin: e[1] };
-            data.s[2] = Motion { ang: e[2], lin: c0.cross(&e[2]) };
+            data.s[0] = Motion {
+                ang: Vector3::zeros(),
+                lin: e[0],
+            };
+            data.s[1] = Motion {
+                ang: Vector3::zeros(),
+                lin: e[1],
+            };
+            data.s[2] = Motion {
+                ang: e[2],
+                lin: c0.cross(&e[2]),
+            };
         }
         BaseKind::Spatial => {
             for i in 0..3 {
-                data.s[i] = Motion { ang: Vector3::zeros(), lin: e[i] };
-                data.s[3 + i] = Motion { ang: e[i], lin: c0.cross(&e[i]) };
+                data.s[i] = Motion {
+                    ang: Vector3::zeros(),
+                    lin: e[i],
+                };
+                data.s[3 + i] = Motion {
+                    ang: e[i],
+                    lin: c0.cross(&e[i]),
+                };
             }
         }
     }
@@ -111,9 +142,18 @@ pub(crate) fn base_twist(robot: &Robot, data: &Data, v: &[Real]) -> (Motion, Mot
     }
     let (c0_dot, w0) = match robot.base_kind {
         BaseKind::Planar => (Vector3::new(v[0], v[1], 0.0), Vector3::new(0.0, 0.0, v[2])),
-        BaseKind::Spatial => (Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5])),
+        BaseKind::Spatial => (
+            Vector3::new(v[0], v[1], v[2]),
+            Vector3::new(v[3], v[4], v[5]),
+        ),
     };
-    (twist, Motion { ang: Vector3::zeros(), lin: c0_dot.cross(&w0) })
+    (
+        twist,
+        Motion {
+            ang: Vector3::zeros(),
+            lin: c0_dot.cross(&w0),
+        },
+    )
 }
 
 /// Twist of every body at velocity `v` into `data.vel` (needs kinematics).

@@ -9,6 +9,9 @@
 //! Every algorithm is a free function `algorithm(&robot, &mut data, inputs...)` that checks its
 //! inputs, runs what it needs (kinematics first) and leaves its outputs in `data`.
 
+// Matrix code reads best with explicit index loops (rows/columns of H, J); keep them.
+#![allow(clippy::needless_range_loop)]
+
 pub mod batch;
 pub mod cholesky;
 pub mod configuration;

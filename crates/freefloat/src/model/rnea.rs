@@ -30,7 +30,12 @@ pub fn nonlinear_effects(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real])
 
 /// RNEA on the current kinematics; `a = None` means zero acceleration. Result in `data.tau`;
 /// body twists in `data.vel`.
-pub(crate) fn rnea_after_kinematics(robot: &Robot, data: &mut Data, v: &[Real], a: Option<&[Real]>) {
+pub(crate) fn rnea_after_kinematics(
+    robot: &Robot,
+    data: &mut Data,
+    v: &[Real],
+    a: Option<&[Real]>,
+) {
     let nvb = robot.nv_base();
     let (v0, s_dot_v) = base_twist(robot, data, v);
     let mut a0 = s_dot_v;
@@ -60,7 +65,9 @@ pub(crate) fn rnea_after_kinematics(robot: &Robot, data: &mut Data, v: &[Real], 
         }
         let inertia = &data.inertia_o[k];
         let momentum = inertia.mul(&data.vel[k]);
-        data.force[k] = inertia.mul(&data.acc[k]).add(&data.vel[k].cross_force(&momentum));
+        data.force[k] = inertia
+            .mul(&data.acc[k])
+            .add(&data.vel[k].cross_force(&momentum));
     }
     for k in (1..robot.bodies.len()).rev() {
         let b = &robot.bodies[k];

@@ -111,15 +111,26 @@ impl Robot {
             "spatial" => BaseKind::Spatial,
             other => return Err(Error::invalid("kind", other, "planar, spatial")),
         };
-        let (joints, default_ee): (Vec<JointSpec>, Option<EeSpec>) = match (&spec.dh, spec.joints.is_empty()) {
-            (Some(_), false) => {
-                return Err(Error::invalid("dh", "given together with `joints`", "either `joints` or `dh`, not both"))
-            }
-            (Some(dh), true) => dh_to_joints(dh),
-            (None, _) => (spec.joints.clone(), None),
-        };
+        let (joints, default_ee): (Vec<JointSpec>, Option<EeSpec>) =
+            match (&spec.dh, spec.joints.is_empty()) {
+                (Some(_), false) => {
+                    return Err(Error::invalid(
+                        "dh",
+                        "given together with `joints`",
+                        "either `joints` or `dh`, not both",
+                    ))
+                }
+                (Some(dh), true) => dh_to_joints(dh),
+                (None, _) => (spec.joints.clone(), None),
+            };
         // Field prefix of joint i: DH rows are reported as `dh.rows[i]`.
-        let prefix = |i: usize| if spec.dh.is_some() { format!("dh.rows[{i}]") } else { format!("joints[{i}]") };
+        let prefix = |i: usize| {
+            if spec.dh.is_some() {
+                format!("dh.rows[{i}]")
+            } else {
+                format!("joints[{i}]")
+            }
+        };
 
         let base = &spec.base;
         check_mass("base", "base.mass_kg", base.mass_kg)?;
@@ -143,13 +154,20 @@ impl Robot {
         for (i, j) in joints.iter().enumerate() {
             let p = prefix(i);
             if j.name.is_empty() || j.name == "base" || bodies.iter().any(|b| b.name == j.name) {
-                return Err(Error::invalid(format!("{p}.name"), &j.name, "a unique, non-empty name other than `base`"));
+                return Err(Error::invalid(
+                    format!("{p}.name"),
+                    &j.name,
+                    "a unique, non-empty name other than `base`",
+                ));
             }
-            let parent = bodies.iter().position(|b| b.name == j.parent).ok_or_else(|| Error::UnknownParent {
-                joint: j.name.clone(),
-                field: format!("{p}.parent"),
-                parent: j.parent.clone(),
-            })?;
+            let parent = bodies
+                .iter()
+                .position(|b| b.name == j.parent)
+                .ok_or_else(|| Error::UnknownParent {
+                    joint: j.name.clone(),
+                    field: format!("{p}.parent"),
+                    parent: j.parent.clone(),
+                })?;
             let kind = match j.kind.as_str() {
                 "revolute" => JointKind::Revolute,
                 "prismatic" => JointKind::Prismatic,
@@ -169,22 +187,45 @@ impl Robot {
             let axis = Vector3::new(j.axis[0], j.axis[1], j.axis[2]);
             let norm = axis.norm();
             if kind != JointKind::Fixed && norm < 1e-9 {
-                return Err(Error::invalid(format!("{p}.axis"), format!("{:?}", j.axis), "a non-zero vector"));
+                return Err(Error::invalid(
+                    format!("{p}.axis"),
+                    format!("{:?}", j.axis),
+                    "a non-zero vector",
+                ));
             }
-            let axis = if kind == JointKind::Fixed { Vector3::zeros() } else { axis / norm };
+            let axis = if kind == JointKind::Fixed {
+                Vector3::zeros()
+            } else {
+                axis / norm
+            };
             let [lo, hi] = j.position_limits;
             if lo.is_nan() || hi.is_nan() || lo > hi {
-                return Err(Error::invalid(format!("{p}.position_limits"), format!("[{lo}, {hi}]"), "min <= max"));
+                return Err(Error::invalid(
+                    format!("{p}.position_limits"),
+                    format!("[{lo}, {hi}]"),
+                    "min <= max",
+                ));
             }
-            for (field, value) in [("velocity_limit", j.velocity_limit), ("torque_limit", j.torque_limit)] {
+            for (field, value) in [
+                ("velocity_limit", j.velocity_limit),
+                ("torque_limit", j.torque_limit),
+            ] {
                 if value.is_nan() || value <= 0.0 {
-                    return Err(Error::invalid(format!("{p}.{field}"), value, "> 0 (or omitted for no limit)"));
+                    return Err(Error::invalid(
+                        format!("{p}.{field}"),
+                        value,
+                        "> 0 (or omitted for no limit)",
+                    ));
                 }
             }
             let link = &j.link;
             check_mass(&j.name, &format!("{p}.link.mass_kg"), link.mass_kg)?;
             ensure_finite(&format!("{p}.link.com_m"), &link.com_m)?;
-            let inertia = check_inertia(&j.name, &format!("{p}.link.inertia_kg_m2"), &link.inertia_kg_m2)?;
+            let inertia = check_inertia(
+                &j.name,
+                &format!("{p}.link.inertia_kg_m2"),
+                &link.inertia_kg_m2,
+            )?;
             let dof = if kind == JointKind::Fixed {
                 None
             } else {
@@ -214,20 +255,33 @@ impl Robot {
         let ee = match (&spec.ee, default_ee) {
             (Some(ee), _) => ee.clone(),
             (None, Some(ee)) => ee,
-            (None, None) => return Err(Error::invalid("ee", "<missing>", "an [ee] table naming the parent joint")),
+            (None, None) => {
+                return Err(Error::invalid(
+                    "ee",
+                    "<missing>",
+                    "an [ee] table naming the parent joint",
+                ))
+            }
         };
-        let ee_body = bodies.iter().position(|b| b.name == ee.parent).ok_or_else(|| Error::UnknownParent {
-            joint: "ee".to_string(),
-            field: "ee.parent".to_string(),
-            parent: ee.parent.clone(),
-        })?;
+        let ee_body = bodies
+            .iter()
+            .position(|b| b.name == ee.parent)
+            .ok_or_else(|| Error::UnknownParent {
+                joint: "ee".to_string(),
+                field: "ee.parent".to_string(),
+                parent: ee.parent.clone(),
+            })?;
         ensure_finite("ee.xyz_m", &ee.xyz_m)?;
         ensure_finite("ee.rpy_rad", &ee.rpy_rad)?;
         let ee_placement = Placement::from_xyz_rpy(ee.xyz_m, ee.rpy_rad);
 
         let mut support: Vec<Vec<usize>> = Vec::with_capacity(bodies.len());
         for (k, b) in bodies.iter().enumerate() {
-            let mut s = if k == 0 { Vec::new() } else { support[b.parent].clone() };
+            let mut s = if k == 0 {
+                Vec::new()
+            } else {
+                support[b.parent].clone()
+            };
             if let Some(d) = b.dof {
                 s.push(d);
             }
@@ -292,7 +346,10 @@ impl Robot {
 
     /// Names of the joint coordinates, in `q` order.
     pub fn joint_names(&self) -> Vec<String> {
-        self.dof_body.iter().map(|&b| self.bodies[b].name.clone()).collect()
+        self.dof_body
+            .iter()
+            .map(|&b| self.bodies[b].name.clone())
+            .collect()
     }
 
     /// Checks `q` (length, finiteness, unit quaternion within 1e-6) and returns an error naming
@@ -333,7 +390,12 @@ impl Robot {
             let value = q[nqb + k];
             let [min, max] = body.position_limits;
             if value < min || value > max {
-                return Err(Error::JointOutOfLimits { joint: body.name.clone(), value, min, max });
+                return Err(Error::JointOutOfLimits {
+                    joint: body.name.clone(),
+                    value,
+                    min,
+                    max,
+                });
             }
         }
         Ok(())
@@ -344,7 +406,11 @@ fn check_mass(link: &str, field: &str, m: Real) -> Result<()> {
     if m.is_finite() && m > 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidMass { link: link.to_string(), field: field.to_string(), value: m })
+        Err(Error::InvalidMass {
+            link: link.to_string(),
+            field: field.to_string(),
+            value: m,
+        })
     }
 }
 
@@ -362,7 +428,8 @@ fn check_inertia(link: &str, field: &str, rows: &[[Real; 3]; 3]) -> Result<Matri
         return Err(fail(format!("entry {i} is not finite")));
     }
     let m = Matrix3::new(
-        rows[0][0], rows[0][1], rows[0][2], rows[1][0], rows[1][1], rows[1][2], rows[2][0], rows[2][1], rows[2][2],
+        rows[0][0], rows[0][1], rows[0][2], rows[1][0], rows[1][1], rows[1][2], rows[2][0],
+        rows[2][1], rows[2][2],
     );
     let scale = m.abs().max().max(Real::MIN_POSITIVE);
     if (m - m.transpose()).abs().max() > 1e-9 * scale {
@@ -373,7 +440,9 @@ fn check_inertia(link: &str, field: &str, rows: &[[Real; 3]; 3]) -> Result<Matri
     let mut p = [eig[0], eig[1], eig[2]];
     p.sort_by(|a, b| a.total_cmp(b));
     if p[0] <= 1e-12 * scale {
-        return Err(fail(format!("not positive definite (principal moments {p:?})")));
+        return Err(fail(format!(
+            "not positive definite (principal moments {p:?})"
+        )));
     }
     if p[0] + p[1] < p[2] * (1.0 - 1e-9) {
         return Err(fail(format!(
@@ -392,25 +461,38 @@ fn shape(spec: Option<&ShapeSpec>, field: &str) -> Result<Option<Shape>> {
         match v {
             Some(x) if x.is_finite() && x > 0.0 => Ok(x),
             Some(x) => Err(Error::invalid(format!("{field}.{name}"), x, "> 0")),
-            None => Err(Error::invalid(format!("{field}.{name}"), "<missing>", "> 0")),
+            None => Err(Error::invalid(
+                format!("{field}.{name}"),
+                "<missing>",
+                "> 0",
+            )),
         }
     };
     match s.kind.as_str() {
         "box" => {
-            let size = s.size_m.ok_or_else(|| Error::invalid(format!("{field}.size_m"), "<missing>", "[x, y, z] > 0"))?;
+            let size = s.size_m.ok_or_else(|| {
+                Error::invalid(format!("{field}.size_m"), "<missing>", "[x, y, z] > 0")
+            })?;
             for (i, x) in size.iter().enumerate() {
                 if !(x.is_finite() && *x > 0.0) {
                     return Err(Error::invalid(format!("{field}.size_m[{i}]"), x, "> 0"));
                 }
             }
-            Ok(Some(Shape::Box { size: Vector3::new(size[0], size[1], size[2]), center }))
+            Ok(Some(Shape::Box {
+                size: Vector3::new(size[0], size[1], size[2]),
+                center,
+            }))
         }
         "capsule" => Ok(Some(Shape::Capsule {
             radius: positive("radius_m", s.radius_m)?,
             length: positive("length_m", s.length_m)?,
             center,
         })),
-        other => Err(Error::invalid(format!("{field}.kind"), other, "box, capsule")),
+        other => Err(Error::invalid(
+            format!("{field}.kind"),
+            other,
+            "box, capsule",
+        )),
     }
 }
 
@@ -423,7 +505,11 @@ fn check_planar(bodies: &[Body], prefix: &dyn Fn(usize) -> String) -> Result<()>
         if (r[(2, 2)] - 1.0).abs() > 1e-12 || b.placement.pos.z.abs() > 1e-12 {
             return Err(Error::invalid(
                 format!("{p} placement"),
-                format!("xyz {:?}, rotation {:?}", b.placement.pos.as_slice(), r.as_slice()),
+                format!(
+                    "xyz {:?}, rotation {:?}",
+                    b.placement.pos.as_slice(),
+                    r.as_slice()
+                ),
                 "a planar robot: joint frames rotated about z only, with z offset 0",
             ));
         }

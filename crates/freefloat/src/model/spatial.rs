@@ -37,7 +37,11 @@ pub struct Inertia {
 
 impl Default for Inertia {
     fn default() -> Self {
-        Inertia { mass: 0.0, h: Vector3::zeros(), i_o: Matrix3::zeros() }
+        Inertia {
+            mass: 0.0,
+            h: Vector3::zeros(),
+            i_o: Matrix3::zeros(),
+        }
     }
 }
 
@@ -49,22 +53,34 @@ impl Motion {
 
     /// `self * s`.
     pub fn scale(&self, s: Real) -> Motion {
-        Motion { ang: self.ang * s, lin: self.lin * s }
+        Motion {
+            ang: self.ang * s,
+            lin: self.lin * s,
+        }
     }
 
     /// `self + o`.
     pub fn add(&self, o: &Motion) -> Motion {
-        Motion { ang: self.ang + o.ang, lin: self.lin + o.lin }
+        Motion {
+            ang: self.ang + o.ang,
+            lin: self.lin + o.lin,
+        }
     }
 
     /// Motion cross product `self ×ₘ m` (the rate of change of `m` carried by a body moving with `self`).
     pub fn cross_motion(&self, m: &Motion) -> Motion {
-        Motion { ang: self.ang.cross(&m.ang), lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang) }
+        Motion {
+            ang: self.ang.cross(&m.ang),
+            lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang),
+        }
     }
 
     /// Force cross product `self ×f f`.
     pub fn cross_force(&self, f: &Force) -> Force {
-        Force { ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin), lin: self.ang.cross(&f.lin) }
+        Force {
+            ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin),
+            lin: self.ang.cross(&f.lin),
+        }
     }
 
     /// Power pairing `selfᵀ f`.
@@ -81,7 +97,10 @@ impl Motion {
 impl Force {
     /// `self + o`.
     pub fn add(&self, o: &Force) -> Force {
-        Force { ang: self.ang + o.ang, lin: self.lin + o.lin }
+        Force {
+            ang: self.ang + o.ang,
+            lin: self.lin + o.lin,
+        }
     }
 }
 
@@ -89,12 +108,19 @@ impl Inertia {
     /// From mass, centre of mass `c` (inertial frame) and inertia about `c` in inertial axes.
     pub fn from_com(mass: Real, c: &Vector3, i_c: &Matrix3) -> Inertia {
         let i_o = i_c + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * mass;
-        Inertia { mass, h: c * mass, i_o }
+        Inertia {
+            mass,
+            h: c * mass,
+            i_o,
+        }
     }
 
     /// `self * v`: the momentum of a body with this inertia moving with twist `v`.
     pub fn mul(&self, v: &Motion) -> Force {
-        Force { ang: self.i_o * v.ang + self.h.cross(&v.lin), lin: v.lin * self.mass + v.ang.cross(&self.h) }
+        Force {
+            ang: self.i_o * v.ang + self.h.cross(&v.lin),
+            lin: v.lin * self.mass + v.ang.cross(&self.h),
+        }
     }
 
     /// Adds `o` in place (composite rigid body: inertias about a common point add).

@@ -10,6 +10,9 @@
 //!
 //! Both report the drift of momentum, energy and system centre of mass.
 
+// Index loops over state components mirror the RK4 formulas; keep them.
+#![allow(clippy::needless_range_loop)]
+
 use crate::error::{Error, Result};
 use crate::math::{Real, Vector3};
 use crate::model::cholesky::solve_vector_in_place;
@@ -20,6 +23,9 @@ use crate::model::generalized_jacobian::base_map_after_crba;
 use crate::model::kinematics::{forward_kinematics_unchecked, velocities_unchecked};
 use crate::model::momentum::momentum_after_velocities;
 use crate::model::{q_dot, BaseKind, Data, Robot};
+
+/// A joint torque law `τ(t, q, v)`: writes the joint torques (N m or N) into its last argument.
+pub type TorqueLaw<'a> = dyn FnMut(Real, &[Real], &[Real], &mut [Real]) + 'a;
 
 /// The integrator of [`simulate`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -58,7 +64,12 @@ pub struct SimulationOptions {
 
 impl Default for SimulationOptions {
     fn default() -> Self {
-        SimulationOptions { dt_s: 1e-3, duration_s: 1.0, integrator: Integrator::Rk4, record_every: 1 }
+        SimulationOptions {
+            dt_s: 1e-3,
+            duration_s: 1.0,
+            integrator: Integrator::Rk4,
+            record_every: 1,
+        }
     }
 }
 
@@ -131,7 +142,14 @@ impl Recorder {
     }
 
     /// Updates the drift at time `t` (kinematics and velocities of `data` must be current).
-    fn observe(&mut self, robot: &Robot, data: &Data, t: Real, work: Real, out: Option<&mut SimulationResult>) {
+    fn observe(
+        &mut self,
+        robot: &Robot,
+        data: &Data,
+        t: Real,
+        work: Real,
+        out: Option<&mut SimulationResult>,
+    ) {
         let m = momentum_after_velocities(robot, data);
         let e = kinetic_energy_after_velocities(robot, data);
         self.e_max = self.e_max.max(e);
@@ -140,13 +158,18 @@ impl Recorder {
         d.angular_momentum = d.angular_momentum.max((m.angular_origin - self.l0).norm());
         d.energy = d.energy.max((e - self.e0 - work).abs());
         d.com = d.com.max((m.com - self.c0 - self.c_dot0 * t).norm());
-        d.energy_relative = if self.e_max > 0.0 { d.energy / self.e_max } else { 0.0 };
+        d.energy_relative = if self.e_max > 0.0 {
+            d.energy / self.e_max
+        } else {
+            0.0
+        };
         if let Some(r) = out {
             r.t.push(t);
             r.ee.extend_from_slice(data.ee.pos.as_slice());
             r.com.extend_from_slice(m.com.as_slice());
             r.linear_momentum.extend_from_slice(m.linear.as_slice());
-            r.angular_momentum.extend_from_slice(m.angular_origin.as_slice());
+            r.angular_momentum
+                .extend_from_slice(m.angular_origin.as_slice());
             r.energy.push(e);
             r.work.push(work);
         }
@@ -187,7 +210,7 @@ fn dynamics_rhs(
     t: Real,
     q: &[Real],
     v: &[Real],
-    torque: &mut dyn FnMut(Real, &[Real], &[Real], &mut [Real]),
+    torque: &mut TorqueLaw<'_>,
     tau: &mut [Real],
     qdot: &mut [Real],
     acc: &mut [Real],
@@ -208,7 +231,7 @@ pub fn simulate(
     robot: &Robot,
     q0: &[Real],
     v0: &[Real],
-    torque: &mut dyn FnMut(Real, &[Real], &[Real], &mut [Real]),
+    torque: &mut TorqueLaw<'_>,
     options: &SimulationOptions,
 ) -> Result<SimulationResult> {
     robot.check_q("q0", q0)?;
@@ -245,10 +268,18 @@ pub fn simulate(
                 _ => (dt, t + dt),
             };
             for i in 0..nq {
-                w.q_stage[i] = if stage == 0 { q[i] } else { q[i] + h * w.qdot[stage - 1][i] };
+                w.q_stage[i] = if stage == 0 {
+                    q[i]
+                } else {
+                    q[i] + h * w.qdot[stage - 1][i]
+                };
             }
             for i in 0..nv {
-                w.v_stage[i] = if stage == 0 { v[i] } else { v[i] + h * w.acc[stage - 1][i] };
+                w.v_stage[i] = if stage == 0 {
+                    v[i]
+                } else {
+                    v[i] + h * w.acc[stage - 1][i]
+                };
             }
             let rest = &mut w.qdot[stage..];
             let rest_a = &mut w.acc[stage..];
@@ -265,7 +296,8 @@ pub fn simulate(
             )?;
         }
         for i in 0..nq {
-            q[i] += dt / 6.0 * (w.qdot[0][i] + 2.0 * w.qdot[1][i] + 2.0 * w.qdot[2][i] + w.qdot[3][i]);
+            q[i] +=
+                dt / 6.0 * (w.qdot[0][i] + 2.0 * w.qdot[1][i] + 2.0 * w.qdot[2][i] + w.qdot[3][i]);
         }
         for i in 0..nv {
             v[i] += dt / 6.0 * (w.acc[0][i] + 2.0 * w.acc[1][i] + 2.0 * w.acc[2][i] + w.acc[3][i]);
@@ -273,7 +305,15 @@ pub fn simulate(
         work += dt / 6.0 * (power[0] + 2.0 * power[1] + 2.0 * power[2] + power[3]);
         normalize_quaternion(robot, &mut q);
         if options.integrator == Integrator::Rk4Projected {
-            project(robot, &mut data, &q, &mut v, &p_target, &l_target, rec.e0 + work)?;
+            project(
+                robot,
+                &mut data,
+                &q,
+                &mut v,
+                &p_target,
+                &l_target,
+                rec.e0 + work,
+            )?;
         }
         forward_kinematics_unchecked(robot, &mut data, &q);
         velocities_unchecked(robot, &mut data, &v);
@@ -281,7 +321,13 @@ pub fn simulate(
         if record {
             record_state(&mut result, &q, &v);
         }
-        rec.observe(robot, &data, t + dt, work, if record { Some(&mut result) } else { None });
+        rec.observe(
+            robot,
+            &data,
+            t + dt,
+            work,
+            if record { Some(&mut result) } else { None },
+        );
     }
     result.drift = rec.drift;
     Ok(result)
@@ -320,8 +366,11 @@ fn project(
     forward_kinematics_unchecked(robot, data, q);
     crba_after_kinematics(robot, data);
     base_map_after_crba(robot, data)?; // factors H_b into data.hb_factor
-    // Generalized base momentum wanted: p_b = S_bᵀ h_target, h_target = [L_O; P] at O.
-    let target = crate::model::spatial::Force { ang: *l_target, lin: *p_target };
+                                       // Generalized base momentum wanted: p_b = S_bᵀ h_target, h_target = [L_O; P] at O.
+    let target = crate::model::spatial::Force {
+        ang: *l_target,
+        lin: *p_target,
+    };
     let mut pb = [0.0; 6];
     for (i, item) in pb.iter_mut().enumerate().take(nvb) {
         *item = data.s[i].dot(&target);
@@ -415,7 +464,12 @@ pub fn reduced_kinematics(
     let mut jq = vec![0.0; n];
     let mut jv = vec![0.0; n];
     // Base velocity from the momentum map at (q with joints jq), joint rates jv; writes q̇ into out.
-    let rhs = |q: &[Real], jv: &[Real], v: &mut [Real], out: &mut [Real], data: &mut Data| -> Result<()> {
+    let rhs = |q: &[Real],
+               jv: &[Real],
+               v: &mut [Real],
+               out: &mut [Real],
+               data: &mut Data|
+     -> Result<()> {
         forward_kinematics_unchecked(robot, data, q);
         crba_after_kinematics(robot, data);
         base_map_after_crba(robot, data)?;
@@ -430,7 +484,13 @@ pub fn reduced_kinematics(
     for s in 0..samples {
         // Record sample s.
         q[nqb..].copy_from_slice(&joint_q[s * n..(s + 1) * n]);
-        rhs(&q, &joint_v[s * n..(s + 1) * n], &mut v, &mut k[0], &mut data)?;
+        rhs(
+            &q,
+            &joint_v[s * n..(s + 1) * n],
+            &mut v,
+            &mut k[0],
+            &mut data,
+        )?;
         forward_kinematics_unchecked(robot, &mut data, &q);
         velocities_unchecked(robot, &mut data, &v);
         let t = s as Real * dt;
@@ -448,10 +508,20 @@ pub fn reduced_kinematics(
             break;
         }
         // RK4 on the base coordinates; joints from the Hermite interpolant of samples s, s+1.
-        let (qa, qb) = (&joint_q[s * n..(s + 1) * n], &joint_q[(s + 1) * n..(s + 2) * n]);
-        let (va, vb) = (&joint_v[s * n..(s + 1) * n], &joint_v[(s + 1) * n..(s + 2) * n]);
+        let (qa, qb) = (
+            &joint_q[s * n..(s + 1) * n],
+            &joint_q[(s + 1) * n..(s + 2) * n],
+        );
+        let (va, vb) = (
+            &joint_v[s * n..(s + 1) * n],
+            &joint_v[(s + 1) * n..(s + 2) * n],
+        );
         for stage in 1..4 {
-            let (h, u) = if stage < 3 { (0.5 * dt, 0.5) } else { (dt, 1.0) };
+            let (h, u) = if stage < 3 {
+                (0.5 * dt, 0.5)
+            } else {
+                (dt, 1.0)
+            };
             hermite(qa, qb, va, vb, dt, u, &mut jq, &mut jv);
             for i in 0..nqb {
                 stage_q[i] = q[i] + h * k[stage - 1][i];
@@ -475,13 +545,31 @@ pub fn reduced_kinematics(
 
 /// Cubic Hermite interpolation at fraction `u` of a step of length `dt`: position and rate.
 #[allow(clippy::too_many_arguments)]
-fn hermite(qa: &[Real], qb: &[Real], va: &[Real], vb: &[Real], dt: Real, u: Real, q: &mut [Real], v: &mut [Real]) {
+fn hermite(
+    qa: &[Real],
+    qb: &[Real],
+    va: &[Real],
+    vb: &[Real],
+    dt: Real,
+    u: Real,
+    q: &mut [Real],
+    v: &mut [Real],
+) {
     let (u2, u3) = (u * u, u * u * u);
-    let (h00, h10, h01, h11) = (2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, -2.0 * u3 + 3.0 * u2, u3 - u2);
-    let (d00, d10, d01, d11) = (6.0 * u2 - 6.0 * u, 3.0 * u2 - 4.0 * u + 1.0, -6.0 * u2 + 6.0 * u, 3.0 * u2 - 2.0 * u);
+    let (h00, h10, h01, h11) = (
+        2.0 * u3 - 3.0 * u2 + 1.0,
+        u3 - 2.0 * u2 + u,
+        -2.0 * u3 + 3.0 * u2,
+        u3 - u2,
+    );
+    let (d00, d10, d01, d11) = (
+        6.0 * u2 - 6.0 * u,
+        3.0 * u2 - 4.0 * u + 1.0,
+        -6.0 * u2 + 6.0 * u,
+        3.0 * u2 - 2.0 * u,
+    );
     for j in 0..q.len() {
         q[j] = h00 * qa[j] + h10 * dt * va[j] + h01 * qb[j] + h11 * dt * vb[j];
         v[j] = (d00 * qa[j] + d01 * qb[j]) / dt + d10 * va[j] + d11 * vb[j];
     }
 }
-
