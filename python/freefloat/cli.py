@@ -31,3 +31,15 @@ def _main(
 def main() -> None:
     """Entry point used by ``python -m freefloat``."""
     app()
+
+
+# ---- benchmarks (`freefloat bench ...`; each capability adds its own command) ----
+
+bench_app = typer.Typer(help="Benchmarks (results go in docs/benchmarks.md).", no_args_is_help=True)
+app.add_typer(bench_app, name="bench")
+
+# ---- robot model: `robot info`, `simulate`, `bench dynamics` ----
+
+from freefloat._robot_cli import register as _register_robot_commands  # noqa: E402
+
+_register_robot_commands(app, bench_app)

@@ -699,15 +699,10 @@ impl PyRobot {
         let table = tau.to_vec();
         let robot = self.robot.clone();
         let result = py.allow_threads(move || {
-            // Zero-order hold of row floor(t / dt) (the last row beyond the table); the 1e-9 guard
-            // keeps RK4's end-of-step stage on the step it belongs to.
-            let mut law = |t: Real, _q: &[Real], _v: &[Real], out: &mut [Real]| {
-                let step = if rows == 1 {
-                    0
-                } else {
-                    (((t / dt_s) * (1.0 - 1e-12)).floor().max(0.0) as usize).min(rows - 1)
-                };
-                out.copy_from_slice(&table[step * n..(step + 1) * n]);
+            // Zero-order hold: row k over step k (the last row beyond the table).
+            let mut law = |step: usize, _t: Real, _q: &[Real], _v: &[Real], out: &mut [Real]| {
+                let row = step.min(rows - 1);
+                out.copy_from_slice(&table[row * n..(row + 1) * n]);
             };
             simulation::simulate(&robot, &q0, &v0, &mut law, &options)
         });

@@ -151,14 +151,14 @@ fn joint_limits_and_simulation_options() {
     assert!(
         matches!(err, Error::JointOutOfLimits { ref joint, value, .. } if joint == "j2" && value == 3.5)
     );
-    let mut no = |_t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| tau.fill(0.0);
+    let mut no = |_k: usize, _t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| tau.fill(0.0);
     let opts = SimulationOptions {
         dt_s: 0.0,
         ..SimulationOptions::default()
     };
     let err = simulate(&robot, &[0.0; 6], &[0.0; 6], &mut no, &opts).unwrap_err();
     assert_eq!(err.to_string(), "invalid value for `dt_s`: 0; allowed: > 0");
-    let mut nan_law = |_t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| tau.fill(f64::NAN);
+    let mut nan_law = |_k: usize, _t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| tau.fill(f64::NAN);
     let err = simulate(
         &robot,
         &[0.0; 6],

@@ -11,7 +11,7 @@ use freefloat::trajectory::simulation::{
     reduced_kinematics, simulate, Integrator, SimulationOptions,
 };
 
-fn no_torque(_t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]) {
+fn no_torque(_k: usize, _t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]) {
     tau.fill(0.0);
 }
 
@@ -146,7 +146,7 @@ fn projected_integrator_holds_invariants_to_round_off() {
 fn projected_integrator_follows_the_work_of_the_torques() {
     let robot = spatial();
     let (q0, v0) = random_state(&robot, &mut Rng::new(3));
-    let mut law = |t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| {
+    let mut law = |_k: usize, t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| {
         for (j, x) in tau.iter_mut().enumerate() {
             *x = (1.0 + j as f64) * (t + j as f64).sin();
         }
@@ -175,7 +175,7 @@ fn projected_integrator_follows_the_work_of_the_torques() {
 /// is J* q̇_m at every instant and the system centre of mass stays where it was.
 fn driven_from_rest(robot: &Robot, q0: &[f64], amplitude: &[f64]) {
     let v0 = vec![0.0; robot.nv()];
-    let mut law = |t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| {
+    let mut law = |_k: usize, t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| {
         for (j, x) in tau.iter_mut().enumerate() {
             *x = amplitude[j] * (1.3 * t + j as f64).cos();
         }

@@ -24,8 +24,10 @@ use crate::model::kinematics::{forward_kinematics_unchecked, velocities_unchecke
 use crate::model::momentum::momentum_after_velocities;
 use crate::model::{q_dot, BaseKind, Data, Robot};
 
-/// A joint torque law `τ(t, q, v)`: writes the joint torques (N m or N) into its last argument.
-pub type TorqueLaw<'a> = dyn FnMut(Real, &[Real], &[Real], &mut [Real]) + 'a;
+/// A joint torque law `τ(k, t, q, v)`: writes the joint torques (N m or N) into its last argument.
+/// `k` is the index of the step being taken (its RK4 stages have t ∈ [k dt, (k + 1) dt]), so a
+/// zero-order-hold controller can use `k` without guessing on which side of a step boundary t is.
+pub type TorqueLaw<'a> = dyn FnMut(usize, Real, &[Real], &[Real], &mut [Real]) + 'a;
 
 /// The integrator of [`simulate`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -207,6 +209,7 @@ struct Rk4Work {
 fn dynamics_rhs(
     robot: &Robot,
     data: &mut Data,
+    step: usize,
     t: Real,
     q: &[Real],
     v: &[Real],
@@ -215,7 +218,7 @@ fn dynamics_rhs(
     qdot: &mut [Real],
     acc: &mut [Real],
 ) -> Result<Real> {
-    torque(t, q, v, tau);
+    torque(step, t, q, v, tau);
     crate::error::ensure_finite("tau", tau)?;
     forward_kinematics_unchecked(robot, data, q);
     forward_dynamics_after_kinematics(robot, data, v, tau, None)?;
@@ -226,7 +229,7 @@ fn dynamics_rhs(
 }
 
 /// Simulates the full free-floating dynamics from (q0, v0) for `options.duration_s` under the
-/// joint torques `torque(t, q, v, τ_out)` (N m or N; evaluated at every RK4 stage).
+/// joint torques `torque(k, t, q, v, τ_out)` (N m or N; evaluated at every RK4 stage).
 pub fn simulate(
     robot: &Robot,
     q0: &[Real],
@@ -286,6 +289,7 @@ pub fn simulate(
             power[stage] = dynamics_rhs(
                 robot,
                 &mut data,
+                step,
                 t_stage,
                 &w.q_stage,
                 &w.v_stage,

@@ -1,4 +1,7 @@
-"""Builds a Pinocchio model from a freefloat robot description, independently of freefloat's core.
+"""Builds a Pinocchio model of a freefloat robot file, independently of freefloat's Rust core.
+
+Requires the optional ``pin`` package (a test extra). Used as the oracle of the tests
+(tests/test_pinocchio_oracle.py) and by ``freefloat bench dynamics`` for Pinocchio's timings.
 
 Only the parsed file (pydantic ``RobotFile``) is shared with freefloat: placements, DH frames and
 the end effector are computed here from their definitions with Pinocchio's own SE3/RPY, so an
@@ -18,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
+import pinocchio as pin  # optional dependency: import this module only when `pin` is installed
 
 from freefloat.robot_file import RobotFile
 
