@@ -153,3 +153,22 @@ def test_no_panic_reaches_python(values: list[float]) -> None:
 
 _PAPER = Robot.from_file(PAPER)
 _SPATIAL = Robot.from_file(SPATIAL)
+
+
+def test_spart_adapter_round_trip_and_meaning(spatial: Robot, paper: Robot) -> None:
+    rng = np.random.default_rng(4)
+    quat = rng.normal(size=4)
+    q = np.concatenate([[0.1, 0.2, 0.3], quat / np.linalg.norm(quat), rng.uniform(-1, 1, 7)])
+    v = rng.uniform(-1, 1, 13)
+    u0, um = spatial.to_spart(q, v)
+    np.testing.assert_array_equal(u0[3:], v[:3])  # ṙ0 stays inertial
+    r0 = spatial.base_rotation(q)
+    np.testing.assert_allclose(r0 @ u0[:3], v[3:6], atol=1e-15)  # ω0 in base axes
+    np.testing.assert_allclose(spatial.from_spart(q, u0, um), v, atol=1e-15)
+    # The base rotation is the attitude of the base body from forward kinematics.
+    np.testing.assert_allclose(r0, spatial.forward_kinematics(q)["body_rotations"][0], atol=1e-15)
+    qp = np.array([0.0, 0.0, 0.7, 0.1, 0.2, 0.3])
+    vp = np.array([0.1, -0.2, 0.3, 0.4, 0.5, 0.6])
+    u0, um = paper.to_spart(qp, vp)
+    np.testing.assert_allclose(u0, [0.0, 0.0, 0.3, 0.1, -0.2, 0.0], atol=1e-16)
+    np.testing.assert_allclose(paper.from_spart(qp, u0, um), vp, atol=1e-16)

@@ -295,5 +295,49 @@ class Robot:
         ``q``, ``v``, ``ee`` and the momentum/CoM ``drift``."""
         return dict(self._core.reduced_kinematics(_vec("q0", q0), _rows("joint_q", joint_q), _rows("joint_v", joint_v), float(dt_s)))
 
+    # ---- adapters ----
+
+    def base_rotation(self, q: npt.ArrayLike) -> Array:
+        """R0 (3, 3): base axes in inertial axes (planar: a rotation about z by θ0)."""
+        q = _vec("q", q)
+        if q.shape[0] != self.nq:
+            raise DimensionMismatchError(f"`q` has length {q.shape[0]}, expected {self.nq}")
+        if self.kind == "planar":
+            c, s = np.cos(q[2]), np.sin(q[2])
+            return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        x, y, z, w = q[3:7] / np.linalg.norm(q[3:7])
+        return np.array([
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ])
+
+    def to_spart(self, q: npt.ArrayLike, v: npt.ArrayLike) -> tuple[Array, Array]:
+        """SPART's base and joint velocities ``(u0, um)`` for freefloat's v at q.
+
+        SPART orders the base velocity ``u0 = [ω0; ṙ0]`` with ω0 projected in the base (body-fixed)
+        frame and ṙ0 in the inertial frame; freefloat's ``v = [v0; ω0]`` has both in inertial axes.
+        So ``u0 = [R0ᵀ ω0; v0]`` (the base frame origin is the base CoM in both). Planar robots are
+        embedded in space: ``ω0 = [0, 0, θ̇0]``, ``v0 = [ẋ0, ẏ0, 0]``."""
+        v = _vec("v", v)
+        if v.shape[0] != self.nv:
+            raise DimensionMismatchError(f"`v` has length {v.shape[0]}, expected {self.nv}")
+        r0 = self.base_rotation(q)
+        if self.kind == "planar":
+            w0, v0 = np.array([0.0, 0.0, v[2]]), np.array([v[0], v[1], 0.0])
+        else:
+            v0, w0 = v[:3], v[3:6]
+        return np.concatenate([r0.T @ w0, v0]), v[self.nv_base:].copy()
+
+    def from_spart(self, q: npt.ArrayLike, u0: npt.ArrayLike, um: npt.ArrayLike) -> Array:
+        """freefloat's v from SPART's ``(u0, um)`` at q (inverse of :meth:`to_spart`; for a planar
+        robot the out-of-plane components of u0 are dropped)."""
+        u0, um = _vec("u0", u0), _vec("um", um)
+        if u0.shape[0] != 6 or um.shape[0] != self.n_joints:
+            raise DimensionMismatchError(f"`u0`, `um` have lengths {u0.shape[0]}, {um.shape[0]}; expected 6, {self.n_joints}")
+        w0 = self.base_rotation(q) @ u0[:3]
+        base = np.array([u0[3], u0[4], w0[2]]) if self.kind == "planar" else np.concatenate([u0[3:], w0])
+        return np.concatenate([base, um])
+
     def __repr__(self) -> str:
         return f"Robot({self.name!r}, kind={self.kind!r}, n_joints={self.n_joints}, total_mass={self.total_mass:.6g} kg)"
