@@ -34,6 +34,7 @@ test: build-test
 bench: build
 	cargo bench -p freefloat
 	# each capability adds its own benchmark command below (see docs/benchmarks.md)
+	$(BIN)/freefloat bench dynamics
 
 lint: build-test
 	cargo fmt --all --check

@@ -171,7 +171,8 @@ def bench_dynamics(calls: int, batch: int) -> None:
             }
         for key, us in ours.items():
             rows.append((name, robot.nv, key, us, theirs.get(key)))
-        rows.append((name, robot.nv, f"J* batch of {batch} (total)", batch_s * 1e6, None))
+        rows.append((name, robot.nv, f"J* batch of {batch} rows, per row (total {batch_s * 1e3:.1f} ms)",
+                     batch_s / batch * 1e6, None))
     typer.echo("| robot | nv | quantity | freefloat from Python, µs/call | Pinocchio from Python, µs/call |")
     typer.echo("|---|---|---|---|---|")
     for name, nv, key, us, pin_us in rows:

@@ -141,7 +141,8 @@ class Robot:
         return float(self._core.total_mass)
 
     def bodies(self) -> list[dict[str, Any]]:
-        """One dict per body (base first): name, parent, kind, mass_kg, com_m, inertia_kg_m2, limits."""
+        """One dict per body (base first): name, parent, kind, mass_kg, com_m, inertia_kg_m2, axis,
+        limits and ``shape`` (None, or a dict with kind box/capsule and sizes, in the body frame)."""
         return list(self._core.bodies())
 
     def neutral_configuration(self) -> Array:

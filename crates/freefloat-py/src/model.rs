@@ -182,6 +182,26 @@ impl PyRobot {
             d.set_item("position_limits", b.position_limits.to_vec())?;
             d.set_item("velocity_limit", b.velocity_limit)?;
             d.set_item("torque_limit", b.torque_limit)?;
+            let shape = PyDict::new(py);
+            match &b.shape {
+                None => {}
+                Some(model::Shape::Box { size, center }) => {
+                    shape.set_item("kind", "box")?;
+                    shape.set_item("size_m", size.as_slice().to_vec())?;
+                    shape.set_item("xyz_m", center.as_slice().to_vec())?;
+                }
+                Some(model::Shape::Capsule {
+                    radius,
+                    length,
+                    center,
+                }) => {
+                    shape.set_item("kind", "capsule")?;
+                    shape.set_item("radius_m", *radius)?;
+                    shape.set_item("length_m", *length)?;
+                    shape.set_item("xyz_m", center.as_slice().to_vec())?;
+                }
+            }
+            d.set_item("shape", if b.shape.is_some() { Some(shape) } else { None })?;
             out.push(d);
         }
         Ok(out)

@@ -70,6 +70,36 @@ fn forward_dynamics_inverts_rnea_and_inverse_dynamics() {
 }
 
 #[test]
+fn inverse_and_forward_dynamics_agree_under_an_ee_wrench() {
+    for robot in robots() {
+        let mut rng = Rng::new(12);
+        let mut data = Data::new(&robot);
+        let (nv, nvb, n) = (robot.nv(), robot.nv_base(), robot.n_joints());
+        for _ in 0..50 {
+            let (q, v) = random_state(&robot, &mut rng);
+            let a_joints: Vec<f64> = (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect();
+            let mut w = [0.0; 6];
+            for x in &mut w {
+                *x = rng.uniform(-5.0, 5.0);
+            }
+            model::inverse_dynamics(&robot, &mut data, &q, &v, &a_joints, Some(&w)).unwrap();
+            let tau = data.tau_joints.as_slice().to_vec();
+            let a = data.a.as_slice().to_vec();
+            model::forward_dynamics(&robot, &mut data, &q, &v, &tau, Some(&w)).unwrap();
+            for i in 0..nv {
+                assert!(
+                    (data.a[i] - a[i]).abs() < 1e-9 * a[i].abs().max(1.0),
+                    "row {i}"
+                );
+            }
+            // Without the wrench the same torques give different accelerations (the wrench matters).
+            model::forward_dynamics(&robot, &mut data, &q, &v, &tau, None).unwrap();
+            assert!((nvb..nv).any(|i| (data.a[i] - a[i]).abs() > 1e-6));
+        }
+    }
+}
+
+#[test]
 fn jacobian_time_derivative_matches_finite_differences() {
     for robot in robots() {
         let mut rng = Rng::new(3);
