@@ -242,3 +242,86 @@ def test_batches_match_single_calls() -> None:
     np.testing.assert_array_equal(robot.ee_position_batch(qs)[2], robot.forward_kinematics(qs[2])["ee_position"])
     m = robot.momentum(qs[11], vs[11])
     np.testing.assert_array_equal(robot.momentum_batch(qs, vs)[11], np.concatenate([m["linear"], m["angular_origin"]]))
+
+
+# ---- random robots: structure, kinds, axes, placements and inertias drawn at random ----
+
+
+def _random_inertia(rng: np.random.Generator, mass: float) -> list[list[float]]:
+    """A physical inertia: a solid box of random size, rotated at random."""
+    dx, dy, dz = rng.uniform(0.02, 0.6, 3)
+    d = mass / 12 * np.array([dy**2 + dz**2, dx**2 + dz**2, dx**2 + dy**2])
+    r = pin.rpy.rpyToMatrix(*rng.uniform(-np.pi, np.pi, 3))
+    return (r @ np.diag(d) @ r.T).tolist()
+
+
+def random_robot(rng: np.random.Generator, kind: str) -> dict:
+    n = int(rng.integers(1, 7))
+    parents = [-1] + [int(rng.integers(-1, i)) if rng.random() < 0.35 else i - 1 for i in range(1, n)]
+    # Emit the joints depth-first (Pinocchio's CRBA needs contiguous subtrees).
+    order: list[int] = []
+
+    def visit(p: int) -> None:
+        for c in range(n):
+            if parents[c] == p:
+                order.append(c)
+                visit(c)
+
+    visit(-1)
+    joints = []
+    for c in order:
+        planar = kind == "planar"
+        jkind = str(rng.choice(["revolute", "revolute", "prismatic", "fixed"]))
+        if planar:
+            xyz = [*rng.uniform(-0.5, 0.5, 2), 0.0]
+            rpy = [0.0, 0.0, float(rng.uniform(-np.pi, np.pi))]
+            a = rng.uniform(-np.pi, np.pi)
+            axis = [0.0, 0.0, float(rng.choice([-1.0, 1.0]))] if jkind != "prismatic" else [np.cos(a), np.sin(a), 0.0]
+        else:
+            xyz = rng.uniform(-0.5, 0.5, 3).tolist()
+            rpy = rng.uniform(-np.pi, np.pi, 3).tolist()
+            axis = rng.normal(size=3).tolist()
+        mass = float(rng.uniform(0.5, 10.0))
+        joints.append({
+            "name": f"j{c}", "parent": "base" if parents[c] < 0 else f"j{parents[c]}", "kind": jkind,
+            "xyz_m": list(map(float, xyz)), "rpy_rad": list(map(float, rpy)), "axis": list(map(float, axis)),
+            "link": {"mass_kg": mass, "com_m": rng.uniform(-0.3, 0.3, 3).tolist(), "inertia_kg_m2": _random_inertia(rng, mass)},
+        })
+    if all(j["kind"] == "fixed" for j in joints):
+        joints[0]["kind"] = "revolute"
+    base_mass = float(rng.uniform(50, 500))
+    ee_parent = f"j{int(rng.integers(0, n))}"
+    return {
+        "name": "random", "kind": kind,
+        "base": {"mass_kg": base_mass, "inertia_kg_m2": _random_inertia(rng, base_mass)},
+        "joints": joints,
+        "ee": {"parent": ee_parent, "xyz_m": rng.uniform(-0.2, 0.2, 3).tolist(),
+               "rpy_rad": ([0.0, 0.0, 0.3] if kind == "planar" else rng.uniform(-1, 1, 3).tolist())},
+    }
+
+
+@pytest.mark.parametrize("kind", ["planar", "spatial"])
+def test_random_robots_against_pinocchio(kind: str) -> None:
+    rng = np.random.default_rng(123 if kind == "planar" else 456)
+    for _ in range(25):
+        spec = random_robot(rng, kind)
+        robot = Robot.from_dict(spec)
+        p = build(validate(RobotFile, spec, "random"))
+        b = robot.nv_base
+        rows = [0, 1, 5] if kind == "planar" else list(range(6))
+        for _ in range(8):
+            q, v = random_state(robot, rng)
+            t = p.T(q)
+            h = t.T @ pin_mass_matrix(p, q) @ t
+            close(robot.mass_matrix(q), h, f"H of {spec}")
+            nle = pin.nonLinearEffects(p.model, p.data, q, t @ v)
+            close(robot.nonlinear_effects(q, v), t.T @ (nle + pin_mass_matrix(p, q) @ p.Tdot_v(q, v)), "C v")
+            tau = rng.uniform(-3, 3, robot.n_joints)
+            a_pin = pin.aba(p.model, p.data, q, t @ v, np.concatenate([np.zeros(b), tau]))
+            close(robot.forward_dynamics(q, v, tau), np.linalg.solve(t, a_pin - p.Tdot_v(q, v)), "forward dynamics")
+            pin.computeJointJacobians(p.model, p.data, q)
+            pin.updateFramePlacements(p.model, p.data)
+            j = pin.getFrameJacobian(p.model, p.data, p.ee_frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED) @ t
+            jstar = j[rows, b:] - j[rows, :b] @ np.linalg.solve(h[:b, :b], h[:b, b:])
+            close(robot.generalized_jacobian(q), jstar, "J*")
+            close(robot.kinetic_energy(q, v), pin.computeKineticEnergy(p.model, p.data, q, t @ v), "energy")

@@ -470,7 +470,12 @@ impl PyRobot {
         py.allow_threads(|| {
             for_each_row(&robot, rows, &mut out, nv * nv, |data, r, o| {
                 model::crba(&robot, data, &qs[r * nq..(r + 1) * nq])?;
-                o.copy_from_slice(&mat_to_vec(&data.h));
+                // Row-major, written in place (no allocation per row).
+                for i in 0..nv {
+                    for j in 0..nv {
+                        o[i * nv + j] = data.h[(i, j)];
+                    }
+                }
                 Ok(())
             })
         })

@@ -58,8 +58,6 @@ pub struct Data {
     pub tau_joints: DVector,
     /// Scratch vector (nv).
     pub scratch: DVector,
-    /// Scratch vector (nv).
-    pub scratch2: DVector,
 }
 
 impl Data {
@@ -94,7 +92,6 @@ impl Data {
             a: DVector::zeros(nv),
             tau_joints: DVector::zeros(n),
             scratch: DVector::zeros(nv),
-            scratch2: DVector::zeros(nv),
         }
     }
 }

@@ -7,7 +7,7 @@ use super::crba::crba_after_kinematics;
 use super::data::Data;
 use super::jacobians::ee_jacobian_after_kinematics;
 use super::kinematics::forward_kinematics_unchecked;
-use super::rnea::rnea_after_kinematics;
+use super::rnea::{rnea_after_kinematics, Acceleration};
 use super::robot::Robot;
 use crate::error::{ensure_finite, Result};
 use crate::math::Real;
@@ -43,7 +43,7 @@ pub(crate) fn forward_dynamics_after_kinematics(
     let nv = robot.nv();
     let nvb = robot.nv_base();
     crba_after_kinematics(robot, data);
-    rnea_after_kinematics(robot, data, v, None);
+    rnea_after_kinematics(robot, data, v, Acceleration::Zero);
     for i in 0..nv {
         data.a[i] = -data.tau[i];
     }

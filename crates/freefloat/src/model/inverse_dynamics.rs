@@ -8,7 +8,7 @@ use super::crba::crba_after_kinematics;
 use super::data::Data;
 use super::jacobians::ee_jacobian_after_kinematics;
 use super::kinematics::forward_kinematics_unchecked;
-use super::rnea::rnea_after_kinematics;
+use super::rnea::{rnea_after_kinematics, Acceleration};
 use super::robot::Robot;
 use crate::error::{ensure_finite, Result};
 use crate::math::Real;
@@ -34,16 +34,7 @@ pub fn inverse_dynamics(
     let n = robot.n_joints();
     forward_kinematics_unchecked(robot, data, q);
     crba_after_kinematics(robot, data);
-    data.scratch.fill(0.0);
-    for j in 0..n {
-        data.scratch[nvb + j] = a_joints[j];
-    }
-    // RNEA reads `a` while writing into `data`: lend it the scratch buffer for the call (an empty
-    // DVector does not allocate).
-    let mut a = std::mem::replace(&mut data.scratch2, crate::math::DVector::zeros(0));
-    a.copy_from(&data.scratch);
-    rnea_after_kinematics(robot, data, v, Some(a.as_slice()));
-    data.scratch2 = a;
+    rnea_after_kinematics(robot, data, v, Acceleration::Joints(a_joints));
     // External wrench as generalized force g = Jᵀ w.
     data.scratch.fill(0.0);
     if let Some(w) = ee_wrench {

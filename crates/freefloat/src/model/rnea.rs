@@ -14,7 +14,7 @@ pub fn rnea(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real], a: &[Real]) 
     robot.check_v("v", v)?;
     robot.check_v("a", a)?;
     forward_kinematics_unchecked(robot, data, q);
-    rnea_after_kinematics(robot, data, v, Some(a));
+    rnea_after_kinematics(robot, data, v, Acceleration::Full(a));
     Ok(())
 }
 
@@ -23,26 +23,51 @@ pub fn nonlinear_effects(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real])
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     forward_kinematics_unchecked(robot, data, q);
-    rnea_after_kinematics(robot, data, v, None);
+    rnea_after_kinematics(robot, data, v, Acceleration::Zero);
     data.nle.copy_from(&data.tau);
     Ok(())
 }
 
-/// RNEA on the current kinematics; `a = None` means zero acceleration. Result in `data.tau`;
-/// body twists in `data.vel`.
+/// The acceleration RNEA is evaluated at.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Acceleration<'a> {
+    /// a = 0 (gives C(q, v) v).
+    Zero,
+    /// A full acceleration vector (nv).
+    Full(&'a [Real]),
+    /// Zero base acceleration, these joint accelerations (n_joints): gives `H_{·m} a_m + C v`.
+    Joints(&'a [Real]),
+}
+
+impl Acceleration<'_> {
+    fn base(&self, i: usize) -> Real {
+        match self {
+            Acceleration::Full(a) => a[i],
+            _ => 0.0,
+        }
+    }
+    fn joint(&self, nvb: usize, j: usize) -> Real {
+        match self {
+            Acceleration::Zero => 0.0,
+            Acceleration::Full(a) => a[nvb + j],
+            Acceleration::Joints(a) => a[j],
+        }
+    }
+}
+
+/// RNEA on the current kinematics at acceleration `a`. Result in `data.tau`; body twists in
+/// `data.vel`.
 pub(crate) fn rnea_after_kinematics(
     robot: &Robot,
     data: &mut Data,
     v: &[Real],
-    a: Option<&[Real]>,
+    a: Acceleration<'_>,
 ) {
     let nvb = robot.nv_base();
     let (v0, s_dot_v) = base_twist(robot, data, v);
     let mut a0 = s_dot_v;
-    if let Some(a) = a {
-        for (i, &ai) in a.iter().enumerate().take(nvb) {
-            a0 = a0.add(&data.s[i].scale(ai));
-        }
+    for i in 0..nvb {
+        a0 = a0.add(&data.s[i].scale(a.base(i)));
     }
     data.vel[0] = v0;
     data.acc[0] = a0;
@@ -56,9 +81,7 @@ pub(crate) fn rnea_after_kinematics(
                 vk = vk.add(&vj);
                 // The joint axis moves with the parent: d/dt(S q̇) = S q̈ + V ×ₘ S q̇.
                 ak = ak.add(&vk.cross_motion(&vj));
-                if let Some(a) = a {
-                    ak = ak.add(&s.scale(a[nvb + d]));
-                }
+                ak = ak.add(&s.scale(a.joint(nvb, d)));
             }
             data.vel[k] = vk;
             data.acc[k] = ak;
