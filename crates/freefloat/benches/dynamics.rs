@@ -2,6 +2,9 @@
 //! `cargo bench -p freefloat --bench dynamics`. Robots: the paper's planar 3-link (nv = 6) and the
 //! spatial 7-joint arm of robots/spatial_7dof.toml (nv = 13), written out here as specs.
 
+// criterion's macros generate undocumented items.
+#![allow(missing_docs)]
+
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use freefloat::model::{
     self, batch::for_each_row, BaseSpec, Data, DhRowSpec, DhSpec, EeSpec, JointSpec, LinkSpec,

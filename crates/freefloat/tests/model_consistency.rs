@@ -109,8 +109,8 @@ fn jacobian_time_derivative_matches_finite_differences() {
             let (q, v) = random_state(&robot, &mut rng);
             let mut qp = vec![0.0; robot.nq()];
             let mut qm = vec![0.0; robot.nq()];
-            model::integrate(&robot, &q, &v, h, &mut qp);
-            model::integrate(&robot, &q, &v, -h, &mut qm);
+            model::integrate(&robot, &q, &v, h, &mut qp).unwrap();
+            model::integrate(&robot, &q, &v, -h, &mut qm).unwrap();
             model::ee_jacobian(&robot, &mut data, &qp).unwrap();
             let jp = data.jac.clone();
             model::ee_jacobian(&robot, &mut data, &qm).unwrap();
@@ -134,8 +134,8 @@ fn linear_momentum_is_total_mass_times_com_rate() {
             let m = model::momentum(&robot, &mut data, &q, &v).unwrap();
             let mut qp = vec![0.0; robot.nq()];
             let mut qm = vec![0.0; robot.nq()];
-            model::integrate(&robot, &q, &v, h, &mut qp);
-            model::integrate(&robot, &q, &v, -h, &mut qm);
+            model::integrate(&robot, &q, &v, h, &mut qp).unwrap();
+            model::integrate(&robot, &q, &v, -h, &mut qm).unwrap();
             model::forward_kinematics(&robot, &mut data, &qp).unwrap();
             let cp = data.com_system;
             model::forward_kinematics(&robot, &mut data, &qm).unwrap();

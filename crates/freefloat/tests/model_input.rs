@@ -143,6 +143,20 @@ fn wrong_lengths_non_finite_values_and_bad_quaternions() {
 }
 
 #[test]
+fn a_data_of_another_robot_is_an_error_not_a_panic() {
+    let (paper, spatial) = (paper(), spatial());
+    let mut data = Data::new(&spatial);
+    let err = model::crba(&paper, &mut data, &[0.0; 6]).unwrap_err();
+    assert!(
+        err.to_string().starts_with("invalid value for `data`"),
+        "{err}"
+    );
+    let mut out = vec![0.0; 3];
+    assert!(model::integrate(&paper, &[0.0; 6], &[0.0; 6], 0.1, &mut out).is_err());
+    assert!(paper.check_limits(&[0.0; 2]).is_err());
+}
+
+#[test]
 fn joint_limits_and_simulation_options() {
     let robot = paper();
     let err = robot
@@ -158,7 +172,8 @@ fn joint_limits_and_simulation_options() {
     };
     let err = simulate(&robot, &[0.0; 6], &[0.0; 6], &mut no, &opts).unwrap_err();
     assert_eq!(err.to_string(), "invalid value for `dt_s`: 0; allowed: > 0");
-    let mut nan_law = |_k: usize, _t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| tau.fill(f64::NAN);
+    let mut nan_law =
+        |_k: usize, _t: f64, _q: &[f64], _v: &[f64], tau: &mut [f64]| tau.fill(f64::NAN);
     let err = simulate(
         &robot,
         &[0.0; 6],

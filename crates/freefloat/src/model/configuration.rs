@@ -2,11 +2,27 @@
 //! exact integration `q ⊕ v dt` used by the integrators.
 
 use super::robot::{BaseKind, Robot};
+use crate::error::{ensure_len, Result};
 use crate::math::Real;
+
+fn check(robot: &Robot, q: &[Real], v: &[Real], out: &[Real]) -> Result<()> {
+    robot.check_q("q", q)?;
+    robot.check_v("v", v)?;
+    ensure_len("out", robot.nq(), out.len())
+}
 
 /// Writes `q̇` (length nq) for velocity `v` at `q`. Spatial base: `ṗ = v0` and, with ω0 in the
 /// inertial frame, `q̇_quat = ½ [0, ω0] ⊗ q` (Hamilton product, `[qx, qy, qz, qw]` storage).
-pub fn q_dot(robot: &Robot, q: &[Real], v: &[Real], out: &mut [Real]) {
+/// Errors if the lengths are wrong or a value is not finite.
+pub fn q_dot(robot: &Robot, q: &[Real], v: &[Real], out: &mut [Real]) -> Result<()> {
+    check(robot, q, v, out)?;
+    q_dot_unchecked(robot, q, v, out);
+    Ok(())
+}
+
+/// [`q_dot`] for inputs already checked (the integrators' stages, where the quaternion is not
+/// exactly unit between normalizations).
+pub(crate) fn q_dot_unchecked(robot: &Robot, q: &[Real], v: &[Real], out: &mut [Real]) {
     let nqb = robot.nq_base();
     let nvb = robot.nv_base();
     match robot.base_kind {
@@ -28,7 +44,22 @@ pub fn q_dot(robot: &Robot, q: &[Real], v: &[Real], out: &mut [Real]) {
 /// `out = q ⊕ v dt`: joints and positions move linearly; the base quaternion is rotated by the
 /// exact exponential of `ω0 dt` (inertial ω, so the increment multiplies from the left) and
 /// renormalized.
-pub fn integrate(robot: &Robot, q: &[Real], v: &[Real], dt: Real, out: &mut [Real]) {
+/// Errors if the lengths are wrong or a value is not finite.
+pub fn integrate(robot: &Robot, q: &[Real], v: &[Real], dt: Real, out: &mut [Real]) -> Result<()> {
+    check(robot, q, v, out)?;
+    crate::error::ensure_finite("dt", &[dt])?;
+    integrate_unchecked(robot, q, v, dt, out);
+    Ok(())
+}
+
+/// [`integrate`] for checked inputs.
+pub(crate) fn integrate_unchecked(
+    robot: &Robot,
+    q: &[Real],
+    v: &[Real],
+    dt: Real,
+    out: &mut [Real],
+) {
     let nqb = robot.nq_base();
     let nvb = robot.nv_base();
     match robot.base_kind {

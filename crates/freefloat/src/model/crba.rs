@@ -13,6 +13,7 @@ use crate::math::Real;
 
 /// Computes `data.h` (nv × nv, symmetric, both triangles filled) at `q`. Runs kinematics.
 pub fn crba(robot: &Robot, data: &mut Data, q: &[Real]) -> Result<()> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     forward_kinematics_unchecked(robot, data, q);
     crba_after_kinematics(robot, data);

@@ -10,6 +10,7 @@ use crate::math::Real;
 
 /// Kinetic energy, J.
 pub fn kinetic_energy(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real]) -> Result<Real> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     forward_kinematics_unchecked(robot, data, q);

@@ -23,6 +23,7 @@ pub fn forward_dynamics(
     tau: &[Real],
     ee_wrench: Option<&[Real; 6]>,
 ) -> Result<()> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     robot.check_joint_vector("tau", tau)?;

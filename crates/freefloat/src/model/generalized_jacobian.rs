@@ -14,6 +14,7 @@ use crate::math::Real;
 
 /// Kinematics + CRBA + `data.base_map = H_b⁻¹ H_bm` (the base reaction map is `−base_map`).
 pub fn base_reaction_map(robot: &Robot, data: &mut Data, q: &[Real]) -> Result<()> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     forward_kinematics_unchecked(robot, data, q);
     crba_after_kinematics(robot, data);

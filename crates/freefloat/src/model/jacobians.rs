@@ -11,6 +11,7 @@ use crate::math::{Real, Vector3};
 
 /// Computes `data.jac` (6 × nv, rows `[v_e; ω_e]`, inertial frame). Runs kinematics.
 pub fn ee_jacobian(robot: &Robot, data: &mut Data, q: &[Real]) -> Result<()> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     forward_kinematics_unchecked(robot, data, q);
     ee_jacobian_after_kinematics(robot, data);
@@ -48,6 +49,7 @@ pub fn ee_jacobian_time_derivative(
     q: &[Real],
     v: &[Real],
 ) -> Result<()> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     forward_kinematics_unchecked(robot, data, q);

@@ -36,6 +36,7 @@ pub fn axis_angle(axis: &Vector3, angle: Real) -> Matrix3 {
 
 /// Checked forward kinematics at `q` (length `nq`, finite, unit quaternion for spatial robots).
 pub fn forward_kinematics(robot: &Robot, data: &mut Data, q: &[Real]) -> Result<()> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     forward_kinematics_unchecked(robot, data, q);
     Ok(())

@@ -23,6 +23,7 @@ pub struct Momentum {
 
 /// Sums `I_k V_k` over every body (each body's momentum, at the inertial origin).
 pub fn momentum(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real]) -> Result<Momentum> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     forward_kinematics_unchecked(robot, data, q);

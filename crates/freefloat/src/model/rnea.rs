@@ -10,6 +10,7 @@ use crate::math::Real;
 
 /// Computes `data.tau = H a + C v` (nv). Runs kinematics.
 pub fn rnea(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real], a: &[Real]) -> Result<()> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     robot.check_v("a", a)?;
@@ -20,6 +21,7 @@ pub fn rnea(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real], a: &[Real]) 
 
 /// Computes `data.nle = C(q, v) v` (nv). Runs kinematics.
 pub fn nonlinear_effects(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real]) -> Result<()> {
+    robot.check_data(data)?;
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     forward_kinematics_unchecked(robot, data, q);

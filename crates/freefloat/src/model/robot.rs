@@ -382,8 +382,34 @@ impl Robot {
         ensure_finite(field, x)
     }
 
-    /// Checks joint positions of `q` against the position limits.
+    /// Checks that `data` was made for this robot (same sizes), so a mixed-up workspace is an
+    /// error instead of an out-of-bounds panic.
+    pub fn check_data(&self, data: &super::Data) -> Result<()> {
+        if data.body.len() == self.bodies.len()
+            && data.h.nrows() == self.nv()
+            && data.jstar.ncols() == self.n_joints()
+        {
+            Ok(())
+        } else {
+            Err(Error::invalid(
+                "data",
+                format!(
+                    "a Data for {} bodies and nv = {}",
+                    data.body.len(),
+                    data.h.nrows()
+                ),
+                format!(
+                    "Data::new(&robot) of this robot ({} bodies, nv = {})",
+                    self.bodies.len(),
+                    self.nv()
+                ),
+            ))
+        }
+    }
+
+    /// Checks joint positions of `q` (length checked too) against the position limits.
     pub fn check_limits(&self, q: &[Real]) -> Result<()> {
+        self.check_q("q", q)?;
         let nqb = self.nq_base();
         for (k, &b) in self.dof_body.iter().enumerate() {
             let body = &self.bodies[b];

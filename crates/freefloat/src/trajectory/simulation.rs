@@ -16,13 +16,14 @@
 use crate::error::{Error, Result};
 use crate::math::{Real, Vector3};
 use crate::model::cholesky::solve_vector_in_place;
+use crate::model::configuration::q_dot_unchecked as q_dot;
 use crate::model::crba::crba_after_kinematics;
 use crate::model::energy::kinetic_energy_after_velocities;
 use crate::model::forward_dynamics::forward_dynamics_after_kinematics;
 use crate::model::generalized_jacobian::base_map_after_crba;
 use crate::model::kinematics::{forward_kinematics_unchecked, velocities_unchecked};
 use crate::model::momentum::momentum_after_velocities;
-use crate::model::{q_dot, BaseKind, Data, Robot};
+use crate::model::{BaseKind, Data, Robot};
 
 /// A joint torque law `τ(k, t, q, v)`: writes the joint torques (N m or N) into its last argument.
 /// `k` is the index of the step being taken (its RK4 stages have t ∈ [k dt, (k + 1) dt]), so a
