@@ -121,10 +121,10 @@ def test_momentum_and_energy(pair) -> None:
         hg = p.data.hg
         com = p.data.com[0].copy()
         m = robot.momentum(q, v)
-        close(m["linear"], hg.linear, "linear momentum")
-        close(m["angular_com"], hg.angular, "angular momentum about the CoM")
-        close(m["angular_origin"], hg.angular + np.cross(com, hg.linear), "angular momentum about O")
-        close(m["com"], com, "system CoM")
+        close(m.linear, hg.linear, "linear momentum")
+        close(m.angular_com, hg.angular, "angular momentum about the CoM")
+        close(m.angular_origin, hg.angular + np.cross(com, hg.linear), "angular momentum about O")
+        close(m.com, com, "system CoM")
         close(robot.kinetic_energy(q, v), pin.computeKineticEnergy(p.model, p.data, q, v_pin), "kinetic energy")
 
 
@@ -139,8 +139,8 @@ def test_jacobians_and_generalized_jacobian(pair) -> None:
         j_pin = pin.getFrameJacobian(p.model, p.data, p.ee_frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         j = j_pin @ t
         close(robot.ee_jacobian(q), j, "[J_b J_m]")
-        close(robot.forward_kinematics(q)["ee_position"], p.data.oMf[p.ee_frame].translation, "EE position")
-        close(robot.forward_kinematics(q)["ee_rotation"], p.data.oMf[p.ee_frame].rotation, "EE rotation")
+        close(robot.forward_kinematics(q).ee_position, p.data.oMf[p.ee_frame].translation, "EE position")
+        close(robot.forward_kinematics(q).ee_rotation, p.data.oMf[p.ee_frame].rotation, "EE rotation")
         h = t.T @ pin_mass_matrix(p, q) @ t
         x = np.linalg.solve(h[:b, :b], h[:b, b:])
         jstar = j[rows, b:] - j[rows, :b] @ x
@@ -239,9 +239,9 @@ def test_batches_match_single_calls() -> None:
     tau1, a1 = robot.inverse_dynamics(qs[30], vs[30], taus[30])
     np.testing.assert_array_equal(taus_id[30], tau1)
     np.testing.assert_array_equal(accs[30], a1)
-    np.testing.assert_array_equal(robot.ee_position_batch(qs)[2], robot.forward_kinematics(qs[2])["ee_position"])
+    np.testing.assert_array_equal(robot.ee_position_batch(qs)[2], robot.forward_kinematics(qs[2]).ee_position)
     m = robot.momentum(qs[11], vs[11])
-    np.testing.assert_array_equal(robot.momentum_batch(qs, vs)[11], np.concatenate([m["linear"], m["angular_origin"]]))
+    np.testing.assert_array_equal(robot.momentum_batch(qs, vs)[11], np.concatenate([m.linear, m.angular_origin]))
 
 
 # ---- random robots: structure, kinds, axes, placements and inertias drawn at random ----

@@ -34,13 +34,13 @@ def test_paper_robot_sizes_and_masses(paper: Robot) -> None:
     assert paper.total_mass == pytest.approx(200.0 + 3 * 8.0, rel=1e-15)
     # Stretched along the base x axis: mount at 0.5 m, three 0.5 m links (Table 1).
     fk = paper.forward_kinematics([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-    np.testing.assert_allclose(fk["ee_position"], [2.0, 0.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(fk.ee_position, [2.0, 0.0, 0.0], atol=1e-15)
     # Folded: q2 = q3 = π/2 turns links 2 and 3 up and back: EE at (0.5 + 0.5, 0.5, 0) - (0.5, 0, 0).
     fk = paper.forward_kinematics([0.0, 0.0, 0.0, 0.0, math.pi / 2, math.pi / 2])
-    np.testing.assert_allclose(fk["ee_position"], [0.5, 0.5, 0.0], atol=1e-15)
+    np.testing.assert_allclose(fk.ee_position, [0.5, 0.5, 0.0], atol=1e-15)
     # System CoM of the stretched robot: (200·0 + 8·(0.75 + 1.25 + 1.75)) / 224.
     fk = paper.forward_kinematics(np.zeros(6))
-    assert fk["com"][0] == pytest.approx(8 * (0.75 + 1.25 + 1.75) / 224, rel=1e-14)
+    assert fk.com[0] == pytest.approx(8 * (0.75 + 1.25 + 1.75) / 224, rel=1e-14)
 
 
 def test_from_dh_matches_the_file(paper: Robot) -> None:
@@ -61,7 +61,7 @@ def test_output_shapes(spatial: Robot) -> None:
     assert spatial.generalized_inertia(q).shape == (7, 7)
     assert spatial.ee_jacobian(q).shape == (6, 13)
     fk = spatial.forward_kinematics(q)
-    assert fk["body_positions"].shape == (9, 3) and fk["body_rotations"].shape == (9, 3, 3)
+    assert fk.body_positions.shape == (9, 3) and fk.body_rotations.shape == (9, 3, 3)
     tau, a = spatial.inverse_dynamics(q, v, np.zeros(7))
     assert tau.shape == (7,) and a.shape == (13,)
     assert spatial.kinetic_energy(q, v) == 0.0
@@ -166,7 +166,7 @@ def test_spart_adapter_round_trip_and_meaning(spatial: Robot, paper: Robot) -> N
     np.testing.assert_allclose(r0 @ u0[:3], v[3:6], atol=1e-15)  # ω0 in base axes
     np.testing.assert_allclose(spatial.from_spart(q, u0, um), v, atol=1e-15)
     # The base rotation is the attitude of the base body from forward kinematics.
-    np.testing.assert_allclose(r0, spatial.forward_kinematics(q)["body_rotations"][0], atol=1e-15)
+    np.testing.assert_allclose(r0, spatial.forward_kinematics(q).body_rotations[0], atol=1e-15)
     qp = np.array([0.0, 0.0, 0.7, 0.1, 0.2, 0.3])
     vp = np.array([0.1, -0.2, 0.3, 0.4, 0.5, 0.6])
     u0, um = paper.to_spart(qp, vp)

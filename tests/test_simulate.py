@@ -27,17 +27,17 @@ def test_free_motion_drift_report(paper: Robot) -> None:
     q0 = np.array([0.0, 0.0, 0.0, 0.4, -0.6, 0.8])
     v0 = np.array([0.1, -0.05, 0.05, 0.5, -0.4, 0.6])
     r = paper.simulate(q0, v0, duration_s=2.0, dt_s=1e-3, record_every=100)
-    assert r["t"].shape == (21,) and r["q"].shape == (21, 6) and r["ee"].shape == (21, 3)
+    assert r.t.shape == (21,) and r.q.shape == (21, 6) and r.ee.shape == (21, 3)
     # Conservation, recomputed here from the recorded states with the (Pinocchio-checked) model.
     p0, e0 = paper.momentum(q0, v0), paper.kinetic_energy(q0, v0)
-    p1, e1 = paper.momentum(r["q"][-1], r["v"][-1]), paper.kinetic_energy(r["q"][-1], r["v"][-1])
-    np.testing.assert_allclose(p1["linear"], p0["linear"], rtol=0, atol=1e-10)
-    np.testing.assert_allclose(p1["angular_origin"], p0["angular_origin"], rtol=0, atol=1e-10)
+    p1, e1 = paper.momentum(r.q[-1], r.v[-1]), paper.kinetic_energy(r.q[-1], r.v[-1])
+    np.testing.assert_allclose(p1.linear, p0.linear, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(p1.angular_origin, p0.angular_origin, rtol=0, atol=1e-10)
     assert abs(e1 - e0) < 1e-10
-    assert r["drift"]["energy"] < 1e-10 and r["drift"]["linear_momentum"] < 1e-10
+    assert r.drift.energy < 1e-10 and r.drift.linear_momentum < 1e-10
     # The CoM drifts uniformly with the initial momentum: c(t) = c(0) + P/M t.
-    c_expected = r["com"][0] + p0["linear"] / paper.total_mass * r["t"][-1]
-    np.testing.assert_allclose(r["com"][-1], c_expected, atol=1e-10)
+    c_expected = r.com[0] + p0.linear / paper.total_mass * r.t[-1]
+    np.testing.assert_allclose(r.com[-1], c_expected, atol=1e-10)
 
 
 def test_torque_table_is_held_per_step(paper: Robot) -> None:
@@ -46,10 +46,10 @@ def test_torque_table_is_held_per_step(paper: Robot) -> None:
     table = np.zeros((steps, 3))
     table[:100, 0] = 2.0
     r = paper.simulate(paper.neutral_configuration(), tau=table, dt_s=1e-3, duration_s=steps * 1e-3)
-    assert r["work"][100] > 0 and r["work"][-1] == pytest.approx(r["work"][100], rel=1e-12)
+    assert r.work[100] > 0 and r.work[-1] == pytest.approx(r.work[100], rel=1e-12)
     # The work equals the energy gained (the system started at rest).
-    assert r["energy"][-1] == pytest.approx(r["work"][-1], rel=1e-9)
-    np.testing.assert_allclose(r["linear_momentum"], 0.0, atol=1e-12)
+    assert r.energy[-1] == pytest.approx(r.work[-1], rel=1e-9)
+    np.testing.assert_allclose(r.linear_momentum, 0.0, atol=1e-12)
 
 
 def test_reduced_kinematics_keeps_zero_momentum(paper: Robot) -> None:
@@ -59,13 +59,13 @@ def test_reduced_kinematics_keeps_zero_momentum(paper: Robot) -> None:
     jq = np.stack([q1, np.full_like(t, 0.4), np.full_like(t, -0.7)], axis=1)
     jv = np.stack([q1d, np.zeros_like(t), np.zeros_like(t)], axis=1)
     r = paper.reduced_kinematics(np.zeros(6), jq, jv, dt_s=0.01)
-    assert r["q"].shape == (501, 6)
+    assert r.q.shape == (501, 6)
     for k in (0, 250, 500):
-        m = paper.momentum(r["q"][k], r["v"][k])
-        np.testing.assert_allclose(m["linear"], 0.0, atol=1e-12)
-        np.testing.assert_allclose(m["angular_origin"], 0.0, atol=1e-11)
-    assert r["q"][-1, 2] < -0.01  # the base turns against the joint
-    assert r["drift"]["com"] < 1e-10
+        m = paper.momentum(r.q[k], r.v[k])
+        np.testing.assert_allclose(m.linear, 0.0, atol=1e-12)
+        np.testing.assert_allclose(m.angular_origin, 0.0, atol=1e-11)
+    assert r.q[-1, 2] < -0.01  # the base turns against the joint
+    assert r.drift.com < 1e-10
 
 
 def test_bad_simulation_input(paper: Robot) -> None:
@@ -108,3 +108,13 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path: Path) -> None:
     assert out.stderr.strip() == "error: `q0` has length 2, expected 6"
     out = _cli("robot", "info", str(tmp_path / "missing.toml"))
     assert out.returncode == 2 and "cannot be read" in out.stderr
+
+
+def test_results_have_named_fields_and_to_dict(paper: Robot) -> None:
+    r = paper.simulate(paper.neutral_configuration(), tau=[0.1, 0.0, 0.0], duration_s=0.01)
+    d = r.to_dict()
+    assert set(d) == {"t", "q", "v", "ee", "com", "linear_momentum", "angular_momentum", "energy", "work", "drift"}
+    assert set(d["drift"]) == {"linear_momentum", "angular_momentum", "energy", "energy_relative", "com"}
+    assert json.loads(json.dumps(d))["q"][0] == [0.0] * 6
+    m = paper.momentum(paper.neutral_configuration(), np.ones(6)).to_dict()
+    assert set(m) == {"linear", "angular_origin", "angular_com", "com", "com_velocity"}

@@ -21,7 +21,7 @@ from freefloat.errors import (
     UnknownJointKindError,
     UnknownParentError,
 )
-from freefloat.robot import Robot
+from freefloat.robot import Drift, Kinematics, Momentum, ReducedKinematicsResult, Robot, SimulationResult
 
 __all__ = [
     "__version__",
@@ -34,7 +34,12 @@ __all__ = [
     "JointOutOfLimitsError",
     "NonFiniteError",
     "NotPositiveDefiniteError",
+    "Drift",
+    "Kinematics",
+    "Momentum",
+    "ReducedKinematicsResult",
     "Robot",
+    "SimulationResult",
     "ScenarioError",
     "UnknownJointKindError",
     "UnknownParentError",

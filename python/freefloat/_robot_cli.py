@@ -88,8 +88,8 @@ def simulate(
     with (out / "trajectory.csv").open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)
-        cols = [result["t"][:, None], result["q"], result["v"], result["ee"], result["com"],
-                result["linear_momentum"], result["angular_momentum"], result["energy"][:, None], result["work"][:, None]]
+        cols = [result.t[:, None], result.q, result.v, result.ee, result.com,
+                result.linear_momentum, result.angular_momentum, result.energy[:, None], result.work[:, None]]
         for row in np.hstack(cols):
             w.writerow([f"{x:.17g}" for x in row])
     summary: dict[str, Any] = {
@@ -97,8 +97,8 @@ def simulate(
         "integrator": integrator,
         "dt_s": dt_s,
         "duration_s": duration_s,
-        "samples": int(result["t"].shape[0]),
-        "drift": {k: float(v) for k, v in result["drift"].items()},
+        "samples": int(result.t.shape[0]),
+        "drift": result.drift.to_dict(),
         "units": {"linear_momentum": "kg m/s", "angular_momentum": "kg m^2/s (about the inertial origin)",
                   "energy": "J (|E - E0 - W|)", "com": "m (from uniform motion)"},
     }

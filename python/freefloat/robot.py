@@ -17,6 +17,7 @@ Accelerations ``a`` are ``v̇`` in the same order. Torques are N m (revolute) or
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -45,6 +46,122 @@ def _rows(name: str, x: npt.ArrayLike) -> Array:
     if a.ndim != 2:
         raise DimensionMismatchError(f"`{name}` must be a 2-D (N, ·) array, got shape {a.shape}")
     return a
+
+
+def _to_dict(obj: Any) -> dict[str, Any]:
+    """Fields as plain Python values (arrays to nested lists), for JSON."""
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(obj):
+        x = getattr(obj, f.name)
+        if dataclasses.is_dataclass(x):
+            x = _to_dict(x)
+        elif isinstance(x, np.ndarray):
+            x = x.tolist()
+        out[f.name] = x
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class Momentum:
+    """System momentum, inertial frame."""
+
+    linear: Array
+    """Linear momentum P, kg m/s."""
+    angular_origin: Array
+    """Angular momentum about the inertial origin, kg m²/s."""
+    angular_com: Array
+    """Angular momentum about the system CoM, kg m²/s."""
+    com: Array
+    """System centre of mass, m."""
+    com_velocity: Array
+    """Velocity of the system centre of mass (P / M), m/s."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return _to_dict(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class Kinematics:
+    """Placements in the inertial frame (m); bodies in model order, base first."""
+
+    body_names: list[str]
+    body_positions: Array
+    """(nb, 3) body frame origins: the base CoM, then each joint frame origin."""
+    body_rotations: Array
+    """(nb, 3, 3) body axes in inertial axes."""
+    link_coms: Array
+    """(nb, 3) centre of mass of every body."""
+    ee_position: Array
+    """(3,) end-effector point."""
+    ee_rotation: Array
+    """(3, 3) end-effector axes in inertial axes."""
+    com: Array
+    """(3,) system centre of mass."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return _to_dict(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class Drift:
+    """Largest deviation of each invariant over a run (checked at every step)."""
+
+    linear_momentum: float
+    """max |P(t) − P(0)|, kg m/s."""
+    angular_momentum: float
+    """max |L_O(t) − L_O(0)| about the inertial origin, kg m²/s."""
+    energy: float
+    """max |E(t) − E(0) − W(t)|, J (W: work of the joint torques; 0 for reduced kinematics)."""
+    energy_relative: float
+    """``energy`` divided by the largest kinetic energy of the run."""
+    com: float
+    """max |c(t) − c(0) − ċ(0) t|, m."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return _to_dict(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class SimulationResult:
+    """A simulated run; one row per recorded sample."""
+
+    t: Array
+    """(N,) s."""
+    q: Array
+    """(N, nq)."""
+    v: Array
+    """(N, nv)."""
+    ee: Array
+    """(N, 3) end-effector position, inertial, m."""
+    com: Array
+    """(N, 3) system CoM, inertial, m."""
+    linear_momentum: Array
+    """(N, 3) kg m/s."""
+    angular_momentum: Array
+    """(N, 3) about the inertial origin, kg m²/s."""
+    energy: Array
+    """(N,) kinetic energy, J."""
+    work: Array
+    """(N,) work of the joint torques since t = 0, J."""
+    drift: Drift
+
+    def to_dict(self) -> dict[str, Any]:
+        return _to_dict(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class ReducedKinematicsResult:
+    """Base motion for a prescribed joint motion at zero momentum; one row per sample."""
+
+    t: Array
+    q: Array
+    v: Array
+    ee: Array
+    """(N, 3) end-effector position, inertial, m."""
+    drift: Drift
+
+    def to_dict(self) -> dict[str, Any]:
+        return _to_dict(self)
 
 
 class Robot:
@@ -171,11 +288,9 @@ class Robot:
         """H(q) a + C(q, v) v, (nv,) (recursive Newton–Euler; base rows are the base wrench needed)."""
         return self._core.rnea(_vec("q", q), _vec("v", v), _vec("a", a))
 
-    def momentum(self, q: npt.ArrayLike, v: npt.ArrayLike) -> dict[str, Array]:
-        """System momentum, inertial frame: ``linear`` (kg m/s), ``angular_origin`` (about the
-        inertial origin, kg m²/s), ``angular_com`` (about the system CoM), ``com`` (m),
-        ``com_velocity`` (m/s)."""
-        return dict(self._core.momentum(_vec("q", q), _vec("v", v)))
+    def momentum(self, q: npt.ArrayLike, v: npt.ArrayLike) -> Momentum:
+        """System momentum in the inertial frame (linear; angular about the origin and the CoM)."""
+        return Momentum(**self._core.momentum(_vec("q", q), _vec("v", v)))
 
     def kinetic_energy(self, q: npt.ArrayLike, v: npt.ArrayLike) -> float:
         """Kinetic energy (paper eq. 13), J, summed body by body."""
@@ -202,11 +317,9 @@ class Robot:
         """−H_b⁻¹ H_bm, (nv_base, n_joints): base velocity (v order) per joint rate at zero momentum."""
         return self._core.base_reaction_map(_vec("q", q))
 
-    def forward_kinematics(self, q: npt.ArrayLike) -> dict[str, Any]:
-        """Placements in the inertial frame: ``body_positions`` (nb, 3) joint-frame origins (base: CoM),
-        ``body_rotations`` (nb, 3, 3) body→inertial, ``link_coms`` (nb, 3), ``ee_position`` (3,),
-        ``ee_rotation`` (3, 3), ``com`` system centre of mass (3,), ``body_names``; metres."""
-        return dict(self._core.forward_kinematics(_vec("q", q)))
+    def forward_kinematics(self, q: npt.ArrayLike) -> Kinematics:
+        """Placements of every body, the end effector and the system CoM in the inertial frame."""
+        return Kinematics(**self._core.forward_kinematics(_vec("q", q)))
 
     def forward_dynamics(
         self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, ee_wrench: npt.ArrayLike | None = None
@@ -273,28 +386,31 @@ class Robot:
         duration_s: float = 1.0,
         integrator: str = "rk4",
         record_every: int = 1,
-    ) -> dict[str, Any]:
+    ) -> SimulationResult:
         """Integrates the full free-floating dynamics from (q0, v0) (v0 = 0 by default).
 
         ``tau`` is the joint torque: None (zero), shape (n_joints,) constant, or (steps, n_joints)
         with row i held over step i (the last row afterwards). ``integrator`` is ``rk4`` or
-        ``rk4_projected`` (RK4 + projection onto momentum and the energy balance). Returns arrays
-        ``t`` (s), ``q``, ``v``, ``ee`` and ``com`` (m, inertial), ``linear_momentum``,
-        ``angular_momentum`` (about the inertial origin), ``energy`` and ``work`` (J), and
-        ``drift``: the largest deviation of each invariant over the run.
+        ``rk4_projected`` (RK4 + projection onto momentum and the energy balance). Returns a
+        :class:`SimulationResult` (arrays per recorded sample and the :class:`Drift` report).
         """
         q0a = _vec("q0", q0)
         v0a = np.zeros(self.nv) if v0 is None else _vec("v0", v0)
         t = np.zeros((1, self.n_joints)) if tau is None else np.asarray(tau, dtype=np.float64)
         if t.ndim == 1:
             t = t.reshape(1, -1)
-        return dict(self._core.simulate(q0a, v0a, _rows("tau", t), float(dt_s), float(duration_s), integrator, int(record_every)))
+        r = dict(self._core.simulate(q0a, v0a, _rows("tau", t), float(dt_s), float(duration_s), integrator, int(record_every)))
+        r["drift"] = Drift(**r["drift"])
+        return SimulationResult(**r)
 
-    def reduced_kinematics(self, q0: npt.ArrayLike, joint_q: npt.ArrayLike, joint_v: npt.ArrayLike, dt_s: float) -> dict[str, Any]:
+    def reduced_kinematics(
+        self, q0: npt.ArrayLike, joint_q: npt.ArrayLike, joint_v: npt.ArrayLike, dt_s: float
+    ) -> ReducedKinematicsResult:
         """Zero-momentum base motion for a prescribed joint motion: ``joint_q``, ``joint_v`` (N, n)
-        sampled every ``dt_s`` from t = 0; the base starts at the base part of q0. Returns ``t``,
-        ``q``, ``v``, ``ee`` and the momentum/CoM ``drift``."""
-        return dict(self._core.reduced_kinematics(_vec("q0", q0), _rows("joint_q", joint_q), _rows("joint_v", joint_v), float(dt_s)))
+        sampled every ``dt_s`` from t = 0; the base starts at the base part of q0."""
+        r = dict(self._core.reduced_kinematics(_vec("q0", q0), _rows("joint_q", joint_q), _rows("joint_v", joint_v), float(dt_s)))
+        r["drift"] = Drift(**r["drift"])
+        return ReducedKinematicsResult(**r)
 
     # ---- adapters ----
 
