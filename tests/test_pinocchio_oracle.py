@@ -141,6 +141,12 @@ def test_jacobians_and_generalized_jacobian(pair) -> None:
         close(robot.ee_jacobian(q), j, "[J_b J_m]")
         close(robot.forward_kinematics(q).ee_position, p.data.oMf[p.ee_frame].translation, "EE position")
         close(robot.forward_kinematics(q).ee_rotation, p.data.oMf[p.ee_frame].rotation, "EE rotation")
+        fk = robot.forward_kinematics(q)
+        for k, name in enumerate(fk.body_names[1:], start=1):
+            if p.model.existJointName(name):  # moving joints (fixed ones have no Pinocchio joint)
+                placement = p.data.oMi[p.model.getJointId(name)]
+                close(fk.body_positions[k], placement.translation, f"origin of {name}")
+                close(fk.body_rotations[k], placement.rotation, f"axes of {name}")
         h = t.T @ pin_mass_matrix(p, q) @ t
         x = np.linalg.solve(h[:b, :b], h[:b, b:])
         jstar = j[rows, b:] - j[rows, :b] @ x
@@ -240,6 +246,11 @@ def test_batches_match_single_calls() -> None:
     np.testing.assert_array_equal(taus_id[30], tau1)
     np.testing.assert_array_equal(accs[30], a1)
     np.testing.assert_array_equal(robot.ee_position_batch(qs)[2], robot.forward_kinematics(qs[2]).ee_position)
+    fk = robot.forward_kinematics(qs[17])
+    fkb = robot.forward_kinematics_batch(qs)
+    assert fkb["body_names"] == fk.body_names
+    for key in ("body_positions", "body_rotations", "ee_position", "ee_rotation", "com"):
+        np.testing.assert_array_equal(fkb[key][17], getattr(fk, key))
     m = robot.momentum(qs[11], vs[11])
     np.testing.assert_array_equal(robot.momentum_batch(qs, vs)[11], np.concatenate([m.linear, m.angular_origin]))
 

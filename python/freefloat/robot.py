@@ -365,6 +365,12 @@ class Robot:
         """End-effector position (inertial frame, m) for each row → (N, 3)."""
         return self._core.ee_position_batch(_rows("qs", qs))
 
+    def forward_kinematics_batch(self, qs: npt.ArrayLike) -> dict[str, Any]:
+        """Placements for each row of ``qs`` (N, nq), inertial frame, m: ``body_positions``
+        (N, nb, 3), ``body_rotations`` (N, nb, 3, 3), ``ee_position`` (N, 3), ``ee_rotation``
+        (N, 3, 3), ``com`` (N, 3), and ``body_names`` — e.g. for collision checks of many states."""
+        return dict(self._core.forward_kinematics_batch(_rows("qs", qs)))
+
     def forward_dynamics_batch(self, qs: npt.ArrayLike, vs: npt.ArrayLike, taus: npt.ArrayLike) -> Array:
         """Forward dynamics for each row → (N, nv)."""
         return self._core.forward_dynamics_batch(_rows("qs", qs), _rows("vs", vs), _rows("taus", taus))

@@ -615,6 +615,65 @@ impl PyRobot {
         arr(py, out, &[rows, 3])
     }
 
+    /// Per row: body origins (nb × 3), body rotations (nb × 9), EE position (3), EE rotation (9),
+    /// system CoM (3), all inertial.
+    fn forward_kinematics_batch<'py>(
+        &self,
+        py: Python<'py>,
+        qs: PyReadonlyArray2<'_, Real>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let nq = self.robot.nq();
+        let nb = self.robot.bodies.len();
+        let stride = nb * 12 + 15;
+        let (rows, qs) = rows2("qs", &qs, nq)?;
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * stride];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, stride, |data, r, o| {
+                model::forward_kinematics(&robot, data, &qs[r * nq..(r + 1) * nq])?;
+                for k in 0..nb {
+                    let b = &data.body[k];
+                    o[k * 3..k * 3 + 3].copy_from_slice(b.pos.as_slice());
+                    for i in 0..9 {
+                        o[nb * 3 + k * 9 + i] = b.rot[(i / 3, i % 3)];
+                    }
+                }
+                let e = nb * 12;
+                o[e..e + 3].copy_from_slice(data.ee.pos.as_slice());
+                for i in 0..9 {
+                    o[e + 3 + i] = data.ee.rot[(i / 3, i % 3)];
+                }
+                o[e + 12..e + 15].copy_from_slice(data.com_system.as_slice());
+                Ok(())
+            })
+        })
+        .map_err(to_py)?;
+        let (mut pos, mut rot, mut ee, mut ee_rot, mut com) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for row in out.chunks(stride) {
+            pos.extend_from_slice(&row[..nb * 3]);
+            rot.extend_from_slice(&row[nb * 3..nb * 12]);
+            ee.extend_from_slice(&row[nb * 12..nb * 12 + 3]);
+            ee_rot.extend_from_slice(&row[nb * 12 + 3..nb * 12 + 12]);
+            com.extend_from_slice(&row[nb * 12 + 12..]);
+        }
+        let d = PyDict::new(py);
+        d.set_item(
+            "body_names",
+            self.robot
+                .bodies
+                .iter()
+                .map(|b| b.name.clone())
+                .collect::<Vec<_>>(),
+        )?;
+        d.set_item("body_positions", arr(py, pos, &[rows, nb, 3])?)?;
+        d.set_item("body_rotations", arr(py, rot, &[rows, nb, 3, 3])?)?;
+        d.set_item("ee_position", arr(py, ee, &[rows, 3])?)?;
+        d.set_item("ee_rotation", arr(py, ee_rot, &[rows, 3, 3])?)?;
+        d.set_item("com", arr(py, com, &[rows, 3])?)?;
+        Ok(d)
+    }
+
     fn forward_dynamics_batch<'py>(
         &self,
         py: Python<'py>,
