@@ -30,6 +30,11 @@ pub fn quaternion_to_matrix(qx: Real, qy: Real, qz: Real, qw: Real) -> Matrix3 {
 pub fn axis_angle(axis: &Vector3, angle: Real) -> Matrix3 {
     let (s, c) = angle.sin_cos();
     let k = axis;
+    // Joints about ±z (every planar joint, most DH joints) skip the general formula.
+    if k.x == 0.0 && k.y == 0.0 {
+        let s = s * k.z;
+        return Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+    }
     let skew = Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0);
     Matrix3::identity() * c + skew * s + (k * k.transpose()) * (1.0 - c)
 }
