@@ -399,7 +399,8 @@ class Robot:
         with row i held over step i (the last row afterwards). ``integrator`` is ``rk4`` or
         ``rk4_projected`` (RK4 + projection onto momentum and the energy balance). Returns a
         :class:`SimulationResult` (arrays per recorded sample and the :class:`Drift` report).
-        """
+        The simulator integrates the physics only: joint position, velocity and torque limits are
+        not enforced (check them with :meth:`check_limits` or the planner's layers)."""
         q0a = _vec("q0", q0)
         v0a = np.zeros(self.nv) if v0 is None else _vec("v0", v0)
         t = np.zeros((1, self.n_joints)) if tau is None else np.asarray(tau, dtype=np.float64)
