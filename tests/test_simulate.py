@@ -118,3 +118,19 @@ def test_results_have_named_fields_and_to_dict(paper: Robot) -> None:
     assert json.loads(json.dumps(d))["q"][0] == [0.0] * 6
     m = paper.momentum(paper.neutral_configuration(), np.ones(6)).to_dict()
     assert set(m) == {"linear", "angular_origin", "angular_com", "com", "com_velocity"}
+
+
+def test_cli_simulate_with_a_torque_table(tmp_path: Path) -> None:
+    table = tmp_path / "tau.csv"
+    table.write_text("j1,j2,j3\n" + "\n".join("0.5,0,0" if i < 50 else "0,0,0" for i in range(100)) + "\n")
+    out = _cli("simulate", str(ROBOTS / "paper_3link.toml"), "--duration-s", "0.2", "--tau-csv", str(table),
+               "--record-every", "1", "--out", str(tmp_path / "run"))
+    assert out.returncode == 0, out.stderr
+    with (tmp_path / "run" / "trajectory.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    work = [float(r["work_j"]) for r in rows]
+    assert work[50] > 0 and work[-1] == pytest.approx(work[50], rel=1e-12)  # torque only in the first 50 steps
+    bad = tmp_path / "bad.csv"
+    bad.write_text("0.5,x,0\n")
+    out = _cli("simulate", str(ROBOTS / "paper_3link.toml"), "--tau-csv", str(bad), "--out", str(tmp_path / "r2"))
+    assert out.returncode == 2 and "every torque must be a number" in out.stderr

@@ -72,13 +72,20 @@ def simulate(
     v0: str | None,
     tau: str | None,
     record_every: int,
+    tau_csv: Path | None = None,
 ) -> None:
-    """Simulates the full dynamics under constant joint torques; writes trajectory.csv and summary.json."""
+    """Simulates the full dynamics under joint torques (constant, or one CSV row per step);
+    writes trajectory.csv and summary.json."""
     try:
         robot = Robot.from_file(path)
         q = _floats("q0", q0)
         q = robot.neutral_configuration() if q is None else q
-        result = robot.simulate(q, _floats("v0", v0), _floats("tau", tau), dt_s=dt_s, duration_s=duration_s,
+        torques = _floats("tau", tau)
+        if tau_csv is not None:
+            if torques is not None:
+                raise _fail(ValueError("give either `--tau` or `--tau-csv`, not both"))
+            torques = _torque_table(tau_csv)
+        result = robot.simulate(q, _floats("v0", v0), torques, dt_s=dt_s, duration_s=duration_s,
                                 integrator=integrator, record_every=record_every)
     except FreefloatError as err:
         raise _fail(err) from None
@@ -108,6 +115,31 @@ def simulate(
     typer.echo(f"drift: linear momentum {d['linear_momentum']:.3e} kg m/s, angular momentum "
                f"{d['angular_momentum']:.3e} kg m^2/s, energy {d['energy']:.3e} J "
                f"({d['energy_relative']:.3e} relative), CoM {d['com']:.3e} m")
+
+
+def _torque_table(path: Path) -> np.ndarray:
+    """Rows of joint torques (N m), one per step; a first row that is not numeric is a header."""
+    try:
+        rows = list(csv.reader(path.open()))
+    except OSError as err:
+        raise _fail(ValueError(f"{path}: cannot be read: {err.strerror}")) from None
+    if rows and rows[0] and not _is_number(rows[0][0]):
+        rows = rows[1:]
+    try:
+        table = np.array([[float(x) for x in row] for row in rows if row], dtype=float)
+    except ValueError as err:
+        raise _fail(ValueError(f"{path}: every torque must be a number ({err})")) from None
+    if table.ndim != 2 or table.shape[0] == 0:
+        raise _fail(ValueError(f"{path}: expected rows of joint torques, got shape {table.shape}"))
+    return table
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _per_call_us(fn, calls: int) -> float:
@@ -200,10 +232,11 @@ def register(app: typer.Typer, bench_app: typer.Typer) -> None:
         q0: str = typer.Option(None, "--q0", help="Initial q, comma-separated (default: neutral)."),
         v0: str = typer.Option(None, "--v0", help="Initial v, comma-separated (default: zero)."),
         tau: str = typer.Option(None, "--tau", help="Constant joint torques, N m, comma-separated (default: zero)."),
+        tau_csv: Path = typer.Option(None, "--tau-csv", help="CSV of joint torques, one row per step (held; last row after)."),
         record_every: int = typer.Option(10, "--record-every", help="Write every this many steps."),
     ) -> None:
         """Simulate the full free-floating dynamics and report momentum/energy/CoM drift."""
-        simulate(path, out, duration_s, dt_s, integrator, q0, v0, tau, record_every)
+        simulate(path, out, duration_s, dt_s, integrator, q0, v0, tau, record_every, tau_csv)
 
     @bench_app.command("dynamics")
     def _bench_dynamics(
