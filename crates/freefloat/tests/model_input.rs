@@ -102,7 +102,20 @@ fn planar_robot_must_stay_in_the_plane_and_kind_is_checked() {
     let mut spec = paper_spec();
     spec.dh.as_mut().unwrap().rows[0].alpha_rad = 0.5;
     let err = build_err(&spec);
-    assert!(err.to_string().contains("dh.rows[1] placement"), "{err}");
+    // Row 0's twist tilts joint 2 out of the plane: the error names row 0's fields.
+    assert!(
+        err.to_string()
+            .starts_with("invalid value for `dh.rows[0] (alpha_rad, d_m)`"),
+        "{err}"
+    );
+    let mut spec = spatial_spec();
+    spec.kind = "planar".into();
+    let err = build_err(&spec);
+    assert!(
+        err.to_string()
+            .starts_with("invalid value for `joints[0].xyz_m / rpy_rad`: xyz [0.5, 0.1, 0.3]"),
+        "{err}"
+    );
     let mut spec = paper_spec();
     spec.kind = "planer".into();
     assert_eq!(

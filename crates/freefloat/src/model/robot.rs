@@ -249,7 +249,13 @@ impl Robot {
             });
         }
         if base_kind == BaseKind::Planar {
-            check_planar(&bodies, &prefix)?;
+            // Where a joint's placement comes from, as the file spells it.
+            let placement_field = |i: usize| match (&spec.dh, i) {
+                (Some(_), 0) => "dh.mount_xyz_m / dh.mount_rpy_rad".to_string(),
+                (Some(_), i) => format!("dh.rows[{}] (alpha_rad, d_m)", i - 1),
+                (None, i) => format!("joints[{i}].xyz_m / rpy_rad"),
+            };
+            check_planar(&bodies, &prefix, &placement_field)?;
         }
 
         let ee = match (&spec.ee, default_ee) {
@@ -524,13 +530,17 @@ fn shape(spec: Option<&ShapeSpec>, field: &str) -> Result<Option<Shape>> {
 
 /// A planar robot must keep every joint motion in the inertial x–y plane: placements rotate only
 /// about z and have no z offset, revolute axes are ±z, prismatic axes lie in the plane.
-fn check_planar(bodies: &[Body], prefix: &dyn Fn(usize) -> String) -> Result<()> {
+fn check_planar(
+    bodies: &[Body],
+    prefix: &dyn Fn(usize) -> String,
+    placement_field: &dyn Fn(usize) -> String,
+) -> Result<()> {
     for (k, b) in bodies.iter().enumerate().skip(1) {
         let p = prefix(k - 1);
         let r = &b.placement.rot;
         if (r[(2, 2)] - 1.0).abs() > 1e-12 || b.placement.pos.z.abs() > 1e-12 {
             return Err(Error::invalid(
-                format!("{p} placement"),
+                placement_field(k - 1),
                 format!(
                     "xyz {:?}, rotation {:?}",
                     b.placement.pos.as_slice(),
