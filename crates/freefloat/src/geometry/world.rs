@@ -1,0 +1,125 @@
+//! A 2D world: closed bounds and closed obstacles, with exact point, segment and clearance queries.
+
+use super::bounds::Bounds;
+use super::convert::{from_parry, to_parry};
+use super::obstacle::{compile, Compiled, Obstacle};
+use crate::error::Result;
+use crate::math::{Point2, Real};
+use parry2d_f64::math::Pose;
+use parry2d_f64::query;
+use parry2d_f64::shape::Segment;
+
+/// Bounds plus obstacles, in the world frame (m). Immutable once built; `Sync`, so one world is
+/// shared by parallel benchmark runs.
+#[derive(Clone)]
+pub struct World {
+    bounds: Bounds,
+    obstacles: Vec<Obstacle>,
+    compiled: Vec<Compiled>,
+}
+
+impl std::fmt::Debug for World {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("World").field("bounds", &self.bounds).field("obstacles", &self.obstacles).finish()
+    }
+}
+
+impl World {
+    /// Validates every obstacle (errors name `obstacles[i].field`) and builds the world.
+    /// An empty obstacle list is a valid world.
+    pub fn new(bounds: Bounds, obstacles: Vec<Obstacle>) -> Result<Self> {
+        let compiled = obstacles.iter().enumerate().map(|(i, o)| compile(i, o)).collect::<Result<Vec<_>>>()?;
+        Ok(World { bounds, obstacles, compiled })
+    }
+
+    /// The bounds (m).
+    pub fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+
+    /// The obstacles as given (m).
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Index of the first obstacle that contains `p` (closed: the boundary counts), if any.
+    pub fn obstacle_containing(&self, p: &Point2) -> Option<usize> {
+        let v = to_parry(p);
+        self.compiled.iter().position(|c| {
+            p.x >= c.aabb_min.x
+                && p.x <= c.aabb_max.x
+                && p.y >= c.aabb_min.y
+                && p.y <= c.aabb_max.y
+                && c.shape.as_shape().contains_point(&c.pose, v)
+        })
+    }
+
+    /// True when `p` is inside the bounds and outside every obstacle.
+    pub fn is_point_valid(&self, p: &Point2) -> bool {
+        self.bounds.contains(p) && self.obstacle_containing(p).is_none()
+    }
+
+    /// True when the whole closed segment `a b` is inside the bounds and touches no obstacle.
+    /// This is an exact test of the segment, not of samples along it.
+    pub fn is_segment_valid(&self, a: &Point2, b: &Point2) -> bool {
+        // The bounds are convex, so the segment is inside iff both ends are.
+        if !self.bounds.contains(a) || !self.bounds.contains(b) {
+            return false;
+        }
+        self.first_obstacle_hit(a, b).is_none()
+    }
+
+    /// Index of the first obstacle the closed segment `a b` touches, if any.
+    pub fn first_obstacle_hit(&self, a: &Point2, b: &Point2) -> Option<usize> {
+        let (lo_x, hi_x) = if a.x < b.x { (a.x, b.x) } else { (b.x, a.x) };
+        let (lo_y, hi_y) = if a.y < b.y { (a.y, b.y) } else { (b.y, a.y) };
+        let segment = Segment::new(to_parry(a), to_parry(b));
+        let identity = Pose::identity();
+        self.compiled.iter().position(|c| {
+            // Broad phase: boxes that do not overlap cannot touch (closed comparisons).
+            if hi_x < c.aabb_min.x || lo_x > c.aabb_max.x || hi_y < c.aabb_min.y || lo_y > c.aabb_max.y {
+                return false;
+            }
+            // parry supports every pair used here (ball/cuboid/convex polygon vs segment); an
+            // unsupported pair would be a programming error, counted as a collision to stay safe.
+            query::intersection_test(&c.pose, c.shape.as_shape(), &identity, &segment).map_or(true, |r| r.intersecting)
+        })
+    }
+
+    /// Signed distance (m) from `p` to the nearest obstacle: positive outside, negative inside
+    /// (minus the penetration depth), zero on a boundary; `+∞` in a world without obstacles.
+    /// The bounds are not an obstacle and do not count.
+    pub fn clearance(&self, p: &Point2) -> Real {
+        let v = to_parry(p);
+        let mut best = Real::INFINITY;
+        for c in &self.compiled {
+            let proj = c.shape.as_shape().project_point(&c.pose, v, false);
+            let d = (from_parry(proj.point) - p).norm();
+            let signed = if proj.is_inside { -d } else { d };
+            best = best.min(signed);
+        }
+        best
+    }
+
+    /// Distance (m) from the segment `a b` to the nearest obstacle, 0 when it touches one;
+    /// `+∞` without obstacles. Used for the path statistic `solution_clearance`.
+    pub fn segment_clearance(&self, a: &Point2, b: &Point2) -> Real {
+        let segment = Segment::new(to_parry(a), to_parry(b));
+        let identity = Pose::identity();
+        let mut best = Real::INFINITY;
+        for c in &self.compiled {
+            let d = query::distance(&c.pose, c.shape.as_shape(), &identity, &segment).map_or(0.0, |r| r.distance);
+            best = best.min(d);
+        }
+        best
+    }
+
+    /// Free area (m²) estimated as the bounds' area minus the obstacles' areas (overlaps and
+    /// parts outside the bounds are counted once per obstacle, so this under-estimates the free
+    /// area; floored at 10 % of the bounds). Used only by RRT*'s neighbourhood constant γ.
+    pub fn free_area_estimate(&self) -> Real {
+        let total = self.bounds.area();
+        let occupied: Real = self.obstacles.iter().map(|o| o.area()).sum();
+        (total - occupied).max(0.1 * total)
+    }
+}
