@@ -37,6 +37,43 @@ pub enum Error {
         /// The size that was given.
         got: usize,
     },
+    /// A planner name that does not exist.
+    #[error("unknown planner `{name}`; known planners: {known}")]
+    UnknownPlanner {
+        /// The name given.
+        name: String,
+        /// The known names, comma-separated.
+        known: String,
+    },
+    /// An option key a planner does not have.
+    #[error("planner `{planner}` has no option `{key}`; its options: {known}")]
+    UnknownOption {
+        /// The planner's name.
+        planner: String,
+        /// The key given.
+        key: String,
+        /// The planner's option keys, comma-separated.
+        known: String,
+    },
+    /// An option given a value of the wrong type (a string for a number, ...).
+    #[error("option `{key}` expects {expected}, got {value}")]
+    OptionType {
+        /// The option key.
+        key: String,
+        /// The type expected.
+        expected: String,
+        /// The value given, formatted.
+        value: String,
+    },
+    /// A planner produced a path that fails the exact check. This is a bug in freefloat: the
+    /// path is withheld rather than returned.
+    #[error("internal error in planner `{planner}`: {detail}; please report this")]
+    PlannerBug {
+        /// The planner's name.
+        planner: String,
+        /// What went wrong.
+        detail: String,
+    },
 }
 
 /// `Result` with freefloat's [`Error`].

@@ -1,0 +1,136 @@
+//! Everything a planner needs during one run besides its own data: the problem, the counted
+//! validity checker, the seeded random number generator, the clock and the termination test,
+//! and the record of the best solution cost over time.
+
+use super::problem::Problem;
+use super::termination::Termination;
+use super::validity::StateValidityChecker;
+use crate::geometry::Bounds;
+use crate::math::{Point2, Real};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::Instant;
+
+/// Per-run state shared by all planners. All randomness comes from `rng`, seeded by the run's
+/// seed, so an iteration-limited run is bit-reproducible.
+pub struct RunContext<'a> {
+    /// The query.
+    pub problem: Problem,
+    /// Sampling box (m).
+    pub bounds: Bounds,
+    /// The run's only source of randomness.
+    pub rng: ChaCha8Rng,
+    checker: &'a dyn StateValidityChecker,
+    termination: Termination,
+    started: Instant,
+    /// Iterations started so far.
+    pub iterations: u64,
+    state_checks: u64,
+    motion_checks: u64,
+    best_cost: Real,
+    first: Option<(Real, u64, Real)>,
+    trace: Vec<(Real, u64, Real)>,
+}
+
+impl<'a> RunContext<'a> {
+    /// Starts the clock.
+    pub fn new(problem: Problem, checker: &'a dyn StateValidityChecker, termination: Termination, seed: u64) -> Self {
+        RunContext {
+            problem,
+            bounds: checker.bounds(),
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            checker,
+            termination,
+            started: Instant::now(),
+            iterations: 0,
+            state_checks: 0,
+            motion_checks: 0,
+            best_cost: Real::INFINITY,
+            first: None,
+            trace: Vec::new(),
+        }
+    }
+
+    /// Seconds since the run started.
+    pub fn elapsed(&self) -> Real {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// Starts the next iteration, or returns `false` when the termination condition holds.
+    pub fn next_iteration(&mut self) -> bool {
+        let t = &self.termination;
+        if t.max_iterations.is_some_and(|n| self.iterations >= n) {
+            return false;
+        }
+        if self.best_cost.is_finite() && (t.first_solution || t.cost_threshold.is_some_and(|c| self.best_cost <= c)) {
+            return false;
+        }
+        if t.time_limit_s.is_some_and(|s| self.elapsed() >= s) {
+            return false;
+        }
+        self.iterations += 1;
+        true
+    }
+
+    /// The exact state test, counted.
+    #[inline]
+    pub fn is_valid(&mut self, p: &Point2) -> bool {
+        self.state_checks += 1;
+        self.checker.is_valid(p)
+    }
+
+    /// The exact motion test, counted.
+    #[inline]
+    pub fn is_motion_valid(&mut self, a: &Point2, b: &Point2) -> bool {
+        self.motion_checks += 1;
+        self.checker.is_motion_valid(a, b)
+    }
+
+    /// The checker's free-space measure (m²).
+    pub fn free_area(&self) -> Real {
+        self.checker.free_area()
+    }
+
+    /// A uniform sample in the bounds (m).
+    pub fn sample_uniform(&mut self) -> Point2 {
+        let b = self.bounds;
+        Point2::new(self.rng.random_range(b.min.x..=b.max.x), self.rng.random_range(b.min.y..=b.max.y))
+    }
+
+    /// A uniform number in [0, 1).
+    pub fn uniform(&mut self) -> Real {
+        self.rng.random::<Real>()
+    }
+
+    /// Records the cost (m) of the best exact solution when it improved.
+    pub fn report_solution(&mut self, cost: Real) {
+        if cost < self.best_cost {
+            let t = self.elapsed();
+            if self.first.is_none() {
+                self.first = Some((t, self.iterations, cost));
+            }
+            self.best_cost = cost;
+            self.trace.push((t, self.iterations, cost));
+        }
+    }
+
+    /// Cost (m) of the best exact solution so far (∞ when none).
+    pub fn best_cost(&self) -> Real {
+        self.best_cost
+    }
+
+    /// `(time s, iteration, length m)` of the first exact solution.
+    pub fn first_solution(&self) -> Option<(Real, u64, Real)> {
+        self.first
+    }
+
+    /// State and motion checks made so far.
+    pub fn check_counts(&self) -> (u64, u64) {
+        (self.state_checks, self.motion_checks)
+    }
+
+    /// The best-cost record, moved out at the end of the run.
+    pub fn take_trace(&mut self) -> Vec<(Real, u64, Real)> {
+        std::mem::take(&mut self.trace)
+    }
+}

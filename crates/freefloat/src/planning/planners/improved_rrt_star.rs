@@ -1,0 +1,336 @@
+//! The improved RRT* of Liu, Guo & Gill (2025, §3.1.1): RRT* with
+//!
+//! (a) probabilistic goal-biased sampling (Def. 1, eq. 7): with `p ~ U[0, 1]`, the sample is the
+//!     goal when `p > ε` and a uniform state otherwise;
+//! (b) the fast-growing strategy (Def. 2, eq. 8): three exploring nodes at 1×, 2× and 3× the step
+//!     from the parent; the farthest feasible one becomes the new state. When one fails there is
+//!     an obstacle near the parent and the planner switches to the detailed mode: the new state
+//!     is marked, and growth from marked states uses the small step `detail_step_factor · step`
+//!     (for its exploring nodes too), so branches creep along obstacles;
+//! (c) the steer function with a live direction library (Def. 3, eqs. 9–11): when a branch is
+//!     pruned (even the smallest step collides), its parent becomes the terminal state; the
+//!     planner first tries the goal direction from it; if that fails it opens a library of `N`
+//!     directions uniformly spaced in [0, 2π) and, in the following iterations, grows from the
+//!     terminal state along a direction drawn uniformly from the library. After each failure it
+//!     removes a Gaussian-shaped group around the failed direction: each remaining direction at
+//!     angular distance Δ goes with probability `exp(−Δ² / 2σ²)` (the failed one always goes).
+//!     The session ends at the first success or when the library is empty;
+//! (d) RRT*'s choose-parent and rewire for every new state.
+//!
+//! Each of (a)–(c) can be switched off: without (a) sampling is RRT*'s (goal bias 0.05); without
+//! (b) every extension is one plain step; without (c) a pruned branch is simply dropped.
+//! Once a solution exists the goal is in the tree, so (a) has nothing left to aim at: the
+//! planner then samples uniformly and improves the path like RRT* (anytime).
+
+use super::common::{check_probability, check_step, motions, sample, Closest};
+use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer};
+use crate::error::{Error, Result};
+use crate::math::{Point2, Real, Vector2};
+use crate::planning::context::RunContext;
+use crate::planning::options::{unknown, OptionValue};
+use crate::planning::planner::{Growth, Planner};
+use crate::planning::tree::Tree;
+use std::f64::consts::{PI, TAU};
+
+/// Options of [`ImprovedRrtStar`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImprovedRrtStarOptions {
+    /// Base step (m): exploring nodes sit at 1×, 2×, 3× this from the parent.
+    pub step: Real,
+    /// ε of eq. 7: probability of a uniform sample (the goal is sampled with probability 1 − ε).
+    pub epsilon: Real,
+    /// (a) probabilistic goal-biased sampling on/off.
+    pub goal_sampling: bool,
+    /// (b) fast-growing strategy (exploring nodes + detailed mode) on/off.
+    pub fast_growing: bool,
+    /// Small step of the detailed mode as a fraction of `step`, in (0, 1].
+    pub detail_step_factor: Real,
+    /// (c) steer function with the live direction library on/off.
+    pub steer_library: bool,
+    /// N, the number of directions in the library.
+    pub directions: usize,
+    /// σ of the Gaussian removal around a failed direction (rad).
+    pub sigma_rad: Real,
+    /// RRT*'s neighbourhood for choose-parent and rewire.
+    pub neighborhood: Neighborhood,
+    /// Factor (≥ 1) on the neighbourhood constants.
+    pub rewire_factor: Real,
+}
+
+impl Default for ImprovedRrtStarOptions {
+    /// Step 2 m (exploring nodes 2, 4, 6 m), ε = 0.5, detailed step 0.25 × step, N = 72
+    /// directions (5° apart), σ = 0.2 rad (≈ 11°), k-nearest with factor 1.1; all of (a)–(c) on.
+    fn default() -> Self {
+        ImprovedRrtStarOptions {
+            step: 2.0,
+            epsilon: 0.5,
+            goal_sampling: true,
+            fast_growing: true,
+            detail_step_factor: 0.25,
+            steer_library: true,
+            directions: 72,
+            sigma_rad: 0.2,
+            neighborhood: Neighborhood::KNearest,
+            rewire_factor: 1.1,
+        }
+    }
+}
+
+impl ImprovedRrtStarOptions {
+    /// Option keys.
+    pub const KEYS: &'static [&'static str] = &[
+        "step",
+        "epsilon",
+        "goal_sampling",
+        "fast_growing",
+        "detail_step_factor",
+        "steer_library",
+        "directions",
+        "sigma_rad",
+        "neighborhood",
+        "rewire_factor",
+    ];
+
+    /// Sets one option by key.
+    pub fn set(&mut self, key: &str, value: &OptionValue) -> Result<()> {
+        match key {
+            "step" => self.step = value.as_number(key, 0.0, Real::INFINITY, true)?,
+            "epsilon" => self.epsilon = value.as_number(key, 0.0, 1.0, false)?,
+            "goal_sampling" => self.goal_sampling = value.as_bool(key)?,
+            "fast_growing" => self.fast_growing = value.as_bool(key)?,
+            "detail_step_factor" => self.detail_step_factor = value.as_number(key, 0.0, 1.0, true)?,
+            "steer_library" => self.steer_library = value.as_bool(key)?,
+            "directions" => self.directions = value.as_count(key, 4, 100_000)?,
+            "sigma_rad" => self.sigma_rad = value.as_number(key, 0.0, PI, true)?,
+            "neighborhood" => self.neighborhood = Neighborhood::parse(key, value)?,
+            "rewire_factor" => self.rewire_factor = value.as_number(key, 1.0, Real::INFINITY, false)?,
+            _ => return Err(unknown("improved_rrt_star", key, Self::KEYS)),
+        }
+        Ok(())
+    }
+}
+
+/// The improved RRT*.
+#[derive(Debug, Clone)]
+pub struct ImprovedRrtStar {
+    options: ImprovedRrtStarOptions,
+}
+
+impl ImprovedRrtStar {
+    /// The improved RRT* with `options`.
+    pub fn new(options: ImprovedRrtStarOptions) -> Self {
+        ImprovedRrtStar { options }
+    }
+}
+
+/// An open steer session: the terminal state and its live direction library.
+struct Session {
+    node: u32,
+    alive: Vec<bool>,
+    remaining: usize,
+}
+
+/// Wrapped angular distance in [0, π].
+fn angle_between(a: Real, b: Real) -> Real {
+    let d = (a - b).rem_euclid(TAU);
+    d.min(TAU - d)
+}
+
+struct Grower<'o> {
+    o: &'o ImprovedRrtStarOptions,
+    tree: Tree,
+    /// Detailed-mode mark per node (an exploring node failed when it was created).
+    detailed: Vec<bool>,
+    rewirer: Rewirer,
+    goals: GoalNodes,
+    closest: Closest,
+    session: Option<Session>,
+}
+
+impl Grower<'_> {
+    /// Grows from `from` along unit `u` for at most `max_len` (m): the farthest feasible
+    /// exploring node, or the detailed small step, or `None` when the branch is pruned.
+    /// Returns the new point and whether it is created in detailed mode.
+    fn explore(&self, ctx: &mut RunContext<'_>, from: u32, u: Vector2, max_len: Real) -> Option<(Point2, bool)> {
+        let p = self.tree.point(from);
+        let small = self.o.step * self.o.detail_step_factor;
+        if !self.o.fast_growing {
+            let q = p + u * self.o.step.min(max_len);
+            return ctx.is_motion_valid(&p, &q).then_some((q, false));
+        }
+        let base = if self.detailed[from as usize] { small } else { self.o.step };
+        let mut last = Real::INFINITY;
+        // Farthest first: a valid 3× motion contains the 1× and 2× ones (same ray), so one check
+        // usually settles it.
+        for i in (1..=3).rev() {
+            let d = (i as Real * base).min(max_len);
+            if d >= last {
+                continue; // the target is closer than this exploring node: same point as before
+            }
+            last = d;
+            let q = p + u * d;
+            if ctx.is_motion_valid(&p, &q) {
+                return Some((q, i < 3 && d < max_len));
+            }
+        }
+        if base > small && small < last {
+            let q = p + u * small.min(max_len);
+            if ctx.is_motion_valid(&p, &q) {
+                return Some((q, true));
+            }
+        }
+        None
+    }
+
+    fn add(&mut self, ctx: &mut RunContext<'_>, q: Point2, parent: u32, detailed: bool) -> Option<u32> {
+        let id = self.rewirer.insert(&mut self.tree, ctx, q, parent)?;
+        self.rewirer.rewire(&mut self.tree, ctx, id);
+        self.detailed.push(detailed);
+        let goal = ctx.problem.goal;
+        self.closest.offer(id, &q, &goal);
+        if ctx.problem.in_goal(&q) {
+            self.goals.push(id);
+        }
+        Some(id)
+    }
+
+    fn open_session(&mut self, ctx: &mut RunContext<'_>, node: u32, failed: &[Real]) {
+        let n = self.o.directions;
+        let mut s = Session { node, alive: vec![true; n], remaining: n };
+        for &angle in failed {
+            self.remove_around(ctx, &mut s, angle, None);
+        }
+        if s.remaining > 0 {
+            self.session = Some(s);
+        }
+    }
+
+    /// Eq. 10–11: removes a Gaussian-shaped group of directions around `angle`.
+    fn remove_around(&self, ctx: &mut RunContext<'_>, s: &mut Session, angle: Real, drawn: Option<usize>) {
+        let n = s.alive.len();
+        let two_sigma2 = 2.0 * self.o.sigma_rad * self.o.sigma_rad;
+        for j in 0..n {
+            if !s.alive[j] {
+                continue;
+            }
+            let theta = TAU * j as Real / n as Real;
+            let delta = angle_between(theta, angle);
+            let remove = Some(j) == drawn || ctx.uniform() < (-delta * delta / two_sigma2).exp();
+            if remove {
+                s.alive[j] = false;
+                s.remaining -= 1;
+            }
+        }
+    }
+
+    /// One iteration of an open steer session.
+    fn steer_step(&mut self, ctx: &mut RunContext<'_>, mut s: Session) {
+        let pick = (ctx.uniform() * s.remaining as Real) as usize;
+        let Some(j) = s.alive.iter().enumerate().filter(|(_, a)| **a).map(|(j, _)| j).nth(pick.min(s.remaining - 1)) else { return };
+        let theta = TAU * j as Real / s.alive.len() as Real;
+        let u = Vector2::new(theta.cos(), theta.sin());
+        if let Some((q, detailed)) = self.explore(ctx, s.node, u, Real::INFINITY) {
+            self.add(ctx, q, s.node, detailed);
+            return; // session over
+        }
+        self.remove_around(ctx, &mut s, theta, Some(j));
+        if s.remaining > 0 {
+            self.session = Some(s);
+        }
+    }
+}
+
+impl Planner for ImprovedRrtStar {
+    fn name(&self) -> &'static str {
+        "improved_rrt_star"
+    }
+
+    fn validate(&self) -> Result<()> {
+        let o = &self.options;
+        check_step(o.step)?;
+        check_probability("epsilon", o.epsilon)?;
+        if !(o.detail_step_factor > 0.0 && o.detail_step_factor <= 1.0) {
+            return Err(Error::invalid("detail_step_factor", o.detail_step_factor, "a fraction in (0, 1]"));
+        }
+        if o.directions < 4 {
+            return Err(Error::invalid("directions", o.directions, "at least 4 directions"));
+        }
+        if !(o.sigma_rad.is_finite() && o.sigma_rad > 0.0) {
+            return Err(Error::invalid("sigma_rad", o.sigma_rad, "an angle > 0 rad"));
+        }
+        check_rewire_factor(o.rewire_factor)
+    }
+
+    fn grow(&self, ctx: &mut RunContext<'_>) -> Growth {
+        let o = &self.options;
+        let start = ctx.problem.start;
+        let goal = ctx.problem.goal;
+        let mut g = Grower {
+            o,
+            tree: Tree::new(start, 4096),
+            detailed: vec![false],
+            rewirer: Rewirer::new(o.neighborhood, o.rewire_factor, ctx.free_area()),
+            goals: GoalNodes::new(),
+            closest: Closest::new((start - goal).norm()),
+            session: None,
+        };
+        if ctx.problem.in_goal(&start) {
+            g.goals.push(0);
+            ctx.report_solution(0.0);
+        }
+        while ctx.next_iteration() {
+            if let Some(s) = g.session.take() {
+                g.steer_step(ctx, s);
+            } else {
+                let solved = ctx.best_cost().is_finite();
+                let target = if !o.goal_sampling {
+                    sample(ctx, 0.05)
+                } else if solved {
+                    ctx.sample_uniform()
+                } else if ctx.uniform() > o.epsilon {
+                    goal
+                } else {
+                    ctx.sample_uniform()
+                };
+                let Some((near, d)) = g.tree.nn.nearest(&target) else { break };
+                if d == 0.0 {
+                    continue;
+                }
+                let p = g.tree.point(near);
+                let u = (target - p) / d;
+                if let Some((q, detailed)) = g.explore(ctx, near, u, d) {
+                    g.add(ctx, q, near, detailed);
+                } else if o.steer_library {
+                    // The branch is pruned; `near` is the terminal state. First trying: the goal
+                    // direction (unless that is the direction that just failed).
+                    let to_goal = goal - p;
+                    let dg = to_goal.norm();
+                    let failed_angle = u.y.atan2(u.x);
+                    let mut failed = vec![failed_angle];
+                    if dg > 0.0 && target != goal {
+                        let ug = to_goal / dg;
+                        if let Some((q, detailed)) = g.explore(ctx, near, ug, dg) {
+                            g.add(ctx, q, near, detailed);
+                            failed.clear();
+                        } else {
+                            failed.push(ug.y.atan2(ug.x));
+                        }
+                    }
+                    if !failed.is_empty() {
+                        g.open_session(ctx, near, &failed);
+                    }
+                }
+            }
+            if let Some(best) = g.goals.best(&g.tree) {
+                ctx.report_solution(g.tree.cost(best));
+            }
+        }
+        let tree = &g.tree;
+        let best = g.goals.best(tree);
+        let exact = best.map(|b| tree.path_to(b));
+        let approximate = exact.is_none().then(|| tree.path_to(g.closest.node));
+        let mut growth = Growth { exact, approximate, graph_states: tree.live(), graph_motions: motions(tree), nn_queries: tree.nn.queries, ..Default::default() };
+        tree.append_snapshot(&mut growth.tree, 0);
+        growth
+    }
+}

@@ -1,0 +1,16 @@
+//! The planners, one algorithm per file, plus the pieces several of them share.
+
+mod common;
+mod improved_rrt_star;
+mod lazy_rrt;
+mod rewire;
+mod rrt;
+mod rrt_connect;
+mod rrt_star;
+
+pub use improved_rrt_star::{ImprovedRrtStar, ImprovedRrtStarOptions};
+pub use lazy_rrt::{LazyRrt, LazyRrtOptions};
+pub use rewire::Neighborhood;
+pub use rrt::{Rrt, RrtOptions};
+pub use rrt_connect::{RrtConnect, RrtConnectOptions};
+pub use rrt_star::{RrtStar, RrtStarOptions};

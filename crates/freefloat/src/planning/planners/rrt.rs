@@ -1,0 +1,98 @@
+//! RRT (LaValle 1998): grow towards a random sample by one step from the nearest state, keep
+//! the step if its motion is valid, stop when a state reaches the goal region.
+
+use super::common::{check_probability, check_step, motions, sample, steer, Closest};
+use crate::error::Result;
+use crate::math::Real;
+use crate::planning::context::RunContext;
+use crate::planning::options::{unknown, OptionValue};
+use crate::planning::planner::{Growth, Planner};
+use crate::planning::tree::Tree;
+
+/// Options of [`Rrt`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtOptions {
+    /// Longest edge (m).
+    pub step: Real,
+    /// Probability of sampling the goal instead of a uniform state.
+    pub goal_bias: Real,
+}
+
+impl Default for RrtOptions {
+    /// Step 2 m (1/50 of the paper's 100 m world), goal bias 0.05 (OMPL's default).
+    fn default() -> Self {
+        RrtOptions { step: 2.0, goal_bias: 0.05 }
+    }
+}
+
+impl RrtOptions {
+    /// Option keys.
+    pub const KEYS: &'static [&'static str] = &["step", "goal_bias"];
+
+    /// Sets one option by key.
+    pub fn set(&mut self, key: &str, value: &OptionValue) -> Result<()> {
+        match key {
+            "step" => self.step = value.as_number(key, 0.0, Real::INFINITY, true)?,
+            "goal_bias" => self.goal_bias = value.as_number(key, 0.0, 1.0, false)?,
+            _ => return Err(unknown("rrt", key, Self::KEYS)),
+        }
+        Ok(())
+    }
+}
+
+/// RRT.
+#[derive(Debug, Clone)]
+pub struct Rrt {
+    options: RrtOptions,
+}
+
+impl Rrt {
+    /// RRT with `options`.
+    pub fn new(options: RrtOptions) -> Self {
+        Rrt { options }
+    }
+}
+
+impl Planner for Rrt {
+    fn name(&self) -> &'static str {
+        "rrt"
+    }
+
+    fn validate(&self) -> Result<()> {
+        check_step(self.options.step)?;
+        check_probability("goal_bias", self.options.goal_bias)
+    }
+
+    fn grow(&self, ctx: &mut RunContext<'_>) -> Growth {
+        let goal = ctx.problem.goal;
+        let mut tree = Tree::new(ctx.problem.start, 1024);
+        let mut closest = Closest::new((ctx.problem.start - goal).norm());
+        let mut exact = None;
+        if ctx.problem.in_goal(&ctx.problem.start) {
+            exact = Some(vec![ctx.problem.start]);
+            ctx.report_solution(0.0);
+        }
+        while exact.is_none() && ctx.next_iteration() {
+            let target = sample(ctx, self.options.goal_bias);
+            let Some((near, d)) = tree.nn.nearest(&target) else { break };
+            if d == 0.0 {
+                continue; // the sample is already a state
+            }
+            let from = tree.point(near);
+            let new = steer(&from, &target, self.options.step);
+            if !ctx.is_motion_valid(&from, &new) {
+                continue;
+            }
+            let id = tree.add(new, near);
+            closest.offer(id, &new, &goal);
+            if ctx.problem.in_goal(&new) {
+                ctx.report_solution(tree.cost(id));
+                exact = Some(tree.path_to(id));
+            }
+        }
+        let approximate = exact.is_none().then(|| tree.path_to(closest.node));
+        let mut growth = Growth { exact, approximate, graph_states: tree.live(), graph_motions: motions(&tree), nn_queries: tree.nn.queries, ..Default::default() };
+        tree.append_snapshot(&mut growth.tree, 0);
+        growth
+    }
+}

@@ -1,0 +1,181 @@
+//! The exact shortest path of a point among the world's obstacles: Dijkstra on the visibility
+//! graph of the obstacle vertices.
+//!
+//! Polygons and rectangles are exact. A circle is replaced by the regular `circle_segments`-gon
+//! circumscribed about it: the polygon contains the disc, so the result is an upper bound on the
+//! true shortest length, and it exceeds it by at most the arc lengths wrapped around circles
+//! times `tan(π/n)/(π/n) − 1` (8.0e-4 for n = 64, 2.0e-4 for n = 128).
+//!
+//! The returned length is the *infimum* over collision-free paths. The path attaining it grazes
+//! obstacle vertices and edges, which closed obstacles forbid; every planner's path is therefore
+//! at least this long, and this is the limit they converge to.
+
+use crate::error::{Error, Result};
+use crate::geometry::{segment_enters_interior, ConvexPolygon2, World};
+use crate::math::{Point2, Real, Vector2};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// Options of [`shortest_path`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShortestPathOptions {
+    /// Sides of the polygon that replaces each circle (≥ 8).
+    pub circle_segments: usize,
+}
+
+impl Default for ShortestPathOptions {
+    /// 128 sides per circle (relative excess ≤ 2.0e-4 on arcs).
+    fn default() -> Self {
+        ShortestPathOptions { circle_segments: 128 }
+    }
+}
+
+/// A shortest path: vertices from the start to the goal (m) and its length (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShortestPath {
+    /// Vertices (m).
+    pub path: Vec<Point2>,
+    /// Length (m).
+    pub length: Real,
+}
+
+#[derive(PartialEq)]
+struct Entry(Real, usize);
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // Min-heap on distance, ties by index for determinism.
+        other.0.total_cmp(&self.0).then(other.1.cmp(&self.1))
+    }
+}
+
+/// A graph node: a point and, for obstacle vertices, its two neighbours on the polygon.
+struct Node {
+    p: Point2,
+    around: Option<(Point2, Point2)>,
+}
+
+/// True when the line `u v` does not cut into the polygon at its vertex `v` (both polygon
+/// neighbours of `v` on the same side or on the line): only such edges can be part of a
+/// shortest path bending at `v`.
+fn tangent_at(u: &Point2, v: &Node) -> bool {
+    match v.around {
+        None => true,
+        Some((a, c)) => {
+            let d = v.p - u;
+            let s1 = d.perp(&(a - v.p));
+            let s2 = d.perp(&(c - v.p));
+            s1 * s2 >= -1e-12 * d.norm_squared()
+        }
+    }
+}
+
+/// The shortest path from `start` to `goal` in `world`, `Ok(None)` when the goal is not
+/// reachable. Start and goal must be valid points (the error says why not).
+pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: ShortestPathOptions) -> Result<Option<ShortestPath>> {
+    crate::error::ensure_finite("start", &[start.x, start.y])?;
+    crate::error::ensure_finite("goal", &[goal.x, goal.y])?;
+    if options.circle_segments < 8 {
+        return Err(Error::invalid("circle_segments", options.circle_segments, "at least 8 sides per circle"));
+    }
+    for (name, p) in [("start", start), ("goal", goal)] {
+        if let Some(reason) = crate::planning::StateValidityChecker::invalid_reason(world, &p) {
+            return Err(Error::invalid(name, format!("({}, {})", p.x, p.y), format!("a valid point, but {reason}")));
+        }
+    }
+    let b = world.bounds();
+    // Obstacles clipped to the bounds: where an obstacle crosses the boundary, the path may bend
+    // at the crossing point, which becomes a vertex.
+    let polys: Vec<ConvexPolygon2> = world
+        .obstacles()
+        .iter()
+        .filter_map(|o| o.to_polygon(options.circle_segments))
+        .filter_map(|p| {
+            p.clip(Vector2::new(1.0, 0.0), b.max.x)
+                .and_then(|p| p.clip(Vector2::new(-1.0, 0.0), -b.min.x))
+                .and_then(|p| p.clip(Vector2::new(0.0, 1.0), b.max.y))
+                .and_then(|p| p.clip(Vector2::new(0.0, -1.0), -b.min.y))
+        })
+        .collect();
+    let (w, h) = b.extents();
+    let eps = 1e-9 * w.max(h).max(1.0);
+    let boxes: Vec<(Point2, Point2)> = polys
+        .iter()
+        .map(|p| {
+            let v = p.vertices();
+            let lo = v.iter().fold(Point2::new(Real::INFINITY, Real::INFINITY), |a, q| Point2::new(a.x.min(q.x), a.y.min(q.y)));
+            let hi = v.iter().fold(Point2::new(Real::NEG_INFINITY, Real::NEG_INFINITY), |a, q| Point2::new(a.x.max(q.x), a.y.max(q.y)));
+            (lo, hi)
+        })
+        .collect();
+
+    let mut nodes = vec![Node { p: start, around: None }, Node { p: goal, around: None }];
+    for (i, poly) in polys.iter().enumerate() {
+        let v = poly.vertices();
+        let n = v.len();
+        for k in 0..n {
+            let p = v[k];
+            // A vertex strictly inside another obstacle is unreachable.
+            if polys.iter().enumerate().any(|(j, q)| j != i && q.strictly_contains(&p, eps)) {
+                continue;
+            }
+            nodes.push(Node { p, around: Some((v[(k + n - 1) % n], v[(k + 1) % n])) });
+        }
+    }
+
+    let visible = |a: &Point2, c: &Point2| -> bool {
+        let (lo_x, hi_x) = (a.x.min(c.x), a.x.max(c.x));
+        let (lo_y, hi_y) = (a.y.min(c.y), a.y.max(c.y));
+        polys.iter().zip(&boxes).all(|(poly, (lo, hi))| {
+            hi_x < lo.x || lo_x > hi.x || hi_y < lo.y || lo_y > hi.y || !segment_enters_interior(poly, a, c, eps)
+        })
+    };
+
+    // Dijkstra with edges evaluated lazily when their tail is settled.
+    let n = nodes.len();
+    let mut dist = vec![Real::INFINITY; n];
+    let mut prev = vec![usize::MAX; n];
+    let mut done = vec![false; n];
+    let mut heap = BinaryHeap::new();
+    dist[0] = 0.0;
+    heap.push(Entry(0.0, 0));
+    while let Some(Entry(d, u)) = heap.pop() {
+        if done[u] {
+            continue;
+        }
+        done[u] = true;
+        if u == 1 {
+            break;
+        }
+        for v in 0..n {
+            if done[v] {
+                continue;
+            }
+            let (pu, pv) = (nodes[u].p, nodes[v].p);
+            let len = (pv - pu).norm();
+            let nd = d + len;
+            if nd >= dist[v] || !tangent_at(&pu, &nodes[v]) || !tangent_at(&pv, &nodes[u]) || !visible(&pu, &pv) {
+                continue;
+            }
+            dist[v] = nd;
+            prev[v] = u;
+            heap.push(Entry(nd, v));
+        }
+    }
+    if !dist[1].is_finite() {
+        return Ok(None);
+    }
+    let mut path = vec![nodes[1].p];
+    let mut k = 1;
+    while prev[k] != usize::MAX {
+        k = prev[k];
+        path.push(nodes[k].p);
+    }
+    path.reverse();
+    Ok(Some(ShortestPath { path, length: dist[1] }))
+}
