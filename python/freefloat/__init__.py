@@ -13,8 +13,14 @@ from freefloat.errors import (
     InvalidInputError,
     InvalidParameterError,
     NonFiniteError,
+    OptionTypeError,
+    PlannerBugError,
     ScenarioError,
+    UnknownOptionError,
+    UnknownPlannerError,
 )
+from freefloat.planning import PLANNERS, PlanResult, ShortestPath, Tree, World, plan, plan_scenario, shortest_path
+from freefloat.scenario import Circle, Polygon, Rect, RotatedRect, Scenario, load_scenario
 
 __all__ = [
     "__version__",
@@ -24,4 +30,23 @@ __all__ = [
     "InvalidParameterError",
     "NonFiniteError",
     "ScenarioError",
+    # planning (issue 2)
+    "Circle",
+    "OptionTypeError",
+    "PLANNERS",
+    "PlanResult",
+    "PlannerBugError",
+    "Polygon",
+    "Rect",
+    "RotatedRect",
+    "Scenario",
+    "ShortestPath",
+    "Tree",
+    "UnknownOptionError",
+    "UnknownPlannerError",
+    "World",
+    "load_scenario",
+    "plan",
+    "plan_scenario",
+    "shortest_path",
 ]

@@ -40,3 +40,19 @@ class ScenarioError(InvalidInputError):
         self.value = value
         self.problem = problem
         super().__init__(f"{file}: `{key_path}` = {value!r}: {problem}")
+
+
+class UnknownPlannerError(InvalidInputError):
+    """A planner name that does not exist; the message lists the known planners."""
+
+
+class UnknownOptionError(InvalidInputError):
+    """An option key the chosen planner does not have; the message lists its keys."""
+
+
+class OptionTypeError(InvalidInputError):
+    """An option given a value of the wrong type (a string where a number is expected, ...)."""
+
+
+class PlannerBugError(FreefloatError):
+    """A planner produced a path that failed the exact check: a bug in freefloat, please report."""

@@ -12,11 +12,14 @@ fn class_name(err: &Error) -> &'static str {
         Error::InvalidParameter { .. } => "InvalidParameterError",
         Error::NonFinite { .. } => "NonFiniteError",
         Error::DimensionMismatch { .. } => "DimensionMismatchError",
+        Error::UnknownPlanner { .. } => "UnknownPlannerError",
+        Error::UnknownOption { .. } => "UnknownOptionError",
+        Error::OptionType { .. } => "OptionTypeError",
+        Error::PlannerBug { .. } => "PlannerBugError",
     }
 }
 
 /// Converts a core error into the matching Python exception (message = the core's message).
-#[allow(dead_code)] // used by the binding modules as they are added
 pub fn to_py(err: Error) -> PyErr {
     let message = err.to_string();
     Python::with_gil(|py| {

@@ -4,10 +4,12 @@
 use pyo3::prelude::*;
 
 mod error;
+mod planning;
 
 /// The native module `freefloat._core`.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    planning::register(m)?;
     Ok(())
 }

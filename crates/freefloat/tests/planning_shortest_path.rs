@@ -25,9 +25,11 @@ fn one_square_obstacle() {
     // (4, 6) or (6, 4); each leg is √(4² + 6²) = √52, total 2√52 = 14.422205...
     let w = world(vec![Obstacle::Rect { min: p(4.0, 4.0), max: p(6.0, 6.0) }]);
     let sp = shortest_path(&w, p(0.0, 0.0), p(10.0, 10.0), ShortestPathOptions::default()).expect("ok").expect("reachable");
-    approx::assert_abs_diff_eq!(sp.length, 2.0 * 52f64.sqrt(), epsilon = 1e-12);
+    approx::assert_abs_diff_eq!(sp.length, 2.0 * 52f64.sqrt(), epsilon = 1e-6);
     assert_eq!(sp.path.len(), 3);
-    assert!(sp.path[1] == p(4.0, 6.0) || sp.path[1] == p(6.0, 4.0));
+    assert!((sp.path[1] - p(4.0, 6.0)).norm() < 1e-6 || (sp.path[1] - p(6.0, 4.0)).norm() < 1e-6);
+    // The path keeps a tiny clearance, so it passes the exact closed test.
+    assert!(sp.path.windows(2).all(|s| w.is_segment_valid(&s[0], &s[1])));
 }
 
 #[test]
@@ -39,8 +41,11 @@ fn a_gap_in_a_wall() {
         Obstacle::Rect { min: p(4.0, 6.0), max: p(6.0, 20.0) },
     ]);
     let sp = shortest_path(&w, p(0.0, 0.0), p(10.0, 0.0), ShortestPathOptions::default()).expect("ok").expect("reachable");
-    approx::assert_abs_diff_eq!(sp.length, 2.0 + 8.0 * 2f64.sqrt(), epsilon = 1e-12);
-    assert_eq!(sp.path, vec![p(0.0, 0.0), p(4.0, 4.0), p(6.0, 4.0), p(10.0, 0.0)]);
+    approx::assert_abs_diff_eq!(sp.length, 2.0 + 8.0 * 2f64.sqrt(), epsilon = 1e-6);
+    let expected = [p(0.0, 0.0), p(4.0, 4.0), p(6.0, 4.0), p(10.0, 0.0)];
+    assert_eq!(sp.path.len(), 4);
+    assert!(sp.path.iter().zip(expected).all(|(a, b)| (a - b).norm() < 1e-6), "{:?}", sp.path);
+    assert!(sp.path.windows(2).all(|s| w.is_segment_valid(&s[0], &s[1])));
 }
 
 #[test]
@@ -56,9 +61,26 @@ fn around_a_circle_within_the_documented_bound() {
         // The polygon path can also be shorter on the arc than the arc itself? No: it encloses
         // the disc, so the length is ≥ exact; the excess is bounded by the arc's excess plus
         // the tangents' small shift, both O(1/n²).
-        assert!(sp.length >= exact - 1e-12, "n={n}: {} < {exact}", sp.length);
+        assert!(sp.length >= exact, "n={n}: {} < {exact}", sp.length);
         assert!(sp.length <= exact + 4.0 * (a.tan() / a - 1.0) * exact, "n={n}: {} too long", sp.length);
     }
+}
+
+#[test]
+fn no_squeezing_between_touching_obstacles_or_along_the_bounds() {
+    // Wall from the bottom bound up to y = 70 (touching the bound), gap y ∈ (70, 73), upper
+    // wall to the top: from (10, 10) to (90, 10) the path must climb to the gap's lower corners
+    // (48, 70) and (52, 70): 2·√(38² + 60²) + 4.
+    let w = World::new(
+        Bounds::new(p(0.0, 0.0), p(100.0, 100.0)).expect("bounds"),
+        vec![Obstacle::Rect { min: p(48.0, 0.0), max: p(52.0, 70.0) }, Obstacle::Rect { min: p(48.0, 73.0), max: p(52.0, 100.0) }],
+    )
+    .expect("world");
+    let sp = shortest_path(&w, p(10.0, 10.0), p(90.0, 10.0), ShortestPathOptions::default()).expect("ok").expect("reachable");
+    approx::assert_abs_diff_eq!(sp.length, 2.0 * (38f64 * 38.0 + 60.0 * 60.0).sqrt() + 4.0, epsilon = 1e-5);
+    // Two squares sharing an edge leave no gap between them.
+    let w = world(vec![Obstacle::Rect { min: p(4.0, -10.0), max: p(6.0, 5.0) }, Obstacle::Rect { min: p(4.0, 5.0), max: p(6.0, 20.0) }]);
+    assert_eq!(shortest_path(&w, p(0.0, 0.0), p(10.0, 0.0), ShortestPathOptions::default()).expect("ok"), None);
 }
 
 #[test]

@@ -90,6 +90,25 @@ impl ConvexPolygon2 {
         (0..n).all(|i| cross(&self.vertices[i], &self.vertices[(i + 1) % n], p) >= 0.0)
     }
 
+    /// The polygon grown outwards by `delta` (m): every edge moves out by `delta` and vertices
+    /// move along their miters, so the result contains every point within `delta` of `self`.
+    pub fn grown(&self, delta: Real) -> Option<ConvexPolygon2> {
+        let v = &self.vertices;
+        let n = v.len();
+        let normal = |a: &Point2, b: &Point2| -> Vector2 {
+            let e = (b - a).normalize();
+            Vector2::new(e.y, -e.x) // outward for counter-clockwise order
+        };
+        let out = (0..n)
+            .map(|i| {
+                let n1 = normal(&v[(i + n - 1) % n], &v[i]);
+                let n2 = normal(&v[i], &v[(i + 1) % n]);
+                v[i] + (n1 + n2) * (delta / (1.0 + n1.dot(&n2)))
+            })
+            .collect();
+        ConvexPolygon2::new(out)
+    }
+
     /// The polygon clipped to the half-plane `{p : n·p <= c}` (Sutherland–Hodgman, one plane).
     /// Returns `None` when nothing of positive area is left.
     pub fn clip(&self, normal: Vector2, offset: Real) -> Option<ConvexPolygon2> {

@@ -6,13 +6,17 @@
 //! true shortest length, and it exceeds it by at most the arc lengths wrapped around circles
 //! times `tan(π/n)/(π/n) − 1` (8.0e-4 for n = 64, 2.0e-4 for n = 128).
 //!
-//! The returned length is the *infimum* over collision-free paths. The path attaining it grazes
-//! obstacle vertices and edges, which closed obstacles forbid; every planner's path is therefore
-//! at least this long, and this is the limit they converge to.
+//! The infimum over collision-free paths is attained only by paths grazing obstacle vertices,
+//! which closed obstacles forbid. The graph is therefore built on every obstacle grown by a tiny
+//! `δ = 1e-9 × (largest bounds extent)`: the returned path keeps a clearance of at least δ (it
+//! passes the exact closed test), and its length exceeds the infimum by O(δ) per bend. Growing
+//! also closes zero-width gaps (obstacles touching each other or the bounds), which an
+//! open-interior visibility test would wrongly let a path squeeze through. Every planner's path
+//! is at least the infimum long; this is the limit they converge to.
 
 use crate::error::{Error, Result};
 use crate::geometry::{segment_enters_interior, ConvexPolygon2, World};
-use crate::math::{Point2, Real, Vector2};
+use crate::math::{Point2, Real};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -89,21 +93,15 @@ pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: Shorte
         }
     }
     let b = world.bounds();
-    // Obstacles clipped to the bounds: where an obstacle crosses the boundary, the path may bend
-    // at the crossing point, which becomes a vertex.
-    let polys: Vec<ConvexPolygon2> = world
-        .obstacles()
-        .iter()
-        .filter_map(|o| o.to_polygon(options.circle_segments))
-        .filter_map(|p| {
-            p.clip(Vector2::new(1.0, 0.0), b.max.x)
-                .and_then(|p| p.clip(Vector2::new(-1.0, 0.0), -b.min.x))
-                .and_then(|p| p.clip(Vector2::new(0.0, 1.0), b.max.y))
-                .and_then(|p| p.clip(Vector2::new(0.0, -1.0), -b.min.y))
-        })
-        .collect();
     let (w, h) = b.extents();
-    let eps = 1e-9 * w.max(h).max(1.0);
+    let delta = 1e-9 * w.max(h);
+    // Tolerance of the visibility test: far below δ, above rounding of coordinates ~1e2.
+    let eps = 1e-4 * delta;
+    // Shortest paths bend only at obstacle vertices (reflex corners of the free space); where an
+    // obstacle meets the bounds the free space has a convex corner, so no clipping is needed.
+    // Vertices outside the bounds are simply not graph nodes.
+    let polys: Vec<ConvexPolygon2> =
+        world.obstacles().iter().filter_map(|o| o.to_polygon(options.circle_segments)).filter_map(|p| p.grown(delta)).collect();
     let boxes: Vec<(Point2, Point2)> = polys
         .iter()
         .map(|p| {
@@ -120,6 +118,9 @@ pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: Shorte
         let n = v.len();
         for k in 0..n {
             let p = v[k];
+            if !b.contains(&p) {
+                continue;
+            }
             // A vertex strictly inside another obstacle is unreachable.
             if polys.iter().enumerate().any(|(j, q)| j != i && q.strictly_contains(&p, eps)) {
                 continue;

@@ -1,0 +1,231 @@
+"""Planning in 2D worlds: worlds from code or scenario files, the planners, the exact shortest
+path, and the result object. Units: metres, seconds, radians; world frame.
+
+>>> import freefloat as ff
+>>> world = ff.World(bounds=((0, 0), (100, 100)), obstacles=[ff.Circle(center=(50, 50), radius=10)])
+>>> result = ff.plan(world, (5, 5), (95, 95), planner="improved_rrt_star", seed=1, time_limit_s=0.1)
+>>> result.status, result.length  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Sequence
+
+import numpy as np
+
+from freefloat import _core
+from freefloat.scenario import Circle, Obstacle, Polygon, Rect, RotatedRect, Scenario
+
+#: The planner names, as accepted by :func:`plan` and ``freefloat plan --planner``.
+PLANNERS: tuple[str, ...] = tuple(_core.planner_names())
+
+_UNSET: Any = object()
+
+
+def obstacle_dict(o: Circle | Rect | RotatedRect | Polygon) -> dict[str, Any]:
+    """The dict the native module takes for one obstacle."""
+    return o.model_dump()
+
+
+class World:
+    """Closed bounds and closed obstacles (m). Touching an obstacle is a collision."""
+
+    def __init__(self, bounds: tuple[Sequence[float], Sequence[float]], obstacles: Sequence[Obstacle] = ()) -> None:
+        lo, hi = bounds
+        self.bounds = ((float(lo[0]), float(lo[1])), (float(hi[0]), float(hi[1])))
+        self.obstacles = list(obstacles)
+        self._native = _core.World(self.bounds[0], self.bounds[1], [obstacle_dict(o) for o in self.obstacles])
+
+    @classmethod
+    def from_scenario(cls, scenario: Scenario) -> World:
+        """The world of a loaded scenario."""
+        return scenario.world()
+
+    def is_point_valid(self, point: Sequence[float]) -> bool:
+        """True when the point is in the bounds and touches no obstacle."""
+        return self._native.is_point_valid(float(point[0]), float(point[1]))
+
+    def is_segment_valid(self, a: Sequence[float], b: Sequence[float]) -> bool:
+        """True when the whole closed segment is in the bounds and touches no obstacle (exact)."""
+        return self._native.is_segment_valid((float(a[0]), float(a[1])), (float(b[0]), float(b[1])))
+
+    def is_path_valid(self, path: np.ndarray) -> bool:
+        """True when every segment of an (n, 2) path is valid (a single point: the point)."""
+        path = np.asarray(path, dtype=float)
+        if len(path) == 1:
+            return self.is_point_valid(path[0])
+        return all(self.is_segment_valid(path[i], path[i + 1]) for i in range(len(path) - 1))
+
+    def clearance(self, point: Sequence[float]) -> float:
+        """Signed distance to the nearest obstacle (m); negative inside, inf without obstacles."""
+        return self._native.clearance(float(point[0]), float(point[1]))
+
+    def __repr__(self) -> str:
+        return f"World(bounds={self.bounds}, obstacles={len(self.obstacles)})"
+
+
+@dataclasses.dataclass(frozen=True)
+class Tree:
+    """The planner's graph: ``points`` (n, 2) m, ``parents`` (n,) index or -1 for roots,
+    ``tree_ids`` (0 = from the start, 1 = from the goal), ``costs`` (n,) m from the root."""
+
+    points: np.ndarray
+    parents: np.ndarray
+    tree_ids: np.ndarray
+    costs: np.ndarray
+
+    def edges(self) -> np.ndarray:
+        """Edges as an (m, 2, 2) array of segments, for plotting."""
+        child = np.flatnonzero(self.parents >= 0)
+        return np.stack([self.points[self.parents[child]], self.points[child]], axis=1)
+
+
+@dataclasses.dataclass(frozen=True)
+class PlanResult:
+    """The result of :func:`plan`.
+
+    ``status`` is one of ``exact``, ``approximate``, ``timeout``, ``invalid_start``,
+    ``invalid_goal``; ``path`` is an (n, 2) array (m), empty unless exact or approximate;
+    ``stats`` holds the run statistics (OMPL names, see docs/plan-json.md);
+    ``best_cost_trace`` is an (m, 3) array of (time s, iteration, length m).
+    """
+
+    planner: str
+    status: str
+    message: str | None
+    seed: int
+    path: np.ndarray
+    simplified_path: np.ndarray
+    stats: dict[str, Any]
+    best_cost_trace: np.ndarray
+    tree: Tree
+    options: dict[str, Any]
+
+    @property
+    def solved(self) -> bool:
+        """True for an exact solution."""
+        return self.status == "exact"
+
+    @property
+    def length(self) -> float | None:
+        """Path length (m), None without a path."""
+        return self.stats["solution_length"]
+
+    def to_dict(self, include_tree: bool = False) -> dict[str, Any]:
+        """A JSON-ready dict (the format of ``freefloat plan --json``, docs/plan-json.md)."""
+        out: dict[str, Any] = {
+            "status": self.status,
+            "message": self.message,
+            "planner": self.planner,
+            "seed": self.seed,
+            "options": dict(self.options),
+            "path": self.path.tolist(),
+            "length": self.length,
+            "simplified_path": self.simplified_path.tolist(),
+            "stats": dict(self.stats),
+            "best_cost_trace": self.best_cost_trace.tolist(),
+        }
+        if include_tree:
+            out["tree"] = {
+                "points": self.tree.points.tolist(),
+                "parents": self.tree.parents.tolist(),
+                "tree_ids": self.tree.tree_ids.tolist(),
+            }
+        return out
+
+
+def plan(
+    world: World,
+    start: Sequence[float],
+    goal: Sequence[float],
+    planner: str = "improved_rrt_star",
+    seed: int = 0,
+    time_limit_s: float | None = 1.0,
+    *,
+    max_iterations: int | None = 1_000_000,
+    first_solution: bool = False,
+    cost_threshold: float | None = None,
+    goal_tolerance: float = 0.5,
+    **options: bool | int | float | str,
+) -> PlanResult:
+    """Plans a path from ``start`` to within ``goal_tolerance`` of ``goal`` (m).
+
+    The run stops at the first of ``time_limit_s``, ``max_iterations``, the first solution (when
+    ``first_solution``) and a path no longer than ``cost_threshold`` (m). Only iteration-limited
+    runs are bit-reproducible. ``options`` are the planner's options (e.g. ``step=1.5``,
+    ``fast_growing=False``); unknown keys raise :class:`freefloat.UnknownOptionError`.
+    Outcomes are statuses; bad input raises a :class:`freefloat.InvalidInputError`.
+    """
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        from freefloat.errors import InvalidParameterError
+
+        raise InvalidParameterError(f"invalid value for `seed`: {seed!r}; allowed: an integer ≥ 0")
+    raw = _core.plan(
+        world._native,
+        (float(start[0]), float(start[1])),
+        (float(goal[0]), float(goal[1])),
+        float(goal_tolerance),
+        planner,
+        seed,
+        dict(options),
+        None if time_limit_s is None else float(time_limit_s),
+        max_iterations,
+        bool(first_solution),
+        None if cost_threshold is None else float(cost_threshold),
+    )
+    t = raw["tree"]
+    return PlanResult(
+        planner=raw["planner"],
+        status=raw["status"],
+        message=raw["message"],
+        seed=seed,
+        path=raw["path"],
+        simplified_path=raw["simplified_path"],
+        stats=raw["stats"],
+        best_cost_trace=raw["best_cost_trace"],
+        tree=Tree(points=t["points"], parents=t["parents"], tree_ids=t["tree_ids"], costs=t["costs"]),
+        options=dict(options),
+    )
+
+
+def plan_scenario(scenario: Scenario, planner: str | None = None, seed: int | None = None, **overrides: Any) -> PlanResult:
+    """Plans a scenario with its planner defaults; keyword arguments override them."""
+    d = scenario.planner
+    name = planner or d.name
+    kwargs: dict[str, Any] = {
+        "time_limit_s": d.time_limit_s,
+        "max_iterations": d.max_iterations,
+        "first_solution": d.first_solution,
+        "cost_threshold": d.cost_threshold,
+    }
+    kwargs.update(d.options.get(name, {}))
+    kwargs.update(overrides)
+    return plan(
+        scenario.world(),
+        scenario.problem.start,
+        scenario.problem.goal,
+        planner=name,
+        seed=d.seed if seed is None else seed,
+        goal_tolerance=scenario.problem.goal_tolerance,
+        **kwargs,
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class ShortestPath:
+    """The exact shortest path: ``path`` (n, 2) m and ``length`` m (an infimum: the path
+    grazes obstacle vertices)."""
+
+    path: np.ndarray
+    length: float
+
+
+def shortest_path(world: World, start: Sequence[float], goal: Sequence[float], circle_segments: int = 128) -> ShortestPath | None:
+    """The shortest collision-free path length for a point robot (visibility graph); circles
+    are replaced by circumscribed ``circle_segments``-gons (length excess ≤ tan(π/n)/(π/n) − 1
+    on arcs). None when the goal is unreachable."""
+    out = _core.shortest_path(world._native, (float(start[0]), float(start[1])), (float(goal[0]), float(goal[1])), circle_segments)
+    if out is None:
+        return None
+    return ShortestPath(path=out[0], length=out[1])
