@@ -34,6 +34,7 @@ test: build-test
 bench: build
 	cargo bench -p freefloat
 	# each capability adds its own benchmark command below (see docs/benchmarks.md)
+	$(BIN)/freefloat bench planners scenarios/paper_2d.toml --runs 100 --time-limit 1.0 --out out/bench/planners
 
 lint: build-test
 	cargo fmt --all --check

@@ -1,3 +1,33 @@
 """Type stubs of the native module freefloat._core (kept in step with crates/freefloat-py)."""
 
 __version__: str
+
+# --- planning (crates/freefloat-py/src/planning.rs) ---
+from typing import Any
+
+import numpy as np
+
+class World:
+    def __init__(self, bounds_min: tuple[float, float], bounds_max: tuple[float, float], obstacles: list[dict[str, Any]]) -> None: ...
+    def is_point_valid(self, x: float, y: float) -> bool: ...
+    def is_segment_valid(self, a: tuple[float, float], b: tuple[float, float]) -> bool: ...
+    def clearance(self, x: float, y: float) -> float: ...
+    def segment_clearance(self, a: tuple[float, float], b: tuple[float, float]) -> float: ...
+    def invalid_reason(self, x: float, y: float) -> str | None: ...
+
+def plan(
+    world: World,
+    start: tuple[float, float],
+    goal: tuple[float, float],
+    goal_tolerance: float,
+    planner: str,
+    seed: int,
+    options: dict[str, bool | int | float | str],
+    time_limit_s: float | None,
+    max_iterations: int | None,
+    first_solution: bool,
+    cost_threshold: float | None,
+) -> dict[str, Any]: ...
+def shortest_path(world: World, start: tuple[float, float], goal: tuple[float, float], circle_segments: int = 128) -> tuple[np.ndarray, float] | None: ...
+def planner_names() -> list[str]: ...
+def planner_option_keys(name: str) -> list[str]: ...

@@ -90,14 +90,20 @@ def _model_in(annotation: Any) -> Any:
 def _keys_along(data: Any, loc: tuple[int | str, ...]) -> set[str]:
     """The string keys that really exist (or are being reported missing) along ``loc``."""
     keys: set[str] = set()
-    for part in loc:
+    for i, part in enumerate(loc):
         if isinstance(part, int):
             if isinstance(data, list) and 0 <= part < len(data):
                 data = data[part]
             continue
         if isinstance(data, dict):
-            keys.add(part)
-            data = data.get(part)
+            # A discriminated union puts the tag ("circle") into the location: it is not a key
+            # of the document, so skip it and stay at the same table. The last part may be a
+            # key reported missing.
+            if part in data:
+                keys.add(part)
+                data = data[part]
+            elif i == len(loc) - 1:
+                keys.add(part)
     return keys
 
 

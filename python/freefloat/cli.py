@@ -31,3 +31,133 @@ def _main(
 def main() -> None:
     """Entry point used by ``python -m freefloat``."""
     app()
+
+
+# ---------------------------------------------------------------------------------------------
+# Planning (issue 2): `freefloat plan` and `freefloat bench planners`.
+
+import json as _json
+import sys as _sys
+from pathlib import Path as _Path
+from typing import List as _List
+from typing import Optional as _Optional
+
+from freefloat.errors import InvalidInputError as _InvalidInputError
+
+#: `freefloat bench ...`: benchmarks; each capability adds its own command to this sub-app.
+bench_app = typer.Typer(help="Benchmarks (results go to docs/benchmarks.md).", no_args_is_help=True)
+app.add_typer(bench_app, name="bench")
+
+
+def _fail(err: Exception) -> None:
+    typer.echo(f"error: {err}", err=True)
+    raise typer.Exit(code=2)
+
+
+@app.command("plan")
+def plan_command(
+    scenario: _Path = typer.Argument(..., help="Scenario TOML file (docs/scenario-format.md)."),
+    planner: _Optional[str] = typer.Option(None, "--planner", help="Planner name (default: the scenario's)."),
+    seed: _Optional[int] = typer.Option(None, "--seed", help="Random seed (default: the scenario's)."),
+    time_limit: _Optional[float] = typer.Option(None, "--time-limit", help="Time limit in s (default: the scenario's)."),
+    max_iterations: _Optional[int] = typer.Option(None, "--max-iterations", help="Iteration limit (reproducible runs)."),
+    first_solution: bool = typer.Option(False, "--first-solution", help="Stop at the first solution."),
+    json_out: _Optional[_Path] = typer.Option(None, "--json", help="Write the result as JSON (docs/plan-json.md)."),
+    plot: _Optional[_Path] = typer.Option(None, "--plot", help="Write a PNG of world, tree and path."),
+    out: _Optional[_Path] = typer.Option(None, "--out", help="Directory for plan.json and plan.png."),
+) -> None:
+    """Plan a path on a scenario and print a one-line summary."""
+    from freefloat.planning import plan_scenario, shortest_path
+    from freefloat.scenario import load_scenario
+
+    try:
+        sc = load_scenario(scenario)
+        overrides = {}
+        if time_limit is not None:
+            overrides["time_limit_s"] = time_limit
+        if max_iterations is not None:
+            overrides["max_iterations"] = max_iterations
+        if first_solution:
+            overrides["first_solution"] = True
+        result = plan_scenario(sc, planner=planner, seed=seed, **overrides)
+    except _InvalidInputError as err:
+        _fail(err)
+        return
+    if out is not None:
+        json_out = json_out or out / "plan.json"
+        plot = plot or out / "plan.png"
+    world = sc.world()
+    sp = shortest_path(world, sc.problem.start, sc.problem.goal)
+    if json_out is not None:
+        json_out.parent.mkdir(parents=True, exist_ok=True)
+        data = result.to_dict()
+        data["scenario"] = sc.name
+        data["shortest_length"] = sp.length if sp else None
+        json_out.write_text(_json.dumps(data, indent=2))
+    if plot is not None:
+        from freefloat import plotting
+
+        plotting.plot_plan(plot, world, result, sc.problem.start, sc.problem.goal, sp.path if sp else None)
+    s = result.stats
+    if result.status in ("invalid_start", "invalid_goal"):
+        typer.echo(f"{result.planner}: {result.status}: {result.message}")
+        raise typer.Exit(code=1)
+    length = f"{result.length:.3f} m" if result.length is not None else "-"
+    ratio = f" ({result.length / sp.length:.3f} × shortest {sp.length:.3f} m)" if (sp and result.length) else ""
+    first = f", first solution {s['time_first_solution'] * 1e3:.2f} ms" if s["time_first_solution"] is not None else ""
+    typer.echo(f"{result.planner} seed {result.seed}: {result.status}, length {length}{ratio}, {s['path_states']} path states, {s['graph_states']} graph states, {s['iterations']} iterations, {s['time'] * 1e3:.1f} ms{first}")
+    if result.status != "exact":
+        raise typer.Exit(code=1)
+
+
+@bench_app.command("planners")
+def bench_planners(
+    scenario: _Path = typer.Argument(..., help="Scenario TOML file."),
+    runs: int = typer.Option(100, "--runs", min=1, help="Seeded runs per planner (seeds 0..runs-1)."),
+    planners: _Optional[_List[str]] = typer.Option(None, "--planners", help="Planners to run (repeat or comma-separate; default all)."),
+    time_limit: float = typer.Option(1.0, "--time-limit", help="Time limit per run (s); anytime planners use all of it."),
+    out: _Path = typer.Option(_Path("out/bench/planners"), "--out", help="Output directory."),
+) -> None:
+    """Benchmark the planners on one scenario: CSV, summary, box plots, tree plots, best cost."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+    from rich.table import Table
+
+    from freefloat.bench import run_benchmark
+    from freefloat.planning import PLANNERS
+    from freefloat.scenario import load_scenario
+
+    names = [n for item in (planners or list(PLANNERS)) for n in item.split(",") if n]
+    unknown = [n for n in names if n not in PLANNERS]
+    if unknown:
+        _fail(ValueError(f"unknown planner(s) {', '.join(unknown)}; known planners: {', '.join(PLANNERS)}"))
+    if not (time_limit > 0 and time_limit < float("inf")):
+        _fail(ValueError(f"invalid value for `--time-limit`: {time_limit}; allowed: a finite time > 0 s"))
+    try:
+        sc = load_scenario(scenario)
+    except _InvalidInputError as err:
+        _fail(err)
+        return
+    console = Console(file=_sys.stderr)
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console) as bar:
+        task = bar.add_task("planning", total=runs * len(names))
+
+        def tick(planner_name: str, seed: int) -> None:
+            bar.update(task, advance=1, description=f"{planner_name} seed {seed}")
+
+        summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick)
+    table = Table(title=f"{sc.name}: {runs} runs per planner, time limit {time_limit} s, shortest to the goal region {summary['shortest_length']:.3f} m")
+    table.add_column("planner")
+    table.add_column("success")
+    cols = [("time", "time ms", 1e3), ("time_first_solution", "first sol. ms", 1e3), ("solution_length", "length m", 1), ("length_ratio", "length/shortest", 1), ("path_states", "path states", 1), ("graph_states", "graph states", 1)]
+    for _, label, _ in cols:
+        table.add_column(f"{label} median [IQR]")
+    for p in names:
+        e = summary["planners"][p]
+        cells = []
+        for key, _, scale in cols:
+            m = e[key]
+            cells.append("-" if m is None else f"{m['median'] * scale:.4g} [{m['iqr'] * scale:.3g}]")
+        table.add_row(p, f"{e['success_rate'] * 100:.0f} %", *cells)
+    Console().print(table)
+    typer.echo(f"wrote {out}/runs.csv, summary.json, boxplots.png, trees.png, best_cost.png")

@@ -17,8 +17,16 @@ fn point(field: &str, xy: (f64, f64)) -> PyResult<Point2> {
 
 fn get<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, index: usize, key: &str) -> PyResult<T> {
     let field = format!("obstacles[{index}].{key}");
-    let value = d.get_item(key)?.ok_or_else(|| to_py(Error::invalid(&field, "<missing>", "a value")))?;
-    value.extract::<T>().map_err(|_| to_py(Error::invalid(&field, value.to_string(), "see docs/scenario-format.md for the type")))
+    let value = d
+        .get_item(key)?
+        .ok_or_else(|| to_py(Error::invalid(&field, "<missing>", "a value")))?;
+    value.extract::<T>().map_err(|_| {
+        to_py(Error::invalid(
+            &field,
+            value.to_string(),
+            "see docs/scenario-format.md for the type",
+        ))
+    })
 }
 
 fn obstacle(index: usize, d: &Bound<'_, PyDict>) -> PyResult<Obstacle> {
@@ -28,18 +36,34 @@ fn obstacle(index: usize, d: &Bound<'_, PyDict>) -> PyResult<Obstacle> {
         Ok(Point2::new(xy.0, xy.1))
     };
     Ok(match kind.as_str() {
-        "circle" => Obstacle::Circle { center: pt("center")?, radius: get(d, index, "radius")? },
-        "rect" => Obstacle::Rect { min: pt("min")?, max: pt("max")? },
+        "circle" => Obstacle::Circle {
+            center: pt("center")?,
+            radius: get(d, index, "radius")?,
+        },
+        "rect" => Obstacle::Rect {
+            min: pt("min")?,
+            max: pt("max")?,
+        },
         "rotated_rect" => {
             let h: (f64, f64) = get(d, index, "half_extents")?;
-            Obstacle::RotatedRect { center: pt("center")?, half_extents: Vector2::new(h.0, h.1), angle: get(d, index, "angle_rad")? }
+            Obstacle::RotatedRect {
+                center: pt("center")?,
+                half_extents: Vector2::new(h.0, h.1),
+                angle: get(d, index, "angle_rad")?,
+            }
         }
         "polygon" => {
             let v: Vec<(f64, f64)> = get(d, index, "vertices")?;
-            Obstacle::Polygon { vertices: v.into_iter().map(|(x, y)| Point2::new(x, y)).collect() }
+            Obstacle::Polygon {
+                vertices: v.into_iter().map(|(x, y)| Point2::new(x, y)).collect(),
+            }
         }
         other => {
-            return Err(to_py(Error::invalid(format!("obstacles[{index}].kind"), other, "one of circle, rect, rotated_rect, polygon")))
+            return Err(to_py(Error::invalid(
+                format!("obstacles[{index}].kind"),
+                other,
+                "one of circle, rect, rotated_rect, polygon",
+            )))
         }
     })
 }
@@ -55,14 +79,30 @@ impl PyWorld {
     /// `World(bounds_min, bounds_max, obstacles)`; obstacles are dicts with a `kind` key
     /// (`circle`, `rect`, `rotated_rect`, `polygon`) and the fields of docs/scenario-format.md.
     #[new]
-    fn new(bounds_min: (f64, f64), bounds_max: (f64, f64), obstacles: &Bound<'_, PyList>) -> PyResult<Self> {
-        let bounds = Bounds::new(point("bounds.min", bounds_min)?, point("bounds.max", bounds_max)?).map_err(to_py)?;
+    fn new(
+        bounds_min: (f64, f64),
+        bounds_max: (f64, f64),
+        obstacles: &Bound<'_, PyList>,
+    ) -> PyResult<Self> {
+        let bounds = Bounds::new(
+            point("bounds.min", bounds_min)?,
+            point("bounds.max", bounds_max)?,
+        )
+        .map_err(to_py)?;
         let mut obs = Vec::with_capacity(obstacles.len());
         for (i, item) in obstacles.iter().enumerate() {
-            let d = item.downcast::<PyDict>().map_err(|_| to_py(Error::invalid(format!("obstacles[{i}]"), item.to_string(), "a table/dict")))?;
+            let d = item.downcast::<PyDict>().map_err(|_| {
+                to_py(Error::invalid(
+                    format!("obstacles[{i}]"),
+                    item.to_string(),
+                    "a table/dict",
+                ))
+            })?;
             obs.push(obstacle(i, d)?);
         }
-        Ok(PyWorld { inner: World::new(bounds, obs).map_err(to_py)? })
+        Ok(PyWorld {
+            inner: World::new(bounds, obs).map_err(to_py)?,
+        })
     }
 
     /// True when the point is in the bounds and touches no obstacle.
@@ -72,7 +112,8 @@ impl PyWorld {
 
     /// True when the whole closed segment is in the bounds and touches no obstacle (exact).
     fn is_segment_valid(&self, a: (f64, f64), b: (f64, f64)) -> bool {
-        self.inner.is_segment_valid(&Point2::new(a.0, a.1), &Point2::new(b.0, b.1))
+        self.inner
+            .is_segment_valid(&Point2::new(a.0, a.1), &Point2::new(b.0, b.1))
     }
 
     /// Signed distance to the nearest obstacle (m), negative inside, inf without obstacles.
@@ -82,7 +123,8 @@ impl PyWorld {
 
     /// Distance from a segment to the nearest obstacle (m), 0 when touching.
     fn segment_clearance(&self, a: (f64, f64), b: (f64, f64)) -> f64 {
-        self.inner.segment_clearance(&Point2::new(a.0, a.1), &Point2::new(b.0, b.1))
+        self.inner
+            .segment_clearance(&Point2::new(a.0, a.1), &Point2::new(b.0, b.1))
     }
 
     /// Why a point is invalid, or None.
@@ -99,17 +141,19 @@ fn option_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<OptionValue> {
     } else if v.is_instance_of::<PyString>() {
         Ok(OptionValue::Text(v.extract()?))
     } else {
-        Err(to_py(Error::OptionType { key: key.into(), expected: "a bool, number or string".into(), value: v.to_string() }))
+        Err(to_py(Error::OptionType {
+            key: key.into(),
+            expected: "a bool, number or string".into(),
+            value: v.to_string(),
+        }))
     }
 }
 
 fn points<'py>(py: Python<'py>, pts: &[Point2]) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<f64> = pts.iter().flat_map(|p| [p.x, p.y]).collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([pts.len(), 2])?.into_any())
-}
-
-fn opt(v: Option<f64>) -> Option<f64> {
-    v
+    Ok(PyArray1::from_vec(py, flat)
+        .reshape([pts.len(), 2])?
+        .into_any())
 }
 
 fn solution_dict<'py>(py: Python<'py>, s: &Solution) -> PyResult<Bound<'py, PyDict>> {
@@ -124,26 +168,38 @@ fn solution_dict<'py>(py: Python<'py>, s: &Solution) -> PyResult<Bound<'py, PyDi
     stats.set_item("status", st.status.as_str())?;
     stats.set_item("seed", st.seed)?;
     stats.set_item("time", st.time)?;
-    stats.set_item("time_first_solution", opt(st.time_first_solution))?;
-    stats.set_item("first_solution_length", opt(st.first_solution_length))?;
+    stats.set_item("time_first_solution", st.time_first_solution)?;
+    stats.set_item("first_solution_length", st.first_solution_length)?;
     stats.set_item("iterations", st.iterations)?;
     stats.set_item("iterations_first_solution", st.iterations_first_solution)?;
     stats.set_item("graph_states", st.graph_states)?;
     stats.set_item("graph_motions", st.graph_motions)?;
     stats.set_item("path_states", st.path_states)?;
-    stats.set_item("solution_length", opt(st.solution_length))?;
-    stats.set_item("simplified_solution_length", opt(st.simplified_solution_length))?;
-    stats.set_item("solution_clearance", opt(st.solution_clearance))?;
+    stats.set_item("solution_length", st.solution_length)?;
+    stats.set_item("simplified_solution_length", st.simplified_solution_length)?;
+    stats.set_item("solution_clearance", st.solution_clearance)?;
     stats.set_item("simplification_time", st.simplification_time)?;
     stats.set_item("state_validity_checks", st.state_validity_checks)?;
     stats.set_item("motion_validity_checks", st.motion_validity_checks)?;
     stats.set_item("nearest_neighbor_queries", st.nearest_neighbor_queries)?;
     d.set_item("stats", stats)?;
-    let trace: Vec<f64> = st.best_cost_trace.iter().flat_map(|(t, i, c)| [*t, *i as f64, *c]).collect();
-    d.set_item("best_cost_trace", PyArray1::from_vec(py, trace).reshape([st.best_cost_trace.len(), 3])?)?;
+    let trace: Vec<f64> = st
+        .best_cost_trace
+        .iter()
+        .flat_map(|(t, i, c)| [*t, *i as f64, *c])
+        .collect();
+    d.set_item(
+        "best_cost_trace",
+        PyArray1::from_vec(py, trace).reshape([st.best_cost_trace.len(), 3])?,
+    )?;
     let tree = PyDict::new(py);
     tree.set_item("points", points(py, &s.tree.points)?)?;
-    let parents: Vec<i64> = s.tree.parents.iter().map(|p| p.map_or(-1, |q| q as i64)).collect();
+    let parents: Vec<i64> = s
+        .tree
+        .parents
+        .iter()
+        .map(|p| p.map_or(-1, |q| q as i64))
+        .collect();
     tree.set_item("parents", PyArray1::from_vec(py, parents))?;
     tree.set_item("tree_ids", PyArray1::from_vec(py, s.tree.tree_ids.clone()))?;
     tree.set_item("costs", PyArray1::from_vec(py, s.tree.costs.clone()))?;
@@ -169,15 +225,25 @@ fn plan<'py>(
     first_solution: bool,
     cost_threshold: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let problem = Problem::new(point("start", start)?, point("goal", goal)?, goal_tolerance).map_err(to_py)?;
+    let problem = Problem::new(point("start", start)?, point("goal", goal)?, goal_tolerance)
+        .map_err(to_py)?;
     let mut config = PlannerConfig::from_name(planner).map_err(to_py)?;
     for (k, v) in options.iter() {
         let key: String = k.extract()?;
-        config.set_option(&key, &option_value(&key, &v)?).map_err(to_py)?;
+        config
+            .set_option(&key, &option_value(&key, &v)?)
+            .map_err(to_py)?;
     }
-    let termination = Termination { time_limit_s, max_iterations, first_solution, cost_threshold };
+    let termination = Termination {
+        time_limit_s,
+        max_iterations,
+        first_solution,
+        cost_threshold,
+    };
     let w = &world.inner;
-    let solution = py.allow_threads(|| config.solve(&problem, w, &termination, seed)).map_err(to_py)?;
+    let solution = py
+        .allow_threads(|| config.solve(&problem, w, &termination, seed))
+        .map_err(to_py)?;
     solution_dict(py, &solution)
 }
 
@@ -194,7 +260,9 @@ fn shortest_path<'py>(
     let (s, g) = (point("start", start)?, point("goal", goal)?);
     let w = &world.inner;
     let sp = py
-        .allow_threads(|| planning::shortest_path(w, s, g, planning::ShortestPathOptions { circle_segments }))
+        .allow_threads(|| {
+            planning::shortest_path(w, s, g, planning::ShortestPathOptions { circle_segments })
+        })
         .map_err(to_py)?;
     match sp {
         None => Ok(None),
@@ -211,7 +279,10 @@ fn planner_names() -> Vec<&'static str> {
 /// The option keys of a planner.
 #[pyfunction]
 fn planner_option_keys(name: &str) -> PyResult<Vec<&'static str>> {
-    Ok(PlannerConfig::from_name(name).map_err(to_py)?.option_keys().to_vec())
+    Ok(PlannerConfig::from_name(name)
+        .map_err(to_py)?
+        .option_keys()
+        .to_vec())
 }
 
 /// Registers the planning bindings on the native module.

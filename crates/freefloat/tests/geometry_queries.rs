@@ -19,11 +19,23 @@ fn world(obstacles: Vec<Obstacle>) -> World {
 
 fn all_shapes() -> World {
     world(vec![
-        Obstacle::Circle { center: p(2.0, 2.0), radius: 1.0 },
-        Obstacle::Rect { min: p(5.0, 1.0), max: p(7.0, 3.0) },
+        Obstacle::Circle {
+            center: p(2.0, 2.0),
+            radius: 1.0,
+        },
+        Obstacle::Rect {
+            min: p(5.0, 1.0),
+            max: p(7.0, 3.0),
+        },
         // A square of side 2 turned by 45°: a diamond with corners 1.414 from the centre.
-        Obstacle::RotatedRect { center: p(2.0, 7.0), half_extents: Vector2::new(1.0, 1.0), angle: std::f64::consts::FRAC_PI_4 },
-        Obstacle::Polygon { vertices: vec![p(6.0, 6.0), p(8.0, 6.0), p(7.0, 8.0)] },
+        Obstacle::RotatedRect {
+            center: p(2.0, 7.0),
+            half_extents: Vector2::new(1.0, 1.0),
+            angle: std::f64::consts::FRAC_PI_4,
+        },
+        Obstacle::Polygon {
+            vertices: vec![p(6.0, 6.0), p(8.0, 6.0), p(7.0, 8.0)],
+        },
     ])
 }
 
@@ -35,11 +47,23 @@ fn points_inside_on_boundary_and_outside() {
         assert!(!w.is_point_valid(&c), "{c:?} should collide");
     }
     // Boundaries are in collision (closed sets).
-    for b in [p(3.0, 2.0), p(5.0, 2.0), p(7.0, 3.0), p(7.0, 6.0), p(2.0, 7.0 + 2f64.sqrt() - 1e-12)] {
+    for b in [
+        p(3.0, 2.0),
+        p(5.0, 2.0),
+        p(7.0, 3.0),
+        p(7.0, 6.0),
+        p(2.0, 7.0 + 2f64.sqrt() - 1e-12),
+    ] {
         assert!(!w.is_point_valid(&b), "{b:?} on a boundary should collide");
     }
     // Just outside is free.
-    for f in [p(3.0 + 1e-9, 2.0), p(5.0 - 1e-9, 2.0), p(7.0, 5.999_999), p(2.0, 7.0 + 2f64.sqrt() + 1e-9), p(9.0, 9.0)] {
+    for f in [
+        p(3.0 + 1e-9, 2.0),
+        p(5.0 - 1e-9, 2.0),
+        p(7.0, 5.999_999),
+        p(2.0, 7.0 + 2f64.sqrt() + 1e-9),
+        p(9.0, 9.0),
+    ] {
         assert!(w.is_point_valid(&f), "{f:?} should be free");
     }
     // Bounds: closed box.
@@ -85,23 +109,65 @@ fn clearance_is_signed_distance() {
     assert_eq!(world(vec![]).clearance(&p(5.0, 5.0)), f64::INFINITY);
     // Segment clearance: y = 4.5 from x = 4 to 8 passes 1.5 above the rectangle (top y = 3) and
     // 1.5 below the triangle (bottom y = 6).
-    approx::assert_abs_diff_eq!(w.segment_clearance(&p(4.0, 4.5), &p(8.0, 4.5)), 1.5, epsilon = 1e-9);
+    approx::assert_abs_diff_eq!(
+        w.segment_clearance(&p(4.0, 4.5), &p(8.0, 4.5)),
+        1.5,
+        epsilon = 1e-9
+    );
 }
 
 #[test]
 fn bad_obstacles_name_the_field() {
     let bad = [
-        (Obstacle::Circle { center: p(1.0, 1.0), radius: 0.0 }, "obstacles[0].radius"),
-        (Obstacle::Circle { center: p(f64::NAN, 1.0), radius: 1.0 }, "obstacles[0].center"),
-        (Obstacle::Rect { min: p(3.0, 1.0), max: p(2.0, 4.0) }, "obstacles[0]"),
-        (Obstacle::RotatedRect { center: p(1.0, 1.0), half_extents: Vector2::new(-1.0, 1.0), angle: 0.0 }, "obstacles[0].half_extents"),
+        (
+            Obstacle::Circle {
+                center: p(1.0, 1.0),
+                radius: 0.0,
+            },
+            "obstacles[0].radius",
+        ),
+        (
+            Obstacle::Circle {
+                center: p(f64::NAN, 1.0),
+                radius: 1.0,
+            },
+            "obstacles[0].center",
+        ),
+        (
+            Obstacle::Rect {
+                min: p(3.0, 1.0),
+                max: p(2.0, 4.0),
+            },
+            "obstacles[0]",
+        ),
+        (
+            Obstacle::RotatedRect {
+                center: p(1.0, 1.0),
+                half_extents: Vector2::new(-1.0, 1.0),
+                angle: 0.0,
+            },
+            "obstacles[0].half_extents",
+        ),
         // Non-convex (a dart).
-        (Obstacle::Polygon { vertices: vec![p(0.0, 0.0), p(4.0, 0.0), p(1.0, 1.0), p(0.0, 4.0)] }, "obstacles[0].vertices"),
-        (Obstacle::Polygon { vertices: vec![p(0.0, 0.0), p(4.0, 0.0)] }, "obstacles[0].vertices"),
+        (
+            Obstacle::Polygon {
+                vertices: vec![p(0.0, 0.0), p(4.0, 0.0), p(1.0, 1.0), p(0.0, 4.0)],
+            },
+            "obstacles[0].vertices",
+        ),
+        (
+            Obstacle::Polygon {
+                vertices: vec![p(0.0, 0.0), p(4.0, 0.0)],
+            },
+            "obstacles[0].vertices",
+        ),
     ];
     for (o, field) in bad {
         let err = World::new(bounds(), vec![o.clone()]).expect_err("must be rejected");
-        assert!(err.to_string().contains(field), "{o:?}: message `{err}` should name {field}");
+        assert!(
+            err.to_string().contains(field),
+            "{o:?}: message `{err}` should name {field}"
+        );
     }
     assert!(Bounds::new(p(0.0, 0.0), p(0.0, 1.0)).is_err());
     assert!(Bounds::new(p(0.0, f64::INFINITY), p(1.0, 1.0)).is_err());
@@ -109,7 +175,9 @@ fn bad_obstacles_name_the_field() {
 
 #[test]
 fn clockwise_polygons_are_accepted() {
-    let w = world(vec![Obstacle::Polygon { vertices: vec![p(6.0, 6.0), p(7.0, 8.0), p(8.0, 6.0)] }]);
+    let w = world(vec![Obstacle::Polygon {
+        vertices: vec![p(6.0, 6.0), p(7.0, 8.0), p(8.0, 6.0)],
+    }]);
     assert!(!w.is_point_valid(&p(7.0, 7.0)));
 }
 

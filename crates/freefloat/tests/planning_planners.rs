@@ -4,7 +4,9 @@
 
 use freefloat::geometry::{Bounds, Obstacle, World};
 use freefloat::math::{Point2, Vector2};
-use freefloat::planning::{OptionValue, PlannerConfig, Problem, Solution, Status, Termination, TreeSnapshot, PLANNER_NAMES};
+use freefloat::planning::{
+    OptionValue, PlannerConfig, Problem, Solution, Status, Termination, TreeSnapshot, PLANNER_NAMES,
+};
 use freefloat::Error;
 
 fn p(x: f64, y: f64) -> Point2 {
@@ -16,11 +18,26 @@ fn gap_world() -> World {
     World::new(
         Bounds::new(p(0.0, 0.0), p(100.0, 100.0)).expect("bounds"),
         vec![
-            Obstacle::Rect { min: p(45.0, 0.0), max: p(55.0, 47.0) },
-            Obstacle::Rect { min: p(45.0, 53.0), max: p(55.0, 100.0) },
-            Obstacle::Circle { center: p(25.0, 25.0), radius: 8.0 },
-            Obstacle::RotatedRect { center: p(75.0, 70.0), half_extents: Vector2::new(8.0, 4.0), angle: 0.7 },
-            Obstacle::Polygon { vertices: vec![p(70.0, 20.0), p(85.0, 25.0), p(80.0, 35.0)] },
+            Obstacle::Rect {
+                min: p(45.0, 0.0),
+                max: p(55.0, 47.0),
+            },
+            Obstacle::Rect {
+                min: p(45.0, 53.0),
+                max: p(55.0, 100.0),
+            },
+            Obstacle::Circle {
+                center: p(25.0, 25.0),
+                radius: 8.0,
+            },
+            Obstacle::RotatedRect {
+                center: p(75.0, 70.0),
+                half_extents: Vector2::new(8.0, 4.0),
+                angle: 0.7,
+            },
+            Obstacle::Polygon {
+                vertices: vec![p(70.0, 20.0), p(85.0, 25.0), p(80.0, 35.0)],
+            },
         ],
     )
     .expect("world")
@@ -33,14 +50,34 @@ fn problem() -> Problem {
 /// The independent check: start, goal region, and every whole segment valid.
 fn assert_path_valid(world: &World, problem: &Problem, s: &Solution) {
     let path = &s.path;
-    assert_eq!(path.first(), Some(&problem.start), "{}: path must start at the start", s.planner);
+    assert_eq!(
+        path.first(),
+        Some(&problem.start),
+        "{}: path must start at the start",
+        s.planner
+    );
     let end = path.last().expect("non-empty");
-    assert!((end - problem.goal).norm() <= problem.goal_tolerance, "{}: path ends {:?}, outside the goal region", s.planner, end);
+    assert!(
+        (end - problem.goal).norm() <= problem.goal_tolerance,
+        "{}: path ends {:?}, outside the goal region",
+        s.planner,
+        end
+    );
     for (i, w) in path.windows(2).enumerate() {
-        assert!(world.is_segment_valid(&w[0], &w[1]), "{}: segment {i} {:?}->{:?} collides", s.planner, w[0], w[1]);
+        assert!(
+            world.is_segment_valid(&w[0], &w[1]),
+            "{}: segment {i} {:?}->{:?} collides",
+            s.planner,
+            w[0],
+            w[1]
+        );
     }
     for (i, w) in s.simplified_path.windows(2).enumerate() {
-        assert!(world.is_segment_valid(&w[0], &w[1]), "{}: simplified segment {i} collides", s.planner);
+        assert!(
+            world.is_segment_valid(&w[0], &w[1]),
+            "{}: simplified segment {i} collides",
+            s.planner
+        );
     }
 }
 
@@ -53,7 +90,9 @@ fn every_planner_succeeds_99_of_100_and_paths_are_exactly_valid() {
         let planner = PlannerConfig::from_name(name).expect("known");
         let mut successes = 0;
         for seed in 0..100 {
-            let s = planner.solve(&problem, &world, &termination, seed).expect("valid input");
+            let s = planner
+                .solve(&problem, &world, &termination, seed)
+                .expect("valid input");
             if s.status == Status::Exact {
                 successes += 1;
                 assert_path_valid(&world, &problem, &s);
@@ -74,15 +113,33 @@ fn same_seed_same_path_different_seed_different_path() {
     let termination = Termination::iterations(3_000);
     for name in PLANNER_NAMES {
         let planner = PlannerConfig::from_name(name).expect("known");
-        let a = planner.solve(&problem, &world, &termination, 7).expect("ok");
-        let b = planner.solve(&problem, &world, &termination, 7).expect("ok");
-        let c = planner.solve(&problem, &world, &termination, 8).expect("ok");
-        assert!(!a.path.is_empty(), "{name} found nothing in 3000 iterations");
+        let a = planner
+            .solve(&problem, &world, &termination, 7)
+            .expect("ok");
+        let b = planner
+            .solve(&problem, &world, &termination, 7)
+            .expect("ok");
+        let c = planner
+            .solve(&problem, &world, &termination, 8)
+            .expect("ok");
+        assert!(
+            !a.path.is_empty(),
+            "{name} found nothing in 3000 iterations"
+        );
         // Bit-identical, not approximately equal.
-        let bits = |s: &Solution| s.path.iter().map(|q| (q.x.to_bits(), q.y.to_bits())).collect::<Vec<_>>();
+        let bits = |s: &Solution| {
+            s.path
+                .iter()
+                .map(|q| (q.x.to_bits(), q.y.to_bits()))
+                .collect::<Vec<_>>()
+        };
         assert_eq!(bits(&a), bits(&b), "{name}: same seed, different path");
         assert_eq!(a.tree, b.tree, "{name}: same seed, different tree");
-        assert_ne!(bits(&a), bits(&c), "{name}: seeds 7 and 8 gave the same path");
+        assert_ne!(
+            bits(&a),
+            bits(&c),
+            "{name}: seeds 7 and 8 gave the same path"
+        );
     }
 }
 
@@ -96,7 +153,12 @@ fn assert_tree_invariants(name: &str, t: &TreeSnapshot) {
         let parent = t.parents[i].expect("non-root has a parent");
         let edge = (t.points[i] - t.points[parent]).norm();
         let expected = t.costs[parent] + edge;
-        assert!((t.costs[i] - expected).abs() <= 1e-9 * expected.max(1.0), "{name}: node {i} cost {} != parent cost + edge {}", t.costs[i], expected);
+        assert!(
+            (t.costs[i] - expected).abs() <= 1e-9 * expected.max(1.0),
+            "{name}: node {i} cost {} != parent cost + edge {}",
+            t.costs[i],
+            expected
+        );
         // Reachable from the root without a cycle: the parent chain ends at 0 within n steps.
         let mut k = i;
         let mut steps = 0;
@@ -116,13 +178,23 @@ fn rrt_star_tree_invariants_hold_after_rewiring() {
     for name in ["rrt_star", "improved_rrt_star"] {
         for neighborhood in ["k_nearest", "radius"] {
             let mut planner = PlannerConfig::from_name(name).expect("known");
-            planner.set_option("neighborhood", &OptionValue::Text(neighborhood.into())).expect("option");
-            let s = planner.solve(&problem, &world, &Termination::iterations(5_000), 3).expect("ok");
+            planner
+                .set_option("neighborhood", &OptionValue::Text(neighborhood.into()))
+                .expect("option");
+            let s = planner
+                .solve(&problem, &world, &Termination::iterations(5_000), 3)
+                .expect("ok");
             assert_tree_invariants(name, &s.tree);
             // Rewiring happened: the best cost decreased at least once after the first solution.
-            assert!(s.stats.best_cost_trace.len() >= 2, "{name}/{neighborhood}: no improvement recorded");
+            assert!(
+                s.stats.best_cost_trace.len() >= 2,
+                "{name}/{neighborhood}: no improvement recorded"
+            );
             let costs: Vec<f64> = s.stats.best_cost_trace.iter().map(|e| e.2).collect();
-            assert!(costs.windows(2).all(|w| w[1] < w[0]), "{name}: best cost must strictly decrease");
+            assert!(
+                costs.windows(2).all(|w| w[1] < w[0]),
+                "{name}: best cost must strictly decrease"
+            );
             assert_path_valid(&world, &problem, &s);
             // The returned path's length is the goal node's stored cost.
             let goal_cost = s.stats.best_cost_trace.last().expect("trace").2;
@@ -137,10 +209,19 @@ fn improved_rrt_star_each_strategy_can_be_switched_off() {
     let problem = problem();
     for key in ["goal_sampling", "fast_growing", "steer_library"] {
         let mut planner = PlannerConfig::from_name("improved_rrt_star").expect("known");
-        planner.set_option(key, &OptionValue::Bool(false)).expect("option");
+        planner
+            .set_option(key, &OptionValue::Bool(false))
+            .expect("option");
         let mut ok = 0;
         for seed in 0..20 {
-            let s = planner.solve(&problem, &world, &Termination::iterations(200_000).until_first_solution(), seed).expect("ok");
+            let s = planner
+                .solve(
+                    &problem,
+                    &world,
+                    &Termination::iterations(200_000).until_first_solution(),
+                    seed,
+                )
+                .expect("ok");
             if s.status == Status::Exact {
                 ok += 1;
                 assert_path_valid(&world, &problem, &s);
@@ -159,7 +240,10 @@ fn invalid_start_and_goal_are_statuses_naming_where() {
     let s = planner.solve(&inside, &world, &t, 0).expect("ok");
     assert_eq!(s.status, Status::InvalidStart);
     let msg = s.message.expect("message");
-    assert!(msg.contains("start") && msg.contains("(50, 20)") && msg.contains("obstacle 0"), "{msg}");
+    assert!(
+        msg.contains("start") && msg.contains("(50, 20)") && msg.contains("obstacle 0"),
+        "{msg}"
+    );
     let outside = Problem::new(p(5.0, 5.0), p(101.0, 95.0), 0.5).expect("finite");
     let s = planner.solve(&outside, &world, &t, 0).expect("ok");
     assert_eq!(s.status, Status::InvalidGoal);
@@ -169,37 +253,92 @@ fn invalid_start_and_goal_are_statuses_naming_where() {
 
 #[test]
 fn bad_input_is_an_error_naming_field_and_value() {
-    assert!(matches!(Problem::new(p(f64::NAN, 0.0), p(1.0, 1.0), 0.1), Err(Error::NonFinite { .. })));
-    assert!(Problem::new(p(0.0, 0.0), p(1.0, 1.0), -0.1).unwrap_err().to_string().contains("goal_tolerance"));
-    let err = PlannerConfig::from_name("rrt_star_plus").unwrap_err().to_string();
-    assert!(err.contains("rrt_star_plus") && err.contains("improved_rrt_star"), "{err}");
+    assert!(matches!(
+        Problem::new(p(f64::NAN, 0.0), p(1.0, 1.0), 0.1),
+        Err(Error::NonFinite { .. })
+    ));
+    assert!(Problem::new(p(0.0, 0.0), p(1.0, 1.0), -0.1)
+        .expect_err("must fail")
+        .to_string()
+        .contains("goal_tolerance"));
+    let err = PlannerConfig::from_name("rrt_star_plus")
+        .expect_err("must fail")
+        .to_string();
+    assert!(
+        err.contains("rrt_star_plus") && err.contains("improved_rrt_star"),
+        "{err}"
+    );
     let mut planner = PlannerConfig::from_name("rrt").expect("known");
-    let err = planner.set_option("step", &OptionValue::Number(0.0)).unwrap_err().to_string();
-    assert!(err.contains("step") && err.contains('0') && err.contains("> 0"), "{err}");
-    let err = planner.set_option("stepsize", &OptionValue::Number(1.0)).unwrap_err().to_string();
-    assert!(err.contains("stepsize") && err.contains("goal_bias"), "{err}");
-    assert!(planner.set_option("goal_bias", &OptionValue::Number(1.5)).is_err());
-    assert!(planner.set_option("step", &OptionValue::Text("big".into())).is_err());
+    let err = planner
+        .set_option("step", &OptionValue::Number(0.0))
+        .expect_err("must fail")
+        .to_string();
+    assert!(
+        err.contains("step") && err.contains('0') && err.contains("> 0"),
+        "{err}"
+    );
+    let err = planner
+        .set_option("stepsize", &OptionValue::Number(1.0))
+        .expect_err("must fail")
+        .to_string();
+    assert!(
+        err.contains("stepsize") && err.contains("goal_bias"),
+        "{err}"
+    );
+    assert!(planner
+        .set_option("goal_bias", &OptionValue::Number(1.5))
+        .is_err());
+    assert!(planner
+        .set_option("step", &OptionValue::Text("big".into()))
+        .is_err());
     let world = gap_world();
-    for bad in [Termination::time(0.0), Termination::time(f64::NAN), Termination::iterations(0), Termination { time_limit_s: None, max_iterations: None, first_solution: true, cost_threshold: None }] {
-        let err = planner.solve(&problem(), &world, &bad, 0).unwrap_err();
-        assert!(matches!(err, Error::InvalidParameter { .. }), "{bad:?}: {err}");
+    for bad in [
+        Termination::time(0.0),
+        Termination::time(f64::NAN),
+        Termination::iterations(0),
+        Termination {
+            time_limit_s: None,
+            max_iterations: None,
+            first_solution: true,
+            cost_threshold: None,
+        },
+    ] {
+        let err = planner.solve(&problem(), &world, &bad, 0).expect_err("must fail");
+        assert!(
+            matches!(err, Error::InvalidParameter { .. }),
+            "{bad:?}: {err}"
+        );
     }
 }
 
 #[test]
 fn empty_world_and_start_in_goal() {
-    let world = World::new(Bounds::new(p(0.0, 0.0), p(10.0, 10.0)).expect("bounds"), vec![]).expect("world");
+    let world = World::new(
+        Bounds::new(p(0.0, 0.0), p(10.0, 10.0)).expect("bounds"),
+        vec![],
+    )
+    .expect("world");
     let problem = Problem::new(p(1.0, 1.0), p(9.0, 9.0), 0.1).expect("problem");
     for name in PLANNER_NAMES {
-        let s = PlannerConfig::from_name(name).expect("known").solve(&problem, &world, &Termination::iterations(10_000).until_first_solution(), 1).expect("ok");
+        let s = PlannerConfig::from_name(name)
+            .expect("known")
+            .solve(
+                &problem,
+                &world,
+                &Termination::iterations(10_000).until_first_solution(),
+                1,
+            )
+            .expect("ok");
         assert_eq!(s.status, Status::Exact, "{name}");
         assert_path_valid(&world, &problem, &s);
         // With nothing in the way the shortcut path is the straight line.
         assert_eq!(s.simplified_path.len(), 2, "{name}");
     }
     let same = Problem::new(p(1.0, 1.0), p(1.05, 1.0), 0.1).expect("problem");
-    let s = PlannerConfig::from_name("rrt_star").expect("known").solve(&same, &world, &Termination::iterations(10), 1).expect("ok");
+    let s = PlannerConfig::from_name("rrt_star")
+        .expect("known")
+        .solve(&same, &world, &Termination::iterations(10), 1)
+        .expect("ok");
     assert_eq!(s.status, Status::Exact);
 }
 
@@ -209,17 +348,33 @@ fn unreachable_goal_gives_approximate_or_timeout_not_a_wrong_path() {
     let world = World::new(
         Bounds::new(p(0.0, 0.0), p(20.0, 20.0)).expect("bounds"),
         vec![
-            Obstacle::Rect { min: p(14.0, 14.0), max: p(20.0, 15.0) },
-            Obstacle::Rect { min: p(14.0, 14.0), max: p(15.0, 20.0) },
+            Obstacle::Rect {
+                min: p(14.0, 14.0),
+                max: p(20.0, 15.0),
+            },
+            Obstacle::Rect {
+                min: p(14.0, 14.0),
+                max: p(15.0, 20.0),
+            },
         ],
     )
     .expect("world");
     let problem = Problem::new(p(1.0, 1.0), p(18.0, 18.0), 0.5).expect("problem");
     for name in PLANNER_NAMES {
-        let s = PlannerConfig::from_name(name).expect("known").solve(&problem, &world, &Termination::iterations(2_000), 5).expect("ok");
-        assert!(matches!(s.status, Status::Approximate | Status::Timeout), "{name}: {:?}", s.status);
+        let s = PlannerConfig::from_name(name)
+            .expect("known")
+            .solve(&problem, &world, &Termination::iterations(2_000), 5)
+            .expect("ok");
+        assert!(
+            matches!(s.status, Status::Approximate | Status::Timeout),
+            "{name}: {:?}",
+            s.status
+        );
         for w in s.path.windows(2) {
-            assert!(world.is_segment_valid(&w[0], &w[1]), "{name}: approximate path collides");
+            assert!(
+                world.is_segment_valid(&w[0], &w[1]),
+                "{name}: approximate path collides"
+            );
         }
     }
 }

@@ -9,12 +9,23 @@ fn p(x: f64, y: f64) -> Point2 {
 }
 
 fn world(obstacles: Vec<Obstacle>) -> World {
-    World::new(Bounds::new(p(-10.0, -10.0), p(20.0, 20.0)).expect("bounds"), obstacles).expect("world")
+    World::new(
+        Bounds::new(p(-10.0, -10.0), p(20.0, 20.0)).expect("bounds"),
+        obstacles,
+    )
+    .expect("world")
 }
 
 #[test]
 fn empty_world_is_the_straight_line() {
-    let sp = shortest_path(&world(vec![]), p(0.0, 0.0), p(3.0, 4.0), ShortestPathOptions::default()).expect("ok").expect("reachable");
+    let sp = shortest_path(
+        &world(vec![]),
+        p(0.0, 0.0),
+        p(3.0, 4.0),
+        ShortestPathOptions::default(),
+    )
+    .expect("ok")
+    .expect("reachable");
     assert_eq!(sp.length, 5.0);
     assert_eq!(sp.path, vec![p(0.0, 0.0), p(3.0, 4.0)]);
 }
@@ -23,8 +34,18 @@ fn empty_world_is_the_straight_line() {
 fn one_square_obstacle() {
     // Square [4, 6]² on the diagonal from (0, 0) to (10, 10): the path bends at the corner
     // (4, 6) or (6, 4); each leg is √(4² + 6²) = √52, total 2√52 = 14.422205...
-    let w = world(vec![Obstacle::Rect { min: p(4.0, 4.0), max: p(6.0, 6.0) }]);
-    let sp = shortest_path(&w, p(0.0, 0.0), p(10.0, 10.0), ShortestPathOptions::default()).expect("ok").expect("reachable");
+    let w = world(vec![Obstacle::Rect {
+        min: p(4.0, 4.0),
+        max: p(6.0, 6.0),
+    }]);
+    let sp = shortest_path(
+        &w,
+        p(0.0, 0.0),
+        p(10.0, 10.0),
+        ShortestPathOptions::default(),
+    )
+    .expect("ok")
+    .expect("reachable");
     approx::assert_abs_diff_eq!(sp.length, 2.0 * 52f64.sqrt(), epsilon = 1e-6);
     assert_eq!(sp.path.len(), 3);
     assert!((sp.path[1] - p(4.0, 6.0)).norm() < 1e-6 || (sp.path[1] - p(6.0, 4.0)).norm() < 1e-6);
@@ -37,14 +58,34 @@ fn a_gap_in_a_wall() {
     // Wall x ∈ [4, 6] with a gap y ∈ (4, 6); from (0, 0) to (10, 0): up to the gap's lower
     // corner (4, 4), along its edge to (6, 4), down to the goal: √32 + 2 + √32 = 2 + 8√2.
     let w = world(vec![
-        Obstacle::Rect { min: p(4.0, -10.0), max: p(6.0, 4.0) },
-        Obstacle::Rect { min: p(4.0, 6.0), max: p(6.0, 20.0) },
+        Obstacle::Rect {
+            min: p(4.0, -10.0),
+            max: p(6.0, 4.0),
+        },
+        Obstacle::Rect {
+            min: p(4.0, 6.0),
+            max: p(6.0, 20.0),
+        },
     ]);
-    let sp = shortest_path(&w, p(0.0, 0.0), p(10.0, 0.0), ShortestPathOptions::default()).expect("ok").expect("reachable");
+    let sp = shortest_path(
+        &w,
+        p(0.0, 0.0),
+        p(10.0, 0.0),
+        ShortestPathOptions::default(),
+    )
+    .expect("ok")
+    .expect("reachable");
     approx::assert_abs_diff_eq!(sp.length, 2.0 + 8.0 * 2f64.sqrt(), epsilon = 1e-6);
     let expected = [p(0.0, 0.0), p(4.0, 4.0), p(6.0, 4.0), p(10.0, 0.0)];
     assert_eq!(sp.path.len(), 4);
-    assert!(sp.path.iter().zip(expected).all(|(a, b)| (a - b).norm() < 1e-6), "{:?}", sp.path);
+    assert!(
+        sp.path
+            .iter()
+            .zip(expected)
+            .all(|(a, b)| (a - b).norm() < 1e-6),
+        "{:?}",
+        sp.path
+    );
     assert!(sp.path.windows(2).all(|s| w.is_segment_valid(&s[0], &s[1])));
 }
 
@@ -53,16 +94,30 @@ fn around_a_circle_within_the_documented_bound() {
     // Unit circle at the origin, from (-2, 0) to (2, 0): two tangents of length √(2² − 1) = √3
     // and the arc between the tangent points, angle π − 2·(π/2 − π/3)... = π/3, so the length is
     // 2√3 + π/3. The circumscribed n-gon lengthens only the arc, by at most tan(π/n)/(π/n).
-    let w = world(vec![Obstacle::Circle { center: p(0.0, 0.0), radius: 1.0 }]);
+    let w = world(vec![Obstacle::Circle {
+        center: p(0.0, 0.0),
+        radius: 1.0,
+    }]);
     let exact = 2.0 * 3f64.sqrt() + std::f64::consts::PI / 3.0;
     for n in [64usize, 128, 512] {
-        let sp = shortest_path(&w, p(-2.0, 0.0), p(2.0, 0.0), ShortestPathOptions { circle_segments: n }).expect("ok").expect("reachable");
+        let sp = shortest_path(
+            &w,
+            p(-2.0, 0.0),
+            p(2.0, 0.0),
+            ShortestPathOptions { circle_segments: n },
+        )
+        .expect("ok")
+        .expect("reachable");
         let a = std::f64::consts::PI / n as f64;
         // The polygon path can also be shorter on the arc than the arc itself? No: it encloses
         // the disc, so the length is ≥ exact; the excess is bounded by the arc's excess plus
         // the tangents' small shift, both O(1/n²).
         assert!(sp.length >= exact, "n={n}: {} < {exact}", sp.length);
-        assert!(sp.length <= exact + 4.0 * (a.tan() / a - 1.0) * exact, "n={n}: {} too long", sp.length);
+        assert!(
+            sp.length <= exact + 4.0 * (a.tan() / a - 1.0) * exact,
+            "n={n}: {} too long",
+            sp.length
+        );
     }
 }
 
@@ -73,27 +128,99 @@ fn no_squeezing_between_touching_obstacles_or_along_the_bounds() {
     // (48, 70) and (52, 70): 2·√(38² + 60²) + 4.
     let w = World::new(
         Bounds::new(p(0.0, 0.0), p(100.0, 100.0)).expect("bounds"),
-        vec![Obstacle::Rect { min: p(48.0, 0.0), max: p(52.0, 70.0) }, Obstacle::Rect { min: p(48.0, 73.0), max: p(52.0, 100.0) }],
+        vec![
+            Obstacle::Rect {
+                min: p(48.0, 0.0),
+                max: p(52.0, 70.0),
+            },
+            Obstacle::Rect {
+                min: p(48.0, 73.0),
+                max: p(52.0, 100.0),
+            },
+        ],
     )
     .expect("world");
-    let sp = shortest_path(&w, p(10.0, 10.0), p(90.0, 10.0), ShortestPathOptions::default()).expect("ok").expect("reachable");
-    approx::assert_abs_diff_eq!(sp.length, 2.0 * (38f64 * 38.0 + 60.0 * 60.0).sqrt() + 4.0, epsilon = 1e-5);
+    let sp = shortest_path(
+        &w,
+        p(10.0, 10.0),
+        p(90.0, 10.0),
+        ShortestPathOptions::default(),
+    )
+    .expect("ok")
+    .expect("reachable");
+    approx::assert_abs_diff_eq!(
+        sp.length,
+        2.0 * (38f64 * 38.0 + 60.0 * 60.0).sqrt() + 4.0,
+        epsilon = 1e-5
+    );
     // Two squares sharing an edge leave no gap between them.
-    let w = world(vec![Obstacle::Rect { min: p(4.0, -10.0), max: p(6.0, 5.0) }, Obstacle::Rect { min: p(4.0, 5.0), max: p(6.0, 20.0) }]);
-    assert_eq!(shortest_path(&w, p(0.0, 0.0), p(10.0, 0.0), ShortestPathOptions::default()).expect("ok"), None);
+    let w = world(vec![
+        Obstacle::Rect {
+            min: p(4.0, -10.0),
+            max: p(6.0, 5.0),
+        },
+        Obstacle::Rect {
+            min: p(4.0, 5.0),
+            max: p(6.0, 20.0),
+        },
+    ]);
+    assert_eq!(
+        shortest_path(
+            &w,
+            p(0.0, 0.0),
+            p(10.0, 0.0),
+            ShortestPathOptions::default()
+        )
+        .expect("ok"),
+        None
+    );
 }
 
 #[test]
 fn unreachable_goal_and_invalid_points() {
     // Goal boxed in by a polygon ring made of four rectangles.
     let w = world(vec![
-        Obstacle::Rect { min: p(7.0, 7.0), max: p(13.0, 8.0) },
-        Obstacle::Rect { min: p(7.0, 12.0), max: p(13.0, 13.0) },
-        Obstacle::Rect { min: p(7.0, 7.0), max: p(8.0, 13.0) },
-        Obstacle::Rect { min: p(12.0, 7.0), max: p(13.0, 13.0) },
+        Obstacle::Rect {
+            min: p(7.0, 7.0),
+            max: p(13.0, 8.0),
+        },
+        Obstacle::Rect {
+            min: p(7.0, 12.0),
+            max: p(13.0, 13.0),
+        },
+        Obstacle::Rect {
+            min: p(7.0, 7.0),
+            max: p(8.0, 13.0),
+        },
+        Obstacle::Rect {
+            min: p(12.0, 7.0),
+            max: p(13.0, 13.0),
+        },
     ]);
-    assert_eq!(shortest_path(&w, p(0.0, 0.0), p(10.0, 10.0), ShortestPathOptions::default()).expect("ok"), None);
-    let err = shortest_path(&w, p(7.5, 10.0), p(0.0, 0.0), ShortestPathOptions::default()).unwrap_err().to_string();
+    assert_eq!(
+        shortest_path(
+            &w,
+            p(0.0, 0.0),
+            p(10.0, 10.0),
+            ShortestPathOptions::default()
+        )
+        .expect("ok"),
+        None
+    );
+    let err = shortest_path(
+        &w,
+        p(7.5, 10.0),
+        p(0.0, 0.0),
+        ShortestPathOptions::default(),
+    )
+    .expect_err("must fail")
+    .to_string();
     assert!(err.contains("start") && err.contains("obstacle"), "{err}");
-    assert!(shortest_path(&w, p(0.0, 0.0), p(30.0, 0.0), ShortestPathOptions::default()).is_err());
+    assert!(shortest_path(
+        &w,
+        p(0.0, 0.0),
+        p(30.0, 0.0),
+        ShortestPathOptions::default()
+    )
+    .is_err());
 }

@@ -17,11 +17,19 @@ impl Bounds {
     pub fn new(min: Point2, max: Point2) -> Result<Self> {
         ensure_finite("bounds.min", &[min.x, min.y])?;
         ensure_finite("bounds.max", &[max.x, max.y])?;
-        if !(min.x < max.x) {
-            return Err(Error::invalid("bounds", format!("x from {} to {}", min.x, max.x), "min x < max x"));
+        if min.x >= max.x {
+            return Err(Error::invalid(
+                "bounds",
+                format!("x from {} to {}", min.x, max.x),
+                "min x < max x",
+            ));
         }
-        if !(min.y < max.y) {
-            return Err(Error::invalid("bounds", format!("y from {} to {}", min.y, max.y), "min y < max y"));
+        if min.y >= max.y {
+            return Err(Error::invalid(
+                "bounds",
+                format!("y from {} to {}", min.y, max.y),
+                "min y < max y",
+            ));
         }
         Ok(Bounds { min, max })
     }

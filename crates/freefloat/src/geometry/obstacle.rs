@@ -54,9 +54,17 @@ impl Obstacle {
     /// A short human description used in error messages ("circle at (50, 50) r 10").
     pub fn describe(&self) -> String {
         match self {
-            Obstacle::Circle { center, radius } => format!("circle at ({}, {}) radius {}", center.x, center.y, radius),
-            Obstacle::Rect { min, max } => format!("rect ({}, {})–({}, {})", min.x, min.y, max.x, max.y),
-            Obstacle::RotatedRect { center, half_extents, angle } => format!(
+            Obstacle::Circle { center, radius } => {
+                format!("circle at ({}, {}) radius {}", center.x, center.y, radius)
+            }
+            Obstacle::Rect { min, max } => {
+                format!("rect ({}, {})–({}, {})", min.x, min.y, max.x, max.y)
+            }
+            Obstacle::RotatedRect {
+                center,
+                half_extents,
+                angle,
+            } => format!(
                 "rotated_rect at ({}, {}) half extents ({}, {}) angle {} rad",
                 center.x, center.y, half_extents.x, half_extents.y, angle
             ),
@@ -70,7 +78,9 @@ impl Obstacle {
             Obstacle::Circle { radius, .. } => std::f64::consts::PI * radius * radius,
             Obstacle::Rect { min, max } => (max.x - min.x) * (max.y - min.y),
             Obstacle::RotatedRect { half_extents, .. } => 4.0 * half_extents.x * half_extents.y,
-            Obstacle::Polygon { vertices } => ConvexPolygon2::new(vertices.clone()).map_or(0.0, |p| p.area()),
+            Obstacle::Polygon { vertices } => {
+                ConvexPolygon2::new(vertices.clone()).map_or(0.0, |p| p.area())
+            }
         }
     }
 
@@ -91,9 +101,18 @@ impl Obstacle {
                     .collect()
             }
             Obstacle::Rect { min, max } => {
-                vec![*min, Point2::new(max.x, min.y), *max, Point2::new(min.x, max.y)]
+                vec![
+                    *min,
+                    Point2::new(max.x, min.y),
+                    *max,
+                    Point2::new(min.x, max.y),
+                ]
             }
-            Obstacle::RotatedRect { center, half_extents, angle } => {
+            Obstacle::RotatedRect {
+                center,
+                half_extents,
+                angle,
+            } => {
                 let (s, c) = angle.sin_cos();
                 [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
                     .iter()
@@ -176,7 +195,11 @@ pub(crate) fn compile(index: usize, obstacle: &Obstacle) -> Result<Compiled> {
                 aabb_max: *max,
             })
         }
-        Obstacle::RotatedRect { center, half_extents, angle } => {
+        Obstacle::RotatedRect {
+            center,
+            half_extents,
+            angle,
+        } => {
             ensure_finite(&field("center"), &[center.x, center.y])?;
             ensure_finite(&field("half_extents"), &[half_extents.x, half_extents.y])?;
             ensure_finite(&field("angle"), &[*angle])?;
@@ -188,7 +211,11 @@ pub(crate) fn compile(index: usize, obstacle: &Obstacle) -> Result<Compiled> {
                 ));
             }
             let poly = obstacle.to_polygon(0).ok_or_else(|| {
-                Error::invalid(field("half_extents"), format!("({}, {})", half_extents.x, half_extents.y), "a rectangle of positive area")
+                Error::invalid(
+                    field("half_extents"),
+                    format!("({}, {})", half_extents.x, half_extents.y),
+                    "a rectangle of positive area",
+                )
             })?;
             let (lo, hi) = aabb(poly.vertices());
             Ok(Compiled {
@@ -205,16 +232,33 @@ pub(crate) fn compile(index: usize, obstacle: &Obstacle) -> Result<Compiled> {
             let poly = ConvexPolygon2::new(vertices.clone()).ok_or_else(|| {
                 Error::invalid(
                     field("vertices"),
-                    format!("{} vertices {:?}", vertices.len(), vertices.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>()),
+                    format!(
+                        "{} vertices {:?}",
+                        vertices.len(),
+                        vertices.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>()
+                    ),
                     "at least 3 vertices forming a strictly convex polygon of positive area",
                 )
             })?;
-            let pts: Vec<Vector> = poly.vertices().iter().map(|p| Vector::new(p.x, p.y)).collect();
+            let pts: Vec<Vector> = poly
+                .vertices()
+                .iter()
+                .map(|p| Vector::new(p.x, p.y))
+                .collect();
             let shape = ConvexPolygon::from_convex_polyline_unmodified(pts).ok_or_else(|| {
-                Error::invalid(field("vertices"), format!("{} vertices", vertices.len()), "a convex polygon parry accepts")
+                Error::invalid(
+                    field("vertices"),
+                    format!("{} vertices", vertices.len()),
+                    "a convex polygon parry accepts",
+                )
             })?;
             let (lo, hi) = aabb(poly.vertices());
-            Ok(Compiled { shape: ParryShape::Polygon(shape), pose: Pose::identity(), aabb_min: lo, aabb_max: hi })
+            Ok(Compiled {
+                shape: ParryShape::Polygon(shape),
+                pose: Pose::identity(),
+                aabb_min: lo,
+                aabb_max: hi,
+            })
         }
     }
 }

@@ -42,7 +42,8 @@ impl ConvexPolygon2 {
         let n = vertices.len();
         // Strict convexity: every turn is a left turn. Collinear or reflex vertices are rejected
         // rather than silently dropped so that a typo in a scenario file is reported.
-        let all_left = (0..n).all(|i| cross(&vertices[i], &vertices[(i + 1) % n], &vertices[(i + 2) % n]) > 0.0);
+        let all_left = (0..n)
+            .all(|i| cross(&vertices[i], &vertices[(i + 1) % n], &vertices[(i + 2) % n]) > 0.0);
         // A star-shaped self-intersecting polygon can have only left turns; its winding sum is 4π.
         let mut winding = 0.0;
         for i in 0..n {
@@ -130,7 +131,10 @@ impl ConvexPolygon2 {
         // Drop repeated and collinear vertices produced by clipping exactly through a vertex.
         let mut cleaned: Vec<Point2> = Vec::with_capacity(out.len());
         for p in out {
-            if cleaned.last().is_none_or(|q: &Point2| (q - p).norm() > 1e-12) {
+            if cleaned
+                .last()
+                .is_none_or(|q: &Point2| (q - p).norm() > 1e-12)
+            {
                 cleaned.push(p);
             }
         }
@@ -140,7 +144,14 @@ impl ConvexPolygon2 {
         let mut k = 0;
         while cleaned.len() >= 3 && k < cleaned.len() {
             let m = cleaned.len();
-            if cross(&cleaned[(k + m - 1) % m], &cleaned[k], &cleaned[(k + 1) % m]).abs() <= 1e-12 {
+            if cross(
+                &cleaned[(k + m - 1) % m],
+                &cleaned[k],
+                &cleaned[(k + 1) % m],
+            )
+            .abs()
+                <= 1e-12
+            {
                 cleaned.remove(k);
                 k = 0;
             } else {

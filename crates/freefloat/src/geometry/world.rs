@@ -20,7 +20,10 @@ pub struct World {
 
 impl std::fmt::Debug for World {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("World").field("bounds", &self.bounds).field("obstacles", &self.obstacles).finish()
+        f.debug_struct("World")
+            .field("bounds", &self.bounds)
+            .field("obstacles", &self.obstacles)
+            .finish()
     }
 }
 
@@ -28,8 +31,16 @@ impl World {
     /// Validates every obstacle (errors name `obstacles[i].field`) and builds the world.
     /// An empty obstacle list is a valid world.
     pub fn new(bounds: Bounds, obstacles: Vec<Obstacle>) -> Result<Self> {
-        let compiled = obstacles.iter().enumerate().map(|(i, o)| compile(i, o)).collect::<Result<Vec<_>>>()?;
-        Ok(World { bounds, obstacles, compiled })
+        let compiled = obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| compile(i, o))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(World {
+            bounds,
+            obstacles,
+            compiled,
+        })
     }
 
     /// The bounds (m).
@@ -77,12 +88,17 @@ impl World {
         let identity = Pose::identity();
         self.compiled.iter().position(|c| {
             // Broad phase: boxes that do not overlap cannot touch (closed comparisons).
-            if hi_x < c.aabb_min.x || lo_x > c.aabb_max.x || hi_y < c.aabb_min.y || lo_y > c.aabb_max.y {
+            if hi_x < c.aabb_min.x
+                || lo_x > c.aabb_max.x
+                || hi_y < c.aabb_min.y
+                || lo_y > c.aabb_max.y
+            {
                 return false;
             }
             // parry supports every pair used here (ball/cuboid/convex polygon vs segment); an
             // unsupported pair would be a programming error, counted as a collision to stay safe.
-            query::intersection_test(&c.pose, c.shape.as_shape(), &identity, &segment).map_or(true, |r| r.intersecting)
+            query::intersection_test(&c.pose, c.shape.as_shape(), &identity, &segment)
+                .map_or(true, |r| r.intersecting)
         })
     }
 
@@ -108,7 +124,8 @@ impl World {
         let identity = Pose::identity();
         let mut best = Real::INFINITY;
         for c in &self.compiled {
-            let d = query::distance(&c.pose, c.shape.as_shape(), &identity, &segment).map_or(0.0, |r| r.distance);
+            let d = query::distance(&c.pose, c.shape.as_shape(), &identity, &segment)
+                .map_or(0.0, |r| r.distance);
             best = best.min(d);
         }
         best

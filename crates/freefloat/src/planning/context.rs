@@ -34,7 +34,12 @@ pub struct RunContext<'a> {
 
 impl<'a> RunContext<'a> {
     /// Starts the clock.
-    pub fn new(problem: Problem, checker: &'a dyn StateValidityChecker, termination: Termination, seed: u64) -> Self {
+    pub fn new(
+        problem: Problem,
+        checker: &'a dyn StateValidityChecker,
+        termination: Termination,
+        seed: u64,
+    ) -> Self {
         RunContext {
             problem,
             bounds: checker.bounds(),
@@ -62,7 +67,9 @@ impl<'a> RunContext<'a> {
         if t.max_iterations.is_some_and(|n| self.iterations >= n) {
             return false;
         }
-        if self.best_cost.is_finite() && (t.first_solution || t.cost_threshold.is_some_and(|c| self.best_cost <= c)) {
+        if self.best_cost.is_finite()
+            && (t.first_solution || t.cost_threshold.is_some_and(|c| self.best_cost <= c))
+        {
             return false;
         }
         if t.time_limit_s.is_some_and(|s| self.elapsed() >= s) {
@@ -94,7 +101,10 @@ impl<'a> RunContext<'a> {
     /// A uniform sample in the bounds (m).
     pub fn sample_uniform(&mut self) -> Point2 {
         let b = self.bounds;
-        Point2::new(self.rng.random_range(b.min.x..=b.max.x), self.rng.random_range(b.min.y..=b.max.y))
+        Point2::new(
+            self.rng.random_range(b.min.x..=b.max.x),
+            self.rng.random_range(b.min.y..=b.max.y),
+        )
     }
 
     /// A uniform number in [0, 1).

@@ -21,7 +21,11 @@ impl Default for NearestNeighbors {
 impl NearestNeighbors {
     /// An empty index.
     pub fn new() -> Self {
-        NearestNeighbors { kd: KdTree::new(), len: 0, queries: 0 }
+        NearestNeighbors {
+            kd: KdTree::new(),
+            len: 0,
+            queries: 0,
+        }
     }
 
     /// Number of indexed states.
@@ -65,20 +69,30 @@ impl NearestNeighbors {
         }
         self.queries += 1;
         // kiddo 5 returns its own Vec here: the one allocation of an RRT* iteration.
-        out.extend(self.kd.nearest_n::<SquaredEuclidean>(&[p.x, p.y], k).iter().map(|n| n.item as u32));
+        out.extend(
+            self.kd
+                .nearest_n::<SquaredEuclidean>(&[p.x, p.y], k)
+                .iter()
+                .map(|n| n.item as u32),
+        );
     }
 
     /// The states within `radius` (m) of `p` into `out` (cleared first), at most `max` of them,
     /// closest first.
     pub fn within(&mut self, p: &Point2, radius: Real, max: usize, out: &mut Vec<u32>) {
         out.clear();
-        let Some(max) = NonZeroUsize::new(max) else { return };
+        let Some(max) = NonZeroUsize::new(max) else {
+            return;
+        };
         if self.len == 0 {
             return;
         }
         self.queries += 1;
         out.extend(
-            self.kd.nearest_n_within::<SquaredEuclidean>(&[p.x, p.y], radius * radius, max, true).iter().map(|n| n.item as u32),
+            self.kd
+                .nearest_n_within::<SquaredEuclidean>(&[p.x, p.y], radius * radius, max, true)
+                .iter()
+                .map(|n| n.item as u32),
         );
     }
 }

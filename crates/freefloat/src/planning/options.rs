@@ -30,7 +30,11 @@ impl OptionValue {
     pub fn as_bool(&self, key: &str) -> Result<bool> {
         match self {
             OptionValue::Bool(b) => Ok(*b),
-            other => Err(Error::OptionType { key: key.into(), expected: "true or false".into(), value: other.to_string() }),
+            other => Err(Error::OptionType {
+                key: key.into(),
+                expected: "true or false".into(),
+                value: other.to_string(),
+            }),
         }
     }
 
@@ -38,12 +42,26 @@ impl OptionValue {
     pub fn as_number(&self, key: &str, lo: Real, hi: Real, lo_open: bool) -> Result<Real> {
         let x = match self {
             OptionValue::Number(x) => *x,
-            other => return Err(Error::OptionType { key: key.into(), expected: "a number".into(), value: other.to_string() }),
+            other => {
+                return Err(Error::OptionType {
+                    key: key.into(),
+                    expected: "a number".into(),
+                    value: other.to_string(),
+                })
+            }
         };
         let above = if lo_open { x > lo } else { x >= lo };
         if !(x.is_finite() && above && x <= hi) {
-            let lo_s = if lo_open { format!("> {lo}") } else { format!("≥ {lo}") };
-            let allowed = if hi.is_finite() { format!("a finite number {lo_s} and ≤ {hi}") } else { format!("a finite number {lo_s}") };
+            let lo_s = if lo_open {
+                format!("> {lo}")
+            } else {
+                format!("≥ {lo}")
+            };
+            let allowed = if hi.is_finite() {
+                format!("a finite number {lo_s} and ≤ {hi}")
+            } else {
+                format!("a finite number {lo_s}")
+            };
             return Err(Error::invalid(key, x, allowed));
         }
         Ok(x)
@@ -53,7 +71,11 @@ impl OptionValue {
     pub fn as_count(&self, key: &str, lo: usize, hi: usize) -> Result<usize> {
         let x = self.as_number(key, lo as Real, hi as Real, false)?;
         if x.fract() != 0.0 {
-            return Err(Error::invalid(key, x, format!("a whole number from {lo} to {hi}")));
+            return Err(Error::invalid(
+                key,
+                x,
+                format!("a whole number from {lo} to {hi}"),
+            ));
         }
         Ok(x as usize)
     }
@@ -62,17 +84,29 @@ impl OptionValue {
     pub fn as_choice(&self, key: &str, choices: &[&'static str]) -> Result<&'static str> {
         let name = match self {
             OptionValue::Text(s) => s.as_str(),
-            other => return Err(Error::OptionType { key: key.into(), expected: format!("one of {}", choices.join(", ")), value: other.to_string() }),
+            other => {
+                return Err(Error::OptionType {
+                    key: key.into(),
+                    expected: format!("one of {}", choices.join(", ")),
+                    value: other.to_string(),
+                })
+            }
         };
-        choices
-            .iter()
-            .copied()
-            .find(|c| *c == name)
-            .ok_or_else(|| Error::invalid(key, format!("{name:?}"), format!("one of {}", choices.join(", "))))
+        choices.iter().copied().find(|c| *c == name).ok_or_else(|| {
+            Error::invalid(
+                key,
+                format!("{name:?}"),
+                format!("one of {}", choices.join(", ")),
+            )
+        })
     }
 }
 
 /// The error for an unknown key.
 pub(crate) fn unknown(planner: &str, key: &str, known: &[&str]) -> Error {
-    Error::UnknownOption { planner: planner.into(), key: key.into(), known: known.join(", ") }
+    Error::UnknownOption {
+        planner: planner.into(),
+        key: key.into(),
+        known: known.join(", "),
+    }
 }

@@ -30,7 +30,9 @@ pub fn validate_path(
     goal: &Point2,
     tolerance: Real,
 ) -> Result<(), PathDefect> {
-    let (Some(first), Some(last)) = (path.first(), path.last()) else { return Err(PathDefect::Empty) };
+    let (Some(first), Some(last)) = (path.first(), path.last()) else {
+        return Err(PathDefect::Empty);
+    };
     if first != start {
         return Err(PathDefect::WrongStart);
     }
@@ -40,7 +42,10 @@ pub fn validate_path(
     if path.len() == 1 && !checker.is_valid(first) {
         return Err(PathDefect::InvalidSegment(0));
     }
-    match path.windows(2).position(|w| !checker.is_motion_valid(&w[0], &w[1])) {
+    match path
+        .windows(2)
+        .position(|w| !checker.is_motion_valid(&w[0], &w[1]))
+    {
         Some(i) => Err(PathDefect::InvalidSegment(i)),
         None => Ok(()),
     }
@@ -77,5 +82,7 @@ pub fn path_min_clearance(checker: &dyn StateValidityChecker, path: &[Point2]) -
     if path.len() == 1 {
         return checker.clearance(&path[0]);
     }
-    path.windows(2).map(|w| checker.motion_clearance(&w[0], &w[1])).fold(Real::INFINITY, Real::min)
+    path.windows(2)
+        .map(|w| checker.motion_clearance(&w[0], &w[1]))
+        .fold(Real::INFINITY, Real::min)
 }

@@ -6,8 +6,8 @@ use super::context::RunContext;
 use super::options::OptionValue;
 use super::path::{path_length, path_min_clearance, shortcut, validate_path};
 use super::planners::{
-    ImprovedRrtStar, ImprovedRrtStarOptions, LazyRrt, LazyRrtOptions, Rrt, RrtConnect, RrtConnectOptions, RrtOptions, RrtStar,
-    RrtStarOptions,
+    ImprovedRrtStar, ImprovedRrtStarOptions, LazyRrt, LazyRrtOptions, Rrt, RrtConnect,
+    RrtConnectOptions, RrtOptions, RrtStar, RrtStarOptions,
 };
 use super::problem::Problem;
 use super::stats::{Solution, Stats, TreeSnapshot};
@@ -48,7 +48,13 @@ pub trait Planner {
 
     /// Solves `problem` on `checker` until `termination`, with all randomness from `seed`.
     /// `Err` only for bad input; outcomes are the solution's [`Status`].
-    fn solve(&self, problem: &Problem, checker: &dyn StateValidityChecker, termination: &Termination, seed: u64) -> Result<Solution> {
+    fn solve(
+        &self,
+        problem: &Problem,
+        checker: &dyn StateValidityChecker,
+        termination: &Termination,
+        seed: u64,
+    ) -> Result<Solution> {
         solve_with(self, problem, checker, termination, seed)
     }
 }
@@ -115,9 +121,17 @@ fn solve_with<P: Planner + ?Sized>(
     // Every returned path passes the exact segment test; a failure here is a planner bug and
     // the path is withheld.
     if !path.is_empty() {
-        let tolerance = if status == Status::Exact { problem.goal_tolerance } else { f64::INFINITY };
-        if let Err(defect) = validate_path(checker, &path, &problem.start, &problem.goal, tolerance) {
-            return Err(Error::PlannerBug { planner: planner.name().into(), detail: format!("returned path is invalid: {defect:?}") });
+        let tolerance = if status == Status::Exact {
+            problem.goal_tolerance
+        } else {
+            f64::INFINITY
+        };
+        if let Err(defect) = validate_path(checker, &path, &problem.start, &problem.goal, tolerance)
+        {
+            return Err(Error::PlannerBug {
+                planner: planner.name().into(),
+                detail: format!("returned path is invalid: {defect:?}"),
+            });
         }
     }
     let t_simplify = Instant::now();
@@ -147,11 +161,25 @@ fn solve_with<P: Planner + ?Sized>(
         seed,
         best_cost_trace: ctx.take_trace(),
     };
-    Ok(Solution { planner: planner.name(), status, message: None, path, simplified_path, stats, tree: growth.tree })
+    Ok(Solution {
+        planner: planner.name(),
+        status,
+        message: None,
+        path,
+        simplified_path,
+        stats,
+        tree: growth.tree,
+    })
 }
 
 /// The planner names, in the order the benchmark reports them.
-pub const PLANNER_NAMES: [&str; 5] = ["rrt", "rrt_star", "lazy_rrt", "rrt_connect", "improved_rrt_star"];
+pub const PLANNER_NAMES: [&str; 5] = [
+    "rrt",
+    "rrt_star",
+    "lazy_rrt",
+    "rrt_connect",
+    "improved_rrt_star",
+];
 
 /// The planner names joined for messages.
 pub fn planner_names() -> String {
@@ -181,8 +209,15 @@ impl PlannerConfig {
             "rrt_star" => PlannerConfig::RrtStar(RrtStarOptions::default()),
             "lazy_rrt" => PlannerConfig::LazyRrt(LazyRrtOptions::default()),
             "rrt_connect" => PlannerConfig::RrtConnect(RrtConnectOptions::default()),
-            "improved_rrt_star" => PlannerConfig::ImprovedRrtStar(ImprovedRrtStarOptions::default()),
-            other => return Err(Error::UnknownPlanner { name: other.into(), known: planner_names() }),
+            "improved_rrt_star" => {
+                PlannerConfig::ImprovedRrtStar(ImprovedRrtStarOptions::default())
+            }
+            other => {
+                return Err(Error::UnknownPlanner {
+                    name: other.into(),
+                    known: planner_names(),
+                })
+            }
         })
     }
 
@@ -226,7 +261,13 @@ impl PlannerConfig {
     }
 
     /// Solves with this planner (see [`Planner::solve`]).
-    pub fn solve(&self, problem: &Problem, checker: &dyn StateValidityChecker, termination: &Termination, seed: u64) -> Result<Solution> {
+    pub fn solve(
+        &self,
+        problem: &Problem,
+        checker: &dyn StateValidityChecker,
+        termination: &Termination,
+        seed: u64,
+    ) -> Result<Solution> {
         self.planner().solve(problem, checker, termination, seed)
     }
 }

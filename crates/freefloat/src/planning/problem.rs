@@ -23,9 +23,17 @@ impl Problem {
         ensure_finite("goal", &[goal.x, goal.y])?;
         ensure_finite("goal_tolerance", &[goal_tolerance])?;
         if goal_tolerance < 0.0 {
-            return Err(Error::invalid("goal_tolerance", goal_tolerance, "a distance ≥ 0 m"));
+            return Err(Error::invalid(
+                "goal_tolerance",
+                goal_tolerance,
+                "a distance ≥ 0 m",
+            ));
         }
-        Ok(Problem { start, goal, goal_tolerance })
+        Ok(Problem {
+            start,
+            goal,
+            goal_tolerance,
+        })
     }
 
     /// True when `p` is in the goal region (closed disc).

@@ -30,7 +30,9 @@ pub struct ShortestPathOptions {
 impl Default for ShortestPathOptions {
     /// 128 sides per circle (relative excess ≤ 2.0e-4 on arcs).
     fn default() -> Self {
-        ShortestPathOptions { circle_segments: 128 }
+        ShortestPathOptions {
+            circle_segments: 128,
+        }
     }
 }
 
@@ -81,15 +83,28 @@ fn tangent_at(u: &Point2, v: &Node) -> bool {
 
 /// The shortest path from `start` to `goal` in `world`, `Ok(None)` when the goal is not
 /// reachable. Start and goal must be valid points (the error says why not).
-pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: ShortestPathOptions) -> Result<Option<ShortestPath>> {
+pub fn shortest_path(
+    world: &World,
+    start: Point2,
+    goal: Point2,
+    options: ShortestPathOptions,
+) -> Result<Option<ShortestPath>> {
     crate::error::ensure_finite("start", &[start.x, start.y])?;
     crate::error::ensure_finite("goal", &[goal.x, goal.y])?;
     if options.circle_segments < 8 {
-        return Err(Error::invalid("circle_segments", options.circle_segments, "at least 8 sides per circle"));
+        return Err(Error::invalid(
+            "circle_segments",
+            options.circle_segments,
+            "at least 8 sides per circle",
+        ));
     }
     for (name, p) in [("start", start), ("goal", goal)] {
         if let Some(reason) = crate::planning::StateValidityChecker::invalid_reason(world, &p) {
-            return Err(Error::invalid(name, format!("({}, {})", p.x, p.y), format!("a valid point, but {reason}")));
+            return Err(Error::invalid(
+                name,
+                format!("({}, {})", p.x, p.y),
+                format!("a valid point, but {reason}"),
+            ));
         }
     }
     let b = world.bounds();
@@ -100,19 +115,39 @@ pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: Shorte
     // Shortest paths bend only at obstacle vertices (reflex corners of the free space); where an
     // obstacle meets the bounds the free space has a convex corner, so no clipping is needed.
     // Vertices outside the bounds are simply not graph nodes.
-    let polys: Vec<ConvexPolygon2> =
-        world.obstacles().iter().filter_map(|o| o.to_polygon(options.circle_segments)).filter_map(|p| p.grown(delta)).collect();
+    let polys: Vec<ConvexPolygon2> = world
+        .obstacles()
+        .iter()
+        .filter_map(|o| o.to_polygon(options.circle_segments))
+        .filter_map(|p| p.grown(delta))
+        .collect();
     let boxes: Vec<(Point2, Point2)> = polys
         .iter()
         .map(|p| {
             let v = p.vertices();
-            let lo = v.iter().fold(Point2::new(Real::INFINITY, Real::INFINITY), |a, q| Point2::new(a.x.min(q.x), a.y.min(q.y)));
-            let hi = v.iter().fold(Point2::new(Real::NEG_INFINITY, Real::NEG_INFINITY), |a, q| Point2::new(a.x.max(q.x), a.y.max(q.y)));
+            let lo = v
+                .iter()
+                .fold(Point2::new(Real::INFINITY, Real::INFINITY), |a, q| {
+                    Point2::new(a.x.min(q.x), a.y.min(q.y))
+                });
+            let hi = v.iter().fold(
+                Point2::new(Real::NEG_INFINITY, Real::NEG_INFINITY),
+                |a, q| Point2::new(a.x.max(q.x), a.y.max(q.y)),
+            );
             (lo, hi)
         })
         .collect();
 
-    let mut nodes = vec![Node { p: start, around: None }, Node { p: goal, around: None }];
+    let mut nodes = vec![
+        Node {
+            p: start,
+            around: None,
+        },
+        Node {
+            p: goal,
+            around: None,
+        },
+    ];
     for (i, poly) in polys.iter().enumerate() {
         let v = poly.vertices();
         let n = v.len();
@@ -122,10 +157,17 @@ pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: Shorte
                 continue;
             }
             // A vertex strictly inside another obstacle is unreachable.
-            if polys.iter().enumerate().any(|(j, q)| j != i && q.strictly_contains(&p, eps)) {
+            if polys
+                .iter()
+                .enumerate()
+                .any(|(j, q)| j != i && q.strictly_contains(&p, eps))
+            {
                 continue;
             }
-            nodes.push(Node { p, around: Some((v[(k + n - 1) % n], v[(k + 1) % n])) });
+            nodes.push(Node {
+                p,
+                around: Some((v[(k + n - 1) % n], v[(k + 1) % n])),
+            });
         }
     }
 
@@ -133,7 +175,11 @@ pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: Shorte
         let (lo_x, hi_x) = (a.x.min(c.x), a.x.max(c.x));
         let (lo_y, hi_y) = (a.y.min(c.y), a.y.max(c.y));
         polys.iter().zip(&boxes).all(|(poly, (lo, hi))| {
-            hi_x < lo.x || lo_x > hi.x || hi_y < lo.y || lo_y > hi.y || !segment_enters_interior(poly, a, c, eps)
+            hi_x < lo.x
+                || lo_x > hi.x
+                || hi_y < lo.y
+                || lo_y > hi.y
+                || !segment_enters_interior(poly, a, c, eps)
         })
     };
 
@@ -160,7 +206,11 @@ pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: Shorte
             let (pu, pv) = (nodes[u].p, nodes[v].p);
             let len = (pv - pu).norm();
             let nd = d + len;
-            if nd >= dist[v] || !tangent_at(&pu, &nodes[v]) || !tangent_at(&pv, &nodes[u]) || !visible(&pu, &pv) {
+            if nd >= dist[v]
+                || !tangent_at(&pu, &nodes[v])
+                || !tangent_at(&pv, &nodes[u])
+                || !visible(&pu, &pv)
+            {
                 continue;
             }
             dist[v] = nd;
@@ -178,5 +228,8 @@ pub fn shortest_path(world: &World, start: Point2, goal: Point2, options: Shorte
         path.push(nodes[k].p);
     }
     path.reverse();
-    Ok(Some(ShortestPath { path, length: dist[1] }))
+    Ok(Some(ShortestPath {
+        path,
+        length: dist[1],
+    }))
 }

@@ -22,19 +22,34 @@ pub struct Termination {
 impl Default for Termination {
     /// 1 s or 1 000 000 iterations, whichever comes first; anytime planners keep improving.
     fn default() -> Self {
-        Termination { time_limit_s: Some(1.0), max_iterations: Some(1_000_000), first_solution: false, cost_threshold: None }
+        Termination {
+            time_limit_s: Some(1.0),
+            max_iterations: Some(1_000_000),
+            first_solution: false,
+            cost_threshold: None,
+        }
     }
 }
 
 impl Termination {
     /// An iteration limit only (reproducible).
     pub fn iterations(n: u64) -> Self {
-        Termination { time_limit_s: None, max_iterations: Some(n), first_solution: false, cost_threshold: None }
+        Termination {
+            time_limit_s: None,
+            max_iterations: Some(n),
+            first_solution: false,
+            cost_threshold: None,
+        }
     }
 
     /// A time limit only (s).
     pub fn time(seconds: Real) -> Self {
-        Termination { time_limit_s: Some(seconds), max_iterations: None, first_solution: false, cost_threshold: None }
+        Termination {
+            time_limit_s: Some(seconds),
+            max_iterations: None,
+            first_solution: false,
+            cost_threshold: None,
+        }
     }
 
     /// The same condition, also stopping at the first solution.
@@ -51,11 +66,19 @@ impl Termination {
             }
         }
         if self.max_iterations == Some(0) {
-            return Err(Error::invalid("max_iterations", 0, "an iteration count > 0"));
+            return Err(Error::invalid(
+                "max_iterations",
+                0,
+                "an iteration count > 0",
+            ));
         }
         if let Some(c) = self.cost_threshold {
             if !(c.is_finite() && c > 0.0) {
-                return Err(Error::invalid("cost_threshold", c, "a finite path length > 0 m"));
+                return Err(Error::invalid(
+                    "cost_threshold",
+                    c,
+                    "a finite path length > 0 m",
+                ));
             }
         }
         if self.time_limit_s.is_none() && self.max_iterations.is_none() {

@@ -114,7 +114,8 @@ impl Tree {
     pub fn reparent(&mut self, node: u32, new_parent: u32) {
         self.unlink(node);
         self.link(node, new_parent);
-        let new_cost = self.cost[new_parent as usize] + (self.points[node as usize] - self.points[new_parent as usize]).norm();
+        let new_cost = self.cost[new_parent as usize]
+            + (self.points[node as usize] - self.points[new_parent as usize]).norm();
         let delta = new_cost - self.cost[node as usize];
         self.cost[node as usize] = new_cost;
         self.edge_checked[node as usize] = true;
@@ -240,7 +241,11 @@ impl Tree {
             if *alive {
                 snap.points.push(self.points[i]);
                 let p = self.parent[i];
-                snap.parents.push(if p == NO_PARENT { None } else { Some(index[p as usize]) });
+                snap.parents.push(if p == NO_PARENT {
+                    None
+                } else {
+                    Some(index[p as usize])
+                });
                 snap.tree_ids.push(tree_id);
                 snap.costs.push(self.cost[i]);
             }

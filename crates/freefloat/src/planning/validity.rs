@@ -49,7 +49,13 @@ impl StateValidityChecker for World {
             ));
         }
         self.obstacle_containing(p).map(|i| {
-            format!("({}, {}) is inside obstacle {} ({}); obstacles are closed, touching counts", p.x, p.y, i, self.obstacles()[i].describe())
+            format!(
+                "({}, {}) is inside obstacle {} ({}); obstacles are closed, touching counts",
+                p.x,
+                p.y,
+                i,
+                self.obstacles()[i].describe()
+            )
         })
     }
     fn free_area(&self) -> Real {

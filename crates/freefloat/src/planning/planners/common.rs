@@ -54,7 +54,10 @@ pub(crate) struct Closest {
 
 impl Closest {
     pub(crate) fn new(root_distance: Real) -> Self {
-        Closest { node: 0, distance: root_distance }
+        Closest {
+            node: 0,
+            distance: root_distance,
+        }
     }
 
     pub(crate) fn offer(&mut self, node: u32, p: &Point2, goal: &Point2) {

@@ -98,12 +98,16 @@ impl ImprovedRrtStarOptions {
             "epsilon" => self.epsilon = value.as_number(key, 0.0, 1.0, false)?,
             "goal_sampling" => self.goal_sampling = value.as_bool(key)?,
             "fast_growing" => self.fast_growing = value.as_bool(key)?,
-            "detail_step_factor" => self.detail_step_factor = value.as_number(key, 0.0, 1.0, true)?,
+            "detail_step_factor" => {
+                self.detail_step_factor = value.as_number(key, 0.0, 1.0, true)?
+            }
             "steer_library" => self.steer_library = value.as_bool(key)?,
             "directions" => self.directions = value.as_count(key, 4, 100_000)?,
             "sigma_rad" => self.sigma_rad = value.as_number(key, 0.0, PI, true)?,
             "neighborhood" => self.neighborhood = Neighborhood::parse(key, value)?,
-            "rewire_factor" => self.rewire_factor = value.as_number(key, 1.0, Real::INFINITY, false)?,
+            "rewire_factor" => {
+                self.rewire_factor = value.as_number(key, 1.0, Real::INFINITY, false)?
+            }
             _ => return Err(unknown("improved_rrt_star", key, Self::KEYS)),
         }
         Ok(())
@@ -151,14 +155,24 @@ impl Grower<'_> {
     /// Grows from `from` along unit `u` for at most `max_len` (m): the farthest feasible
     /// exploring node, or the detailed small step, or `None` when the branch is pruned.
     /// Returns the new point and whether it is created in detailed mode.
-    fn explore(&self, ctx: &mut RunContext<'_>, from: u32, u: Vector2, max_len: Real) -> Option<(Point2, bool)> {
+    fn explore(
+        &self,
+        ctx: &mut RunContext<'_>,
+        from: u32,
+        u: Vector2,
+        max_len: Real,
+    ) -> Option<(Point2, bool)> {
         let p = self.tree.point(from);
         let small = self.o.step * self.o.detail_step_factor;
         if !self.o.fast_growing {
             let q = p + u * self.o.step.min(max_len);
             return ctx.is_motion_valid(&p, &q).then_some((q, false));
         }
-        let base = if self.detailed[from as usize] { small } else { self.o.step };
+        let base = if self.detailed[from as usize] {
+            small
+        } else {
+            self.o.step
+        };
         let mut last = Real::INFINITY;
         // Farthest first: a valid 3× motion contains the 1× and 2× ones (same ray), so one check
         // usually settles it.
@@ -182,7 +196,13 @@ impl Grower<'_> {
         None
     }
 
-    fn add(&mut self, ctx: &mut RunContext<'_>, q: Point2, parent: u32, detailed: bool) -> Option<u32> {
+    fn add(
+        &mut self,
+        ctx: &mut RunContext<'_>,
+        q: Point2,
+        parent: u32,
+        detailed: bool,
+    ) -> Option<u32> {
         let id = self.rewirer.insert(&mut self.tree, ctx, q, parent)?;
         self.rewirer.rewire(&mut self.tree, ctx, id);
         self.detailed.push(detailed);
@@ -196,7 +216,11 @@ impl Grower<'_> {
 
     fn open_session(&mut self, ctx: &mut RunContext<'_>, node: u32, failed: &[Real]) {
         let n = self.o.directions;
-        let mut s = Session { node, alive: vec![true; n], remaining: n };
+        let mut s = Session {
+            node,
+            alive: vec![true; n],
+            remaining: n,
+        };
         for &angle in failed {
             self.remove_around(ctx, &mut s, angle, None);
         }
@@ -206,7 +230,13 @@ impl Grower<'_> {
     }
 
     /// Eq. 10–11: removes a Gaussian-shaped group of directions around `angle`.
-    fn remove_around(&self, ctx: &mut RunContext<'_>, s: &mut Session, angle: Real, drawn: Option<usize>) {
+    fn remove_around(
+        &self,
+        ctx: &mut RunContext<'_>,
+        s: &mut Session,
+        angle: Real,
+        drawn: Option<usize>,
+    ) {
         let n = s.alive.len();
         let two_sigma2 = 2.0 * self.o.sigma_rad * self.o.sigma_rad;
         for j in 0..n {
@@ -226,7 +256,16 @@ impl Grower<'_> {
     /// One iteration of an open steer session.
     fn steer_step(&mut self, ctx: &mut RunContext<'_>, mut s: Session) {
         let pick = (ctx.uniform() * s.remaining as Real) as usize;
-        let Some(j) = s.alive.iter().enumerate().filter(|(_, a)| **a).map(|(j, _)| j).nth(pick.min(s.remaining - 1)) else { return };
+        let Some(j) = s
+            .alive
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| **a)
+            .map(|(j, _)| j)
+            .nth(pick.min(s.remaining - 1))
+        else {
+            return;
+        };
         let theta = TAU * j as Real / s.alive.len() as Real;
         let u = Vector2::new(theta.cos(), theta.sin());
         if let Some((q, detailed)) = self.explore(ctx, s.node, u, Real::INFINITY) {
@@ -250,10 +289,18 @@ impl Planner for ImprovedRrtStar {
         check_step(o.step)?;
         check_probability("epsilon", o.epsilon)?;
         if !(o.detail_step_factor > 0.0 && o.detail_step_factor <= 1.0) {
-            return Err(Error::invalid("detail_step_factor", o.detail_step_factor, "a fraction in (0, 1]"));
+            return Err(Error::invalid(
+                "detail_step_factor",
+                o.detail_step_factor,
+                "a fraction in (0, 1]",
+            ));
         }
         if o.directions < 4 {
-            return Err(Error::invalid("directions", o.directions, "at least 4 directions"));
+            return Err(Error::invalid(
+                "directions",
+                o.directions,
+                "at least 4 directions",
+            ));
         }
         if !(o.sigma_rad.is_finite() && o.sigma_rad > 0.0) {
             return Err(Error::invalid("sigma_rad", o.sigma_rad, "an angle > 0 rad"));
@@ -292,7 +339,9 @@ impl Planner for ImprovedRrtStar {
                 } else {
                     ctx.sample_uniform()
                 };
-                let Some((near, d)) = g.tree.nn.nearest(&target) else { break };
+                let Some((near, d)) = g.tree.nn.nearest(&target) else {
+                    break;
+                };
                 if d == 0.0 {
                     continue;
                 }
@@ -329,7 +378,14 @@ impl Planner for ImprovedRrtStar {
         let best = g.goals.best(tree);
         let exact = best.map(|b| tree.path_to(b));
         let approximate = exact.is_none().then(|| tree.path_to(g.closest.node));
-        let mut growth = Growth { exact, approximate, graph_states: tree.live(), graph_motions: motions(tree), nn_queries: tree.nn.queries, ..Default::default() };
+        let mut growth = Growth {
+            exact,
+            approximate,
+            graph_states: tree.live(),
+            graph_motions: motions(tree),
+            nn_queries: tree.nn.queries,
+            ..Default::default()
+        };
         tree.append_snapshot(&mut growth.tree, 0);
         growth
     }

@@ -22,7 +22,10 @@ pub struct LazyRrtOptions {
 impl Default for LazyRrtOptions {
     /// Step 2 m, goal bias 0.05.
     fn default() -> Self {
-        LazyRrtOptions { step: 2.0, goal_bias: 0.05 }
+        LazyRrtOptions {
+            step: 2.0,
+            goal_bias: 0.05,
+        }
     }
 }
 
@@ -56,7 +59,12 @@ impl LazyRrt {
 
 /// Checks the branch root → `node`; returns true when every edge is valid, else removes the
 /// first invalid edge's subtree and returns false.
-fn check_branch(tree: &mut Tree, ctx: &mut RunContext<'_>, node: u32, branch: &mut Vec<u32>) -> bool {
+fn check_branch(
+    tree: &mut Tree,
+    ctx: &mut RunContext<'_>,
+    node: u32,
+    branch: &mut Vec<u32>,
+) -> bool {
     tree.branch(node, branch);
     for &n in branch.iter().skip(1) {
         if tree.is_edge_checked(n) {
@@ -95,7 +103,9 @@ impl Planner for LazyRrt {
         }
         while exact.is_none() && ctx.next_iteration() {
             let target = sample(ctx, self.options.goal_bias);
-            let Some((near, d)) = tree.nn.nearest(&target) else { break };
+            let Some((near, d)) = tree.nn.nearest(&target) else {
+                break;
+            };
             if d == 0.0 {
                 continue;
             }
@@ -123,7 +133,14 @@ impl Planner for LazyRrt {
                 }
             }
         }
-        let mut growth = Growth { exact, approximate, graph_states: tree.live(), graph_motions: motions(&tree), nn_queries: tree.nn.queries, ..Default::default() };
+        let mut growth = Growth {
+            exact,
+            approximate,
+            graph_states: tree.live(),
+            graph_motions: motions(&tree),
+            nn_queries: tree.nn.queries,
+            ..Default::default()
+        };
         tree.append_snapshot(&mut growth.tree, 0);
         growth
     }

@@ -37,7 +37,11 @@ pub(crate) fn check_rewire_factor(f: Real) -> Result<()> {
     if f.is_finite() && f >= 1.0 {
         Ok(())
     } else {
-        Err(Error::invalid("rewire_factor", f, "a finite factor ≥ 1 (1 is the asymptotic-optimality bound)"))
+        Err(Error::invalid(
+            "rewire_factor",
+            f,
+            "a finite factor ≥ 1 (1 is the asymptotic-optimality bound)",
+        ))
     }
 }
 
@@ -57,7 +61,8 @@ impl Rewirer {
         Rewirer {
             neighborhood,
             k_rrt: rewire_factor * std::f64::consts::E * (1.0 + 1.0 / d),
-            r_rrt: rewire_factor * (2.0 * (1.0 + 1.0 / d) * free_area / std::f64::consts::PI).sqrt(),
+            r_rrt: rewire_factor
+                * (2.0 * (1.0 + 1.0 / d) * free_area / std::f64::consts::PI).sqrt(),
             neighbors: Vec::with_capacity(64),
             candidates: Vec::with_capacity(64),
         }
@@ -71,7 +76,11 @@ impl Rewirer {
                 tree.nn.k_nearest(p, k.max(1), &mut self.neighbors);
             }
             Neighborhood::Radius => {
-                let r = if n > 1.0 { self.r_rrt * (n.ln() / n).sqrt() } else { self.r_rrt };
+                let r = if n > 1.0 {
+                    self.r_rrt * (n.ln() / n).sqrt()
+                } else {
+                    self.r_rrt
+                };
                 tree.nn.within(p, r, tree.live(), &mut self.neighbors);
             }
         }
@@ -81,11 +90,22 @@ impl Rewirer {
     /// `p` is valid. `near` is a state whose motion to `p` is already known to be valid, used
     /// when no neighbour is better. Returns the new node, or `None` when a state already sits
     /// at `p` (the improved RRT* can reach the same point twice along a library direction).
-    pub(crate) fn insert(&mut self, tree: &mut Tree, ctx: &mut RunContext<'_>, p: Point2, near: u32) -> Option<u32> {
+    pub(crate) fn insert(
+        &mut self,
+        tree: &mut Tree,
+        ctx: &mut RunContext<'_>,
+        p: Point2,
+        near: u32,
+    ) -> Option<u32> {
         self.gather(tree, &p);
         // Neighbours come closest first; a duplicate state would add nothing (and kiddo 5
         // cannot hold more than 32 identical points).
-        if self.neighbors.first().is_some_and(|&nb| tree.point(nb) == p) || tree.point(near) == p {
+        if self
+            .neighbors
+            .first()
+            .is_some_and(|&nb| tree.point(nb) == p)
+            || tree.point(near) == p
+        {
             self.neighbors.clear();
             return None;
         }
@@ -99,7 +119,8 @@ impl Rewirer {
         }
         // Cheapest first: the first valid candidate is the best parent, so most candidates are
         // never collision-checked. Ties broken by index for determinism.
-        self.candidates.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        self.candidates
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let mut parent = near;
         for &(_, nb) in &self.candidates {
             let q = tree.point(nb);
@@ -147,6 +168,9 @@ impl GoalNodes {
 
     /// The cheapest goal state (costs change under rewiring, so this is recomputed).
     pub(crate) fn best(&self, tree: &Tree) -> Option<u32> {
-        self.nodes.iter().copied().min_by(|a, b| tree.cost(*a).total_cmp(&tree.cost(*b)).then(a.cmp(b)))
+        self.nodes
+            .iter()
+            .copied()
+            .min_by(|a, b| tree.cost(*a).total_cmp(&tree.cost(*b)).then(a.cmp(b)))
     }
 }

@@ -21,7 +21,10 @@ pub struct RrtOptions {
 impl Default for RrtOptions {
     /// Step 2 m (1/50 of the paper's 100 m world), goal bias 0.05 (OMPL's default).
     fn default() -> Self {
-        RrtOptions { step: 2.0, goal_bias: 0.05 }
+        RrtOptions {
+            step: 2.0,
+            goal_bias: 0.05,
+        }
     }
 }
 
@@ -74,7 +77,9 @@ impl Planner for Rrt {
         }
         while exact.is_none() && ctx.next_iteration() {
             let target = sample(ctx, self.options.goal_bias);
-            let Some((near, d)) = tree.nn.nearest(&target) else { break };
+            let Some((near, d)) = tree.nn.nearest(&target) else {
+                break;
+            };
             if d == 0.0 {
                 continue; // the sample is already a state
             }
@@ -91,7 +96,14 @@ impl Planner for Rrt {
             }
         }
         let approximate = exact.is_none().then(|| tree.path_to(closest.node));
-        let mut growth = Growth { exact, approximate, graph_states: tree.live(), graph_motions: motions(&tree), nn_queries: tree.nn.queries, ..Default::default() };
+        let mut growth = Growth {
+            exact,
+            approximate,
+            graph_states: tree.live(),
+            graph_motions: motions(&tree),
+            nn_queries: tree.nn.queries,
+            ..Default::default()
+        };
         tree.append_snapshot(&mut growth.tree, 0);
         growth
     }

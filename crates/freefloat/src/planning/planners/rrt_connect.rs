@@ -58,7 +58,9 @@ enum Extend {
 }
 
 fn extend(tree: &mut Tree, ctx: &mut RunContext<'_>, target: &Point2, step: Real) -> Extend {
-    let Some((near, d)) = tree.nn.nearest(target) else { return Extend::Trapped };
+    let Some((near, d)) = tree.nn.nearest(target) else {
+        return Extend::Trapped;
+    };
     if d == 0.0 {
         return Extend::Reached(near);
     }
@@ -120,7 +122,8 @@ impl Planner for RrtConnect {
                         }
                     }
                     Extend::Reached(id_b) => {
-                        let (start_node, goal_node) = if a == 0 { (new_a, id_b) } else { (id_b, new_a) };
+                        let (start_node, goal_node) =
+                            if a == 0 { (new_a, id_b) } else { (id_b, new_a) };
                         let mut path = trees[0].path_to(start_node);
                         let mut back = trees[1].path_to(goal_node);
                         back.reverse();

@@ -27,13 +27,19 @@ pub struct RrtStarOptions {
 impl Default for RrtStarOptions {
     /// Step 2 m, goal bias 0.05, k-nearest, rewire factor 1.1 (OMPL's defaults apart from step).
     fn default() -> Self {
-        RrtStarOptions { step: 2.0, goal_bias: 0.05, neighborhood: Neighborhood::KNearest, rewire_factor: 1.1 }
+        RrtStarOptions {
+            step: 2.0,
+            goal_bias: 0.05,
+            neighborhood: Neighborhood::KNearest,
+            rewire_factor: 1.1,
+        }
     }
 }
 
 impl RrtStarOptions {
     /// Option keys.
-    pub const KEYS: &'static [&'static str] = &["step", "goal_bias", "neighborhood", "rewire_factor"];
+    pub const KEYS: &'static [&'static str] =
+        &["step", "goal_bias", "neighborhood", "rewire_factor"];
 
     /// Sets one option by key.
     pub fn set(&mut self, key: &str, value: &OptionValue) -> Result<()> {
@@ -41,7 +47,9 @@ impl RrtStarOptions {
             "step" => self.step = value.as_number(key, 0.0, Real::INFINITY, true)?,
             "goal_bias" => self.goal_bias = value.as_number(key, 0.0, 1.0, false)?,
             "neighborhood" => self.neighborhood = Neighborhood::parse(key, value)?,
-            "rewire_factor" => self.rewire_factor = value.as_number(key, 1.0, Real::INFINITY, false)?,
+            "rewire_factor" => {
+                self.rewire_factor = value.as_number(key, 1.0, Real::INFINITY, false)?
+            }
             _ => return Err(unknown("rrt_star", key, Self::KEYS)),
         }
         Ok(())
@@ -85,7 +93,9 @@ impl Planner for RrtStar {
         }
         while ctx.next_iteration() {
             let target = sample(ctx, o.goal_bias);
-            let Some((near, d)) = tree.nn.nearest(&target) else { break };
+            let Some((near, d)) = tree.nn.nearest(&target) else {
+                break;
+            };
             if d == 0.0 {
                 continue;
             }
@@ -94,7 +104,9 @@ impl Planner for RrtStar {
             if !ctx.is_motion_valid(&from, &new) {
                 continue;
             }
-            let Some(id) = rewirer.insert(&mut tree, ctx, new, near) else { continue };
+            let Some(id) = rewirer.insert(&mut tree, ctx, new, near) else {
+                continue;
+            };
             rewirer.rewire(&mut tree, ctx, id);
             closest.offer(id, &new, &goal);
             if ctx.problem.in_goal(&new) {
@@ -107,7 +119,14 @@ impl Planner for RrtStar {
         let best = goals.best(&tree);
         let exact = best.map(|b| tree.path_to(b));
         let approximate = exact.is_none().then(|| tree.path_to(closest.node));
-        let mut growth = Growth { exact, approximate, graph_states: tree.live(), graph_motions: motions(&tree), nn_queries: tree.nn.queries, ..Default::default() };
+        let mut growth = Growth {
+            exact,
+            approximate,
+            graph_states: tree.live(),
+            graph_motions: motions(&tree),
+            nn_queries: tree.nn.queries,
+            ..Default::default()
+        };
         tree.append_snapshot(&mut growth.tree, 0);
         growth
     }

@@ -1,0 +1,133 @@
+"""The planner benchmark (`freefloat bench planners`): seeded runs of every planner on one
+scenario, one CSV row per run, a summary (median, interquartile range, success rate), and the
+figures (box plots like Fig. 5, trees like Fig. 4, best cost over time).
+
+Runs are sequential so that wall times are not disturbed by each other; seeds are 0..runs-1.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from freefloat.planning import PLANNERS, PlanResult, plan_scenario, shortest_path
+from freefloat.scenario import Scenario
+
+#: CSV columns, in order.
+COLUMNS = [
+    "planner", "seed", "status", "time", "time_first_solution", "first_solution_length", "iterations",
+    "iterations_first_solution", "graph_states", "graph_motions", "path_states", "solution_length",
+    "simplified_solution_length", "solution_clearance", "state_validity_checks", "motion_validity_checks",
+    "nearest_neighbor_queries", "length_ratio", "first_length_ratio", "cost_at_0.25s", "cost_at_1s",
+]
+
+#: The metrics the summary reports.
+SUMMARY_METRICS = ["time", "time_first_solution", "solution_length", "length_ratio", "first_length_ratio", "path_states", "graph_states", "cost_at_0.25s", "cost_at_1s"]
+
+
+def cost_at(trace: np.ndarray, t: float) -> float | None:
+    """Best path length (m) reached by time ``t`` (s) in a best-cost trace, None if unsolved."""
+    if len(trace) == 0:
+        return None
+    idx = int(np.searchsorted(trace[:, 0], t, side="right")) - 1
+    return float(trace[idx, 2]) if idx >= 0 else None
+
+
+def run_row(result: PlanResult, shortest: float | None) -> dict[str, Any]:
+    """One CSV row."""
+    s = result.stats
+    row = {k: s.get(k) for k in COLUMNS if k in s}
+    row["planner"] = result.planner
+    row["seed"] = result.seed
+    row["status"] = result.status
+    row["length_ratio"] = (s["solution_length"] / shortest) if (shortest and result.status == "exact") else None
+    fl = s["first_solution_length"]
+    row["first_length_ratio"] = fl / shortest if (shortest and fl is not None) else None
+    row["cost_at_0.25s"] = cost_at(result.best_cost_trace, 0.25)
+    row["cost_at_1s"] = cost_at(result.best_cost_trace, 1.0)
+    return row
+
+
+def summarize(rows: list[dict[str, Any]], planners: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """Per planner: success rate and median / Q1 / Q3 of each metric over successful runs."""
+    out: dict[str, dict[str, Any]] = {}
+    for p in planners:
+        mine = [r for r in rows if r["planner"] == p]
+        ok = [r for r in mine if r["status"] == "exact"]
+        entry: dict[str, Any] = {"runs": len(mine), "success_rate": len(ok) / len(mine) if mine else 0.0}
+        for m in SUMMARY_METRICS:
+            vals = np.array([float(r[m]) for r in ok if r.get(m) is not None], dtype=float)
+            if len(vals):
+                q1, med, q3 = np.percentile(vals, [25, 50, 75])
+                entry[m] = {"median": float(med), "q1": float(q1), "q3": float(q3), "iqr": float(q3 - q1), "n": int(len(vals))}
+            else:
+                entry[m] = None
+        out[p] = entry
+    return out
+
+
+def run_benchmark(
+    scenario: Scenario,
+    runs: int,
+    planners: Sequence[str] = PLANNERS,
+    time_limit_s: float = 1.0,
+    out_dir: str | Path = "out/bench",
+    progress: Callable[[str, int], None] | None = None,
+    figures: bool = True,
+) -> dict[str, Any]:
+    """Runs ``runs`` seeds of every planner with a time limit (anytime planners use all of it;
+    the others stop at their first solution). Writes ``runs.csv``, ``summary.json`` and the
+    figures into ``out_dir`` and returns the summary."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    world = scenario.world()
+    start, goal = scenario.problem.start, scenario.problem.goal
+    sp = shortest_path(world, start, goal)
+    # Paths may end anywhere in the goal disc. When the disc is free, the shortest path *to the
+    # disc* is the shortest path to its centre minus the tolerance (cut its last straight
+    # segment; conversely any path into the disc extends to the centre by ≤ tolerance).
+    tol = scenario.problem.goal_tolerance
+    shortest = None
+    if sp is not None:
+        shortest = sp.length - tol if world.clearance(goal) >= tol else sp.length
+    rows: list[dict[str, Any]] = []
+    examples: dict[str, PlanResult] = {}
+    traces: dict[str, list[np.ndarray]] = {}
+    for p in planners:
+        for seed in range(runs):
+            res = plan_scenario(scenario, planner=p, seed=seed, time_limit_s=time_limit_s, max_iterations=None, first_solution=False, cost_threshold=None)
+            if res.status == "exact" and not world.is_path_valid(res.path):
+                raise AssertionError(f"{p} seed {seed}: returned path fails the exact check")
+            rows.append(run_row(res, shortest))
+            traces.setdefault(p, []).append(res.best_cost_trace)
+            if seed == 0:
+                examples[p] = res
+            if progress:
+                progress(p, seed)
+    with open(out / "runs.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if r.get(k) is None else r[k]) for k in COLUMNS})
+    summary = {
+        "scenario": scenario.name,
+        "runs": runs,
+        "time_limit_s": time_limit_s,
+        "shortest_length": shortest,
+        "shortest_length_to_goal_point": sp.length if sp else None,
+        "planners": summarize(rows, planners),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    if figures:
+        from freefloat import plotting
+
+        plotting.plot_boxes(out / "boxplots.png", rows, planners)
+        plotting.plot_trees(out / "trees.png", world, examples, start, goal, sp.path if sp else None)
+        anytime = {p: traces[p] for p in planners if p in ("rrt_star", "improved_rrt_star")}
+        if anytime:
+            plotting.plot_best_cost(out / "best_cost.png", anytime, shortest, time_limit_s)
+    return summary

@@ -1,0 +1,57 @@
+"""`freefloat plan` and `freefloat bench planners` end to end."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from freefloat.cli import app
+
+PAPER = str(Path(__file__).parent.parent / "scenarios" / "paper_2d.toml")
+runner = CliRunner()
+
+
+def test_plan_writes_json_and_png(tmp_path: Path) -> None:
+    out_json, out_png = tmp_path / "r.json", tmp_path / "r.png"
+    res = runner.invoke(app, ["plan", PAPER, "--planner", "rrt_connect", "--seed", "4", "--time-limit", "0.5", "--json", str(out_json), "--plot", str(out_png)])
+    assert res.exit_code == 0, res.output
+    assert "rrt_connect seed 4: exact" in res.output
+    data = json.loads(out_json.read_text())
+    assert data["status"] == "exact" and data["planner"] == "rrt_connect" and data["seed"] == 4
+    assert data["path"][0] == [5.0, 5.0] and len(data["path"][-1]) == 2
+    assert data["length"] > 127.2  # the straight line (5,5)-(95,95) is 127.28 m
+    assert {"time", "iterations", "graph_states", "path_states", "solution_length"} <= set(data["stats"])
+    assert out_png.stat().st_size > 10_000
+
+
+def test_plan_out_dir(tmp_path: Path) -> None:
+    res = runner.invoke(app, ["plan", PAPER, "--max-iterations", "3000", "--out", str(tmp_path / "d")])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "d" / "plan.json").exists() and (tmp_path / "d" / "plan.png").exists()
+
+
+def test_plan_bad_input(tmp_path: Path) -> None:
+    res = runner.invoke(app, ["plan", PAPER, "--planner", "prm"])
+    assert res.exit_code == 2 and "unknown planner `prm`" in res.output and "improved_rrt_star" in res.output
+    res = runner.invoke(app, ["plan", PAPER, "--time-limit", "-1"])
+    assert res.exit_code == 2 and "time_limit_s" in res.output
+    res = runner.invoke(app, ["plan", str(tmp_path / "missing.toml")])
+    assert res.exit_code == 2 and "cannot be read" in res.output
+
+
+def test_bench_planners_small(tmp_path: Path) -> None:
+    out = tmp_path / "bench"
+    res = runner.invoke(app, ["bench", "planners", PAPER, "--runs", "2", "--planners", "rrt,improved_rrt_star", "--time-limit", "0.05", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    with open(out / "runs.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [(r["planner"], r["seed"]) for r in rows] == [("rrt", "0"), ("rrt", "1"), ("improved_rrt_star", "0"), ("improved_rrt_star", "1")]
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["planners"]) == {"rrt", "improved_rrt_star"}
+    for name in ("boxplots.png", "trees.png", "best_cost.png"):
+        assert (out / name).stat().st_size > 5_000
+    res = runner.invoke(app, ["bench", "planners", PAPER, "--planners", "foo"])
+    assert res.exit_code == 2 and "foo" in res.output

@@ -1,0 +1,78 @@
+"""Scenario files: the shipped ones load; bad ones fail naming the file, key path and value."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import freefloat as ff
+
+ROOT = Path(__file__).parent.parent / "scenarios"
+
+GOOD = """
+name = "t"
+[bounds]
+min = [0.0, 0.0]
+max = [10.0, 10.0]
+[problem]
+start = [1.0, 1.0]
+goal = [9.0, 9.0]
+[[obstacles]]
+kind = "circle"
+center = [5.0, 5.0]
+radius = 1.0
+"""
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "s.toml"
+    p.write_text(text)
+    return p
+
+
+def test_shipped_scenarios() -> None:
+    paper = ff.load_scenario(ROOT / "paper_2d.toml")
+    assert paper.problem.start == (5.0, 5.0) and paper.problem.goal == (95.0, 95.0)
+    assert paper.bounds.min == (0.0, 0.0) and paper.bounds.max == (100.0, 100.0)
+    cluttered = ff.load_scenario(ROOT / "cluttered.toml")
+    assert len(cluttered.obstacles) >= 40
+    assert {o.kind for o in cluttered.obstacles} == {"circle", "rect", "rotated_rect", "polygon"}
+    ff.load_scenario(ROOT / "narrow_passage.toml")
+
+
+def test_good_file_and_defaults(tmp_path: Path) -> None:
+    sc = ff.load_scenario(write(tmp_path, GOOD))
+    assert sc.problem.goal_tolerance == 0.5 and sc.planner.name == "improved_rrt_star"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key", "value"),
+    [
+        ("radius = 1.0", "radius = -1.0", "obstacles[0].radius", -1.0),
+        ("radius = 1.0", "raduis = 1.0", "obstacles[0].raduis", 1.0),
+        ('kind = "circle"', 'kind = "blob"', "obstacles[0]", {"kind": "blob", "center": [5.0, 5.0], "radius": 1.0}),
+        ("start = [1.0, 1.0]", "start = [5.0, 5.0]", "problem.start", [5.0, 5.0]),
+        ("goal = [9.0, 9.0]", "goal = [19.0, 9.0]", "problem.goal", [19.0, 9.0]),
+        ("max = [10.0, 10.0]", "max = [10.0, nan]", "bounds.max[1]", float("nan")),
+    ],
+)
+def test_bad_files_name_file_key_and_value(tmp_path: Path, old: str, new: str, key: str, value: object) -> None:
+    path = write(tmp_path, GOOD.replace(old, new))
+    with pytest.raises(ff.ScenarioError) as info:
+        ff.load_scenario(path)
+    err = info.value
+    assert err.file == str(path)
+    assert err.key_path == key
+    if key == "obstacles[0]":
+        assert "'blob'" in err.problem and "'kind'" in err.problem and "'circle'" in err.problem
+    if isinstance(value, float) and value != value:
+        assert err.value != err.value
+    else:
+        assert err.value == value
+
+
+def test_non_convex_polygon_is_named(tmp_path: Path) -> None:
+    text = GOOD + '[[obstacles]]\nkind = "polygon"\nvertices = [[1.0, 5.0], [3.0, 5.0], [2.0, 5.5], [2.0, 8.0]]\n'
+    with pytest.raises(ff.ScenarioError, match=r"obstacles\[1\]\.vertices"):
+        ff.load_scenario(write(tmp_path, text))
