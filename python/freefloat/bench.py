@@ -104,8 +104,6 @@ def run_benchmark(
                 raise AssertionError(f"{p} seed {seed}: returned path fails the exact check")
             rows.append(run_row(res, shortest))
             traces.setdefault(p, []).append(res.best_cost_trace)
-            if seed == 0:
-                examples[p] = res
             if progress:
                 progress(p, seed)
     with open(out / "runs.csv", "w", newline="") as f:
@@ -126,6 +124,20 @@ def run_benchmark(
         from freefloat import plotting
 
         plotting.plot_boxes(out / "boxplots.png", rows, planners)
+        # Trees as in the paper's Fig. 4, seed 0: the anytime planners after 1000 iterations (a
+        # 1 s RRT* tree has ~10^5 states and paints the whole world), the others at their first
+        # solution.
+        for p in planners:
+            anytime_planner = p in ("rrt_star", "improved_rrt_star")
+            examples[p] = plan_scenario(
+                scenario,
+                planner=p,
+                seed=0,
+                time_limit_s=None,
+                max_iterations=1000 if anytime_planner else 1_000_000,
+                first_solution=not anytime_planner,
+                cost_threshold=None,
+            )
         plotting.plot_trees(out / "trees.png", world, examples, start, goal, sp.path if sp else None)
         anytime = {p: traces[p] for p in planners if p in ("rrt_star", "improved_rrt_star")}
         if anytime:

@@ -100,16 +100,24 @@ def plot_trees(path: str | Path, world: "World", results: dict[str, "PlanResult"
 
 
 def plot_boxes(path: str | Path, rows: list[dict[str, Any]], planners: Sequence[str]) -> Path:
-    """Box plots of time, length, path states and graph states per planner (like Fig. 5)."""
+    """Box plots per planner over the exact runs (like the paper's Fig. 5): time to the first
+    solution, its length, the final length (after the time limit for the anytime planners), and
+    the path and graph states."""
     plt = _plt()
-    metrics = [("time", "time (s)"), ("solution_length", "path length (m)"), ("path_states", "path states"), ("graph_states", "graph states")]
-    fig, axes = plt.subplots(1, 4, figsize=(18, 4.5))
-    for ax, (key, label) in zip(axes, metrics):
-        data = [[float(r[key]) for r in rows if r["planner"] == p and r["status"] == "exact"] for p in planners]
+    metrics = [
+        ("time_first_solution", "time to first solution (s)", True),
+        ("first_solution_length", "first solution length (m)", False),
+        ("solution_length", "final path length (m)", False),
+        ("path_states", "path states", False),
+        ("graph_states", "graph states", True),
+    ]
+    fig, axes = plt.subplots(1, len(metrics), figsize=(4.2 * len(metrics), 4.5))
+    for ax, (key, label, log) in zip(axes, metrics):
+        data = [[float(r[key]) for r in rows if r["planner"] == p and r["status"] == "exact" and r.get(key) is not None] for p in planners]
         ax.boxplot(data, tick_labels=list(planners))
         ax.set_ylabel(label)
         ax.tick_params(axis="x", rotation=30, labelsize=8)
-        if key in ("time", "graph_states"):
+        if log:
             ax.set_yscale("log")
     fig.tight_layout()
     out = Path(path)
@@ -144,7 +152,7 @@ def plot_best_cost(path: str | Path, traces: dict[str, list[np.ndarray]], shorte
         ax.axhline(1.02 * shortest_length, color="k", linestyle=":", linewidth=0.8, label="+2 %")
     ax.set_xscale("log")
     ax.set_xlabel("time (s)")
-    ax.set_ylabel("best path length (m), median and IQR")
+    ax.set_ylabel("best path length (m): median, IQR of solved runs")
     ax.legend(fontsize=8)
     fig.tight_layout()
     out = Path(path)

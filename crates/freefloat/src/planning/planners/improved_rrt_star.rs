@@ -23,6 +23,7 @@
 //! planner then samples uniformly and improves the path like RRT* (anytime).
 
 use super::common::{check_probability, check_step, motions, sample, Closest};
+use super::direction_library::DirectionLibrary;
 use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer};
 use crate::error::{Error, Result};
 use crate::math::{Point2, Real, Vector2};
@@ -30,7 +31,7 @@ use crate::planning::context::RunContext;
 use crate::planning::options::{unknown, OptionValue};
 use crate::planning::planner::{Growth, Planner};
 use crate::planning::tree::Tree;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 /// Options of [`ImprovedRrtStar`].
 #[derive(Debug, Clone, PartialEq)]
@@ -127,17 +128,10 @@ impl ImprovedRrtStar {
     }
 }
 
-/// An open steer session: the terminal state and its live direction library.
+/// An open steer session: the terminal state whose branch was pruned. Its directions are in
+/// [`Grower::library`].
 struct Session {
     node: u32,
-    alive: Vec<bool>,
-    remaining: usize,
-}
-
-/// Wrapped angular distance in [0, π].
-fn angle_between(a: Real, b: Real) -> Real {
-    let d = (a - b).rem_euclid(TAU);
-    d.min(TAU - d)
 }
 
 struct Grower<'o> {
@@ -149,6 +143,7 @@ struct Grower<'o> {
     goals: GoalNodes,
     closest: Closest,
     session: Option<Session>,
+    library: DirectionLibrary,
 }
 
 impl Grower<'_> {
@@ -214,66 +209,29 @@ impl Grower<'_> {
         Some(id)
     }
 
+    /// Opens a steer session at `node` after the directions in `failed` (rad) failed.
     fn open_session(&mut self, ctx: &mut RunContext<'_>, node: u32, failed: &[Real]) {
-        let n = self.o.directions;
-        let mut s = Session {
-            node,
-            alive: vec![true; n],
-            remaining: n,
-        };
+        self.library.reset();
         for &angle in failed {
-            self.remove_around(ctx, &mut s, angle, None);
+            self.library.remove_around(angle, self.o.sigma_rad, None, || ctx.uniform());
         }
-        if s.remaining > 0 {
-            self.session = Some(s);
-        }
-    }
-
-    /// Eq. 10–11: removes a Gaussian-shaped group of directions around `angle`.
-    fn remove_around(
-        &self,
-        ctx: &mut RunContext<'_>,
-        s: &mut Session,
-        angle: Real,
-        drawn: Option<usize>,
-    ) {
-        let n = s.alive.len();
-        let two_sigma2 = 2.0 * self.o.sigma_rad * self.o.sigma_rad;
-        for j in 0..n {
-            if !s.alive[j] {
-                continue;
-            }
-            let theta = TAU * j as Real / n as Real;
-            let delta = angle_between(theta, angle);
-            let remove = Some(j) == drawn || ctx.uniform() < (-delta * delta / two_sigma2).exp();
-            if remove {
-                s.alive[j] = false;
-                s.remaining -= 1;
-            }
+        if self.library.remaining() > 0 {
+            self.session = Some(Session { node });
         }
     }
 
-    /// One iteration of an open steer session.
-    fn steer_step(&mut self, ctx: &mut RunContext<'_>, mut s: Session) {
-        let pick = (ctx.uniform() * s.remaining as Real) as usize;
-        let Some(j) = s
-            .alive
-            .iter()
-            .enumerate()
-            .filter(|(_, a)| **a)
-            .map(|(j, _)| j)
-            .nth(pick.min(s.remaining - 1))
-        else {
-            return;
-        };
-        let theta = TAU * j as Real / s.alive.len() as Real;
+    /// One iteration of an open steer session: grow along a direction drawn from the library;
+    /// on failure remove the Gaussian group around it and keep the session open.
+    fn steer_step(&mut self, ctx: &mut RunContext<'_>, s: Session) {
+        let Some(j) = self.library.draw(ctx.uniform()) else { return };
+        let theta = self.library.angle(j);
         let u = Vector2::new(theta.cos(), theta.sin());
         if let Some((q, detailed)) = self.explore(ctx, s.node, u, Real::INFINITY) {
             self.add(ctx, q, s.node, detailed);
             return; // session over
         }
-        self.remove_around(ctx, &mut s, theta, Some(j));
-        if s.remaining > 0 {
+        self.library.remove_around(theta, self.o.sigma_rad, Some(j), || ctx.uniform());
+        if self.library.remaining() > 0 {
             self.session = Some(s);
         }
     }
@@ -320,6 +278,7 @@ impl Planner for ImprovedRrtStar {
             goals: GoalNodes::new(),
             closest: Closest::new((start - goal).norm()),
             session: None,
+            library: DirectionLibrary::new(o.directions),
         };
         if ctx.problem.in_goal(&start) {
             g.goals.push(0);
@@ -354,19 +313,20 @@ impl Planner for ImprovedRrtStar {
                     // direction (unless that is the direction that just failed).
                     let to_goal = goal - p;
                     let dg = to_goal.norm();
-                    let failed_angle = u.y.atan2(u.x);
-                    let mut failed = vec![failed_angle];
+                    let mut failed = [u.y.atan2(u.x), 0.0];
+                    let mut n_failed = 1;
                     if dg > 0.0 && target != goal {
                         let ug = to_goal / dg;
                         if let Some((q, detailed)) = g.explore(ctx, near, ug, dg) {
                             g.add(ctx, q, near, detailed);
-                            failed.clear();
+                            n_failed = 0;
                         } else {
-                            failed.push(ug.y.atan2(ug.x));
+                            failed[1] = ug.y.atan2(ug.x);
+                            n_failed = 2;
                         }
                     }
-                    if !failed.is_empty() {
-                        g.open_session(ctx, near, &failed);
+                    if n_failed > 0 {
+                        g.open_session(ctx, near, &failed[..n_failed]);
                     }
                 }
             }

@@ -1,6 +1,7 @@
 //! The planners, one algorithm per file, plus the pieces several of them share.
 
 mod common;
+mod direction_library;
 mod improved_rrt_star;
 mod lazy_rrt;
 mod rewire;
