@@ -55,3 +55,12 @@ def test_bench_planners_small(tmp_path: Path) -> None:
         assert (out / name).stat().st_size > 5_000
     res = runner.invoke(app, ["bench", "planners", PAPER, "--planners", "foo"])
     assert res.exit_code == 2 and "foo" in res.output
+
+
+def test_bench_ablation_variants(tmp_path: Path) -> None:
+    out = tmp_path / "abl"
+    res = runner.invoke(app, ["bench", "planners", PAPER, "--runs", "1", "--planners", "rrt_connect", "--ablation", "--time-limit", "0.02", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    with open(out / "runs.csv") as f:
+        labels = [r["planner"] for r in csv.DictReader(f)]
+    assert labels == ["rrt_connect", "improved_rrt_star-no_goal_sampling", "improved_rrt_star-no_fast_growing", "improved_rrt_star-no_steer_library"]

@@ -85,6 +85,14 @@ def test_bad_input_raises_clear_errors() -> None:
         ff.plan(world(), (1, 1), (9, 9), seed=-3)
     with pytest.raises(ff.InvalidParameterError, match="radius"):
         ff.World(bounds=((0, 0), (1, 1)), obstacles=[ff.Circle.model_construct(center=(0.5, 0.5), radius=-1.0)])
+    with pytest.raises(ff.DimensionMismatchError, match="start"):
+        ff.plan(world(), (1, 1, 1), (9, 9))
+    with pytest.raises(ff.InvalidParameterError, match="max_iterations"):
+        ff.plan(world(), (1, 1), (9, 9), max_iterations=-5)
+    with pytest.raises(ff.InvalidParameterError, match="goal_tolerance"):
+        ff.plan(world(), (1, 1), (9, 9), goal_tolerance=-1.0)
+    with pytest.raises(ff.InvalidParameterError, match="termination"):
+        ff.plan(world(), (1, 1), (9, 9), time_limit_s=None, max_iterations=None)
     # Errors caused by bad input are ValueErrors too.
     with pytest.raises(ValueError):
         ff.plan(world(), (1, 1), (9, 9), planner="prm")

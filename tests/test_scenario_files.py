@@ -72,6 +72,15 @@ def test_bad_files_name_file_key_and_value(tmp_path: Path, old: str, new: str, k
         assert err.value == value
 
 
+def test_unknown_planner_and_option_in_file(tmp_path: Path) -> None:
+    with pytest.raises(ff.ScenarioError) as info:
+        ff.load_scenario(write(tmp_path, GOOD + '[planner]\nname = "rrt_starr"\n'))
+    assert info.value.key_path == "planner.name" and "improved_rrt_star" in info.value.problem
+    with pytest.raises(ff.ScenarioError) as info:
+        ff.load_scenario(write(tmp_path, GOOD + "[planner.options.rrt]\nstepsize = 1.0\n"))
+    assert info.value.key_path == "planner.options.rrt.stepsize" and "goal_bias" in info.value.problem
+
+
 def test_non_convex_polygon_is_named(tmp_path: Path) -> None:
     text = GOOD + '[[obstacles]]\nkind = "polygon"\nvertices = [[1.0, 5.0], [3.0, 5.0], [2.0, 5.5], [2.0, 8.0]]\n'
     with pytest.raises(ff.ScenarioError, match=r"obstacles\[1\]\.vertices"):

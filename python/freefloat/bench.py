@@ -17,6 +17,29 @@ import numpy as np
 from freefloat.planning import PLANNERS, PlanResult, plan_scenario, shortest_path
 from freefloat.scenario import Scenario
 
+#: Ablation variants of the improved RRT*: each of the paper's strategies (a)–(c) switched off,
+#: so the benchmark shows what each contributes (`freefloat bench planners --ablation`).
+VARIANTS: dict[str, tuple[str, dict[str, bool]]] = {
+    "improved_rrt_star-no_goal_sampling": ("improved_rrt_star", {"goal_sampling": False}),
+    "improved_rrt_star-no_fast_growing": ("improved_rrt_star", {"fast_growing": False}),
+    "improved_rrt_star-no_steer_library": ("improved_rrt_star", {"steer_library": False}),
+}
+
+#: Planners that keep improving until the time limit.
+ANYTIME = ("rrt_star", "improved_rrt_star")
+
+
+def resolve(label: str) -> tuple[str, dict[str, bool]]:
+    """A benchmark label -> (planner name, options). Labels are planner names or VARIANTS keys."""
+    if label in VARIANTS:
+        return VARIANTS[label]
+    if label in PLANNERS:
+        return label, {}
+    from freefloat.errors import UnknownPlannerError
+
+    raise UnknownPlannerError(f"unknown planner `{label}`; known: {', '.join(list(PLANNERS) + list(VARIANTS))}")
+
+
 #: CSV columns, in order.
 COLUMNS = [
     "planner", "seed", "status", "time", "time_first_solution", "first_solution_length", "iterations",
@@ -37,11 +60,11 @@ def cost_at(trace: np.ndarray, t: float) -> float | None:
     return float(trace[idx, 2]) if idx >= 0 else None
 
 
-def run_row(result: PlanResult, shortest: float | None) -> dict[str, Any]:
-    """One CSV row."""
+def run_row(result: PlanResult, shortest: float | None, label: str | None = None) -> dict[str, Any]:
+    """One CSV row (``label`` names ablation variants; default: the planner's name)."""
     s = result.stats
     row = {k: s.get(k) for k in COLUMNS if k in s}
-    row["planner"] = result.planner
+    row["planner"] = label or result.planner
     row["seed"] = result.seed
     row["status"] = result.status
     row["length_ratio"] = (s["solution_length"] / shortest) if (shortest and result.status == "exact") else None
@@ -97,12 +120,14 @@ def run_benchmark(
     rows: list[dict[str, Any]] = []
     examples: dict[str, PlanResult] = {}
     traces: dict[str, list[np.ndarray]] = {}
+    specs = {p: resolve(p) for p in planners}
     for p in planners:
+        name, options = specs[p]
         for seed in range(runs):
-            res = plan_scenario(scenario, planner=p, seed=seed, time_limit_s=time_limit_s, max_iterations=None, first_solution=False, cost_threshold=None)
+            res = plan_scenario(scenario, planner=name, seed=seed, time_limit_s=time_limit_s, max_iterations=None, first_solution=False, cost_threshold=None, **options)
             if res.status == "exact" and not world.is_path_valid(res.path):
                 raise AssertionError(f"{p} seed {seed}: returned path fails the exact check")
-            rows.append(run_row(res, shortest))
+            rows.append(run_row(res, shortest, p))
             traces.setdefault(p, []).append(res.best_cost_trace)
             if progress:
                 progress(p, seed)
@@ -128,18 +153,20 @@ def run_benchmark(
         # 1 s RRT* tree has ~10^5 states and paints the whole world), the others at their first
         # solution.
         for p in planners:
-            anytime_planner = p in ("rrt_star", "improved_rrt_star")
+            name, options = specs[p]
+            anytime_planner = name in ANYTIME
             examples[p] = plan_scenario(
                 scenario,
-                planner=p,
+                planner=name,
                 seed=0,
                 time_limit_s=None,
                 max_iterations=1000 if anytime_planner else 1_000_000,
                 first_solution=not anytime_planner,
                 cost_threshold=None,
+                **options,
             )
         plotting.plot_trees(out / "trees.png", world, examples, start, goal, sp.path if sp else None)
-        anytime = {p: traces[p] for p in planners if p in ("rrt_star", "improved_rrt_star")}
+        anytime = {p: traces[p] for p in planners if specs[p][0] in ANYTIME}
         if anytime:
             plotting.plot_best_cost(out / "best_cost.png", anytime, shortest, time_limit_s)
     return summary

@@ -117,20 +117,23 @@ def bench_planners(
     planners: _Optional[_List[str]] = typer.Option(None, "--planners", help="Planners to run (repeat or comma-separate; default all)."),
     time_limit: float = typer.Option(1.0, "--time-limit", help="Time limit per run (s); anytime planners use all of it."),
     out: _Path = typer.Option(_Path("out/bench/planners"), "--out", help="Output directory."),
+    ablation: bool = typer.Option(False, "--ablation", help="Add the improved RRT* with each of its strategies (a)-(c) switched off."),
 ) -> None:
     """Benchmark the planners on one scenario: CSV, summary, box plots, tree plots, best cost."""
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
     from rich.table import Table
 
-    from freefloat.bench import run_benchmark
+    from freefloat.bench import VARIANTS, run_benchmark
     from freefloat.planning import PLANNERS
     from freefloat.scenario import load_scenario
 
     names = [n for item in (planners or list(PLANNERS)) for n in item.split(",") if n]
-    unknown = [n for n in names if n not in PLANNERS]
+    if ablation:
+        names += [v for v in VARIANTS if v not in names]
+    unknown = [n for n in names if n not in PLANNERS and n not in VARIANTS]
     if unknown:
-        _fail(ValueError(f"unknown planner(s) {', '.join(unknown)}; known planners: {', '.join(PLANNERS)}"))
+        _fail(ValueError(f"unknown planner(s) {', '.join(unknown)}; known planners: {', '.join(list(PLANNERS) + list(VARIANTS))}"))
     if not (time_limit > 0 and time_limit < float("inf")):
         _fail(ValueError(f"invalid value for `--time-limit`: {time_limit}; allowed: a finite time > 0 s"))
     try:
@@ -147,7 +150,7 @@ def bench_planners(
 
         summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick)
     table = Table(title=f"{sc.name}: {runs} runs per planner, time limit {time_limit} s, shortest to the goal region {summary['shortest_length']:.3f} m")
-    table.add_column("planner")
+    table.add_column("planner", no_wrap=True)
     table.add_column("success")
     cols = [("time", "time ms", 1e3), ("time_first_solution", "first sol. ms", 1e3), ("solution_length", "length m", 1), ("length_ratio", "length/shortest", 1), ("path_states", "path states", 1), ("graph_states", "graph states", 1)]
     for _, label, _ in cols:
@@ -159,5 +162,5 @@ def bench_planners(
             m = e[key]
             cells.append("-" if m is None else f"{m['median'] * scale:.4g} [{m['iqr'] * scale:.3g}]")
         table.add_row(p, f"{e['success_rate'] * 100:.0f} %", *cells)
-    Console().print(table)
+    Console(width=max(160, Console().width)).print(table)
     typer.echo(f"wrote {out}/runs.csv, summary.json, boxplots.png, trees.png, best_cost.png")

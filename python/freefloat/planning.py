@@ -20,7 +20,27 @@ from freefloat.scenario import Circle, Obstacle, Polygon, Rect, RotatedRect, Sce
 #: The planner names, as accepted by :func:`plan` and ``freefloat plan --planner``.
 PLANNERS: tuple[str, ...] = tuple(_core.planner_names())
 
-_UNSET: Any = object()
+
+
+def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
+    """``value`` as an ``(x, y)`` pair of floats; the error names the argument."""
+    from freefloat.errors import DimensionMismatchError, InvalidParameterError
+
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"invalid value for `{name}`: {value!r}; allowed: a point (x, y) in m") from None
+    if arr.shape != (2,):
+        raise DimensionMismatchError(f"`{name}` has shape {arr.shape}, expected (2,): a point (x, y) in m")
+    return float(arr[0]), float(arr[1])
+
+
+def _count(name: str, value: Any, minimum: int, maximum: int = 2**64 - 1) -> int:
+    from freefloat.errors import InvalidParameterError
+
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not (minimum <= int(value) <= maximum):
+        raise InvalidParameterError(f"invalid value for `{name}`: {value!r}; allowed: an integer from {minimum} to {maximum}")
+    return int(value)
 
 
 def obstacle_dict(o: Circle | Rect | RotatedRect | Polygon) -> dict[str, Any]:
@@ -44,11 +64,11 @@ class World:
 
     def is_point_valid(self, point: Sequence[float]) -> bool:
         """True when the point is in the bounds and touches no obstacle."""
-        return self._native.is_point_valid(float(point[0]), float(point[1]))
+        return self._native.is_point_valid(*_point("point", point))
 
     def is_segment_valid(self, a: Sequence[float], b: Sequence[float]) -> bool:
         """True when the whole closed segment is in the bounds and touches no obstacle (exact)."""
-        return self._native.is_segment_valid((float(a[0]), float(a[1])), (float(b[0]), float(b[1])))
+        return self._native.is_segment_valid(_point("a", a), _point("b", b))
 
     def is_path_valid(self, path: np.ndarray) -> bool:
         """True when every segment of an (n, 2) path is valid (a single point: the point)."""
@@ -59,7 +79,7 @@ class World:
 
     def clearance(self, point: Sequence[float]) -> float:
         """Signed distance to the nearest obstacle (m); negative inside, inf without obstacles."""
-        return self._native.clearance(float(point[0]), float(point[1]))
+        return self._native.clearance(*_point("point", point))
 
     def __repr__(self) -> str:
         return f"World(bounds={self.bounds}, obstacles={len(self.obstacles)})"
@@ -157,16 +177,15 @@ def plan(
     ``fast_growing=False``); unknown keys raise :class:`freefloat.UnknownOptionError`.
     Outcomes are statuses; bad input raises a :class:`freefloat.InvalidInputError`.
     """
-    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-        from freefloat.errors import InvalidParameterError
-
-        raise InvalidParameterError(f"invalid value for `seed`: {seed!r}; allowed: an integer ≥ 0")
+    seed = _count("seed", seed, 0)
+    if max_iterations is not None:
+        max_iterations = _count("max_iterations", max_iterations, 1)
     raw = _core.plan(
         world._native,
-        (float(start[0]), float(start[1])),
-        (float(goal[0]), float(goal[1])),
+        _point("start", start),
+        _point("goal", goal),
         float(goal_tolerance),
-        planner,
+        str(planner),
         seed,
         dict(options),
         None if time_limit_s is None else float(time_limit_s),
@@ -225,7 +244,8 @@ def shortest_path(world: World, start: Sequence[float], goal: Sequence[float], c
     """The shortest collision-free path length for a point robot (visibility graph); circles
     are replaced by circumscribed ``circle_segments``-gons (length excess ≤ tan(π/n)/(π/n) − 1
     on arcs). None when the goal is unreachable."""
-    out = _core.shortest_path(world._native, (float(start[0]), float(start[1])), (float(goal[0]), float(goal[1])), circle_segments)
+    segments = _count("circle_segments", circle_segments, 8, 1_000_000)
+    out = _core.shortest_path(world._native, _point("start", start), _point("goal", goal), segments)
     if out is None:
         return None
     return ShortestPath(path=out[0], length=out[1])

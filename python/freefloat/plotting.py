@@ -90,6 +90,7 @@ def plot_trees(path: str | Path, world: "World", results: dict[str, "PlanResult"
     fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 5 * rows), squeeze=False)
     for ax, (name, res) in zip(axes.flat, results.items()):
         draw_plan(ax, world, res, start, goal, shortest)
+        ax.set_title(f"{name}: {res.status}, {res.stats['graph_states']} states", fontsize=9)
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
     fig.tight_layout()

@@ -146,6 +146,16 @@ def _check_native(scenario: Scenario, file: str) -> None:
         reason = world.invalid_reason(*point)
         if reason is not None:
             raise ScenarioError(file, f"problem.{name}", list(point), reason)
+    names = _core.planner_names()
+    if scenario.planner.name not in names:
+        raise ScenarioError(file, "planner.name", scenario.planner.name, f"unknown planner; known planners: {', '.join(names)}")
+    for planner, opts in scenario.planner.options.items():
+        if planner not in names:
+            raise ScenarioError(file, f"planner.options.{planner}", opts, f"unknown planner; known planners: {', '.join(names)}")
+        keys = _core.planner_option_keys(planner)
+        for key, value in opts.items():
+            if key not in keys:
+                raise ScenarioError(file, f"planner.options.{planner}.{key}", value, f"unknown option; options of {planner}: {', '.join(keys)}")
     if scenario.planner.time_limit_s is None and scenario.planner.max_iterations is None:
         raise ScenarioError(file, "planner", "no limits", "set time_limit_s or max_iterations so that runs end")
 
