@@ -127,3 +127,9 @@ def test_improved_rrt_star_switches() -> None:
     for off in ("goal_sampling", "fast_growing", "steer_library"):
         r = ff.plan_scenario(sc, seed=1, time_limit_s=None, first_solution=True, **{off: False})
         assert r.status == "exact" and r.options == {off: False}
+
+
+def test_shortest_to_goal_region() -> None:
+    empty = ff.World(bounds=((-1, -1), (10, 10)))
+    # 3-4-5 triangle, minus the 0.5 m tolerance of the goal disc.
+    assert ff.shortest_to_goal_region(empty, (0, 0), (3, 4), 0.5) == pytest.approx(4.5, abs=1e-9)

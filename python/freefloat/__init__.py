@@ -19,7 +19,17 @@ from freefloat.errors import (
     UnknownOptionError,
     UnknownPlannerError,
 )
-from freefloat.planning import PLANNERS, PlanResult, ShortestPath, Tree, World, plan, plan_scenario, shortest_path
+from freefloat.planning import (
+    PLANNERS,
+    PlanResult,
+    ShortestPath,
+    Tree,
+    World,
+    plan,
+    plan_scenario,
+    shortest_path,
+    shortest_to_goal_region,
+)
 from freefloat.scenario import Circle, Polygon, Rect, RotatedRect, Scenario, load_scenario
 
 __all__ = [
@@ -49,4 +59,5 @@ __all__ = [
     "plan",
     "plan_scenario",
     "shortest_path",
+    "shortest_to_goal_region",
 ]

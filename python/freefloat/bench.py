@@ -14,7 +14,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from freefloat.planning import PLANNERS, PlanResult, plan_scenario, shortest_path
+from freefloat.planning import PLANNERS, PlanResult, plan_scenario, shortest_path, shortest_to_goal_region
 from freefloat.scenario import Scenario
 
 #: Ablation variants of the improved RRT*: each of the paper's strategies (a)–(c) switched off,
@@ -110,13 +110,8 @@ def run_benchmark(
     world = scenario.world()
     start, goal = scenario.problem.start, scenario.problem.goal
     sp = shortest_path(world, start, goal)
-    # Paths may end anywhere in the goal disc. When the disc is free, the shortest path *to the
-    # disc* is the shortest path to its centre minus the tolerance (cut its last straight
-    # segment; conversely any path into the disc extends to the centre by ≤ tolerance).
-    tol = scenario.problem.goal_tolerance
-    shortest = None
-    if sp is not None:
-        shortest = sp.length - tol if world.clearance(goal) >= tol else sp.length
+    # Paths may end anywhere in the goal disc: compare with the shortest path into the disc.
+    shortest = shortest_to_goal_region(world, start, goal, scenario.problem.goal_tolerance)
     rows: list[dict[str, Any]] = []
     examples: dict[str, PlanResult] = {}
     traces: dict[str, list[np.ndarray]] = {}

@@ -67,7 +67,7 @@ def plan_command(
     out: _Optional[_Path] = typer.Option(None, "--out", help="Directory for plan.json and plan.png."),
 ) -> None:
     """Plan a path on a scenario and print a one-line summary."""
-    from freefloat.planning import plan_scenario, shortest_path
+    from freefloat.planning import plan_scenario, shortest_path, shortest_to_goal_region
     from freefloat.scenario import load_scenario
 
     try:
@@ -88,11 +88,13 @@ def plan_command(
         plot = plot or out / "plan.png"
     world = sc.world()
     sp = shortest_path(world, sc.problem.start, sc.problem.goal)
+    region = shortest_to_goal_region(world, sc.problem.start, sc.problem.goal, sc.problem.goal_tolerance)
     if json_out is not None:
         json_out.parent.mkdir(parents=True, exist_ok=True)
         data = result.to_dict()
         data["scenario"] = sc.name
         data["shortest_length"] = sp.length if sp else None
+        data["shortest_length_to_goal_region"] = region
         json_out.write_text(_json.dumps(data, indent=2))
     if plot is not None:
         from freefloat import plotting
@@ -103,9 +105,9 @@ def plan_command(
         typer.echo(f"{result.planner}: {result.status}: {result.message}")
         raise typer.Exit(code=1)
     length = f"{result.length:.3f} m" if result.length is not None else "-"
-    ratio = f" ({result.length / sp.length:.3f} × shortest {sp.length:.3f} m)" if (sp and result.length) else ""
+    ratio = f" ({result.length / region:.4f} × the shortest into the goal region, {region:.3f} m)" if (region and result.length) else ""
     first = f", first solution {s['time_first_solution'] * 1e3:.2f} ms" if s["time_first_solution"] is not None else ""
-    typer.echo(f"{result.planner} seed {result.seed}: {result.status}, length {length}{ratio}, {s['path_states']} path states, {s['graph_states']} graph states, {s['iterations']} iterations, {s['time'] * 1e3:.1f} ms{first}")
+    typer.echo(f"{result.planner} seed {result.seed}: {result.status}, length {length}{ratio}, {s['path_states']} path states, {s['graph_states']} graph states, {s['iterations']} iterations, {s['time'] * 1e3:.2f} ms{first}")
     if result.status != "exact":
         raise typer.Exit(code=1)
 

@@ -249,3 +249,15 @@ def shortest_path(world: World, start: Sequence[float], goal: Sequence[float], c
     if out is None:
         return None
     return ShortestPath(path=out[0], length=out[1])
+
+
+def shortest_to_goal_region(world: World, start: Sequence[float], goal: Sequence[float], goal_tolerance: float, circle_segments: int = 128) -> float | None:
+    """Length (m) of the shortest path from ``start`` into the goal disc of radius
+    ``goal_tolerance``: the shortest path to its centre minus the tolerance when the disc is
+    free (cut the last straight segment; conversely a path into the disc extends to the centre
+    by at most the tolerance). When the disc touches an obstacle this falls back to the length
+    to the centre (an upper bound). None when the goal is unreachable."""
+    sp = shortest_path(world, start, goal, circle_segments)
+    if sp is None:
+        return None
+    return sp.length - goal_tolerance if world.clearance(goal) >= goal_tolerance else sp.length

@@ -17,7 +17,11 @@ fn planner(options: &[(&str, OptionValue)]) -> PlannerConfig {
 }
 
 fn world(obstacles: Vec<Obstacle>) -> World {
-    World::new(Bounds::new(p(0.0, 0.0), p(100.0, 100.0)).expect("bounds"), obstacles).expect("world")
+    World::new(
+        Bounds::new(p(0.0, 0.0), p(100.0, 100.0)).expect("bounds"),
+        obstacles,
+    )
+    .expect("world")
 }
 
 #[test]
@@ -26,15 +30,23 @@ fn fast_growing_takes_three_steps_at_a_time_towards_the_goal() {
     // nodes are 2, 4, 6 m out and the farthest (6 m) is free each time: 60 / 6 = 10 edges.
     let problem = Problem::new(p(10.0, 50.0), p(70.0, 50.0), 0.0).expect("problem");
     let t = Termination::iterations(1000).until_first_solution();
-    let s = planner(&[("epsilon", OptionValue::Number(0.0))]).solve(&problem, &world(vec![]), &t, 1).expect("ok");
+    let s = planner(&[("epsilon", OptionValue::Number(0.0))])
+        .solve(&problem, &world(vec![]), &t, 1)
+        .expect("ok");
     assert_eq!(s.status, Status::Exact);
     assert_eq!(s.stats.path_states, 11);
     assert_eq!(s.stats.iterations, 10);
     for (k, q) in s.path.iter().enumerate() {
-        assert!((q.x - (10.0 + 6.0 * k as f64)).abs() < 1e-9 && q.y == 50.0, "{k}: {q:?}");
+        assert!(
+            (q.x - (10.0 + 6.0 * k as f64)).abs() < 1e-9 && q.y == 50.0,
+            "{k}: {q:?}"
+        );
     }
     // Without the fast-growing strategy: one 2 m step per iteration, 30 edges.
-    let off = planner(&[("epsilon", OptionValue::Number(0.0)), ("fast_growing", OptionValue::Bool(false))]);
+    let off = planner(&[
+        ("epsilon", OptionValue::Number(0.0)),
+        ("fast_growing", OptionValue::Bool(false)),
+    ]);
     let s = off.solve(&problem, &world(vec![]), &t, 1).expect("ok");
     assert_eq!(s.stats.path_states, 31);
 }
@@ -46,17 +58,33 @@ fn detailed_mode_uses_the_small_step_next_to_an_obstacle() {
     // and 2× = 20 touch the wall, 1× = 18 is free -> (18, 50), marked detailed. Iteration 3
     // from (18, 50) in detailed mode: exploring nodes 0.5, 1.0, 1.5 m out; the farthest, 19.5,
     // is free -> (19.5, 50).
-    let w = world(vec![Obstacle::Rect { min: p(20.0, 40.0), max: p(21.0, 60.0) }]);
+    let w = world(vec![Obstacle::Rect {
+        min: p(20.0, 40.0),
+        max: p(21.0, 60.0),
+    }]);
     let problem = Problem::new(p(10.0, 50.0), p(90.0, 50.0), 0.5).expect("problem");
-    let s = planner(&[("epsilon", OptionValue::Number(0.0))]).solve(&problem, &w, &Termination::iterations(3), 1).expect("ok");
+    let s = planner(&[("epsilon", OptionValue::Number(0.0))])
+        .solve(&problem, &w, &Termination::iterations(3), 1)
+        .expect("ok");
     let pts = &s.tree.points;
     assert_eq!(pts.len(), 4, "{pts:?}");
     for (k, x) in [10.0, 16.0, 18.0, 19.5].into_iter().enumerate() {
-        assert!((pts[k].x - x).abs() < 1e-12 && pts[k].y == 50.0, "state {k}: {:?}, expected ({x}, 50)", pts[k]);
+        assert!(
+            (pts[k].x - x).abs() < 1e-12 && pts[k].y == 50.0,
+            "state {k}: {:?}, expected ({x}, 50)",
+            pts[k]
+        );
     }
     // The branch is then pruned at the wall; the steer function finds a way around and the run
     // succeeds with an exactly valid path.
-    let s = planner(&[]).solve(&problem, &w, &Termination::iterations(100_000).until_first_solution(), 1).expect("ok");
+    let s = planner(&[])
+        .solve(
+            &problem,
+            &w,
+            &Termination::iterations(100_000).until_first_solution(),
+            1,
+        )
+        .expect("ok");
     assert_eq!(s.status, Status::Exact);
     assert!(s.path.windows(2).all(|q| w.is_segment_valid(&q[0], &q[1])));
 }

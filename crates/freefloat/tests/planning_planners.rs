@@ -303,7 +303,9 @@ fn bad_input_is_an_error_naming_field_and_value() {
             cost_threshold: None,
         },
     ] {
-        let err = planner.solve(&problem(), &world, &bad, 0).expect_err("must fail");
+        let err = planner
+            .solve(&problem(), &world, &bad, 0)
+            .expect_err("must fail");
         assert!(
             matches!(err, Error::InvalidParameter { .. }),
             "{bad:?}: {err}"

@@ -19,7 +19,10 @@ pub(crate) struct DirectionLibrary {
 
 impl DirectionLibrary {
     pub(crate) fn new(n: usize) -> Self {
-        DirectionLibrary { alive: vec![true; n], remaining: n }
+        DirectionLibrary {
+            alive: vec![true; n],
+            remaining: n,
+        }
     }
 
     /// Eq. 9: all `N` directions available again.
@@ -44,13 +47,24 @@ impl DirectionLibrary {
             return None;
         }
         let rank = ((u * self.remaining as Real) as usize).min(self.remaining - 1);
-        self.alive.iter().enumerate().filter(|(_, a)| **a).map(|(j, _)| j).nth(rank)
+        self.alive
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| **a)
+            .map(|(j, _)| j)
+            .nth(rank)
     }
 
     /// Eqs. 10–11: removes each remaining direction at angular distance Δ from `failed` with
     /// probability `exp(−Δ² / 2σ²)`, drawing one `uniform()` per remaining direction;
     /// direction `drawn` (the one that just failed) always goes.
-    pub(crate) fn remove_around(&mut self, failed: Real, sigma: Real, drawn: Option<usize>, mut uniform: impl FnMut() -> Real) {
+    pub(crate) fn remove_around(
+        &mut self,
+        failed: Real,
+        sigma: Real,
+        drawn: Option<usize>,
+        mut uniform: impl FnMut() -> Real,
+    ) {
         let two_sigma2 = 2.0 * sigma * sigma;
         for j in 0..self.alive.len() {
             if !self.alive[j] {
@@ -105,10 +119,17 @@ mod tests {
                 }
             }
         }
-        for (k, expected) in [1.0, (-0.5f64).exp(), (-2.0f64).exp(), (-8.0f64).exp()].into_iter().enumerate() {
+        for (k, expected) in [1.0, (-0.5f64).exp(), (-2.0f64).exp(), (-8.0f64).exp()]
+            .into_iter()
+            .enumerate()
+        {
             let freq = removed[k] as f64 / trials as f64;
             let sd = (expected * (1.0 - expected) / trials as f64).sqrt();
-            assert!((freq - expected).abs() <= 4.0 * sd + 1e-12, "Δ = {}σ: {freq} vs {expected}", [0, 1, 2, 4][k]);
+            assert!(
+                (freq - expected).abs() <= 4.0 * sd + 1e-12,
+                "Δ = {}σ: {freq} vs {expected}",
+                [0, 1, 2, 4][k]
+            );
         }
     }
 

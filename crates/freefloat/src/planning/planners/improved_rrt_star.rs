@@ -213,7 +213,8 @@ impl Grower<'_> {
     fn open_session(&mut self, ctx: &mut RunContext<'_>, node: u32, failed: &[Real]) {
         self.library.reset();
         for &angle in failed {
-            self.library.remove_around(angle, self.o.sigma_rad, None, || ctx.uniform());
+            self.library
+                .remove_around(angle, self.o.sigma_rad, None, || ctx.uniform());
         }
         if self.library.remaining() > 0 {
             self.session = Some(Session { node });
@@ -223,14 +224,17 @@ impl Grower<'_> {
     /// One iteration of an open steer session: grow along a direction drawn from the library;
     /// on failure remove the Gaussian group around it and keep the session open.
     fn steer_step(&mut self, ctx: &mut RunContext<'_>, s: Session) {
-        let Some(j) = self.library.draw(ctx.uniform()) else { return };
+        let Some(j) = self.library.draw(ctx.uniform()) else {
+            return;
+        };
         let theta = self.library.angle(j);
         let u = Vector2::new(theta.cos(), theta.sin());
         if let Some((q, detailed)) = self.explore(ctx, s.node, u, Real::INFINITY) {
             self.add(ctx, q, s.node, detailed);
             return; // session over
         }
-        self.library.remove_around(theta, self.o.sigma_rad, Some(j), || ctx.uniform());
+        self.library
+            .remove_around(theta, self.o.sigma_rad, Some(j), || ctx.uniform());
         if self.library.remaining() > 0 {
             self.session = Some(s);
         }
