@@ -242,8 +242,9 @@ class ShortestPath:
 
 def shortest_path(world: World, start: Sequence[float], goal: Sequence[float], circle_segments: int = 128) -> ShortestPath | None:
     """The shortest collision-free path length for a point robot (visibility graph); circles
-    are replaced by circumscribed ``circle_segments``-gons (length excess ≤ tan(π/n)/(π/n) − 1
-    on arcs). None when the goal is unreachable."""
+    are replaced by circumscribed ``circle_segments``-gons, which lie between each disc and the
+    disc of radius r/cos(π/n) (3.0e-4 bigger for n = 128), so the length is bracketed by the
+    true one and the one around those discs. None when the goal is unreachable."""
     segments = _count("circle_segments", circle_segments, 8, 1_000_000)
     out = _core.shortest_path(world._native, _point("start", start), _point("goal", goal), segments)
     if out is None:

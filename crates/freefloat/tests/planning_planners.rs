@@ -380,3 +380,30 @@ fn unreachable_goal_gives_approximate_or_timeout_not_a_wrong_path() {
         }
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
+    // Random worlds (a disc and a rotated bar anywhere) and seeds: the RRT* invariants hold after
+    // rewiring and whatever path comes back passes the exact segment test.
+    #[test]
+    fn rrt_star_invariants_on_random_worlds(
+        cx in 20.0..80.0f64, cy in 20.0..80.0f64, r in 1.0..15.0f64,
+        bx in 20.0..80.0f64, by in 20.0..80.0f64, angle in 0.0..3.14f64, seed in 0u64..1000,
+        improved in proptest::bool::ANY,
+    ) {
+        let world = World::new(
+            Bounds::new(p(0.0, 0.0), p(100.0, 100.0)).expect("bounds"),
+            vec![
+                Obstacle::Circle { center: p(cx, cy), radius: r },
+                Obstacle::RotatedRect { center: p(bx, by), half_extents: Vector2::new(10.0, 2.0), angle },
+            ],
+        ).expect("world");
+        let problem = problem();
+        let name = if improved { "improved_rrt_star" } else { "rrt_star" };
+        let s = PlannerConfig::from_name(name).expect("known").solve(&problem, &world, &Termination::iterations(1_500), seed).expect("ok");
+        assert_tree_invariants(name, &s.tree);
+        for w in s.path.windows(2) {
+            proptest::prop_assert!(world.is_segment_valid(&w[0], &w[1]));
+        }
+    }
+}

@@ -91,14 +91,21 @@ fn a_gap_in_a_wall() {
 
 #[test]
 fn around_a_circle_within_the_documented_bound() {
-    // Unit circle at the origin, from (-2, 0) to (2, 0): two tangents of length √(2² − 1) = √3
-    // and the arc between the tangent points, angle π − 2·(π/2 − π/3)... = π/3, so the length is
-    // 2√3 + π/3. The circumscribed n-gon lengthens only the arc, by at most tan(π/n)/(π/n).
+    // Around a disc of radius r centred between (-2, 0) and (2, 0): the tangents from a point
+    // at distance 2 have length √(4 − r²) and touch at arccos(r/2) from the axis, so the arc
+    // between them spans π − 2·arccos(r/2); for r = 1 the length is 2√3 + π/3.
+    let around =
+        |r: f64| 2.0 * (4.0 - r * r).sqrt() + r * (std::f64::consts::PI - 2.0 * (r / 2.0).acos());
+    let exact = around(1.0);
+    approx::assert_abs_diff_eq!(
+        exact,
+        2.0 * 3f64.sqrt() + std::f64::consts::PI / 3.0,
+        epsilon = 1e-12
+    );
     let w = world(vec![Obstacle::Circle {
         center: p(0.0, 0.0),
         radius: 1.0,
     }]);
-    let exact = 2.0 * 3f64.sqrt() + std::f64::consts::PI / 3.0;
     for n in [64usize, 128, 512] {
         let sp = shortest_path(
             &w,
@@ -108,16 +115,13 @@ fn around_a_circle_within_the_documented_bound() {
         )
         .expect("ok")
         .expect("reachable");
-        let a = std::f64::consts::PI / n as f64;
-        // The polygon path can also be shorter on the arc than the arc itself? No: it encloses
-        // the disc, so the length is ≥ exact; the excess is bounded by the arc's excess plus
-        // the tangents' small shift, both O(1/n²).
+        // The circumscribed n-gon contains the unit disc and is contained in the disc of its
+        // circumradius 1/cos(π/n): a path around the bigger disc avoids the polygon and a path
+        // around the polygon avoids the unit disc, so the length lies between the two.
+        let outer = around(1.0 / (std::f64::consts::PI / n as f64).cos());
         assert!(sp.length >= exact, "n={n}: {} < {exact}", sp.length);
-        assert!(
-            sp.length <= exact + 4.0 * (a.tan() / a - 1.0) * exact,
-            "n={n}: {} too long",
-            sp.length
-        );
+        assert!(sp.length <= outer + 1e-6, "n={n}: {} > {outer}", sp.length);
+        assert!(sp.path.windows(2).all(|s| w.is_segment_valid(&s[0], &s[1])));
     }
 }
 

@@ -2,9 +2,10 @@
 //! graph of the obstacle vertices.
 //!
 //! Polygons and rectangles are exact. A circle is replaced by the regular `circle_segments`-gon
-//! circumscribed about it: the polygon contains the disc, so the result is an upper bound on the
-//! true shortest length, and it exceeds it by at most the arc lengths wrapped around circles
-//! times `tan(π/n)/(π/n) − 1` (8.0e-4 for n = 64, 2.0e-4 for n = 128).
+//! circumscribed about it. The polygon contains the disc and lies inside the disc of radius
+//! `r / cos(π/n)`, so the result is bracketed by the true shortest length and the shortest
+//! length around the slightly bigger discs: for n = 128 the radii grow by 3.0e-4 relative, and
+//! the length by less than that times the arc lengths wrapped around circles.
 //!
 //! The infimum over collision-free paths is attained only by paths grazing obstacle vertices,
 //! which closed obstacles forbid. The graph is therefore built on every obstacle grown by a tiny
