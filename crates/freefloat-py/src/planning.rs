@@ -207,6 +207,22 @@ fn solution_dict<'py>(py: Python<'py>, s: &Solution) -> PyResult<Bound<'py, PyDi
     Ok(d)
 }
 
+/// Runs `f`; a panic (a freefloat bug) becomes `Error::PlannerBug` with the panic message, so
+/// that no panic ever crosses into Python.
+fn no_panic<T>(what: &str, f: impl FnOnce() -> freefloat::Result<T>) -> freefloat::Result<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|panic| {
+        let detail = panic
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_else(|| "panic".into());
+        Err(Error::PlannerBug {
+            planner: what.into(),
+            detail,
+        })
+    })
+}
+
 /// Runs one planner; returns a dict (see python/freefloat/planning.py for the field list).
 #[pyfunction]
 #[pyo3(signature = (world, start, goal, goal_tolerance, planner, seed, options, time_limit_s, max_iterations, first_solution, cost_threshold))]
@@ -242,7 +258,7 @@ fn plan<'py>(
     };
     let w = &world.inner;
     let solution = py
-        .allow_threads(|| config.solve(&problem, w, &termination, seed))
+        .allow_threads(|| no_panic(planner, || config.solve(&problem, w, &termination, seed)))
         .map_err(to_py)?;
     solution_dict(py, &solution)
 }
@@ -261,7 +277,9 @@ fn shortest_path<'py>(
     let w = &world.inner;
     let sp = py
         .allow_threads(|| {
-            planning::shortest_path(w, s, g, planning::ShortestPathOptions { circle_segments })
+            no_panic("shortest_path", || {
+                planning::shortest_path(w, s, g, planning::ShortestPathOptions { circle_segments })
+            })
         })
         .map_err(to_py)?;
     match sp {
