@@ -38,8 +38,10 @@ def main() -> None:
 bench_app = typer.Typer(help="Benchmarks (results go in docs/benchmarks.md).", no_args_is_help=True)
 app.add_typer(bench_app, name="bench")
 
-# ---- robot model: `robot info`, `simulate`, `bench dynamics` ----
+# ---- each capability registers its commands (kept in its own module) ----
 
+from freefloat._planning_cli import register as _register_planning_commands  # noqa: E402
 from freefloat._robot_cli import register as _register_robot_commands  # noqa: E402
 
-_register_robot_commands(app, bench_app)
+_register_planning_commands(app, bench_app)  # plan, bench planners
+_register_robot_commands(app, bench_app)  # robot info, simulate, bench dynamics

@@ -64,3 +64,19 @@ class JointOutOfLimitsError(InvalidInputError):
 
 class NotPositiveDefiniteError(FreefloatError):
     """A mass matrix (H or H_b) is not positive definite: a degenerate model or a numerical breakdown."""
+
+
+class UnknownPlannerError(InvalidInputError):
+    """A planner name that does not exist; the message lists the known planners."""
+
+
+class UnknownOptionError(InvalidInputError):
+    """An option key the chosen planner does not have; the message lists its keys."""
+
+
+class OptionTypeError(InvalidInputError):
+    """An option given a value of the wrong type (a string where a number is expected, ...)."""
+
+
+class PlannerBugError(FreefloatError):
+    """A planner produced a path that failed the exact check: a bug in freefloat, please report."""

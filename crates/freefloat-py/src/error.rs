@@ -18,6 +18,10 @@ fn class_name(err: &Error) -> &'static str {
         Error::UnknownParent { .. } => "UnknownParentError",
         Error::JointOutOfLimits { .. } => "JointOutOfLimitsError",
         Error::NotPositiveDefinite { .. } => "NotPositiveDefiniteError",
+        Error::UnknownPlanner { .. } => "UnknownPlannerError",
+        Error::UnknownOption { .. } => "UnknownOptionError",
+        Error::OptionType { .. } => "OptionTypeError",
+        Error::PlannerBug { .. } => "PlannerBugError",
     }
 }
 

@@ -5,11 +5,13 @@ use pyo3::prelude::*;
 
 mod error;
 mod model;
+mod planning;
 
 /// The native module `freefloat._core`.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     model::register(m)?;
+    planning::register(m)?;
     Ok(())
 }

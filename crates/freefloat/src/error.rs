@@ -48,7 +48,9 @@ pub enum Error {
         value: Real,
     },
     /// An inertia tensor that is not symmetric positive definite or violates the triangle inequality.
-    #[error("`{field}` (inertia of `{link}`) is not a physical inertia tensor: {reason}; got {value}")]
+    #[error(
+        "`{field}` (inertia of `{link}`) is not a physical inertia tensor: {reason}; got {value}"
+    )]
     InvalidInertia {
         /// The body whose inertia is wrong.
         link: String,
@@ -101,6 +103,43 @@ pub enum Error {
         /// The pivot value.
         value: Real,
     },
+    /// A planner name that does not exist.
+    #[error("unknown planner `{name}`; known planners: {known}")]
+    UnknownPlanner {
+        /// The name given.
+        name: String,
+        /// The known names, comma-separated.
+        known: String,
+    },
+    /// An option key a planner does not have.
+    #[error("planner `{planner}` has no option `{key}`; its options: {known}")]
+    UnknownOption {
+        /// The planner's name.
+        planner: String,
+        /// The key given.
+        key: String,
+        /// The planner's option keys, comma-separated.
+        known: String,
+    },
+    /// An option given a value of the wrong type (a string for a number, ...).
+    #[error("option `{key}` expects {expected}, got {value}")]
+    OptionType {
+        /// The option key.
+        key: String,
+        /// The type expected.
+        expected: String,
+        /// The value given, formatted.
+        value: String,
+    },
+    /// A planner produced a path that fails the exact check. This is a bug in freefloat: the
+    /// path is withheld rather than returned.
+    #[error("internal error in planner `{planner}`: {detail}; please report this")]
+    PlannerBug {
+        /// The planner's name.
+        planner: String,
+        /// What went wrong.
+        detail: String,
+    },
 }
 
 /// `Result` with freefloat's [`Error`].
@@ -108,8 +147,16 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
     /// Shorthand for [`Error::InvalidParameter`].
-    pub fn invalid(field: impl Into<String>, value: impl std::fmt::Display, allowed: impl Into<String>) -> Self {
-        Error::InvalidParameter { field: field.into(), value: value.to_string(), allowed: allowed.into() }
+    pub fn invalid(
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Error::InvalidParameter {
+            field: field.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
     }
 }
 
@@ -117,7 +164,11 @@ impl Error {
 pub fn ensure_finite(field: &str, values: &[Real]) -> Result<()> {
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(index) => Err(Error::NonFinite { field: field.to_string(), index, value: values[index] }),
+        Some(index) => Err(Error::NonFinite {
+            field: field.to_string(),
+            index,
+            value: values[index],
+        }),
     }
 }
 
@@ -126,7 +177,11 @@ pub fn ensure_len(field: &str, expected: usize, got: usize) -> Result<()> {
     if expected == got {
         Ok(())
     } else {
-        Err(Error::DimensionMismatch { field: field.to_string(), expected, got })
+        Err(Error::DimensionMismatch {
+            field: field.to_string(),
+            expected,
+            got,
+        })
     }
 }
 
@@ -139,12 +194,18 @@ mod tests {
     fn non_finite_names_first_bad_index() {
         let err = ensure_finite("start", &[1.0, Real::NAN, Real::INFINITY]).unwrap_err();
         assert!(matches!(err, Error::NonFinite { index: 1, .. }));
-        assert_eq!(err.to_string(), "`start` must be finite, got NaN at index 1");
+        assert_eq!(
+            err.to_string(),
+            "`start` must be finite, got NaN at index 1"
+        );
     }
 
     #[test]
     fn length_check() {
         assert!(ensure_len("q", 6, 6).is_ok());
-        assert_eq!(ensure_len("q", 6, 5).unwrap_err().to_string(), "`q` has length 5, expected 6");
+        assert_eq!(
+            ensure_len("q", 6, 5).unwrap_err().to_string(),
+            "`q` has length 5, expected 6"
+        );
     }
 }
