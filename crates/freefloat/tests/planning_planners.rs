@@ -388,7 +388,7 @@ proptest::proptest! {
     #[test]
     fn rrt_star_invariants_on_random_worlds(
         cx in 20.0..80.0f64, cy in 20.0..80.0f64, r in 1.0..15.0f64,
-        bx in 20.0..80.0f64, by in 20.0..80.0f64, angle in 0.0..3.14f64, seed in 0u64..1000,
+        bx in 20.0..80.0f64, by in 20.0..80.0f64, angle in 0.0..std::f64::consts::PI, seed in 0u64..1000,
         improved in proptest::bool::ANY,
     ) {
         let world = World::new(
