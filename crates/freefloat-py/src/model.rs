@@ -86,6 +86,72 @@ pub struct PyRobot {
     data: Data,
 }
 
+impl PyRobot {
+    /// Runs `f(robot, data, rows_of_inputs, out_row)` on every row of the (N, cols) `inputs` in
+    /// parallel with the GIL released; each row writes `width` outputs. Checks the column counts
+    /// and that every input has as many rows as the first. Returns (N, outputs row-major).
+    fn batch<const K: usize, F>(
+        &self,
+        py: Python<'_>,
+        inputs: [(&str, &PyReadonlyArray2<'_, Real>, usize); K],
+        width: usize,
+        f: F,
+    ) -> PyResult<(usize, Vec<Real>)>
+    where
+        F: Fn(&Robot, &mut Data, [&[Real]; K], &mut [Real]) -> freefloat::Result<()> + Sync,
+    {
+        let mut rows = 0;
+        let mut flat: [(&[Real], usize); K] = [(&[], 0); K];
+        for (k, (name, array, cols)) in inputs.into_iter().enumerate() {
+            let (n, values) = rows2(name, array, cols)?;
+            if k == 0 {
+                rows = n;
+            } else {
+                same_rows(name, rows, n)?;
+            }
+            flat[k] = (values, cols);
+        }
+        let robot = self.robot.clone();
+        let mut out = vec![0.0; rows * width];
+        py.allow_threads(|| {
+            for_each_row(&robot, rows, &mut out, width, |data, r, o| {
+                let row = flat.map(|(values, cols)| &values[r * cols..(r + 1) * cols]);
+                f(&robot, data, row, o)
+            })
+        })
+        .map_err(to_py)?;
+        Ok((rows, out))
+    }
+}
+
+/// Writes `m` into `out` row-major (nalgebra stores column-major), without allocating.
+fn row_major_into(m: &freefloat::math::DMatrix, out: &mut [Real]) {
+    let cols = m.ncols();
+    for r in 0..m.nrows() {
+        for c in 0..cols {
+            out[r * cols + c] = m[(r, c)];
+        }
+    }
+}
+
+/// Splits rows of `stride` values into K column blocks of the given widths (summing to `stride`).
+fn split_columns<const K: usize>(
+    out: &[Real],
+    stride: usize,
+    widths: [usize; K],
+) -> [Vec<Real>; K] {
+    let rows = out.len() / stride.max(1);
+    let mut blocks: [Vec<Real>; K] = std::array::from_fn(|k| Vec::with_capacity(rows * widths[k]));
+    for row in out.chunks(stride) {
+        let mut at = 0;
+        for (block, width) in blocks.iter_mut().zip(widths) {
+            block.extend_from_slice(&row[at..at + width]);
+            at += width;
+        }
+    }
+    blocks
+}
+
 #[pymethods]
 impl PyRobot {
     /// Builds and validates a robot from the JSON text of a robot description (docs/robot-format.md).
@@ -463,23 +529,17 @@ impl PyRobot {
         py: Python<'py>,
         qs: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<Arr<'py>> {
-        let (nq, nv) = (self.robot.nq(), self.robot.nv());
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows * nv * nv];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, nv * nv, |data, r, o| {
-                model::crba(&robot, data, &qs[r * nq..(r + 1) * nq])?;
-                // Row-major, written in place (no allocation per row).
-                for i in 0..nv {
-                    for j in 0..nv {
-                        o[i * nv + j] = data.h[(i, j)];
-                    }
-                }
+        let nv = self.robot.nv();
+        let (rows, out) = self.batch(
+            py,
+            [("qs", &qs, self.robot.nq())],
+            nv * nv,
+            |robot, data, [q], o| {
+                model::crba(robot, data, q)?;
+                row_major_into(&data.h, o);
                 Ok(())
-            })
-        })
-        .map_err(to_py)?;
+            },
+        )?;
         arr(py, out, &[rows, nv, nv])
     }
 
@@ -490,24 +550,16 @@ impl PyRobot {
         vs: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<Arr<'py>> {
         let (nq, nv) = (self.robot.nq(), self.robot.nv());
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let (rows_v, vs) = rows2("vs", &vs, nv)?;
-        same_rows("vs", rows, rows_v)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows * nv];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, nv, |data, r, o| {
-                model::nonlinear_effects(
-                    &robot,
-                    data,
-                    &qs[r * nq..(r + 1) * nq],
-                    &vs[r * nv..(r + 1) * nv],
-                )?;
+        let (rows, out) = self.batch(
+            py,
+            [("qs", &qs, nq), ("vs", &vs, nv)],
+            nv,
+            |robot, data, [q, v], o| {
+                model::nonlinear_effects(robot, data, q, v)?;
                 o.copy_from_slice(data.nle.as_slice());
                 Ok(())
-            })
-        })
-        .map_err(to_py)?;
+            },
+        )?;
         arr(py, out, &[rows, nv])
     }
 
@@ -518,23 +570,15 @@ impl PyRobot {
         vs: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<Arr<'py>> {
         let (nq, nv) = (self.robot.nq(), self.robot.nv());
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let (rows_v, vs) = rows2("vs", &vs, nv)?;
-        same_rows("vs", rows, rows_v)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, 1, |data, r, o| {
-                o[0] = model::kinetic_energy(
-                    &robot,
-                    data,
-                    &qs[r * nq..(r + 1) * nq],
-                    &vs[r * nv..(r + 1) * nv],
-                )?;
+        let (rows, out) = self.batch(
+            py,
+            [("qs", &qs, nq), ("vs", &vs, nv)],
+            1,
+            |robot, data, [q, v], o| {
+                o[0] = model::kinetic_energy(robot, data, q, v)?;
                 Ok(())
-            })
-        })
-        .map_err(to_py)?;
+            },
+        )?;
         arr(py, out, &[rows])
     }
 
@@ -545,25 +589,17 @@ impl PyRobot {
         vs: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<Arr<'py>> {
         let (nq, nv) = (self.robot.nq(), self.robot.nv());
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let (rows_v, vs) = rows2("vs", &vs, nv)?;
-        same_rows("vs", rows, rows_v)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows * 6];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, 6, |data, r, o| {
-                let m = model::momentum(
-                    &robot,
-                    data,
-                    &qs[r * nq..(r + 1) * nq],
-                    &vs[r * nv..(r + 1) * nv],
-                )?;
+        let (rows, out) = self.batch(
+            py,
+            [("qs", &qs, nq), ("vs", &vs, nv)],
+            6,
+            |robot, data, [q, v], o| {
+                let m = model::momentum(robot, data, q, v)?;
                 o[..3].copy_from_slice(m.linear.as_slice());
                 o[3..].copy_from_slice(m.angular_origin.as_slice());
                 Ok(())
-            })
-        })
-        .map_err(to_py)?;
+            },
+        )?;
         arr(py, out, &[rows, 6])
     }
 
@@ -572,26 +608,17 @@ impl PyRobot {
         py: Python<'py>,
         qs: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<Arr<'py>> {
-        let (nq, td, n) = (
-            self.robot.nq(),
-            self.robot.task_dim(),
-            self.robot.n_joints(),
-        );
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows * td * n];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, td * n, |data, r, o| {
-                model::generalized_jacobian(&robot, data, &qs[r * nq..(r + 1) * nq])?;
-                for i in 0..td {
-                    for j in 0..n {
-                        o[i * n + j] = data.jstar[(i, j)];
-                    }
-                }
+        let (td, n) = (self.robot.task_dim(), self.robot.n_joints());
+        let (rows, out) = self.batch(
+            py,
+            [("qs", &qs, self.robot.nq())],
+            td * n,
+            |robot, data, [q], o| {
+                model::generalized_jacobian(robot, data, q)?;
+                row_major_into(&data.jstar, o);
                 Ok(())
-            })
-        })
-        .map_err(to_py)?;
+            },
+        )?;
         arr(py, out, &[rows, td, n])
     }
 
@@ -600,18 +627,16 @@ impl PyRobot {
         py: Python<'py>,
         qs: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<Arr<'py>> {
-        let nq = self.robot.nq();
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows * 3];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, 3, |data, r, o| {
-                model::forward_kinematics(&robot, data, &qs[r * nq..(r + 1) * nq])?;
+        let (rows, out) = self.batch(
+            py,
+            [("qs", &qs, self.robot.nq())],
+            3,
+            |robot, data, [q], o| {
+                model::forward_kinematics(robot, data, q)?;
                 o.copy_from_slice(data.ee.pos.as_slice());
                 Ok(())
-            })
-        })
-        .map_err(to_py)?;
+            },
+        )?;
         arr(py, out, &[rows, 3])
     }
 
@@ -622,15 +647,14 @@ impl PyRobot {
         py: Python<'py>,
         qs: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let nq = self.robot.nq();
         let nb = self.robot.bodies.len();
         let stride = nb * 12 + 15;
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows * stride];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, stride, |data, r, o| {
-                model::forward_kinematics(&robot, data, &qs[r * nq..(r + 1) * nq])?;
+        let (rows, out) = self.batch(
+            py,
+            [("qs", &qs, self.robot.nq())],
+            stride,
+            |robot, data, [q], o| {
+                model::forward_kinematics(robot, data, q)?;
                 for k in 0..nb {
                     let b = &data.body[k];
                     o[k * 3..k * 3 + 3].copy_from_slice(b.pos.as_slice());
@@ -645,18 +669,9 @@ impl PyRobot {
                 }
                 o[e + 12..e + 15].copy_from_slice(data.com_system.as_slice());
                 Ok(())
-            })
-        })
-        .map_err(to_py)?;
-        let (mut pos, mut rot, mut ee, mut ee_rot, mut com) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        for row in out.chunks(stride) {
-            pos.extend_from_slice(&row[..nb * 3]);
-            rot.extend_from_slice(&row[nb * 3..nb * 12]);
-            ee.extend_from_slice(&row[nb * 12..nb * 12 + 3]);
-            ee_rot.extend_from_slice(&row[nb * 12 + 3..nb * 12 + 12]);
-            com.extend_from_slice(&row[nb * 12 + 12..]);
-        }
+            },
+        )?;
+        let [pos, rot, ee, ee_rot, com] = split_columns(&out, stride, [nb * 3, nb * 9, 3, 9, 3]);
         let d = PyDict::new(py);
         d.set_item(
             "body_names",
@@ -682,28 +697,12 @@ impl PyRobot {
         taus: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<Arr<'py>> {
         let (nq, nv, n) = (self.robot.nq(), self.robot.nv(), self.robot.n_joints());
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let (rows_v, vs) = rows2("vs", &vs, nv)?;
-        let (rows_t, taus) = rows2("taus", &taus, n)?;
-        same_rows("vs", rows, rows_v)?;
-        same_rows("taus", rows, rows_t)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows * nv];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, nv, |data, r, o| {
-                model::forward_dynamics(
-                    &robot,
-                    data,
-                    &qs[r * nq..(r + 1) * nq],
-                    &vs[r * nv..(r + 1) * nv],
-                    &taus[r * n..(r + 1) * n],
-                    None,
-                )?;
-                o.copy_from_slice(data.a.as_slice());
-                Ok(())
-            })
-        })
-        .map_err(to_py)?;
+        let inputs = [("qs", &qs, nq), ("vs", &vs, nv), ("taus", &taus, n)];
+        let (rows, out) = self.batch(py, inputs, nv, |robot, data, [q, v, tau], o| {
+            model::forward_dynamics(robot, data, q, v, tau, None)?;
+            o.copy_from_slice(data.a.as_slice());
+            Ok(())
+        })?;
         arr(py, out, &[rows, nv])
     }
 
@@ -715,35 +714,14 @@ impl PyRobot {
         a_joints: PyReadonlyArray2<'_, Real>,
     ) -> PyResult<(Arr<'py>, Arr<'py>)> {
         let (nq, nv, n) = (self.robot.nq(), self.robot.nv(), self.robot.n_joints());
-        let (rows, qs) = rows2("qs", &qs, nq)?;
-        let (rows_v, vs) = rows2("vs", &vs, nv)?;
-        let (rows_a, aj) = rows2("a_joints", &a_joints, n)?;
-        same_rows("vs", rows, rows_v)?;
-        same_rows("a_joints", rows, rows_a)?;
-        let robot = self.robot.clone();
-        let mut out = vec![0.0; rows * (n + nv)];
-        py.allow_threads(|| {
-            for_each_row(&robot, rows, &mut out, n + nv, |data, r, o| {
-                model::inverse_dynamics(
-                    &robot,
-                    data,
-                    &qs[r * nq..(r + 1) * nq],
-                    &vs[r * nv..(r + 1) * nv],
-                    &aj[r * n..(r + 1) * n],
-                    None,
-                )?;
-                o[..n].copy_from_slice(data.tau_joints.as_slice());
-                o[n..].copy_from_slice(data.a.as_slice());
-                Ok(())
-            })
-        })
-        .map_err(to_py)?;
-        let mut taus = Vec::with_capacity(rows * n);
-        let mut accs = Vec::with_capacity(rows * nv);
-        for row in out.chunks(n + nv) {
-            taus.extend_from_slice(&row[..n]);
-            accs.extend_from_slice(&row[n..]);
-        }
+        let inputs = [("qs", &qs, nq), ("vs", &vs, nv), ("a_joints", &a_joints, n)];
+        let (rows, out) = self.batch(py, inputs, n + nv, |robot, data, [q, v, a], o| {
+            model::inverse_dynamics(robot, data, q, v, a, None)?;
+            o[..n].copy_from_slice(data.tau_joints.as_slice());
+            o[n..].copy_from_slice(data.a.as_slice());
+            Ok(())
+        })?;
+        let [taus, accs] = split_columns(&out, n + nv, [n, nv]);
         Ok((arr(py, taus, &[rows, n])?, arr(py, accs, &[rows, nv])?))
     }
 
