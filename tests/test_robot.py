@@ -172,3 +172,18 @@ def test_spart_adapter_round_trip_and_meaning(spatial: Robot, paper: Robot) -> N
     u0, um = paper.to_spart(qp, vp)
     np.testing.assert_allclose(u0, [0.0, 0.0, 0.3, 0.1, -0.2, 0.0], atol=1e-16)
     np.testing.assert_allclose(paper.from_spart(qp, u0, um), vp, atol=1e-16)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key_path"),
+    [
+        ("mass_kg = 200.0", "mass_kg = nan", r"base\.mass_kg"),
+        ("mass_kg = 200.0", "mass_kg = inf", r"base\.mass_kg"),
+        ("a_m = 0.5", "a_m = nan", r"dh\.rows\[0\]\.a_m"),
+        ("[[0.0048, 0.0, 0.0]", "[[nan, 0.0, 0.0]", r"dh\.rows\[0\]\.link\.inertia_kg_m2\[0\]\[0\]"),
+    ],
+)
+def test_non_finite_numbers_in_files_name_the_key(tmp_path: Path, old: str, new: str, key_path: str) -> None:
+    path = _write(tmp_path, _paper_text(**{old: new}))
+    with pytest.raises(freefloat.ScenarioError, match=rf"robot\.toml: `{key_path}` = (nan|inf): .*finite"):
+        Robot.from_file(path)

@@ -8,15 +8,26 @@ Every file format of freefloat (scenarios, robots) is a pydantic model with ``ex
 
 from __future__ import annotations
 
+import math
 import tomllib
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Annotated, Any, TypeVar
 
 import pydantic
 
 from freefloat.errors import ScenarioError
 
 M = TypeVar("M", bound=pydantic.BaseModel)
+
+
+def _finite(v: float) -> float:
+    if not math.isfinite(v):
+        raise ValueError("must be a finite number")
+    return v
+
+
+#: A float field that rejects NaN and ±inf (TOML spells them ``nan`` and ``inf``).
+Finite = Annotated[float, pydantic.AfterValidator(_finite)]
 
 
 class StrictModel(pydantic.BaseModel):

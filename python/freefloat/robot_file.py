@@ -13,9 +13,10 @@ from typing import Any, Literal
 
 from pydantic import Field
 
-from freefloat._toml import StrictModel
+from freefloat._toml import Finite, StrictModel
 
-Vec3 = tuple[float, float, float]
+# Every number in a robot file must be finite (the core checks the physics of the values).
+Vec3 = tuple[Finite, Finite, Finite]
 Mat3 = tuple[Vec3, Vec3, Vec3]
 
 
@@ -25,15 +26,15 @@ class ShapeFile(StrictModel):
 
     kind: Literal["box", "capsule"]
     size_m: Vec3 | None = None
-    radius_m: float | None = None
-    length_m: float | None = None
+    radius_m: Finite | None = None
+    length_m: Finite | None = None
     xyz_m: Vec3 = (0.0, 0.0, 0.0)
 
 
 class BaseFile(StrictModel):
     """The base body; its frame has its origin at the base centre of mass."""
 
-    mass_kg: float
+    mass_kg: Finite
     inertia_kg_m2: Mat3 = Field(description="about the base CoM, base axes, kg m^2")
     shape: ShapeFile | None = None
 
@@ -41,7 +42,7 @@ class BaseFile(StrictModel):
 class LinkFile(StrictModel):
     """Mass properties of a link, in the link frame (the joint frame moved by the joint)."""
 
-    mass_kg: float
+    mass_kg: Finite
     com_m: Vec3
     inertia_kg_m2: Mat3 = Field(description="about the link CoM, link axes, kg m^2")
     shape: ShapeFile | None = None
@@ -56,9 +57,9 @@ class JointFile(StrictModel):
     xyz_m: Vec3 = (0.0, 0.0, 0.0)
     rpy_rad: Vec3 = (0.0, 0.0, 0.0)
     axis: Vec3 = (0.0, 0.0, 1.0)
-    position_limits: tuple[float, float] | None = None
-    velocity_limit: float | None = None
-    torque_limit: float | None = None
+    position_limits: tuple[Finite, Finite] | None = None
+    velocity_limit: Finite | None = None
+    torque_limit: Finite | None = None
     link: LinkFile
 
 
@@ -66,13 +67,13 @@ class DhRowFile(StrictModel):
     """One standard DH row ``Rz(θ + q) Tz(d) Tx(a) Rx(α)`` with the link it moves."""
 
     name: str | None = None
-    a_m: float
-    alpha_rad: float = 0.0
-    d_m: float = 0.0
-    theta_rad: float = 0.0
-    position_limits: tuple[float, float] | None = None
-    velocity_limit: float | None = None
-    torque_limit: float | None = None
+    a_m: Finite
+    alpha_rad: Finite = 0.0
+    d_m: Finite = 0.0
+    theta_rad: Finite = 0.0
+    position_limits: tuple[Finite, Finite] | None = None
+    velocity_limit: Finite | None = None
+    torque_limit: Finite | None = None
     link: LinkFile
 
 

@@ -7,25 +7,16 @@ Units are SI: metres and radians, in the world frame.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 import pydantic
 
-from freefloat._toml import StrictModel, load_model, validate
+from freefloat._toml import Finite, StrictModel, load_model, validate
 from freefloat.errors import ScenarioError
 
-
-def _finite(v: float) -> float:
-    if not math.isfinite(v):
-        raise ValueError("must be a finite number")
-    return v
-
-
-Finite = Annotated[float, pydantic.AfterValidator(_finite)]
 Point = tuple[Finite, Finite]
-Positive = Annotated[float, pydantic.Field(gt=0), pydantic.AfterValidator(_finite)]
+Positive = Annotated[Finite, pydantic.Field(gt=0)]
 
 
 class Circle(StrictModel):
