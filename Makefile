@@ -31,7 +31,8 @@ test: build-test
 	cargo test --release --workspace --exclude freefloat-py
 	$(BIN)/python -m pytest
 
-bench: build
+# build-test: the dynamics benchmark times Pinocchio (the `pin` test extra) beside freefloat.
+bench: build-test
 	cargo bench -p freefloat
 	$(BIN)/freefloat bench dynamics
 	$(BIN)/freefloat bench planners scenarios/paper_2d.toml --runs 100 --time-limit 1.0 --out out/bench/planners

@@ -30,13 +30,18 @@ def se3(xyz, rpy) -> pin.SE3:
     return pin.SE3(pin.rpy.rpyToMatrix(*[float(a) for a in rpy]), np.array(xyz, dtype=float))
 
 
-def dh_se3(a: float, alpha: float, d: float, theta: float) -> pin.SE3:
-    """Rz(θ) · Tz(d) · Tx(a) · Rx(α) (standard DH, without the joint rotation)."""
-    rz = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, theta), np.zeros(3))
+def dh_offset_se3(theta: float) -> pin.SE3:
+    """Rz(θ): the fixed offset of a DH row, before the joint turns (docs/robot-format.md: the link
+    frame is the joint frame turned by θ + q)."""
+    return pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, theta), np.zeros(3))
+
+
+def dh_distal_se3(a: float, alpha: float, d: float) -> pin.SE3:
+    """Tz(d) · Tx(a) · Rx(α): from a DH row's link frame to the next joint."""
     tz = pin.SE3(np.eye(3), np.array([0.0, 0.0, d]))
     tx = pin.SE3(np.eye(3), np.array([a, 0.0, 0.0]))
     rx = pin.SE3(pin.rpy.rpyToMatrix(alpha, 0.0, 0.0), np.zeros(3))
-    return rz * tz * tx * rx
+    return tz * tx * rx
 
 
 @dataclass
@@ -88,8 +93,9 @@ def build(spec: RobotFile) -> PinRobot:
         parent = "base"
         for i, row in enumerate(spec.dh.rows):
             name = row.name or f"j{i + 1}"
+            placement = placement * dh_offset_se3(row.theta_rad)
             joints.append((name, parent, "revolute", placement, np.array([0.0, 0.0, 1.0]), row.link))
-            placement = dh_se3(row.a_m, row.alpha_rad, row.d_m, row.theta_rad)
+            placement = dh_distal_se3(row.a_m, row.alpha_rad, row.d_m)
             parent = name
         ee_parent, ee_placement = parent, placement
     else:

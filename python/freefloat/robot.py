@@ -325,7 +325,8 @@ class Robot:
         self, q: npt.ArrayLike, v: npt.ArrayLike, tau: npt.ArrayLike, ee_wrench: npt.ArrayLike | None = None
     ) -> Array:
         """Accelerations a = v̇ (nv,) for joint torques ``tau`` (n_joints,), no base wrench, and an
-        optional end-effector wrench ``[f; n]`` (N, N m, inertial frame, applied at the EE point)."""
+        optional end-effector wrench ``[f; n]`` (N, N m, inertial frame, applied at the EE point).
+        For a planar robot only ``f_x, f_y, n_z`` act; non-zero ``f_z, n_x, n_y`` are an error."""
         w = None if ee_wrench is None else _vec("ee_wrench", ee_wrench)
         return self._core.forward_dynamics(_vec("q", q), _vec("v", v), _vec("tau", tau), w)
 

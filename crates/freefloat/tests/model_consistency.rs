@@ -82,6 +82,10 @@ fn inverse_and_forward_dynamics_agree_under_an_ee_wrench() {
             for x in &mut w {
                 *x = rng.uniform(-5.0, 5.0);
             }
+            if robot.base_kind == freefloat::model::BaseKind::Planar {
+                // Only f_x, f_y and n_z act on a planar model (the others are an input error).
+                (w[2], w[3], w[4]) = (0.0, 0.0, 0.0);
+            }
             model::inverse_dynamics(&robot, &mut data, &q, &v, &a_joints, Some(&w)).unwrap();
             let tau = data.tau_joints.as_slice().to_vec();
             let a = data.a.as_slice().to_vec();

@@ -197,3 +197,25 @@ fn joint_limits_and_simulation_options() {
     .unwrap_err();
     assert!(matches!(err, Error::NonFinite { .. }));
 }
+
+/// Out-of-plane wrench components cannot act on a planar model: an error, not a silent drop.
+#[test]
+fn planar_ee_wrench_must_stay_in_the_plane() {
+    let robot = paper();
+    let mut data = Data::new(&robot);
+    let (q, v) = (vec![0.0, 0.0, 0.0, 0.4, -0.6, 0.8], vec![0.0; 6]);
+    let out_of_plane = [0.0, 0.0, 100.0, 5.0, 5.0, 0.0];
+    let err = model::forward_dynamics(&robot, &mut data, &q, &v, &[0.0; 3], Some(&out_of_plane))
+        .unwrap_err();
+    assert!(
+        err.to_string().contains("ee_wrench[2] (f_z)") && err.to_string().contains("100"),
+        "{err}"
+    );
+    let err = model::inverse_dynamics(&robot, &mut data, &q, &v, &[0.0; 3], Some(&out_of_plane))
+        .unwrap_err();
+    assert!(err.to_string().contains("ee_wrench[2]"), "{err}");
+    // An in-plane force pushes the arm: f_x on the end effector gives a non-zero acceleration.
+    let in_plane = [5.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    model::forward_dynamics(&robot, &mut data, &q, &v, &[0.0; 3], Some(&in_plane)).unwrap();
+    assert!(data.a.norm() > 0.0);
+}

@@ -9,7 +9,7 @@ use super::jacobians::ee_jacobian_after_kinematics;
 use super::kinematics::forward_kinematics_unchecked;
 use super::rnea::{rnea_after_kinematics, Acceleration};
 use super::robot::Robot;
-use crate::error::{ensure_finite, Result};
+use crate::error::Result;
 use crate::math::Real;
 
 /// Computes `data.a` (nv): base accelerations (planar `[ẍ0, ÿ0, θ̈0]`; spatial `[a0; ω̇0]`, CoM
@@ -27,9 +27,7 @@ pub fn forward_dynamics(
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     robot.check_joint_vector("tau", tau)?;
-    if let Some(w) = ee_wrench {
-        ensure_finite("ee_wrench", w)?;
-    }
+    robot.check_ee_wrench(ee_wrench)?;
     forward_kinematics_unchecked(robot, data, q);
     forward_dynamics_after_kinematics(robot, data, v, tau, ee_wrench)
 }

@@ -10,7 +10,7 @@ use super::jacobians::ee_jacobian_after_kinematics;
 use super::kinematics::forward_kinematics_unchecked;
 use super::rnea::{rnea_after_kinematics, Acceleration};
 use super::robot::Robot;
-use crate::error::{ensure_finite, Result};
+use crate::error::Result;
 use crate::math::Real;
 
 /// Computes `data.tau_joints` (n_joints, N m or N) and `data.a` (nv: base accelerations as in
@@ -27,9 +27,7 @@ pub fn inverse_dynamics(
     robot.check_q("q", q)?;
     robot.check_v("v", v)?;
     robot.check_joint_vector("a_joints", a_joints)?;
-    if let Some(w) = ee_wrench {
-        ensure_finite("ee_wrench", w)?;
-    }
+    robot.check_ee_wrench(ee_wrench)?;
     let nv = robot.nv();
     let nvb = robot.nv_base();
     let n = robot.n_joints();

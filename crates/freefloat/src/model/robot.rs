@@ -388,6 +388,26 @@ impl Robot {
         ensure_finite(field, x)
     }
 
+    /// Checks an optional end-effector wrench `[f; n]` (N, N m, inertial): finite, and for a planar
+    /// robot inside the plane (f_z = n_x = n_y = 0), since those components cannot act on a
+    /// planar model and dropping them silently would give a wrong answer.
+    pub fn check_ee_wrench(&self, w: Option<&[Real; 6]>) -> Result<()> {
+        let Some(w) = w else { return Ok(()) };
+        ensure_finite("ee_wrench", w)?;
+        if self.base_kind == BaseKind::Planar {
+            for (index, name) in [(2, "f_z"), (3, "n_x"), (4, "n_y")] {
+                if w[index] != 0.0 {
+                    return Err(Error::invalid(
+                        format!("ee_wrench[{index}] ({name})"),
+                        w[index],
+                        "0 for a planar robot (only f_x, f_y and n_z act in the plane)",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Checks that `data` was made for this robot (same sizes), so a mixed-up workspace is an
     /// error instead of an out-of-bounds panic.
     pub fn check_data(&self, data: &super::Data) -> Result<()> {
