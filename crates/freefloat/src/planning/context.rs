@@ -79,6 +79,14 @@ impl<'a> RunContext<'a> {
         true
     }
 
+    /// True when the time limit has passed (for loops inside one iteration, such as
+    /// RRT-Connect's connect step, which may take many steps when the step is small).
+    pub fn out_of_time(&self) -> bool {
+        self.termination
+            .time_limit_s
+            .is_some_and(|s| self.elapsed() >= s)
+    }
+
     /// The exact state test, counted.
     #[inline]
     pub fn is_valid(&mut self, p: &Point2) -> bool {

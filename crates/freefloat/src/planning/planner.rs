@@ -15,6 +15,7 @@ use super::status::Status;
 use super::termination::Termination;
 use super::validity::StateValidityChecker;
 use crate::error::{Error, Result};
+use crate::geometry::Bounds;
 use crate::math::Point2;
 use std::time::Instant;
 
@@ -41,8 +42,9 @@ pub struct Growth {
 pub trait Planner {
     /// The planner's name ("rrt", "rrt_star", "lazy_rrt", "rrt_connect", "improved_rrt_star").
     fn name(&self) -> &'static str;
-    /// Checks the options (step > 0, probabilities in [0, 1], ...).
-    fn validate(&self) -> Result<()>;
+    /// Checks the options (step ≥ 1e-9 × the bounds diagonal, probabilities in [0, 1], ...)
+    /// for a run in `bounds`.
+    fn validate(&self, bounds: &Bounds) -> Result<()>;
     /// Grows the graph until `ctx.next_iteration()` says stop. Start and goal are valid.
     fn grow(&self, ctx: &mut RunContext<'_>) -> Growth;
 
@@ -92,7 +94,7 @@ fn solve_with<P: Planner + ?Sized>(
     // Re-validate: the fields are public, so a caller may have built the struct directly.
     let problem = Problem::new(problem.start, problem.goal, problem.goal_tolerance)?;
     termination.validate()?;
-    planner.validate()?;
+    planner.validate(&checker.bounds())?;
     let rejected = |status: Status, which: &str, reason: String| Solution {
         planner: planner.name(),
         status,

@@ -2,6 +2,7 @@
 //! bookkeeping of the state closest to the goal.
 
 use crate::error::{Error, Result};
+use crate::geometry::Bounds;
 use crate::math::{Point2, Real};
 use crate::planning::context::RunContext;
 use crate::planning::tree::Tree;
@@ -28,13 +29,32 @@ pub(crate) fn sample(ctx: &mut RunContext<'_>, goal_bias: Real) -> Point2 {
     }
 }
 
-/// Checks a step length (m).
-pub(crate) fn check_step(step: Real) -> Result<()> {
-    if step.is_finite() && step > 0.0 {
+/// The shortest step a planner accepts in `bounds` (m): `1e-9 ×` the bounds diagonal. Below
+/// that, `from + step · u` rounds back to `from` for coordinates of the bounds' size (f64 has
+/// ~16 digits), so the tree would stop growing.
+pub(crate) fn min_step(bounds: &Bounds) -> Real {
+    let (w, h) = bounds.extents();
+    // Scaled before squaring: the extents may be as large as f64::MAX.
+    (1e-9 * w).hypot(1e-9 * h)
+}
+
+/// Checks a step length (m) called `field` against the bounds it is used in.
+pub(crate) fn check_step_named(field: &str, step: Real, bounds: &Bounds) -> Result<()> {
+    let lo = min_step(bounds);
+    if step.is_finite() && step >= lo {
         Ok(())
     } else {
-        Err(Error::invalid("step", step, "a finite distance > 0 m"))
+        Err(Error::invalid(
+            field,
+            format!("{step:?}"),
+            format!("a finite distance ≥ {lo:?} m (1e-9 × the bounds diagonal)"),
+        ))
     }
+}
+
+/// Checks the option `step` (m) against the bounds it is used in.
+pub(crate) fn check_step(step: Real, bounds: &Bounds) -> Result<()> {
+    check_step_named("step", step, bounds)
 }
 
 /// Checks a probability.

@@ -22,10 +22,11 @@
 //! Once a solution exists the goal is in the tree, so (a) has nothing left to aim at: the
 //! planner then samples uniformly and improves the path like RRT* (anytime).
 
-use super::common::{check_probability, check_step, motions, sample, Closest};
+use super::common::{check_probability, check_step, check_step_named, motions, sample, Closest};
 use super::direction_library::DirectionLibrary;
 use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer};
 use crate::error::{Error, Result};
+use crate::geometry::Bounds;
 use crate::math::{Point2, Real, Vector2};
 use crate::planning::context::RunContext;
 use crate::planning::options::{unknown, OptionValue};
@@ -246,9 +247,9 @@ impl Planner for ImprovedRrtStar {
         "improved_rrt_star"
     }
 
-    fn validate(&self) -> Result<()> {
+    fn validate(&self, bounds: &Bounds) -> Result<()> {
         let o = &self.options;
-        check_step(o.step)?;
+        check_step(o.step, bounds)?;
         check_probability("epsilon", o.epsilon)?;
         if !(o.detail_step_factor > 0.0 && o.detail_step_factor <= 1.0) {
             return Err(Error::invalid(
@@ -257,6 +258,12 @@ impl Planner for ImprovedRrtStar {
                 "a fraction in (0, 1]",
             ));
         }
+        // The detailed mode's small step must make progress too.
+        check_step_named(
+            "detail_step_factor × step",
+            o.step * o.detail_step_factor,
+            bounds,
+        )?;
         if o.directions < 4 {
             return Err(Error::invalid(
                 "directions",

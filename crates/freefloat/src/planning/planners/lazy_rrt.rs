@@ -4,6 +4,7 @@
 
 use super::common::{check_probability, check_step, motions, sample, steer, Closest};
 use crate::error::Result;
+use crate::geometry::Bounds;
 use crate::math::Real;
 use crate::planning::context::RunContext;
 use crate::planning::options::{unknown, OptionValue};
@@ -87,8 +88,8 @@ impl Planner for LazyRrt {
         "lazy_rrt"
     }
 
-    fn validate(&self) -> Result<()> {
-        check_step(self.options.step)?;
+    fn validate(&self, bounds: &Bounds) -> Result<()> {
+        check_step(self.options.step, bounds)?;
         check_probability("goal_bias", self.options.goal_bias)
     }
 
@@ -111,6 +112,9 @@ impl Planner for LazyRrt {
             }
             let from = tree.point(near);
             let new = steer(&from, &target, self.options.step);
+            if new == from {
+                continue; // no progress (the step rounded away): a duplicate adds nothing
+            }
             let id = tree.add_unchecked(new, near);
             if ctx.problem.in_goal(&new) && check_branch(&mut tree, ctx, id, &mut branch) {
                 ctx.report_solution(tree.cost(id));

@@ -3,6 +3,7 @@
 
 use super::common::{check_probability, check_step, motions, sample, steer, Closest};
 use crate::error::Result;
+use crate::geometry::Bounds;
 use crate::math::Real;
 use crate::planning::context::RunContext;
 use crate::planning::options::{unknown, OptionValue};
@@ -61,8 +62,8 @@ impl Planner for Rrt {
         "rrt"
     }
 
-    fn validate(&self) -> Result<()> {
-        check_step(self.options.step)?;
+    fn validate(&self, bounds: &Bounds) -> Result<()> {
+        check_step(self.options.step, bounds)?;
         check_probability("goal_bias", self.options.goal_bias)
     }
 
@@ -85,7 +86,8 @@ impl Planner for Rrt {
             }
             let from = tree.point(near);
             let new = steer(&from, &target, self.options.step);
-            if !ctx.is_motion_valid(&from, &new) {
+            // No progress (the step rounded away): a duplicate state would add nothing.
+            if new == from || !ctx.is_motion_valid(&from, &new) {
                 continue;
             }
             let id = tree.add(new, near);

@@ -4,6 +4,7 @@
 
 use super::common::{check_step, motions, steer, Closest};
 use crate::error::Result;
+use crate::geometry::Bounds;
 use crate::math::{Point2, Real};
 use crate::planning::context::RunContext;
 use crate::planning::options::{unknown, OptionValue};
@@ -66,7 +67,8 @@ fn extend(tree: &mut Tree, ctx: &mut RunContext<'_>, target: &Point2, step: Real
     }
     let from = tree.point(near);
     let new = steer(&from, target, step);
-    if !ctx.is_motion_valid(&from, &new) {
+    // No progress (the step rounded away): trapped, or the connect loop would never end.
+    if new == from || !ctx.is_motion_valid(&from, &new) {
         return Extend::Trapped;
     }
     let id = tree.add(new, near);
@@ -82,8 +84,8 @@ impl Planner for RrtConnect {
         "rrt_connect"
     }
 
-    fn validate(&self) -> Result<()> {
-        check_step(self.options.step)
+    fn validate(&self, bounds: &Bounds) -> Result<()> {
+        check_step(self.options.step, bounds)
     }
 
     fn grow(&self, ctx: &mut RunContext<'_>) -> Growth {
@@ -113,7 +115,7 @@ impl Planner for RrtConnect {
             }
             let p = trees[a].point(new_a);
             // Connect: extend tree b towards p until it gets there or is blocked.
-            loop {
+            while !ctx.out_of_time() {
                 match extend(&mut trees[b], ctx, &p, step) {
                     Extend::Trapped => break,
                     Extend::Advanced(id) => {

@@ -5,6 +5,7 @@
 use super::common::{check_probability, check_step, motions, sample, steer, Closest};
 use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer};
 use crate::error::Result;
+use crate::geometry::Bounds;
 use crate::math::Real;
 use crate::planning::context::RunContext;
 use crate::planning::options::{unknown, OptionValue};
@@ -74,8 +75,8 @@ impl Planner for RrtStar {
         "rrt_star"
     }
 
-    fn validate(&self) -> Result<()> {
-        check_step(self.options.step)?;
+    fn validate(&self, bounds: &Bounds) -> Result<()> {
+        check_step(self.options.step, bounds)?;
         check_probability("goal_bias", self.options.goal_bias)?;
         check_rewire_factor(self.options.rewire_factor)
     }
