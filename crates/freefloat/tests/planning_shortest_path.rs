@@ -228,3 +228,57 @@ fn unreachable_goal_and_invalid_points() {
     )
     .is_err());
 }
+
+#[test]
+fn start_or_goal_closer_than_delta_to_a_square() {
+    // Square [4, 6]², start 1e-10 m right of its right face (δ = 1e-9 × 30 = 3e-8 m here, so
+    // the start lies inside the grown square), goal (3, 5) left of it. Around the top (or
+    // bottom) by hand: up 1 m to the corner (6, 6), across 2 m to (4, 6), then to (3, 5) in
+    // √2 m: 3 + √2 = 4.414213562...
+    let w = world(vec![Obstacle::Rect {
+        min: p(4.0, 4.0),
+        max: p(6.0, 6.0),
+    }]);
+    let near = p(6.0 + 1e-10, 5.0);
+    let far = p(3.0, 5.0);
+    for (a, b) in [(near, far), (far, near)] {
+        let sp = shortest_path(&w, a, b, ShortestPathOptions::default())
+            .expect("ok")
+            .expect("reachable");
+        approx::assert_abs_diff_eq!(sp.length, 3.0 + 2f64.sqrt(), epsilon = 1e-6);
+        assert_eq!(sp.path.first(), Some(&a));
+        assert_eq!(sp.path.last(), Some(&b));
+        assert!(sp.path.windows(2).all(|s| w.is_segment_valid(&s[0], &s[1])));
+    }
+}
+
+#[test]
+fn start_inside_a_circles_circumscribed_polygon() {
+    // Disc at the origin, radius 1; start at angle 1.3° (between the 128-gon's vertex at 0° and
+    // edge midpoint at 1.40625°, so inside the polygon) 1e-7 m outside the disc; goal at
+    // (-3, 0), diametrically across. By hand: the two tangents from the goal touch the disc at
+    // angle ±acos(1/3); tangent length √(3² − 1) = √8; the arc from the start (1.3°) to the
+    // upper tangent point (180° − 70.5288° = 109.4712°) is 108.1712° = 1.887955 rad. Total
+    // √8 + 1.887955 = 4.716382 m, within the documented bracket (the 128-gon adds ≤ 3.0e-4
+    // relative on the arc: ≤ 6e-4 m).
+    let w = world(vec![Obstacle::Circle {
+        center: p(0.0, 0.0),
+        radius: 1.0,
+    }]);
+    let t = 1.3f64.to_radians();
+    let start = p((1.0 + 1e-7) * t.cos(), (1.0 + 1e-7) * t.sin());
+    let goal = p(-3.0, 0.0);
+    let arc = std::f64::consts::PI - (1.0f64 / 3.0).acos() - t;
+    let exact = 8f64.sqrt() + arc;
+    for (a, b) in [(start, goal), (goal, start)] {
+        let sp = shortest_path(&w, a, b, ShortestPathOptions::default())
+            .expect("ok")
+            .expect("reachable");
+        assert!(
+            sp.length >= exact - 1e-6 && sp.length <= exact + 6e-4,
+            "{} vs {exact}",
+            sp.length
+        );
+        assert!(sp.path.windows(2).all(|s| w.is_segment_valid(&s[0], &s[1])));
+    }
+}

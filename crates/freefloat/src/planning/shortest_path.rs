@@ -14,9 +14,16 @@
 //! also closes zero-width gaps (obstacles touching each other or the bounds), which an
 //! open-interior visibility test would wrongly let a path squeeze through. Every planner's path
 //! is at least the infimum long; this is the limit they converge to.
+//!
+//! A valid start or goal may lie closer than δ to an obstacle, i.e. inside its grown polygon
+//! (or, near a circle, inside the circumscribed polygon). Edges with the start or the goal as an
+//! end are therefore tested with the world's exact closed segment test instead of against the
+//! grown polygons, and a circle's polygon is first cut by the circle's tangent line facing the
+//! start (goal) when that point lies inside it, so that the point is outside the (ungrown)
+//! polygon and the path can leave it along the obstacle.
 
 use crate::error::{Error, Result};
-use crate::geometry::{segment_enters_interior, ConvexPolygon2, World};
+use crate::geometry::{segment_enters_interior, ConvexPolygon2, Obstacle, World};
 use crate::math::{Point2, Real};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -119,8 +126,20 @@ pub fn shortest_path(
     let polys: Vec<ConvexPolygon2> = world
         .obstacles()
         .iter()
-        .filter_map(|o| o.to_polygon(options.circle_segments))
-        .filter_map(|p| p.grown(delta))
+        .filter_map(|o| {
+            let mut poly = o.to_polygon(options.circle_segments)?;
+            if let Obstacle::Circle { center, radius } = o {
+                // Cut by the tangent line facing an end point inside the circumscribed polygon:
+                // the disc stays inside, the point goes outside.
+                for q in [start, goal] {
+                    if poly.contains(&q) {
+                        let n = (q - center).normalize();
+                        poly = poly.clip(n, n.dot(&center.coords) + radius)?;
+                    }
+                }
+            }
+            poly.grown(delta)
+        })
         .collect();
     let boxes: Vec<(Point2, Point2)> = polys
         .iter()
@@ -207,10 +226,19 @@ pub fn shortest_path(
             let (pu, pv) = (nodes[u].p, nodes[v].p);
             let len = (pv - pu).norm();
             let nd = d + len;
+            // Nodes 0 and 1 (start, goal) may lie within δ of an obstacle, inside its grown
+            // polygon: their edges get the exact closed test instead, and no tangency filter
+            // (from inside a grown polygon no line to its own vertex is tangent there; the
+            // filter only prunes edges, so dropping it for these few keeps the result exact).
+            let end_edge = u < 2 || v < 2;
+            let taut = end_edge || (tangent_at(&pu, &nodes[v]) && tangent_at(&pv, &nodes[u]));
             if nd >= dist[v]
-                || !tangent_at(&pu, &nodes[v])
-                || !tangent_at(&pv, &nodes[u])
-                || !visible(&pu, &pv)
+                || !taut
+                || !(if end_edge {
+                    world.is_segment_valid(&pu, &pv)
+                } else {
+                    visible(&pu, &pv)
+                })
             {
                 continue;
             }
