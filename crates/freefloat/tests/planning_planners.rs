@@ -407,3 +407,25 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn rrt_and_lazy_rrt_share_options_but_keep_their_names() {
+    for name in ["rrt", "lazy_rrt"] {
+        let mut config = PlannerConfig::from_name(name).expect("known");
+        assert_eq!(config.option_keys(), &["step", "goal_bias"]);
+        config
+            .set_option("step", &OptionValue::Number(1.5))
+            .expect("step");
+        config
+            .set_option("goal_bias", &OptionValue::Number(0.2))
+            .expect("goal_bias");
+        let err = config
+            .set_option("range", &OptionValue::Number(1.0))
+            .expect_err("unknown")
+            .to_string();
+        assert_eq!(
+            err,
+            format!("planner `{name}` has no option `range`; its options: step, goal_bias")
+        );
+    }
+}

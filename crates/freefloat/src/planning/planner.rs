@@ -232,9 +232,9 @@ impl PlannerConfig {
     /// lists the planner's keys when the key is unknown.
     pub fn set_option(&mut self, key: &str, value: &OptionValue) -> Result<()> {
         match self {
-            PlannerConfig::Rrt(o) => o.set(key, value),
+            PlannerConfig::Rrt(o) => o.set("rrt", key, value),
             PlannerConfig::RrtStar(o) => o.set(key, value),
-            PlannerConfig::LazyRrt(o) => o.set(key, value),
+            PlannerConfig::LazyRrt(o) => o.set("lazy_rrt", key, value),
             PlannerConfig::RrtConnect(o) => o.set(key, value),
             PlannerConfig::ImprovedRrtStar(o) => o.set(key, value),
         }

@@ -2,48 +2,16 @@
 //! check the edges of its branch from the root, and remove the first invalid edge together with
 //! the subtree below it. Edges that passed are remembered and never checked again.
 
-use super::common::{check_probability, check_step, motions, sample, steer, Closest};
+use super::common::{motions, sample, steer, Closest};
+use super::rrt::TreeOptions;
 use crate::error::Result;
 use crate::geometry::Bounds;
-use crate::math::Real;
 use crate::planning::context::RunContext;
-use crate::planning::options::{unknown, OptionValue};
 use crate::planning::planner::{Growth, Planner};
 use crate::planning::tree::{Tree, NO_PARENT};
 
-/// Options of [`LazyRrt`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct LazyRrtOptions {
-    /// Longest edge (m).
-    pub step: Real,
-    /// Probability of sampling the goal.
-    pub goal_bias: Real,
-}
-
-impl Default for LazyRrtOptions {
-    /// Step 2 m, goal bias 0.05.
-    fn default() -> Self {
-        LazyRrtOptions {
-            step: 2.0,
-            goal_bias: 0.05,
-        }
-    }
-}
-
-impl LazyRrtOptions {
-    /// Option keys.
-    pub const KEYS: &'static [&'static str] = &["step", "goal_bias"];
-
-    /// Sets one option by key.
-    pub fn set(&mut self, key: &str, value: &OptionValue) -> Result<()> {
-        match key {
-            "step" => self.step = value.as_number(key, 0.0, Real::INFINITY, true)?,
-            "goal_bias" => self.goal_bias = value.as_number(key, 0.0, 1.0, false)?,
-            _ => return Err(unknown("lazy_rrt", key, Self::KEYS)),
-        }
-        Ok(())
-    }
-}
+/// Options of [`LazyRrt`]: the same as RRT's.
+pub type LazyRrtOptions = TreeOptions;
 
 /// Lazy RRT.
 #[derive(Debug, Clone)]
@@ -89,8 +57,7 @@ impl Planner for LazyRrt {
     }
 
     fn validate(&self, bounds: &Bounds) -> Result<()> {
-        check_step(self.options.step, bounds)?;
-        check_probability("goal_bias", self.options.goal_bias)
+        self.options.validate(bounds)
     }
 
     fn grow(&self, ctx: &mut RunContext<'_>) -> Growth {

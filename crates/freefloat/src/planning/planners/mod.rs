@@ -12,6 +12,6 @@ mod rrt_star;
 pub use improved_rrt_star::{ImprovedRrtStar, ImprovedRrtStarOptions};
 pub use lazy_rrt::{LazyRrt, LazyRrtOptions};
 pub use rewire::Neighborhood;
-pub use rrt::{Rrt, RrtOptions};
+pub use rrt::{Rrt, RrtOptions, TreeOptions};
 pub use rrt_connect::{RrtConnect, RrtConnectOptions};
 pub use rrt_star::{RrtStar, RrtStarOptions};

@@ -10,37 +10,47 @@ use crate::planning::options::{unknown, OptionValue};
 use crate::planning::planner::{Growth, Planner};
 use crate::planning::tree::Tree;
 
-/// Options of [`Rrt`].
+/// Options of the single-tree planners without rewiring, [`Rrt`] and
+/// [`LazyRrt`](super::LazyRrt): the same keys for both.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RrtOptions {
+pub struct TreeOptions {
     /// Longest edge (m).
     pub step: Real,
     /// Probability of sampling the goal instead of a uniform state.
     pub goal_bias: Real,
 }
 
-impl Default for RrtOptions {
+/// Options of [`Rrt`].
+pub type RrtOptions = TreeOptions;
+
+impl Default for TreeOptions {
     /// Step 2 m (1/50 of the paper's 100 m world), goal bias 0.05 (OMPL's default).
     fn default() -> Self {
-        RrtOptions {
+        TreeOptions {
             step: 2.0,
             goal_bias: 0.05,
         }
     }
 }
 
-impl RrtOptions {
+impl TreeOptions {
     /// Option keys.
     pub const KEYS: &'static [&'static str] = &["step", "goal_bias"];
 
-    /// Sets one option by key.
-    pub fn set(&mut self, key: &str, value: &OptionValue) -> Result<()> {
+    /// Sets one option by key; `planner` names the planner in the unknown-key error.
+    pub fn set(&mut self, planner: &str, key: &str, value: &OptionValue) -> Result<()> {
         match key {
             "step" => self.step = value.as_number(key, 0.0, Real::INFINITY, true)?,
             "goal_bias" => self.goal_bias = value.as_number(key, 0.0, 1.0, false)?,
-            _ => return Err(unknown("rrt", key, Self::KEYS)),
+            _ => return Err(unknown(planner, key, Self::KEYS)),
         }
         Ok(())
+    }
+
+    /// Checks the options for a run in `bounds`.
+    pub(crate) fn validate(&self, bounds: &Bounds) -> Result<()> {
+        check_step(self.step, bounds)?;
+        check_probability("goal_bias", self.goal_bias)
     }
 }
 
@@ -63,8 +73,7 @@ impl Planner for Rrt {
     }
 
     fn validate(&self, bounds: &Bounds) -> Result<()> {
-        check_step(self.options.step, bounds)?;
-        check_probability("goal_bias", self.options.goal_bias)
+        self.options.validate(bounds)
     }
 
     fn grow(&self, ctx: &mut RunContext<'_>) -> Growth {
