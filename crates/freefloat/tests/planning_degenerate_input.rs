@@ -161,3 +161,41 @@ fn no_planner_adds_a_state_equal_to_its_parent() {
         assert_eq!(ctx.iterations, 500, "{}", planner.name());
     }
 }
+
+#[test]
+fn directions_must_be_an_integer_at_least_4() {
+    for bad in [1.5, 4.5, 3.0] {
+        let mut config = PlannerConfig::from_name("improved_rrt_star").expect("known");
+        let msg = config
+            .set_option("directions", &OptionValue::Number(bad))
+            .expect_err("must fail")
+            .to_string();
+        assert!(
+            msg.contains("`directions`")
+                && msg.contains(&bad.to_string())
+                && msg.contains("an integer ≥ 4"),
+            "{msg}"
+        );
+    }
+    let mut config = PlannerConfig::from_name("improved_rrt_star").expect("known");
+    assert!(config
+        .set_option("directions", &OptionValue::Number(4.0))
+        .is_ok());
+}
+
+#[test]
+fn start_equal_to_goal_has_length_plus_zero() {
+    // A one-point path has length +0.0, not the -0.0 of an empty float sum.
+    assert!(freefloat::planning::path_length(&[p(1.0, 2.0)]).is_sign_positive());
+    let world =
+        World::new(Bounds::new(p(0.0, 0.0), p(10.0, 10.0)).expect("b"), vec![]).expect("world");
+    let problem = Problem::new(p(3.0, 3.0), p(3.0, 3.0), 0.5).expect("problem");
+    for name in PLANNER_NAMES {
+        let s = PlannerConfig::from_name(name)
+            .expect("known")
+            .solve(&problem, &world, &Termination::iterations(10), 0)
+            .expect("ok");
+        let len = s.stats.solution_length.expect("exact");
+        assert!(len == 0.0 && len.is_sign_positive(), "{name}: {len:?}");
+    }
+}

@@ -69,12 +69,21 @@ impl OptionValue {
 
     /// The value as a whole number in `[lo, hi]`.
     pub fn as_count(&self, key: &str, lo: usize, hi: usize) -> Result<usize> {
-        let x = self.as_number(key, lo as Real, hi as Real, false)?;
-        if x.fract() != 0.0 {
+        let x = match self {
+            OptionValue::Number(x) => *x,
+            other => {
+                return Err(Error::OptionType {
+                    key: key.into(),
+                    expected: "an integer".into(),
+                    value: other.to_string(),
+                })
+            }
+        };
+        if !(x.is_finite() && x.fract() == 0.0 && x >= lo as Real && x <= hi as Real) {
             return Err(Error::invalid(
                 key,
                 x,
-                format!("a whole number from {lo} to {hi}"),
+                format!("an integer ≥ {lo} and ≤ {hi}"),
             ));
         }
         Ok(x as usize)

@@ -3,9 +3,12 @@
 use super::validity::StateValidityChecker;
 use crate::math::{Point2, Real};
 
-/// Sum of segment lengths (m).
+/// Sum of segment lengths (m); `0.0` (not `-0.0`, the empty sum of `Iterator::sum` for floats)
+/// for a single point.
 pub fn path_length(path: &[Point2]) -> Real {
-    path.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+    path.windows(2)
+        .map(|w| (w[1] - w[0]).norm())
+        .fold(0.0, |a, b| a + b)
 }
 
 /// Why a path is not a valid solution.

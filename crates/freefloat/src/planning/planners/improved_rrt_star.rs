@@ -265,11 +265,7 @@ impl Planner for ImprovedRrtStar {
             bounds,
         )?;
         if o.directions < 4 {
-            return Err(Error::invalid(
-                "directions",
-                o.directions,
-                "at least 4 directions",
-            ));
+            return Err(Error::invalid("directions", o.directions, "an integer ≥ 4"));
         }
         if !(o.sigma_rad.is_finite() && o.sigma_rad > 0.0) {
             return Err(Error::invalid("sigma_rad", o.sigma_rad, "an angle > 0 rad"));
