@@ -23,8 +23,8 @@ PLANNERS: tuple[str, ...] = tuple(_core.planner_names())
 
 
 def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
-    """``value`` as an ``(x, y)`` pair of floats; the error names the argument."""
-    from freefloat.errors import DimensionMismatchError, InvalidParameterError
+    """``value`` as a finite ``(x, y)`` pair of floats; the error names the argument."""
+    from freefloat.errors import DimensionMismatchError, InvalidParameterError, NonFiniteError
 
     try:
         arr = np.asarray(value, dtype=float)
@@ -32,6 +32,9 @@ def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
         raise InvalidParameterError(f"invalid value for `{name}`: {value!r}; allowed: a point (x, y) in m") from None
     if arr.shape != (2,):
         raise DimensionMismatchError(f"`{name}` has shape {arr.shape}, expected (2,): a point (x, y) in m")
+    bad = np.flatnonzero(~np.isfinite(arr))
+    if len(bad):
+        raise NonFiniteError(f"`{name}` must be finite, got {arr[bad[0]]} at index {bad[0]}")
     return float(arr[0]), float(arr[1])
 
 
@@ -43,6 +46,25 @@ def _count(name: str, value: Any, minimum: int, maximum: int = 2**64 - 1) -> int
     return int(value)
 
 
+def _bounds(value: Any) -> tuple[tuple[float, float], tuple[float, float]]:
+    """``value`` as ``((min x, min y), (max x, max y))`` floats; errors name ``bounds``."""
+    from freefloat.errors import DimensionMismatchError, InvalidParameterError
+
+    allowed = "((min x, min y), (max x, max y)) in m"
+    try:
+        rows = [list(row) for row in value]
+    except TypeError:
+        raise InvalidParameterError(f"invalid value for `bounds`: {value!r}; allowed: {allowed}") from None
+    if len(rows) != 2 or any(len(row) != 2 for row in rows):
+        shape = [len(row) for row in rows]
+        raise DimensionMismatchError(f"`bounds` has rows of lengths {shape}, expected 2 rows of 2: {allowed}")
+    try:
+        (x0, y0), (x1, y1) = [[float(x) for x in row] for row in rows]
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"invalid value for `bounds`: {value!r}; allowed: numbers {allowed}") from None
+    return (x0, y0), (x1, y1)
+
+
 def obstacle_dict(o: Circle | Rect | RotatedRect | Polygon) -> dict[str, Any]:
     """The dict the native module takes for one obstacle."""
     return o.model_dump()
@@ -52,8 +74,7 @@ class World:
     """Closed bounds and closed obstacles (m). Touching an obstacle is a collision."""
 
     def __init__(self, bounds: tuple[Sequence[float], Sequence[float]], obstacles: Sequence[Obstacle] = ()) -> None:
-        lo, hi = bounds
-        self.bounds = ((float(lo[0]), float(lo[1])), (float(hi[0]), float(hi[1])))
+        self.bounds = _bounds(bounds)
         self.obstacles = list(obstacles)
         self._native = _core.World(self.bounds[0], self.bounds[1], [obstacle_dict(o) for o in self.obstacles])
 
@@ -71,8 +92,15 @@ class World:
         return self._native.is_segment_valid(_point("a", a), _point("b", b))
 
     def is_path_valid(self, path: np.ndarray) -> bool:
-        """True when every segment of an (n, 2) path is valid (a single point: the point)."""
+        """True when every segment of an (n, 2) path is valid (a single point: the point).
+        A path needs at least one point: an empty one raises ``InvalidParameterError``."""
+        from freefloat.errors import DimensionMismatchError, InvalidParameterError
+
         path = np.asarray(path, dtype=float)
+        if len(path) == 0:
+            raise InvalidParameterError("invalid value for `path`: an empty path; allowed: an (n, 2) array of points with n ≥ 1")
+        if path.ndim != 2 or path.shape[1] != 2:
+            raise DimensionMismatchError(f"`path` has shape {path.shape}, expected (n, 2)")
         if len(path) == 1:
             return self.is_point_valid(path[0])
         return all(self.is_segment_valid(path[i], path[i + 1]) for i in range(len(path) - 1))

@@ -105,31 +105,37 @@ impl PyWorld {
         })
     }
 
-    /// True when the point is in the bounds and touches no obstacle.
-    fn is_point_valid(&self, x: f64, y: f64) -> bool {
-        self.inner.is_point_valid(&Point2::new(x, y))
+    /// True when the point is in the bounds and touches no obstacle. NaN/inf raise
+    /// `NonFiniteError` (as in every query below): a non-finite point has no answer.
+    fn is_point_valid(&self, x: f64, y: f64) -> PyResult<bool> {
+        Ok(self.inner.is_point_valid(&point("point", (x, y))?))
     }
 
     /// True when the whole closed segment is in the bounds and touches no obstacle (exact).
-    fn is_segment_valid(&self, a: (f64, f64), b: (f64, f64)) -> bool {
-        self.inner
-            .is_segment_valid(&Point2::new(a.0, a.1), &Point2::new(b.0, b.1))
+    fn is_segment_valid(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<bool> {
+        Ok(self
+            .inner
+            .is_segment_valid(&point("a", a)?, &point("b", b)?))
     }
 
     /// Signed distance to the nearest obstacle (m), negative inside, inf without obstacles.
-    fn clearance(&self, x: f64, y: f64) -> f64 {
-        self.inner.clearance(&Point2::new(x, y))
+    fn clearance(&self, x: f64, y: f64) -> PyResult<f64> {
+        Ok(self.inner.clearance(&point("point", (x, y))?))
     }
 
     /// Distance from a segment to the nearest obstacle (m), 0 when touching.
-    fn segment_clearance(&self, a: (f64, f64), b: (f64, f64)) -> f64 {
-        self.inner
-            .segment_clearance(&Point2::new(a.0, a.1), &Point2::new(b.0, b.1))
+    fn segment_clearance(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<f64> {
+        Ok(self
+            .inner
+            .segment_clearance(&point("a", a)?, &point("b", b)?))
     }
 
     /// Why a point is invalid, or None.
-    fn invalid_reason(&self, x: f64, y: f64) -> Option<String> {
-        planning::StateValidityChecker::invalid_reason(&self.inner, &Point2::new(x, y))
+    fn invalid_reason(&self, x: f64, y: f64) -> PyResult<Option<String>> {
+        Ok(planning::StateValidityChecker::invalid_reason(
+            &self.inner,
+            &point("point", (x, y))?,
+        ))
     }
 }
 
