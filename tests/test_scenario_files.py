@@ -85,3 +85,39 @@ def test_non_convex_polygon_is_named(tmp_path: Path) -> None:
     text = GOOD + '[[obstacles]]\nkind = "polygon"\nvertices = [[1.0, 5.0], [3.0, 5.0], [2.0, 5.5], [2.0, 8.0]]\n'
     with pytest.raises(ff.ScenarioError, match=r"obstacles\[1\]\.vertices"):
         ff.load_scenario(write(tmp_path, text))
+
+
+@pytest.mark.parametrize(
+    ("table", "key", "value", "says"),
+    [
+        ("improved_rrt_star", "step", "-1.0", "> 0"),
+        ("improved_rrt_star", "directions", "1.5", "an integer ≥ 4"),
+        ("rrt", "goal_bias", "1.5", "≤ 1"),
+        ("rrt_star", "neighborhood", '"ball"', "k_nearest, radius"),
+        ("rrt_connect", "step", "true", "a number"),
+        # The bounds are 10 × 10 m: the minimum step is 1e-9 × 10√2 = 1.414e-8 m.
+        ("lazy_rrt", "step", "1e-9", "1.414213562373095"),
+    ],
+)
+def test_bad_option_values_name_file_and_key_path(tmp_path: Path, table: str, key: str, value: str, says: str) -> None:
+    path = write(tmp_path, GOOD + f"[planner.options.{table}]\n{key} = {value}\n")
+    with pytest.raises(ff.ScenarioError) as info:
+        ff.load_scenario(path)
+    err = info.value
+    assert err.file == str(path)
+    assert err.key_path == f"planner.options.{table}.{key}"
+    assert f"`{key}`" in err.problem and says in err.problem, err.problem
+    assert str(path) in str(err)
+
+
+def test_options_checked_together_against_the_world(tmp_path: Path) -> None:
+    # Each value alone is fine, but the detailed step 1e-7 × 0.1 = 1e-8 m is below the minimum
+    # 1e-9 × 10√2 = 1.414e-8 m of this 10 × 10 m world.
+    path = write(tmp_path, GOOD + "[planner.options.improved_rrt_star]\nstep = 1e-7\ndetail_step_factor = 0.1\n")
+    with pytest.raises(ff.ScenarioError) as info:
+        ff.load_scenario(path)
+    assert info.value.key_path == "planner.options.improved_rrt_star.detail_step_factor"
+    assert "detail_step_factor × step" in info.value.problem
+    # Good values still load.
+    ok = write(tmp_path, GOOD + "[planner.options.improved_rrt_star]\nstep = 1.5\ndirections = 36\nfast_growing = false\n")
+    assert ff.load_scenario(ok).planner.options["improved_rrt_star"]["step"] == 1.5

@@ -156,6 +156,20 @@ def _check_native(scenario: Scenario, file: str) -> None:
         for key, value in opts.items():
             if key not in keys:
                 raise ScenarioError(file, f"planner.options.{planner}.{key}", value, f"unknown option; options of {planner}: {', '.join(keys)}")
+            # The value through the core's own option setter (range, type, integer, ...).
+            try:
+                _core.check_planner_options(planner, {key: value}, scenario.bounds.min, scenario.bounds.max)
+            except InvalidInputError as err:
+                raise ScenarioError(file, f"planner.options.{planner}.{key}", value, str(err)) from None
+        # Then the options together, for this world (e.g. the step's minimum, 1e-9 × the bounds
+        # diagonal, and the improved RRT*'s detailed step, factor × step).
+        try:
+            _core.check_planner_options(planner, dict(opts), scenario.bounds.min, scenario.bounds.max)
+        except InvalidInputError as err:
+            text = str(err)
+            named = text.split("`")[1].split(" ")[0] if "`" in text else ""
+            key = f"planner.options.{planner}.{named}" if named in opts else f"planner.options.{planner}"
+            raise ScenarioError(file, key, opts.get(named, opts), text) from None
     if scenario.planner.time_limit_s is None and scenario.planner.max_iterations is None:
         raise ScenarioError(file, "planner", "no limits", "set time_limit_s or max_iterations so that runs end")
 

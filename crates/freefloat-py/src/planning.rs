@@ -269,6 +269,32 @@ fn plan<'py>(
     solution_dict(py, &solution)
 }
 
+/// Applies `options` to `planner`'s defaults through the core's option setter, then checks the
+/// result for a run in the box `bounds_min`..`bounds_max` (the step's minimum depends on it).
+/// Raises the core's error (naming the key, the value and what is allowed); returns nothing.
+/// Used by `load_scenario` so that bad option values are reported against the file.
+#[pyfunction]
+fn check_planner_options(
+    planner: &str,
+    options: &Bound<'_, PyDict>,
+    bounds_min: (f64, f64),
+    bounds_max: (f64, f64),
+) -> PyResult<()> {
+    let mut config = PlannerConfig::from_name(planner).map_err(to_py)?;
+    for (k, v) in options.iter() {
+        let key: String = k.extract()?;
+        config
+            .set_option(&key, &option_value(&key, &v)?)
+            .map_err(to_py)?;
+    }
+    let bounds = Bounds::new(
+        point("bounds.min", bounds_min)?,
+        point("bounds.max", bounds_max)?,
+    )
+    .map_err(to_py)?;
+    config.planner().validate(&bounds).map_err(to_py)
+}
+
 /// The exact shortest path: `(path (n, 2) array, length)` or None when unreachable.
 #[pyfunction]
 #[pyo3(signature = (world, start, goal, circle_segments=128))]
@@ -316,5 +342,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shortest_path, m)?)?;
     m.add_function(wrap_pyfunction!(planner_names, m)?)?;
     m.add_function(wrap_pyfunction!(planner_option_keys, m)?)?;
+    m.add_function(wrap_pyfunction!(check_planner_options, m)?)?;
     Ok(())
 }
