@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
+import freefloat as ff
+import freefloat.bench  # noqa: F401  imported before any monkeypatch of freefloat.planning
 from freefloat.cli import app
+from freefloat.errors import PlannerBugError
 
 PAPER = str(Path(__file__).parent.parent / "scenarios" / "paper_2d.toml")
 runner = CliRunner()
@@ -23,6 +28,14 @@ def test_plan_writes_json_and_png(tmp_path: Path) -> None:
     assert data["status"] == "exact" and data["planner"] == "rrt_connect" and data["seed"] == 4
     assert data["path"][0] == [5.0, 5.0] and len(data["path"][-1]) == 2
     assert data["length"] > 127.2  # the straight line (5,5)-(95,95) is 127.28 m
+    # The JSON path itself: every segment passes the exact test, the end is in the goal region.
+    sc = ff.load_scenario(PAPER)
+    world = sc.world()
+    path = data["path"]
+    assert len(path) >= 2
+    assert all(world.is_segment_valid(a, b) for a, b in zip(path, path[1:]))
+    gx, gy = sc.problem.goal
+    assert math.hypot(path[-1][0] - gx, path[-1][1] - gy) <= sc.problem.goal_tolerance
     assert {"time", "iterations", "graph_states", "path_states", "solution_length"} <= set(data["stats"])
     assert out_png.stat().st_size > 10_000
 
@@ -40,6 +53,22 @@ def test_plan_bad_input(tmp_path: Path) -> None:
     assert res.exit_code == 2 and "time_limit_s" in res.output
     res = runner.invoke(app, ["plan", str(tmp_path / "missing.toml")])
     assert res.exit_code == 2 and "cannot be read" in res.output
+
+
+def test_plan_and_bench_report_a_planner_bug_in_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def bug(*args: object, **kwargs: object) -> None:
+        raise PlannerBugError("internal error in planner `rrt`: boom; please report this")
+
+    monkeypatch.setattr("freefloat.planning.plan_scenario", bug)
+    res = runner.invoke(app, ["plan", PAPER])
+    assert res.exit_code == 2, res.output
+    assert res.output.strip() == "error: internal error in planner `rrt`: boom; please report this"
+    assert not isinstance(res.exception, PlannerBugError)
+    monkeypatch.setattr("freefloat.bench.run_benchmark", bug)
+    res = runner.invoke(app, ["bench", "planners", PAPER, "--runs", "1", "--out", str(tmp_path / "b")])
+    assert res.exit_code == 2, res.output
+    assert "error: internal error in planner `rrt`: boom" in res.output
+    assert "Traceback" not in res.output and not isinstance(res.exception, PlannerBugError)
 
 
 def test_bench_planners_small(tmp_path: Path) -> None:

@@ -3,32 +3,27 @@ Registered on the app in :mod:`freefloat.cli`."""
 
 from __future__ import annotations
 
-import json as _json
-import sys as _sys
-from pathlib import Path as _Path
-from typing import List as _List
-from typing import Optional as _Optional
+import json
+import sys
+from pathlib import Path
+from typing import List, Optional
 
 import typer
 
-from freefloat.errors import InvalidInputError as _InvalidInputError
-
-
-def _fail(err: Exception) -> None:
-    typer.echo(f"error: {err}", err=True)
-    raise typer.Exit(code=2)
+from freefloat._cli_util import fail
+from freefloat.errors import FreefloatError
 
 
 def plan_command(
-    scenario: _Path = typer.Argument(..., help="Scenario TOML file (docs/scenario-format.md)."),
-    planner: _Optional[str] = typer.Option(None, "--planner", help="Planner name (default: the scenario's)."),
-    seed: _Optional[int] = typer.Option(None, "--seed", help="Random seed (default: the scenario's)."),
-    time_limit: _Optional[float] = typer.Option(None, "--time-limit", help="Time limit in s (default: the scenario's)."),
-    max_iterations: _Optional[int] = typer.Option(None, "--max-iterations", help="Iteration limit (reproducible runs)."),
+    scenario: Path = typer.Argument(..., help="Scenario TOML file (docs/scenario-format.md)."),
+    planner: Optional[str] = typer.Option(None, "--planner", help="Planner name (default: the scenario's)."),
+    seed: Optional[int] = typer.Option(None, "--seed", help="Random seed (default: the scenario's)."),
+    time_limit: Optional[float] = typer.Option(None, "--time-limit", help="Time limit in s (default: the scenario's)."),
+    max_iterations: Optional[int] = typer.Option(None, "--max-iterations", help="Iteration limit (reproducible runs)."),
     first_solution: bool = typer.Option(False, "--first-solution", help="Stop at the first solution."),
-    json_out: _Optional[_Path] = typer.Option(None, "--json", help="Write the result as JSON (docs/plan-json.md)."),
-    plot: _Optional[_Path] = typer.Option(None, "--plot", help="Write a PNG of world, tree and path."),
-    out: _Optional[_Path] = typer.Option(None, "--out", help="Directory for plan.json and plan.png."),
+    json_out: Optional[Path] = typer.Option(None, "--json", help="Write the result as JSON (docs/plan-json.md)."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Write a PNG of world, tree and path."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Directory for plan.json and plan.png."),
 ) -> None:
     """Plan a path on a scenario and print a one-line summary."""
     from freefloat.planning import plan_scenario, shortest_path, shortest_to_goal_region
@@ -44,22 +39,21 @@ def plan_command(
         if first_solution:
             overrides["first_solution"] = True
         result = plan_scenario(sc, planner=planner, seed=seed, **overrides)
-    except _InvalidInputError as err:
-        _fail(err)
-        return
+        world = sc.world()
+        sp = shortest_path(world, sc.problem.start, sc.problem.goal)
+        region = shortest_to_goal_region(world, sc.problem.start, sc.problem.goal, sc.problem.goal_tolerance)
+    except FreefloatError as err:  # bad input, or a PlannerBugError: one line, never a traceback
+        fail(err)
     if out is not None:
         json_out = json_out or out / "plan.json"
         plot = plot or out / "plan.png"
-    world = sc.world()
-    sp = shortest_path(world, sc.problem.start, sc.problem.goal)
-    region = shortest_to_goal_region(world, sc.problem.start, sc.problem.goal, sc.problem.goal_tolerance)
     if json_out is not None:
         json_out.parent.mkdir(parents=True, exist_ok=True)
         data = result.to_dict()
         data["scenario"] = sc.name
         data["shortest_length"] = sp.length if sp else None
         data["shortest_length_to_goal_region"] = region
-        json_out.write_text(_json.dumps(data, indent=2))
+        json_out.write_text(json.dumps(data, indent=2))
     if plot is not None:
         from freefloat import plotting
 
@@ -77,11 +71,11 @@ def plan_command(
 
 
 def bench_planners(
-    scenario: _Path = typer.Argument(..., help="Scenario TOML file."),
+    scenario: Path = typer.Argument(..., help="Scenario TOML file."),
     runs: int = typer.Option(100, "--runs", min=1, help="Seeded runs per planner (seeds 0..runs-1)."),
-    planners: _Optional[_List[str]] = typer.Option(None, "--planners", help="Planners to run (repeat or comma-separate; default all)."),
+    planners: Optional[List[str]] = typer.Option(None, "--planners", help="Planners to run (repeat or comma-separate; default all)."),
     time_limit: float = typer.Option(1.0, "--time-limit", help="Time limit per run (s); anytime planners use all of it."),
-    out: _Path = typer.Option(_Path("out/bench/planners"), "--out", help="Output directory."),
+    out: Path = typer.Option(Path("out/bench/planners"), "--out", help="Output directory."),
     ablation: bool = typer.Option(False, "--ablation", help="Add the improved RRT* with each of its strategies (a)-(c) switched off."),
 ) -> None:
     """Benchmark the planners on one scenario: CSV, summary, box plots, tree plots, best cost."""
@@ -98,22 +92,25 @@ def bench_planners(
         names += [v for v in VARIANTS if v not in names]
     unknown = [n for n in names if n not in PLANNERS and n not in VARIANTS]
     if unknown:
-        _fail(ValueError(f"unknown planner(s) {', '.join(unknown)}; known planners: {', '.join(list(PLANNERS) + list(VARIANTS))}"))
+        fail(ValueError(f"unknown planner(s) {', '.join(unknown)}; known planners: {', '.join(list(PLANNERS) + list(VARIANTS))}"))
     if not (time_limit > 0 and time_limit < float("inf")):
-        _fail(ValueError(f"invalid value for `--time-limit`: {time_limit}; allowed: a finite time > 0 s"))
+        fail(ValueError(f"invalid value for `--time-limit`: {time_limit}; allowed: a finite time > 0 s"))
     try:
         sc = load_scenario(scenario)
-    except _InvalidInputError as err:
-        _fail(err)
-        return
-    console = Console(file=_sys.stderr)
+    except FreefloatError as err:
+        fail(err)
+    console = Console(file=sys.stderr)
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console) as bar:
         task = bar.add_task("planning", total=runs * len(names))
 
         def tick(planner_name: str, seed: int) -> None:
             bar.update(task, advance=1, description=f"{planner_name} seed {seed}")
 
-        summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick)
+        try:
+            summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick)
+        except FreefloatError as err:  # e.g. a PlannerBugError in one run
+            bar.stop()
+            fail(err)
     table = Table(title=f"{sc.name}: {runs} runs per planner, time limit {time_limit} s, shortest to the goal region {summary['shortest_length']:.3f} m")
     table.add_column("planner", no_wrap=True)
     table.add_column("success")

@@ -12,15 +12,11 @@ from typing import Any
 import numpy as np
 import typer
 
+from freefloat._cli_util import fail
 from freefloat.errors import FreefloatError
 from freefloat.robot import Robot
 
 ROBOTS_DIR = Path(__file__).resolve().parent.parent.parent / "robots"
-
-
-def _fail(err: Exception) -> typer.Exit:
-    typer.echo(f"error: {err}", err=True)
-    return typer.Exit(2)
 
 
 def _floats(name: str, text: str | None) -> np.ndarray | None:
@@ -29,7 +25,7 @@ def _floats(name: str, text: str | None) -> np.ndarray | None:
     try:
         return np.array([float(x) for x in text.replace(",", " ").split()], dtype=float)
     except ValueError:
-        raise _fail(ValueError(f"`--{name}` must be numbers separated by commas, got {text!r}")) from None
+        fail(ValueError(f"`--{name}` must be numbers separated by commas, got {text!r}"))
 
 
 def robot_info(path: Path) -> None:
@@ -37,7 +33,7 @@ def robot_info(path: Path) -> None:
     try:
         robot = Robot.from_file(path)
     except FreefloatError as err:
-        raise _fail(err) from None
+        fail(err)
     typer.echo(f"{robot.name} ({robot.kind}): {robot.n_joints} joints, nq = {robot.nq}, nv = {robot.nv}, "
                f"total mass {robot.total_mass:.6g} kg")
     typer.echo(f"q = [{', '.join(_q_names(robot))}]")
@@ -83,12 +79,12 @@ def simulate(
         torques = _floats("tau", tau)
         if tau_csv is not None:
             if torques is not None:
-                raise _fail(ValueError("give either `--tau` or `--tau-csv`, not both"))
+                fail(ValueError("give either `--tau` or `--tau-csv`, not both"))
             torques = _torque_table(tau_csv)
         result = robot.simulate(q, _floats("v0", v0), torques, dt_s=dt_s, duration_s=duration_s,
                                 integrator=integrator, record_every=record_every)
     except FreefloatError as err:
-        raise _fail(err) from None
+        fail(err)
     out.mkdir(parents=True, exist_ok=True)
     header = (["t_s"] + _q_names(robot) + _v_names(robot) + ["ee_x_m", "ee_y_m", "ee_z_m", "com_x_m", "com_y_m", "com_z_m",
               "px", "py", "pz", "lx", "ly", "lz", "energy_j", "work_j"])
@@ -122,15 +118,15 @@ def _torque_table(path: Path) -> np.ndarray:
     try:
         rows = list(csv.reader(path.open()))
     except OSError as err:
-        raise _fail(ValueError(f"{path}: cannot be read: {err.strerror}")) from None
+        fail(ValueError(f"{path}: cannot be read: {err.strerror}"))
     if rows and rows[0] and not _is_number(rows[0][0]):
         rows = rows[1:]
     try:
         table = np.array([[float(x) for x in row] for row in rows if row], dtype=float)
     except ValueError as err:
-        raise _fail(ValueError(f"{path}: every torque must be a number ({err})")) from None
+        fail(ValueError(f"{path}: every torque must be a number ({err})"))
     if table.ndim != 2 or table.shape[0] == 0:
-        raise _fail(ValueError(f"{path}: expected rows of joint torques, got shape {table.shape}"))
+        fail(ValueError(f"{path}: expected rows of joint torques, got shape {table.shape}"))
     return table
 
 
