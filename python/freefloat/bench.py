@@ -60,8 +60,10 @@ def cost_at(trace: np.ndarray, t: float) -> float | None:
     return float(trace[idx, 2]) if idx >= 0 else None
 
 
-def run_row(result: PlanResult, shortest: float | None, label: str | None = None) -> dict[str, Any]:
-    """One CSV row (``label`` names ablation variants; default: the planner's name)."""
+def run_row(result: PlanResult, shortest: float | None, label: str | None = None, time_limit_s: float | None = None) -> dict[str, Any]:
+    """One CSV row (``label`` names ablation variants; default: the planner's name). The
+    ``cost_at_<t>`` columns stay empty when the run's ``time_limit_s`` is below ``t``: the run
+    never reached that time, so its final cost is not a cost at ``t``."""
     s = result.stats
     row = {k: s.get(k) for k in COLUMNS if k in s}
     row["planner"] = label or result.planner
@@ -70,8 +72,9 @@ def run_row(result: PlanResult, shortest: float | None, label: str | None = None
     row["length_ratio"] = (s["solution_length"] / shortest) if (shortest and result.status == "exact") else None
     fl = s["first_solution_length"]
     row["first_length_ratio"] = fl / shortest if (shortest and fl is not None) else None
-    row["cost_at_0.25s"] = cost_at(result.best_cost_trace, 0.25)
-    row["cost_at_1s"] = cost_at(result.best_cost_trace, 1.0)
+    for key, t in (("cost_at_0.25s", 0.25), ("cost_at_1s", 1.0)):
+        reached = time_limit_s is None or time_limit_s >= t
+        row[key] = cost_at(result.best_cost_trace, t) if reached else None
     return row
 
 
@@ -122,7 +125,7 @@ def run_benchmark(
             res = plan_scenario(scenario, planner=name, seed=seed, time_limit_s=time_limit_s, max_iterations=None, first_solution=False, cost_threshold=None, **options)
             if res.status == "exact" and not world.is_path_valid(res.path):
                 raise AssertionError(f"{p} seed {seed}: returned path fails the exact check")
-            rows.append(run_row(res, shortest, p))
+            rows.append(run_row(res, shortest, p, time_limit_s))
             traces.setdefault(p, []).append(res.best_cost_trace)
             if progress:
                 progress(p, seed)
