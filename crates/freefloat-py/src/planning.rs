@@ -105,31 +105,37 @@ impl PyWorld {
         })
     }
 
-    /// True when the point is in the bounds and touches no obstacle.
-    fn is_point_valid(&self, x: f64, y: f64) -> bool {
-        self.inner.is_point_valid(&Point2::new(x, y))
+    /// True when the point is in the bounds and touches no obstacle. NaN/inf raise
+    /// `NonFiniteError` (as in every query below): a non-finite point has no answer.
+    fn is_point_valid(&self, x: f64, y: f64) -> PyResult<bool> {
+        Ok(self.inner.is_point_valid(&point("point", (x, y))?))
     }
 
     /// True when the whole closed segment is in the bounds and touches no obstacle (exact).
-    fn is_segment_valid(&self, a: (f64, f64), b: (f64, f64)) -> bool {
-        self.inner
-            .is_segment_valid(&Point2::new(a.0, a.1), &Point2::new(b.0, b.1))
+    fn is_segment_valid(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<bool> {
+        Ok(self
+            .inner
+            .is_segment_valid(&point("a", a)?, &point("b", b)?))
     }
 
     /// Signed distance to the nearest obstacle (m), negative inside, inf without obstacles.
-    fn clearance(&self, x: f64, y: f64) -> f64 {
-        self.inner.clearance(&Point2::new(x, y))
+    fn clearance(&self, x: f64, y: f64) -> PyResult<f64> {
+        Ok(self.inner.clearance(&point("point", (x, y))?))
     }
 
     /// Distance from a segment to the nearest obstacle (m), 0 when touching.
-    fn segment_clearance(&self, a: (f64, f64), b: (f64, f64)) -> f64 {
-        self.inner
-            .segment_clearance(&Point2::new(a.0, a.1), &Point2::new(b.0, b.1))
+    fn segment_clearance(&self, a: (f64, f64), b: (f64, f64)) -> PyResult<f64> {
+        Ok(self
+            .inner
+            .segment_clearance(&point("a", a)?, &point("b", b)?))
     }
 
     /// Why a point is invalid, or None.
-    fn invalid_reason(&self, x: f64, y: f64) -> Option<String> {
-        planning::StateValidityChecker::invalid_reason(&self.inner, &Point2::new(x, y))
+    fn invalid_reason(&self, x: f64, y: f64) -> PyResult<Option<String>> {
+        Ok(planning::StateValidityChecker::invalid_reason(
+            &self.inner,
+            &point("point", (x, y))?,
+        ))
     }
 }
 
@@ -263,6 +269,32 @@ fn plan<'py>(
     solution_dict(py, &solution)
 }
 
+/// Applies `options` to `planner`'s defaults through the core's option setter, then checks the
+/// result for a run in the box `bounds_min`..`bounds_max` (the step's minimum depends on it).
+/// Raises the core's error (naming the key, the value and what is allowed); returns nothing.
+/// Used by `load_scenario` so that bad option values are reported against the file.
+#[pyfunction]
+fn check_planner_options(
+    planner: &str,
+    options: &Bound<'_, PyDict>,
+    bounds_min: (f64, f64),
+    bounds_max: (f64, f64),
+) -> PyResult<()> {
+    let mut config = PlannerConfig::from_name(planner).map_err(to_py)?;
+    for (k, v) in options.iter() {
+        let key: String = k.extract()?;
+        config
+            .set_option(&key, &option_value(&key, &v)?)
+            .map_err(to_py)?;
+    }
+    let bounds = Bounds::new(
+        point("bounds.min", bounds_min)?,
+        point("bounds.max", bounds_max)?,
+    )
+    .map_err(to_py)?;
+    config.planner().validate(&bounds).map_err(to_py)
+}
+
 /// The exact shortest path: `(path (n, 2) array, length)` or None when unreachable.
 #[pyfunction]
 #[pyo3(signature = (world, start, goal, circle_segments=128))]
@@ -310,5 +342,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shortest_path, m)?)?;
     m.add_function(wrap_pyfunction!(planner_names, m)?)?;
     m.add_function(wrap_pyfunction!(planner_option_keys, m)?)?;
+    m.add_function(wrap_pyfunction!(check_planner_options, m)?)?;
     Ok(())
 }

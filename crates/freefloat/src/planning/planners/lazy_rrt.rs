@@ -2,47 +2,16 @@
 //! check the edges of its branch from the root, and remove the first invalid edge together with
 //! the subtree below it. Edges that passed are remembered and never checked again.
 
-use super::common::{check_probability, check_step, motions, sample, steer, Closest};
+use super::common::{motions, sample, steer, Closest};
+use super::rrt::TreeOptions;
 use crate::error::Result;
-use crate::math::Real;
+use crate::geometry::Bounds;
 use crate::planning::context::RunContext;
-use crate::planning::options::{unknown, OptionValue};
 use crate::planning::planner::{Growth, Planner};
 use crate::planning::tree::{Tree, NO_PARENT};
 
-/// Options of [`LazyRrt`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct LazyRrtOptions {
-    /// Longest edge (m).
-    pub step: Real,
-    /// Probability of sampling the goal.
-    pub goal_bias: Real,
-}
-
-impl Default for LazyRrtOptions {
-    /// Step 2 m, goal bias 0.05.
-    fn default() -> Self {
-        LazyRrtOptions {
-            step: 2.0,
-            goal_bias: 0.05,
-        }
-    }
-}
-
-impl LazyRrtOptions {
-    /// Option keys.
-    pub const KEYS: &'static [&'static str] = &["step", "goal_bias"];
-
-    /// Sets one option by key.
-    pub fn set(&mut self, key: &str, value: &OptionValue) -> Result<()> {
-        match key {
-            "step" => self.step = value.as_number(key, 0.0, Real::INFINITY, true)?,
-            "goal_bias" => self.goal_bias = value.as_number(key, 0.0, 1.0, false)?,
-            _ => return Err(unknown("lazy_rrt", key, Self::KEYS)),
-        }
-        Ok(())
-    }
-}
+/// Options of [`LazyRrt`]: the same as RRT's.
+pub type LazyRrtOptions = TreeOptions;
 
 /// Lazy RRT.
 #[derive(Debug, Clone)]
@@ -87,9 +56,8 @@ impl Planner for LazyRrt {
         "lazy_rrt"
     }
 
-    fn validate(&self) -> Result<()> {
-        check_step(self.options.step)?;
-        check_probability("goal_bias", self.options.goal_bias)
+    fn validate(&self, bounds: &Bounds) -> Result<()> {
+        self.options.validate(bounds)
     }
 
     fn grow(&self, ctx: &mut RunContext<'_>) -> Growth {
@@ -111,6 +79,9 @@ impl Planner for LazyRrt {
             }
             let from = tree.point(near);
             let new = steer(&from, &target, self.options.step);
+            if new == from {
+                continue; // no progress (the step rounded away): a duplicate adds nothing
+            }
             let id = tree.add_unchecked(new, near);
             if ctx.problem.in_goal(&new) && check_branch(&mut tree, ctx, id, &mut branch) {
                 ctx.report_solution(tree.cost(id));
