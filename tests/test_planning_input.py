@@ -66,10 +66,10 @@ def test_world_bounds_extent_must_be_finite() -> None:
 
 
 def test_tiny_step_is_an_error_not_a_panic() -> None:
-    # 10 × 10 m: minimum step 1e-9 × 10√2 = 1.414e-8 m.
+    # 10 × 10 m: minimum step 1e-4 × 10√2 = 1.414e-3 m.
     world = ff.World(bounds=((0, 0), (10, 10)))
     for planner in ff.PLANNERS:
-        with pytest.raises(InvalidParameterError, match=r"`step`.*≥ 1\.414213562373095"):
+        with pytest.raises(InvalidParameterError, match=r"`step`.*≥ 0\.001414213562373095"):
             ff.plan(world, (1, 1), (9, 9), planner=planner, step=1e-300, time_limit_s=0.1)
 
 

@@ -95,8 +95,8 @@ def test_non_convex_polygon_is_named(tmp_path: Path) -> None:
         ("rrt", "goal_bias", "1.5", "≤ 1"),
         ("rrt_star", "neighborhood", '"ball"', "k_nearest, radius"),
         ("rrt_connect", "step", "true", "a number"),
-        # The bounds are 10 × 10 m: the minimum step is 1e-9 × 10√2 = 1.414e-8 m.
-        ("lazy_rrt", "step", "1e-9", "1.414213562373095"),
+        # The bounds are 10 × 10 m: the minimum step is 1e-4 × 10√2 = 1.414e-3 m.
+        ("lazy_rrt", "step", "1e-3", "0.001414213562373095"),
     ],
 )
 def test_bad_option_values_name_file_and_key_path(tmp_path: Path, table: str, key: str, value: str, says: str) -> None:
@@ -111,9 +111,9 @@ def test_bad_option_values_name_file_and_key_path(tmp_path: Path, table: str, ke
 
 
 def test_options_checked_together_against_the_world(tmp_path: Path) -> None:
-    # Each value alone is fine, but the detailed step 1e-7 × 0.1 = 1e-8 m is below the minimum
-    # 1e-9 × 10√2 = 1.414e-8 m of this 10 × 10 m world.
-    path = write(tmp_path, GOOD + "[planner.options.improved_rrt_star]\nstep = 1e-7\ndetail_step_factor = 0.1\n")
+    # Each value alone is fine, but the detailed step 1e-2 × 0.1 = 1e-3 m is below the minimum
+    # 1e-4 × 10√2 = 1.414e-3 m of this 10 × 10 m world.
+    path = write(tmp_path, GOOD + "[planner.options.improved_rrt_star]\nstep = 1e-2\ndetail_step_factor = 0.1\n")
     with pytest.raises(ff.ScenarioError) as info:
         ff.load_scenario(path)
     assert info.value.key_path == "planner.options.improved_rrt_star.detail_step_factor"

@@ -52,7 +52,7 @@ fn the_largest_allowed_bounds_still_plan() {
 
 #[test]
 fn a_step_that_rounds_away_is_rejected_naming_the_minimum() {
-    // Bounds 100 × 100: diagonal 100√2 = 141.42 m, minimum step 1.4142e-7 m.
+    // Bounds 100 × 100: diagonal 100√2 = 141.42 m, minimum step 1e-4 × that = 0.014142 m.
     let world = World::new(
         Bounds::new(p(0.0, 0.0), p(100.0, 100.0)).expect("b"),
         vec![],
@@ -60,7 +60,7 @@ fn a_step_that_rounds_away_is_rejected_naming_the_minimum() {
     .expect("world");
     let problem = Problem::new(p(5.0, 5.0), p(95.0, 95.0), 0.5).expect("problem");
     for name in PLANNER_NAMES {
-        for step in [1e-300, 1.4e-7] {
+        for step in [1e-300, 1.4e-2] {
             let mut config = PlannerConfig::from_name(name).expect("known");
             config
                 .set_option("step", &OptionValue::Number(step))
@@ -72,19 +72,19 @@ fn a_step_that_rounds_away_is_rejected_naming_the_minimum() {
             assert!(
                 msg.contains("`step`")
                     && msg.contains(&format!("{step:?}"))
-                    && msg.contains("≥ 1.414213562373095"),
+                    && msg.contains("≥ 0.01414213562373095"),
                 "{name}: {msg}"
             );
         }
         // Just above the minimum is accepted (the improved RRT*'s detailed step is checked
-        // below). RRT-Connect's connect step then needs ~6e8 steps to cross the box: it stops at
-        // the time limit, which is checked inside the connect loop too.
+        // below). RRT-Connect's connect step then needs ~10⁴ steps to cross the box; the time
+        // limit is checked inside the connect loop too.
         if name == "improved_rrt_star" {
             continue;
         }
         let mut config = PlannerConfig::from_name(name).expect("known");
         config
-            .set_option("step", &OptionValue::Number(1.5e-7))
+            .set_option("step", &OptionValue::Number(1.5e-2))
             .expect("positive");
         let limits = Termination {
             time_limit_s: Some(0.3),
@@ -100,10 +100,11 @@ fn a_step_that_rounds_away_is_rejected_naming_the_minimum() {
             "{name} ignored the time limit"
         );
     }
-    // The improved RRT*'s detailed step (factor × step) has the same minimum: 1e-6 × 0.01 = 1e-8.
+    // The improved RRT*'s detailed step (factor × step) has the same minimum: 1.0 × 0.01 = 0.01
+    // m < 0.014142 m.
     let mut config = PlannerConfig::from_name("improved_rrt_star").expect("known");
     config
-        .set_option("step", &OptionValue::Number(1e-6))
+        .set_option("step", &OptionValue::Number(1.0))
         .expect("ok");
     config
         .set_option("detail_step_factor", &OptionValue::Number(0.01))

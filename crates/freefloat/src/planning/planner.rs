@@ -42,7 +42,7 @@ pub struct Growth {
 pub trait Planner {
     /// The planner's name ("rrt", "rrt_star", "lazy_rrt", "rrt_connect", "improved_rrt_star").
     fn name(&self) -> &'static str;
-    /// Checks the options (step ≥ 1e-9 × the bounds diagonal, probabilities in [0, 1], ...)
+    /// Checks the options (step ≥ 1e-4 × the bounds diagonal, probabilities in [0, 1], ...)
     /// for a run in `bounds`.
     fn validate(&self, bounds: &Bounds) -> Result<()>;
     /// Grows the graph until `ctx.next_iteration()` says stop. Start and goal are valid.

@@ -29,13 +29,20 @@ pub(crate) fn sample(ctx: &mut RunContext<'_>, goal_bias: Real) -> Point2 {
     }
 }
 
-/// The shortest step a planner accepts in `bounds` (m): `1e-9 ×` the bounds diagonal. Below
-/// that, `from + step · u` rounds back to `from` for coordinates of the bounds' size (f64 has
-/// ~16 digits), so the tree would stop growing.
+/// The smallest step, as a fraction of the bounds diagonal. Two reasons: far below it
+/// `from + step · u` rounds back to `from` (f64 has ~16 digits) and the tree stops growing; and
+/// RRT-Connect's connect inserts one straight, sorted chain of up to diagonal / step states into
+/// the kd-tree, whose depth grows with such chains: at 1e-9 one connect added ~10⁵ states and
+/// overflowed the stack of kiddo's recursive search. At 1e-4 a chain has at most 10⁴ states, and
+/// a step of 0.01 % of the world is far finer than any planning problem needs.
+pub(crate) const MIN_STEP_FRACTION: Real = 1e-4;
+
+/// The shortest step a planner accepts in `bounds` (m): [`MIN_STEP_FRACTION`] × the bounds
+/// diagonal.
 pub(crate) fn min_step(bounds: &Bounds) -> Real {
     let (w, h) = bounds.extents();
-    // Scaled before squaring: the extents may be as large as f64::MAX.
-    (1e-9 * w).hypot(1e-9 * h)
+    // Scaled before squaring: the extents may be as large as 1e150.
+    (MIN_STEP_FRACTION * w).hypot(MIN_STEP_FRACTION * h)
 }
 
 /// Checks a step length (m) called `field` against the bounds it is used in.
@@ -47,7 +54,7 @@ pub(crate) fn check_step_named(field: &str, step: Real, bounds: &Bounds) -> Resu
         Err(Error::invalid(
             field,
             format!("{step:?}"),
-            format!("a finite distance ≥ {lo:?} m (1e-9 × the bounds diagonal)"),
+            format!("a finite distance ≥ {lo:?} m ({MIN_STEP_FRACTION:e} × the bounds diagonal)"),
         ))
     }
 }
