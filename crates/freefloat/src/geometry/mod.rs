@@ -15,3 +15,7 @@ pub use bounds::Bounds;
 pub use obstacle::Obstacle;
 pub use polygon::{segment_enters_interior, ConvexPolygon2};
 pub use world::World;
+
+// The capture layers place obstacles in the base frame and query distances to link shapes.
+pub(crate) use convert::pose as parry_pose;
+pub(crate) use obstacle::{compile, Compiled};

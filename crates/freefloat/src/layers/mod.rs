@@ -1,1 +1,18 @@
-//! The multi-layer optimizer of the paper (§4.1): obstacle clearance, kinematic, energy and torque layers.
+//! The multi-layer optimizer of the paper (§4.1) for capture planning: obstacle clearance
+//! (eq. 12), exact whole-arm collision distances, the kinematic layer (analytic inverse
+//! kinematics over end-effector orientations, flexibility, manipulability) and the whole-arm
+//! state-validity checker that lets the improved RRT* grow the end-effector path unchanged.
+//!
+//! Frames: everything is in the inertial frame (m, rad) unless a doc comment says "base frame".
+
+pub mod arm_checker;
+pub mod arm_collision;
+pub mod clearance;
+pub mod kinematic;
+pub mod planar_arm;
+
+pub use arm_checker::{ArmChecker, PruneReason};
+pub use arm_collision::{ArmObstacles, BodyDistance};
+pub use clearance::ClearanceOptions;
+pub use kinematic::{Candidate, KinematicLayer, KinematicOptions};
+pub use planar_arm::{ArmPose, PlanarArm};

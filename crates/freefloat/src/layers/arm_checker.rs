@@ -1,0 +1,385 @@
+//! The whole-arm state-validity checker: the improved RRT* grows the end-effector path in the
+//! inertial frame unchanged, and this checker decides which end-effector points and motions are
+//! allowed for the whole arm.
+//!
+//! **Points.** `p` is valid iff it is in the sampling bounds, outside every keep-out zone, the end
+//! effector is at least `d_safe` from every obstacle (clearance layer), the flexibility at `p` is
+//! at least `min_flexibility`, and at least one feasible, non-singular configuration exists: joint
+//! limits hold and every body is at least `d_safe + margin + δ` from every obstacle at the
+//! predicted base attitude. The configuration used is the *canonical* one: the first feasible
+//! non-singular candidate in the order orientation `φ_ref(p) + jΔ` (j = 0, 1, −1, 2, −2, ...;
+//! Δ = 2π / orientation_samples), preferred elbow branch first, where `φ_ref` turns with the
+//! direction from the shoulder to `p` and equals the start orientation at the start. A
+//! deterministic, mostly continuous choice, so neighbouring nodes get neighbouring arm postures.
+//!
+//! **Motions.** The arm motion of an edge `a → b` is defined as: the end effector visits points
+//! spaced at most `ee_step` along the straight segment, with the orientation interpolated
+//! linearly from the canonical `φ_a` to `φ_b` and the (common) elbow branch kept; between those
+//! IK configurations the joints move linearly (the base follows the fixed centre of mass). The
+//! edge is valid iff both ends are valid with the same branch, the segment stays in the bounds,
+//! out of keep-out zones and `d_safe` from inertial obstacles (exact segment distance), every IK
+//! configuration respects the joint limits with continuous joint angles, and every checked
+//! configuration is at least `d_safe + margin + δ` from every obstacle, where the checked
+//! configurations are dense enough that no point of any body moves more than δ between two
+//! consecutive ones ([`PlanarArm::motion_gains`]: `Σ_i g_i |Δq_i| ≤ δ`). Since the distance to an
+//! obstacle changes by at most the displacement of the body, every configuration of the motion
+//! is then at least `d_safe + margin` away: the test is conservative and exact for the motion it
+//! defines, not sampled.
+//!
+//! **Base attitude.** Angular momentum conservation is not integrable, so the attitude at a node
+//! depends on the path. The checker uses a predicted attitude (the start attitude) and keeps the
+//! extra `margin` (m); the tracking layer computes the true base motion and the pipeline checks
+//! the final trajectory exactly (docs/decisions.md).
+//!
+//! With `whole_arm = false` (the Fig. 23b ablation) only the end effector is checked against
+//! obstacles; links and base are ignored while planning.
+
+use super::clearance::ClearanceOptions;
+use super::kinematic::{Candidate, KinematicLayer};
+use super::planar_arm::{wrap, N_JOINTS};
+use crate::geometry::{Bounds, Obstacle, World};
+use crate::math::{Point2, Real};
+use crate::planning::StateValidityChecker;
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+/// Why a point was rejected (Fig. 13).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PruneReason {
+    /// Inside a keep-out zone.
+    KeepOut,
+    /// Flexibility below `min_flexibility`.
+    LowFlexibility,
+    /// The end effector is closer than `d_safe` to an obstacle.
+    Clearance,
+    /// No inverse-kinematics solution inside the joint limits (or none collision-free).
+    NoIk,
+    /// Only singular configurations (manipulability below the threshold).
+    Singular,
+}
+
+impl PruneReason {
+    /// The name used in the bindings (`keep_out`, `low_flexibility`, ...).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            PruneReason::KeepOut => "keep_out",
+            PruneReason::LowFlexibility => "low_flexibility",
+            PruneReason::Clearance => "clearance",
+            PruneReason::NoIk => "no_ik",
+            PruneReason::Singular => "singular",
+        }
+    }
+}
+
+/// Settings of an [`ArmChecker`] (set by the capture pipeline).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmCheckerSettings {
+    /// End-effector sampling region (m, inertial).
+    pub bounds: Bounds,
+    /// Keep-out zones of the end effector (inertial).
+    pub keep_out: Vec<Obstacle>,
+    /// Clearance layer options.
+    pub clearance: ClearanceOptions,
+    /// Predicted base attitude (rad).
+    pub theta_pred: Real,
+    /// Extra distance (m) for the base-attitude prediction error.
+    pub margin_m: Real,
+    /// Largest body displacement (m) between checked configurations of a motion.
+    pub delta_m: Real,
+    /// Largest end-effector step (m) between IK configurations of a motion.
+    pub ee_step_m: Real,
+    /// Check links and base (false = only the end effector, the Fig. 23b ablation).
+    pub whole_arm: bool,
+    /// The start point and its configuration (the start node uses the given joint angles).
+    pub start: Point2,
+    /// Start joint angles (rad).
+    pub q_start: [Real; N_JOINTS],
+    /// Start end-effector orientation (rad).
+    pub phi_start: Real,
+    /// Preferred elbow branch (that of the start).
+    pub branch: Real,
+    /// Grasp point (m), tolerance (m), allowed approach orientations `[min, max]` (rad).
+    pub grasp: Point2,
+    /// Grasp tolerance (m).
+    pub grasp_tolerance_m: Real,
+    /// Allowed end-effector orientations at the grasp (rad), `None` = any.
+    pub approach_rad: Option<[Real; 2]>,
+}
+
+/// The whole-arm checker (see the module documentation).
+pub struct ArmChecker<'l> {
+    layer: &'l KinematicLayer,
+    s: ArmCheckerSettings,
+    keep_out: World,
+    ee_world: World,
+    gains: [Real; N_JOINTS + 1],
+    shoulder: Point2,
+    cache: Mutex<HashMap<(u64, u64), Result<Candidate, PruneReason>>>,
+    pruned: Mutex<Vec<(Point2, PruneReason)>>,
+}
+
+const MAX_PRUNED: usize = 50_000;
+
+impl<'l> ArmChecker<'l> {
+    /// A checker over `layer` with `settings`; keep-out zones and inertial obstacles are
+    /// compiled once (they were validated by the pipeline).
+    pub fn new(layer: &'l KinematicLayer, settings: ArmCheckerSettings) -> crate::Result<Self> {
+        let keep_out = World::new(settings.bounds, settings.keep_out.clone())?;
+        let inertial: Vec<Obstacle> = layer
+            .obstacles
+            .obstacles()
+            .iter()
+            .filter(|(f, _)| *f == super::arm_collision::ObstacleFrame::Inertial)
+            .map(|(_, o)| o.clone())
+            .collect();
+        let ee_world = World::new(settings.bounds, inertial)?;
+        let start_pose = layer
+            .arm
+            .pose_com(&layer.com, settings.theta_pred, &settings.q_start);
+        Ok(ArmChecker {
+            gains: layer.arm.motion_gains(),
+            shoulder: start_pose.joints[0],
+            layer,
+            s: settings,
+            keep_out,
+            ee_world,
+            cache: Mutex::new(HashMap::new()),
+            pruned: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// Points rejected so far, with the reason (at most 50 000, first come).
+    pub fn pruned(&self) -> Vec<(Point2, PruneReason)> {
+        self.pruned.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// The distance every body must keep from obstacles at a checked configuration (m).
+    fn body_threshold(&self) -> Real {
+        self.s.clearance.d_safe_m + self.s.margin_m + self.s.delta_m
+    }
+
+    fn in_goal(&self, p: &Point2) -> bool {
+        (p - self.s.grasp).norm() <= self.s.grasp_tolerance_m
+    }
+
+    fn approach_ok(&self, p: &Point2, phi: Real) -> bool {
+        match self.s.approach_rad {
+            Some([lo, hi]) if self.in_goal(p) => {
+                let x = lo + (phi - lo).rem_euclid(std::f64::consts::TAU);
+                x <= hi
+            }
+            _ => true,
+        }
+    }
+
+    fn reference_orientation(&self, p: &Point2) -> Real {
+        let a = p - self.shoulder;
+        let b = self.s.start - self.shoulder;
+        self.s.phi_start + a.y.atan2(a.x) - b.y.atan2(b.x)
+    }
+
+    fn config_clear(&self, c: &Candidate) -> bool {
+        !self.s.whole_arm || self.layer.is_clear(&c.pose, self.body_threshold())
+    }
+
+    /// The canonical configuration at `p`, or why there is none.
+    fn evaluate(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        let s = &self.s;
+        let layer = self.layer;
+        if !s.bounds.contains(p) || self.keep_out.obstacle_containing(p).is_some() {
+            return Err(PruneReason::KeepOut);
+        }
+        let ee_clear = layer.obstacles.point_distance(
+            p,
+            &layer
+                .arm
+                .base_for(&layer.com, s.theta_pred, &s.q_start),
+            s.theta_pred,
+        );
+        if !s.clearance.is_clear(ee_clear) {
+            return Err(PruneReason::Clearance);
+        }
+        if *p == s.start {
+            let pose = layer.arm.pose_com(&layer.com, s.theta_pred, &s.q_start);
+            return Ok(Candidate {
+                q: s.q_start,
+                phi: s.phi_start,
+                branch: s.branch,
+                pose,
+            });
+        }
+        let n = layer.options.orientation_samples;
+        let need = (layer.options.min_flexibility * n as Real).ceil() as usize;
+        let threshold = s.whole_arm.then(|| self.body_threshold());
+        if need > 0 && layer.flexibility(p, s.theta_pred, threshold, &s.q_start, need) * (n as Real) < need as Real - 0.5 {
+            return Err(PruneReason::LowFlexibility);
+        }
+        let phi_ref = self.reference_orientation(p);
+        let step = std::f64::consts::TAU / n as Real;
+        let mut saw_config = false;
+        for j in 0..n {
+            let offset = if j % 2 == 1 {
+                (j / 2 + 1) as Real
+            } else {
+                -((j / 2) as Real)
+            };
+            let phi = wrap(phi_ref + offset * step);
+            if !self.approach_ok(p, phi) {
+                continue;
+            }
+            for br in [s.branch, -s.branch] {
+                let Some(c) = layer.configuration(p, phi, br, s.theta_pred, &s.q_start) else {
+                    continue;
+                };
+                if !self.config_clear(&c) {
+                    continue;
+                }
+                saw_config = true;
+                if layer.candidate_manipulability(&c) >= layer.options.manipulability_threshold {
+                    return Ok(c);
+                }
+            }
+        }
+        Err(if saw_config {
+            PruneReason::Singular
+        } else {
+            PruneReason::NoIk
+        })
+    }
+
+    /// Cached [`Self::evaluate`]; records rejections.
+    pub fn node(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        let key = (p.x.to_bits(), p.y.to_bits());
+        if let Some(r) = self.cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+            return *r;
+        }
+        let r = self.evaluate(p);
+        if let Err(reason) = r {
+            let mut pr = self.pruned.lock().unwrap_or_else(|e| e.into_inner());
+            if pr.len() < MAX_PRUNED {
+                pr.push((*p, reason));
+            }
+        }
+        self.cache
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(key, r);
+        r
+    }
+
+    /// The IK configurations of the edge motion `a → b` (see the module documentation), or
+    /// `None` when one of them does not exist or leaves the joint limits. The first and last are
+    /// the canonical configurations of `a` and `b`.
+    pub fn edge_configurations(&self, ca: &Candidate, cb: &Candidate, a: &Point2, b: &Point2) -> Option<Vec<Candidate>> {
+        if ca.branch != cb.branch {
+            return None;
+        }
+        let len = (b - a).norm();
+        let steps = ((len / self.s.ee_step_m).ceil() as usize).max(1);
+        let dphi = wrap(cb.phi - ca.phi);
+        let mut out = Vec::with_capacity(steps + 1);
+        out.push(*ca);
+        let mut prev = ca.q;
+        for i in 1..steps {
+            let u = i as Real / steps as Real;
+            let p = a + (b - a) * u;
+            let c = self.layer.configuration(
+                &p,
+                ca.phi + u * dphi,
+                ca.branch,
+                self.s.theta_pred,
+                &prev,
+            )?;
+            prev = c.q;
+            out.push(c);
+        }
+        // The end must be b's canonical configuration itself (same joint representatives).
+        let last = self.layer.arm.within_limits(&cb.q, &prev)?;
+        if last != cb.q {
+            return None;
+        }
+        out.push(*cb);
+        Some(out)
+    }
+
+    /// True when the joint-linear motion between two configurations keeps every body
+    /// `d_safe + margin` away (checked configurations at most δ apart, each with `+ δ`).
+    fn joint_segment_clear(&self, qa: &[Real; N_JOINTS], qb: &[Real; N_JOINTS]) -> bool {
+        let d: Real = (0..N_JOINTS).map(|i| self.gains[i] * (qb[i] - qa[i]).abs()).sum();
+        let pieces = (d / self.s.delta_m).ceil().max(1.0) as usize;
+        let t = self.body_threshold();
+        // The first configuration was checked by the caller; check the rest.
+        for k in 1..=pieces {
+            let u = k as Real / pieces as Real;
+            let q = std::array::from_fn(|i| qa[i] + u * (qb[i] - qa[i]));
+            let pose = self.layer.arm.pose_com(&self.layer.com, self.s.theta_pred, &q);
+            if !self.layer.is_clear(&pose, t) {
+                return false;
+            }
+        }
+        true
+    }
+
+    fn motion_ok(&self, a: &Point2, b: &Point2) -> bool {
+        let (Ok(ca), Ok(cb)) = (self.node(a), self.node(b)) else {
+            return false;
+        };
+        if self.keep_out.first_obstacle_hit(a, b).is_some()
+            || self.ee_world.segment_clearance(a, b) < self.s.clearance.d_safe_m
+        {
+            return false;
+        }
+        let Some(confs) = self.edge_configurations(&ca, &cb, a, b) else {
+            return false;
+        };
+        if !self.s.whole_arm {
+            // End effector only: base-frame obstacles against the visited points.
+            let base_frame = self.layer.obstacles.len() > self.ee_world.obstacles().len();
+            if base_frame {
+                let t = self.s.clearance.d_safe_m + self.s.ee_step_m;
+                return confs.iter().all(|c| {
+                    self.layer.obstacles.point_distance(&c.pose.ee, &c.pose.base, c.pose.theta0) >= t
+                });
+            }
+            return true;
+        }
+        confs.windows(2).all(|w| self.joint_segment_clear(&w[0].q, &w[1].q))
+    }
+}
+
+impl StateValidityChecker for ArmChecker<'_> {
+    fn bounds(&self) -> Bounds {
+        self.s.bounds
+    }
+    fn is_valid(&self, p: &Point2) -> bool {
+        self.node(p).is_ok()
+    }
+    fn is_motion_valid(&self, a: &Point2, b: &Point2) -> bool {
+        self.motion_ok(a, b)
+    }
+    fn clearance(&self, p: &Point2) -> Real {
+        self.ee_world.clearance(p)
+    }
+    fn motion_clearance(&self, a: &Point2, b: &Point2) -> Real {
+        self.ee_world.segment_clearance(a, b)
+    }
+    fn invalid_reason(&self, p: &Point2) -> Option<String> {
+        self.node(p).err().map(|r| {
+            let why = match r {
+                PruneReason::KeepOut => "is outside the bounds or inside a keep-out zone",
+                PruneReason::LowFlexibility => "has a flexibility below kinematic.min_flexibility",
+                PruneReason::Clearance => "is closer than clearance.d_safe_m to an obstacle",
+                PruneReason::NoIk => {
+                    "has no configuration inside the joint limits with every body clear of the obstacles"
+                }
+                PruneReason::Singular => {
+                    "has only singular configurations (manipulability below kinematic.manipulability_threshold)"
+                }
+            };
+            format!("({}, {}) {why} [{}]", p.x, p.y, r.as_str())
+        })
+    }
+    fn free_area(&self) -> Real {
+        self.ee_world.free_area_estimate()
+    }
+}

@@ -1,0 +1,260 @@
+//! Exact distances between every body of the arm (the base's box, every link's capsule or box)
+//! and every obstacle, with obstacles fixed in the inertial frame (debris, target) or in the base
+//! frame (the servicer's own solar arrays). Distances come from parry2d's exact shape-shape
+//! queries; a body touching or penetrating an obstacle has distance 0.
+
+use super::planar_arm::{ArmPose, LocalShape, PlanarArm, N_JOINTS};
+use crate::error::{Error, Result};
+use crate::geometry::{compile, parry_pose, Compiled, Obstacle};
+use crate::math::{Point2, Real, Vector2};
+use parry2d_f64::math::{Pose, Vector};
+use parry2d_f64::query;
+use parry2d_f64::shape::{Ball, Capsule, Cuboid, Shape};
+
+/// Which frame an obstacle is fixed in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ObstacleFrame {
+    /// Fixed in the inertial frame.
+    Inertial,
+    /// Fixed in the base body frame (moves with the base).
+    Base,
+}
+
+/// The smallest distance of one body, and the obstacle it is reached at.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyDistance {
+    /// Body index (0 = base, k = link k).
+    pub body: usize,
+    /// Obstacle index in [`ArmObstacles::names`] order (inertial first, then base-frame).
+    pub obstacle: usize,
+    /// Distance (m), 0 when touching or penetrating.
+    pub distance: Real,
+}
+
+/// Obstacles of a capture problem, compiled for exact queries.
+#[derive(Clone)]
+pub struct ArmObstacles {
+    obstacles: Vec<(ObstacleFrame, Obstacle)>,
+    compiled: Vec<Compiled>,
+    names: Vec<String>,
+}
+
+impl std::fmt::Debug for ArmObstacles {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ArmObstacles")
+            .field("names", &self.names)
+            .finish()
+    }
+}
+
+/// A body's shape placed in the inertial frame.
+enum Placed {
+    Capsule(Capsule, Pose, Point2, Point2),
+    Box(Cuboid, Pose, Point2, Point2),
+}
+
+impl Placed {
+    fn shape(&self) -> (&dyn Shape, &Pose) {
+        match self {
+            Placed::Capsule(s, p, ..) => (s, p),
+            Placed::Box(s, p, ..) => (s, p),
+        }
+    }
+    fn aabb(&self) -> (Point2, Point2) {
+        match self {
+            Placed::Capsule(_, _, lo, hi) | Placed::Box(_, _, lo, hi) => (*lo, *hi),
+        }
+    }
+}
+
+fn rename(err: Error, prefix: &str) -> Error {
+    let fix = |f: String| f.replacen("obstacles[", &format!("{prefix}["), 1);
+    match err {
+        Error::InvalidParameter {
+            field,
+            value,
+            allowed,
+        } => Error::InvalidParameter {
+            field: fix(field),
+            value,
+            allowed,
+        },
+        Error::NonFinite {
+            field,
+            index,
+            value,
+        } => Error::NonFinite {
+            field: fix(field),
+            index,
+            value,
+        },
+        other => other,
+    }
+}
+
+impl ArmObstacles {
+    /// Validates and compiles the obstacles; errors name `obstacles_inertial[i].field` or
+    /// `obstacles_base[i].field`.
+    pub fn new(inertial: Vec<Obstacle>, base: Vec<Obstacle>) -> Result<ArmObstacles> {
+        let mut out = ArmObstacles {
+            obstacles: Vec::new(),
+            compiled: Vec::new(),
+            names: Vec::new(),
+        };
+        for (frame, list, prefix) in [
+            (ObstacleFrame::Inertial, inertial, "obstacles_inertial"),
+            (ObstacleFrame::Base, base, "obstacles_base"),
+        ] {
+            for (i, o) in list.into_iter().enumerate() {
+                out.compiled.push(compile(i, &o).map_err(|e| rename(e, prefix))?);
+                out.names.push(format!("{prefix}[{i}] ({})", o.describe()));
+                out.obstacles.push((frame, o));
+            }
+        }
+        Ok(out)
+    }
+
+    /// Number of obstacles (both frames).
+    pub fn len(&self) -> usize {
+        self.compiled.len()
+    }
+
+    /// True without obstacles.
+    pub fn is_empty(&self) -> bool {
+        self.compiled.is_empty()
+    }
+
+    /// Obstacle names as messages spell them: `obstacles_inertial[0] (circle at ...)`.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The obstacles with their frames.
+    pub fn obstacles(&self) -> &[(ObstacleFrame, Obstacle)] {
+        &self.obstacles
+    }
+
+    /// World pose of obstacle `j` for a base at `base` (m) with attitude θ0 (rad).
+    fn obstacle_pose(&self, j: usize, base: &Point2, theta0: Real) -> Pose {
+        let c = &self.compiled[j];
+        match self.obstacles[j].0 {
+            ObstacleFrame::Inertial => c.pose,
+            ObstacleFrame::Base => parry_pose(base.x, base.y, theta0) * c.pose,
+        }
+    }
+
+    fn place(arm: &PlanarArm, pose: &ArmPose, body: usize) -> Option<Placed> {
+        let shape = arm.shapes[body]?;
+        let (origin, angle) = if body == 0 {
+            (pose.base, pose.theta0)
+        } else {
+            (pose.joints[body - 1], pose.alpha[body - 1])
+        };
+        let (s, c) = angle.sin_cos();
+        let to_world = |v: &Vector2| origin + Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y);
+        Some(match shape {
+            LocalShape::Capsule { a, b, radius } => {
+                let (wa, wb) = (to_world(&a), to_world(&b));
+                let lo = Point2::new(wa.x.min(wb.x) - radius, wa.y.min(wb.y) - radius);
+                let hi = Point2::new(wa.x.max(wb.x) + radius, wa.y.max(wb.y) + radius);
+                Placed::Capsule(
+                    Capsule::new(Vector::new(wa.x, wa.y), Vector::new(wb.x, wb.y), radius),
+                    Pose::identity(),
+                    lo,
+                    hi,
+                )
+            }
+            LocalShape::Box { center, half } => {
+                let wc = to_world(&center);
+                let ex = Vector2::new(
+                    c.abs() * half.x + s.abs() * half.y,
+                    s.abs() * half.x + c.abs() * half.y,
+                );
+                Placed::Box(
+                    Cuboid::new(Vector::new(half.x, half.y)),
+                    parry_pose(wc.x, wc.y, angle),
+                    wc - ex,
+                    wc + ex,
+                )
+            }
+        })
+    }
+
+    fn exact(&self, placed: &Placed, j: usize, pose: &ArmPose) -> Real {
+        let (shape, p) = placed.shape();
+        let op = self.obstacle_pose(j, &pose.base, pose.theta0);
+        // Every pair used here (capsule/cuboid vs ball/cuboid/convex polygon) is supported by
+        // parry; an unsupported pair would be a bug and counts as touching to stay safe.
+        query::distance(p, shape, &op, self.compiled[j].shape.as_shape())
+            .map_or(0.0, |d| d.distance.max(0.0))
+    }
+
+    /// True when every body with a shape is at least `threshold` (m) from every obstacle.
+    /// Inertial obstacles whose bounding box is farther than `threshold` from the body's are
+    /// skipped (their exact distance is larger still).
+    pub fn all_clear(&self, arm: &PlanarArm, pose: &ArmPose, threshold: Real) -> bool {
+        for body in 0..=N_JOINTS {
+            let Some(placed) = Self::place(arm, pose, body) else {
+                continue;
+            };
+            let (lo, hi) = placed.aabb();
+            for j in 0..self.compiled.len() {
+                if self.obstacles[j].0 == ObstacleFrame::Inertial {
+                    let c = &self.compiled[j];
+                    let gap_x = (c.aabb_min.x - hi.x).max(lo.x - c.aabb_max.x);
+                    let gap_y = (c.aabb_min.y - hi.y).max(lo.y - c.aabb_max.y);
+                    if gap_x > threshold || gap_y > threshold {
+                        continue;
+                    }
+                }
+                if self.exact(&placed, j, pose) < threshold {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Exact distance (m) of every body to every obstacle: `out[body * len() + j]`
+    /// (`+∞` for a body without a shape).
+    pub fn body_distances(&self, arm: &PlanarArm, pose: &ArmPose, out: &mut Vec<Real>) {
+        out.clear();
+        for body in 0..=N_JOINTS {
+            let placed = Self::place(arm, pose, body);
+            for j in 0..self.compiled.len() {
+                out.push(placed.as_ref().map_or(Real::INFINITY, |p| self.exact(p, j, pose)));
+            }
+        }
+    }
+
+    /// The smallest distance over bodies and obstacles, with the body and obstacle (`None`
+    /// without obstacles or shapes).
+    pub fn closest(&self, arm: &PlanarArm, pose: &ArmPose) -> Option<BodyDistance> {
+        let mut d = Vec::new();
+        self.body_distances(arm, pose, &mut d);
+        let n = self.compiled.len();
+        d.iter()
+            .enumerate()
+            .filter(|(_, v)| v.is_finite())
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, v)| BodyDistance {
+                body: i / n.max(1),
+                obstacle: i % n.max(1),
+                distance: *v,
+            })
+    }
+
+    /// Exact distance (m) from the point `p` (the end effector) to the nearest obstacle; `+∞`
+    /// without obstacles.
+    pub fn point_distance(&self, p: &Point2, base: &Point2, theta0: Real) -> Real {
+        let ball = Ball::new(0.0);
+        let at = parry_pose(p.x, p.y, 0.0);
+        (0..self.compiled.len())
+            .map(|j| {
+                let op = self.obstacle_pose(j, base, theta0);
+                query::distance(&at, &ball, &op, self.compiled[j].shape.as_shape())
+                    .map_or(0.0, |d| d.distance.max(0.0))
+            })
+            .fold(Real::INFINITY, Real::min)
+    }
+}

@@ -1,0 +1,458 @@
+//! The planar serial arm of a capture problem in closed form: forward kinematics of every body,
+//! the base position that keeps the system centre of mass fixed, and the analytic inverse
+//! kinematics of the redundant three-joint arm for a given end-effector orientation and elbow
+//! branch.
+//!
+//! Extracted once from a validated [`Robot`] (planar base, a serial chain of three revolute
+//! joints about ±z carrying the end effector on the last link). Body k's absolute angle is
+//! `α_k = θ0 + c_k + Σ_{i≤k} s_i q_i` (inertial frame, rad), joint k sits at `P_k`, and
+//! `P_{k+1} = P_k + R(α_k) r_k` with `r_k` the vector to the next joint (or the end effector) in
+//! body k's frame. The end-effector orientation `φ` is the inertial direction of `r_3`.
+//!
+//! With zero momentum the system centre of mass `c` never moves, so the base position is not a
+//! free variable: `x0 = c − Σ_k (m_k / M)(com_k − x0)`, a function of θ0 and q only.
+
+use crate::error::{Error, Result};
+use crate::math::{Point2, Real, Vector2};
+use crate::model::{forward_kinematics, BaseKind, Data, JointKind, Robot, Shape};
+use std::f64::consts::{PI, TAU};
+
+/// Number of joints of the arms the capture layers handle.
+pub const N_JOINTS: usize = 3;
+
+/// A body's collision shape in its own body frame (2D section of the 3D shape).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LocalShape {
+    /// Capsule: segment from `a` to `b` (body frame, m) swept by a disc of `radius` (m).
+    Capsule {
+        /// One end of the segment (m).
+        a: Vector2,
+        /// The other end (m).
+        b: Vector2,
+        /// Radius (m).
+        radius: Real,
+    },
+    /// Rectangle of half extents `half` (m) centred at `center` (body frame, m), body-aligned.
+    Box {
+        /// Centre (m).
+        center: Vector2,
+        /// Half extents (m).
+        half: Vector2,
+    },
+}
+
+impl LocalShape {
+    /// Largest distance (m) from the body origin to a point of the shape.
+    pub fn reach(&self) -> Real {
+        match self {
+            LocalShape::Capsule { a, b, radius } => a.norm().max(b.norm()) + radius,
+            LocalShape::Box { center, half } => center.norm() + half.norm(),
+        }
+    }
+}
+
+/// Placement of every body for one configuration (inertial frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmPose {
+    /// Base centre of mass (m).
+    pub base: Point2,
+    /// Base attitude θ0 (rad).
+    pub theta0: Real,
+    /// Joint positions `P_1..P_3` (m).
+    pub joints: [Point2; N_JOINTS],
+    /// Absolute body angles `α_1..α_3` (rad).
+    pub alpha: [Real; N_JOINTS],
+    /// End-effector point (m).
+    pub ee: Point2,
+    /// End-effector orientation φ: inertial direction of the last link vector (rad).
+    pub phi: Real,
+}
+
+/// The closed-form planar arm (see the module documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarArm {
+    /// Joint sign `s_k` (+1 for axis +z, −1 for −z).
+    pub sign: [Real; N_JOINTS],
+    /// Angle offsets `c_k` of the bodies at q = 0, θ0 = 0 (rad).
+    pub offset: [Real; N_JOINTS],
+    /// Joint 1 in the base frame (m).
+    pub mount: Vector2,
+    /// Vector from joint k to the next joint / the end effector, body k frame (m).
+    pub r: [Vector2; N_JOINTS],
+    /// `|r_k|` (m).
+    pub len: [Real; N_JOINTS],
+    /// Direction of `r_k` in body k's frame (rad).
+    pub beta: [Real; N_JOINTS],
+    /// Masses: base, then links (kg).
+    pub mass: [Real; N_JOINTS + 1],
+    /// Centres of mass in the body frames (m).
+    pub com: [Vector2; N_JOINTS + 1],
+    /// Total mass (kg).
+    pub total_mass: Real,
+    /// Joint position limits (rad).
+    pub limits: [[Real; 2]; N_JOINTS],
+    /// Collision shapes (base, links) in their body frames.
+    pub shapes: [Option<LocalShape>; N_JOINTS + 1],
+    /// Body names (`base`, then the joint names).
+    pub names: [String; N_JOINTS + 1],
+}
+
+fn rot(a: Real, v: &Vector2) -> Vector2 {
+    let (s, c) = a.sin_cos();
+    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+/// `x` wrapped into (−π, π].
+pub fn wrap(x: Real) -> Real {
+    let y = (x + PI).rem_euclid(TAU) - PI;
+    if y <= -PI {
+        y + TAU
+    } else {
+        y
+    }
+}
+
+impl PlanarArm {
+    /// Extracts the closed form from `robot`; the error says what the capture layers support.
+    pub fn from_robot(robot: &Robot) -> Result<PlanarArm> {
+        let unsupported = |why: String| {
+            Error::invalid(
+                "robot",
+                why,
+                "a planar robot with a serial chain of 3 revolute joints about ±z, the end \
+                 effector on the last link",
+            )
+        };
+        if robot.base_kind != BaseKind::Planar {
+            return Err(unsupported("a spatial robot".into()));
+        }
+        if robot.bodies.len() != N_JOINTS + 1 || robot.n_joints() != N_JOINTS {
+            return Err(unsupported(format!(
+                "{} bodies and {} joint coordinates",
+                robot.bodies.len(),
+                robot.n_joints()
+            )));
+        }
+        for k in 1..=N_JOINTS {
+            let b = &robot.bodies[k];
+            if b.parent != k - 1 || b.kind != JointKind::Revolute {
+                return Err(unsupported(format!(
+                    "joint `{}` is not a revolute joint on body {}",
+                    b.name,
+                    k - 1
+                )));
+            }
+        }
+        if robot.ee_body != N_JOINTS {
+            return Err(unsupported("the end effector is not on the last link".into()));
+        }
+        let mut data = Data::new(robot);
+        forward_kinematics(robot, &mut data, &vec![0.0; robot.nq()])?;
+        let angle = |k: usize| data.body[k].rot[(1, 0)].atan2(data.body[k].rot[(0, 0)]);
+        let pos = |k: usize| Vector2::new(data.body[k].pos.x, data.body[k].pos.y);
+        let mut arm = PlanarArm {
+            sign: [1.0; N_JOINTS],
+            offset: [0.0; N_JOINTS],
+            mount: pos(1),
+            r: [Vector2::zeros(); N_JOINTS],
+            len: [0.0; N_JOINTS],
+            beta: [0.0; N_JOINTS],
+            mass: [0.0; N_JOINTS + 1],
+            com: [Vector2::zeros(); N_JOINTS + 1],
+            total_mass: robot.total_mass,
+            limits: [[0.0; 2]; N_JOINTS],
+            shapes: [None; N_JOINTS + 1],
+            names: Default::default(),
+        };
+        for k in 0..=N_JOINTS {
+            let b = &robot.bodies[k];
+            arm.mass[k] = b.mass;
+            arm.com[k] = Vector2::new(b.com.x, b.com.y);
+            arm.names[k] = b.name.clone();
+            arm.shapes[k] = b.shape.as_ref().map(|s| match s {
+                Shape::Capsule {
+                    radius,
+                    length,
+                    center,
+                } => LocalShape::Capsule {
+                    a: Vector2::new(center.x - length / 2.0, center.y),
+                    b: Vector2::new(center.x + length / 2.0, center.y),
+                    radius: *radius,
+                },
+                Shape::Box { size, center } => LocalShape::Box {
+                    center: Vector2::new(center.x, center.y),
+                    half: Vector2::new(size.x / 2.0, size.y / 2.0),
+                },
+            });
+            if k == 0 {
+                continue;
+            }
+            let j = k - 1;
+            arm.sign[j] = if b.axis.z >= 0.0 { 1.0 } else { -1.0 };
+            arm.offset[j] = angle(k);
+            let next = if k < N_JOINTS {
+                pos(k + 1)
+            } else {
+                Vector2::new(data.ee.pos.x, data.ee.pos.y)
+            };
+            arm.r[j] = rot(-arm.offset[j], &(next - pos(k)));
+            arm.len[j] = arm.r[j].norm();
+            arm.beta[j] = arm.r[j].y.atan2(arm.r[j].x);
+            arm.limits[j] = b.position_limits;
+            if arm.len[j] < 1e-9 {
+                return Err(unsupported(format!("link `{}` has zero length", b.name)));
+            }
+        }
+        Ok(arm)
+    }
+
+    /// Absolute body angles for θ0 and joint angles q (rad).
+    pub fn body_angles(&self, theta0: Real, q: &[Real; N_JOINTS]) -> [Real; N_JOINTS] {
+        let mut acc = theta0;
+        let mut out = [0.0; N_JOINTS];
+        for k in 0..N_JOINTS {
+            acc += self.sign[k] * q[k];
+            out[k] = acc + self.offset[k];
+        }
+        out
+    }
+
+    /// System centre of mass minus base position (m) for θ0 and q.
+    pub fn com_offset(&self, theta0: Real, q: &[Real; N_JOINTS]) -> Vector2 {
+        let alpha = self.body_angles(theta0, q);
+        let mut p = rot(theta0, &self.mount);
+        let mut sum = self.mass[0] * rot(theta0, &self.com[0]);
+        for k in 0..N_JOINTS {
+            sum += self.mass[k + 1] * (p + rot(alpha[k], &self.com[k + 1]));
+            p += rot(alpha[k], &self.r[k]);
+        }
+        sum / self.total_mass
+    }
+
+    /// The base position (m) that puts the system centre of mass at `com` (m).
+    pub fn base_for(&self, com: &Point2, theta0: Real, q: &[Real; N_JOINTS]) -> Point2 {
+        com - self.com_offset(theta0, q)
+    }
+
+    /// Placement of every body with the base at `base` (m) and attitude θ0 (rad).
+    pub fn pose(&self, base: Point2, theta0: Real, q: &[Real; N_JOINTS]) -> ArmPose {
+        let alpha = self.body_angles(theta0, q);
+        let mut joints = [Point2::origin(); N_JOINTS];
+        let mut p = base + rot(theta0, &self.mount);
+        for k in 0..N_JOINTS {
+            joints[k] = p;
+            p += rot(alpha[k], &self.r[k]);
+        }
+        ArmPose {
+            base,
+            theta0,
+            joints,
+            alpha,
+            ee: p,
+            phi: wrap(alpha[N_JOINTS - 1] + self.beta[N_JOINTS - 1]),
+        }
+    }
+
+    /// Placement with the base where the centre of mass `com` puts it.
+    pub fn pose_com(&self, com: &Point2, theta0: Real, q: &[Real; N_JOINTS]) -> ArmPose {
+        self.pose(self.base_for(com, theta0, q), theta0, q)
+    }
+
+    /// Joint angles (rad, wrapped into (−π, π]) putting the end effector at `p` (m) with
+    /// orientation φ (rad) on elbow branch `branch` (+1 or −1: sign of the relative angle of the
+    /// first two link vectors), for base attitude θ0 (rad) and the system centre of mass at
+    /// `com` (m). The base position depends on q; it is found by fixed-point iteration (the arm
+    /// is light next to the base, so each pass shrinks the error by about m_arm / M). `None`
+    /// when the wrist is out of reach of the first two links.
+    pub fn ik(
+        &self,
+        p: &Point2,
+        phi: Real,
+        branch: Real,
+        theta0: Real,
+        com: &Point2,
+        q_guess: &[Real; N_JOINTS],
+    ) -> Option<[Real; N_JOINTS]> {
+        let mut q = *q_guess;
+        let mut base = self.base_for(com, theta0, &q);
+        for _ in 0..40 {
+            q = self.ik_fixed_base(p, phi, branch, &base, theta0)?;
+            let next = self.base_for(com, theta0, &q);
+            let moved = (next - base).norm();
+            base = next;
+            if moved < 1e-13 {
+                break;
+            }
+        }
+        // One last pass so that q matches the final base exactly.
+        self.ik_fixed_base(p, phi, branch, &base, theta0)
+    }
+
+    /// Inverse kinematics with the base held at `base` (m), attitude θ0.
+    pub fn ik_fixed_base(
+        &self,
+        p: &Point2,
+        phi: Real,
+        branch: Real,
+        base: &Point2,
+        theta0: Real,
+    ) -> Option<[Real; N_JOINTS]> {
+        let [l1, l2, l3] = self.len;
+        let j1 = base + rot(theta0, &self.mount);
+        let wrist = p - l3 * Vector2::new(phi.cos(), phi.sin());
+        let d = wrist - j1;
+        let d2 = d.norm_squared();
+        let cg = (d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+        if !(-1.0..=1.0).contains(&cg) {
+            return None;
+        }
+        let gamma = branch.signum() * cg.acos();
+        let psi1 = d.y.atan2(d.x) - (l2 * gamma.sin()).atan2(l1 + l2 * gamma.cos());
+        let psi = [psi1, psi1 + gamma, phi];
+        let alpha = [
+            psi[0] - self.beta[0],
+            psi[1] - self.beta[1],
+            psi[2] - self.beta[2],
+        ];
+        // α_k − c_k = θ0 + Σ_{i≤k} s_i q_i, so s_k q_k = (α_k − c_k) − (α_{k−1} − c_{k−1}).
+        let mut q = [0.0; N_JOINTS];
+        let mut prev = theta0;
+        for k in 0..N_JOINTS {
+            let a = alpha[k] - self.offset[k];
+            q[k] = wrap(self.sign[k] * (a - prev));
+            prev = a;
+        }
+        Some(q)
+    }
+
+    /// The elbow branch (+1 / −1) of joint angles q: sign of the angle from link vector 1 to 2.
+    pub fn branch_of(&self, q: &[Real; N_JOINTS]) -> Real {
+        let alpha = self.body_angles(0.0, q);
+        let g = wrap((alpha[1] + self.beta[1]) - (alpha[0] + self.beta[0]));
+        if g >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    /// The representative of each joint angle (shifted by multiples of 2π) inside the joint
+    /// limits and closest to `reference`; `None` when some joint has none.
+    pub fn within_limits(
+        &self,
+        q: &[Real; N_JOINTS],
+        reference: &[Real; N_JOINTS],
+    ) -> Option<[Real; N_JOINTS]> {
+        let mut out = [0.0; N_JOINTS];
+        for k in 0..N_JOINTS {
+            let [lo, hi] = self.limits[k];
+            let base = q[k] + TAU * ((reference[k] - q[k]) / TAU).round();
+            let mut best: Option<Real> = None;
+            for shift in [-2.0, -1.0, 0.0, 1.0, 2.0] {
+                let c = base + shift * TAU;
+                if c >= lo && c <= hi && best.is_none_or(|b| (c - reference[k]).abs() < (b - reference[k]).abs()) {
+                    best = Some(c);
+                }
+            }
+            out[k] = best?;
+        }
+        Some(out)
+    }
+
+    /// Bounds for the conservative motion test: moving the joints by `dq` (rad) and the base
+    /// attitude by `dθ0` (rad) along a straight line in (q, θ0), with the base position following
+    /// the fixed centre of mass, no point of any body moves farther than
+    /// `Σ_i gain[i] |dq_i| + gain[3] |dθ0|` (m). `gain[i]` sums the farthest reach from joint i
+    /// to a point of a body it carries and the base displacement it causes (centre-of-mass
+    /// shift); `gain[3]` the same for a base rotation about the base centre of mass.
+    pub fn motion_gains(&self) -> [Real; N_JOINTS + 1] {
+        let ext = |k: usize| -> Real {
+            // Reach of body k from its own joint: its shape, the next joint, the end effector.
+            let s = self.shapes[k].map_or(0.0, |s| s.reach());
+            if k == 0 {
+                s.max(self.mount.norm())
+            } else {
+                s.max(self.len[k - 1])
+            }
+        };
+        let mut gains = [0.0; N_JOINTS + 1];
+        for i in 0..N_JOINTS {
+            // Farthest point carried by joint i (bodies i+1..=N, i.e. links i..N-1).
+            let mut reach: Real = 0.0;
+            let mut chain = 0.0;
+            let mut com_arm = 0.0;
+            for k in i..N_JOINTS {
+                reach = reach.max(chain + ext(k + 1));
+                com_arm += self.mass[k + 1] * (chain + self.com[k + 1].norm());
+                chain += self.len[k];
+            }
+            gains[i] = reach + com_arm / self.total_mass;
+        }
+        let mut reach = ext(0);
+        let mut chain = self.mount.norm();
+        let mut com_arm = self.mass[0] * self.com[0].norm();
+        for k in 0..N_JOINTS {
+            reach = reach.max(chain + ext(k + 1));
+            com_arm += self.mass[k + 1] * (chain + self.com[k + 1].norm());
+            chain += self.len[k];
+        }
+        gains[N_JOINTS] = reach + com_arm / self.total_mass;
+        gains
+    }
+
+    /// Smallest and largest distance (m) from the system centre of mass to the end effector over
+    /// all joint angles (limits ignored), by a 48³ grid search refined around the extremes:
+    /// the grasp test of the capture pipeline ("outside the reachable workspace").
+    pub fn reach_annulus(&self) -> (Real, Real) {
+        let eval = |q: &[Real; N_JOINTS]| {
+            let pose = self.pose_com(&Point2::origin(), 0.0, q);
+            pose.ee.coords.norm()
+        };
+        let n = 48;
+        let mut best_max = (Real::NEG_INFINITY, [0.0; N_JOINTS]);
+        let mut best_min = (Real::INFINITY, [0.0; N_JOINTS]);
+        for a in 0..n {
+            for b in 0..n {
+                for c in 0..n {
+                    let q = [
+                        TAU * a as Real / n as Real,
+                        TAU * b as Real / n as Real,
+                        TAU * c as Real / n as Real,
+                    ];
+                    let r = eval(&q);
+                    if r > best_max.0 {
+                        best_max = (r, q);
+                    }
+                    if r < best_min.0 {
+                        best_min = (r, q);
+                    }
+                }
+            }
+        }
+        // Coordinate refinement with shrinking steps.
+        let refine = |mut best: (Real, [Real; N_JOINTS]), better: &dyn Fn(Real, Real) -> bool| {
+            let mut h = TAU / n as Real;
+            while h > 1e-7 {
+                let mut improved = false;
+                for k in 0..N_JOINTS {
+                    for dir in [-1.0, 1.0] {
+                        let mut q = best.1;
+                        q[k] += dir * h;
+                        let r = eval(&q);
+                        if better(r, best.0) {
+                            best = (r, q);
+                            improved = true;
+                        }
+                    }
+                }
+                if !improved {
+                    h *= 0.5;
+                }
+            }
+            best.0
+        };
+        let max = refine(best_max, &|r, b| r > b);
+        let min = refine(best_min, &|r, b| r < b);
+        (min, max)
+    }
+}
