@@ -3,6 +3,7 @@
 
 use pyo3::prelude::*;
 
+mod capture;
 mod error;
 mod model;
 mod planning;
@@ -13,5 +14,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     model::register(m)?;
     planning::register(m)?;
+    capture::register(m)?;
     Ok(())
 }

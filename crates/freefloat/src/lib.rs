@@ -12,6 +12,7 @@
 //!
 //! Units are SI (metres, radians, seconds, kilograms) and every vector names its frame.
 
+pub mod capture;
 pub mod error;
 pub mod geometry;
 pub mod layers;

@@ -41,7 +41,9 @@ use crate::geometry::{Bounds, Obstacle, World};
 use crate::math::{Point2, Real};
 use crate::planning::StateValidityChecker;
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
+use std::time::Instant;
 
 /// Why a point was rejected (Fig. 13).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -116,6 +118,14 @@ pub struct ArmChecker<'l> {
     shoulder: Point2,
     cache: Mutex<HashMap<(u64, u64), Result<Candidate, PruneReason>>>,
     pruned: Mutex<Vec<(Point2, PruneReason)>>,
+    /// Nanoseconds spent in the clearance layer (end-effector distances, whole-arm motion tests).
+    clearance_ns: AtomicU64,
+    /// Nanoseconds spent in the kinematic layer (IK, flexibility, manipulability).
+    kinematic_ns: AtomicU64,
+}
+
+fn add_ns(counter: &AtomicU64, since: Instant) {
+    counter.fetch_add(since.elapsed().as_nanos() as u64, Ordering::Relaxed);
 }
 
 const MAX_PRUNED: usize = 50_000;
@@ -145,12 +155,27 @@ impl<'l> ArmChecker<'l> {
             ee_world,
             cache: Mutex::new(HashMap::new()),
             pruned: Mutex::new(Vec::new()),
+            clearance_ns: AtomicU64::new(0),
+            kinematic_ns: AtomicU64::new(0),
         })
     }
 
     /// Points rejected so far, with the reason (at most 50 000, first come).
     pub fn pruned(&self) -> Vec<(Point2, PruneReason)> {
         self.pruned.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// Seconds spent in the clearance and kinematic layers so far.
+    pub fn layer_times(&self) -> (Real, Real) {
+        (
+            self.clearance_ns.load(Ordering::Relaxed) as Real * 1e-9,
+            self.kinematic_ns.load(Ordering::Relaxed) as Real * 1e-9,
+        )
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &ArmCheckerSettings {
+        &self.s
     }
 
     /// The distance every body must keep from obstacles at a checked configuration (m).
@@ -189,6 +214,7 @@ impl<'l> ArmChecker<'l> {
         if !s.bounds.contains(p) || self.keep_out.obstacle_containing(p).is_some() {
             return Err(PruneReason::KeepOut);
         }
+        let t0 = Instant::now();
         let ee_clear = layer.obstacles.point_distance(
             p,
             &layer
@@ -196,9 +222,19 @@ impl<'l> ArmChecker<'l> {
                 .base_for(&layer.com, s.theta_pred, &s.q_start),
             s.theta_pred,
         );
+        add_ns(&self.clearance_ns, t0);
         if !s.clearance.is_clear(ee_clear) {
             return Err(PruneReason::Clearance);
         }
+        let t1 = Instant::now();
+        let r = self.evaluate_configurations(p);
+        add_ns(&self.kinematic_ns, t1);
+        r
+    }
+
+    fn evaluate_configurations(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        let s = &self.s;
+        let layer = self.layer;
         if *p == s.start {
             let pose = layer.arm.pose_com(&layer.com, s.theta_pred, &s.q_start);
             return Ok(Candidate {
@@ -324,14 +360,26 @@ impl<'l> ArmChecker<'l> {
         let (Ok(ca), Ok(cb)) = (self.node(a), self.node(b)) else {
             return false;
         };
-        if self.keep_out.first_obstacle_hit(a, b).is_some()
-            || self.ee_world.segment_clearance(a, b) < self.s.clearance.d_safe_m
-        {
+        let t0 = Instant::now();
+        let ee_ok = self.keep_out.first_obstacle_hit(a, b).is_none()
+            && self.ee_world.segment_clearance(a, b) >= self.s.clearance.d_safe_m;
+        add_ns(&self.clearance_ns, t0);
+        if !ee_ok {
             return false;
         }
-        let Some(confs) = self.edge_configurations(&ca, &cb, a, b) else {
+        let t1 = Instant::now();
+        let confs = self.edge_configurations(&ca, &cb, a, b);
+        add_ns(&self.kinematic_ns, t1);
+        let Some(confs) = confs else {
             return false;
         };
+        let t2 = Instant::now();
+        let ok = self.edge_clear(&confs);
+        add_ns(&self.clearance_ns, t2);
+        ok
+    }
+
+    fn edge_clear(&self, confs: &[Candidate]) -> bool {
         if !self.s.whole_arm {
             // End effector only: base-frame obstacles against the visited points.
             let base_frame = self.layer.obstacles.len() > self.ee_world.obstacles().len();

@@ -163,6 +163,20 @@ impl KinematicLayer {
         Ok((a * c - b * b).max(0.0).sqrt())
     }
 
+    /// Position rows of the generalized Jacobian J* (m/rad) and the base-attitude row of the
+    /// zero-momentum base reaction (`θ̇0 = r · q̇`, rad/rad) at `q_full`.
+    pub fn jacobians(&self, q_full: &[Real]) -> Result<([[Real; N_JOINTS]; 2], [Real; N_JOINTS])> {
+        let mut data = self.data.lock().unwrap_or_else(|e| e.into_inner());
+        generalized_jacobian(&self.robot, &mut data, q_full)?;
+        let j = &data.jstar;
+        let jp = [
+            std::array::from_fn(|k| j[(0, k)]),
+            std::array::from_fn(|k| j[(1, k)]),
+        ];
+        let r = std::array::from_fn(|k| -data.base_map[(2, k)]);
+        Ok((jp, r))
+    }
+
     /// Manipulability (m²) of a candidate.
     pub fn candidate_manipulability(&self, c: &Candidate) -> Real {
         let full = full_q(&c.pose, &c.q);

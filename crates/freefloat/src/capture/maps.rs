@@ -1,0 +1,92 @@
+//! Kinematic maps at the start base pose (Figs. 12 and 14) and the exact whole-arm check of
+//! given configurations (trajectory replay, Fig. 23b).
+
+use super::options::CaptureOptions;
+use super::plan::prepare;
+use super::problem::CaptureProblem;
+use crate::error::Result;
+use crate::math::{Point2, Real};
+use crate::trajectory::metrics::{check_configurations, Collision};
+
+/// Flexibility and manipulability over a grid of end-effector points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KinematicMaps {
+    /// Flexibility, rows of `xs.len()` (one row per y), in [0, 1].
+    pub flexibility: Vec<Real>,
+    /// Manipulability (m²), `[y][x][orientation]` flattened; NaN where infeasible.
+    pub manipulability: Vec<Real>,
+    /// The grid orientations (rad).
+    pub orientations_rad: Vec<Real>,
+}
+
+/// Maps at the start base attitude, bodies required to keep `clearance.d_safe_m`.
+pub fn kinematic_maps(
+    problem: &CaptureProblem,
+    options: &CaptureOptions,
+    xs: &[Real],
+    ys: &[Real],
+) -> Result<KinematicMaps> {
+    crate::error::ensure_finite("xs", xs)?;
+    crate::error::ensure_finite("ys", ys)?;
+    let prep = prepare(problem, options)?;
+    let layer = &prep.layer;
+    let n = layer.options.orientation_samples;
+    let mut out = KinematicMaps {
+        flexibility: Vec::with_capacity(xs.len() * ys.len()),
+        manipulability: Vec::with_capacity(xs.len() * ys.len() * n),
+        orientations_rad: (0..n).map(|i| layer.orientation(i)).collect(),
+    };
+    let threshold = options.clearance.d_safe_m;
+    for &y in ys {
+        for &x in xs {
+            let (m, f) =
+                layer.orientation_table(&Point2::new(x, y), prep.theta_start, threshold, &prep.q_start);
+            out.flexibility.push(f);
+            out.manipulability.extend(m);
+        }
+    }
+    Ok(out)
+}
+
+/// Result of [`check_trajectory`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryCheck {
+    /// Smallest body–obstacle distance per configuration (m).
+    pub min_clearance: Vec<Real>,
+    /// Per configuration and body, rows of `body_names.len()` (m).
+    pub body_clearance: Vec<Real>,
+    /// Body names (`base`, joint names).
+    pub body_names: Vec<String>,
+    /// Configurations closer than `clearance.d_safe_m`.
+    pub collisions: Vec<Collision>,
+    /// Every configuration inside the joint limits.
+    pub joint_limits_ok: bool,
+}
+
+/// Exact whole-arm check of configurations `q` (rows of nq, base pose as given).
+pub fn check_trajectory(
+    problem: &CaptureProblem,
+    options: &CaptureOptions,
+    q: &[Real],
+) -> Result<TrajectoryCheck> {
+    let prep = prepare(problem, options)?;
+    let nq = prep.layer.robot.nq();
+    if q.len() % nq != 0 {
+        return Err(crate::Error::invalid(
+            "q",
+            format!("{} values", q.len()),
+            format!("rows of nq = {nq}"),
+        ));
+    }
+    for (i, row) in q.chunks_exact(nq).enumerate() {
+        prep.layer.robot.check_q(&format!("q[{i}]"), row)?;
+    }
+    let c = check_configurations(&prep.layer.arm, &prep.layer.obstacles, q, options.clearance.d_safe_m);
+    Ok(TrajectoryCheck {
+        min_clearance: c.min_clearance,
+        body_clearance: c.body_clearance,
+        body_names: prep.layer.arm.names.to_vec(),
+        collisions: c.collisions,
+        joint_limits_ok: c.joint_limits_ok,
+    })
+}

@@ -1,0 +1,22 @@
+//! Capture planning (paper §4–5, Figs. 8, 11–15, 23): a collision-free motion that brings the end
+//! effector of the free-floating arm to the grasp point, through the layers of the paper —
+//! tree expanding (improved RRT* on the end-effector point, [`crate::planning`]), obstacle
+//! clearance and kinematic layers ([`crate::layers`]), then free-floating tracking, time law,
+//! inverse dynamics, simulation and the exact final check ([`crate::trajectory`]).
+//!
+//! See docs/capture-pipeline.md for the pipeline, the options and their defaults, and the
+//! handling of the base drift.
+
+mod maps;
+mod options;
+mod plan;
+mod problem;
+mod result;
+mod spec;
+
+pub use maps::{check_trajectory, kinematic_maps, KinematicMaps, TrajectoryCheck};
+pub use options::{CaptureOptions, CheckerOptions};
+pub use plan::plan_capture;
+pub use problem::{CaptureProblem, Grasp};
+pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};
+pub use spec::parse_spec;

@@ -1,0 +1,139 @@
+//! Options of the capture pipeline: one struct per layer, each with `Default`.
+
+use crate::error::{Error, Result};
+use crate::layers::{ClearanceOptions, KinematicOptions};
+use crate::math::Real;
+use crate::planning::planners::ImprovedRrtStarOptions;
+use crate::planning::{PlannerConfig, Termination};
+use crate::trajectory::plan_simulation::PlanSimulationOptions;
+use crate::trajectory::time_law::TimeLawOptions;
+use crate::trajectory::tracking::TrackingOptions;
+
+/// Options of the whole-arm checker and of the retries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckerOptions {
+    /// Extra clearance (m) kept while planning for the base-attitude prediction error; doubled at
+    /// each retry.
+    pub margin_m: Real,
+    /// Largest body displacement (m) between checked configurations (planning and final check).
+    pub delta_m: Real,
+    /// Largest end-effector step (m) between IK configurations of a planned motion.
+    pub ee_step_m: Real,
+    /// Planning attempts before reporting `in_collision` (≥ 1).
+    pub max_attempts: usize,
+}
+
+impl Default for CheckerOptions {
+    /// Margin 1 cm, δ = 1 cm, end-effector step 2 cm, 3 attempts.
+    fn default() -> Self {
+        CheckerOptions {
+            margin_m: 0.01,
+            delta_m: 0.01,
+            ee_step_m: 0.02,
+            max_attempts: 3,
+        }
+    }
+}
+
+/// Every option of [`plan_capture`](super::plan_capture).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaptureOptions {
+    /// Obstacle-clearance layer.
+    pub clearance: ClearanceOptions,
+    /// Kinematic layer.
+    pub kinematic: KinematicOptions,
+    /// The tree-expanding planner.
+    pub planner: PlannerConfig,
+    /// When the planner stops.
+    pub termination: Termination,
+    /// Time law.
+    pub time_law: TimeLawOptions,
+    /// Free-floating tracking.
+    pub tracking: TrackingOptions,
+    /// Simulation.
+    pub simulation: PlanSimulationOptions,
+    /// Whole-arm checker and retries.
+    pub checker: CheckerOptions,
+    /// Check links and base while planning (false = the Fig. 23b ablation).
+    pub whole_arm_checking: bool,
+    /// Seed of every random choice.
+    pub seed: u64,
+}
+
+impl CaptureOptions {
+    /// The default planner: the improved RRT* with a 0.1 m step (exploring nodes at 0.1, 0.2,
+    /// 0.3 m; detailed step 2.5 cm), other options at their defaults.
+    pub fn default_planner() -> PlannerConfig {
+        PlannerConfig::ImprovedRrtStar(ImprovedRrtStarOptions {
+            step: 0.1,
+            ..Default::default()
+        })
+    }
+}
+
+impl Default for CaptureOptions {
+    /// Each layer's default; planner: [`CaptureOptions::default_planner`], 300 iterations or 5 s;
+    /// whole-arm checking on; seed 0.
+    fn default() -> Self {
+        CaptureOptions {
+            clearance: ClearanceOptions::default(),
+            kinematic: KinematicOptions::default(),
+            planner: Self::default_planner(),
+            termination: Termination {
+                time_limit_s: Some(5.0),
+                max_iterations: Some(300),
+                first_solution: false,
+                cost_threshold: None,
+            },
+            time_law: TimeLawOptions::default(),
+            tracking: TrackingOptions::default(),
+            simulation: PlanSimulationOptions::default(),
+            checker: CheckerOptions::default(),
+            whole_arm_checking: true,
+            seed: 0,
+        }
+    }
+}
+
+impl CaptureOptions {
+    /// Checks every option; errors name the key path.
+    pub fn validate(&self) -> Result<()> {
+        self.clearance.validate()?;
+        self.kinematic.validate()?;
+        self.time_law.validate()?;
+        self.tracking.validate()?;
+        self.simulation.validate()?;
+        self.termination.validate().map_err(|e| match e {
+            Error::InvalidParameter {
+                field,
+                value,
+                allowed,
+            } => Error::InvalidParameter {
+                field: format!("planner.{field}"),
+                value,
+                allowed,
+            },
+            other => other,
+        })?;
+        self.planner.planner().validate()?;
+        let c = &self.checker;
+        for (k, v) in [
+            ("checker.margin_m", c.margin_m),
+            ("checker.delta_m", c.delta_m),
+            ("checker.ee_step_m", c.ee_step_m),
+        ] {
+            let ok = v.is_finite() && if k == "checker.margin_m" { v >= 0.0 } else { v > 0.0 };
+            if !ok {
+                return Err(Error::invalid(k, v, "a finite distance (> 0 m; margin >= 0 m)"));
+            }
+        }
+        if c.max_attempts == 0 || c.max_attempts > 100 {
+            return Err(Error::invalid(
+                "checker.max_attempts",
+                c.max_attempts,
+                "an integer in [1, 100]",
+            ));
+        }
+        Ok(())
+    }
+}

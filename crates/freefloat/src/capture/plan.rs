@@ -1,0 +1,399 @@
+//! The capture pipeline: checks, tree expansion with the whole-arm checker, tracking, time law,
+//! torques, exact final check (with retries), simulation, summary.
+
+use super::options::CaptureOptions;
+use super::problem::CaptureProblem;
+use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
+use crate::error::{Error, Result};
+use crate::geometry::Bounds;
+use crate::layers::arm_checker::ArmCheckerSettings;
+use crate::layers::planar_arm::N_JOINTS;
+use crate::layers::{ArmChecker, ArmObstacles, KinematicLayer, PlanarArm};
+use crate::math::{Point2, Real};
+use crate::planning::{Problem, Status};
+use crate::trajectory::metrics::{check_between, check_configurations};
+use crate::trajectory::plan_simulation::{sample_trajectory, simulate_plan, Reference};
+use crate::trajectory::time_law::{TimeLaw, TimeLawTiming};
+use crate::trajectory::tracking::track;
+use std::time::Instant;
+
+/// Everything built once per problem.
+pub(crate) struct Prepared {
+    pub layer: KinematicLayer,
+    pub q_start: [Real; N_JOINTS],
+    pub theta_start: Real,
+    pub bounds: Bounds,
+}
+
+/// Validates the problem and builds the kinematic layer (system centre of mass from `q0`).
+pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Result<Prepared> {
+    options.validate()?;
+    let robot = &problem.robot;
+    robot.check_q("q0", &problem.q0)?;
+    robot.check_limits(&problem.q0)?;
+    let g = &problem.grasp;
+    crate::error::ensure_finite("grasp.point", &[g.point.x, g.point.y])?;
+    if !(g.tolerance_m.is_finite() && g.tolerance_m >= 0.0) {
+        return Err(Error::invalid("grasp.tolerance_m", g.tolerance_m, "a finite distance >= 0 m"));
+    }
+    if let Some([lo, hi]) = g.approach_rad {
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            return Err(Error::invalid(
+                "grasp.approach_rad",
+                format!("[{lo}, {hi}]"),
+                "[min, max] finite with min <= max (rad)",
+            ));
+        }
+    }
+    let arm = PlanarArm::from_robot(robot)?;
+    let obstacles = ArmObstacles::new(problem.obstacles_inertial.clone(), problem.obstacles_base.clone())?;
+    // Keep-out zones are validated like obstacles.
+    ArmObstacles::new(problem.keep_out.clone(), Vec::new()).map_err(|e| match e {
+        Error::InvalidParameter { field, value, allowed } => Error::InvalidParameter {
+            field: field.replacen("obstacles_inertial", "keep_out", 1),
+            value,
+            allowed,
+        },
+        other => other,
+    })?;
+    let q = &problem.q0;
+    let q_start = [q[3], q[4], q[5]];
+    let theta_start = q[2];
+    let com = Point2::new(q[0], q[1]) + arm.com_offset(theta_start, &q_start);
+    let reach: Real = arm.mount.norm() + arm.len.iter().sum::<Real>();
+    let bounds = match problem.bounds {
+        Some(b) => b,
+        None => {
+            let h = reach + 0.1;
+            Bounds::new(
+                Point2::new(com.x - h, com.y - h),
+                Point2::new(com.x + h, com.y + h),
+            )?
+        }
+    };
+    let layer = KinematicLayer::new(robot.clone(), obstacles, options.kinematic, com)?;
+    Ok(Prepared {
+        layer,
+        q_start,
+        theta_start,
+        bounds,
+    })
+}
+
+fn peak(rows: &[Real], width: usize, col: usize) -> Real {
+    rows.chunks_exact(width).map(|r| r[col].abs()).fold(0.0, Real::max)
+}
+
+/// Plans a capture motion. `Err` only for bad input; outcomes are the plan's status.
+pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Result<CapturePlan> {
+    let t_total = Instant::now();
+    let prep = prepare(problem, options)?;
+    let layer = &prep.layer;
+    let arm = &layer.arm;
+    let robot = &layer.robot;
+    let (nq, nv) = (robot.nq(), robot.nv());
+    let d_safe = options.clearance.d_safe_m;
+    let mut timings = Timings::default();
+    let finish = |mut plan: CapturePlan, mut timings: Timings| {
+        timings.total = t_total.elapsed().as_secs_f64();
+        plan.timings = timings;
+        Ok(plan)
+    };
+
+    // Start configuration: every body at least d_safe from every obstacle.
+    let start_pose = arm.pose(
+        Point2::new(problem.q0[0], problem.q0[1]),
+        prep.theta_start,
+        &prep.q_start,
+    );
+    if let Some(c) = layer.obstacles.closest(arm, &start_pose) {
+        if c.distance < d_safe {
+            let msg = format!(
+                "start configuration: `{}` is {:.4} m from {} (clearance.d_safe_m = {} m{})",
+                arm.names[c.body],
+                c.distance,
+                layer.obstacles.names()[c.obstacle],
+                d_safe,
+                if c.distance <= 0.0 { "; they touch" } else { "" }
+            );
+            return finish(CapturePlan::outcome(CaptureStatus::InvalidStart, msg), timings);
+        }
+    }
+    // Reachability: the end effector stays in an annulus around the fixed system centre of mass.
+    let (r_min, r_max) = arm.reach_annulus();
+    let g = &problem.grasp;
+    let r = (g.point - layer.com).norm();
+    if r > r_max + g.tolerance_m || r + g.tolerance_m < r_min {
+        let msg = format!(
+            "grasp point ({}, {}) is {:.4} m from the system centre of mass ({:.4}, {:.4}); the \
+             end effector can only reach distances in [{:.4}, {:.4}] m (zero momentum keeps the \
+             centre of mass fixed)",
+            g.point.x, g.point.y, r, layer.com.x, layer.com.y, r_min, r_max
+        );
+        return finish(CapturePlan::outcome(CaptureStatus::UnreachableGoal, msg), timings);
+    }
+
+    let branch = arm.branch_of(&prep.q_start);
+    let mut last: Option<CapturePlan> = None;
+    for attempt in 0..options.checker.max_attempts {
+        let margin = options.checker.margin_m * (1u64 << attempt) as Real;
+        let seed = options.seed.wrapping_add(attempt as u64);
+        let settings = ArmCheckerSettings {
+            bounds: prep.bounds,
+            keep_out: problem.keep_out.clone(),
+            clearance: options.clearance,
+            theta_pred: prep.theta_start,
+            margin_m: if options.whole_arm_checking { margin } else { 0.0 },
+            delta_m: options.checker.delta_m,
+            ee_step_m: options.checker.ee_step_m,
+            whole_arm: options.whole_arm_checking,
+            start: start_pose.ee,
+            q_start: prep.q_start,
+            phi_start: start_pose.phi,
+            branch,
+            grasp: g.point,
+            grasp_tolerance_m: g.tolerance_m,
+            approach_rad: g.approach_rad,
+        };
+        let checker = ArmChecker::new(layer, settings)?;
+        let query = Problem::new(start_pose.ee, g.point, g.tolerance_m)?;
+        let t_plan = Instant::now();
+        let solution = options
+            .planner
+            .solve(&query, &checker, &options.termination, seed)?;
+        let plan_time = t_plan.elapsed().as_secs_f64();
+        let (cl, kin) = checker.layer_times();
+        timings.clearance += cl;
+        timings.kinematic += kin;
+        timings.tree += (plan_time - cl - kin).max(0.0);
+
+        let mut plan = CapturePlan::outcome(CaptureStatus::NoSolution, String::new());
+        let snap = &solution.tree;
+        plan.tree = TreeOutput {
+            nodes: snap.points.clone(),
+            parents: snap.parents.iter().map(|p| p.map_or(-1, |v| v as i64)).collect(),
+            iteration: (0..snap.points.len() as i64).collect(),
+        };
+        plan.pruned = checker.pruned();
+        plan.summary.iterations = solution.stats.iterations;
+        plan.summary.attempts = attempt + 1;
+        plan.summary.margin_m = margin;
+        match solution.status {
+            Status::Exact => {}
+            Status::InvalidStart => {
+                plan.status = CaptureStatus::InvalidStart;
+                plan.message = format!(
+                    "start end-effector point: {}",
+                    solution.message.unwrap_or_default()
+                );
+                return finish(plan, timings);
+            }
+            Status::InvalidGoal => {
+                plan.status = CaptureStatus::NoSolution;
+                plan.message = format!(
+                    "grasp point: {}",
+                    solution.message.unwrap_or_default()
+                );
+                return finish(plan, timings);
+            }
+            Status::Approximate | Status::Timeout => {
+                let timed_out = options
+                    .termination
+                    .time_limit_s
+                    .is_some_and(|t| plan_time >= t);
+                plan.status = if timed_out {
+                    CaptureStatus::Timeout
+                } else {
+                    CaptureStatus::NoSolution
+                };
+                plan.message = format!(
+                    "the planner did not reach the grasp point in {} iterations ({:.3} s)",
+                    solution.stats.iterations, plan_time
+                );
+                plan.ee_path = solution.path.clone();
+                return finish(plan, timings);
+            }
+        }
+        let path = solution.simplified_path.clone();
+        plan.ee_path = path.clone();
+        plan.summary.path_length_m = crate::planning::path_length(&path);
+
+        // Tracking.
+        let t_track = Instant::now();
+        let phis: Vec<Real> = path
+            .iter()
+            .map(|p| checker.node(p).map(|c| c.phi).unwrap_or(start_pose.phi))
+            .collect();
+        let tracked = if path.len() >= 2 {
+            track(
+                layer,
+                &path,
+                &phis,
+                branch,
+                &prep.q_start,
+                prep.theta_start,
+                &options.tracking,
+            )?
+        } else {
+            None
+        };
+        timings.tracking += t_track.elapsed().as_secs_f64();
+        let Some(tracked) = tracked else {
+            plan.status = if path.len() < 2 {
+                CaptureStatus::Exact
+            } else {
+                CaptureStatus::TrackingFailed
+            };
+            plan.message = if path.len() < 2 {
+                "the end effector already is at the grasp point".into()
+            } else {
+                "tracking: a waypoint has no inverse-kinematics solution inside the joint limits \
+                 at the base pose the motion produces"
+                    .into()
+            };
+            return finish(plan, timings);
+        };
+        for j in 0..tracked.s.len() {
+            plan.waypoints_q.extend(tracked.q_full(layer, j));
+        }
+        plan.waypoints_ee_error = tracked.ee_error.clone();
+        plan.summary.tracking_iterations = tracked.iterations;
+        plan.summary.max_waypoint_error_m = tracked.ee_error.iter().copied().fold(0.0, Real::max);
+        plan.summary.min_manipulability_m2 = (0..tracked.s.len())
+            .map(|j| layer.manipulability(&tracked.q_full(layer, j)).unwrap_or(0.0))
+            .fold(Real::INFINITY, Real::min);
+        if !tracked.converged {
+            plan.status = CaptureStatus::TrackingFailed;
+            plan.message = format!(
+                "tracking did not bring every waypoint within {} m (worst {:.3e} m after {} passes)",
+                options.tracking.tolerance_m,
+                plan.summary.max_waypoint_error_m,
+                tracked.iterations
+            );
+            return finish(plan, timings);
+        }
+
+        // Time law, trajectory, torques.
+        let t_law = Instant::now();
+        let length = *tracked.s.last().unwrap_or(&0.0);
+        let mut law = TimeLaw::new(length, &options.time_law)?;
+        let mut reference = Reference {
+            layer,
+            spline: tracked.spline.clone(),
+            s: tracked.s.clone(),
+            theta0: tracked.theta0.clone(),
+            dtheta0_ds: tracked.dtheta0_ds.clone(),
+            law,
+        };
+        let mut note = String::new();
+        let t_dyn = Instant::now();
+        let mut traj = sample_trajectory(&reference, options.simulation.sample_dt_s)?;
+        // Joint rate limits: with a peak-speed timing the duration is stretched to respect them
+        // (reported in the message); with a given duration they are only reported.
+        let ratio = (0..N_JOINTS)
+            .map(|k| peak(&traj.v, nv, 3 + k) / arm_velocity_limit(robot, k))
+            .fold(0.0, Real::max);
+        if ratio > 1.0 {
+            if let TimeLawTiming::MaxEeSpeed(_) = options.time_law.timing {
+                law = law.with_duration(law.duration * ratio * 1.01);
+                reference.law = law;
+                traj = sample_trajectory(&reference, options.simulation.sample_dt_s)?;
+                note = format!(
+                    "; duration stretched by {:.3} to respect the joint rate limits",
+                    ratio * 1.01
+                );
+            }
+        }
+        let dyn_time = t_dyn.elapsed().as_secs_f64();
+        timings.dynamics += dyn_time;
+        // Exact final check at every output sample and conservatively between samples.
+        let check = check_configurations(arm, &layer.obstacles, &traj.q, d_safe);
+        let (between, between_limits) =
+            check_between(&reference, &layer.obstacles, &traj.s, d_safe, options.checker.delta_m);
+        timings.time_law += (t_law.elapsed().as_secs_f64() - dyn_time).max(0.0);
+        let n_samples = traj.t.len();
+        let last_q = &traj.q[(n_samples - 1) * nq..];
+        let final_ee = Point2::new(traj.ee[2 * (n_samples - 1)], traj.ee[2 * (n_samples - 1) + 1]);
+        let s = &mut plan.summary;
+        s.goal_error_m = (final_ee - g.point).norm();
+        s.min_clearance_m = check.min_clearance.iter().copied().fold(Real::INFINITY, Real::min);
+        s.peak_joint_rate_rad_s = (0..N_JOINTS).map(|k| peak(&traj.v, nv, 3 + k)).collect();
+        s.peak_tau_nm = (0..N_JOINTS).map(|k| peak(&traj.tau, N_JOINTS, k)).collect();
+        s.peak_base_omega_rad_s = peak(&traj.v, nv, 2);
+        s.peak_base_speed_m_s = traj
+            .v
+            .chunks_exact(nv)
+            .map(|r| (r[0] * r[0] + r[1] * r[1]).sqrt())
+            .fold(0.0, Real::max);
+        s.base_attitude_change_rad = last_q[2] - problem.q0[2];
+        s.base_displacement_m =
+            ((last_q[0] - problem.q0[0]).powi(2) + (last_q[1] - problem.q0[1]).powi(2)).sqrt();
+        s.duration_s = law.duration;
+        s.joint_rate_limits_ok = (0..N_JOINTS)
+            .all(|k| s.peak_joint_rate_rad_s[k] <= arm_velocity_limit(robot, k) * (1.0 + 1e-9));
+        s.torque_limits_ok = (0..N_JOINTS)
+            .all(|k| s.peak_tau_nm[k] <= robot.joint_body(k).torque_limit * (1.0 + 1e-9));
+        plan.trajectory_min_clearance = check.min_clearance.clone();
+        let mut collisions = check.collisions;
+        collisions.extend(between);
+        let limits_ok = check.joint_limits_ok && between_limits;
+        plan.collisions = collisions;
+        plan.trajectory = traj;
+
+        // Simulation of the full dynamics.
+        let t_sim = Instant::now();
+        let sim = simulate_plan(&reference, &options.simulation)?;
+        let sim_check = check_configurations(arm, &layer.obstacles, &sim.q, d_safe);
+        plan.simulation_min_clearance = sim_check.min_clearance;
+        let ns = sim.t.len();
+        let sim_ee = Point2::new(sim.ee[2 * (ns - 1)], sim.ee[2 * (ns - 1) + 1]);
+        plan.summary.sim_goal_error_m = (sim_ee - g.point).norm();
+        plan.summary.max_sim_ee_error_m = sim.ee_error.iter().copied().fold(0.0, Real::max);
+        plan.summary.angular_momentum_drift = sim.angular_momentum_drift;
+        plan.summary.linear_momentum_drift = sim.linear_momentum_drift;
+        plan.simulation = sim;
+        timings.simulation += t_sim.elapsed().as_secs_f64();
+
+        if plan.collisions.is_empty() && limits_ok {
+            plan.status = CaptureStatus::Exact;
+            plan.message = format!(
+                "reached the grasp point within {:.2e} m; every body at least {} m from every \
+                 obstacle (attempt {}, margin {} m){note}",
+                plan.summary.goal_error_m,
+                d_safe,
+                attempt + 1,
+                margin
+            );
+            return finish(plan, timings);
+        }
+        plan.status = CaptureStatus::InCollision;
+        plan.message = format!(
+            "the final trajectory violates {}: {} violation(s){}, first: `{}` at {:.4} m from {} \
+             (sample {}){note}",
+            if limits_ok { "clearance.d_safe_m" } else { "the joint limits or clearance.d_safe_m" },
+            plan.collisions.len(),
+            if options.whole_arm_checking {
+                format!(" after {} attempt(s)", attempt + 1)
+            } else {
+                " (whole_arm_checking = false: only the end effector was checked while planning)"
+                    .into()
+            },
+            plan.collisions.first().map_or("-", |c| c.body.as_str()),
+            plan.collisions.first().map_or(0.0, |c| c.distance_m),
+            plan.collisions.first().map_or("-", |c| c.obstacle.as_str()),
+            plan.collisions.first().map_or(0, |c| c.sample),
+        );
+        let retry = options.whole_arm_checking;
+        last = Some(plan);
+        if !retry {
+            break;
+        }
+    }
+    let plan = last.unwrap_or_else(|| CapturePlan::outcome(CaptureStatus::NoSolution, "no attempt".into()));
+    finish(plan, timings)
+}
+
+fn arm_velocity_limit(robot: &crate::model::Robot, k: usize) -> Real {
+    robot.joint_body(k).velocity_limit
+}
+

@@ -1,0 +1,176 @@
+//! What [`plan_capture`](super::plan_capture) returns.
+
+use crate::layers::PruneReason;
+use crate::math::{Point2, Real};
+use crate::trajectory::metrics::Collision;
+use crate::trajectory::plan_simulation::{PlanSimulation, Trajectory};
+
+/// How a capture planning run ended (outcomes, not errors).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaptureStatus {
+    /// A trajectory that ends at the grasp and passed the exact whole-arm check.
+    Exact,
+    /// The grasp point is outside the reachable workspace (found before any search).
+    UnreachableGoal,
+    /// The start configuration is closer than `d_safe` to an obstacle.
+    InvalidStart,
+    /// The planner ended without reaching the grasp (or the grasp has no feasible configuration).
+    NoSolution,
+    /// The planner hit its time limit without reaching the grasp.
+    Timeout,
+    /// The tracking layer could not put the end effector on the waypoints within the tolerance.
+    TrackingFailed,
+    /// The final trajectory violates `d_safe` or the joint limits (see `collisions`).
+    InCollision,
+}
+
+impl CaptureStatus {
+    /// The name used in the bindings and files.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            CaptureStatus::Exact => "exact",
+            CaptureStatus::UnreachableGoal => "unreachable_goal",
+            CaptureStatus::InvalidStart => "invalid_start",
+            CaptureStatus::NoSolution => "no_solution",
+            CaptureStatus::Timeout => "timeout",
+            CaptureStatus::TrackingFailed => "tracking_failed",
+            CaptureStatus::InCollision => "in_collision",
+        }
+    }
+}
+
+/// Wall time (s) of each layer.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Timings {
+    /// Tree growth (planner time minus the clearance and kinematic checks inside it).
+    pub tree: Real,
+    /// Obstacle-clearance layer: end-effector and whole-arm distance checks while planning.
+    pub clearance: Real,
+    /// Kinematic layer: inverse kinematics, flexibility, manipulability while planning.
+    pub kinematic: Real,
+    /// Free-floating tracking.
+    pub tracking: Real,
+    /// Time law and sampling of the trajectory (including the final exact check).
+    pub time_law: Real,
+    /// Inverse dynamics (torques).
+    pub dynamics: Real,
+    /// Forward simulation.
+    pub simulation: Real,
+    /// Everything.
+    pub total: Real,
+}
+
+/// The planner's tree.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TreeOutput {
+    /// Node positions (m, inertial).
+    pub nodes: Vec<Point2>,
+    /// Parent of each node (−1 for the root).
+    pub parents: Vec<i64>,
+    /// Order in which nodes were added (0 = root); see docs/capture-pipeline.md.
+    pub iteration: Vec<i64>,
+}
+
+/// Summary numbers.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CaptureSummary {
+    /// Final end effector (trajectory) to grasp point (m).
+    pub goal_error_m: Real,
+    /// Final simulated end effector to grasp point (m).
+    pub sim_goal_error_m: Real,
+    /// Smallest body–obstacle distance over the trajectory samples (m).
+    pub min_clearance_m: Real,
+    /// Peak |q̇| per joint (rad/s).
+    pub peak_joint_rate_rad_s: Vec<Real>,
+    /// Peak |τ| per joint (N m).
+    pub peak_tau_nm: Vec<Real>,
+    /// Peak |θ̇0| (rad/s).
+    pub peak_base_omega_rad_s: Real,
+    /// Peak base centre-of-mass speed (m/s).
+    pub peak_base_speed_m_s: Real,
+    /// θ0(T) − θ0(0) (rad).
+    pub base_attitude_change_rad: Real,
+    /// |x0(T) − x0(0)| (m).
+    pub base_displacement_m: Real,
+    /// Planner iterations (last attempt).
+    pub iterations: u64,
+    /// Planning attempts made.
+    pub attempts: usize,
+    /// Margin (m) used by the last attempt.
+    pub margin_m: Real,
+    /// Planned end-effector path length (m).
+    pub path_length_m: Real,
+    /// Trajectory duration (s).
+    pub duration_s: Real,
+    /// Tracking passes (momentum) or steps (resolved rate).
+    pub tracking_iterations: usize,
+    /// Largest waypoint end-effector error (m).
+    pub max_waypoint_error_m: Real,
+    /// Largest simulated-vs-reference end-effector distance (m).
+    pub max_sim_ee_error_m: Real,
+    /// Smallest manipulability at the waypoints (m²).
+    pub min_manipulability_m2: Real,
+    /// Every peak joint rate within its limit.
+    pub joint_rate_limits_ok: bool,
+    /// Every peak torque within its limit.
+    pub torque_limits_ok: bool,
+    /// Largest |L(t) − L(0)| in the simulation (kg m²/s).
+    pub angular_momentum_drift: Real,
+    /// Largest |P(t) − P(0)| in the simulation (kg m/s).
+    pub linear_momentum_drift: Real,
+}
+
+/// The result of a capture planning run. Arrays are empty where a stage did not run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CapturePlan {
+    /// Outcome.
+    pub status: CaptureStatus,
+    /// Human-readable explanation.
+    pub message: String,
+    /// Per-layer wall times (s).
+    pub timings: Timings,
+    /// The planner's tree (last attempt).
+    pub tree: TreeOutput,
+    /// Rejected points with the reason (last attempt).
+    pub pruned: Vec<(Point2, PruneReason)>,
+    /// Planned end-effector path vertices (m, inertial).
+    pub ee_path: Vec<Point2>,
+    /// Joint waypoints `[x0, y0, θ0, q]` (rows of nq).
+    pub waypoints_q: Vec<Real>,
+    /// End-effector error at each waypoint (m).
+    pub waypoints_ee_error: Vec<Real>,
+    /// The timed trajectory at the output sample rate.
+    pub trajectory: Trajectory,
+    /// Smallest body–obstacle distance at each trajectory sample (m).
+    pub trajectory_min_clearance: Vec<Real>,
+    /// The simulation of the full dynamics.
+    pub simulation: PlanSimulation,
+    /// Smallest body–obstacle distance at each simulation sample (m).
+    pub simulation_min_clearance: Vec<Real>,
+    /// Violations of `d_safe` (empty on success).
+    pub collisions: Vec<Collision>,
+    /// Summary.
+    pub summary: CaptureSummary,
+}
+
+impl CapturePlan {
+    /// A plan with only a status and a message.
+    pub fn outcome(status: CaptureStatus, message: String) -> CapturePlan {
+        CapturePlan {
+            status,
+            message,
+            timings: Timings::default(),
+            tree: TreeOutput::default(),
+            pruned: Vec::new(),
+            ee_path: Vec::new(),
+            waypoints_q: Vec::new(),
+            waypoints_ee_error: Vec::new(),
+            trajectory: Trajectory::default(),
+            trajectory_min_clearance: Vec::new(),
+            simulation: PlanSimulation::default(),
+            simulation_min_clearance: Vec::new(),
+            collisions: Vec::new(),
+            summary: CaptureSummary::default(),
+        }
+    }
+}

@@ -1,0 +1,273 @@
+//! From the tracked joint path to a timed trajectory and its simulation.
+//!
+//! [`Reference`] composes the joint spline `q(s)` with the time law `s(t)`:
+//! `q̇ = q'(s) ṡ`, `q̈ = q''(s) ṡ² + q'(s) s̈`; the base attitude is the cubic Hermite
+//! interpolant of the integrated θ0(s) (values and `dθ0/ds` at the waypoints), the base position
+//! follows from the fixed centre of mass, and the base velocity from the zero-momentum map
+//! `v_b = −H_b⁻¹ H_bm q̇`. Torques come from free-floating inverse dynamics (the base acceleration
+//! is the one a free base takes). [`simulate_plan`] integrates the full dynamics `H a + C v =
+//! [0; τ]` from rest with the feed-forward torques of the reference at every RK4 stage plus an
+//! optional joint PD on the reference.
+
+use super::interpolation::CubicSpline;
+use super::simulation::{simulate, Integrator, SimulationOptions};
+use super::time_law::TimeLaw;
+use crate::error::{Error, Result};
+use crate::layers::kinematic::full_q;
+use crate::layers::planar_arm::N_JOINTS;
+use crate::layers::KinematicLayer;
+use crate::math::{Point2, Real};
+use crate::model::{base_reaction_map, inverse_dynamics, Data};
+
+/// Options of the simulation stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanSimulationOptions {
+    /// RK4 step of the full-dynamics simulation (s).
+    pub dt_s: Real,
+    /// Output sample period of the trajectory and the simulation (s).
+    pub sample_dt_s: Real,
+    /// Joint PD stiffness on the reference (N m / rad), ≥ 0.
+    pub kp: Real,
+    /// Joint PD damping on the reference (N m s / rad), ≥ 0.
+    pub kd: Real,
+}
+
+impl Default for PlanSimulationOptions {
+    /// 10 ms RK4 step, 50 ms output samples, pure feed-forward (kp = kd = 0).
+    fn default() -> Self {
+        PlanSimulationOptions {
+            dt_s: 0.01,
+            sample_dt_s: 0.05,
+            kp: 0.0,
+            kd: 0.0,
+        }
+    }
+}
+
+impl PlanSimulationOptions {
+    /// Checks the ranges; errors name `simulation.<field>`.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 1.0) {
+            return Err(Error::invalid("simulation.dt_s", self.dt_s, "a step in (0, 1] s"));
+        }
+        if !(self.sample_dt_s.is_finite() && self.sample_dt_s >= self.dt_s) {
+            return Err(Error::invalid(
+                "simulation.sample_dt_s",
+                self.sample_dt_s,
+                format!("a finite period >= simulation.dt_s ({} s)", self.dt_s),
+            ));
+        }
+        for (k, v) in [("simulation.kp", self.kp), ("simulation.kd", self.kd)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::invalid(k, v, "a finite gain >= 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The reference motion (see the module documentation).
+pub struct Reference<'l> {
+    /// The kinematic layer (robot, arm, centre of mass).
+    pub layer: &'l KinematicLayer,
+    /// Joint spline in s.
+    pub spline: CubicSpline,
+    /// Waypoint arc lengths (m).
+    pub s: Vec<Real>,
+    /// θ0 at the waypoints (rad).
+    pub theta0: Vec<Real>,
+    /// dθ0/ds at the waypoints (rad/m).
+    pub dtheta0_ds: Vec<Real>,
+    /// The time law.
+    pub law: TimeLaw,
+}
+
+/// One reference state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefState {
+    /// `[x0, y0, θ0, q]`.
+    pub q: Vec<Real>,
+    /// `[ẋ0, ẏ0, θ̇0, q̇]`.
+    pub v: Vec<Real>,
+    /// Joint accelerations (rad/s²).
+    pub a_joints: [Real; N_JOINTS],
+    /// Arc length (m).
+    pub s: Real,
+    /// End effector (m, inertial).
+    pub ee: Point2,
+}
+
+impl Reference<'_> {
+    /// θ0 at arc length s (Hermite between waypoints).
+    pub fn theta_at(&self, s: Real) -> Real {
+        let n = self.s.len();
+        let s = s.clamp(self.s[0], self.s[n - 1]);
+        let i = self.s.partition_point(|&x| x <= s).clamp(1, n - 1) - 1;
+        let h = self.s[i + 1] - self.s[i];
+        let u = (s - self.s[i]) / h;
+        let (u2, u3) = (u * u, u * u * u);
+        (2.0 * u3 - 3.0 * u2 + 1.0) * self.theta0[i]
+            + (u3 - 2.0 * u2 + u) * h * self.dtheta0_ds[i]
+            + (-2.0 * u3 + 3.0 * u2) * self.theta0[i + 1]
+            + (u3 - u2) * h * self.dtheta0_ds[i + 1]
+    }
+
+    /// Joints and full configuration at arc length s.
+    pub fn config_at(&self, s: Real) -> ([Real; N_JOINTS], Vec<Real>) {
+        let (mut q, mut d1, mut d2) = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
+        self.spline.eval(s, &mut q, &mut d1, &mut d2);
+        let pose = self.layer.arm.pose_com(&self.layer.com, self.theta_at(s), &q);
+        (q, full_q(&pose, &q))
+    }
+
+    /// The state at time t (s); `data` is a workspace of the robot.
+    pub fn state(&self, data: &mut Data, t: Real) -> Result<RefState> {
+        let (s, sd, sdd) = self.law.eval(t);
+        let (mut q, mut d1, mut d2) = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
+        self.spline.eval(s, &mut q, &mut d1, &mut d2);
+        let pose = self.layer.arm.pose_com(&self.layer.com, self.theta_at(s), &q);
+        let qf = full_q(&pose, &q);
+        base_reaction_map(&self.layer.robot, data, &qf)?;
+        let qd: [Real; N_JOINTS] = std::array::from_fn(|k| d1[k] * sd);
+        let mut v = vec![0.0; 3 + N_JOINTS];
+        for i in 0..3 {
+            v[i] = -(0..N_JOINTS).map(|k| data.base_map[(i, k)] * qd[k]).sum::<Real>();
+        }
+        v[3..].copy_from_slice(&qd);
+        Ok(RefState {
+            q: qf,
+            v,
+            a_joints: std::array::from_fn(|k| d2[k] * sd * sd + d1[k] * sdd),
+            s,
+            ee: pose.ee,
+        })
+    }
+}
+
+/// The timed trajectory at the output sample rate (row-major).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trajectory {
+    /// Times (s).
+    pub t: Vec<Real>,
+    /// Arc length at each sample (m).
+    pub s: Vec<Real>,
+    /// Configurations (rows of nq).
+    pub q: Vec<Real>,
+    /// Velocities (rows of nv).
+    pub v: Vec<Real>,
+    /// Accelerations (rows of nv): base from free-floating inverse dynamics, then joints.
+    pub a: Vec<Real>,
+    /// Joint torques (rows of n_joints, N m).
+    pub tau: Vec<Real>,
+    /// End effector (rows of 2, m, inertial).
+    pub ee: Vec<Real>,
+}
+
+/// Sample times `0, dt, 2 dt, …` and T itself.
+pub fn sample_times(duration: Real, dt: Real) -> Vec<Real> {
+    let n = (duration / dt).floor() as usize;
+    let mut t: Vec<Real> = (0..=n).map(|i| i as Real * dt).collect();
+    if duration - t[t.len() - 1] > 1e-9 * dt.max(1.0) {
+        t.push(duration);
+    }
+    t
+}
+
+/// The reference at the output sample rate, with torques from free-floating inverse dynamics.
+pub fn sample_trajectory(reference: &Reference<'_>, sample_dt: Real) -> Result<Trajectory> {
+    let robot = &reference.layer.robot;
+    let mut data = Data::new(robot);
+    let mut out = Trajectory::default();
+    for t in sample_times(reference.law.duration, sample_dt) {
+        let st = reference.state(&mut data, t)?;
+        inverse_dynamics(robot, &mut data, &st.q, &st.v, &st.a_joints, None)?;
+        out.t.push(t);
+        out.s.push(st.s);
+        out.q.extend_from_slice(&st.q);
+        out.v.extend_from_slice(&st.v);
+        out.a.extend_from_slice(data.a.as_slice());
+        out.tau.extend_from_slice(data.tau_joints.as_slice());
+        out.ee.extend_from_slice(&[st.ee.x, st.ee.y]);
+    }
+    Ok(out)
+}
+
+/// The simulated run.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlanSimulation {
+    /// Times (s).
+    pub t: Vec<Real>,
+    /// Configurations (rows of nq).
+    pub q: Vec<Real>,
+    /// Velocities (rows of nv).
+    pub v: Vec<Real>,
+    /// End effector (rows of 2, m, inertial).
+    pub ee: Vec<Real>,
+    /// Distance of the simulated end effector from the reference at the same time (m).
+    pub ee_error: Vec<Real>,
+    /// Largest |L(t) − L(0)| about the inertial origin (kg m²/s).
+    pub angular_momentum_drift: Real,
+    /// Largest |P(t) − P(0)| (kg m/s).
+    pub linear_momentum_drift: Real,
+}
+
+/// Simulates the full dynamics from rest at the start of `reference`.
+pub fn simulate_plan(reference: &Reference<'_>, options: &PlanSimulationOptions) -> Result<PlanSimulation> {
+    options.validate()?;
+    let robot = &reference.layer.robot;
+    let (nq, nv) = (robot.nq(), robot.nv());
+    let mut data = Data::new(robot);
+    let start = reference.state(&mut data, 0.0)?;
+    let mut failure: Option<Error> = None;
+    let (kp, kd) = (options.kp, options.kd);
+    let mut law = |_k: usize, t: Real, q: &[Real], v: &[Real], tau: &mut [Real]| {
+        let st = match reference.state(&mut data, t) {
+            Ok(s) => s,
+            Err(e) => {
+                failure.get_or_insert(e);
+                tau.fill(0.0);
+                return;
+            }
+        };
+        if let Err(e) = inverse_dynamics(robot, &mut data, &st.q, &st.v, &st.a_joints, None) {
+            failure.get_or_insert(e);
+            tau.fill(0.0);
+            return;
+        }
+        for j in 0..N_JOINTS {
+            tau[j] = data.tau_joints[j] + kp * (st.q[3 + j] - q[3 + j]) + kd * (st.v[3 + j] - v[3 + j]);
+        }
+    };
+    let record_every = ((options.sample_dt_s / options.dt_s).round() as usize).max(1);
+    let sim = simulate(
+        robot,
+        &start.q,
+        &vec![0.0; nv],
+        &mut law,
+        &SimulationOptions {
+            dt_s: options.dt_s,
+            duration_s: reference.law.duration,
+            integrator: Integrator::Rk4,
+            record_every,
+        },
+    )?;
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let mut out = PlanSimulation {
+        angular_momentum_drift: sim.drift.angular_momentum,
+        linear_momentum_drift: sim.drift.linear_momentum,
+        ..Default::default()
+    };
+    let mut data = Data::new(robot);
+    for (i, &t) in sim.t.iter().enumerate() {
+        let ee = Point2::new(sim.ee[3 * i], sim.ee[3 * i + 1]);
+        let r = reference.state(&mut data, t)?;
+        out.t.push(t);
+        out.q.extend_from_slice(&sim.q[i * nq..(i + 1) * nq]);
+        out.v.extend_from_slice(&sim.v[i * nv..(i + 1) * nv]);
+        out.ee.extend_from_slice(&[ee.x, ee.y]);
+        out.ee_error.push((ee - r.ee).norm());
+    }
+    Ok(out)
+}

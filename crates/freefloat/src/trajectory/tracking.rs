@@ -1,0 +1,317 @@
+//! Free-floating tracking: joint waypoints that put the end effector on the planned
+//! inertial-frame waypoints given the base pose that the motion so far has produced.
+//!
+//! At zero momentum the base motion is geometric: `dθ0/ds = r(q) · dq/ds` depends on the joint
+//! path, not on its timing, so tracking works on the arc length `s` of the end-effector path.
+//! Waypoints `p_j` are spaced uniformly along the path; each gets an end-effector orientation
+//! (interpolated between the canonical orientations of the path vertices) and the path's elbow
+//! branch. The joint path is the natural cubic spline through the joint waypoints `q_j`
+//! ([`CubicSpline`]).
+//!
+//! - **momentum** (the paper's method, no Jacobian inverse): start with the inverse kinematics at
+//!   the start attitude; then repeat: integrate the zero-momentum base motion along the current
+//!   joint spline ([`reduced_kinematics`], RK4), measure the end-effector error at every waypoint
+//!   with the base pose so obtained, and re-solve the analytic IK of every waypoint at that base
+//!   pose; stop when every error is ≤ the tolerance.
+//! - **resolved_rate** (classical baseline): step along the waypoints with
+//!   `Δq = J*⁺ (p_j − ee)` (pseudo-inverse of the position rows of the generalized Jacobian) and
+//!   `Δθ0 = r(q) · Δq`, iterating at each waypoint until the error is ≤ tolerance / 10; the
+//!   errors reported are then measured, like for the momentum method, after integrating the base
+//!   along the resulting joint spline.
+//!
+//! The base position always follows from the fixed system centre of mass.
+
+use super::interpolation::CubicSpline;
+use super::simulation::reduced_kinematics;
+use crate::error::{Error, Result};
+use crate::layers::kinematic::full_q;
+use crate::layers::planar_arm::{wrap, N_JOINTS};
+use crate::layers::KinematicLayer;
+use crate::math::{Point2, Real};
+
+/// The tracking method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrackingMethod {
+    /// Base integration + IK correction (no Jacobian inverse).
+    Momentum,
+    /// Resolved-rate with the pseudo-inverse of J* (baseline).
+    ResolvedRate,
+}
+
+/// Options of the tracking layer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingOptions {
+    /// Method.
+    pub method: TrackingMethod,
+    /// Largest end-effector error allowed at a waypoint (m).
+    pub tolerance_m: Real,
+    /// Spacing of the waypoints along the end-effector path (m).
+    pub waypoint_spacing_m: Real,
+    /// Largest number of correction passes (momentum) or steps per waypoint (resolved rate).
+    pub max_iterations: usize,
+}
+
+impl Default for TrackingOptions {
+    /// Momentum method, 0.1 mm, waypoints every 2 cm, at most 50 passes.
+    fn default() -> Self {
+        TrackingOptions {
+            method: TrackingMethod::Momentum,
+            tolerance_m: 1e-4,
+            waypoint_spacing_m: 0.02,
+            max_iterations: 50,
+        }
+    }
+}
+
+impl TrackingOptions {
+    /// Checks the ranges; errors name `tracking.<field>`.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.tolerance_m.is_finite() && self.tolerance_m > 0.0) {
+            return Err(Error::invalid(
+                "tracking.tolerance_m",
+                self.tolerance_m,
+                "a finite distance > 0 m",
+            ));
+        }
+        if !(self.waypoint_spacing_m.is_finite()
+            && self.waypoint_spacing_m >= 1e-4
+            && self.waypoint_spacing_m <= 1.0)
+        {
+            return Err(Error::invalid(
+                "tracking.waypoint_spacing_m",
+                self.waypoint_spacing_m,
+                "a spacing in [0.0001, 1] m",
+            ));
+        }
+        if self.max_iterations == 0 {
+            return Err(Error::invalid(
+                "tracking.max_iterations",
+                0,
+                "at least 1",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The tracked joint path.
+#[derive(Debug, Clone)]
+pub struct Tracked {
+    /// Arc length of each waypoint (m), uniform.
+    pub s: Vec<Real>,
+    /// Planned end-effector waypoints (m, inertial).
+    pub targets: Vec<Point2>,
+    /// End-effector orientation asked at each waypoint (rad).
+    pub phi: Vec<Real>,
+    /// Joint angles at each waypoint (rad).
+    pub joints: Vec<[Real; N_JOINTS]>,
+    /// Base attitude at each waypoint from the base integration (rad).
+    pub theta0: Vec<Real>,
+    /// `dθ0/ds` at each waypoint (rad/m).
+    pub dtheta0_ds: Vec<Real>,
+    /// End-effector error at each waypoint with the integrated base pose (m).
+    pub ee_error: Vec<Real>,
+    /// The joint spline in s.
+    pub spline: CubicSpline,
+    /// Correction passes made.
+    pub iterations: usize,
+    /// True when every waypoint error is within the tolerance.
+    pub converged: bool,
+}
+
+impl Tracked {
+    /// Full configuration `[x0, y0, θ0, q]` at waypoint j (base position from the centre of mass).
+    pub fn q_full(&self, layer: &KinematicLayer, j: usize) -> Vec<Real> {
+        let pose = layer.arm.pose_com(&layer.com, self.theta0[j], &self.joints[j]);
+        full_q(&pose, &self.joints[j])
+    }
+}
+
+/// Uniform waypoints along the polyline `path` (m) at most `spacing` (m) apart, with the
+/// orientation interpolated linearly (shortest way) between the vertex orientations `phis`.
+pub fn waypoints(path: &[Point2], phis: &[Real], spacing: Real) -> (Vec<Real>, Vec<Point2>, Vec<Real>) {
+    let seg: Vec<Real> = path.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    let total: Real = seg.iter().sum();
+    let count = ((total / spacing).ceil() as usize).max(1);
+    let mut s_out = Vec::with_capacity(count + 1);
+    let mut p_out = Vec::with_capacity(count + 1);
+    let mut phi_out = Vec::with_capacity(count + 1);
+    let mut unwrapped = vec![phis[0]];
+    for i in 1..phis.len() {
+        let prev = unwrapped[i - 1];
+        unwrapped.push(prev + wrap(phis[i] - prev));
+    }
+    let mut k = 0;
+    let mut acc = 0.0;
+    for j in 0..=count {
+        let s = total * j as Real / count as Real;
+        while k + 1 < seg.len() && s > acc + seg[k] {
+            acc += seg[k];
+            k += 1;
+        }
+        let u = if seg.is_empty() || seg[k] == 0.0 {
+            0.0
+        } else {
+            ((s - acc) / seg[k]).clamp(0.0, 1.0)
+        };
+        let (a, b) = if path.len() > 1 { (path[k], path[k + 1]) } else { (path[0], path[0]) };
+        s_out.push(s);
+        p_out.push(if j == count { path[path.len() - 1] } else { a + (b - a) * u });
+        let (fa, fb) = if phis.len() > 1 { (unwrapped[k], unwrapped[k + 1]) } else { (unwrapped[0], unwrapped[0]) };
+        phi_out.push(if j == count { unwrapped[unwrapped.len() - 1] } else { fa + (fb - fa) * u });
+    }
+    (s_out, p_out, phi_out)
+}
+
+/// Integrates the base attitude along the spline through `joints` at knots `s` (uniform),
+/// returning θ0 and dθ0/ds at every knot.
+fn integrate_base(
+    layer: &KinematicLayer,
+    s: &[Real],
+    joints: &[[Real; N_JOINTS]],
+    theta_start: Real,
+) -> Result<(CubicSpline, Vec<Real>, Vec<Real>)> {
+    let flat: Vec<Real> = joints.iter().flatten().copied().collect();
+    let spline = CubicSpline::new(s, &flat, N_JOINTS)?;
+    let mut dq = vec![0.0; flat.len()];
+    let (mut v, mut d1, mut d2) = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
+    for (j, &sj) in s.iter().enumerate() {
+        spline.eval(sj, &mut v, &mut d1, &mut d2);
+        dq[j * N_JOINTS..(j + 1) * N_JOINTS].copy_from_slice(&d1);
+    }
+    let start = layer.arm.pose_com(&layer.com, theta_start, &joints[0]);
+    let q0 = full_q(&start, &joints[0]);
+    let ds = s[1] - s[0];
+    let r = reduced_kinematics(&layer.robot, &q0, &flat, &dq, ds)?;
+    let nq = layer.robot.nq();
+    let nv = layer.robot.nv();
+    let theta: Vec<Real> = (0..s.len()).map(|j| r.q[j * nq + 2]).collect();
+    let dtheta: Vec<Real> = (0..s.len()).map(|j| r.v[j * nv + 2]).collect();
+    Ok((spline, theta, dtheta))
+}
+
+fn errors(layer: &KinematicLayer, targets: &[Point2], joints: &[[Real; N_JOINTS]], theta: &[Real]) -> Vec<Real> {
+    targets
+        .iter()
+        .zip(joints)
+        .zip(theta)
+        .map(|((p, q), th)| (layer.arm.pose_com(&layer.com, *th, q).ee - p).norm())
+        .collect()
+}
+
+/// Tracks the end-effector `path` (vertices, m, inertial; the first is the start end-effector
+/// position) from the start joints `q_start` and attitude `theta_start`, with vertex
+/// orientations `phis` (rad) and elbow `branch`. `Err` only for bad input; an unreachable
+/// waypoint or a non-converged correction is reported by `converged = false`.
+#[allow(clippy::too_many_arguments)]
+pub fn track(
+    layer: &KinematicLayer,
+    path: &[Point2],
+    phis: &[Real],
+    branch: Real,
+    q_start: &[Real; N_JOINTS],
+    theta_start: Real,
+    options: &TrackingOptions,
+) -> Result<Option<Tracked>> {
+    options.validate()?;
+    if path.len() < 2 || phis.len() != path.len() {
+        return Err(Error::invalid(
+            "tracking path",
+            format!("{} vertices, {} orientations", path.len(), phis.len()),
+            "at least 2 vertices, one orientation per vertex",
+        ));
+    }
+    let (s, targets, phi) = waypoints(path, phis, options.waypoint_spacing_m);
+    let k = s.len();
+    let mut joints = vec![*q_start; k];
+    match options.method {
+        TrackingMethod::Momentum => {
+            // Initial guess: IK at the start attitude, joint representatives continuous.
+            for j in 1..k {
+                let Some(c) = layer.configuration(&targets[j], phi[j], branch, theta_start, &joints[j - 1]) else {
+                    return Ok(None);
+                };
+                joints[j] = c.q;
+            }
+            let mut iterations = 0;
+            loop {
+                let (spline, theta, dtheta) = integrate_base(layer, &s, &joints, theta_start)?;
+                let err = errors(layer, &targets, &joints, &theta);
+                let worst = err.iter().copied().fold(0.0, Real::max);
+                if worst <= options.tolerance_m || iterations >= options.max_iterations {
+                    return Ok(Some(Tracked {
+                        s,
+                        targets,
+                        phi,
+                        joints,
+                        theta0: theta,
+                        dtheta0_ds: dtheta,
+                        ee_error: err,
+                        spline,
+                        iterations,
+                        converged: worst <= options.tolerance_m,
+                    }));
+                }
+                iterations += 1;
+                for j in 1..k {
+                    let Some(c) = layer.configuration(&targets[j], phi[j], branch, theta[j], &joints[j]) else {
+                        return Ok(None);
+                    };
+                    joints[j] = c.q;
+                }
+            }
+        }
+        TrackingMethod::ResolvedRate => {
+            let mut theta = theta_start;
+            let mut q = *q_start;
+            let mut steps = 0;
+            for j in 1..k {
+                for _ in 0..options.max_iterations {
+                    let pose = layer.arm.pose_com(&layer.com, theta, &q);
+                    let e = targets[j] - pose.ee;
+                    if e.norm() <= options.tolerance_m / 10.0 {
+                        break;
+                    }
+                    steps += 1;
+                    let (jp, r) = layer.jacobians(&full_q(&pose, &q))?;
+                    // Δq = Jᵀ (J Jᵀ)⁻¹ e.
+                    let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+                    for i in 0..N_JOINTS {
+                        a += jp[0][i] * jp[0][i];
+                        b += jp[0][i] * jp[1][i];
+                        c += jp[1][i] * jp[1][i];
+                    }
+                    let det = a * c - b * b;
+                    if det.abs() < 1e-14 {
+                        return Ok(None);
+                    }
+                    let y = [(c * e.x - b * e.y) / det, (a * e.y - b * e.x) / det];
+                    let dq: [Real; N_JOINTS] = std::array::from_fn(|i| jp[0][i] * y[0] + jp[1][i] * y[1]);
+                    for i in 0..N_JOINTS {
+                        q[i] += dq[i];
+                        theta += r[i] * dq[i];
+                    }
+                }
+                let Some(qq) = layer.arm.within_limits(&q, &q) else {
+                    return Ok(None);
+                };
+                joints[j] = qq;
+            }
+            let (spline, theta0, dtheta) = integrate_base(layer, &s, &joints, theta_start)?;
+            let err = errors(layer, &targets, &joints, &theta0);
+            let worst = err.iter().copied().fold(0.0, Real::max);
+            Ok(Some(Tracked {
+                s,
+                targets,
+                phi,
+                joints,
+                theta0,
+                dtheta0_ds: dtheta,
+                ee_error: err,
+                spline,
+                iterations: steps,
+                converged: worst <= options.tolerance_m,
+            }))
+        }
+    }
+}

@@ -1,0 +1,61 @@
+//! Shared by the capture tests: the paper robot as JSON (the numbers of robots/paper_3link.toml)
+//! and the `paper_capture` problem of docs/capture-pipeline.md.
+#![allow(dead_code)]
+
+use serde_json::{json, Value};
+
+/// robots/paper_3link.toml as the JSON object `freefloat.Robot` passes to the core.
+pub fn paper_robot() -> Value {
+    let link = json!({
+        "mass_kg": 8.0,
+        "com_m": [0.25, 0.0, 0.0],
+        "inertia_kg_m2": [[0.0048, 0.0, 0.0], [0.0, 0.16906666666666667, 0.0], [0.0, 0.0, 0.16906666666666667]],
+        "shape": {"kind": "capsule", "radius_m": 0.03, "length_m": 0.5, "xyz_m": [0.25, 0.0, 0.0]}
+    });
+    let row = |name: &str| {
+        json!({
+            "name": name, "a_m": 0.5, "alpha_rad": 0.0, "d_m": 0.0, "theta_rad": 0.0,
+            "position_limits": [-std::f64::consts::PI, std::f64::consts::PI],
+            "velocity_limit": 1.0, "torque_limit": 20.0, "link": link.clone()
+        })
+    };
+    json!({
+        "name": "paper_3link",
+        "kind": "planar",
+        "base": {
+            "mass_kg": 200.0,
+            "inertia_kg_m2": [[33.333333333333336, 0.0, 0.0], [0.0, 33.333333333333336, 0.0], [0.0, 0.0, 33.333333333333336]],
+            "shape": {"kind": "box", "size_m": [1.0, 1.0, 1.0]}
+        },
+        "dh": {"mount_xyz_m": [0.5, 0.0, 0.0], "rows": [row("j1"), row("j2"), row("j3")]}
+    })
+}
+
+/// Start joints of paper_capture (rad): end effector near (1.6, −0.8) m, arm below the x axis.
+pub const Q_START: [f64; 3] = [-1.2565, 0.8956, 0.0609];
+
+/// The `paper_capture` specification (docs/capture-pipeline.md).
+pub fn paper_capture() -> Value {
+    json!({
+        "robot": paper_robot(),
+        "bounds": {"min": [0.4, -1.2], "max": [2.1, 1.2]},
+        "obstacles_inertial": [
+            {"kind": "circle", "center": [1.3, 0.0], "radius": 0.1},
+            {"kind": "circle", "center": [1.85, 0.1], "radius": 0.08},
+            {"kind": "rect", "min": [1.82, 0.5], "max": [2.1, 0.9]}
+        ],
+        "q0": [0.0, 0.0, 0.0, Q_START[0], Q_START[1], Q_START[2]],
+        "grasp": {"point": [1.7, 0.7], "tolerance_m": 0.001, "approach_rad": null},
+        "seed": 1
+    })
+}
+
+/// Exact distance (m) from a capsule (segment `a b`, radius r) to a disc (centre c, radius R),
+/// by hand: point-segment distance minus both radii, floored at 0.
+pub fn capsule_disc(a: [f64; 2], b: [f64; 2], r: f64, c: [f64; 2], rr: f64) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = (((c[0] - a[0]) * dx + (c[1] - a[1]) * dy) / len2).clamp(0.0, 1.0);
+    let (px, py) = (a[0] + t * dx - c[0], a[1] + t * dy - c[1]);
+    ((px * px + py * py).sqrt() - r - rr).max(0.0)
+}
