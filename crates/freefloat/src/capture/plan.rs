@@ -232,6 +232,9 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 branch,
                 &prep.q_start,
                 prep.theta_start,
+                options
+                    .whole_arm_checking
+                    .then_some(d_safe + options.checker.delta_m),
                 &options.tracking,
             )?
         } else {

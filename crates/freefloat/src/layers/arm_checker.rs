@@ -247,9 +247,32 @@ impl<'l> ArmChecker<'l> {
         let n = layer.options.orientation_samples;
         let need = (layer.options.min_flexibility * n as Real).ceil() as usize;
         let threshold = s.whole_arm.then(|| self.body_threshold());
-        if need > 0 && layer.flexibility(p, s.theta_pred, threshold, &s.q_start, need) * (n as Real) < need as Real - 0.5 {
+        if need > 0
+            && layer.flexibility(p, s.theta_pred, threshold, &s.q_start, need) * (n as Real)
+                < need as Real - 0.5
+        {
             return Err(PruneReason::LowFlexibility);
         }
+        // Predicted attitude at p: the start attitude plus the attitude change of a straight
+        // joint motion from the start to the configuration found (fixed point, a few passes).
+        let mut theta = s.theta_pred;
+        let mut cand = self.search(p, theta)?;
+        for _ in 0..4 {
+            let next = s.theta_pred + layer.attitude_change(&s.q_start, &cand.q);
+            if (next - theta).abs() < 1e-4 {
+                break;
+            }
+            theta = next;
+            cand = self.search(p, theta)?;
+        }
+        Ok(cand)
+    }
+
+    /// The canonical configuration at `p` for base attitude θ0.
+    fn search(&self, p: &Point2, theta0: Real) -> Result<Candidate, PruneReason> {
+        let s = &self.s;
+        let layer = self.layer;
+        let n = layer.options.orientation_samples;
         let phi_ref = self.reference_orientation(p);
         let step = std::f64::consts::TAU / n as Real;
         let mut saw_config = false;
@@ -264,7 +287,7 @@ impl<'l> ArmChecker<'l> {
                 continue;
             }
             for br in [s.branch, -s.branch] {
-                let Some(c) = layer.configuration(p, phi, br, s.theta_pred, &s.q_start) else {
+                let Some(c) = layer.configuration(p, phi, br, theta0, &s.q_start) else {
                     continue;
                 };
                 if !self.config_clear(&c) {
@@ -313,6 +336,7 @@ impl<'l> ArmChecker<'l> {
         let len = (b - a).norm();
         let steps = ((len / self.s.ee_step_m).ceil() as usize).max(1);
         let dphi = wrap(cb.phi - ca.phi);
+        let (ta, tb) = (ca.pose.theta0, cb.pose.theta0);
         let mut out = Vec::with_capacity(steps + 1);
         out.push(*ca);
         let mut prev = ca.q;
@@ -323,7 +347,7 @@ impl<'l> ArmChecker<'l> {
                 &p,
                 ca.phi + u * dphi,
                 ca.branch,
-                self.s.theta_pred,
+                ta + u * (tb - ta),
                 &prev,
             )?;
             prev = c.q;
@@ -340,15 +364,18 @@ impl<'l> ArmChecker<'l> {
 
     /// True when the joint-linear motion between two configurations keeps every body
     /// `d_safe + margin` away (checked configurations at most δ apart, each with `+ δ`).
-    fn joint_segment_clear(&self, qa: &[Real; N_JOINTS], qb: &[Real; N_JOINTS]) -> bool {
-        let d: Real = (0..N_JOINTS).map(|i| self.gains[i] * (qb[i] - qa[i]).abs()).sum();
+    fn joint_segment_clear(&self, a: &Candidate, b: &Candidate) -> bool {
+        let (qa, qb) = (&a.q, &b.q);
+        let (ta, tb) = (a.pose.theta0, b.pose.theta0);
+        let d: Real = (0..N_JOINTS).map(|i| self.gains[i] * (qb[i] - qa[i]).abs()).sum::<Real>()
+            + self.gains[N_JOINTS] * (tb - ta).abs();
         let pieces = (d / self.s.delta_m).ceil().max(1.0) as usize;
         let t = self.body_threshold();
         // The first configuration was checked by the caller; check the rest.
         for k in 1..=pieces {
             let u = k as Real / pieces as Real;
             let q = std::array::from_fn(|i| qa[i] + u * (qb[i] - qa[i]));
-            let pose = self.layer.arm.pose_com(&self.layer.com, self.s.theta_pred, &q);
+            let pose = self.layer.arm.pose_com(&self.layer.com, ta + u * (tb - ta), &q);
             if !self.layer.is_clear(&pose, t) {
                 return false;
             }
@@ -391,7 +418,7 @@ impl<'l> ArmChecker<'l> {
             }
             return true;
         }
-        confs.windows(2).all(|w| self.joint_segment_clear(&w[0].q, &w[1].q))
+        confs.windows(2).all(|w| self.joint_segment_clear(&w[0], &w[1]))
     }
 }
 

@@ -16,7 +16,7 @@ use super::arm_collision::ArmObstacles;
 use super::planar_arm::{wrap, ArmPose, PlanarArm, N_JOINTS};
 use crate::error::{Error, Result};
 use crate::math::{Point2, Real};
-use crate::model::{generalized_jacobian, Data, Robot};
+use crate::model::{base_reaction_map, generalized_jacobian, Data, Robot};
 use std::f64::consts::TAU;
 use std::sync::Mutex;
 
@@ -177,6 +177,39 @@ impl KinematicLayer {
         Ok((jp, r))
     }
 
+    /// The attitude row of the zero-momentum base reaction at joints q: `θ̇0 = r(q) · q̇`
+    /// (independent of the base pose).
+    pub fn attitude_rate(&self, q: &[Real; N_JOINTS]) -> [Real; N_JOINTS] {
+        let mut data = self.data.lock().unwrap_or_else(|e| e.into_inner());
+        let full = [0.0, 0.0, 0.0, q[0], q[1], q[2]];
+        // A finite q of the right length: the model cannot reject it.
+        if base_reaction_map(&self.robot, &mut data, &full).is_err() {
+            return [0.0; N_JOINTS];
+        }
+        std::array::from_fn(|k| -data.base_map[(2, k)])
+    }
+
+    /// Base attitude change (rad) when the joints move in a straight line from `qa` to `qb` at
+    /// zero momentum: `∫ r(q(u)) · (qb − qa) du`, composite Simpson rule with one panel per
+    /// 0.2 rad of the largest joint motion.
+    pub fn attitude_change(&self, qa: &[Real; N_JOINTS], qb: &[Real; N_JOINTS]) -> Real {
+        let dq: [Real; N_JOINTS] = std::array::from_fn(|k| qb[k] - qa[k]);
+        let span = dq.iter().fold(0.0, |m: Real, x| m.max(x.abs()));
+        let panels = ((span / 0.2).ceil() as usize).max(1);
+        let f = |u: Real| -> Real {
+            let q = std::array::from_fn(|k| qa[k] + u * dq[k]);
+            let r = self.attitude_rate(&q);
+            (0..N_JOINTS).map(|k| r[k] * dq[k]).sum()
+        };
+        let h = 1.0 / panels as Real;
+        (0..panels)
+            .map(|i| {
+                let u0 = i as Real * h;
+                h / 6.0 * (f(u0) + 4.0 * f(u0 + h / 2.0) + f(u0 + h))
+            })
+            .sum()
+    }
+
     /// Manipulability (m²) of a candidate.
     pub fn candidate_manipulability(&self, c: &Candidate) -> Real {
         let full = full_q(&c.pose, &c.q);
@@ -256,3 +289,4 @@ pub fn full_q(pose: &ArmPose, q: &[Real; N_JOINTS]) -> Vec<Real> {
     v.extend_from_slice(q);
     v
 }
+

@@ -211,6 +211,7 @@ pub fn track(
     branch: Real,
     q_start: &[Real; N_JOINTS],
     theta_start: Real,
+    clear_threshold: Option<Real>,
     options: &TrackingOptions,
 ) -> Result<Option<Tracked>> {
     options.validate()?;
@@ -221,17 +222,33 @@ pub fn track(
             "at least 2 vertices, one orientation per vertex",
         ));
     }
-    let (s, targets, phi) = waypoints(path, phis, options.waypoint_spacing_m);
+    let (s, targets, mut phi) = waypoints(path, phis, options.waypoint_spacing_m);
     let k = s.len();
+    // The configuration of waypoint j at attitude θ0: the planned orientation if it is reachable
+    // (and clear), else the nearest orientation that is, searched in 2.5° steps up to ±90°
+    // (the orientation is the arm's redundancy; the planned one assumed a predicted attitude).
+    let solve = |j: usize, phi_j: Real, theta: Real, reference: &[Real; N_JOINTS]| -> Option<(Real, [Real; N_JOINTS])> {
+        let step = 2.5_f64.to_radians();
+        for m in 0..=72 {
+            let off = if m % 2 == 1 { (m / 2 + 1) as Real } else { -((m / 2) as Real) } * step;
+            if let Some(c) = layer.configuration(&targets[j], phi_j + off, branch, theta, reference) {
+                if clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t)) {
+                    return Some((phi_j + off, c.q));
+                }
+            }
+        }
+        None
+    };
     let mut joints = vec![*q_start; k];
     match options.method {
         TrackingMethod::Momentum => {
             // Initial guess: IK at the start attitude, joint representatives continuous.
             for j in 1..k {
-                let Some(c) = layer.configuration(&targets[j], phi[j], branch, theta_start, &joints[j - 1]) else {
+                let Some((f, q)) = solve(j, phi[j], theta_start, &joints[j - 1]) else {
                     return Ok(None);
                 };
-                joints[j] = c.q;
+                phi[j] = f;
+                joints[j] = q;
             }
             let mut iterations = 0;
             loop {
@@ -254,10 +271,12 @@ pub fn track(
                 }
                 iterations += 1;
                 for j in 1..k {
-                    let Some(c) = layer.configuration(&targets[j], phi[j], branch, theta[j], &joints[j]) else {
+                    let reference = joints[j - 1];
+                    let Some((f, q)) = solve(j, phi[j], theta[j], &reference) else {
                         return Ok(None);
                     };
-                    joints[j] = c.q;
+                    phi[j] = f;
+                    joints[j] = q;
                 }
             }
         }

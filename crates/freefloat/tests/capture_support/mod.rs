@@ -38,14 +38,14 @@ pub const Q_START: [f64; 3] = [-1.2565, 0.8956, 0.0609];
 pub fn paper_capture() -> Value {
     json!({
         "robot": paper_robot(),
-        "bounds": {"min": [0.4, -1.2], "max": [2.1, 1.2]},
+        "bounds": {"min": [0.4, -1.2], "max": [2.3, 1.0]},
         "obstacles_inertial": [
-            {"kind": "circle", "center": [1.3, 0.0], "radius": 0.1},
-            {"kind": "circle", "center": [1.85, 0.1], "radius": 0.08},
-            {"kind": "rect", "min": [1.82, 0.5], "max": [2.1, 0.9]}
+            {"kind": "circle", "center": [1.3, -0.3], "radius": 0.08},
+            {"kind": "circle", "center": [1.95, -0.35], "radius": 0.08},
+            {"kind": "rect", "min": [1.88, 0.05], "max": [2.2, 0.45]}
         ],
         "q0": [0.0, 0.0, 0.0, Q_START[0], Q_START[1], Q_START[2]],
-        "grasp": {"point": [1.7, 0.7], "tolerance_m": 0.001, "approach_rad": null},
+        "grasp": {"point": [1.75, 0.2], "tolerance_m": 0.001, "approach_rad": null},
         "seed": 1
     })
 }
