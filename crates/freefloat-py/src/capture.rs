@@ -12,11 +12,17 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 fn arr<'py>(py: Python<'py>, flat: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
-    Ok(PyArray1::from_vec(py, flat).reshape(shape.to_vec())?.into_any())
+    Ok(PyArray1::from_vec(py, flat)
+        .reshape(shape.to_vec())?
+        .into_any())
 }
 
 fn points<'py>(py: Python<'py>, pts: &[Point2]) -> PyResult<Bound<'py, PyAny>> {
-    arr(py, pts.iter().flat_map(|p| [p.x, p.y]).collect(), &[pts.len(), 2])
+    arr(
+        py,
+        pts.iter().flat_map(|p| [p.x, p.y]).collect(),
+        &[pts.len(), 2],
+    )
 }
 
 fn collisions<'py>(py: Python<'py>, list: &[Collision]) -> PyResult<Bound<'py, PyList>> {
@@ -32,7 +38,13 @@ fn collisions<'py>(py: Python<'py>, list: &[Collision]) -> PyResult<Bound<'py, P
     Ok(out)
 }
 
-fn plan_dict<'py>(py: Python<'py>, p: &CapturePlan, nq: usize, nv: usize, nj: usize) -> PyResult<Bound<'py, PyDict>> {
+fn plan_dict<'py>(
+    py: Python<'py>,
+    p: &CapturePlan,
+    nq: usize,
+    nv: usize,
+    nj: usize,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("status", p.status.as_str())?;
     d.set_item("message", &p.message)?;
@@ -54,7 +66,10 @@ fn plan_dict<'py>(py: Python<'py>, p: &CapturePlan, nq: usize, nv: usize, nj: us
     let tree = PyDict::new(py);
     tree.set_item("nodes", points(py, &p.tree.nodes)?)?;
     tree.set_item("parents", PyArray1::from_vec(py, p.tree.parents.clone()))?;
-    tree.set_item("iteration", PyArray1::from_vec(py, p.tree.iteration.clone()))?;
+    tree.set_item(
+        "iteration",
+        PyArray1::from_vec(py, p.tree.iteration.clone()),
+    )?;
     d.set_item("tree", tree)?;
     let pruned = PyDict::new(py);
     let pts: Vec<Point2> = p.pruned.iter().map(|(q, _)| *q).collect();
@@ -68,7 +83,10 @@ fn plan_dict<'py>(py: Python<'py>, p: &CapturePlan, nq: usize, nv: usize, nj: us
     let k = p.waypoints_ee_error.len();
     let wp = PyDict::new(py);
     wp.set_item("q", arr(py, p.waypoints_q.clone(), &[k, nq])?)?;
-    wp.set_item("ee_error_m", PyArray1::from_vec(py, p.waypoints_ee_error.clone()))?;
+    wp.set_item(
+        "ee_error_m",
+        PyArray1::from_vec(py, p.waypoints_ee_error.clone()),
+    )?;
     d.set_item("waypoints", wp)?;
     let tr = &p.trajectory;
     let n = tr.t.len();
@@ -79,7 +97,10 @@ fn plan_dict<'py>(py: Python<'py>, p: &CapturePlan, nq: usize, nv: usize, nj: us
     traj.set_item("a", arr(py, tr.a.clone(), &[n, nv])?)?;
     traj.set_item("tau", arr(py, tr.tau.clone(), &[n, nj])?)?;
     traj.set_item("ee", arr(py, tr.ee.clone(), &[n, 2])?)?;
-    traj.set_item("min_clearance", PyArray1::from_vec(py, p.trajectory_min_clearance.clone()))?;
+    traj.set_item(
+        "min_clearance",
+        PyArray1::from_vec(py, p.trajectory_min_clearance.clone()),
+    )?;
     d.set_item("trajectory", traj)?;
     let s = &p.simulation;
     let ns = s.t.len();
@@ -91,7 +112,10 @@ fn plan_dict<'py>(py: Python<'py>, p: &CapturePlan, nq: usize, nv: usize, nj: us
     sim.set_item("ee_error_m", PyArray1::from_vec(py, s.ee_error.clone()))?;
     sim.set_item("momentum_drift", s.angular_momentum_drift)?;
     sim.set_item("linear_momentum_drift", s.linear_momentum_drift)?;
-    sim.set_item("min_clearance", PyArray1::from_vec(py, p.simulation_min_clearance.clone()))?;
+    sim.set_item(
+        "min_clearance",
+        PyArray1::from_vec(py, p.simulation_min_clearance.clone()),
+    )?;
     d.set_item("simulation", sim)?;
     d.set_item("collisions", collisions(py, &p.collisions)?)?;
     let m = &p.summary;
@@ -132,7 +156,12 @@ fn plan_capture<'py>(py: Python<'py>, spec_json: &str) -> PyResult<Bound<'py, Py
                 let (problem, options) = capture::parse_spec(&text)?;
                 let r = &problem.robot;
                 let dims = (r.nq(), r.nv(), r.n_joints());
-                Ok((capture::plan_capture(&problem, &options)?, dims.0, dims.1, dims.2))
+                Ok((
+                    capture::plan_capture(&problem, &options)?,
+                    dims.0,
+                    dims.1,
+                    dims.2,
+                ))
             })
         })
         .map_err(to_py)?;
@@ -162,8 +191,14 @@ fn kinematic_maps<'py>(
     let no = maps.orientations_rad.len();
     let d = PyDict::new(py);
     d.set_item("flexibility", arr(py, maps.flexibility, &[ny, nx])?)?;
-    d.set_item("manipulability", arr(py, maps.manipulability, &[ny, nx, no])?)?;
-    d.set_item("orientations_rad", PyArray1::from_vec(py, maps.orientations_rad))?;
+    d.set_item(
+        "manipulability",
+        arr(py, maps.manipulability, &[ny, nx, no])?,
+    )?;
+    d.set_item(
+        "orientations_rad",
+        PyArray1::from_vec(py, maps.orientations_rad),
+    )?;
     Ok(d)
 }
 

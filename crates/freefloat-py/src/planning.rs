@@ -209,7 +209,10 @@ fn solution_dict<'py>(py: Python<'py>, s: &Solution) -> PyResult<Bound<'py, PyDi
 
 /// Runs `f`; a panic (a freefloat bug) becomes `Error::PlannerBug` with the panic message, so
 /// that no panic ever crosses into Python.
-pub(crate) fn no_panic<T>(what: &str, f: impl FnOnce() -> freefloat::Result<T>) -> freefloat::Result<T> {
+pub(crate) fn no_panic<T>(
+    what: &str,
+    f: impl FnOnce() -> freefloat::Result<T>,
+) -> freefloat::Result<T> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|panic| {
         let detail = panic
             .downcast_ref::<String>()

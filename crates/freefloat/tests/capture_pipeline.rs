@@ -1,6 +1,7 @@
 //! The capture pipeline end to end on `paper_capture` (docs/capture-pipeline.md): the plan is
 //! exact and every body keeps d_safe at every sample (distances recomputed here by hand through
 //! the geometry API), the whole-arm ablation collides (Fig. 23b), and the bad-input statuses.
+#![allow(clippy::unwrap_used)]
 
 mod capture_support;
 
@@ -28,7 +29,10 @@ fn world(spec: &Value) -> World {
         .iter()
         .map(|o| match o["kind"].as_str().unwrap() {
             "circle" => Obstacle::Circle {
-                center: Point2::new(o["center"][0].as_f64().unwrap(), o["center"][1].as_f64().unwrap()),
+                center: Point2::new(
+                    o["center"][0].as_f64().unwrap(),
+                    o["center"][1].as_f64().unwrap(),
+                ),
                 radius: o["radius"].as_f64().unwrap(),
             },
             _ => Obstacle::Rect {
@@ -69,7 +73,12 @@ fn clearance(w: &World, q: &[f64]) -> f64 {
     }
     let (s, co) = q[2].sin_cos();
     let corner = |u: f64, v: f64| Point2::new(q[0] + co * u - s * v, q[1] + s * u + co * v);
-    let k = [corner(-0.5, -0.5), corner(0.5, -0.5), corner(0.5, 0.5), corner(-0.5, 0.5)];
+    let k = [
+        corner(-0.5, -0.5),
+        corner(0.5, -0.5),
+        corner(0.5, 0.5),
+        corner(-0.5, 0.5),
+    ];
     for i in 0..4 {
         best = best.min(w.segment_clearance(&k[i], &k[(i + 1) % 4]));
     }
@@ -107,7 +116,10 @@ fn paper_capture_is_exact_collision_free_and_the_base_drifts() {
         // base distance from above, so compare the minimum only where a link is closest).
         assert!(plan.trajectory_min_clearance[i] <= c + 1e-9);
         for k in 0..3 {
-            assert!(row[3 + k].abs() <= PI, "joint {k} out of limits at sample {i}");
+            assert!(
+                row[3 + k].abs() <= PI,
+                "joint {k} out of limits at sample {i}"
+            );
         }
         // Zero momentum: the system centre of mass never moves.
         assert!((com(row) - com0).norm() < 1e-9, "CoM moved at sample {i}");
@@ -117,7 +129,11 @@ fn paper_capture_is_exact_collision_free_and_the_base_drifts() {
     let grasp = Point2::new(1.75, 0.2);
     assert!((ee - grasp).norm() <= 1e-3, "final EE {ee:?}");
     // The base was not held: it rotated and translated.
-    assert!((last[2] - q[2]).abs() > 0.05, "attitude change {}", last[2] - q[2]);
+    assert!(
+        (last[2] - q[2]).abs() > 0.05,
+        "attitude change {}",
+        last[2] - q[2]
+    );
     assert!(((last[0] - q[0]).powi(2) + (last[1] - q[1]).powi(2)).sqrt() > 1e-3);
     // Simulation of the full dynamics with the planned torques ends at the grasp too.
     let s = &plan.simulation;
@@ -125,7 +141,10 @@ fn paper_capture_is_exact_collision_free_and_the_base_drifts() {
     let sim_ee = Point2::new(s.ee[2 * (ns - 1)], s.ee[2 * (ns - 1) + 1]);
     assert!((sim_ee - grasp).norm() <= 1e-3, "simulated EE {sim_ee:?}");
     for i in 0..ns {
-        assert!(clearance(&w, &s.q[i * 6..(i + 1) * 6]) >= D_SAFE, "simulation sample {i}");
+        assert!(
+            clearance(&w, &s.q[i * 6..(i + 1) * 6]) >= D_SAFE,
+            "simulation sample {i}"
+        );
     }
     assert!(plan.summary.torque_limits_ok && plan.summary.joint_rate_limits_ok);
     // Every waypoint within the tracking tolerance.
@@ -160,7 +179,12 @@ fn unreachable_grasp_is_reported_before_any_search() {
     spec["grasp"]["point"] = json!([3.5, 0.0]);
     spec["bounds"] = json!({"min": [0.0, -2.0], "max": [4.0, 2.0]});
     let plan = run(&spec);
-    assert_eq!(plan.status, CaptureStatus::UnreachableGoal, "{}", plan.message);
+    assert_eq!(
+        plan.status,
+        CaptureStatus::UnreachableGoal,
+        "{}",
+        plan.message
+    );
     assert!(plan.tree.nodes.is_empty(), "no tree grown");
     assert!(plan.message.contains("reach"));
 }
@@ -178,7 +202,11 @@ fn start_in_collision_names_the_link_and_the_obstacle() {
     let plan = run(&spec);
     assert_eq!(plan.status, CaptureStatus::InvalidStart, "{}", plan.message);
     assert!(plan.message.contains("`j2`"), "{}", plan.message);
-    assert!(plan.message.contains("obstacles_inertial[3]"), "{}", plan.message);
+    assert!(
+        plan.message.contains("obstacles_inertial[3]"),
+        "{}",
+        plan.message
+    );
 }
 
 #[test]
@@ -186,7 +214,10 @@ fn bad_values_name_the_key_path() {
     let mut spec = paper_capture();
     spec["clearance"] = json!({"d_safe_m": -0.1});
     let err = parse_spec(&spec.to_string()).unwrap_err().to_string();
-    assert!(err.contains("clearance.d_safe_m") && err.contains("-0.1"), "{err}");
+    assert!(
+        err.contains("clearance.d_safe_m") && err.contains("-0.1"),
+        "{err}"
+    );
     let mut spec = paper_capture();
     spec["tracking"] = json!({"methd": "momentum"});
     let err = parse_spec(&spec.to_string()).unwrap_err().to_string();

@@ -39,8 +39,12 @@ pub fn kinematic_maps(
     let threshold = options.clearance.d_safe_m;
     for &y in ys {
         for &x in xs {
-            let (m, f) =
-                layer.orientation_table(&Point2::new(x, y), prep.theta_start, threshold, &prep.q_start);
+            let (m, f) = layer.orientation_table(
+                &Point2::new(x, y),
+                prep.theta_start,
+                threshold,
+                &prep.q_start,
+            );
             out.flexibility.push(f);
             out.manipulability.extend(m);
         }
@@ -81,7 +85,12 @@ pub fn check_trajectory(
     for (i, row) in q.chunks_exact(nq).enumerate() {
         prep.layer.robot.check_q(&format!("q[{i}]"), row)?;
     }
-    let c = check_configurations(&prep.layer.arm, &prep.layer.obstacles, q, options.clearance.d_safe_m);
+    let c = check_configurations(
+        &prep.layer.arm,
+        &prep.layer.obstacles,
+        q,
+        options.clearance.d_safe_m,
+    );
     Ok(TrajectoryCheck {
         min_clearance: c.min_clearance,
         body_clearance: c.body_clearance,

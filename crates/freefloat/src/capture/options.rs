@@ -122,9 +122,18 @@ impl CaptureOptions {
             ("checker.delta_m", c.delta_m),
             ("checker.ee_step_m", c.ee_step_m),
         ] {
-            let ok = v.is_finite() && if k == "checker.margin_m" { v >= 0.0 } else { v > 0.0 };
+            let ok = v.is_finite()
+                && if k == "checker.margin_m" {
+                    v >= 0.0
+                } else {
+                    v > 0.0
+                };
             if !ok {
-                return Err(Error::invalid(k, v, "a finite distance (> 0 m; margin >= 0 m)"));
+                return Err(Error::invalid(
+                    k,
+                    v,
+                    "a finite distance (> 0 m; margin >= 0 m)",
+                ));
             }
         }
         if c.max_attempts == 0 || c.max_attempts > 100 {

@@ -34,7 +34,11 @@ pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Res
     let g = &problem.grasp;
     crate::error::ensure_finite("grasp.point", &[g.point.x, g.point.y])?;
     if !(g.tolerance_m.is_finite() && g.tolerance_m >= 0.0) {
-        return Err(Error::invalid("grasp.tolerance_m", g.tolerance_m, "a finite distance >= 0 m"));
+        return Err(Error::invalid(
+            "grasp.tolerance_m",
+            g.tolerance_m,
+            "a finite distance >= 0 m",
+        ));
     }
     if let Some([lo, hi]) = g.approach_rad {
         if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
@@ -46,10 +50,17 @@ pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Res
         }
     }
     let arm = PlanarArm::from_robot(robot)?;
-    let obstacles = ArmObstacles::new(problem.obstacles_inertial.clone(), problem.obstacles_base.clone())?;
+    let obstacles = ArmObstacles::new(
+        problem.obstacles_inertial.clone(),
+        problem.obstacles_base.clone(),
+    )?;
     // Keep-out zones are validated like obstacles.
     ArmObstacles::new(problem.keep_out.clone(), Vec::new()).map_err(|e| match e {
-        Error::InvalidParameter { field, value, allowed } => Error::InvalidParameter {
+        Error::InvalidParameter {
+            field,
+            value,
+            allowed,
+        } => Error::InvalidParameter {
             field: field.replacen("obstacles_inertial", "keep_out", 1),
             value,
             allowed,
@@ -81,7 +92,9 @@ pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Res
 }
 
 fn peak(rows: &[Real], width: usize, col: usize) -> Real {
-    rows.chunks_exact(width).map(|r| r[col].abs()).fold(0.0, Real::max)
+    rows.chunks_exact(width)
+        .map(|r| r[col].abs())
+        .fold(0.0, Real::max)
 }
 
 /// Plans a capture motion. `Err` only for bad input; outcomes are the plan's status.
@@ -114,9 +127,16 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 c.distance,
                 layer.obstacles.names()[c.obstacle],
                 d_safe,
-                if c.distance <= 0.0 { "; they touch" } else { "" }
+                if c.distance <= 0.0 {
+                    "; they touch"
+                } else {
+                    ""
+                }
             );
-            return finish(CapturePlan::outcome(CaptureStatus::InvalidStart, msg), timings);
+            return finish(
+                CapturePlan::outcome(CaptureStatus::InvalidStart, msg),
+                timings,
+            );
         }
     }
     // Reachability: the end effector stays in an annulus around the fixed system centre of mass.
@@ -130,7 +150,10 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
              centre of mass fixed)",
             g.point.x, g.point.y, r, layer.com.x, layer.com.y, r_min, r_max
         );
-        return finish(CapturePlan::outcome(CaptureStatus::UnreachableGoal, msg), timings);
+        return finish(
+            CapturePlan::outcome(CaptureStatus::UnreachableGoal, msg),
+            timings,
+        );
     }
 
     let branch = arm.branch_of(&prep.q_start);
@@ -143,7 +166,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             keep_out: problem.keep_out.clone(),
             clearance: options.clearance,
             theta_pred: prep.theta_start,
-            margin_m: if options.whole_arm_checking { margin } else { 0.0 },
+            margin_m: if options.whole_arm_checking {
+                margin
+            } else {
+                0.0
+            },
             delta_m: options.checker.delta_m,
             ee_step_m: options.checker.ee_step_m,
             whole_arm: options.whole_arm_checking,
@@ -171,7 +198,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         let snap = &solution.tree;
         plan.tree = TreeOutput {
             nodes: snap.points.clone(),
-            parents: snap.parents.iter().map(|p| p.map_or(-1, |v| v as i64)).collect(),
+            parents: snap
+                .parents
+                .iter()
+                .map(|p| p.map_or(-1, |v| v as i64))
+                .collect(),
             iteration: (0..snap.points.len() as i64).collect(),
         };
         plan.pruned = checker.pruned();
@@ -190,10 +221,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             }
             Status::InvalidGoal => {
                 plan.status = CaptureStatus::NoSolution;
-                plan.message = format!(
-                    "grasp point: {}",
-                    solution.message.unwrap_or_default()
-                );
+                plan.message = format!("grasp point: {}", solution.message.unwrap_or_default());
                 return finish(plan, timings);
             }
             Status::Approximate | Status::Timeout => {
@@ -263,7 +291,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         plan.summary.tracking_iterations = tracked.iterations;
         plan.summary.max_waypoint_error_m = tracked.ee_error.iter().copied().fold(0.0, Real::max);
         plan.summary.min_manipulability_m2 = (0..tracked.s.len())
-            .map(|j| layer.manipulability(&tracked.q_full(layer, j)).unwrap_or(0.0))
+            .map(|j| {
+                layer
+                    .manipulability(&tracked.q_full(layer, j))
+                    .unwrap_or(0.0)
+            })
             .fold(Real::INFINITY, Real::min);
         if !tracked.converged {
             plan.status = CaptureStatus::TrackingFailed;
@@ -311,17 +343,31 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         timings.dynamics += dyn_time;
         // Exact final check at every output sample and conservatively between samples.
         let check = check_configurations(arm, &layer.obstacles, &traj.q, d_safe);
-        let (between, between_limits) =
-            check_between(&reference, &layer.obstacles, &traj.s, d_safe, options.checker.delta_m);
+        let (between, between_limits) = check_between(
+            &reference,
+            &layer.obstacles,
+            &traj.s,
+            d_safe,
+            options.checker.delta_m,
+        );
         timings.time_law += (t_law.elapsed().as_secs_f64() - dyn_time).max(0.0);
         let n_samples = traj.t.len();
         let last_q = &traj.q[(n_samples - 1) * nq..];
-        let final_ee = Point2::new(traj.ee[2 * (n_samples - 1)], traj.ee[2 * (n_samples - 1) + 1]);
+        let final_ee = Point2::new(
+            traj.ee[2 * (n_samples - 1)],
+            traj.ee[2 * (n_samples - 1) + 1],
+        );
         let s = &mut plan.summary;
         s.goal_error_m = (final_ee - g.point).norm();
-        s.min_clearance_m = check.min_clearance.iter().copied().fold(Real::INFINITY, Real::min);
+        s.min_clearance_m = check
+            .min_clearance
+            .iter()
+            .copied()
+            .fold(Real::INFINITY, Real::min);
         s.peak_joint_rate_rad_s = (0..N_JOINTS).map(|k| peak(&traj.v, nv, 3 + k)).collect();
-        s.peak_tau_nm = (0..N_JOINTS).map(|k| peak(&traj.tau, N_JOINTS, k)).collect();
+        s.peak_tau_nm = (0..N_JOINTS)
+            .map(|k| peak(&traj.tau, N_JOINTS, k))
+            .collect();
         s.peak_base_omega_rad_s = peak(&traj.v, nv, 2);
         s.peak_base_speed_m_s = traj
             .v
@@ -370,7 +416,8 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             return finish(plan, timings);
         }
         plan.status = CaptureStatus::InCollision;
-        plan.message = format!(
+        plan.message =
+            format!(
             "the final trajectory violates {}: {} violation(s){}, first: `{}` at {:.4} m from {} \
              (sample {}){note}",
             if limits_ok { "clearance.d_safe_m" } else { "the joint limits or clearance.d_safe_m" },
@@ -392,11 +439,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             break;
         }
     }
-    let plan = last.unwrap_or_else(|| CapturePlan::outcome(CaptureStatus::NoSolution, "no attempt".into()));
+    let plan = last
+        .unwrap_or_else(|| CapturePlan::outcome(CaptureStatus::NoSolution, "no attempt".into()));
     finish(plan, timings)
 }
 
 fn arm_velocity_limit(robot: &crate::model::Robot, k: usize) -> Real {
     robot.joint_body(k).velocity_limit
 }
-

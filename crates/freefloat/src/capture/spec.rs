@@ -53,7 +53,10 @@ fn opt_number(m: &Map<String, Value>, path: &str, key: &str) -> Result<Option<Re
 }
 
 fn point(v: &Value, path: &str) -> Result<Point2> {
-    let a = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| bad(path, v, "[x, y] (m)"))?;
+    let a = v
+        .as_array()
+        .filter(|a| a.len() == 2)
+        .ok_or_else(|| bad(path, v, "[x, y] (m)"))?;
     Ok(Point2::new(
         number(&a[0], &format!("{path}[0]"))?,
         number(&a[1], &format!("{path}[1]"))?,
@@ -66,7 +69,9 @@ fn required<'v>(m: &'v Map<String, Value>, path: &str, key: &str) -> Result<&'v 
 }
 
 fn obstacle(v: &Value, path: &str) -> Result<Obstacle> {
-    let m = v.as_object().ok_or_else(|| bad(path, v, "an obstacle object with a `kind`"))?;
+    let m = v
+        .as_object()
+        .ok_or_else(|| bad(path, v, "an obstacle object with a `kind`"))?;
     let kind = required(m, path, "kind")?;
     let fields: &[&str] = match kind.as_str() {
         Some("circle") => &["kind", "center", "radius"],
@@ -103,7 +108,9 @@ fn obstacle(v: &Value, path: &str) -> Result<Obstacle> {
         _ => {
             let vp = join(path, "vertices");
             let list = required(m, path, "vertices")?;
-            let arr = list.as_array().ok_or_else(|| bad(&vp, list, "a list of [x, y]"))?;
+            let arr = list
+                .as_array()
+                .ok_or_else(|| bad(&vp, list, "a list of [x, y]"))?;
             Obstacle::Polygon {
                 vertices: arr
                     .iter()
@@ -118,10 +125,18 @@ fn obstacle(v: &Value, path: &str) -> Result<Obstacle> {
 fn obstacles(m: &Map<String, Value>, key: &str, required_key: bool) -> Result<Vec<Obstacle>> {
     let v = match m.get(key) {
         None | Some(Value::Null) if !required_key => return Ok(Vec::new()),
-        None => return Err(Error::invalid(key, "<missing>", "a list of obstacle objects")),
+        None => {
+            return Err(Error::invalid(
+                key,
+                "<missing>",
+                "a list of obstacle objects",
+            ))
+        }
         Some(v) => v,
     };
-    let arr = v.as_array().ok_or_else(|| bad(key, v, "a list of obstacle objects"))?;
+    let arr = v
+        .as_array()
+        .ok_or_else(|| bad(key, v, "a list of obstacle objects"))?;
     arr.iter()
         .enumerate()
         .map(|(i, o)| obstacle(o, &format!("{key}[{i}]")))
@@ -164,9 +179,14 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         ],
     )?;
     let robot_v = required(m, "", "robot")?;
-    let spec: RobotSpec = serde_json::from_value(robot_v.clone())
-        .map_err(|e| Error::invalid("robot", e.to_string(), "a robot spec (docs/robot-format.md)"))?;
-    let robot = Robot::from_spec(&spec).map_err(|e| prefix_robot(e))?;
+    let spec: RobotSpec = serde_json::from_value(robot_v.clone()).map_err(|e| {
+        Error::invalid(
+            "robot",
+            e.to_string(),
+            "a robot spec (docs/robot-format.md)",
+        )
+    })?;
+    let robot = Robot::from_spec(&spec).map_err(prefix_robot)?;
 
     let bounds = match m.get("bounds") {
         None | Some(Value::Null) => None,
@@ -219,14 +239,23 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         let k = object(
             v,
             "kinematic",
-            &["orientation_samples", "min_flexibility", "manipulability_threshold"],
+            &[
+                "orientation_samples",
+                "min_flexibility",
+                "manipulability_threshold",
+            ],
         )?;
         if let Some(x) = k.get("orientation_samples") {
             o.kinematic.orientation_samples = x
                 .as_u64()
                 .filter(|n| (4..=100_000).contains(n))
-                .ok_or_else(|| bad("kinematic.orientation_samples", x, "an integer in [4, 100000]"))?
-                as usize;
+                .ok_or_else(|| {
+                    bad(
+                        "kinematic.orientation_samples",
+                        x,
+                        "an integer in [4, 100000]",
+                    )
+                })? as usize;
         }
         if let Some(x) = opt_number(k, "kinematic", "min_flexibility")? {
             o.kinematic.min_flexibility = x;
@@ -236,9 +265,15 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         }
     }
     if let Some(v) = m.get("planner") {
-        let p = object(v, "planner", &["name", "options", "max_iterations", "time_limit_s"])?;
+        let p = object(
+            v,
+            "planner",
+            &["name", "options", "max_iterations", "time_limit_s"],
+        )?;
         if let Some(n) = p.get("name") {
-            let name = n.as_str().ok_or_else(|| bad("planner.name", n, "a planner name"))?;
+            let name = n
+                .as_str()
+                .ok_or_else(|| bad("planner.name", n, "a planner name"))?;
             o.planner = if name == "improved_rrt_star" {
                 CaptureOptions::default_planner()
             } else {
@@ -254,9 +289,11 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
                 o.planner
                     .set_option(k, &option_value(val, &path)?)
                     .map_err(|e| match e {
-                        Error::InvalidParameter { value, allowed, .. } => {
-                            Error::InvalidParameter { field: path.clone(), value, allowed }
-                        }
+                        Error::InvalidParameter { value, allowed, .. } => Error::InvalidParameter {
+                            field: path.clone(),
+                            value,
+                            allowed,
+                        },
                         other => other,
                     })?;
             }
@@ -265,11 +302,10 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
             None => {}
             Some(Value::Null) => o.termination.max_iterations = None,
             Some(x) => {
-                o.termination.max_iterations = Some(
-                    x.as_u64()
-                        .filter(|n| *n > 0)
-                        .ok_or_else(|| bad("planner.max_iterations", x, "an integer > 0 or null"))?,
-                )
+                o.termination.max_iterations =
+                    Some(x.as_u64().filter(|n| *n > 0).ok_or_else(|| {
+                        bad("planner.max_iterations", x, "an integer > 0 or null")
+                    })?)
             }
         }
         match p.get("time_limit_s") {
@@ -303,7 +339,16 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         };
     }
     if let Some(v) = m.get("tracking") {
-        let t = object(v, "tracking", &["method", "tolerance_m", "waypoint_spacing_m", "max_iterations"])?;
+        let t = object(
+            v,
+            "tracking",
+            &[
+                "method",
+                "tolerance_m",
+                "waypoint_spacing_m",
+                "max_iterations",
+            ],
+        )?;
         if let Some(k) = t.get("method") {
             o.tracking.method = match k.as_str() {
                 Some("momentum") => TrackingMethod::Momentum,
@@ -341,7 +386,11 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         }
     }
     if let Some(v) = m.get("checker") {
-        let c = object(v, "checker", &["margin_m", "delta_m", "ee_step_m", "max_attempts"])?;
+        let c = object(
+            v,
+            "checker",
+            &["margin_m", "delta_m", "ee_step_m", "max_attempts"],
+        )?;
         if let Some(x) = opt_number(c, "checker", "margin_m")? {
             o.checker.margin_m = x;
         }
@@ -360,10 +409,14 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         }
     }
     if let Some(v) = m.get("whole_arm_checking") {
-        o.whole_arm_checking = v.as_bool().ok_or_else(|| bad("whole_arm_checking", v, "true or false"))?;
+        o.whole_arm_checking = v
+            .as_bool()
+            .ok_or_else(|| bad("whole_arm_checking", v, "true or false"))?;
     }
     if let Some(v) = m.get("seed") {
-        o.seed = v.as_u64().ok_or_else(|| bad("seed", v, "an integer >= 0"))?;
+        o.seed = v
+            .as_u64()
+            .ok_or_else(|| bad("seed", v, "an integer >= 0"))?;
     }
     o.validate()?;
     let problem = CaptureProblem {
@@ -381,7 +434,11 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
 /// Robot errors name their field inside the robot object: prefix `robot.`.
 fn prefix_robot(e: Error) -> Error {
     match e {
-        Error::InvalidParameter { field, value, allowed } => Error::InvalidParameter {
+        Error::InvalidParameter {
+            field,
+            value,
+            allowed,
+        } => Error::InvalidParameter {
             field: format!("robot.{field}"),
             value,
             allowed,

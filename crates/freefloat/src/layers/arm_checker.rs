@@ -162,7 +162,10 @@ impl<'l> ArmChecker<'l> {
 
     /// Points rejected so far, with the reason (at most 50 000, first come).
     pub fn pruned(&self) -> Vec<(Point2, PruneReason)> {
-        self.pruned.lock().unwrap_or_else(|e| e.into_inner()).clone()
+        self.pruned
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
     }
 
     /// Seconds spent in the clearance and kinematic layers so far.
@@ -217,9 +220,7 @@ impl<'l> ArmChecker<'l> {
         let t0 = Instant::now();
         let ee_clear = layer.obstacles.point_distance(
             p,
-            &layer
-                .arm
-                .base_for(&layer.com, s.theta_pred, &s.q_start),
+            &layer.arm.base_for(&layer.com, s.theta_pred, &s.q_start),
             s.theta_pred,
         );
         add_ns(&self.clearance_ns, t0);
@@ -309,7 +310,12 @@ impl<'l> ArmChecker<'l> {
     /// Cached [`Self::evaluate`]; records rejections.
     pub fn node(&self, p: &Point2) -> Result<Candidate, PruneReason> {
         let key = (p.x.to_bits(), p.y.to_bits());
-        if let Some(r) = self.cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+        if let Some(r) = self
+            .cache
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+        {
             return *r;
         }
         let r = self.evaluate(p);
@@ -329,7 +335,13 @@ impl<'l> ArmChecker<'l> {
     /// The IK configurations of the edge motion `a → b` (see the module documentation), or
     /// `None` when one of them does not exist or leaves the joint limits. The first and last are
     /// the canonical configurations of `a` and `b`.
-    pub fn edge_configurations(&self, ca: &Candidate, cb: &Candidate, a: &Point2, b: &Point2) -> Option<Vec<Candidate>> {
+    pub fn edge_configurations(
+        &self,
+        ca: &Candidate,
+        cb: &Candidate,
+        a: &Point2,
+        b: &Point2,
+    ) -> Option<Vec<Candidate>> {
         if ca.branch != cb.branch {
             return None;
         }
@@ -367,7 +379,9 @@ impl<'l> ArmChecker<'l> {
     fn joint_segment_clear(&self, a: &Candidate, b: &Candidate) -> bool {
         let (qa, qb) = (&a.q, &b.q);
         let (ta, tb) = (a.pose.theta0, b.pose.theta0);
-        let d: Real = (0..N_JOINTS).map(|i| self.gains[i] * (qb[i] - qa[i]).abs()).sum::<Real>()
+        let d: Real = (0..N_JOINTS)
+            .map(|i| self.gains[i] * (qb[i] - qa[i]).abs())
+            .sum::<Real>()
             + self.gains[N_JOINTS] * (tb - ta).abs();
         let pieces = (d / self.s.delta_m).ceil().max(1.0) as usize;
         let t = self.body_threshold();
@@ -375,7 +389,10 @@ impl<'l> ArmChecker<'l> {
         for k in 1..=pieces {
             let u = k as Real / pieces as Real;
             let q = std::array::from_fn(|i| qa[i] + u * (qb[i] - qa[i]));
-            let pose = self.layer.arm.pose_com(&self.layer.com, ta + u * (tb - ta), &q);
+            let pose = self
+                .layer
+                .arm
+                .pose_com(&self.layer.com, ta + u * (tb - ta), &q);
             if !self.layer.is_clear(&pose, t) {
                 return false;
             }
@@ -413,12 +430,17 @@ impl<'l> ArmChecker<'l> {
             if base_frame {
                 let t = self.s.clearance.d_safe_m + self.s.ee_step_m;
                 return confs.iter().all(|c| {
-                    self.layer.obstacles.point_distance(&c.pose.ee, &c.pose.base, c.pose.theta0) >= t
+                    self.layer
+                        .obstacles
+                        .point_distance(&c.pose.ee, &c.pose.base, c.pose.theta0)
+                        >= t
                 });
             }
             return true;
         }
-        confs.windows(2).all(|w| self.joint_segment_clear(&w[0], &w[1]))
+        confs
+            .windows(2)
+            .all(|w| self.joint_segment_clear(&w[0], &w[1]))
     }
 }
 

@@ -106,7 +106,8 @@ impl ArmObstacles {
             (ObstacleFrame::Base, base, "obstacles_base"),
         ] {
             for (i, o) in list.into_iter().enumerate() {
-                out.compiled.push(compile(i, &o).map_err(|e| rename(e, prefix))?);
+                out.compiled
+                    .push(compile(i, &o).map_err(|e| rename(e, prefix))?);
                 out.names.push(format!("{prefix}[{i}] ({})", o.describe()));
                 out.obstacles.push((frame, o));
             }
@@ -222,7 +223,11 @@ impl ArmObstacles {
         for body in 0..=N_JOINTS {
             let placed = Self::place(arm, pose, body);
             for j in 0..self.compiled.len() {
-                out.push(placed.as_ref().map_or(Real::INFINITY, |p| self.exact(p, j, pose)));
+                out.push(
+                    placed
+                        .as_ref()
+                        .map_or(Real::INFINITY, |p| self.exact(p, j, pose)),
+                );
             }
         }
     }

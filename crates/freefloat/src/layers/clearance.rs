@@ -68,6 +68,7 @@ impl ClearanceOptions {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
 
@@ -100,7 +101,11 @@ mod tests {
             a: 1.0,
             ..Default::default()
         };
-        assert!(o.validate().unwrap_err().to_string().contains("clearance.a"));
+        assert!(o
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("clearance.a"));
         let o = ClearanceOptions {
             d_safe_m: -1.0,
             ..Default::default()

@@ -289,4 +289,3 @@ pub fn full_q(pose: &ArmPose, q: &[Real; N_JOINTS]) -> Vec<Real> {
     v.extend_from_slice(q);
     v
 }
-

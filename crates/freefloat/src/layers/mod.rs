@@ -5,6 +5,9 @@
 //!
 //! Frames: everything is in the inertial frame (m, rad) unless a doc comment says "base frame".
 
+// Joint-indexed formulas (joint k, body k + 1) read best as index loops; keep them.
+#![allow(clippy::needless_range_loop)]
+
 pub mod arm_checker;
 pub mod arm_collision;
 pub mod clearance;

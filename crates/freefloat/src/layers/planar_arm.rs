@@ -144,7 +144,9 @@ impl PlanarArm {
             }
         }
         if robot.ee_body != N_JOINTS {
-            return Err(unsupported("the end effector is not on the last link".into()));
+            return Err(unsupported(
+                "the end effector is not on the last link".into(),
+            ));
         }
         let mut data = Data::new(robot);
         forward_kinematics(robot, &mut data, &vec![0.0; robot.nq()])?;
@@ -276,7 +278,9 @@ impl PlanarArm {
         let mut q = *q_guess;
         let mut base = self.base_for(com, theta0, &q);
         for _ in 0..40 {
-            q = self.ik_fixed_base(p, phi, branch, &base, theta0)?;
+            // While the base estimate is still moving, a wrist just out of reach is clamped to
+            // the reach boundary (the final pass below is not clamped).
+            q = self.solve_fixed_base(p, phi, branch, &base, theta0, true)?;
             let next = self.base_for(com, theta0, &q);
             let moved = (next - base).norm();
             base = next;
@@ -297,12 +301,27 @@ impl PlanarArm {
         base: &Point2,
         theta0: Real,
     ) -> Option<[Real; N_JOINTS]> {
+        self.solve_fixed_base(p, phi, branch, base, theta0, false)
+    }
+
+    fn solve_fixed_base(
+        &self,
+        p: &Point2,
+        phi: Real,
+        branch: Real,
+        base: &Point2,
+        theta0: Real,
+        clamp: bool,
+    ) -> Option<[Real; N_JOINTS]> {
         let [l1, l2, l3] = self.len;
         let j1 = base + rot(theta0, &self.mount);
         let wrist = p - l3 * Vector2::new(phi.cos(), phi.sin());
         let d = wrist - j1;
         let d2 = d.norm_squared();
-        let cg = (d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+        let mut cg = (d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+        if clamp && cg.is_finite() {
+            cg = cg.clamp(-1.0, 1.0);
+        }
         if !(-1.0..=1.0).contains(&cg) {
             return None;
         }
@@ -350,7 +369,10 @@ impl PlanarArm {
             let mut best: Option<Real> = None;
             for shift in [-2.0, -1.0, 0.0, 1.0, 2.0] {
                 let c = base + shift * TAU;
-                if c >= lo && c <= hi && best.is_none_or(|b| (c - reference[k]).abs() < (b - reference[k]).abs()) {
+                if c >= lo
+                    && c <= hi
+                    && best.is_none_or(|b| (c - reference[k]).abs() < (b - reference[k]).abs())
+                {
                     best = Some(c);
                 }
             }

@@ -28,7 +28,9 @@ impl CubicSpline {
                 "at least 2 knots and one row of values per knot",
             ));
         }
-        if x.windows(2).any(|w| !(w[1] > w[0])) {
+        if x.windows(2)
+            .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
             return Err(Error::invalid(
                 "spline knots",
                 "not strictly increasing",
@@ -131,7 +133,11 @@ impl CubicSpline {
         let (ia, ib) = (self.interval(a), self.interval(b));
         for i in ia..=ib {
             let u0 = if i == ia { a - self.x[i] } else { 0.0 };
-            let u1 = if i == ib { b - self.x[i] } else { self.x[i + 1] - self.x[i] };
+            let u1 = if i == ib {
+                b - self.x[i]
+            } else {
+                self.x[i + 1] - self.x[i]
+            };
             for (d, o) in out.iter_mut().enumerate() {
                 let c = self.coefficients(i, d);
                 let f = |u: Real| c[0] + u * (c[1] + u * (c[2] + u * c[3]));

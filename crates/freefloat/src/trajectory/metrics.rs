@@ -124,7 +124,9 @@ pub fn check_between(
         if obstacles.all_clear(arm, &pose, need) {
             return None;
         }
-        obstacles.closest(arm, &pose).map(|c| (c.body, c.obstacle, c.distance))
+        obstacles
+            .closest(arm, &pose)
+            .map(|c| (c.body, c.obstacle, c.distance))
     };
     for (i, w) in s.windows(2).enumerate() {
         let (a, b) = (w[0], w[1]);

@@ -48,7 +48,11 @@ impl PlanSimulationOptions {
     /// Checks the ranges; errors name `simulation.<field>`.
     pub fn validate(&self) -> Result<()> {
         if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 1.0) {
-            return Err(Error::invalid("simulation.dt_s", self.dt_s, "a step in (0, 1] s"));
+            return Err(Error::invalid(
+                "simulation.dt_s",
+                self.dt_s,
+                "a step in (0, 1] s",
+            ));
         }
         if !(self.sample_dt_s.is_finite() && self.sample_dt_s >= self.dt_s) {
             return Err(Error::invalid(
@@ -116,7 +120,10 @@ impl Reference<'_> {
     pub fn config_at(&self, s: Real) -> ([Real; N_JOINTS], Vec<Real>) {
         let (mut q, mut d1, mut d2) = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
         self.spline.eval(s, &mut q, &mut d1, &mut d2);
-        let pose = self.layer.arm.pose_com(&self.layer.com, self.theta_at(s), &q);
+        let pose = self
+            .layer
+            .arm
+            .pose_com(&self.layer.com, self.theta_at(s), &q);
         (q, full_q(&pose, &q))
     }
 
@@ -125,13 +132,18 @@ impl Reference<'_> {
         let (s, sd, sdd) = self.law.eval(t);
         let (mut q, mut d1, mut d2) = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
         self.spline.eval(s, &mut q, &mut d1, &mut d2);
-        let pose = self.layer.arm.pose_com(&self.layer.com, self.theta_at(s), &q);
+        let pose = self
+            .layer
+            .arm
+            .pose_com(&self.layer.com, self.theta_at(s), &q);
         let qf = full_q(&pose, &q);
         base_reaction_map(&self.layer.robot, data, &qf)?;
         let qd: [Real; N_JOINTS] = std::array::from_fn(|k| d1[k] * sd);
         let mut v = vec![0.0; 3 + N_JOINTS];
         for i in 0..3 {
-            v[i] = -(0..N_JOINTS).map(|k| data.base_map[(i, k)] * qd[k]).sum::<Real>();
+            v[i] = -(0..N_JOINTS)
+                .map(|k| data.base_map[(i, k)] * qd[k])
+                .sum::<Real>();
         }
         v[3..].copy_from_slice(&qd);
         Ok(RefState {
@@ -212,7 +224,10 @@ pub struct PlanSimulation {
 }
 
 /// Simulates the full dynamics from rest at the start of `reference`.
-pub fn simulate_plan(reference: &Reference<'_>, options: &PlanSimulationOptions) -> Result<PlanSimulation> {
+pub fn simulate_plan(
+    reference: &Reference<'_>,
+    options: &PlanSimulationOptions,
+) -> Result<PlanSimulation> {
     options.validate()?;
     let robot = &reference.layer.robot;
     let (nq, nv) = (robot.nq(), robot.nv());
@@ -235,7 +250,8 @@ pub fn simulate_plan(reference: &Reference<'_>, options: &PlanSimulationOptions)
             return;
         }
         for j in 0..N_JOINTS {
-            tau[j] = data.tau_joints[j] + kp * (st.q[3 + j] - q[3 + j]) + kd * (st.v[3 + j] - v[3 + j]);
+            tau[j] =
+                data.tau_joints[j] + kp * (st.q[3 + j] - q[3 + j]) + kd * (st.v[3 + j] - v[3 + j]);
         }
     };
     let record_every = ((options.sample_dt_s / options.dt_s).round() as usize).max(1);

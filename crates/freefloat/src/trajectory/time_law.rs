@@ -87,7 +87,11 @@ impl TimeLaw {
     pub fn new(length: Real, options: &TimeLawOptions) -> Result<TimeLaw> {
         options.validate()?;
         if !(length.is_finite() && length >= 0.0) {
-            return Err(Error::invalid("path length", length, "a finite length >= 0 m"));
+            return Err(Error::invalid(
+                "path length",
+                length,
+                "a finite length >= 0 m",
+            ));
         }
         let duration = if length == 0.0 {
             0.0

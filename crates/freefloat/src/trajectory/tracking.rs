@@ -84,11 +84,7 @@ impl TrackingOptions {
             ));
         }
         if self.max_iterations == 0 {
-            return Err(Error::invalid(
-                "tracking.max_iterations",
-                0,
-                "at least 1",
-            ));
+            return Err(Error::invalid("tracking.max_iterations", 0, "at least 1"));
         }
         Ok(())
     }
@@ -122,14 +118,20 @@ pub struct Tracked {
 impl Tracked {
     /// Full configuration `[x0, y0, θ0, q]` at waypoint j (base position from the centre of mass).
     pub fn q_full(&self, layer: &KinematicLayer, j: usize) -> Vec<Real> {
-        let pose = layer.arm.pose_com(&layer.com, self.theta0[j], &self.joints[j]);
+        let pose = layer
+            .arm
+            .pose_com(&layer.com, self.theta0[j], &self.joints[j]);
         full_q(&pose, &self.joints[j])
     }
 }
 
 /// Uniform waypoints along the polyline `path` (m) at most `spacing` (m) apart, with the
 /// orientation interpolated linearly (shortest way) between the vertex orientations `phis`.
-pub fn waypoints(path: &[Point2], phis: &[Real], spacing: Real) -> (Vec<Real>, Vec<Point2>, Vec<Real>) {
+pub fn waypoints(
+    path: &[Point2],
+    phis: &[Real],
+    spacing: Real,
+) -> (Vec<Real>, Vec<Point2>, Vec<Real>) {
     let seg: Vec<Real> = path.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
     let total: Real = seg.iter().sum();
     let count = ((total / spacing).ceil() as usize).max(1);
@@ -154,11 +156,27 @@ pub fn waypoints(path: &[Point2], phis: &[Real], spacing: Real) -> (Vec<Real>, V
         } else {
             ((s - acc) / seg[k]).clamp(0.0, 1.0)
         };
-        let (a, b) = if path.len() > 1 { (path[k], path[k + 1]) } else { (path[0], path[0]) };
+        let (a, b) = if path.len() > 1 {
+            (path[k], path[k + 1])
+        } else {
+            (path[0], path[0])
+        };
         s_out.push(s);
-        p_out.push(if j == count { path[path.len() - 1] } else { a + (b - a) * u });
-        let (fa, fb) = if phis.len() > 1 { (unwrapped[k], unwrapped[k + 1]) } else { (unwrapped[0], unwrapped[0]) };
-        phi_out.push(if j == count { unwrapped[unwrapped.len() - 1] } else { fa + (fb - fa) * u });
+        p_out.push(if j == count {
+            path[path.len() - 1]
+        } else {
+            a + (b - a) * u
+        });
+        let (fa, fb) = if phis.len() > 1 {
+            (unwrapped[k], unwrapped[k + 1])
+        } else {
+            (unwrapped[0], unwrapped[0])
+        };
+        phi_out.push(if j == count {
+            unwrapped[unwrapped.len() - 1]
+        } else {
+            fa + (fb - fa) * u
+        });
     }
     (s_out, p_out, phi_out)
 }
@@ -190,7 +208,12 @@ fn integrate_base(
     Ok((spline, theta, dtheta))
 }
 
-fn errors(layer: &KinematicLayer, targets: &[Point2], joints: &[[Real; N_JOINTS]], theta: &[Real]) -> Vec<Real> {
+fn errors(
+    layer: &KinematicLayer,
+    targets: &[Point2],
+    joints: &[[Real; N_JOINTS]],
+    theta: &[Real],
+) -> Vec<Real> {
     targets
         .iter()
         .zip(joints)
@@ -227,11 +250,20 @@ pub fn track(
     // The configuration of waypoint j at attitude θ0: the planned orientation if it is reachable
     // (and clear), else the nearest orientation that is, searched in 2.5° steps up to ±90°
     // (the orientation is the arm's redundancy; the planned one assumed a predicted attitude).
-    let solve = |j: usize, phi_j: Real, theta: Real, reference: &[Real; N_JOINTS]| -> Option<(Real, [Real; N_JOINTS])> {
+    let solve = |j: usize,
+                 phi_j: Real,
+                 theta: Real,
+                 reference: &[Real; N_JOINTS]|
+     -> Option<(Real, [Real; N_JOINTS])> {
         let step = 2.5_f64.to_radians();
         for m in 0..=72 {
-            let off = if m % 2 == 1 { (m / 2 + 1) as Real } else { -((m / 2) as Real) } * step;
-            if let Some(c) = layer.configuration(&targets[j], phi_j + off, branch, theta, reference) {
+            let off = if m % 2 == 1 {
+                (m / 2 + 1) as Real
+            } else {
+                -((m / 2) as Real)
+            } * step;
+            if let Some(c) = layer.configuration(&targets[j], phi_j + off, branch, theta, reference)
+            {
                 if clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t)) {
                     return Some((phi_j + off, c.q));
                 }
@@ -305,7 +337,8 @@ pub fn track(
                         return Ok(None);
                     }
                     let y = [(c * e.x - b * e.y) / det, (a * e.y - b * e.x) / det];
-                    let dq: [Real; N_JOINTS] = std::array::from_fn(|i| jp[0][i] * y[0] + jp[1][i] * y[1]);
+                    let dq: [Real; N_JOINTS] =
+                        std::array::from_fn(|i| jp[0][i] * y[0] + jp[1][i] * y[1]);
                     for i in 0..N_JOINTS {
                         q[i] += dq[i];
                         theta += r[i] * dq[i];
