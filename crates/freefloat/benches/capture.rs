@@ -23,13 +23,32 @@ fn per_layer_report() {
         let plan = plan_capture(&problem, &options).unwrap();
         let t = plan.timings;
         for (s, v) in sum.iter_mut().zip([
-            t.tree, t.clearance, t.kinematic, t.tracking, t.time_law, t.dynamics, t.simulation, t.total,
+            t.tree,
+            t.clearance,
+            t.kinematic,
+            t.tracking,
+            t.time_law,
+            t.dynamics,
+            t.simulation,
+            t.total,
         ]) {
             *s += v;
         }
     }
-    let names = ["tree", "clearance", "kinematic", "tracking", "time_law", "dynamics", "simulation", "total"];
-    println!("paper_capture per-layer mean wall time over {runs} runs (seed {}):", options.seed);
+    let names = [
+        "tree",
+        "clearance",
+        "kinematic",
+        "tracking",
+        "time_law",
+        "dynamics",
+        "simulation",
+        "total",
+    ];
+    println!(
+        "paper_capture per-layer mean wall time over {runs} runs (seed {}):",
+        options.seed
+    );
     for (n, s) in names.iter().zip(sum) {
         println!("  {n:<10} {:8.2} ms", 1e3 * s / runs as f64);
     }

@@ -233,3 +233,108 @@ fn bad_values_name_the_key_path() {
     let err = plan_capture(&problem, &options).unwrap_err().to_string();
     assert!(err.contains("j1") && err.contains("limits"), "{err}");
 }
+
+#[test]
+fn same_seed_same_plan() {
+    let spec = paper_capture();
+    let (a, b) = (run(&spec), run(&spec));
+    assert_eq!(a.status, b.status);
+    assert_eq!(a.ee_path, b.ee_path);
+    assert_eq!(a.trajectory.q, b.trajectory.q);
+    assert_eq!(a.trajectory.tau, b.trajectory.tau);
+}
+
+#[test]
+fn approach_range_keep_out_and_base_frame_obstacles_are_respected() {
+    let mut spec = paper_capture();
+    // Approach from below-left only: the last link points between 0 and 0.5 rad at the grasp.
+    spec["grasp"]["approach_rad"] = json!([0.0, 0.5]);
+    // A keep-out disc the straight start–grasp line would cross.
+    spec["keep_out"] = json!([{"kind": "circle", "center": [1.5, -0.2], "radius": 0.1}]);
+    // A solar-array panel fixed on the base, above it (base frame).
+    spec["obstacles_base"] = json!([{"kind": "rect", "min": [-0.5, 0.6], "max": [0.5, 0.7]}]);
+    let plan = run(&spec);
+    assert_eq!(plan.status, CaptureStatus::Exact, "{}", plan.message);
+    let q = &plan.trajectory.q;
+    let n = plan.trajectory.t.len();
+    let last = &q[(n - 1) * 6..];
+    let phi = last[2] + last[3] + last[4] + last[5];
+    let phi = (phi + PI).rem_euclid(2.0 * PI) - PI;
+    assert!(
+        (-1e-3..=0.5 + 1e-3).contains(&phi),
+        "approach orientation {phi}"
+    );
+    // The EE path never enters the keep-out disc (segment distance to its centre ≥ radius).
+    let ko = World::new(
+        Bounds::new(Point2::new(-10.0, -10.0), Point2::new(10.0, 10.0)).unwrap(),
+        vec![Obstacle::Circle {
+            center: Point2::new(1.5, -0.2),
+            radius: 0.1,
+        }],
+    )
+    .unwrap();
+    for seg in plan.ee_path.windows(2) {
+        assert!(ko.segment_clearance(&seg[0], &seg[1]) > 0.0);
+    }
+    // The panel moves with the base: at every sample, by hand, its corners in the inertial
+    // frame form the obstacle the links must keep d_safe from.
+    for i in 0..n {
+        let row = &q[i * 6..(i + 1) * 6];
+        let (s, c) = row[2].sin_cos();
+        let at = |u: f64, v: f64| Point2::new(row[0] + c * u - s * v, row[1] + s * u + c * v);
+        let panel = World::new(
+            Bounds::new(Point2::new(-10.0, -10.0), Point2::new(10.0, 10.0)).unwrap(),
+            vec![Obstacle::Polygon {
+                vertices: vec![at(-0.5, 0.6), at(0.5, 0.6), at(0.5, 0.7), at(-0.5, 0.7)],
+            }],
+        )
+        .unwrap();
+        let ch = chain(row);
+        for k in 0..3 {
+            assert!(
+                panel.segment_clearance(&ch[k], &ch[k + 1]) - RADIUS >= D_SAFE,
+                "sample {i} link {k}"
+            );
+        }
+    }
+}
+
+#[test]
+fn kinematic_maps_and_trajectory_check_agree_with_the_plan() {
+    use freefloat::capture::{check_trajectory, kinematic_maps};
+    let spec = paper_capture();
+    let (problem, options) = parse_spec(&spec.to_string()).unwrap();
+    let xs = [0.8, 1.2, 1.6, 2.05, 3.0];
+    let ys = [-0.4, 0.0, 0.3];
+    let maps = kinematic_maps(&problem, &options, &xs, &ys).unwrap();
+    let no = maps.orientations_rad.len();
+    assert_eq!(no, 36);
+    assert_eq!(maps.flexibility.len(), xs.len() * ys.len());
+    for (i, f) in maps.flexibility.iter().enumerate() {
+        assert!((0.0..=1.0).contains(f));
+        // Flexibility is the fraction of orientations with a feasible (finite) manipulability.
+        let finite = maps.manipulability[i * no..(i + 1) * no]
+            .iter()
+            .filter(|m| m.is_finite())
+            .count();
+        assert!((f - finite as f64 / no as f64).abs() < 1e-12);
+    }
+    // 3.0 m is 2.5 m from joint 1: out of reach, flexibility 0.
+    assert_eq!(maps.flexibility[4], 0.0);
+    // The planned trajectory passes the check; shifting it onto an obstacle does not.
+    let plan = run(&spec);
+    let check = check_trajectory(&problem, &options, &plan.trajectory.q).unwrap();
+    assert!(check.collisions.is_empty() && check.joint_limits_ok);
+    assert_eq!(check.body_names, vec!["base", "j1", "j2", "j3"]);
+    let mut moved = plan.trajectory.q.clone();
+    // Translate sample 0 so that the middle of link 2 sits on the centre of obstacle 0.
+    let ch = chain(&moved[..6]);
+    moved[0] += 1.3 - 0.5 * (ch[1].x + ch[2].x);
+    moved[1] += -0.3 - 0.5 * (ch[1].y + ch[2].y);
+    let check = check_trajectory(&problem, &options, &moved[..6]).unwrap();
+    assert!(check
+        .collisions
+        .iter()
+        .any(|c| c.body == "j2" && c.distance_m == 0.0));
+    assert_eq!(clearance(&world(&spec), &moved[..6]), -RADIUS);
+}

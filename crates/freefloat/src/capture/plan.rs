@@ -270,6 +270,16 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         };
         timings.tracking += t_track.elapsed().as_secs_f64();
         let Some(tracked) = tracked else {
+            if path.len() >= 2 {
+                plan.status = CaptureStatus::TrackingFailed;
+                plan.message = format!(
+                    "tracking: a waypoint has no inverse-kinematics solution inside the joint \
+                     limits at the base pose the motion produces (attempt {})",
+                    attempt + 1
+                );
+                last = Some(plan);
+                continue;
+            }
             plan.status = if path.len() < 2 {
                 CaptureStatus::Exact
             } else {
@@ -300,12 +310,16 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         if !tracked.converged {
             plan.status = CaptureStatus::TrackingFailed;
             plan.message = format!(
-                "tracking did not bring every waypoint within {} m (worst {:.3e} m after {} passes)",
+                "tracking did not bring every waypoint within {} m (worst {:.3e} m after {} \
+                 passes, attempt {})",
                 options.tracking.tolerance_m,
                 plan.summary.max_waypoint_error_m,
-                tracked.iterations
+                tracked.iterations,
+                attempt + 1
             );
-            return finish(plan, timings);
+            // Another seed gives another path: retry while attempts are left.
+            last = Some(plan);
+            continue;
         }
 
         // Time law, trajectory, torques.

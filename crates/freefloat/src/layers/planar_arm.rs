@@ -423,14 +423,14 @@ impl PlanarArm {
     }
 
     /// Smallest and largest distance (m) from the system centre of mass to the end effector over
-    /// all joint angles (limits ignored), by a 48³ grid search refined around the extremes:
+    /// all joint angles (limits ignored), by a 24³ grid search refined around the extremes:
     /// the grasp test of the capture pipeline ("outside the reachable workspace").
     pub fn reach_annulus(&self) -> (Real, Real) {
         let eval = |q: &[Real; N_JOINTS]| {
             let pose = self.pose_com(&Point2::origin(), 0.0, q);
             pose.ee.coords.norm()
         };
-        let n = 48;
+        let n = 24;
         let mut best_max = (Real::NEG_INFINITY, [0.0; N_JOINTS]);
         let mut best_min = (Real::INFINITY, [0.0; N_JOINTS]);
         for a in 0..n {

@@ -33,13 +33,16 @@ pub struct PlanSimulationOptions {
 }
 
 impl Default for PlanSimulationOptions {
-    /// 10 ms RK4 step, 50 ms output samples, pure feed-forward (kp = kd = 0).
+    /// 10 ms RK4 step, 50 ms output samples, feed-forward plus a light joint PD
+    /// (kp = 50 N m/rad, kd = 10 N m s/rad) that removes the integration drift of the open loop
+    /// (with a trapezoidal law the feed-forward alone ends about 1 mm off: its acceleration jumps
+    /// inside RK4 steps).
     fn default() -> Self {
         PlanSimulationOptions {
             dt_s: 0.01,
             sample_dt_s: 0.05,
-            kp: 0.0,
-            kd: 0.0,
+            kp: 50.0,
+            kd: 10.0,
         }
     }
 }
