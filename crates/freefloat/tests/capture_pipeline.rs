@@ -338,3 +338,28 @@ fn kinematic_maps_and_trajectory_check_agree_with_the_plan() {
         .any(|c| c.body == "j2" && c.distance_m == 0.0));
     assert_eq!(clearance(&world(&spec), &moved[..6]), -RADIUS);
 }
+
+#[test]
+fn paper_capture_succeeds_on_most_seeds_and_every_success_is_collision_free() {
+    let w = world(&paper_capture());
+    let mut exact = 0;
+    for seed in 100..110 {
+        let mut spec = paper_capture();
+        spec["seed"] = json!(seed);
+        let plan = run(&spec);
+        if plan.status != CaptureStatus::Exact {
+            continue;
+        }
+        exact += 1;
+        let q = &plan.trajectory.q;
+        for i in 0..plan.trajectory.t.len() {
+            assert!(
+                clearance(&w, &q[i * 6..(i + 1) * 6]) >= D_SAFE,
+                "seed {seed} sample {i}"
+            );
+        }
+        let n = plan.trajectory.t.len();
+        assert!((chain(&q[(n - 1) * 6..])[3] - Point2::new(1.75, 0.2)).norm() <= 1e-3);
+    }
+    assert!(exact >= 9, "{exact}/10 seeds exact");
+}

@@ -12,8 +12,8 @@ use crate::trajectory::tracking::TrackingOptions;
 /// Options of the whole-arm checker and of the retries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CheckerOptions {
-    /// Extra clearance (m) kept while planning for the base-attitude prediction error; doubled at
-    /// each retry.
+    /// Extra clearance (m) kept while planning for the base-attitude prediction error; doubled
+    /// after each attempt whose final trajectory violated `d_safe`.
     pub margin_m: Real,
     /// Largest body displacement (m) between checked configurations (planning and final check).
     pub delta_m: Real,
@@ -72,7 +72,7 @@ impl CaptureOptions {
 }
 
 impl Default for CaptureOptions {
-    /// Each layer's default; planner: [`CaptureOptions::default_planner`], 300 iterations or 5 s;
+    /// Each layer's default; planner: [`CaptureOptions::default_planner`], 450 iterations or 5 s;
     /// whole-arm checking on; seed 0.
     fn default() -> Self {
         CaptureOptions {
@@ -81,7 +81,7 @@ impl Default for CaptureOptions {
             planner: Self::default_planner(),
             termination: Termination {
                 time_limit_s: Some(5.0),
-                max_iterations: Some(300),
+                max_iterations: Some(450),
                 first_solution: false,
                 cost_threshold: None,
             },

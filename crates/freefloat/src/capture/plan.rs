@@ -158,8 +158,17 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
 
     let branch = arm.branch_of(&prep.q_start);
     let mut last: Option<CapturePlan> = None;
+    // The margin doubles after a final-check violation only (a planner or tracking failure
+    // retries with the next seed and the same margin).
+    let mut margin = options.checker.margin_m;
     for attempt in 0..options.checker.max_attempts {
-        let margin = options.checker.margin_m * (1u64 << attempt) as Real;
+        if attempt > 0
+            && last
+                .as_ref()
+                .is_some_and(|p| p.status == CaptureStatus::InCollision)
+        {
+            margin *= 2.0;
+        }
         let seed = options.seed.wrapping_add(attempt as u64);
         let settings = ArmCheckerSettings {
             bounds: prep.bounds,
@@ -235,11 +244,19 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                     CaptureStatus::NoSolution
                 };
                 plan.message = format!(
-                    "the planner did not reach the grasp point in {} iterations ({:.3} s)",
-                    solution.stats.iterations, plan_time
+                    "the planner did not reach the grasp point in {} iterations ({:.3} s, \
+                     attempt {})",
+                    solution.stats.iterations,
+                    plan_time,
+                    attempt + 1
                 );
                 plan.ee_path = solution.path.clone();
-                return finish(plan, timings);
+                if timed_out {
+                    return finish(plan, timings);
+                }
+                // Another seed grows another tree: retry while attempts are left.
+                last = Some(plan);
+                continue;
             }
         }
         let path = solution.simplified_path.clone();

@@ -130,6 +130,9 @@ fn add_ns(counter: &AtomicU64, since: Instant) {
 
 const MAX_PRUNED: usize = 50_000;
 
+/// Largest joint change (rad) between consecutive IK configurations of an edge motion.
+pub const MAX_JOINT_STEP: Real = 0.5;
+
 impl<'l> ArmChecker<'l> {
     /// A checker over `layer` with `settings`; keep-out zones and inertial obstacles are
     /// compiled once (they were validated by the pipeline).
@@ -362,12 +365,17 @@ impl<'l> ArmChecker<'l> {
                 ta + u * (tb - ta),
                 &prev,
             )?;
+            // Continuity: a joint that would have to jump (a 2π representative switch at a
+            // joint limit, or a near-singular flip) makes the edge invalid.
+            if (0..N_JOINTS).any(|k| (c.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+                return None;
+            }
             prev = c.q;
             out.push(c);
         }
         // The end must be b's canonical configuration itself (same joint representatives).
         let last = self.layer.arm.within_limits(&cb.q, &prev)?;
-        if last != cb.q {
+        if last != cb.q || (0..N_JOINTS).any(|k| (cb.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
             return None;
         }
         out.push(*cb);

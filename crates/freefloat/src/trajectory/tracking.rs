@@ -24,6 +24,7 @@
 use super::interpolation::CubicSpline;
 use super::simulation::reduced_kinematics;
 use crate::error::{Error, Result};
+use crate::layers::arm_checker::MAX_JOINT_STEP;
 use crate::layers::kinematic::full_q;
 use crate::layers::planar_arm::{wrap, N_JOINTS};
 use crate::layers::KinematicLayer;
@@ -264,7 +265,9 @@ pub fn track(
             } * step;
             if let Some(c) = layer.configuration(&targets[j], phi_j + off, branch, theta, reference)
             {
-                if clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t)) {
+                let continuous =
+                    (0..N_JOINTS).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
+                if continuous && clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t)) {
                     return Some((phi_j + off, c.q));
                 }
             }
@@ -283,6 +286,12 @@ pub fn track(
                 joints[j] = q;
             }
             let mut iterations = 0;
+            // Attitude at which the IK is solved; moved towards the integrated attitude with an
+            // under-relaxation factor that halves whenever the worst error grows (near folded
+            // postures the plain fixed-point iteration can oscillate).
+            let mut theta_used = vec![theta_start; k];
+            let mut lambda: Real = 1.0;
+            let mut previous = Real::INFINITY;
             loop {
                 let (spline, theta, dtheta) = integrate_base(layer, &s, &joints, theta_start)?;
                 let err = errors(layer, &targets, &joints, &theta);
@@ -301,10 +310,15 @@ pub fn track(
                         converged: worst <= options.tolerance_m,
                     }));
                 }
+                if worst > previous {
+                    lambda = (lambda * 0.5).max(1.0 / 16.0);
+                }
+                previous = worst;
                 iterations += 1;
                 for j in 1..k {
+                    theta_used[j] += lambda * (theta[j] - theta_used[j]);
                     let reference = joints[j - 1];
-                    let Some((f, q)) = solve(j, phi[j], theta[j], &reference) else {
+                    let Some((f, q)) = solve(j, phi[j], theta_used[j], &reference) else {
                         return Ok(None);
                     };
                     phi[j] = f;
