@@ -123,6 +123,7 @@ fn plan_dict<'py>(
     sum.set_item("goal_error_m", m.goal_error_m)?;
     sum.set_item("sim_goal_error_m", m.sim_goal_error_m)?;
     sum.set_item("min_clearance_m", m.min_clearance_m)?;
+    sum.set_item("peak_repulsion_n", m.peak_repulsion_n)?;
     sum.set_item("peak_joint_rate_rad_s", m.peak_joint_rate_rad_s.clone())?;
     sum.set_item("peak_tau_nm", m.peak_tau_nm.clone())?;
     sum.set_item("peak_base_omega_rad_s", m.peak_base_omega_rad_s)?;

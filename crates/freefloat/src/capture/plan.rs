@@ -395,6 +395,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             .iter()
             .copied()
             .fold(Real::INFINITY, Real::min);
+        s.peak_repulsion_n = options.clearance.repulsion(s.min_clearance_m);
         s.peak_joint_rate_rad_s = (0..N_JOINTS).map(|k| peak(&traj.v, nv, 3 + k)).collect();
         s.peak_tau_nm = (0..N_JOINTS)
             .map(|k| peak(&traj.tau, N_JOINTS, k))

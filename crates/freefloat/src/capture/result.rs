@@ -80,6 +80,8 @@ pub struct CaptureSummary {
     pub sim_goal_error_m: Real,
     /// Smallest body–obstacle distance over the trajectory samples (m).
     pub min_clearance_m: Real,
+    /// Largest eq. 12 repulsion on any body over the trajectory samples (N), `F(min_clearance_m)`.
+    pub peak_repulsion_n: Real,
     /// Peak |q̇| per joint (rad/s).
     pub peak_joint_rate_rad_s: Vec<Real>,
     /// Peak |τ| per joint (N m).
