@@ -7,6 +7,14 @@ files, plotting, the command line and reports. Units are SI and every array name
 from __future__ import annotations
 
 from freefloat._core import __version__
+from freefloat.capture import (
+    CaptureResult,
+    CaptureScenario,
+    KinematicMaps,
+    TrajectoryCheck,
+    load_capture_scenario,
+    plan_capture,
+)
 from freefloat.errors import (
     DimensionMismatchError,
     FreefloatError,
@@ -65,6 +73,13 @@ __all__ = [
     "ReducedKinematicsResult",
     "Robot",
     "SimulationResult",
+    # capture planning (issue 4)
+    "CaptureResult",
+    "CaptureScenario",
+    "KinematicMaps",
+    "TrajectoryCheck",
+    "load_capture_scenario",
+    "plan_capture",
     # planning (issue 2)
     "Circle",
     "PLANNERS",

@@ -28,11 +28,24 @@ def plan_command(
     first_solution: bool = typer.Option(False, "--first-solution", help="Stop at the first solution."),
     json_out: _Optional[_Path] = typer.Option(None, "--json", help="Write the result as JSON (docs/plan-json.md)."),
     plot: _Optional[_Path] = typer.Option(None, "--plot", help="Write a PNG of world, tree and path."),
-    out: _Optional[_Path] = typer.Option(None, "--out", help="Directory for plan.json and plan.png."),
+    out: _Optional[_Path] = typer.Option(None, "--out", help="Directory for plan.json and plan.png (capture scenarios: trajectory.csv, summary.json, figures, GIF)."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Capture scenarios: write the figures (Figs. 11-15, 23a/b) into --out."),
+    gif: bool = typer.Option(True, "--gif/--no-gif", help="Capture scenarios: write the animated GIF into --out."),
 ) -> None:
-    """Plan a path on a scenario and print a one-line summary."""
+    """Plan on a scenario and print a short summary. A 2D scenario plans a point path; a capture
+    scenario (one that names a robot, docs/scenario-format.md) plans the free-floating arm."""
+    from freefloat.capture import is_capture_scenario
     from freefloat.planning import plan_scenario, shortest_path, shortest_to_goal_region
     from freefloat.scenario import load_scenario
+
+    if is_capture_scenario(scenario):
+        from freefloat import _capture_cli
+
+        if first_solution or plot is not None:
+            _fail(ValueError("`--first-solution` and `--plot` are for 2D scenarios; a capture scenario writes its figures with `--out`"))
+        _capture_cli.run(scenario, out=out, seed=seed, planner=planner, time_limit=time_limit, max_iterations=max_iterations,
+                         json_out=json_out, figures=figures, gif=gif)
+        return
 
     try:
         sc = load_scenario(scenario)

@@ -1,0 +1,417 @@
+"""Capture planning from Python: bring the end effector of the free-floating arm to the grasp
+point on the debris (paper §4; pipeline in docs/capture-pipeline.md, outputs in
+docs/capture-outputs.md).
+
+>>> import freefloat as ff
+>>> result = ff.plan_capture("scenarios/paper_capture.toml")  # doctest: +SKIP
+>>> result.status, result.summary["goal_error_m"]  # doctest: +SKIP
+>>> result.write("out/capture")  # trajectory.csv, summary.json, figures, GIF  # doctest: +SKIP
+
+All computation (tree, layers, tracking, time law, dynamics, simulation) runs in the Rust core;
+this module validates the scenario, calls it and wraps the result in named numpy fields.
+Frames: inertial unless a name says ``base``; q = ``[x0, y0, θ0, q1..qn]`` (docs/conventions.md).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import tomllib
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from freefloat import _core
+from freefloat._toml import load_model, validate
+from freefloat.capture_scenario import CaptureScenarioFile
+from freefloat.errors import DimensionMismatchError, InvalidInputError, ScenarioError
+from freefloat.robot import Robot
+
+Array = npt.NDArray[np.float64]
+
+#: Statuses of :func:`plan_capture`; only ``exact`` carries a trajectory that reaches the grasp point.
+STATUSES = ("exact", "unreachable_goal", "invalid_start", "no_solution", "timeout", "tracking_failed", "in_collision")
+
+#: The layers timed in ``CaptureResult.timings_s`` (s), in pipeline order, then ``total``.
+LAYERS = ("tree", "clearance", "kinematic", "tracking", "time_law", "dynamics", "simulation")
+
+
+class CaptureScenario:
+    """A validated capture scenario with its robot built (use :func:`load_capture_scenario`)."""
+
+    def __init__(self, file: CaptureScenarioFile, source: str, base_dir: Path) -> None:
+        self.file = file
+        self.source = source
+        self.base_dir = base_dir
+        if isinstance(file.robot, str):
+            robot_path = (base_dir / file.robot).resolve()
+            if not robot_path.is_file():
+                raise ScenarioError(source, "robot", file.robot, f"no robot file at {robot_path}")
+            self.robot = Robot.from_file(robot_path)
+        else:
+            self.robot = Robot(file.robot, f"{source}: robot")
+        self._check_start()
+
+    # ---- construction helpers ----
+
+    def _check_start(self) -> None:
+        n = self.robot.n_joints
+        joints = self.file.start.joints_rad
+        if len(joints) != n:
+            raise ScenarioError(self.source, "start.joints_rad", list(joints), f"{self.robot.name} has {n} joints, so give {n} angles (rad)")
+        if self.robot.kind != "planar":
+            raise ScenarioError(self.source, "robot", self.robot.name, "capture planning needs a planar robot")
+        try:
+            self.robot.check_limits(self.q0)
+        except InvalidInputError as err:
+            raise ScenarioError(self.source, "start.joints_rad", list(joints), str(err)) from None
+
+    def with_overrides(self, **overrides: Any) -> CaptureScenario:
+        """A copy with sections replaced: ``planner={"max_iterations": 500}`` merges into
+        ``[planner]``; a scalar key (``whole_arm_checking=False``) replaces it. Validated like the file."""
+        if not overrides:
+            return self
+        data = self.file.model_dump(mode="python", exclude_unset=True)
+        for key, value in overrides.items():
+            if isinstance(value, Mapping) and isinstance(data.get(key), Mapping):
+                data[key] = {**data[key], **value}
+            else:
+                data[key] = value
+        if not isinstance(self.file.robot, str):
+            data["robot"] = self.file.robot.model_dump(mode="python", exclude_unset=True)
+        return CaptureScenario(validate(CaptureScenarioFile, data, f"{self.source} (with overrides)"), self.source, self.base_dir)
+
+    # ---- accessors ----
+
+    @property
+    def name(self) -> str:
+        return self.file.name
+
+    @property
+    def q0(self) -> Array:
+        """Start configuration ``[x0, y0, θ0, q1..qn]`` (m, rad)."""
+        return np.array(self.file.q0(), dtype=float)
+
+    @property
+    def grasp_point(self) -> Array:
+        """Grasp point, inertial frame (m)."""
+        return np.array(self.file.grasp.point_m, dtype=float)
+
+    def spec(self, *, seed: int | None = None, whole_arm_checking: bool | None = None) -> dict[str, Any]:
+        """The JSON object given to the core (docs/capture-pipeline.md)."""
+        spec = self.file.to_spec(self.robot.spec.to_core_dict())
+        if seed is not None:
+            spec["seed"] = _seed(seed)
+        if whole_arm_checking is not None:
+            spec["whole_arm_checking"] = bool(whole_arm_checking)
+        return spec
+
+    def spec_json(self, **kwargs: Any) -> str:
+        return json.dumps(self.spec(**kwargs))
+
+    # ---- analysis ----
+
+    def kinematic_maps(self, xs: npt.ArrayLike, ys: npt.ArrayLike) -> KinematicMaps:
+        """Flexibility (Fig. 12) and manipulability per orientation (Fig. 14) on the grid
+        ``xs`` × ``ys`` (inertial frame, m), with the base at its start pose."""
+        xa, ya = _axis("xs", xs), _axis("ys", ys)
+        raw = _core.kinematic_maps(self.spec_json(), xa, ya)
+        return KinematicMaps(xs=xa, ys=ya, flexibility=np.asarray(raw["flexibility"]), manipulability=np.asarray(raw["manipulability"]),
+                             orientations_rad=np.asarray(raw["orientations_rad"]))
+
+    def check_trajectory(self, q: npt.ArrayLike) -> TrajectoryCheck:
+        """Exact distances of every body (base and links) to every obstacle for each row of
+        ``q`` (N, nq), obstacles placed in the inertial frame (base-frame ones moved with the base)."""
+        qa = np.ascontiguousarray(np.asarray(q, dtype=np.float64))
+        if qa.ndim != 2 or qa.shape[1] != self.robot.nq:
+            raise DimensionMismatchError(f"`q` has shape {qa.shape}, expected (N, {self.robot.nq})")
+        if not np.all(np.isfinite(qa)):
+            from freefloat.errors import NonFiniteError
+
+            raise NonFiniteError("`q` contains NaN or infinite values")
+        raw = _core.check_trajectory(self.spec_json(), qa)
+        return TrajectoryCheck(
+            min_clearance=np.asarray(raw["min_clearance"]),
+            body_clearance=np.asarray(raw["body_clearance"]),
+            body_names=list(raw["body_names"]),
+            collisions=list(raw["collisions"]),
+            joint_limits_ok=bool(raw["joint_limits_ok"]),
+        )
+
+    def __repr__(self) -> str:
+        f = self.file
+        return (f"CaptureScenario({f.name!r}, robot={self.robot.name!r}, {len(f.obstacles)} inertial + "
+                f"{len(f.base_obstacles)} base-frame obstacles, {len(f.keep_out)} keep-out zones)")
+
+
+def load_capture_scenario(path: str | Path) -> CaptureScenario:
+    """Reads and validates a capture scenario file; errors name the file, key path and value."""
+    path = Path(path)
+    return CaptureScenario(load_model(CaptureScenarioFile, path), str(path), path.parent)
+
+
+def is_capture_scenario(path: str | Path) -> bool:
+    """True when the TOML file at ``path`` is a capture scenario (it names a robot); False for a
+    2D planning scenario or a file that cannot be parsed (the 2D loader then reports it)."""
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
+        return False
+    return "robot" in data
+
+
+def _seed(value: Any) -> int:
+    from freefloat.errors import InvalidParameterError
+
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= int(value) < 2**64:
+        raise InvalidParameterError(f"invalid value for `seed`: {value!r}; allowed: an integer from 0 to 2^64 - 1")
+    return int(value)
+
+
+def _axis(name: str, x: npt.ArrayLike) -> Array:
+    a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
+    if a.ndim != 1 or len(a) == 0:
+        raise DimensionMismatchError(f"`{name}` must be a non-empty 1-D array of coordinates (m), got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        from freefloat.errors import NonFiniteError
+
+        raise NonFiniteError(f"`{name}` contains NaN or infinite values")
+    return a
+
+
+# ---- result types ----
+
+
+def _plain(x: Any) -> Any:
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        return {f.name: _plain(getattr(x, f.name)) for f in dataclasses.fields(x)}
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
+@dataclasses.dataclass(frozen=True)
+class KinematicMaps:
+    """Kinematic-layer maps on a grid, base at its start pose."""
+
+    xs: Array
+    """(nx,) inertial x, m."""
+    ys: Array
+    """(ny,) inertial y, m."""
+    flexibility: Array
+    """(ny, nx) fraction of the orientation grid with a feasible arm configuration."""
+    manipulability: Array
+    """(ny, nx, n_orient) sqrt(det(J* J*ᵀ)) of the best feasible configuration; NaN where infeasible."""
+    orientations_rad: Array
+    """(n_orient,) end-effector orientations, inertial frame, rad."""
+
+
+@dataclasses.dataclass(frozen=True)
+class TrajectoryCheck:
+    """Exact-distance check of a joint trajectory (:meth:`CaptureScenario.check_trajectory`)."""
+
+    min_clearance: Array
+    """(N,) smallest distance of any body to any obstacle, m (negative: penetration)."""
+    body_clearance: Array
+    """(N, n_bodies) distance of each body to its nearest obstacle, m."""
+    body_names: list[str]
+    collisions: list[dict[str, Any]]
+    """``{"sample", "body", "obstacle", "distance_m"}`` for each sample closer than d_safe."""
+    joint_limits_ok: bool
+
+
+@dataclasses.dataclass(frozen=True)
+class CaptureTree:
+    """The end-effector tree of the tree-expanding layer (inertial frame)."""
+
+    nodes: Array
+    """(n, 2) m."""
+    parents: npt.NDArray[np.int64]
+    """(n,) parent index, -1 for the root."""
+    iteration: npt.NDArray[np.int64]
+    """(n,) iteration at which each node was added (for Fig. 11)."""
+
+    def edges(self, up_to_iteration: int | None = None) -> Array:
+        """(m, 2, 2) parent→child segments, optionally only of nodes added up to an iteration."""
+        keep = self.parents >= 0
+        if up_to_iteration is not None:
+            keep &= self.iteration <= up_to_iteration
+        child = np.flatnonzero(keep)
+        if len(child) == 0:
+            return np.zeros((0, 2, 2))
+        return np.stack([self.nodes[self.parents[child]], self.nodes[child]], axis=1)
+
+
+@dataclasses.dataclass(frozen=True)
+class Pruned:
+    """Nodes removed by the kinematic layer (Fig. 13)."""
+
+    points: Array
+    """(m, 2) inertial, m."""
+    reason: list[str]
+    """Why each was removed (e.g. ``keep_out``, ``low_flexibility``)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Waypoints:
+    """Joint waypoints of the free-floating tracking, one per inertial EE waypoint."""
+
+    q: Array
+    """(k, nq) configuration including the base pose the motion so far has produced."""
+    ee_error_m: Array
+    """(k,) distance of the end effector from its inertial waypoint, m."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Trajectory:
+    """The timed plan at the output sample rate (SI; v and a include the base)."""
+
+    t: Array
+    """(N,) s."""
+    q: Array
+    """(N, nq)."""
+    v: Array
+    """(N, nv) = q̇."""
+    a: Array
+    """(N, nv) = q̈."""
+    tau: Array
+    """(N, n) joint torques of the free-floating inverse dynamics, N m."""
+    ee: Array
+    """(N, 2) end effector, inertial, m."""
+    min_clearance: Array
+    """(N,) smallest body-obstacle distance, m."""
+
+
+@dataclasses.dataclass(frozen=True)
+class SimulationTrace:
+    """The forward simulation of the full dynamics under the planned torques."""
+
+    t: Array
+    q: Array
+    v: Array
+    ee: Array
+    """(N, 2) inertial, m."""
+    ee_error_m: Array
+    """(N,) distance from the planned end-effector position, m."""
+    momentum_drift: Array
+    """(N,) |momentum(t) − momentum(0)| (docs/capture-pipeline.md)."""
+    min_clearance: Array
+
+
+@dataclasses.dataclass(frozen=True)
+class CaptureResult:
+    """The result of :func:`plan_capture`. ``status`` is one of :data:`STATUSES`; arrays are
+    empty when the pipeline stopped before producing them."""
+
+    status: str
+    message: str | None
+    scenario_name: str
+    seed: int
+    whole_arm_checking: bool
+    timings_s: dict[str, float]
+    tree: CaptureTree
+    pruned: Pruned
+    ee_path: Array
+    waypoints: Waypoints
+    trajectory: Trajectory
+    simulation: SimulationTrace
+    collisions: list[dict[str, Any]]
+    summary: dict[str, Any]
+    scenario: CaptureScenario = dataclasses.field(repr=False, compare=False)
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "exact"
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict of every field but the scenario (NaN/inf → None)."""
+        return {f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self) if f.name != "scenario"}
+
+    def summary_dict(self) -> dict[str, Any]:
+        """The content of ``summary.json`` (keys in docs/capture-outputs.md)."""
+        out: dict[str, Any] = {
+            "scenario": self.scenario_name,
+            "status": self.status,
+            "message": self.message,
+            "seed": self.seed,
+            "whole_arm_checking": self.whole_arm_checking,
+            "timings_s": dict(self.timings_s),
+        }
+        out.update(self.summary)
+        out["n_samples"] = int(len(self.trajectory.t))
+        out["n_collisions"] = len(self.collisions)
+        return _plain(out)
+
+    def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
+              progress: Callable[[str], None] | None = None) -> list[Path]:
+        """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
+        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file."""
+        from freefloat import capture_output
+
+        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress)
+
+
+def _arr(x: Any, shape_tail: tuple[int, ...] = ()) -> Array:
+    a = np.asarray(x if x is not None else [], dtype=np.float64)
+    if a.size == 0 and shape_tail:
+        return np.zeros((0, *shape_tail))
+    return a
+
+
+def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm: bool) -> CaptureResult:
+    nq, nv, n = scenario.robot.nq, scenario.robot.nv, scenario.robot.n_joints
+    tr = raw.get("tree") or {}
+    pr = raw.get("pruned") or {}
+    wp = raw.get("waypoints") or {}
+    tj = raw.get("trajectory") or {}
+    sm = raw.get("simulation") or {}
+    return CaptureResult(
+        status=str(raw["status"]),
+        message=raw.get("message"),
+        scenario_name=scenario.name,
+        seed=seed,
+        whole_arm_checking=whole_arm,
+        timings_s={k: float(v) for k, v in (raw.get("timings_s") or {}).items()},
+        tree=CaptureTree(nodes=_arr(tr.get("nodes"), (2,)), parents=np.asarray(tr.get("parents", []), dtype=np.int64),
+                         iteration=np.asarray(tr.get("iteration", []), dtype=np.int64)),
+        pruned=Pruned(points=_arr(pr.get("points"), (2,)), reason=[str(r) for r in pr.get("reason", [])]),
+        ee_path=_arr(raw.get("ee_path"), (2,)),
+        waypoints=Waypoints(q=_arr(wp.get("q"), (nq,)), ee_error_m=_arr(wp.get("ee_error_m"))),
+        trajectory=Trajectory(t=_arr(tj.get("t")), q=_arr(tj.get("q"), (nq,)), v=_arr(tj.get("v"), (nv,)), a=_arr(tj.get("a"), (nv,)),
+                              tau=_arr(tj.get("tau"), (n,)), ee=_arr(tj.get("ee"), (2,)), min_clearance=_arr(tj.get("min_clearance"))),
+        simulation=SimulationTrace(t=_arr(sm.get("t")), q=_arr(sm.get("q"), (nq,)), v=_arr(sm.get("v"), (nv,)), ee=_arr(sm.get("ee"), (2,)),
+                                   ee_error_m=_arr(sm.get("ee_error_m")), momentum_drift=_arr(sm.get("momentum_drift")),
+                                   min_clearance=_arr(sm.get("min_clearance"))),
+        collisions=list(raw.get("collisions") or []),
+        summary=dict(raw.get("summary") or {}),
+        scenario=scenario,
+    )
+
+
+def plan_capture(scenario_or_path: CaptureScenario | str | Path, *, seed: int | None = None,
+                 whole_arm_checking: bool | None = None, **overrides: Any) -> CaptureResult:
+    """Plans a capture: tree-expanding, obstacle-clearance and kinematic layers, free-floating
+    tracking, time law, inverse dynamics and the forward simulation (docs/capture-pipeline.md).
+
+    ``seed`` and ``whole_arm_checking`` override the scenario's (``False``: only the end
+    effector is checked, the Fig. 23b ablation); other keywords override scenario sections
+    (:meth:`CaptureScenario.with_overrides`), e.g. ``planner={"max_iterations": 2000}``.
+    Planner outcomes are the ``status``; bad input raises a :class:`freefloat.InvalidInputError`.
+    """
+    sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
+    sc = sc.with_overrides(**overrides)
+    spec = sc.spec(seed=seed, whole_arm_checking=whole_arm_checking)
+    raw = _core.plan_capture(json.dumps(spec))
+    return _result(dict(raw), sc, int(spec["seed"]), bool(spec["whole_arm_checking"]))

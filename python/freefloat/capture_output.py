@@ -1,0 +1,102 @@
+"""Files of a capture run: ``trajectory.csv``, ``summary.json``, the figures and the GIF
+(docs/capture-outputs.md)."""
+
+from __future__ import annotations
+
+import csv
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from freefloat.capture import CaptureResult
+
+#: Figure files written by :func:`write_all` (``figures=True``), with the paper figure each reproduces.
+FIGURES = {
+    "fig11_tree_expansion.png": "Fig. 11",
+    "fig12_flexibility.png": "Fig. 12",
+    "fig13_pruned.png": "Fig. 13",
+    "fig14_manipulability.png": "Fig. 14",
+    "fig15_path.png": "Fig. 15",
+    "fig23a_snapshots.png": "Fig. 23a",
+    "fig23b_no_whole_arm.png": "Fig. 23b",
+}
+GIF = "capture.gif"
+
+
+def csv_columns(n_joints: int) -> list[str]:
+    """The columns of ``trajectory.csv`` for an arm of ``n_joints`` joints."""
+    j = range(1, n_joints + 1)
+    return (["t", "base_x", "base_y", "base_theta", "base_vx", "base_vy", "base_omega"]
+            + [f"q{i}" for i in j] + [f"dq{i}" for i in j] + [f"ddq{i}" for i in j] + [f"tau{i}" for i in j]
+            + ["ee_x", "ee_y", "min_clearance"])
+
+
+def trajectory_table(result: CaptureResult) -> np.ndarray:
+    """The rows of ``trajectory.csv`` (N, 7 + 4 n + 3), SI."""
+    tr = result.trajectory
+    n = result.scenario.robot.n_joints
+    if len(tr.t) == 0:
+        return np.zeros((0, 10 + 4 * n))
+    return np.column_stack([tr.t, tr.q[:, :3], tr.v[:, :3], tr.q[:, 3:], tr.v[:, 3:], tr.a[:, 3:], tr.tau, tr.ee[:, :2], tr.min_clearance])
+
+
+def write_csv(result: CaptureResult, path: Path) -> Path:
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(csv_columns(result.scenario.robot.n_joints))
+        for row in trajectory_table(result):
+            w.writerow([repr(float(x)) for x in row])
+    return path
+
+
+def write_summary(result: CaptureResult, path: Path, files: list[str]) -> Path:
+    data = result.summary_dict()
+    data["files"] = files
+    path.write_text(json.dumps(data, indent=2, allow_nan=False))
+    return path
+
+
+def write_all(result: CaptureResult, out: Path, *, figures: bool = True, gif: bool = True,
+              progress: Callable[[str], None] | None = None) -> list[Path]:
+    """Writes every output of a run into ``out``; figures need a trajectory (status ``exact``),
+    the tree and pruned-node figures are written for any status that grew a tree."""
+    from freefloat import capture_plots as cp
+
+    def step(label: str) -> None:
+        if progress is not None:
+            progress(label)
+
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    step("trajectory.csv")
+    written.append(write_csv(result, out / "trajectory.csv"))
+    if figures and len(result.tree.nodes):
+        step("Fig. 11 tree expansion")
+        written.append(cp.plot_tree_expansion(result, out / "fig11_tree_expansion.png"))
+        step("Fig. 12 flexibility map")
+        maps = cp.default_maps(result.scenario)
+        written.append(cp.plot_flexibility(result, maps, out / "fig12_flexibility.png"))
+        step("Fig. 13 pruned nodes")
+        written.append(cp.plot_pruned(result, out / "fig13_pruned.png"))
+        step("Fig. 14 manipulability")
+        written.append(cp.plot_manipulability(result, maps, out / "fig14_manipulability.png"))
+    if figures and result.solved:
+        step("Fig. 15 planned path")
+        written.append(cp.plot_path(result, out / "fig15_path.png"))
+        step("Fig. 23a arm snapshots")
+        written.append(cp.plot_snapshots(result, out / "fig23a_snapshots.png"))
+        step("Fig. 23b plan without whole-arm checking")
+        from freefloat.capture import plan_capture
+
+        ablation = plan_capture(result.scenario, seed=result.seed, whole_arm_checking=False)
+        written.append(cp.plot_ablation(ablation, out / "fig23b_no_whole_arm.png"))
+    if gif and result.solved:
+        step("capture.gif")
+        written.append(cp.write_gif(result, out / GIF))
+    step("summary.json")
+    written.append(write_summary(result, out / "summary.json", [p.name for p in written] + ["summary.json"]))
+    return written

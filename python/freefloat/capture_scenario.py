@@ -1,0 +1,192 @@
+"""Capture scenario files (docs/scenario-format.md, "Capture scenarios") as pydantic models.
+
+A capture scenario names a robot (a robot file path relative to the scenario file, or an inline
+``[robot]`` table), the start configuration (base at rest), the grasp point on the debris,
+obstacles fixed in the inertial frame (``[[obstacles]]``: debris appendages, the target body) and
+in the base frame (``[[base_obstacles]]``: the servicer's own solar arrays), end-effector keep-out
+zones, and the options of each layer. Absent options take the defaults of the Rust core
+(docs/capture-pipeline.md). Units are SI; every key with a unit carries it as a suffix.
+
+:meth:`CaptureScenarioFile.to_spec` maps the file to the JSON object ``freefloat._core.plan_capture``
+reads (the binding contract in docs/capture-pipeline.md).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+import pydantic
+
+from freefloat._toml import StrictModel
+from freefloat.robot_file import RobotFile
+from freefloat.scenario import Obstacle
+
+
+def _finite(v: float) -> float:
+    if not math.isfinite(v):
+        raise ValueError("must be a finite number")
+    return v
+
+
+Finite = Annotated[float, pydantic.AfterValidator(_finite)]
+Positive = Annotated[float, pydantic.Field(gt=0), pydantic.AfterValidator(_finite)]
+NonNegative = Annotated[float, pydantic.Field(ge=0), pydantic.AfterValidator(_finite)]
+Point = tuple[Finite, Finite]
+
+
+class StartFile(StrictModel):
+    """Start configuration; the base starts at rest (zero momentum)."""
+
+    base_xy_m: Point = (0.0, 0.0)
+    base_theta_rad: Finite = 0.0
+    joints_rad: list[Finite] = pydantic.Field(min_length=1)
+
+
+class GraspFile(StrictModel):
+    """The grasp point on the debris (inertial frame) and an optional range of approach
+    orientations of the end effector (inertial frame, rad, ``[min, max]``)."""
+
+    point_m: Point
+    tolerance_m: Positive | None = None
+    approach_rad: tuple[Finite, Finite] | None = None
+
+    @pydantic.model_validator(mode="after")
+    def _ordered(self) -> GraspFile:
+        if self.approach_rad is not None and not self.approach_rad[0] <= self.approach_rad[1]:
+            raise ValueError(f"approach_rad {list(self.approach_rad)} must be [min, max] with min <= max")
+        return self
+
+
+class BoundsFile(StrictModel):
+    """The region the end-effector path is sampled in (inertial frame, m)."""
+
+    min_m: Point
+    max_m: Point
+
+    @pydantic.model_validator(mode="after")
+    def _ordered(self) -> BoundsFile:
+        if not (self.min_m[0] < self.max_m[0] and self.min_m[1] < self.max_m[1]):
+            raise ValueError(f"min_m {list(self.min_m)} must be below max_m {list(self.max_m)} on both axes")
+        return self
+
+
+class ClearanceFile(StrictModel):
+    """Obstacle-clearance layer: F = k / exp(log_a(dis / d_safe)) (paper eq. 12)."""
+
+    d_safe_m: Positive | None = None
+    k: Positive | None = None
+    a: Annotated[float, pydantic.Field(gt=1), pydantic.AfterValidator(_finite)] | None = None
+
+
+class KinematicFile(StrictModel):
+    """Kinematic layer: orientation grid, flexibility pruning and singularity threshold."""
+
+    orientation_samples: Annotated[int, pydantic.Field(ge=4, le=100_000)] | None = None
+    min_flexibility: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
+    manipulability_threshold: NonNegative | None = None
+
+
+class PlannerFile(StrictModel):
+    """Tree-expanding layer: the planner (default the improved RRT*) and its limits."""
+
+    name: str | None = None
+    seed: Annotated[int, pydantic.Field(ge=0)] = 0
+    max_iterations: Annotated[int, pydantic.Field(gt=0)] | None = None
+    time_limit_s: Positive | None = None
+    #: Options of the chosen planner (docs/scenario-format.md, planner options), e.g. ``step = 0.1``.
+    options: dict[str, bool | int | float | str] = {}
+
+
+class TimeLawFile(StrictModel):
+    """Time law along the end-effector arc length, at rest at both ends; give ``duration_s`` or
+    ``max_ee_speed_m_s`` (not both)."""
+
+    kind: Literal["min_jerk", "trapezoidal"] | None = None
+    duration_s: Positive | None = None
+    max_ee_speed_m_s: Positive | None = None
+
+    @pydantic.model_validator(mode="after")
+    def _one(self) -> TimeLawFile:
+        if self.duration_s is not None and self.max_ee_speed_m_s is not None:
+            raise ValueError("give duration_s or max_ee_speed_m_s, not both")
+        return self
+
+
+class TrackingFile(StrictModel):
+    """Free-floating tracking of the inertial-frame waypoints."""
+
+    method: Literal["momentum", "resolved_rate"] | None = None
+    tolerance_m: Positive | None = None
+    waypoint_spacing_m: Positive | None = None
+
+
+class SimulationFile(StrictModel):
+    """Forward simulation of the full dynamics with the feed-forward torques (+ optional joint PD)."""
+
+    dt_s: Positive | None = None
+    sample_dt_s: Positive | None = None
+    kp: NonNegative | None = None
+    kd: NonNegative | None = None
+
+
+class CaptureScenarioFile(StrictModel):
+    """A capture scenario file."""
+
+    name: str
+    description: str = ""
+    #: A robot file path (relative to the scenario file) or an inline robot table.
+    robot: str | RobotFile
+    start: StartFile
+    grasp: GraspFile
+    bounds: BoundsFile | None = None
+    obstacles: list[Obstacle] = []
+    base_obstacles: list[Obstacle] = []
+    keep_out: list[Obstacle] = []
+    clearance: ClearanceFile = ClearanceFile()
+    kinematic: KinematicFile = KinematicFile()
+    planner: PlannerFile = PlannerFile()
+    time_law: TimeLawFile = TimeLawFile()
+    tracking: TrackingFile = TrackingFile()
+    simulation: SimulationFile = SimulationFile()
+    #: false: only the end effector is checked against obstacles (the Fig. 23b ablation).
+    whole_arm_checking: bool = True
+
+    def q0(self) -> list[float]:
+        """``[x0, y0, θ0, q1..qn]`` of the start."""
+        return [*self.start.base_xy_m, self.start.base_theta_rad, *self.start.joints_rad]
+
+    def to_spec(self, robot_spec: dict[str, Any]) -> dict[str, Any]:
+        """The JSON object of ``_core.plan_capture`` (absent options are left to the core's defaults)."""
+
+        def section(model: StrictModel) -> dict[str, Any]:
+            return model.model_dump(mode="json", exclude_none=True)
+
+        spec: dict[str, Any] = {
+            "robot": robot_spec,
+            "q0": self.q0(),
+            "grasp": {
+                "point": list(self.grasp.point_m),
+                **({"tolerance_m": self.grasp.tolerance_m} if self.grasp.tolerance_m is not None else {}),
+                "approach_rad": None if self.grasp.approach_rad is None else list(self.grasp.approach_rad),
+            },
+            "obstacles_inertial": [o.model_dump(mode="json") for o in self.obstacles],
+            "obstacles_base": [o.model_dump(mode="json") for o in self.base_obstacles],
+            "keep_out": [o.model_dump(mode="json") for o in self.keep_out],
+            "clearance": section(self.clearance),
+            "kinematic": section(self.kinematic),
+            "planner": {k: v for k, v in section(self.planner).items() if k != "seed"},
+            "time_law": section(self.time_law),
+            "tracking": section(self.tracking),
+            "simulation": section(self.simulation),
+            "whole_arm_checking": self.whole_arm_checking,
+            "seed": self.planner.seed,
+        }
+        if self.bounds is not None:
+            spec["bounds"] = {"min": list(self.bounds.min_m), "max": list(self.bounds.max_m)}
+        return spec
+
+
+def is_capture_document(data: dict[str, Any]) -> bool:
+    """True when a parsed scenario document is a capture scenario (it has a robot)."""
+    return "robot" in data

@@ -1,0 +1,137 @@
+"""Capture scenario files: the schema, its error messages and the mapping to the core's JSON."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import freefloat as ff
+from freefloat.cli import app
+
+ROOT = Path(__file__).parent.parent
+runner = CliRunner()
+
+
+# ---- bad input ----
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "s.toml"
+    p.write_text(f'robot = "{ROOT / "robots" / "paper_3link.toml"}"\n' + text)
+    return p
+
+
+BASE = """
+name = "t"
+[start]
+joints_rad = [-1.4, 0.6, 0.6]
+[grasp]
+point_m = [1.55, 0.9]
+"""
+
+
+def test_misspelled_key_names_file_key_and_value(tmp_path: Path) -> None:
+    p = _write(tmp_path, BASE + "[clearance]\nd_saf_m = 0.05\n")
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(p)
+    assert err.value.key_path == "clearance.d_saf_m" and err.value.value == 0.05 and "d_safe_m" in str(err.value)
+    assert str(p) in str(err.value)
+    res = runner.invoke(app, ["plan", str(p)])
+    assert res.exit_code == 2 and "clearance.d_saf_m" in res.output and "Traceback" not in res.output
+
+
+def test_nan_is_rejected(tmp_path: Path) -> None:
+    p = _write(tmp_path, BASE.replace("[1.55, 0.9]", "[nan, 0.9]"))
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(p)
+    assert err.value.key_path == "grasp.point_m[0]" and "finite" in str(err.value)
+
+
+def test_wrong_joint_count_and_limits(tmp_path: Path) -> None:
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(_write(tmp_path, BASE.replace("[-1.4, 0.6, 0.6]", "[0.1, 0.2]")))
+    assert err.value.key_path == "start.joints_rad" and "3 joints" in str(err.value)
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(_write(tmp_path, BASE.replace("[-1.4, 0.6, 0.6]", "[4.0, 0.6, 0.6]")))
+    assert err.value.key_path == "start.joints_rad"
+
+
+
+
+def test_robot_path_missing_and_inline_robot(tmp_path: Path) -> None:
+    p = tmp_path / "s.toml"
+    p.write_text('robot = "nowhere.toml"\n' + BASE)
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(p)
+    assert err.value.key_path == "robot" and "nowhere.toml" in str(err.value)
+    # An inline robot table with a wrong key is reported with its key path inside `robot`.
+    p.write_text(BASE + "[robot]\nkind = \"planar\"\nbase = { mass_kg = 1.0, inertia_kg_m2 = [[1,0,0],[0,1,0],[0,0,1]], colour = 1 }\n")
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(p)
+    assert err.value.key_path == "robot.base.colour"
+
+
+def test_spec_maps_file_keys_to_the_core_json(tmp_path: Path) -> None:
+    extra = """
+[[obstacles]]
+kind = "circle"
+center = [1.0, 1.0]
+radius = 0.1
+[[base_obstacles]]
+kind = "rect"
+min = [-0.2, 0.6]
+max = [0.2, 1.5]
+[[keep_out]]
+kind = "circle"
+center = [2.0, 0.0]
+radius = 0.2
+[clearance]
+d_safe_m = 0.04
+[time_law]
+kind = "trapezoidal"
+max_ee_speed_m_s = 0.1
+[planner]
+seed = 7
+max_iterations = 100
+"""
+    sc = ff.load_capture_scenario(_write(tmp_path, BASE + extra))
+    spec = sc.spec()
+    assert spec["q0"] == [0.0, 0.0, 0.0, -1.4, 0.6, 0.6]
+    assert spec["grasp"] == {"point": [1.55, 0.9], "approach_rad": None}
+    assert spec["obstacles_inertial"] == [{"kind": "circle", "center": [1.0, 1.0], "radius": 0.1}]
+    assert spec["obstacles_base"] == [{"kind": "rect", "min": [-0.2, 0.6], "max": [0.2, 1.5]}]
+    assert spec["keep_out"][0]["center"] == [2.0, 0.0]
+    assert spec["clearance"] == {"d_safe_m": 0.04}
+    assert spec["time_law"] == {"kind": "trapezoidal", "max_ee_speed_m_s": 0.1}
+    assert spec["planner"] == {"max_iterations": 100, "options": {}} and spec["seed"] == 7
+    assert spec["whole_arm_checking"] is True and "bounds" not in spec
+    assert sc.spec(seed=9, whole_arm_checking=False)["seed"] == 9
+    over = sc.with_overrides(planner={"max_iterations": 5}, whole_arm_checking=False).spec()
+    assert over["planner"]["max_iterations"] == 5 and over["seed"] == 7 and over["whole_arm_checking"] is False
+    with pytest.raises(ff.ScenarioError) as err:
+        sc.with_overrides(clearance={"d_safe_m": -1.0})
+    assert err.value.key_path == "clearance.d_safe_m"
+
+
+def test_time_law_takes_duration_or_speed_not_both(tmp_path: Path) -> None:
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(_write(tmp_path, BASE + "[time_law]\nduration_s = 5.0\nmax_ee_speed_m_s = 0.1\n"))
+    assert err.value.key_path == "time_law" and "not both" in str(err.value)
+
+
+def test_shipped_capture_scenarios_load() -> None:
+    names = sorted(p.name for p in (ROOT / "scenarios").glob("*capture*.toml"))
+    assert names
+    for name in names:
+        sc = ff.load_capture_scenario(ROOT / "scenarios" / name)
+        assert sc.robot.n_joints == len(sc.file.start.joints_rad)
+        assert sc.file.clearance.d_safe_m is not None
+
+
+def test_2d_scenarios_are_not_capture_scenarios() -> None:
+    from freefloat.capture import is_capture_scenario
+
+    assert is_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
+    assert not is_capture_scenario(ROOT / "scenarios" / "paper_2d.toml")
