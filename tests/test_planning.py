@@ -12,7 +12,8 @@ import pytest
 
 import freefloat as ff
 
-SCENARIOS = sorted((Path(__file__).parent.parent / "scenarios").glob("*.toml"))
+# The 2D planning scenarios; capture scenarios (they name a robot) are tested in test_capture.py.
+SCENARIOS = sorted(p for p in (Path(__file__).parent.parent / "scenarios").glob("*.toml") if "capture" not in p.stem)
 
 
 def test_three_scenarios_are_shipped() -> None:
