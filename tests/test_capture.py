@@ -1,0 +1,223 @@
+"""Capture planning end to end, on every shipped capture scenario.
+
+The plan is written by the CLI, read back from ``trajectory.csv`` and replayed through the
+forward simulation of the full free-floating dynamics (``Robot.simulate``, Rust) with the CSV's
+torques; the replayed motion is then checked with exact distances (``check_trajectory``), the
+joint limits of the robot file, the grasp point of the scenario file and momentum conservation.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import freefloat as ff
+from freefloat.cli import app
+
+ROOT = Path(__file__).parent.parent
+SCENARIOS = sorted(p.name for p in (ROOT / "scenarios").glob("*capture*.toml"))
+runner = CliRunner()
+
+# Written out by hand from the issue (not from the code under test), for a 3-joint arm.
+COLUMNS = (["t", "base_x", "base_y", "base_theta", "base_vx", "base_vy", "base_omega", "q1", "q2", "q3", "dq1", "dq2", "dq3",
+            "ddq1", "ddq2", "ddq3", "tau1", "tau2", "tau3", "ee_x", "ee_y", "min_clearance"])
+
+
+def test_three_capture_scenarios_are_shipped() -> None:
+    assert {"paper_capture.toml", "capture_base_fixed.toml", "capture_cluttered.toml"} <= set(SCENARIOS)
+
+
+@pytest.fixture(scope="module")
+def planned(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """Each shipped scenario planned once by the CLI; figures only for paper_capture (own test)."""
+    out: dict[str, Path] = {}
+    for name in SCENARIOS:
+        d = tmp_path_factory.mktemp(name.removesuffix(".toml"))
+        args = ["plan", str(ROOT / "scenarios" / name), "--out", str(d)]
+        if name != "paper_capture.toml":
+            args += ["--no-figures", "--no-gif"]
+        res = runner.invoke(app, args)
+        assert res.exit_code == 0, res.output
+        assert "exact" in res.output and "wrote" in res.output and str(d) in res.output
+        out[name] = d
+    return out
+
+
+def _read_csv(path: Path) -> tuple[list[str], np.ndarray]:
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+def _limits(robot: ff.Robot) -> np.ndarray:
+    return np.array([b["position_limits"] for b in robot.bodies() if b["kind"] in ("revolute", "prismatic")])
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_csv_columns_are_exactly_the_specified_ones(planned: dict[str, Path], name: str) -> None:
+    header, data = _read_csv(planned[name] / "trajectory.csv")
+    assert header == COLUMNS
+    assert data.shape[1] == len(COLUMNS) and data.shape[0] > 10
+    t = data[:, 0]
+    assert t[0] == 0.0 and np.all(np.diff(t) > 0)
+    # Starts and ends at rest (base and joints): the time law of the issue.
+    assert np.allclose(data[0, 4:7], 0, atol=1e-9) and np.allclose(data[0, 10:13], 0, atol=1e-9)
+    assert np.allclose(data[-1, 10:13], 0, atol=1e-6) and np.allclose(data[-1, 4:7], 0, atol=1e-6)
+
+
+def _replay(name: str, data: np.ndarray) -> tuple[ff.CaptureScenario, ff.SimulationResult, float]:
+    """Forward simulation of the full dynamics from the CSV's first state under the CSV's
+    torques (linear between samples, evaluated at the middle of each integration step)."""
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / name)
+    t = data[:, 0]
+    q0 = np.concatenate([data[0, 1:4], data[0, 7:10]])
+    v0 = np.concatenate([data[0, 4:7], data[0, 10:13]])
+    tau = data[:, 16:19]
+    sub = 4
+    dt = float(t[1] - t[0]) / sub
+    steps = int(round(t[-1] / dt))
+    mid = (np.arange(steps) + 0.5) * dt
+    table = np.column_stack([np.interp(mid, t, tau[:, j]) for j in range(tau.shape[1])])
+    sim = sc.robot.simulate(q0, v0, table, dt_s=dt, duration_s=steps * dt, integrator="rk4", record_every=sub)
+    return sc, sim, dt
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_replayed_csv_is_collision_free_and_reaches_the_grasp_point(planned: dict[str, Path], name: str) -> None:
+    _, data = _read_csv(planned[name] / "trajectory.csv")
+    sc, sim, _ = _replay(name, data)
+    d_safe = sc.file.clearance.d_safe_m  # every shipped scenario states it
+    assert d_safe is not None and d_safe > 0
+    # The replay follows the planned motion sample by sample (it is a prediction, not a copy).
+    planned_q = np.column_stack([data[:, 1:4], data[:, 7:10]])
+    n = min(len(sim.q), len(planned_q))
+    assert n >= len(planned_q) - 1
+    assert np.max(np.abs(sim.q[:n] - planned_q[:n])) < 1e-3
+    # Every body (base and links) at least d_safe from every obstacle at every sample (exact distances).
+    check = sc.check_trajectory(sim.q)
+    assert check.collisions == []
+    assert check.min_clearance.min() >= d_safe, f"closest approach {check.min_clearance.min()} m < d_safe {d_safe} m"
+    # Joint limits of the robot file.
+    lim = _limits(sc.robot)
+    joints = sim.q[:, 3:]
+    assert np.all(joints >= lim[:, 0]) and np.all(joints <= lim[:, 1]) and check.joint_limits_ok
+    # The final end effector within 1 mm of the grasp point, inertial frame.
+    ee_final = sc.robot.forward_kinematics(sim.q[-1]).ee_position[:2]
+    assert np.linalg.norm(ee_final - sc.grasp_point) <= 1e-3
+    # The base was free: it moved and turned, and the system CoM stayed where it was (zero momentum).
+    dx = np.linalg.norm(sim.q[-1, :2] - sim.q[0, :2])
+    dtheta = abs(sim.q[-1, 2] - sim.q[0, 2])
+    arm_mass = sc.robot.total_mass - sc.robot.bodies()[0]["mass_kg"]
+    com0, com1 = (sc.robot.forward_kinematics(q).com[:2] for q in (sim.q[0], sim.q[-1]))
+    assert np.linalg.norm(com1 - com0) < 1e-6
+    # The arm's CoM moves by tens of centimetres, so the base must move by ~ (m_arm / M) of that.
+    ee_shift = np.linalg.norm(ee_final - sc.robot.forward_kinematics(sim.q[0]).ee_position[:2])
+    assert dx > 0.1 * arm_mass / sc.robot.total_mass * ee_shift, (dx, ee_shift)
+    assert dtheta > 1e-3
+    # Had the base been held at its start pose, the same joint angles would miss the grasp point.
+    held = np.concatenate([sim.q[0, :3], sim.q[-1, 3:]])
+    assert np.linalg.norm(sc.robot.forward_kinematics(held).ee_position[:2] - sc.grasp_point) > 5e-3
+
+
+def test_plan_without_whole_arm_checking_collides_on_paper_capture() -> None:
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
+    res = ff.plan_capture(sc, whole_arm_checking=False)
+    assert len(res.trajectory.q) > 0, res.message
+    check = sc.check_trajectory(res.trajectory.q)
+    # A link (not the end effector, which is still kept clear) cuts through an obstacle.
+    assert check.min_clearance.min() < 0
+    assert {c["body"] for c in check.collisions} - {"base"}
+    # ... while the plan with whole-arm checking stays clear.
+    ok = ff.plan_capture(sc)
+    assert ok.status == "exact" and sc.check_trajectory(ok.trajectory.q).collisions == []
+
+
+def test_same_seed_same_plan() -> None:
+    a = ff.plan_capture(ROOT / "scenarios" / "paper_capture.toml", seed=3)
+    b = ff.plan_capture(ROOT / "scenarios" / "paper_capture.toml", seed=3)
+    assert a.status == b.status
+    np.testing.assert_array_equal(a.trajectory.q, b.trajectory.q)
+    np.testing.assert_array_equal(a.tree.nodes, b.tree.nodes)
+
+
+def test_summary_json(planned: dict[str, Path]) -> None:
+    s = json.loads((planned["paper_capture.toml"] / "summary.json").read_text())
+    assert s["status"] == "exact"
+    for k in ("tree", "clearance", "kinematic", "tracking", "time_law", "dynamics", "simulation", "total"):
+        assert s["timings_s"][k] >= 0
+    for k in ("goal_error_m", "min_clearance_m", "peak_joint_rate_rad_s", "peak_tau_nm", "peak_base_omega_rad_s",
+              "peak_base_speed_m_s", "base_attitude_change_rad", "base_displacement_m"):
+        assert k in s
+    assert s["goal_error_m"] <= 1e-3
+    _, data = _read_csv(planned["paper_capture.toml"] / "trajectory.csv")
+    # The summary agrees with the CSV it describes.
+    assert s["min_clearance_m"] == pytest.approx(data[:, -1].min(), abs=1e-9)
+    assert np.max(np.abs(s["peak_tau_nm"])) == pytest.approx(np.abs(data[:, 16:19]).max(), rel=1e-6)
+
+
+def test_figures_and_gif_are_real_images(planned: dict[str, Path]) -> None:
+    from PIL import Image
+
+    d = planned["paper_capture.toml"]
+    for name in ("fig11_tree_expansion.png", "fig12_flexibility.png", "fig13_pruned.png", "fig14_manipulability.png",
+                 "fig15_path.png", "fig23a_snapshots.png", "fig23b_no_whole_arm.png"):
+        with Image.open(d / name) as im:
+            assert im.width >= 500 and im.height >= 500, name
+            colours = im.convert("RGB").getcolors(maxcolors=1_000_000)
+            assert colours is not None and len(colours) > 50, name  # not a blank canvas
+    with Image.open(d / "capture.gif") as gif:
+        assert gif.n_frames >= 20 and gif.width >= 300
+        first = np.asarray(gif.convert("RGB"))
+        gif.seek(gif.n_frames - 1)
+        last = np.asarray(gif.convert("RGB"))
+        assert np.mean(first != last) > 0.001  # the arm moves between the first and last frame
+
+
+# ---- bad input that reaches the planner ----
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "s.toml"
+    p.write_text(f'robot = "{ROOT / "robots" / "paper_3link.toml"}"\n' + text)
+    return p
+
+
+BASE = """
+name = "t"
+[start]
+joints_rad = [-1.4, 0.6, 0.6]
+[grasp]
+point_m = [1.55, 0.9]
+"""
+
+
+def test_grasp_outside_the_workspace_is_a_quick_status(tmp_path: Path) -> None:
+    import time
+
+    # Joint 1 sits 0.5 m from the base CoM and the links sum to 1.5 m: 3 m away is out of reach
+    # whatever the base does (it can only drift by a fraction of the arm's motion).
+    p = _write(tmp_path, BASE.replace("[1.55, 0.9]", "[3.5, 0.0]"))
+    t0 = time.perf_counter()
+    res = ff.plan_capture(p)
+    assert res.status == "unreachable_goal" and res.message
+    assert time.perf_counter() - t0 < 0.5
+    cli = runner.invoke(app, ["plan", str(p)])
+    assert cli.exit_code == 1 and "unreachable_goal" in cli.output
+
+
+def test_start_in_collision_names_link_and_obstacle(tmp_path: Path) -> None:
+    robot = ff.Robot.from_file(ROOT / "robots" / "paper_3link.toml")
+    q0 = np.array([0.0, 0.0, 0.0, -1.4, 0.6, 0.6])
+    kin = robot.forward_kinematics(q0)
+    # A disc on the middle of link 2 (between the origins of joints 2 and 3).
+    names = kin.body_names
+    mid = 0.5 * (kin.body_positions[2, :2] + kin.body_positions[3, :2])
+    p = _write(tmp_path, BASE + f"[[obstacles]]\nkind = \"circle\"\ncenter = [{mid[0]}, {mid[1]}]\nradius = 0.05\n")
+    res = ff.plan_capture(p)
+    assert res.status in ("invalid_start", "in_collision")
+    assert names[2] in res.message and "obstacles[0]" in res.message
