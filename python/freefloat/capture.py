@@ -138,7 +138,7 @@ class CaptureScenario:
             min_clearance=np.asarray(raw["min_clearance"]),
             body_clearance=np.asarray(raw["body_clearance"]),
             body_names=list(raw["body_names"]),
-            collisions=list(raw["collisions"]),
+            collisions=[{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw["collisions"]],
             joint_limits_ok=bool(raw["joint_limits_ok"]),
         )
 
@@ -370,6 +370,14 @@ def _arr(x: Any, shape_tail: tuple[int, ...] = ()) -> Array:
     return a
 
 
+def file_names(text: Any) -> Any:
+    """Core names of obstacles (``obstacles_inertial[1]``, ``obstacles_base[0]``) as the key
+    paths of the scenario file (``obstacles[1]``, ``base_obstacles[0]``)."""
+    if not isinstance(text, str):
+        return text
+    return text.replace("obstacles_inertial[", "obstacles[").replace("obstacles_base[", "base_obstacles[")
+
+
 def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm: bool) -> CaptureResult:
     nq, nv, n = scenario.robot.nq, scenario.robot.nv, scenario.robot.n_joints
     tr = raw.get("tree") or {}
@@ -379,7 +387,7 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
     sm = raw.get("simulation") or {}
     return CaptureResult(
         status=str(raw["status"]),
-        message=raw.get("message"),
+        message=file_names(raw.get("message")),
         scenario_name=scenario.name,
         seed=seed,
         whole_arm_checking=whole_arm,
@@ -394,7 +402,7 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
         simulation=SimulationTrace(t=_arr(sm.get("t")), q=_arr(sm.get("q"), (nq,)), v=_arr(sm.get("v"), (nv,)), ee=_arr(sm.get("ee"), (2,)),
                                    ee_error_m=_arr(sm.get("ee_error_m")), momentum_drift=_arr(sm.get("momentum_drift")),
                                    min_clearance=_arr(sm.get("min_clearance"))),
-        collisions=list(raw.get("collisions") or []),
+        collisions=[{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw.get("collisions") or []],
         summary=dict(raw.get("summary") or {}),
         scenario=scenario,
     )

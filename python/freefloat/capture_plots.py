@@ -308,7 +308,7 @@ def plot_pruned(result: CaptureResult, path: Path) -> Path:
     draw_obstacles(ax, result.scenario, result.scenario.q0)
     ax.add_collection(LineCollection(result.tree.edges(), colors="tab:blue", linewidths=0.3, alpha=0.5, zorder=3))
     ax.plot(result.tree.nodes[:, 0], result.tree.nodes[:, 1], ".", color="tab:blue", markersize=2, zorder=3, label=f"kept ({len(result.tree.nodes)})")
-    colors = {"keep_out": "tab:red", "low_flexibility": "magenta"}
+    colors = {"keep_out": "tab:red", "low_flexibility": "magenta", "clearance": "tab:orange", "no_ik": "0.3", "singular": "tab:cyan"}
     reasons = np.array(result.pruned.reason)
     for reason in sorted(set(result.pruned.reason)):
         pts = result.pruned.points[reasons == reason]
