@@ -105,7 +105,7 @@ max_iterations = 100
     assert spec["keep_out"][0]["center"] == [2.0, 0.0]
     assert spec["clearance"] == {"d_safe_m": 0.04}
     assert spec["time_law"] == {"kind": "trapezoidal", "max_ee_speed_m_s": 0.1}
-    assert spec["planner"] == {"max_iterations": 100, "options": {}} and spec["seed"] == 7
+    assert spec["planner"] == {"max_iterations": 100} and spec["seed"] == 7
     assert spec["whole_arm_checking"] is True and "bounds" not in spec
     assert sc.spec(seed=9, whole_arm_checking=False)["seed"] == 9
     over = sc.with_overrides(planner={"max_iterations": 5}, whole_arm_checking=False).spec()

@@ -94,7 +94,8 @@ class PlannerFile(StrictModel):
     seed: Annotated[int, pydantic.Field(ge=0)] = 0
     max_iterations: Annotated[int, pydantic.Field(gt=0)] | None = None
     time_limit_s: Positive | None = None
-    #: Options of the chosen planner (docs/scenario-format.md, planner options), e.g. ``step = 0.1``.
+    #: Options of the chosen planner (docs/scenario-format.md, planner options), e.g. ``step = 0.1``;
+    #: absent: the core's defaults for capture (docs/capture-pipeline.md).
     options: dict[str, bool | int | float | str] = {}
 
 
@@ -119,6 +120,18 @@ class TrackingFile(StrictModel):
     method: Literal["momentum", "resolved_rate"] | None = None
     tolerance_m: Positive | None = None
     waypoint_spacing_m: Positive | None = None
+    max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
+
+
+class CheckerFile(StrictModel):
+    """Whole-arm checker between tree nodes (docs/capture-pipeline.md): extra margin against the
+    base-attitude prediction error, body displacement between checked configurations, IK step
+    along an edge, and how many attempts (doubled margin, next seed) before ``in_collision``."""
+
+    margin_m: NonNegative | None = None
+    delta_m: Positive | None = None
+    ee_step_m: Positive | None = None
+    max_attempts: Annotated[int, pydantic.Field(ge=1, le=100)] | None = None
 
 
 class SimulationFile(StrictModel):
@@ -149,6 +162,7 @@ class CaptureScenarioFile(StrictModel):
     time_law: TimeLawFile = TimeLawFile()
     tracking: TrackingFile = TrackingFile()
     simulation: SimulationFile = SimulationFile()
+    checker: CheckerFile = CheckerFile()
     #: false: only the end effector is checked against obstacles (the Fig. 23b ablation).
     whole_arm_checking: bool = True
 
@@ -175,10 +189,12 @@ class CaptureScenarioFile(StrictModel):
             "keep_out": [o.model_dump(mode="json") for o in self.keep_out],
             "clearance": section(self.clearance),
             "kinematic": section(self.kinematic),
-            "planner": {k: v for k, v in section(self.planner).items() if k != "seed"},
+            # Empty options are left out: the core's default options (step 0.1 m) then apply.
+            "planner": {k: v for k, v in section(self.planner).items() if k != "seed" and v != {}},
             "time_law": section(self.time_law),
             "tracking": section(self.tracking),
             "simulation": section(self.simulation),
+            "checker": section(self.checker),
             "whole_arm_checking": self.whole_arm_checking,
             "seed": self.planner.seed,
         }
