@@ -178,7 +178,8 @@ def _start_goal(ax: Axes, result: CaptureResult) -> None:
 
 
 def plot_tree_expansion(result: CaptureResult, path: Path) -> Path:
-    """Four panels of the end-effector tree at increasing iterations (Fig. 11 a–d)."""
+    """Four panels of the end-effector tree at increasing stages of its growth (Fig. 11 a–d):
+    nodes in the order they were added (``tree.iteration``), 10 %, 25 %, 50 %, 100 %."""
     from matplotlib.collections import LineCollection
 
     plt = _plt()
@@ -194,7 +195,7 @@ def plot_tree_expansion(result: CaptureResult, path: Path) -> Path:
             ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], color="tab:green", linewidth=2, zorder=5, label="EE path")
         _start_goal(ax, result)
         _frame(ax, result, [tree.nodes])
-        ax.set_title(f"({tag}) iteration {it}: {int((tree.iteration <= it).sum())} nodes")
+        ax.set_title(f"({tag}) growth up to node {it}: {int((tree.iteration <= it).sum())} nodes")
     axes.flat[-1].legend(loc="lower right", fontsize=7)
     fig.suptitle(f"{result.scenario_name}: tree expansion of the improved RRT* (end effector, inertial frame)")
     fig.tight_layout()
