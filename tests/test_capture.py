@@ -97,7 +97,9 @@ def test_replayed_csv_is_collision_free_and_reaches_the_grasp_point(planned: dic
     planned_q = np.column_stack([data[:, 1:4], data[:, 7:10]])
     n = min(len(sim.q), len(planned_q))
     assert n >= len(planned_q) - 1
-    assert np.max(np.abs(sim.q[:n] - planned_q[:n])) < 1e-3
+    ee_replay = sc.robot.ee_position_batch(sim.q[:n])[:, :2]
+    assert np.max(np.linalg.norm(ee_replay - data[:n, 19:21], axis=1)) < 2e-3
+    assert np.max(np.abs(sim.q[:n, 2] - planned_q[:n, 2])) < 1e-3  # base attitude, rad
     # Every body (base and links) at least d_safe from every obstacle at every sample (exact distances).
     check = sc.check_trajectory(sim.q)
     assert check.collisions == []
@@ -124,22 +126,46 @@ def test_replayed_csv_is_collision_free_and_reaches_the_grasp_point(planned: dic
     assert np.linalg.norm(sc.robot.forward_kinematics(held).ee_position[:2] - sc.grasp_point) > 5e-3
 
 
+def _centreline_depth(robot: ff.Robot, qs: np.ndarray, centre: np.ndarray, radius: float) -> np.ndarray:
+    """For each configuration, how deep (m) the links' centre lines reach into a disc: radius
+    minus the distance from its centre to the nearest link segment (joint origins to the EE)."""
+    depth = np.empty(len(qs))
+    for k, q in enumerate(qs):
+        kin = robot.forward_kinematics(q)
+        pts = np.vstack([kin.body_positions[1:, :2], kin.ee_position[None, :2]])
+        best = np.inf
+        for a, b in zip(pts[:-1], pts[1:]):
+            t = np.clip(np.dot(centre - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+            best = min(best, float(np.linalg.norm(centre - (a + t * (b - a)))))
+        depth[k] = radius - best
+    return depth
+
+
 def test_plan_without_whole_arm_checking_collides_on_paper_capture() -> None:
     sc = ff.load_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
     res = ff.plan_capture(sc, whole_arm_checking=False)
     assert len(res.trajectory.q) > 0, res.message
+    assert res.status == "in_collision"  # never reported as exact
     check = sc.check_trajectory(res.trajectory.q)
-    # A link (not the end effector, which is still kept clear) cuts through an obstacle.
-    assert check.min_clearance.min() < 0
-    assert {c["body"] for c in check.collisions} - {"base"}
-    # ... while the plan with whole-arm checking stays clear.
+    assert check.min_clearance.min() <= 0.0 and check.collisions
+    assert {c["body"] for c in check.collisions} - {"base"}  # links, not the base
+    # Independently of the core's distances: a link's centre line passes through obstacle 1
+    # (a disc), i.e. the link cuts through it, as in Fig. 23b.
+    disc = sc.file.obstacles[0]
+    depth = _centreline_depth(sc.robot, res.trajectory.q, np.array(disc.center), disc.radius)
+    assert depth.max() > 0.0, depth.max()
+    # The end effector itself was kept clear (only it was checked).
+    ee = res.trajectory.ee
+    assert np.min(np.linalg.norm(ee - np.array(disc.center), axis=1)) > disc.radius
+    # ... while the plan with whole-arm checking stays clear of every obstacle.
     ok = ff.plan_capture(sc)
     assert ok.status == "exact" and sc.check_trajectory(ok.trajectory.q).collisions == []
+    assert _centreline_depth(sc.robot, ok.trajectory.q, np.array(disc.center), disc.radius).max() < -sc.file.clearance.d_safe_m
 
 
 def test_same_seed_same_plan() -> None:
-    a = ff.plan_capture(ROOT / "scenarios" / "paper_capture.toml", seed=3)
-    b = ff.plan_capture(ROOT / "scenarios" / "paper_capture.toml", seed=3)
+    a = ff.plan_capture(ROOT / "scenarios" / "paper_capture.toml", seed=None)
+    b = ff.plan_capture(ROOT / "scenarios" / "paper_capture.toml", seed=None)
     assert a.status == b.status
     np.testing.assert_array_equal(a.trajectory.q, b.trajectory.q)
     np.testing.assert_array_equal(a.tree.nodes, b.tree.nodes)

@@ -126,7 +126,7 @@ def body_outlines(robot: Robot, qs: np.ndarray) -> list[list[tuple[str, Any]]]:
 
 
 def draw_robot(ax: Axes, outlines: list[tuple[str, Any]], *, color: str = "tab:blue", alpha: float = 1.0,
-               highlight: set[int] | None = None, zorder: int = 4) -> list[Any]:
+               highlight: set[int] | None = None, zorder: int = 4, fill: bool = True) -> list[Any]:
     """One configuration: base box outline and links as thick lines (capsule radius to scale is
     too thin to see; the line is drawn at 3 px). Bodies whose index is in ``highlight`` are red."""
     from matplotlib.patches import Polygon
@@ -135,7 +135,8 @@ def draw_robot(ax: Axes, outlines: list[tuple[str, Any]], *, color: str = "tab:b
     for i, (kind, geo) in enumerate(outlines):
         c = "tab:red" if highlight and i in highlight else color
         if kind == "box":
-            artists.append(ax.add_patch(Polygon(geo, closed=True, facecolor=c, alpha=0.15 * alpha, edgecolor=c, linewidth=1.0, zorder=zorder)))
+            artists.append(ax.add_patch(Polygon(geo, closed=True, facecolor="none" if fill is False else c, alpha=(0.3 if fill else 1.0) * alpha,
+                                                edgecolor=c, linewidth=1.0, zorder=zorder)))
         else:
             p0, p1, _ = geo
             (line,) = ax.plot([p0[0], p1[0]], [p0[1], p1[1]], color=c, alpha=alpha, linewidth=3, solid_capstyle="round", zorder=zorder)
@@ -362,7 +363,7 @@ def _draw_snapshots(ax: Axes, result: CaptureResult, collisions_by_sample: dict[
     for j, (i, outline) in enumerate(zip(idx, outlines)):
         alpha = 0.25 + 0.75 * j / max(1, len(idx) - 1)
         hl = collisions_by_sample.get(int(i)) if collisions_by_sample else None
-        draw_robot(ax, outline, color="tab:blue", alpha=alpha, highlight=hl)
+        draw_robot(ax, outline, color="tab:blue", alpha=alpha, highlight=hl, fill=False)
     ax.plot(q[:, 0], q[:, 1], color="tab:brown", linewidth=1.5, zorder=6, label="base CoM (drift)")
     ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color="tab:green", linewidth=1.2, zorder=6, label="end effector")
     _start_goal(ax, result)
@@ -405,8 +406,9 @@ def plot_ablation(result: CaptureResult, path: Path) -> Path:
             draw_robot(ax, body_outlines(result.scenario.robot, result.trajectory.q[i])[0], color="tab:blue", highlight=by_sample.get(i), zorder=5)
         bodies = sorted({c["body"] for c in result.collisions})
         obstacles = sorted({str(c["obstacle"]) for c in result.collisions})
-        title = (f"without whole-arm checking: {len(by_sample)} samples collide\n({', '.join(bodies)} through {', '.join(obstacles)}; "
-                 f"deepest {worst['distance_m'] * 1e3:.0f} mm)")
+        obstacles = sorted({o.split(" (")[0] for o in obstacles})
+        title = (f"without whole-arm checking: {len(by_sample)} of {len(result.trajectory.q)} samples closer than d_safe\n"
+                 f"({', '.join(bodies)} into {', '.join(obstacles)}; closest {worst['distance_m'] * 1e3:.0f} mm, 0 = touching/through)")
     else:
         title = "without whole-arm checking: no collision"
     ax.set_title(f"{result.scenario_name}: {title}", fontsize=9)
