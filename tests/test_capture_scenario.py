@@ -135,3 +135,14 @@ def test_2d_scenarios_are_not_capture_scenarios() -> None:
 
     assert is_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
     assert not is_capture_scenario(ROOT / "scenarios" / "paper_2d.toml")
+
+
+def test_documented_example_loads(tmp_path: Path) -> None:
+    text = (ROOT / "docs" / "scenario-format.md").read_text()
+    section = text[text.index("# Capture scenarios"):]
+    example = section[section.index("```toml") + len("```toml"):]
+    example = example[: example.index("```")]
+    p = tmp_path / "example.toml"
+    p.write_text(example.replace('"../robots/paper_3link.toml"', f'"{ROOT / "robots" / "paper_3link.toml"}"'))
+    sc = ff.load_capture_scenario(p)
+    assert sc.file.time_law.duration_s == 12.0 and len(sc.file.base_obstacles) == 1
