@@ -335,6 +335,14 @@ class CaptureResult:
     def solved(self) -> bool:
         return self.status == "exact"
 
+    def __repr__(self) -> str:
+        s = self.summary
+        extra = ""
+        if self.solved:
+            extra = (f", goal error {s['goal_error_m'] * 1e3:.3f} mm, min clearance {s['min_clearance_m']:.3f} m, "
+                     f"{len(self.trajectory.t)} samples, base moved {s['base_displacement_m'] * 1e3:.1f} mm")
+        return f"CaptureResult({self.scenario_name!r}, seed={self.seed}, status={self.status!r}{extra})"
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict of every field but the scenario (NaN/inf → None)."""
         return {f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self) if f.name != "scenario"}

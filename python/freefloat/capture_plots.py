@@ -20,6 +20,9 @@ if TYPE_CHECKING:
 
 OBSTACLE = {"facecolor": "0.55", "edgecolor": "0.25", "linewidth": 0.6, "zorder": 2}
 BASE_OBSTACLE = {"facecolor": "tab:olive", "edgecolor": "0.25", "linewidth": 0.6, "alpha": 0.7, "zorder": 2}
+#: The core's default of ``kinematic.manipulability_threshold`` (m², docs/capture-pipeline.md),
+#: drawn when a scenario leaves it out (the core does not report the value it used).
+CORE_MANIPULABILITY_THRESHOLD = 0.01
 KEEP_OUT = {"facecolor": "none", "edgecolor": "tab:red", "linewidth": 1.0, "linestyle": "--", "zorder": 2}
 
 
@@ -271,18 +274,16 @@ def plot_manipulability(result: CaptureResult, maps: KinematicMaps, path: Path, 
     positions = [i + 1 for i, d in enumerate(data) if len(d)]
     if positions:
         bx.boxplot([d for d in data if len(d)], positions=positions, whis=(0, 100))
-    threshold = sc.spec().get("kinematic", {}).get("manipulability_threshold")
-    if threshold is None:
-        threshold = result.summary.get("manipulability_threshold")
+    threshold = sc.spec().get("kinematic", {}).get("manipulability_threshold", CORE_MANIPULABILITY_THRESHOLD)
     if threshold is not None:
-        bx.axhline(threshold, color="tab:blue", linestyle=":", label=f"singularity threshold {threshold:g}")
+        bx.axhline(threshold, color="tab:blue", linestyle=":", label=f"singularity threshold {threshold:g} m²")
         for i, d in enumerate(data):
             low = d[d < threshold]
             bx.plot(np.full(len(low), i + 1), low, "o", markerfacecolor="none", markeredgecolor="tab:blue")
         bx.legend(fontsize=7)
     bx.set_xticks(range(1, len(pts) + 1))
     bx.set_xlabel("point along the path")
-    bx.set_ylabel("manipulability over feasible orientations 0–360°")
+    bx.set_ylabel("manipulability (m²) over feasible orientations 0–360°")
     bx.set_title("distribution over orientations (min, IQR, max)")
     fig.tight_layout()
     return _save(fig, path)
@@ -334,7 +335,7 @@ def plot_path(result: CaptureResult, path: Path) -> Path:
     fig, ax = plt.subplots(figsize=(7, 7))
     draw_obstacles(ax, result.scenario, result.scenario.q0)
     ax.add_collection(LineCollection(result.tree.edges(), colors="0.7", linewidths=0.3, zorder=3))
-    ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], "o-", color="tab:green", markersize=3, linewidth=1.2, zorder=5, label="planned EE waypoints")
+    ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], "o-", color="tab:green", markersize=3, linewidth=1.2, zorder=5, label="planned EE path (tree-expanding layer)")
     ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color="tab:red", linewidth=1.0, zorder=6, label="timed trajectory")
     if len(result.simulation.ee):
         ax.plot(result.simulation.ee[:, 0], result.simulation.ee[:, 1], "--", color="k", linewidth=0.8, zorder=6, label="forward simulation")
