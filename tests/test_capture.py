@@ -247,3 +247,17 @@ def test_start_in_collision_names_link_and_obstacle(tmp_path: Path) -> None:
     res = ff.plan_capture(p)
     assert res.status in ("invalid_start", "in_collision")
     assert names[2] in res.message and "obstacles[0]" in res.message
+
+
+@pytest.mark.xfail(strict=True, reason="known core limitation: link-base contact is not checked "
+                   "(docs/capture-pipeline.md, 'Supported robots'); link 1 folds into the base box")
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_links_stay_out_of_their_own_base(planned: dict[str, Path], name: str) -> None:
+    """Link 1 is mounted on the middle of the base's +x face (robots/paper_3link.toml): its
+    midpoint, in the base frame at (0.5 + 0.25 cos q1, 0.25 sin q1), must not lie inside the 1 m
+    base cube by more than the capsule radius (3 cm)."""
+    _, data = _read_csv(planned[name] / "trajectory.csv")
+    q1 = data[:, 7]
+    mid = np.column_stack([0.5 + 0.25 * np.cos(q1), 0.25 * np.sin(q1)])
+    inside = (mid[:, 0] < 0.5 - 0.03) & (np.abs(mid[:, 1]) < 0.5 - 0.03)
+    assert not inside.any(), f"{int(inside.sum())} of {len(q1)} samples put link 1 inside the base"
