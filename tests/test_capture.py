@@ -108,6 +108,10 @@ def test_replayed_csv_is_collision_free_and_reaches_the_grasp_point(planned: dic
     lim = _limits(sc.robot)
     joints = sim.q[:, 3:]
     assert np.all(joints >= lim[:, 0]) and np.all(joints <= lim[:, 1]) and check.joint_limits_ok
+    # Rate and torque limits of the robot file, on the replayed rates and the CSV's torques.
+    joints_info = [b for b in sc.robot.bodies() if b["kind"] == "revolute"]
+    assert np.all(np.abs(sim.v[:, 3:]) <= [b["velocity_limit"] for b in joints_info])
+    assert np.all(np.abs(data[:, 16:19]) <= [b["torque_limit"] for b in joints_info])
     # The final end effector within 1 mm of the grasp point, inertial frame.
     ee_final = sc.robot.forward_kinematics(sim.q[-1]).ee_position[:2]
     assert np.linalg.norm(ee_final - sc.grasp_point) <= 1e-3
