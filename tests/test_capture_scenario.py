@@ -146,3 +146,12 @@ def test_documented_example_loads(tmp_path: Path) -> None:
     p.write_text(example.replace('"../robots/paper_3link.toml"', f'"{ROOT / "robots" / "paper_3link.toml"}"'))
     sc = ff.load_capture_scenario(p)
     assert sc.file.time_law.duration_s == 12.0 and len(sc.file.base_obstacles) == 1
+
+
+def test_unknown_planner_and_option_name_the_key(tmp_path: Path) -> None:
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(_write(tmp_path, BASE + "[planner]\nname = \"prm\"\n"))
+    assert err.value.key_path == "planner.name" and "improved_rrt_star" in str(err.value)
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(_write(tmp_path, BASE + "[planner.options]\nstepp = 0.1\n"))
+    assert err.value.key_path == "planner.options.stepp" and "step" in str(err.value)

@@ -69,6 +69,15 @@ class CaptureScenario:
             self.robot.check_limits(self.q0)
         except InvalidInputError as err:
             raise ScenarioError(self.source, "start.joints_rad", list(joints), str(err)) from None
+        planner = self.file.planner
+        names = _core.planner_names()
+        name = planner.name or "improved_rrt_star"
+        if name not in names:
+            raise ScenarioError(self.source, "planner.name", name, f"unknown planner; known planners: {', '.join(names)}")
+        keys = _core.planner_option_keys(name)
+        for key, value in planner.options.items():
+            if key not in keys:
+                raise ScenarioError(self.source, f"planner.options.{key}", value, f"unknown option of {name}; its options: {', '.join(keys)}")
 
     def with_overrides(self, **overrides: Any) -> CaptureScenario:
         """A copy with sections replaced: ``planner={"max_iterations": 500}`` merges into
@@ -429,5 +438,9 @@ def plan_capture(scenario_or_path: CaptureScenario | str | Path, *, seed: int | 
     sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
     sc = sc.with_overrides(**overrides)
     spec = sc.spec(seed=seed, whole_arm_checking=whole_arm_checking)
-    raw = _core.plan_capture(json.dumps(spec))
+    try:
+        raw = _core.plan_capture(json.dumps(spec))
+    except InvalidInputError as err:
+        # The core names the JSON key path; add the file it came from.
+        raise type(err)(f"{sc.source}: {file_names(str(err))}") from None
     return _result(dict(raw), sc, int(spec["seed"]), bool(spec["whole_arm_checking"]))
