@@ -463,7 +463,7 @@ def write_gif(result: CaptureResult, path: Path, frames: int = 36, fps: int = 10
         ee_trace.set_data(ee[: i + 1, 0], ee[: i + 1, 1])
         title.set_text(f"{result.scenario_name}  t = {t[i]:.2f} s")
         fig.canvas.draw()
-        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]).quantize(colors=64))
+        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]).quantize(colors=128))
     plt.close(fig)
     path.parent.mkdir(parents=True, exist_ok=True)
     images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
