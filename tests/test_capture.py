@@ -70,6 +70,25 @@ def test_csv_columns_are_exactly_the_specified_ones(planned: dict[str, Path], na
     assert np.allclose(data[-1, 10:13], 0, atol=1e-6) and np.allclose(data[-1, 4:7], 0, atol=1e-6)
 
 
+def _min_capsule_disc_clearance(sc: ff.CaptureScenario, qs: np.ndarray) -> float:
+    """Smallest distance (m) between a link capsule (segment between joint origins / the EE,
+    radius from the robot file) and a disc obstacle of the scenario, over all configurations."""
+    kin = sc.robot.forward_kinematics_batch(qs)
+    pts = np.concatenate([kin["body_positions"][:, 1:, :2], kin["ee_position"][:, None, :2]], axis=1)
+    a, b = pts[:, :-1], pts[:, 1:]  # (N, 3, 2) link segments
+    radii = np.array([body["shape"]["radius_m"] for body in sc.robot.bodies()[1:]])
+    best = np.inf
+    for o in sc.file.obstacles:
+        if o.kind != "circle":
+            continue
+        c = np.asarray(o.center)
+        ab = b - a
+        t = np.clip(np.sum((c - a) * ab, axis=2) / np.sum(ab * ab, axis=2), 0.0, 1.0)
+        d = np.linalg.norm(a + t[..., None] * ab - c, axis=2) - radii - o.radius
+        best = min(best, float(d.min()))
+    return best
+
+
 def _replay(name: str, data: np.ndarray) -> tuple[ff.CaptureScenario, ff.SimulationResult, float]:
     """Forward simulation of the full dynamics from the CSV's first state under the CSV's
     torques (linear between samples, evaluated at the middle of each integration step)."""
@@ -104,6 +123,8 @@ def test_replayed_csv_is_collision_free_and_reaches_the_grasp_point(planned: dic
     check = sc.check_trajectory(sim.q)
     assert check.collisions == []
     assert check.min_clearance.min() >= d_safe, f"closest approach {check.min_clearance.min()} m < d_safe {d_safe} m"
+    # Independently of the core's distances: every link capsule against every disc obstacle.
+    assert _min_capsule_disc_clearance(sc, sim.q) >= d_safe
     # Joint limits of the robot file.
     lim = _limits(sc.robot)
     joints = sim.q[:, 3:]
@@ -165,6 +186,15 @@ def test_plan_without_whole_arm_checking_collides_on_paper_capture() -> None:
     ok = ff.plan_capture(sc)
     assert ok.status == "exact" and sc.check_trajectory(ok.trajectory.q).collisions == []
     assert _centreline_depth(sc.robot, ok.trajectory.q, np.array(disc.center), disc.radius).max() < -sc.file.clearance.d_safe_m
+
+
+def test_cli_json_output(tmp_path: Path) -> None:
+    out = tmp_path / "r.json"
+    res = runner.invoke(app, ["plan", str(ROOT / "scenarios" / "capture_cluttered.toml"), "--json", str(out)])
+    assert res.exit_code == 0, res.output
+    data = json.loads(out.read_text())
+    assert data["status"] == "exact" and len(data["trajectory"]["q"][0]) == 6
+    assert data["summary"]["goal_error_m"] <= 1e-3
 
 
 def test_same_seed_same_plan() -> None:
