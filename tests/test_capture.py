@@ -279,7 +279,7 @@ def test_start_in_collision_names_link_and_obstacle(tmp_path: Path) -> None:
     mid = 0.5 * (kin.body_positions[2, :2] + kin.body_positions[3, :2])
     p = _write(tmp_path, BASE + f"[[obstacles]]\nkind = \"circle\"\ncenter = [{mid[0]}, {mid[1]}]\nradius = 0.05\n")
     res = ff.plan_capture(p)
-    assert res.status in ("invalid_start", "in_collision")
+    assert res.status == "invalid_start"
     assert names[2] in res.message and "obstacles[0]" in res.message
 
 
