@@ -182,6 +182,8 @@ def test_plan_without_whole_arm_checking_collides_on_paper_capture() -> None:
     # The end effector itself was kept clear (only it was checked).
     ee = res.trajectory.ee
     assert np.min(np.linalg.norm(ee - np.array(disc.center), axis=1)) > disc.radius
+    cli = runner.invoke(app, ["plan", str(ROOT / "scenarios" / "paper_capture.toml"), "--no-whole-arm-checking"])
+    assert cli.exit_code == 1 and "in_collision" in cli.output
     # ... while the plan with whole-arm checking stays clear of every obstacle.
     ok = ff.plan_capture(sc)
     assert ok.status == "exact" and sc.check_trajectory(ok.trajectory.q).collisions == []

@@ -17,7 +17,7 @@ from freefloat.errors import InvalidInputError
 
 
 def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | None, time_limit: float | None,
-        max_iterations: int | None, json_out: Path | None, figures: bool, gif: bool, whole_arm_checking: bool = True) -> None:
+        max_iterations: int | None, json_out: Path | None, figures: bool, gif: bool, whole_arm_checking: bool | None = None) -> None:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 

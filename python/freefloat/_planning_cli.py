@@ -31,6 +31,8 @@ def plan_command(
     out: _Optional[_Path] = typer.Option(None, "--out", help="Directory for plan.json and plan.png (capture scenarios: trajectory.csv, summary.json, figures, GIF)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Capture scenarios: write the figures (Figs. 11-15, 23a/b) into --out."),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Capture scenarios: write the animated GIF into --out."),
+    whole_arm: _Optional[bool] = typer.Option(None, "--whole-arm-checking/--no-whole-arm-checking",
+                                              help="Capture scenarios: check every body (default: the scenario's) or only the end effector (Fig. 23b)."),
 ) -> None:
     """Plan on a scenario and print a short summary. A 2D scenario plans a point path; a capture
     scenario (one that names a robot, docs/scenario-format.md) plans the free-floating arm."""
@@ -44,7 +46,7 @@ def plan_command(
         if first_solution or plot is not None:
             _fail(ValueError("`--first-solution` and `--plot` are for 2D scenarios; a capture scenario writes its figures with `--out`"))
         _capture_cli.run(scenario, out=out, seed=seed, planner=planner, time_limit=time_limit, max_iterations=max_iterations,
-                         json_out=json_out, figures=figures, gif=gif)
+                         json_out=json_out, figures=figures, gif=gif, whole_arm_checking=whole_arm)
         return
 
     try:
