@@ -1,6 +1,7 @@
 //! Options of the capture pipeline: one struct per layer, each with `Default`.
 
 use crate::error::{Error, Result};
+use crate::geometry::Bounds;
 use crate::layers::{ClearanceOptions, KinematicOptions};
 use crate::math::Real;
 use crate::planning::planners::ImprovedRrtStarOptions;
@@ -96,8 +97,10 @@ impl Default for CaptureOptions {
 }
 
 impl CaptureOptions {
-    /// Checks every option; errors name the key path.
-    pub fn validate(&self) -> Result<()> {
+    /// Checks every option; errors name the key path. `bounds` is the EE sampling region the
+    /// planner's options are checked against (a step must be ≥ 1e-4 × its diagonal); when it is
+    /// not known yet (derived from the reach later), that check waits for the second call.
+    pub fn validate(&self, bounds: Option<&Bounds>) -> Result<()> {
         self.clearance.validate()?;
         self.kinematic.validate()?;
         self.time_law.validate()?;
@@ -115,7 +118,12 @@ impl CaptureOptions {
             },
             other => other,
         })?;
-        self.planner.planner().validate()?;
+        if let Some(bounds) = bounds {
+            self.planner
+                .planner()
+                .validate(bounds)
+                .map_err(prefix_planner_option)?;
+        }
         let c = &self.checker;
         for (k, v) in [
             ("checker.margin_m", c.margin_m),
@@ -144,5 +152,21 @@ impl CaptureOptions {
             ));
         }
         Ok(())
+    }
+}
+
+/// Puts `planner.options.` before the option an error names, so it reads as the spec key path.
+fn prefix_planner_option(err: Error) -> Error {
+    match err {
+        Error::InvalidParameter {
+            field,
+            value,
+            allowed,
+        } => Error::InvalidParameter {
+            field: format!("planner.options.{field}"),
+            value,
+            allowed,
+        },
+        other => other,
     }
 }

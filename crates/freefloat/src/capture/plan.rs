@@ -27,7 +27,6 @@ pub(crate) struct Prepared {
 
 /// Validates the problem and builds the kinematic layer (system centre of mass from `q0`).
 pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Result<Prepared> {
-    options.validate()?;
     let robot = &problem.robot;
     robot.check_q("q0", &problem.q0)?;
     robot.check_limits(&problem.q0)?;
@@ -82,6 +81,7 @@ pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Res
             )?
         }
     };
+    options.validate(Some(&bounds))?;
     let layer = KinematicLayer::new(robot.clone(), obstacles, options.kinematic, com)?;
     Ok(Prepared {
         layer,

@@ -418,7 +418,7 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
             .as_u64()
             .ok_or_else(|| bad("seed", v, "an integer >= 0"))?;
     }
-    o.validate()?;
+    o.validate(bounds.as_ref())?;
     let problem = CaptureProblem {
         robot,
         bounds,
