@@ -24,8 +24,9 @@ build: $(BIN)/maturin
 build-test: $(BIN)/maturin
 	$(BIN)/maturin develop --release --quiet --extras test
 
+# The main job: plan the paper's capture (Fig. 23) and write trajectory, summary and figures.
 demo: build
-	$(BIN)/freefloat plan scenarios/paper_2d.toml --out $(DEMO_OUT)
+	$(BIN)/freefloat plan scenarios/paper_capture.toml --out $(DEMO_OUT)
 
 test: build-test
 	cargo test --release --workspace --exclude freefloat-py
