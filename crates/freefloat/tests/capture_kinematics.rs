@@ -249,6 +249,7 @@ fn momentum_tracking_reaches_every_waypoint_while_the_base_moves() {
             &[q0[3], q0[4], q0[5]],
             0.0,
             None,
+            None,
             &options,
         )
         .unwrap()

@@ -280,6 +280,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 options
                     .whole_arm_checking
                     .then_some(d_safe + options.checker.delta_m),
+                g.approach_rad,
                 &options.tracking,
             )?
         } else {

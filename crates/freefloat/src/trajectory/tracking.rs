@@ -225,7 +225,8 @@ fn errors(
 
 /// Tracks the end-effector `path` (vertices, m, inertial; the first is the start end-effector
 /// position) from the start joints `q_start` and attitude `theta_start`, with vertex
-/// orientations `phis` (rad) and elbow `branch`. `Err` only for bad input; an unreachable
+/// orientations `phis` (rad) and elbow `branch`; bodies keep `clear_threshold` (m) when given,
+/// and the last waypoint's orientation stays in `final_orientations` (rad) when given. `Err` only for bad input; an unreachable
 /// waypoint or a non-converged correction is reported by `converged = false`.
 #[allow(clippy::too_many_arguments)]
 pub fn track(
@@ -236,6 +237,7 @@ pub fn track(
     q_start: &[Real; N_JOINTS],
     theta_start: Real,
     clear_threshold: Option<Real>,
+    final_orientations: Option<[Real; 2]>,
     options: &TrackingOptions,
 ) -> Result<Option<Tracked>> {
     options.validate()?;
@@ -267,6 +269,12 @@ pub fn track(
             {
                 let continuous =
                     (0..N_JOINTS).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
+                // The last waypoint keeps the allowed approach orientations.
+                let approach_ok = j + 1 < k
+                    || final_orientations.is_none_or(|[lo, hi]| {
+                        lo + (phi_j + off - lo).rem_euclid(std::f64::consts::TAU) <= hi
+                    });
+                let continuous = continuous && approach_ok;
                 if continuous && clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t)) {
                     return Some((phi_j + off, c.q));
                 }
