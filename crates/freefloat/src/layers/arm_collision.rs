@@ -191,8 +191,9 @@ impl ArmObstacles {
     }
 
     /// True when every body with a shape is at least `threshold` (m) from every obstacle.
-    /// Inertial obstacles whose bounding box is farther than `threshold` from the body's are
-    /// skipped (their exact distance is larger still).
+    /// Obstacles whose bounding box (inertial) or circumscribed disc of the bounding box (base
+    /// frame, carried by the base pose) is farther than `threshold` from the body's bounding box
+    /// are skipped (their exact distance is larger still).
     pub fn all_clear(&self, arm: &PlanarArm, pose: &ArmPose, threshold: Real) -> bool {
         for body in 0..=N_JOINTS {
             let Some(placed) = Self::place(arm, pose, body) else {
@@ -200,12 +201,29 @@ impl ArmObstacles {
             };
             let (lo, hi) = placed.aabb();
             for j in 0..self.compiled.len() {
-                if self.obstacles[j].0 == ObstacleFrame::Inertial {
-                    let c = &self.compiled[j];
-                    let gap_x = (c.aabb_min.x - hi.x).max(lo.x - c.aabb_max.x);
-                    let gap_y = (c.aabb_min.y - hi.y).max(lo.y - c.aabb_max.y);
-                    if gap_x > threshold || gap_y > threshold {
-                        continue;
+                let c = &self.compiled[j];
+                match self.obstacles[j].0 {
+                    ObstacleFrame::Inertial => {
+                        let gap_x = (c.aabb_min.x - hi.x).max(lo.x - c.aabb_max.x);
+                        let gap_y = (c.aabb_min.y - hi.y).max(lo.y - c.aabb_max.y);
+                        if gap_x > threshold || gap_y > threshold {
+                            continue;
+                        }
+                    }
+                    ObstacleFrame::Base => {
+                        // The base-frame box's circumscribed disc, carried by the base pose.
+                        let centre = nalgebra::center(&c.aabb_min, &c.aabb_max);
+                        let r = (c.aabb_max - c.aabb_min).norm() / 2.0;
+                        let (s, co) = pose.theta0.sin_cos();
+                        let w = Point2::new(
+                            pose.base.x + co * centre.x - s * centre.y,
+                            pose.base.y + s * centre.x + co * centre.y,
+                        );
+                        let dx = (lo.x - w.x).max(w.x - hi.x).max(0.0);
+                        let dy = (lo.y - w.y).max(w.y - hi.y).max(0.0);
+                        if (dx * dx + dy * dy).sqrt() - r > threshold {
+                            continue;
+                        }
                     }
                 }
                 if self.exact(&placed, j, pose) < threshold {
