@@ -71,8 +71,8 @@ pub struct TreeOutput {
     pub iteration: Vec<i64>,
 }
 
-/// Summary numbers.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// Summary numbers. Quantities of stages that did not run are NaN (counts 0, flags false).
+#[derive(Debug, Clone, PartialEq)]
 pub struct CaptureSummary {
     /// Final end effector (trajectory) to grasp point (m).
     pub goal_error_m: Real,
@@ -120,6 +120,37 @@ pub struct CaptureSummary {
     pub angular_momentum_drift: Real,
     /// Largest |P(t) − P(0)| in the simulation (kg m/s).
     pub linear_momentum_drift: Real,
+}
+
+impl Default for CaptureSummary {
+    fn default() -> Self {
+        let nan = Real::NAN;
+        CaptureSummary {
+            goal_error_m: nan,
+            sim_goal_error_m: nan,
+            min_clearance_m: nan,
+            peak_repulsion_n: nan,
+            peak_joint_rate_rad_s: Vec::new(),
+            peak_tau_nm: Vec::new(),
+            peak_base_omega_rad_s: nan,
+            peak_base_speed_m_s: nan,
+            base_attitude_change_rad: nan,
+            base_displacement_m: nan,
+            iterations: 0,
+            attempts: 0,
+            margin_m: nan,
+            path_length_m: nan,
+            duration_s: nan,
+            tracking_iterations: 0,
+            max_waypoint_error_m: nan,
+            max_sim_ee_error_m: nan,
+            min_manipulability_m2: nan,
+            joint_rate_limits_ok: false,
+            torque_limits_ok: false,
+            angular_momentum_drift: nan,
+            linear_momentum_drift: nan,
+        }
+    }
 }
 
 /// The result of a capture planning run. Arrays are empty where a stage did not run.

@@ -221,12 +221,17 @@ impl PlanarArm {
 
     /// System centre of mass minus base position (m) for θ0 and q.
     pub fn com_offset(&self, theta0: Real, q: &[Real; N_JOINTS]) -> Vector2 {
+        // One sin/cos per body angle (this runs in the inner loop of the IK).
+        let rot_sc =
+            |(s, c): (Real, Real), v: &Vector2| Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y);
         let alpha = self.body_angles(theta0, q);
-        let mut p = rot(theta0, &self.mount);
-        let mut sum = self.mass[0] * rot(theta0, &self.com[0]);
+        let sc0 = theta0.sin_cos();
+        let mut p = rot_sc(sc0, &self.mount);
+        let mut sum = self.mass[0] * rot_sc(sc0, &self.com[0]);
         for k in 0..N_JOINTS {
-            sum += self.mass[k + 1] * (p + rot(alpha[k], &self.com[k + 1]));
-            p += rot(alpha[k], &self.r[k]);
+            let sc = alpha[k].sin_cos();
+            sum += self.mass[k + 1] * (p + rot_sc(sc, &self.com[k + 1]));
+            p += rot_sc(sc, &self.r[k]);
         }
         sum / self.total_mass
     }
@@ -284,7 +289,7 @@ impl PlanarArm {
             let next = self.base_for(com, theta0, &q);
             let moved = (next - base).norm();
             base = next;
-            if moved < 1e-13 {
+            if moved < 1e-12 {
                 break;
             }
         }
