@@ -363,3 +363,18 @@ fn paper_capture_succeeds_on_most_seeds_and_every_success_is_collision_free() {
     }
     assert!(exact >= 9, "{exact}/10 seeds exact");
 }
+
+#[test]
+fn timeout_and_infeasible_grasp_are_statuses() {
+    let mut spec = paper_capture();
+    spec["planner"] = json!({"time_limit_s": 1e-9, "max_iterations": null});
+    let plan = run(&spec);
+    assert_eq!(plan.status, CaptureStatus::Timeout, "{}", plan.message);
+    // A grasp point 0.02 m from the debris body: closer than d_safe for the end effector.
+    let mut spec = paper_capture();
+    spec["grasp"]["point"] = json!([1.86, 0.2]);
+    let plan = run(&spec);
+    assert_eq!(plan.status, CaptureStatus::NoSolution, "{}", plan.message);
+    assert!(plan.message.contains("clearance"), "{}", plan.message);
+    assert!(plan.trajectory.t.is_empty() && plan.summary.goal_error_m.is_nan());
+}
