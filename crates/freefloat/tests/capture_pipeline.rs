@@ -378,3 +378,25 @@ fn timeout_and_infeasible_grasp_are_statuses() {
     assert!(plan.message.contains("clearance"), "{}", plan.message);
     assert!(plan.trajectory.t.is_empty() && plan.summary.goal_error_m.is_nan());
 }
+
+#[test]
+fn with_the_naive_attitude_prediction_no_violation_is_ever_returned_as_exact() {
+    // The start attitude everywhere mispredicts the postures near the grasp (the base turns by
+    // about −0.23 rad); whatever the planner does, the final check decides.
+    let w = world(&paper_capture());
+    for seed in 0..6 {
+        let mut spec = paper_capture();
+        spec["seed"] = json!(seed);
+        spec["checker"] = json!({"attitude_prediction": "start"});
+        let plan = run(&spec);
+        let q = &plan.trajectory.q;
+        let worst = (0..plan.trajectory.t.len())
+            .map(|i| clearance(&w, &q[i * 6..(i + 1) * 6]))
+            .fold(f64::INFINITY, f64::min);
+        match plan.status {
+            CaptureStatus::Exact => assert!(worst >= D_SAFE, "seed {seed}: exact with {worst}"),
+            CaptureStatus::InCollision => assert!(!plan.collisions.is_empty()),
+            _ => {}
+        }
+    }
+}

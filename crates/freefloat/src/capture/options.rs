@@ -21,16 +21,20 @@ pub struct CheckerOptions {
     pub ee_step_m: Real,
     /// Planning attempts before reporting `in_collision` (≥ 1).
     pub max_attempts: usize,
+    /// Base-attitude prediction while planning: `straight_line` (true) or `start` (false).
+    pub predict_attitude: bool,
 }
 
 impl Default for CheckerOptions {
-    /// Margin 1 cm, δ = 1 cm, end-effector step 2 cm, 3 attempts.
+    /// Margin 1 cm, δ = 1 cm, end-effector step 2 cm, 3 attempts, straight-line attitude
+    /// prediction.
     fn default() -> Self {
         CheckerOptions {
             margin_m: 0.01,
             delta_m: 0.01,
             ee_step_m: 0.02,
             max_attempts: 3,
+            predict_attitude: true,
         }
     }
 }

@@ -175,6 +175,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             keep_out: problem.keep_out.clone(),
             clearance: options.clearance,
             theta_pred: prep.theta_start,
+            predict_attitude: options.checker.predict_attitude,
             margin_m: if options.whole_arm_checking {
                 margin
             } else {

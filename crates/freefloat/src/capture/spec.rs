@@ -389,8 +389,27 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         let c = object(
             v,
             "checker",
-            &["margin_m", "delta_m", "ee_step_m", "max_attempts"],
+            &[
+                "margin_m",
+                "delta_m",
+                "ee_step_m",
+                "max_attempts",
+                "attitude_prediction",
+            ],
         )?;
+        if let Some(x) = c.get("attitude_prediction") {
+            o.checker.predict_attitude = match x.as_str() {
+                Some("straight_line") => true,
+                Some("start") => false,
+                _ => {
+                    return Err(bad(
+                        "checker.attitude_prediction",
+                        x,
+                        "straight_line, start",
+                    ))
+                }
+            };
+        }
         if let Some(x) = opt_number(c, "checker", "margin_m")? {
             o.checker.margin_m = x;
         }

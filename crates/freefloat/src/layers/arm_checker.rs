@@ -82,8 +82,11 @@ pub struct ArmCheckerSettings {
     pub keep_out: Vec<Obstacle>,
     /// Clearance layer options.
     pub clearance: ClearanceOptions,
-    /// Predicted base attitude (rad).
+    /// Base attitude at the start (rad).
     pub theta_pred: Real,
+    /// Predict each node's attitude by a straight joint motion from the start (true), or use the
+    /// start attitude everywhere (false, the naive prediction kept for comparison).
+    pub predict_attitude: bool,
     /// Extra distance (m) for the base-attitude prediction error.
     pub margin_m: Real,
     /// Largest body displacement (m) between checked configurations of a motion.
@@ -261,7 +264,7 @@ impl<'l> ArmChecker<'l> {
         // joint motion from the start to the configuration found (fixed point, a few passes).
         let mut theta = s.theta_pred;
         let mut cand = self.search(p, theta)?;
-        for _ in 0..4 {
+        for _ in 0..if s.predict_attitude { 4 } else { 0 } {
             let next = s.theta_pred + layer.attitude_change(&s.q_start, &cand.q);
             if (next - theta).abs() < 1e-4 {
                 break;
