@@ -7,7 +7,7 @@
 //! at least `min_flexibility`, and at least one feasible, non-singular configuration exists: joint
 //! limits hold and every body is at least `d_safe + margin + δ` from every obstacle at the
 //! predicted base attitude. The configuration used is the *canonical* one: the first feasible
-//! non-singular candidate in the order orientation `φ_ref(p) + jΔ` (j = 0, 1, −1, 2, −2, ...;
+//! non-singular candidate (at the predicted attitude) in the order orientation `φ_ref(p) + jΔ` (j = 0, 1, −1, 2, −2, ...;
 //! Δ = 2π / orientation_samples), preferred elbow branch first, where `φ_ref` turns with the
 //! direction from the shoulder to `p` and equals the start orientation at the start. A
 //! deterministic, mostly continuous choice, so neighbouring nodes get neighbouring arm postures.
@@ -21,15 +21,18 @@
 //! configuration respects the joint limits with continuous joint angles, and every checked
 //! configuration is at least `d_safe + margin + δ` from every obstacle, where the checked
 //! configurations are dense enough that no point of any body moves more than δ between two
-//! consecutive ones ([`PlanarArm::motion_gains`]: `Σ_i g_i |Δq_i| ≤ δ`). Since the distance to an
+//! consecutive ones ([`PlanarArm::motion_gains`](super::PlanarArm::motion_gains): `Σ_i g_i |Δq_i| ≤ δ`). Since the distance to an
 //! obstacle changes by at most the displacement of the body, every configuration of the motion
 //! is then at least `d_safe + margin` away: the test is conservative and exact for the motion it
 //! defines, not sampled.
 //!
 //! **Base attitude.** Angular momentum conservation is not integrable, so the attitude at a node
-//! depends on the path. The checker uses a predicted attitude (the start attitude) and keeps the
-//! extra `margin` (m); the tracking layer computes the true base motion and the pipeline checks
-//! the final trajectory exactly (docs/decisions.md).
+//! depends on the path. Each node gets a predicted attitude: the start attitude plus the change
+//! of a straight joint motion from the start configuration to the node's configuration
+//! ([`KinematicLayer::attitude_change`], iterated to a fixed point with the node's IK), or the
+//! start attitude itself when `predict_attitude` is off; edges interpolate it linearly and the
+//! checker keeps the extra `margin` (m). The tracking layer computes the true base motion and
+//! the pipeline checks the final trajectory exactly (docs/decisions.md).
 //!
 //! With `whole_arm = false` (the Fig. 23b ablation) only the end effector is checked against
 //! obstacles; links and base are ignored while planning.
@@ -313,7 +316,7 @@ impl<'l> ArmChecker<'l> {
         })
     }
 
-    /// Cached [`Self::evaluate`]; records rejections.
+    /// The canonical configuration at `p` or why there is none (cached); records rejections.
     pub fn node(&self, p: &Point2) -> Result<Candidate, PruneReason> {
         let key = (p.x.to_bits(), p.y.to_bits());
         if let Some(r) = self

@@ -6,7 +6,7 @@
 //!
 //! - flexibility = fraction of grid orientations with at least one feasible branch (Fig. 12);
 //! - manipulability = `sqrt(det(J* J*ᵀ))` of the two position rows of the generalized Jacobian
-//!   `J*` (m²), computed by [`generalized_jacobian`]; below the threshold a configuration counts
+//!   `J*` (m²), computed by [`generalized_jacobian()`]; below the threshold a configuration counts
 //!   as singular and is not used (Fig. 14).
 //!
 //! The base attitude θ0 and the system centre of mass are inputs: the base position follows from

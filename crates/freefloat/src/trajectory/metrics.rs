@@ -4,7 +4,7 @@
 //! configurations (base pose as given), joint limits. [`check_between`]: the conservative check
 //! between consecutive samples of a [`Reference`]: over the arc-length interval `[s_i, s_{i+1}]`
 //! the joints move by at most their exact total variation on the spline `V_k`
-//! ([`CubicSpline::variation`]) and the attitude by `|Δθ0|` (θ0 is monotone between samples this
+//! ([`CubicSpline::variation`](super::interpolation::CubicSpline::variation)) and the attitude by `|Δθ0|` (θ0 is monotone between samples this
 //! close), so no point of any body moves farther than `D = Σ_k g_k V_k + g_θ |Δθ0|`
 //! ([`PlanarArm::motion_gains`](crate::layers::PlanarArm::motion_gains)) from where it is at
 //! `s_i`. If every body keeps `d_safe + D` at `s_i` the whole interval keeps `d_safe`; otherwise
