@@ -24,6 +24,7 @@
 use super::interpolation::CubicSpline;
 use super::simulation::reduced_kinematics;
 use crate::error::{Error, Result};
+use crate::layers::arm_checker::MAX_JOINT_STEP;
 use crate::layers::kinematic::full_q;
 use crate::layers::planar_arm::{wrap, N_JOINTS};
 use crate::layers::KinematicLayer;
@@ -224,7 +225,8 @@ fn errors(
 
 /// Tracks the end-effector `path` (vertices, m, inertial; the first is the start end-effector
 /// position) from the start joints `q_start` and attitude `theta_start`, with vertex
-/// orientations `phis` (rad) and elbow `branch`. `Err` only for bad input; an unreachable
+/// orientations `phis` (rad) and elbow `branch`; bodies keep `clear_threshold` (m) when given,
+/// and the last waypoint's orientation stays in `final_orientations` (rad) when given. `Err` only for bad input; an unreachable
 /// waypoint or a non-converged correction is reported by `converged = false`.
 #[allow(clippy::too_many_arguments)]
 pub fn track(
@@ -235,6 +237,7 @@ pub fn track(
     q_start: &[Real; N_JOINTS],
     theta_start: Real,
     clear_threshold: Option<Real>,
+    final_orientations: Option<[Real; 2]>,
     options: &TrackingOptions,
 ) -> Result<Option<Tracked>> {
     options.validate()?;
@@ -264,7 +267,15 @@ pub fn track(
             } * step;
             if let Some(c) = layer.configuration(&targets[j], phi_j + off, branch, theta, reference)
             {
-                if clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t)) {
+                let continuous =
+                    (0..N_JOINTS).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
+                // The last waypoint keeps the allowed approach orientations.
+                let approach_ok = j + 1 < k
+                    || final_orientations.is_none_or(|[lo, hi]| {
+                        lo + (phi_j + off - lo).rem_euclid(std::f64::consts::TAU) <= hi
+                    });
+                let continuous = continuous && approach_ok;
+                if continuous && clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t)) {
                     return Some((phi_j + off, c.q));
                 }
             }
@@ -283,6 +294,12 @@ pub fn track(
                 joints[j] = q;
             }
             let mut iterations = 0;
+            // Attitude at which the IK is solved; moved towards the integrated attitude with an
+            // under-relaxation factor that halves whenever the worst error grows (near folded
+            // postures the plain fixed-point iteration can oscillate).
+            let mut theta_used = vec![theta_start; k];
+            let mut lambda: Real = 1.0;
+            let mut previous = Real::INFINITY;
             loop {
                 let (spline, theta, dtheta) = integrate_base(layer, &s, &joints, theta_start)?;
                 let err = errors(layer, &targets, &joints, &theta);
@@ -301,10 +318,15 @@ pub fn track(
                         converged: worst <= options.tolerance_m,
                     }));
                 }
+                if worst > previous {
+                    lambda = (lambda * 0.5).max(1.0 / 16.0);
+                }
+                previous = worst;
                 iterations += 1;
                 for j in 1..k {
+                    theta_used[j] += lambda * (theta[j] - theta_used[j]);
                     let reference = joints[j - 1];
-                    let Some((f, q)) = solve(j, phi[j], theta[j], &reference) else {
+                    let Some((f, q)) = solve(j, phi[j], theta_used[j], &reference) else {
                         return Ok(None);
                     };
                     phi[j] = f;
