@@ -132,6 +132,9 @@ class CheckerFile(StrictModel):
     delta_m: Positive | None = None
     ee_step_m: Positive | None = None
     max_attempts: Annotated[int, pydantic.Field(ge=1, le=100)] | None = None
+    #: Base attitude predicted for a node while planning: after a straight joint motion from the
+    #: start (``straight_line``) or the start attitude (``start``, for comparison).
+    attitude_prediction: Literal["straight_line", "start"] | None = None
 
 
 class SimulationFile(StrictModel):
