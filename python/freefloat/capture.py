@@ -314,8 +314,11 @@ class SimulationTrace:
     """(N, 2) inertial, m."""
     ee_error_m: Array
     """(N,) distance from the planned end-effector position, m."""
-    momentum_drift: Array
-    """(N,) |momentum(t) − momentum(0)| (docs/capture-pipeline.md)."""
+    momentum_drift: float
+    """Largest |L_O(t) − L_O(0)| over the run, angular momentum about the inertial origin, kg m²/s
+    (as reported by the core; meaningless when ``t`` is empty, i.e. the simulation did not run)."""
+    linear_momentum_drift: float
+    """Largest |P(t) − P(0)| over the run, kg m/s (same caveat)."""
     min_clearance: Array
 
 
@@ -387,6 +390,12 @@ def _arr(x: Any, shape_tail: tuple[int, ...] = ()) -> Array:
     return a
 
 
+def _largest(x: Any) -> float:
+    """The largest absolute value of a drift report (a number or per-sample values); NaN if none."""
+    a = np.abs(np.asarray(x if x is not None else [], dtype=np.float64))
+    return float(a.max()) if a.size else float("nan")
+
+
 def file_names(text: Any) -> Any:
     """Core names of obstacles (``obstacles_inertial[1]``, ``obstacles_base[0]``) as the key
     paths of the scenario file (``obstacles[1]``, ``base_obstacles[0]``)."""
@@ -417,7 +426,8 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
         trajectory=Trajectory(t=_arr(tj.get("t")), q=_arr(tj.get("q"), (nq,)), v=_arr(tj.get("v"), (nv,)), a=_arr(tj.get("a"), (nv,)),
                               tau=_arr(tj.get("tau"), (n,)), ee=_arr(tj.get("ee"), (2,)), min_clearance=_arr(tj.get("min_clearance"))),
         simulation=SimulationTrace(t=_arr(sm.get("t")), q=_arr(sm.get("q"), (nq,)), v=_arr(sm.get("v"), (nv,)), ee=_arr(sm.get("ee"), (2,)),
-                                   ee_error_m=_arr(sm.get("ee_error_m")), momentum_drift=_arr(sm.get("momentum_drift")),
+                                   ee_error_m=_arr(sm.get("ee_error_m")), momentum_drift=_largest(sm.get("momentum_drift")),
+                                   linear_momentum_drift=_largest(sm.get("linear_momentum_drift")),
                                    min_clearance=_arr(sm.get("min_clearance"))),
         collisions=[{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw.get("collisions") or []],
         summary=dict(raw.get("summary") or {}),
