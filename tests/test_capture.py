@@ -285,15 +285,28 @@ def test_start_in_collision_names_link_and_obstacle(tmp_path: Path) -> None:
     assert names[2] in res.message and "obstacles[0]" in res.message
 
 
-@pytest.mark.xfail(strict=True, reason="known core limitation: link-base contact is not checked "
-                   "(docs/capture-pipeline.md, 'Supported robots'); link 1 folds into the base box")
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_links_stay_out_of_their_own_base(planned: dict[str, Path], name: str) -> None:
     """Link 1 is mounted on the middle of the base's +x face (robots/paper_3link.toml): its
     midpoint, in the base frame at (0.5 + 0.25 cos q1, 0.25 sin q1), must not lie inside the 1 m
-    base cube by more than the capsule radius (3 cm)."""
+    base cube by more than the capsule radius (3 cm). Stronger, by the planar forward kinematics
+    in the base frame (P1 = (0.5, 0), P_{k+1} = P_k + 0.5 (cos α_k, sin α_k), α_k = q1 + .. + qk):
+    links 2 and 3 (capsules of radius 3 cm about P_k P_{k+1}, 101 points per segment, 5 mm apart)
+    keep more than the radius from the box |x|, |y| <= 0.5, and link 1's far end P2 is in front
+    of the +x face by more than the radius (then the whole link, mounted on the face, is)."""
     _, data = _read_csv(planned[name] / "trajectory.csv")
     q1 = data[:, 7]
     mid = np.column_stack([0.5 + 0.25 * np.cos(q1), 0.25 * np.sin(q1)])
     inside = (mid[:, 0] < 0.5 - 0.03) & (np.abs(mid[:, 1]) < 0.5 - 0.03)
+    alpha = np.cumsum(data[:, 7:10], axis=1)
+    joints = [np.column_stack([np.full(len(q1), 0.5), np.zeros(len(q1))])]
+    for k in range(3):
+        joints.append(joints[-1] + 0.5 * np.column_stack([np.cos(alpha[:, k]), np.sin(alpha[:, k])]))
+    assert (joints[1][:, 0] > 0.5 + 0.03).all(), f"link 1's end comes within 3 cm of the +x face: {joints[1][:, 0].min()}"
+    u = np.linspace(0.0, 1.0, 101)[None, :, None]
+    for k in (1, 2):
+        pts = joints[k][:, None, :] + u * (joints[k + 1] - joints[k])[:, None, :]
+        gap = np.maximum(np.abs(pts) - 0.5, 0.0)
+        dist = np.hypot(gap[..., 0], gap[..., 1]).min(axis=1)
+        assert (dist > 0.03).all(), f"link {k + 1} comes within its radius of the base: {dist.min()} m"
     assert not inside.any(), f"{int(inside.sum())} of {len(q1)} samples put link 1 inside the base"

@@ -125,7 +125,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 "start configuration: `{}` is {:.4} m from {} (clearance.d_safe_m = {} m{})",
                 arm.names[c.body],
                 c.distance,
-                layer.obstacles.names()[c.obstacle],
+                layer.obstacles.column_name(arm, c.obstacle),
                 d_safe,
                 if c.distance <= 0.0 {
                     "; they touch"

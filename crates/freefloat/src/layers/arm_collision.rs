@@ -2,6 +2,31 @@
 //! and every obstacle, with obstacles fixed in the inertial frame (debris, target) or in the base
 //! frame (the servicer's own solar arrays). Distances come from parry2d's exact shape-shape
 //! queries; a body touching or penetrating an obstacle has distance 0.
+//!
+//! Self-collision (issue: links folding into the robot's own base) is checked as
+//! [`N_SELF`] extra *self columns* after the obstacles, so every consumer of
+//! [`ArmObstacles::all_clear`], [`ArmObstacles::body_distances`] and
+//! [`ArmObstacles::closest`] (kinematic layer, arm checker, exact trajectory check) requires the
+//! same clearance of them as of the obstacles:
+//!
+//! * column `self:base` (the base's shape): links 2 and 3 (not adjacent to the base) by their
+//!   whole shape; link 1, which is mounted on the base and touches it at the mount by
+//!   construction, by its **distal end cap** only (the ball of the capsule's radius at the end of
+//!   its segment away from the joint; for a box link, the centre of its distal face with half
+//!   its thickness). With joint 1 on a face of a convex base and the link shorter than the
+//!   distance from the mount to the face's edges (the paper robot: mount at the middle of the
+//!   1 m face, link 0.5 m), the link's segment then stays in front of the face whenever its end
+//!   cap is `c` clear of the box, which is the joint-limit-like rule
+//!   `|q1| <= acos((r + c) / l) = π/2 − asin((r + c) / l)` (r capsule radius, c clearance,
+//!   l link length) expressed as a distance, so it enters the motion checks like any distance.
+//! * column `self:<link 1>`: link 3 vs link 1 (links 1–2 and 2–3 are adjacent, joined at a
+//!   joint, and not checked).
+//!
+//! Pairs a column does not apply to (the base vs itself, link 1 vs link 1, ...) are `+∞`.
+//! The conservative motion bounds stay valid for self columns: a distance does not depend on
+//! the frame it is computed in, and in the frame of the pair's proximal body (the base, or
+//! link 1) only joint motions move the distal body, each point by at most
+//! `Σ_i reach_i |Δq_i| <= Σ_i g_i |Δq_i|` ([`PlanarArm::motion_gains`] includes each reach).
 
 use super::planar_arm::{ArmPose, LocalShape, PlanarArm, N_JOINTS};
 use crate::error::{Error, Result};
@@ -10,6 +35,9 @@ use crate::math::{Point2, Real, Vector2};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, Capsule, Cuboid, Shape};
+
+/// Number of self-collision columns after the obstacles: `self:base` and `self:<link 1>`.
+pub const N_SELF: usize = 2;
 
 /// Which frame an obstacle is fixed in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,7 +53,8 @@ pub enum ObstacleFrame {
 pub struct BodyDistance {
     /// Body index (0 = base, k = link k).
     pub body: usize,
-    /// Obstacle index in [`ArmObstacles::names`] order (inertial first, then base-frame).
+    /// Column index: obstacle in [`ArmObstacles::names`] order (inertial first, then
+    /// base-frame), then the [`N_SELF`] self columns (see [`ArmObstacles::column_name`]).
     pub obstacle: usize,
     /// Distance (m), 0 when touching or penetrating.
     pub distance: Real,
@@ -115,9 +144,23 @@ impl ArmObstacles {
         Ok(out)
     }
 
-    /// Number of obstacles (both frames).
+    /// Number of obstacles (both frames), without the self columns.
     pub fn len(&self) -> usize {
         self.compiled.len()
+    }
+
+    /// Number of distance columns: the obstacles and the [`N_SELF`] self columns.
+    pub fn columns(&self) -> usize {
+        self.compiled.len() + N_SELF
+    }
+
+    /// Name of distance column `j`: the obstacle's name, or `self:base` / `self:<link 1 name>`.
+    pub fn column_name(&self, arm: &PlanarArm, j: usize) -> String {
+        match j.checked_sub(self.compiled.len()) {
+            None => self.names[j].clone(),
+            Some(0) => format!("self:{}", arm.names[0]),
+            Some(_) => format!("self:{}", arm.names[1]),
+        }
     }
 
     /// True without obstacles.
@@ -190,7 +233,47 @@ impl ArmObstacles {
             .map_or(0.0, |d| d.distance.max(0.0))
     }
 
-    /// True when every body with a shape is at least `threshold` (m) from every obstacle.
+    /// The distal end cap of link 1 (see the module documentation), in the inertial frame.
+    fn end_cap(arm: &PlanarArm, pose: &ArmPose) -> Option<(Ball, Pose)> {
+        let shape = arm.shapes[1]?;
+        let (local, radius) = match shape {
+            LocalShape::Capsule { a, b, radius } => {
+                (if b.norm() >= a.norm() { b } else { a }, radius)
+            }
+            LocalShape::Box { center, half } => (center + Vector2::new(half.x, 0.0), half.y),
+        };
+        let (s, c) = pose.alpha[0].sin_cos();
+        let o = pose.joints[0];
+        let w = o + Vector2::new(c * local.x - s * local.y, s * local.x + c * local.y);
+        Some((Ball::new(radius), parry_pose(w.x, w.y, 0.0)))
+    }
+
+    /// Self distance of `body` in self column `k` (`+∞` where the pair is not checked).
+    fn self_distance(arm: &PlanarArm, pose: &ArmPose, body: usize, k: usize) -> Real {
+        let dist = |a: (&dyn Shape, &Pose), b: (&dyn Shape, &Pose)| {
+            query::distance(a.1, a.0, b.1, b.0).map_or(0.0, |d| d.distance.max(0.0))
+        };
+        let other = match (k, body) {
+            (0, 1) => {
+                let (Some(base), Some((ball, at))) =
+                    (Self::place(arm, pose, 0), Self::end_cap(arm, pose))
+                else {
+                    return Real::INFINITY;
+                };
+                return dist(base.shape(), (&ball, &at));
+            }
+            (0, b) if b >= 2 => 0,
+            (1, 3) => 1,
+            _ => return Real::INFINITY,
+        };
+        match (Self::place(arm, pose, body), Self::place(arm, pose, other)) {
+            (Some(a), Some(b)) => dist(a.shape(), b.shape()),
+            _ => Real::INFINITY,
+        }
+    }
+
+    /// True when every body with a shape is at least `threshold` (m) from every obstacle and
+    /// every self-collision pair (see the module documentation) is at least `threshold` apart.
     /// Inertial obstacles whose bounding box is farther than `threshold` from the body's are
     /// skipped (their exact distance is larger still).
     pub fn all_clear(&self, arm: &PlanarArm, pose: &ArmPose, threshold: Real) -> bool {
@@ -212,12 +295,17 @@ impl ArmObstacles {
                     return false;
                 }
             }
+            for k in 0..N_SELF {
+                if Self::self_distance(arm, pose, body, k) < threshold {
+                    return false;
+                }
+            }
         }
         true
     }
 
-    /// Exact distance (m) of every body to every obstacle: `out[body * len() + j]`
-    /// (`+∞` for a body without a shape).
+    /// Exact distance (m) of every body to every column (obstacles, then the self columns):
+    /// `out[body * columns() + j]` (`+∞` for a body without a shape or a pair not checked).
     pub fn body_distances(&self, arm: &PlanarArm, pose: &ArmPose, out: &mut Vec<Real>) {
         out.clear();
         for body in 0..=N_JOINTS {
@@ -229,15 +317,18 @@ impl ArmObstacles {
                         .map_or(Real::INFINITY, |p| self.exact(p, j, pose)),
                 );
             }
+            for k in 0..N_SELF {
+                out.push(Self::self_distance(arm, pose, body, k));
+            }
         }
     }
 
-    /// The smallest distance over bodies and obstacles, with the body and obstacle (`None`
-    /// without obstacles or shapes).
+    /// The smallest distance over bodies and columns (obstacles and self pairs), with the body
+    /// and column (`None` when every distance is infinite).
     pub fn closest(&self, arm: &PlanarArm, pose: &ArmPose) -> Option<BodyDistance> {
         let mut d = Vec::new();
         self.body_distances(arm, pose, &mut d);
-        let n = self.compiled.len();
+        let n = self.columns();
         d.iter()
             .enumerate()
             .filter(|(_, v)| v.is_finite())

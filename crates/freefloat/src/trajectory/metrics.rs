@@ -23,7 +23,8 @@ pub struct Collision {
     pub sample: usize,
     /// Body name (`base` or a joint name).
     pub body: String,
-    /// Obstacle name (`obstacles_inertial[1] (circle ...)`).
+    /// Obstacle name (`obstacles_inertial[1] (circle ...)`), or `self:base` / `self:j1` for a
+    /// self-collision.
     pub obstacle: String,
     /// Distance (m) found (0 when touching or penetrating).
     pub distance_m: Real,
@@ -51,7 +52,7 @@ pub fn check_configurations(
 ) -> ConfigurationCheck {
     let nq = 3 + N_JOINTS;
     let nb = N_JOINTS + 1;
-    let no = obstacles.len();
+    let no = obstacles.columns();
     let mut out = ConfigurationCheck {
         joint_limits_ok: true,
         ..Default::default()
@@ -81,7 +82,7 @@ pub fn check_configurations(
                 out.collisions.push(Collision {
                     sample: i,
                     body: arm.names[b].clone(),
-                    obstacle: obstacles.names()[j].clone(),
+                    obstacle: obstacles.column_name(arm, j),
                     distance_m: m,
                 });
             }
@@ -149,7 +150,7 @@ pub fn check_between(
                 collisions.push(Collision {
                     sample: i,
                     body: arm.names[body].clone(),
-                    obstacle: obstacles.names()[obstacle].clone(),
+                    obstacle: obstacles.column_name(arm, obstacle),
                     distance_m: distance,
                 });
                 break;

@@ -32,7 +32,7 @@ pub fn paper_robot() -> Value {
 }
 
 /// Start joints of paper_capture (rad): end effector near (1.6, −0.8) m, arm below the x axis.
-pub const Q_START: [f64; 3] = [-1.2565, 0.8956, 0.0609];
+pub const Q_START: [f64; 3] = [-0.713, -0.3968, 1.0597];
 
 /// The `paper_capture` specification (docs/capture-pipeline.md).
 pub fn paper_capture() -> Value {
