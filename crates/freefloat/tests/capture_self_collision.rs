@@ -3,6 +3,8 @@
 //! on its +x face, three 0.5 m links, capsules of radius r = 0.03 m. Every expected number is
 //! hand geometry with the base at the origin and θ0 = 0.
 
+#![allow(clippy::unwrap_used)]
+
 mod capture_support;
 
 use freefloat::layers::{ArmObstacles, PlanarArm};
