@@ -46,6 +46,7 @@ pub fn paper_capture() -> Value {
         ],
         "q0": [0.0, 0.0, 0.0, Q_START[0], Q_START[1], Q_START[2]],
         "grasp": {"point": [1.75, 0.2], "tolerance_m": 0.001, "approach_rad": null},
+        "planner": {"max_iterations": 1500},
         "seed": 1
     })
 }
