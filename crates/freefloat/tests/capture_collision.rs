@@ -50,6 +50,8 @@ fn link_distances_match_capsule_disc_by_hand_and_base_frame_obstacles_move_with_
         .unwrap();
         let mut d = Vec::new();
         obstacles.body_distances(&arm, &pose, &mut d);
+        // Row stride: the two obstacles, then the self-collision columns.
+        let cols = obstacles.columns();
         // Links: capsules of radius 3 cm from joint k to joint k + 1 (the EE for link 3).
         let pts = [pose.joints[0], pose.joints[1], pose.joints[2], pose.ee];
         for k in 0..3 {
@@ -62,9 +64,9 @@ fn link_distances_match_capsule_disc_by_hand_and_base_frame_obstacles_move_with_
             );
             for j in 0..2 {
                 assert!(
-                    (d[(k + 1) * 2 + j] - hand).abs() < 1e-9,
+                    (d[(k + 1) * cols + j] - hand).abs() < 1e-9,
                     "link {k} obstacle {j}: {} vs {hand}",
-                    d[(k + 1) * 2 + j]
+                    d[(k + 1) * cols + j]
                 );
             }
         }
