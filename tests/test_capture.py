@@ -19,6 +19,9 @@ from typer.testing import CliRunner
 import freefloat as ff
 from freefloat.cli import app
 
+from capture_helpers import BASE
+from capture_helpers import write_scenario as _write
+
 ROOT = Path(__file__).parent.parent
 SCENARIOS = sorted(p.name for p in (ROOT / "scenarios").glob("*capture*.toml"))
 runner = CliRunner()
@@ -243,19 +246,6 @@ def test_figures_and_gif_are_real_images(planned: dict[str, Path]) -> None:
 # ---- bad input that reaches the planner ----
 
 
-def _write(tmp_path: Path, text: str) -> Path:
-    p = tmp_path / "s.toml"
-    p.write_text(f'robot = "{ROOT / "robots" / "paper_3link.toml"}"\n' + text)
-    return p
-
-
-BASE = """
-name = "t"
-[start]
-joints_rad = [-1.4, 0.6, 0.6]
-[grasp]
-point_m = [1.55, 0.9]
-"""
 
 
 def test_grasp_outside_the_workspace_is_a_quick_status(tmp_path: Path) -> None:

@@ -10,6 +10,9 @@ from typer.testing import CliRunner
 import freefloat as ff
 from freefloat.cli import app
 
+from capture_helpers import BASE
+from capture_helpers import write_scenario as _write
+
 ROOT = Path(__file__).parent.parent
 runner = CliRunner()
 
@@ -17,19 +20,6 @@ runner = CliRunner()
 # ---- bad input ----
 
 
-def _write(tmp_path: Path, text: str) -> Path:
-    p = tmp_path / "s.toml"
-    p.write_text(f'robot = "{ROOT / "robots" / "paper_3link.toml"}"\n' + text)
-    return p
-
-
-BASE = """
-name = "t"
-[start]
-joints_rad = [-1.4, 0.6, 0.6]
-[grasp]
-point_m = [1.55, 0.9]
-"""
 
 
 def test_misspelled_key_names_file_key_and_value(tmp_path: Path) -> None:

@@ -31,13 +31,8 @@ fn arr<'py>(py: Python<'py>, x: Vec<Real>, shape: &[usize]) -> PyResult<Arr<'py>
 }
 
 fn mat_to_vec(m: &freefloat::math::DMatrix) -> Vec<Real> {
-    // Row-major copy (nalgebra stores column-major).
-    let mut out = Vec::with_capacity(m.len());
-    for r in 0..m.nrows() {
-        for c in 0..m.ncols() {
-            out.push(m[(r, c)]);
-        }
-    }
+    let mut out = vec![0.0; m.len()];
+    row_major_into(m, &mut out);
     out
 }
 
