@@ -73,7 +73,7 @@ fn analytic_ik_round_trips_through_the_model_forward_kinematics() {
             continue; // stretched elbow: both branches coincide
         }
         let sol = arm
-            .ik(&ee, phi, branch, q[2], &com, &[0.0; 3])
+            .ik(&ee, phi, branch, q[2], &com)
             .expect("reachable by construction");
         for k in 0..3 {
             assert!(

@@ -96,6 +96,20 @@ impl Placed {
     }
 }
 
+/// Exact distance (m) of two placed shapes, 0 when touching or penetrating (an unsupported pair
+/// would be a bug and counts as touching to stay safe).
+fn shape_distance(a: (&dyn Shape, &Pose), b: (&dyn Shape, &Pose)) -> Real {
+    query::distance(a.1, a.0, b.1, b.0).map_or(0.0, |d| d.distance.max(0.0))
+}
+
+/// A lower bound (m) of the distance between two sets from their axis-aligned bounding boxes
+/// `(min, max)`: the larger per-axis gap (negative when the boxes overlap).
+fn aabb_gap(a: (Point2, Point2), b: (Point2, Point2)) -> Real {
+    let gap_x = (b.0.x - a.1.x).max(a.0.x - b.1.x);
+    let gap_y = (b.0.y - a.1.y).max(a.0.y - b.1.y);
+    gap_x.max(gap_y)
+}
+
 fn rename(err: Error, prefix: &str) -> Error {
     let fix = |f: String| f.replacen("obstacles[", &format!("{prefix}["), 1);
     match err {
@@ -250,9 +264,7 @@ impl ArmObstacles {
 
     /// Self distance of `body` in self column `k` (`+∞` where the pair is not checked).
     fn self_distance(arm: &PlanarArm, pose: &ArmPose, body: usize, k: usize) -> Real {
-        let dist = |a: (&dyn Shape, &Pose), b: (&dyn Shape, &Pose)| {
-            query::distance(a.1, a.0, b.1, b.0).map_or(0.0, |d| d.distance.max(0.0))
-        };
+        let dist = shape_distance;
         let other = match (k, body) {
             (0, 1) => {
                 let (Some(base), Some((ball, at))) =
@@ -278,24 +290,21 @@ impl ArmObstacles {
     /// frame, carried by the base pose) is farther than `threshold` from the body's bounding box
     /// are skipped (their exact distance is larger still).
     pub fn all_clear(&self, arm: &PlanarArm, pose: &ArmPose, threshold: Real) -> bool {
-        for body in 0..=N_JOINTS {
-            let Some(placed) = Self::place(arm, pose, body) else {
-                continue;
-            };
-            let (lo, hi) = placed.aabb();
+        let placed: [Option<Placed>; N_JOINTS + 1] =
+            std::array::from_fn(|body| Self::place(arm, pose, body));
+        for p in placed.iter().flatten() {
+            let (lo, hi) = p.aabb();
             for j in 0..self.compiled.len() {
                 let c = &self.compiled[j];
                 match self.obstacles[j].0 {
                     ObstacleFrame::Inertial => {
-                        let gap_x = (c.aabb_min.x - hi.x).max(lo.x - c.aabb_max.x);
-                        let gap_y = (c.aabb_min.y - hi.y).max(lo.y - c.aabb_max.y);
-                        if gap_x > threshold || gap_y > threshold {
+                        if aabb_gap((lo, hi), (c.aabb_min, c.aabb_max)) > threshold {
                             continue;
                         }
                     }
                     ObstacleFrame::Base => {
                         // The base-frame box's circumscribed disc, carried by the base pose.
-                        let centre = nalgebra::center(&c.aabb_min, &c.aabb_max);
+                        let centre = c.aabb_min + (c.aabb_max - c.aabb_min) / 2.0;
                         let r = (c.aabb_max - c.aabb_min).norm() / 2.0;
                         let (s, co) = pose.theta0.sin_cos();
                         let w = Point2::new(
@@ -309,17 +318,52 @@ impl ArmObstacles {
                         }
                     }
                 }
-                if self.exact(&placed, j, pose) < threshold {
-                    return false;
-                }
-            }
-            for k in 0..N_SELF {
-                if Self::self_distance(arm, pose, body, k) < threshold {
+                if self.exact(p, j, pose) < threshold {
                     return false;
                 }
             }
         }
-        true
+        Self::self_pairs_clear(arm, pose, &placed, threshold)
+    }
+
+    /// The self pairs of the module documentation, each skipped when the bounding boxes are
+    /// farther apart than `threshold` (the exact distance is larger still).
+    fn self_pairs_clear(
+        arm: &PlanarArm,
+        pose: &ArmPose,
+        placed: &[Option<Placed>; N_JOINTS + 1],
+        threshold: Real,
+    ) -> bool {
+        let clear = |a: &Placed, b: (&dyn Shape, &Pose), b_box: (Point2, Point2)| {
+            aabb_gap(a.aabb(), b_box) > threshold || shape_distance(a.shape(), b) >= threshold
+        };
+        let Some(base) = &placed[0] else {
+            return Self::link_pair_clear(placed, threshold);
+        };
+        for distal in placed[2..].iter().flatten() {
+            if !clear(base, distal.shape(), distal.aabb()) {
+                return false;
+            }
+        }
+        if let Some((ball, at)) = Self::end_cap(arm, pose) {
+            let c = Point2::new(at.translation.x, at.translation.y);
+            let r = Vector2::new(ball.radius, ball.radius);
+            if !clear(base, (&ball, &at), (c - r, c + r)) {
+                return false;
+            }
+        }
+        Self::link_pair_clear(placed, threshold)
+    }
+
+    /// Link 3 against link 1 (the last self pair).
+    fn link_pair_clear(placed: &[Option<Placed>; N_JOINTS + 1], threshold: Real) -> bool {
+        match (&placed[1], &placed[3]) {
+            (Some(a), Some(b)) => {
+                aabb_gap(a.aabb(), b.aabb()) > threshold
+                    || shape_distance(a.shape(), b.shape()) >= threshold
+            }
+            _ => true,
+        }
     }
 
     /// Exact distance (m) of every body to every column (obstacles, then the self columns):

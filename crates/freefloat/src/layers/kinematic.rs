@@ -137,7 +137,7 @@ impl KinematicLayer {
         theta0: Real,
         reference: &[Real; N_JOINTS],
     ) -> Option<Candidate> {
-        let q = self.arm.ik(p, phi, branch, theta0, &self.com, reference)?;
+        let q = self.arm.ik(p, phi, branch, theta0, &self.com)?;
         let q = self.arm.within_limits(&q, reference)?;
         let pose = self.arm.pose_com(&self.com, theta0, &q);
         Some(Candidate {

@@ -95,6 +95,22 @@ pub struct PlanarArm {
     pub shapes: [Option<LocalShape>; N_JOINTS + 1],
     /// Body names (`base`, then the joint names).
     pub names: [String; N_JOINTS + 1],
+    /// Virtual manipulator (Vafa & Dubowsky): with the system centre of mass `c` fixed,
+    /// `ee − c = R(θ0) virt[0] + Σ_k R(α_k) virt[k + 1]`, each vector constant in its body's
+    /// frame (m). Built from the masses by [`PlanarArm::virtual_links`].
+    pub virt: [Vector2; N_JOINTS + 1],
+}
+
+/// Absolute directions `[ψ1, ψ2]` (rad) of two links of lengths `l1`, `l2` (m) whose chain
+/// spans `w` (m), with elbow angle `ψ2 − ψ1` of sign `branch`; `None` out of reach.
+fn two_link_ik(w: &Vector2, l1: Real, l2: Real, branch: Real) -> Option<[Real; 2]> {
+    let cg = (w.norm_squared() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    if !(-1.0..=1.0).contains(&cg) {
+        return None;
+    }
+    let gamma = branch.signum() * cg.acos();
+    let psi1 = w.y.atan2(w.x) - (l2 * gamma.sin()).atan2(l1 + l2 * gamma.cos());
+    Some([psi1, psi1 + gamma])
 }
 
 fn rot(a: Real, v: &Vector2) -> Vector2 {
@@ -165,6 +181,7 @@ impl PlanarArm {
             limits: [[0.0; 2]; N_JOINTS],
             shapes: [None; N_JOINTS + 1],
             names: Default::default(),
+            virt: [Vector2::zeros(); N_JOINTS + 1],
         };
         for k in 0..=N_JOINTS {
             let b = &robot.bodies[k];
@@ -205,7 +222,34 @@ impl PlanarArm {
                 return Err(unsupported(format!("link `{}` has zero length", b.name)));
             }
         }
+        arm.virt = arm.virtual_links();
+        for k in 1..N_JOINTS {
+            if arm.virt[k].norm() < 1e-9 {
+                return Err(unsupported(format!(
+                    "link `{}` has a zero-length virtual link (its centre of mass balances the \
+                     chain)",
+                    robot.bodies[k].name
+                )));
+            }
+        }
         Ok(arm)
+    }
+
+    /// The virtual link vectors (body frames, m). The end effector is
+    /// `x0 + R(θ0) mount + Σ_k R(α_k) r_k` and the system centre of mass is
+    /// `x0 + R(θ0)(m0 com0 + (M − m0) mount)/M + Σ_k R(α_k)(m_k com_k + (Σ_{b>k} m_b) r_k)/M`
+    /// (bodies numbered base = 0, link k = k + 1); their difference has no `x0`:
+    /// `virt[0] = m0 (mount − com0) / M`, `virt[k+1] = ((Σ_{b≤k+1} m_b) r_k − m_{k+1} com_{k+1}) / M`.
+    pub fn virtual_links(&self) -> [Vector2; N_JOINTS + 1] {
+        let m = self.total_mass;
+        let mut out = [Vector2::zeros(); N_JOINTS + 1];
+        out[0] = self.mass[0] * (self.mount - self.com[0]) / m;
+        let mut inboard = self.mass[0];
+        for k in 0..N_JOINTS {
+            inboard += self.mass[k + 1];
+            out[k + 1] = (inboard * self.r[k] - self.mass[k + 1] * self.com[k + 1]) / m;
+        }
+        out
     }
 
     /// Absolute body angles for θ0 and joint angles q (rad).
@@ -267,10 +311,10 @@ impl PlanarArm {
 
     /// Joint angles (rad, wrapped into (−π, π]) putting the end effector at `p` (m) with
     /// orientation φ (rad) on elbow branch `branch` (+1 or −1: sign of the relative angle of the
-    /// first two link vectors), for base attitude θ0 (rad) and the system centre of mass at
-    /// `com` (m). The base position depends on q; it is found by fixed-point iteration (the arm
-    /// is light next to the base, so each pass shrinks the error by about m_arm / M). `None`
-    /// when the wrist is out of reach of the first two links.
+    /// first two virtual links, [`PlanarArm::branch_of`]), for base attitude θ0 (rad) and the
+    /// system centre of mass at `com` (m). Closed form: with φ and θ0 given, the virtual
+    /// manipulator ([`PlanarArm::virt`]) leaves a two-link problem for the first two virtual
+    /// links, and the base position follows from q. `None` when out of their reach.
     pub fn ik(
         &self,
         p: &Point2,
@@ -278,67 +322,22 @@ impl PlanarArm {
         branch: Real,
         theta0: Real,
         com: &Point2,
-        q_guess: &[Real; N_JOINTS],
     ) -> Option<[Real; N_JOINTS]> {
-        let mut q = *q_guess;
-        let mut base = self.base_for(com, theta0, &q);
-        for _ in 0..40 {
-            // While the base estimate is still moving, a wrist just out of reach is clamped to
-            // the reach boundary (the final pass below is not clamped).
-            q = self.solve_fixed_base(p, phi, branch, &base, theta0, true)?;
-            let next = self.base_for(com, theta0, &q);
-            let moved = (next - base).norm();
-            base = next;
-            if moved < 1e-12 {
-                break;
-            }
-        }
-        // One last pass so that q matches the final base exactly.
-        self.ik_fixed_base(p, phi, branch, &base, theta0)
-    }
-
-    /// Inverse kinematics with the base held at `base` (m), attitude θ0.
-    pub fn ik_fixed_base(
-        &self,
-        p: &Point2,
-        phi: Real,
-        branch: Real,
-        base: &Point2,
-        theta0: Real,
-    ) -> Option<[Real; N_JOINTS]> {
-        self.solve_fixed_base(p, phi, branch, base, theta0, false)
-    }
-
-    fn solve_fixed_base(
-        &self,
-        p: &Point2,
-        phi: Real,
-        branch: Real,
-        base: &Point2,
-        theta0: Real,
-        clamp: bool,
-    ) -> Option<[Real; N_JOINTS]> {
-        let [l1, l2, l3] = self.len;
-        let j1 = base + rot(theta0, &self.mount);
-        let wrist = p - l3 * Vector2::new(phi.cos(), phi.sin());
-        let d = wrist - j1;
-        let d2 = d.norm_squared();
-        let mut cg = (d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
-        if clamp && cg.is_finite() {
-            cg = cg.clamp(-1.0, 1.0);
-        }
-        if !(-1.0..=1.0).contains(&cg) {
-            return None;
-        }
-        let gamma = branch.signum() * cg.acos();
-        let psi1 = d.y.atan2(d.x) - (l2 * gamma.sin()).atan2(l1 + l2 * gamma.cos());
-        let psi = [psi1, psi1 + gamma, phi];
+        let alpha_last = phi - self.beta[N_JOINTS - 1];
+        let w = (p - com) - rot(theta0, &self.virt[0]) - rot(alpha_last, &self.virt[N_JOINTS]);
+        let (v1, v2) = (&self.virt[1], &self.virt[2]);
+        let psi = two_link_ik(&w, v1.norm(), v2.norm(), branch)?;
         let alpha = [
-            psi[0] - self.beta[0],
-            psi[1] - self.beta[1],
-            psi[2] - self.beta[2],
+            psi[0] - v1.y.atan2(v1.x),
+            psi[1] - v2.y.atan2(v2.x),
+            alpha_last,
         ];
-        // α_k − c_k = θ0 + Σ_{i≤k} s_i q_i, so s_k q_k = (α_k − c_k) − (α_{k−1} − c_{k−1}).
+        Some(self.joints_from_angles(theta0, &alpha))
+    }
+
+    /// Joint angles (wrapped) of absolute body angles α (rad) at base attitude θ0:
+    /// `α_k − c_k = θ0 + Σ_{i≤k} s_i q_i`, so `s_k q_k = (α_k − c_k) − (α_{k−1} − c_{k−1})`.
+    fn joints_from_angles(&self, theta0: Real, alpha: &[Real; N_JOINTS]) -> [Real; N_JOINTS] {
         let mut q = [0.0; N_JOINTS];
         let mut prev = theta0;
         for k in 0..N_JOINTS {
@@ -346,13 +345,16 @@ impl PlanarArm {
             q[k] = wrap(self.sign[k] * (a - prev));
             prev = a;
         }
-        Some(q)
+        q
     }
 
-    /// The elbow branch (+1 / −1) of joint angles q: sign of the angle from link vector 1 to 2.
+    /// The elbow branch (+1 / −1) of joint angles q: sign of the angle from virtual link 1 to
+    /// virtual link 2 (the link vectors themselves when the link centres of mass lie on them,
+    /// as on the paper robot).
     pub fn branch_of(&self, q: &[Real; N_JOINTS]) -> Real {
         let alpha = self.body_angles(0.0, q);
-        let g = wrap((alpha[1] + self.beta[1]) - (alpha[0] + self.beta[0]));
+        let (v1, v2) = (&self.virt[1], &self.virt[2]);
+        let g = wrap((alpha[1] + v2.y.atan2(v2.x)) - (alpha[0] + v1.y.atan2(v1.x)));
         if g >= 0.0 {
             1.0
         } else {
