@@ -85,6 +85,7 @@ class KinematicFile(StrictModel):
     orientation_samples: Annotated[int, pydantic.Field(ge=4, le=100_000)] | None = None
     min_flexibility: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
     manipulability_threshold: NonNegative | None = None
+    flexibility_saturation: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
 
 
 class PlannerFile(StrictModel):
@@ -121,6 +122,7 @@ class TrackingFile(StrictModel):
     tolerance_m: Positive | None = None
     waypoint_spacing_m: Positive | None = None
     max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
+    corner_radius_m: Annotated[float, pydantic.Field(ge=0, le=10)] | None = None
 
 
 class CheckerFile(StrictModel):

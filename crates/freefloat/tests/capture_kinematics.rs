@@ -36,6 +36,7 @@ fn layer(robot: Robot, samples: usize, com: Point2) -> KinematicLayer {
             orientation_samples: samples,
             min_flexibility: 0.0,
             manipulability_threshold: 0.0,
+            flexibility_saturation: 0.0,
         },
         com,
     )

@@ -260,7 +260,12 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 continue;
             }
         }
-        let path = solution.simplified_path.clone();
+        // Corners rounded (checked by the same whole-arm checker): no acceleration spikes.
+        let path = crate::planning::round_corners(
+            &solution.simplified_path,
+            &checker,
+            options.tracking.corner_radius_m,
+        );
         plan.ee_path = path.clone();
         plan.summary.path_length_m = crate::planning::path_length(&path);
 

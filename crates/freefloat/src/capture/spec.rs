@@ -243,6 +243,7 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
                 "orientation_samples",
                 "min_flexibility",
                 "manipulability_threshold",
+                "flexibility_saturation",
             ],
         )?;
         if let Some(x) = k.get("orientation_samples") {
@@ -262,6 +263,9 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         }
         if let Some(x) = opt_number(k, "kinematic", "manipulability_threshold")? {
             o.kinematic.manipulability_threshold = x;
+        }
+        if let Some(x) = opt_number(k, "kinematic", "flexibility_saturation")? {
+            o.kinematic.flexibility_saturation = x;
         }
     }
     if let Some(v) = m.get("planner") {
@@ -347,6 +351,7 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
                 "tolerance_m",
                 "waypoint_spacing_m",
                 "max_iterations",
+                "corner_radius_m",
             ],
         )?;
         if let Some(k) = t.get("method") {
@@ -361,6 +366,9 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         }
         if let Some(x) = opt_number(t, "tracking", "waypoint_spacing_m")? {
             o.tracking.waypoint_spacing_m = x;
+        }
+        if let Some(x) = opt_number(t, "tracking", "corner_radius_m")? {
+            o.tracking.corner_radius_m = x;
         }
         if let Some(x) = t.get("max_iterations") {
             o.tracking.max_iterations = x

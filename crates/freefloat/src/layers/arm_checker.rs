@@ -219,6 +219,32 @@ impl<'l> ArmChecker<'l> {
         !self.s.whole_arm || self.layer.is_clear(&c.pose, self.body_threshold())
     }
 
+    /// The sampling weight at `p` (see [`KinematicOptions::flexibility_saturation`]): the
+    /// flexibility at the start attitude over the saturation, at most 1. Points the cheap tests
+    /// reject (bounds, keep-out, end-effector clearance) get weight 1, so they reach the
+    /// validity test and are recorded as pruned with their reason.
+    ///
+    /// [`KinematicOptions::flexibility_saturation`]: super::KinematicOptions::flexibility_saturation
+    fn flexibility_weight(&self, p: &Point2) -> Real {
+        let s = &self.s;
+        let layer = self.layer;
+        let saturation = layer.options.flexibility_saturation;
+        if saturation <= 0.0
+            || !s.bounds.contains(p)
+            || self.keep_out.obstacle_containing(p).is_some()
+            || !s.clearance.is_clear(self.ee_world.clearance(p))
+        {
+            return 1.0;
+        }
+        let t0 = Instant::now();
+        let n = layer.options.orientation_samples;
+        let stop_at = ((saturation * n as Real).ceil() as usize).max(1);
+        let threshold = s.whole_arm.then(|| self.body_threshold());
+        let f = layer.flexibility(p, s.theta_pred, threshold, &s.q_start, stop_at);
+        add_ns(&self.kinematic_ns, t0);
+        (f / saturation).min(1.0)
+    }
+
     /// The canonical configuration at `p`, or why there is none.
     fn evaluate(&self, p: &Point2) -> Result<Candidate, PruneReason> {
         let s = &self.s;
@@ -492,5 +518,8 @@ impl StateValidityChecker for ArmChecker<'_> {
     }
     fn free_area(&self) -> Real {
         self.ee_world.free_area_estimate()
+    }
+    fn sample_weight(&self, p: &Point2) -> Real {
+        self.flexibility_weight(p)
     }
 }

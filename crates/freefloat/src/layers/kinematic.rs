@@ -29,17 +29,22 @@ pub struct KinematicOptions {
     pub min_flexibility: Real,
     /// Configurations with manipulability below this (m²) are singular and avoided (≥ 0).
     pub manipulability_threshold: Real,
+    /// Flexibility-weighted sampling (in [0, 1]; 0 = uniform): a sample whose flexibility `f`
+    /// is below this fraction is kept with probability `f / flexibility_saturation`, at or above
+    /// it always.
+    pub flexibility_saturation: Real,
 }
 
 impl Default for KinematicOptions {
     /// 36 orientations (10° apart), minimum flexibility 0.05, manipulability threshold 0.01 m²
     /// (the paper robot reaches about 0.56 m² at its best; 0.01 m² is a link folded within
-    /// about 2° of stretched).
+    /// about 2° of stretched), sampling weighted by flexibility up to 0.25 (docs/decisions.md).
     fn default() -> Self {
         KinematicOptions {
             orientation_samples: 36,
             min_flexibility: 0.05,
             manipulability_threshold: 0.01,
+            flexibility_saturation: 0.25,
         }
     }
 }
@@ -59,6 +64,15 @@ impl KinematicOptions {
                 "kinematic.min_flexibility",
                 self.min_flexibility,
                 "a fraction in [0, 1]",
+            ));
+        }
+        if !(self.flexibility_saturation.is_finite()
+            && (0.0..=1.0).contains(&self.flexibility_saturation))
+        {
+            return Err(Error::invalid(
+                "kinematic.flexibility_saturation",
+                self.flexibility_saturation,
+                "a fraction in [0, 1] (0 = uniform sampling)",
             ));
         }
         if !(self.manipulability_threshold.is_finite() && self.manipulability_threshold >= 0.0) {

@@ -11,6 +11,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 
+/// Candidates drawn per sample at most by the weighted rejection sampling.
+pub const MAX_SAMPLE_TRIES: usize = 16;
+
 /// Per-run state shared by all planners. All randomness comes from `rng`, seeded by the run's
 /// seed, so an iteration-limited run is bit-reproducible.
 pub struct RunContext<'a> {
@@ -106,13 +109,25 @@ impl<'a> RunContext<'a> {
         self.checker.free_area()
     }
 
-    /// A uniform sample in the bounds (m).
+    /// A sample in the bounds (m), uniform up to the checker's
+    /// `StateValidityChecker::sample_weight`: a candidate of weight `w < 1` is
+    /// kept with probability `w`. After [`MAX_SAMPLE_TRIES`] rejections the last candidate is
+    /// returned, so a region of weight 0 everywhere slows nothing down and never hangs. With
+    /// weight 1 no extra random number is drawn (uniform planners are unchanged).
     pub fn sample_uniform(&mut self) -> Point2 {
         let b = self.bounds;
-        Point2::new(
-            self.rng.random_range(b.min.x..=b.max.x),
-            self.rng.random_range(b.min.y..=b.max.y),
-        )
+        let mut p = Point2::origin();
+        for _ in 0..MAX_SAMPLE_TRIES {
+            p = Point2::new(
+                self.rng.random_range(b.min.x..=b.max.x),
+                self.rng.random_range(b.min.y..=b.max.y),
+            );
+            let w = self.checker.sample_weight(&p);
+            if w >= 1.0 || self.rng.random::<Real>() < w {
+                break;
+            }
+        }
+        p
     }
 
     /// A uniform number in [0, 1).

@@ -6,6 +6,7 @@
 //! a whole-arm checker plugs into the same planners later.
 
 mod context;
+mod corner_rounding;
 mod nearest;
 mod options;
 mod path;
@@ -20,6 +21,7 @@ mod tree;
 mod validity;
 
 pub use context::RunContext;
+pub use corner_rounding::round_corners;
 pub use nearest::NearestNeighbors;
 pub use options::OptionValue;
 pub use path::{path_length, path_min_clearance, shortcut, validate_path, PathDefect};

@@ -22,6 +22,13 @@ pub trait StateValidityChecker: Sync {
     fn invalid_reason(&self, p: &Point2) -> Option<String>;
     /// Measure of the free space (m²), for RRT*'s neighbourhood constant.
     fn free_area(&self) -> Real;
+    /// Relative sampling density at `p`, in [0, 1]: a uniform sample at `p` is kept with this
+    /// probability (rejection sampling, at most 16 candidates per sample, then the last is
+    /// taken). The default, 1 everywhere, is uniform sampling; the whole-arm checker weights by
+    /// flexibility.
+    fn sample_weight(&self, _p: &Point2) -> Real {
+        1.0
+    }
 }
 
 impl StateValidityChecker for World {

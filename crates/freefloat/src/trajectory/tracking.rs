@@ -50,16 +50,21 @@ pub struct TrackingOptions {
     pub waypoint_spacing_m: Real,
     /// Largest number of correction passes (momentum) or steps per waypoint (resolved rate).
     pub max_iterations: usize,
+    /// Radius (m) of the arcs that round the corners of the planned end-effector path before
+    /// tracking (0 = keep the corners; [`round_corners`](crate::planning::round_corners)).
+    pub corner_radius_m: Real,
 }
 
 impl Default for TrackingOptions {
-    /// Momentum method, 0.1 mm, waypoints every 2 cm, at most 50 passes.
+    /// Momentum method, 0.1 mm, waypoints every 2 cm, at most 50 passes, corners kept (rounding
+    /// them raised the peak torques of the shipped plans, docs/decisions.md).
     fn default() -> Self {
         TrackingOptions {
             method: TrackingMethod::Momentum,
             tolerance_m: 1e-4,
             waypoint_spacing_m: 0.02,
             max_iterations: 50,
+            corner_radius_m: 0.0,
         }
     }
 }
@@ -86,6 +91,13 @@ impl TrackingOptions {
         }
         if self.max_iterations == 0 {
             return Err(Error::invalid("tracking.max_iterations", 0, "at least 1"));
+        }
+        if !(self.corner_radius_m.is_finite() && (0.0..=10.0).contains(&self.corner_radius_m)) {
+            return Err(Error::invalid(
+                "tracking.corner_radius_m",
+                self.corner_radius_m,
+                "a radius in [0, 10] m (0 = keep the corners)",
+            ));
         }
         Ok(())
     }
@@ -285,11 +297,16 @@ pub fn track(
     let mut joints = vec![*q_start; k];
     match options.method {
         TrackingMethod::Momentum => {
-            // Initial guess: IK at the start attitude, joint representatives continuous.
+            // Initial guess: IK at the start attitude, joint representatives continuous. An
+            // orientation shift forced at one waypoint is carried to the next (the search starts
+            // there), so the shift persists instead of flipping back and forth between
+            // neighbouring waypoints, which would make the joint path wiggle.
+            let mut carry = 0.0;
             for j in 1..k {
-                let Some((f, q)) = solve(j, phi[j], theta_start, &joints[j - 1]) else {
+                let Some((f, q)) = solve(j, phi[j] + carry, theta_start, &joints[j - 1]) else {
                     return Ok(None);
                 };
+                carry = f - phi[j];
                 phi[j] = f;
                 joints[j] = q;
             }
