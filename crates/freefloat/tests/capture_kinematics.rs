@@ -220,7 +220,7 @@ fn time_laws_start_and_end_at_rest_and_cover_the_length() {
 }
 
 #[test]
-fn momentum_tracking_reaches_every_waypoint_while_the_base_moves() {
+fn both_tracking_methods_reach_every_waypoint_while_the_base_moves() {
     let robot = paper();
     let q0 = [
         0.0,
@@ -255,10 +255,11 @@ fn momentum_tracking_reaches_every_waypoint_while_the_base_moves() {
         )
         .unwrap()
         .expect("reachable path");
-        if method == TrackingMethod::Momentum {
-            assert!(t.converged, "momentum tracking converged");
-            assert!(t.ee_error.iter().all(|e| *e <= 1e-4));
-        }
+        // Both methods reach every waypoint within 0.1 mm once the base is integrated along
+        // the joint spline (the resolved-rate steps integrate the attitude by the trapezoid
+        // rule; with Euler steps it missed by 0.3–1 mm).
+        assert!(t.converged, "{method:?} tracking converged");
+        assert!(t.ee_error.iter().all(|e| *e <= 1e-4), "{method:?}");
         // Independent check with the model: EE of the waypoint configurations.
         for j in 0..t.s.len() {
             let qf = t.q_full(&l, j);

@@ -378,10 +378,15 @@ pub fn track(
                     let y = [(c * e.x - b * e.y) / det, (a * e.y - b * e.x) / det];
                     let dq: [Real; N_JOINTS] =
                         std::array::from_fn(|i| jp[0][i] * y[0] + jp[1][i] * y[1]);
+                    // The attitude follows by the trapezoid rule, ½ (r(q) + r(q + Δq)) · Δq: the
+                    // Euler step r(q) · Δq alone left 0.3–1 mm at the waypoints once the base
+                    // was integrated along the joint spline.
+                    let q_next: [Real; N_JOINTS] = std::array::from_fn(|i| q[i] + dq[i]);
+                    let r_next = layer.attitude_rate(&q_next);
                     for i in 0..N_JOINTS {
-                        q[i] += dq[i];
-                        theta += r[i] * dq[i];
+                        theta += 0.5 * (r[i] + r_next[i]) * dq[i];
                     }
+                    q = q_next;
                 }
                 let Some(qq) = layer.arm.within_limits(&q, &q) else {
                     return Ok(None);
