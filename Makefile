@@ -8,9 +8,11 @@ PYTHON  ?= python3
 VENV    := .venv
 BIN     := $(VENV)/bin
 DEMO_OUT ?= out/demo
+# Run apt-get as root directly, else through sudo (the CI machine runs as root).
+SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export CARGO_TERM_COLOR ?= never
 
-.PHONY: demo test bench lint build build-test clean
+.PHONY: demo test bench lint build build-test chromium clean
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
@@ -24,11 +26,17 @@ build: $(BIN)/maturin
 build-test: $(BIN)/maturin
 	$(BIN)/maturin develop --release --quiet --extras test
 
-# The main job: plan the paper's capture (Fig. 23) and write trajectory, summary and figures.
+# The main job: plan the paper's capture with every variant (unoptimized, resolved rate,
+# multi-layer) into a fresh folder; prints the metrics table and the path of report.html.
 demo: build
-	$(BIN)/freefloat plan scenarios/paper_capture.toml --out $(DEMO_OUT)
+	rm -rf $(DEMO_OUT)
+	$(BIN)/freefloat compare scenarios/paper_capture.toml --out $(DEMO_OUT)
 
-test: build-test
+# tests/test_compare_report.py renders report.html in headless Chromium (Debian's `chromium`).
+chromium:
+	command -v chromium >/dev/null || ($(SUDO) apt-get update && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends chromium)
+
+test: build-test chromium
 	cargo test --release --workspace --exclude freefloat-py
 	$(BIN)/python -m pytest
 

@@ -15,6 +15,7 @@ from freefloat.capture import (
     load_capture_scenario,
     plan_capture,
 )
+from freefloat.compare import Comparison, compare
 from freefloat.errors import (
     DimensionMismatchError,
     FreefloatError,
@@ -80,6 +81,9 @@ __all__ = [
     "TrajectoryCheck",
     "load_capture_scenario",
     "plan_capture",
+    # comparison of variants and the report (issue 5)
+    "Comparison",
+    "compare",
     # planning (issue 2)
     "Circle",
     "PLANNERS",

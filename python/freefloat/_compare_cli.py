@@ -1,0 +1,85 @@
+"""``freefloat compare``: plan the variants of a capture, print the metrics table and write the
+tables, figures, animation and report.html (docs/compare.md). Registered on the app in
+:mod:`freefloat.cli`. Exit codes: 0 when the outputs were written (a variant that failed or is
+unavailable is a row of the table, not an error), 2 for bad input."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from freefloat._cli_util import fail
+from freefloat.errors import FreefloatError
+
+
+def compare_command(
+    scenario: Path = typer.Argument(..., help="Capture scenario TOML file (docs/scenario-format.md)."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Output directory (default: out/compare/<scenario name>)."),
+    seed: Optional[int] = typer.Option(None, "--seed", help="Random seed for every variant (default: the scenario's)."),
+    variants: Optional[str] = typer.Option(None, "--variants", help="Comma-separated variants (default: all): "
+                                           "unoptimized, resolved-rate, multi-layer, multi-layer-dp."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write Figs. 19-22 and the metric bar chart."),
+    gif: bool = typer.Option(True, "--gif/--no-gif", help="Write the animation embedded in the report."),
+) -> None:
+    """Plan the variants of one capture on the same seed and compare them: metrics table
+    (Markdown, CSV, JSON), Figs. 19-22 before (blue) / after (red), and a self-contained report.html."""
+    from rich.console import Console
+    from rich.markdown import Markdown
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    from freefloat.capture import is_capture_scenario, load_capture_scenario
+    from freefloat.compare import ALL, compare, parse_variants
+
+    if not is_capture_scenario(scenario) and scenario.is_file():
+        fail(ValueError(f"{scenario}: not a capture scenario (it names no `robot`); `freefloat compare` needs one"))
+    try:
+        names = parse_variants(variants) if variants is not None else ALL
+        sc = load_capture_scenario(scenario)
+    except FreefloatError as err:
+        fail(err)
+    out = out if out is not None else Path("out") / "compare" / sc.name
+    err_console = Console(file=sys.stderr)
+    columns = (SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=err_console, transient=True) as bar:
+        task = bar.add_task("planning", total=len(names))
+        started = [False]
+
+        def tick(label: str) -> None:
+            if started[0]:
+                bar.advance(task)
+            started[0] = True
+            bar.update(task, description=label)
+
+        try:
+            comparison = compare(sc, variants=names, seed=seed, progress=tick)
+        except FreefloatError as err:
+            bar.stop()
+            fail(err)
+        bar.advance(task)
+        labels = comparison.output_steps(figures=figures, gif=gif)
+        bar.reset(task, total=len(labels), description="writing")
+        started[0] = False
+        written = comparison.write(out, figures=figures, gif=gif, progress=lambda label: tick(f"writing {label}"))
+        bar.advance(task)
+    console = Console(width=max(120, Console().width))
+    console.print(Markdown(comparison.to_markdown()))
+    for run in comparison.runs.values():
+        if not run.solved:
+            typer.echo(f"{run.variant.name}: {run.status}" + (f": {run.message}" if run.message else ""))
+    reason = comparison.comparable()
+    if reason is not None:
+        typer.echo(f"no verdict of {comparison.candidate} against {comparison.baseline}: {reason}")
+    else:
+        bad = comparison.not_improved()
+        typer.echo(f"{comparison.candidate} vs {comparison.baseline}: " +
+                   ("every metric improved" if not bad else f"NOT improved: {', '.join(m.key for m, _ in bad)}"))
+    typer.echo(f"wrote {len(written)} files to {out}")
+    typer.echo(f"report: {out / 'report.html'}")
+
+
+def register(app: typer.Typer) -> None:
+    """Adds ``compare`` to ``app``."""
+    app.command("compare")(compare_command)

@@ -1,0 +1,307 @@
+"""Variants of one capture plan side by side (issue 5, docs/compare.md): the same scenario, goal,
+seed and time law planned without optimization, with the resolved-rate baseline and with the
+multi-layer optimizer, and the metrics that show what the optimization changed.
+
+>>> import freefloat as ff
+>>> c = ff.compare("scenarios/paper_capture.toml")  # doctest: +SKIP
+>>> print(c.to_markdown())  # doctest: +SKIP
+>>> c.write("out/compare/paper_capture")  # tables, figures, report.html  # doctest: +SKIP
+
+Each variant is one call of :func:`freefloat.plan_capture` with the overrides of
+:data:`VARIANTS`; the metrics are :mod:`freefloat.compare_metrics`.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import json
+import math
+import shlex
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
+from freefloat.capture_scenario import CaptureScenarioFile
+from freefloat.compare_metrics import Change, Metric, change, metric_specs, variant_metrics, SUMMARY_OBJECTIVES
+from freefloat.errors import InvalidParameterError, ScenarioError
+
+
+def optimization_available() -> bool:
+    """True once the scenario schema has the ``[optimization]`` section of the multi-layer core."""
+    return "optimization" in CaptureScenarioFile.model_fields
+
+
+@dataclasses.dataclass(frozen=True)
+class Variant:
+    """One way of planning the same capture."""
+
+    name: str
+    label: str
+    description: str
+    overrides: dict[str, Any]
+    """Keyword overrides of :func:`freefloat.plan_capture` (scenario sections)."""
+    color: str
+    linestyle: str = "-"
+    needs_optimization: bool = False
+    """True when the overrides use the ``[optimization]`` section (the multi-layer core)."""
+
+
+def _variants() -> dict[str, Variant]:
+    # `unoptimized` asks for policy "none" explicitly once the section exists, so a change of
+    # the core's default policy cannot silently turn the baseline into an optimized run.
+    none = {"optimization": {"policy": "none"}} if optimization_available() else {}
+    table = [
+        Variant("unoptimized", "unoptimized", "tree, clearance and kinematic layers; first feasible configuration at each node",
+                none, "tab:blue"),
+        Variant("resolved-rate", "resolved rate", "pseudo-inverse of the generalized Jacobian for the tracking",
+                {**none, "tracking": {"method": "resolved_rate"}}, "0.55", "--"),
+        Variant("multi-layer", "multi-layer (greedy)", "all layers, energy and torque layers greedy",
+                {"optimization": {"policy": "greedy"}}, "tab:red", needs_optimization=True),
+        Variant("multi-layer-dp", "multi-layer (DP)", "all layers, energy and torque layers by dynamic programming",
+                {"optimization": {"policy": "dp"}}, "tab:orange", "--", needs_optimization=True),
+    ]
+    return {v.name: v for v in table}
+
+
+#: The variants by name, in table order.
+VARIANTS: dict[str, Variant] = _variants()
+ALL: tuple[str, ...] = tuple(VARIANTS)
+BASELINE = "unoptimized"
+CANDIDATE = "multi-layer"
+
+
+@dataclasses.dataclass(frozen=True)
+class VariantRun:
+    """One variant's plan and metrics. ``status`` is the plan's status, or ``unavailable`` when
+    the installed core cannot plan the variant (``message`` says why)."""
+
+    variant: Variant
+    status: str
+    message: str | None
+    result: CaptureResult | None
+    metrics: dict[str, float]
+    wall_time_s: float
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "exact"
+
+
+def parse_variants(names: str | Sequence[str]) -> tuple[str, ...]:
+    """Variant names from a comma-separated string or a sequence; unknown names are an
+    :class:`~freefloat.InvalidParameterError` naming the value and the allowed names."""
+    items = [n.strip() for n in names.split(",")] if isinstance(names, str) else [str(n).strip() for n in names]
+    items = [n for n in items if n]
+    if not items:
+        raise InvalidParameterError(f"invalid value for `variants`: {names!r}; allowed: one or more of {', '.join(ALL)}")
+    unknown = [n for n in items if n not in VARIANTS]
+    if unknown:
+        raise InvalidParameterError(f"invalid value for `variants`: unknown variant(s) {', '.join(map(repr, unknown))}; "
+                                    f"allowed: {', '.join(ALL)}")
+    return tuple(dict.fromkeys(items))
+
+
+def _run(sc: CaptureScenario, v: Variant, seed: int | None) -> VariantRun:
+    t0 = time.perf_counter()
+    try:
+        result = plan_capture(sc, seed=seed, **v.overrides)
+    except ScenarioError as err:
+        # Only the missing [optimization] section of a core without the multi-layer optimizer
+        # makes a variant unavailable; every other bad input is the caller's error.
+        if v.needs_optimization and not optimization_available() and err.key_path.split(".")[0] == "optimization":
+            return VariantRun(v, "unavailable", f"needs the multi-layer core (no [optimization] section in this freefloat): {err}",
+                              None, {}, time.perf_counter() - t0)
+        raise
+    return VariantRun(v, result.status, result.message, result, variant_metrics(result), time.perf_counter() - t0)
+
+
+def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
+            baseline: str = BASELINE, candidate: str = CANDIDATE,
+            progress: Callable[[str], None] | None = None) -> Comparison:
+    """Plans every variant on the same scenario and seed (default: the scenario's) and computes
+    their metrics. A variant whose plan fails keeps its status and NaN motion metrics; bad input
+    (a bad scenario, an unknown variant name) raises :class:`~freefloat.InvalidInputError`.
+    ``candidate`` is judged against ``baseline`` metric by metric; ``progress(label)`` is called
+    before each plan."""
+    names = parse_variants(variants)
+    for key, value in (("baseline", baseline), ("candidate", candidate)):
+        if value not in VARIANTS:
+            raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(ALL)}")
+    sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
+    runs: dict[str, VariantRun] = {}
+    for name in names:
+        if progress is not None:
+            progress(f"planning {name}")
+        runs[name] = _run(sc, VARIANTS[name], seed)
+    used_seed = next((r.result.seed for r in runs.values() if r.result is not None), seed if seed is not None else sc.file.planner.seed)
+    return Comparison(sc, used_seed, runs, baseline, candidate, seed_given=seed is not None)
+
+
+def _fmt(x: float) -> str:
+    return "–" if not math.isfinite(x) else f"{x:.4g}"
+
+
+def _fmt_pct(c: Change) -> str:
+    if c.improved is None:
+        return "n/a"
+    pct = "" if not math.isfinite(c.change_pct) else f"{c.change_pct:+.1f} % "
+    return f"{pct}{c.verdict}"
+
+
+@dataclasses.dataclass
+class Comparison:
+    """The variants of one capture, their metrics and the candidate-vs-baseline verdicts."""
+
+    scenario: CaptureScenario
+    seed: int
+    runs: dict[str, VariantRun]
+    baseline: str = BASELINE
+    candidate: str = CANDIDATE
+    seed_given: bool = False
+
+    # ---- the table ----
+
+    @property
+    def results(self) -> dict[str, CaptureResult | None]:
+        """Each variant's :class:`~freefloat.CaptureResult` (None when unavailable)."""
+        return {k: r.result for k, r in self.runs.items()}
+
+    @property
+    def metrics(self) -> list[Metric]:
+        """The rows of the table (timings and summary objectives as far as any variant has them)."""
+        timing: dict[str, None] = {}
+        objectives: dict[str, None] = {}
+        for r in self.runs.values():
+            if r.result is not None:
+                timing.update(dict.fromkeys(r.result.timings_s))
+                objectives.update(dict.fromkeys(k for k in SUMMARY_OBJECTIVES if k in r.result.summary))
+        return metric_specs(self.scenario.robot.n_joints, list(timing), list(objectives))
+
+    def value(self, variant: str, key: str) -> float:
+        return self.runs[variant].metrics.get(key, math.nan)
+
+    def comparable(self) -> str | None:
+        """None when the candidate can be judged against the baseline, else the reason in words."""
+        for role, name in (("baseline", self.baseline), ("candidate", self.candidate)):
+            run = self.runs.get(name)
+            if run is None:
+                return f"the {role} `{name}` was not run (variants: {', '.join(self.runs)})"
+            if not run.solved:
+                why = f": {run.message}" if run.message else ""
+                return f"the {role} `{name}` has status `{run.status}`{why}"
+        return None
+
+    def changes(self) -> dict[str, Change]:
+        """Candidate vs baseline per metric (empty when they cannot be compared)."""
+        if self.comparable() is not None:
+            return {}
+        return {m.key: change(m, self.value(self.baseline, m.key), self.value(self.candidate, m.key)) for m in self.metrics}
+
+    def not_improved(self) -> list[tuple[Metric, Change]]:
+        """The metrics with a direction where the candidate is not better than the baseline."""
+        ch = self.changes()
+        return [(m, ch[m.key]) for m in self.metrics if m.key in ch and ch[m.key].improved is False]
+
+    @property
+    def change_header(self) -> str:
+        return f"{self.candidate} vs {self.baseline}"
+
+    def to_markdown(self) -> str:
+        """The table: one row per metric, one column per variant, then the verdict column."""
+        names = list(self.runs)
+        ch = self.changes()
+        head = ["metric", "unit", *names, self.change_header]
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines.append("| status | – | " + " | ".join(self.runs[n].status for n in names) + " | – |")
+        for m in self.metrics:
+            verdict = _fmt_pct(ch[m.key]) if m.key in ch else "n/a"
+            cells = [m.label, m.unit, *(_fmt(self.value(n, m.key)) for n in names), verdict]
+            lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+        return "\n".join(lines) + "\n"
+
+    def to_csv(self) -> str:
+        """One row per metric: key, label, unit, direction, each variant's value (``repr``, NaN
+        empty), the change in % and the verdict. Statuses are in metrics.json / metrics.md."""
+        names = list(self.runs)
+        ch = self.changes()
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(["metric", "label", "unit", "direction", *names, "change_pct", "verdict"])
+        for m in self.metrics:
+            c = ch.get(m.key)
+            w.writerow([m.key, m.label, m.unit, m.direction or "", *(_csv_num(self.value(n, m.key)) for n in names),
+                        _csv_num(c.change_pct) if c else "", c.verdict if c else "n/a"])
+        return buf.getvalue()
+
+    def to_dict(self) -> dict[str, Any]:
+        """The content of metrics.json (NaN → null)."""
+        ch = self.changes()
+        return {
+            "scenario": self.scenario.name,
+            "source": self.scenario.source,
+            "seed": self.seed,
+            "baseline": self.baseline,
+            "candidate": self.candidate,
+            "comparable": self.comparable() is None,
+            "not_comparable_reason": self.comparable(),
+            "metrics": [{"key": m.key, "label": m.label, "unit": m.unit, "direction": m.direction} for m in self.metrics],
+            "variants": {
+                n: {"label": r.variant.label, "status": r.status, "message": r.message, "overrides": r.variant.overrides,
+                    "wall_time_s": r.wall_time_s, "metrics": {m.key: _json_num(self.value(n, m.key)) for m in self.metrics}}
+                for n, r in self.runs.items()
+            },
+            "changes": {k: {"baseline": _json_num(c.baseline), "candidate": _json_num(c.candidate),
+                            "change_pct": _json_num(c.change_pct), "improved": c.improved, "verdict": c.verdict}
+                        for k, c in ch.items()},
+            "not_improved": [m.key for m, _ in self.not_improved()],
+        }
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=2, allow_nan=False)
+
+    def command(self, out_dir: str | Path, *, figures: bool = True, gif: bool = True) -> str:
+        """The shell command that regenerates ``out_dir``."""
+        parts = ["freefloat", "compare", self.scenario.source, "--out", str(out_dir)]
+        if self.seed_given:
+            parts += ["--seed", str(self.seed)]
+        if tuple(self.runs) != ALL:
+            parts += ["--variants", ",".join(self.runs)]
+        if not figures:
+            parts.append("--no-figures")
+        if not gif:
+            parts.append("--no-gif")
+        return shlex.join(parts)
+
+    # ---- files ----
+
+    def output_steps(self, *, figures: bool = True, gif: bool = True, report: bool = True) -> list[str]:
+        """Labels of the steps of :meth:`write`, in order (for progress bars)."""
+        from freefloat import compare_output
+
+        return compare_output.steps(self, figures=figures, gif=gif, report=report)
+
+    def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True, report: bool = True, *,
+              variant_figures: bool = False, progress: Callable[[str], None] | None = None) -> list[Path]:
+        """Writes metrics.md/.csv/.json, each variant's trajectory.csv and summary.json in
+        ``out_dir/<variant>/`` (and its capture figures with ``variant_figures``), the comparison
+        figures, the animation and ``report.html``; returns the paths written."""
+        from freefloat import compare_output
+
+        return compare_output.write_all(self, Path(out_dir), figures=figures, gif=gif, report=report,
+                                        variant_figures=variant_figures, progress=progress)
+
+    def __repr__(self) -> str:
+        runs = ", ".join(f"{n}: {r.status}" for n, r in self.runs.items())
+        return f"Comparison({self.scenario.name!r}, seed={self.seed}, {runs})"
+
+
+def _csv_num(x: float) -> str:
+    return repr(float(x)) if math.isfinite(x) else ""
+
+
+def _json_num(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None

@@ -1,0 +1,83 @@
+"""Files of ``freefloat compare`` (docs/compare.md): the metrics tables, each variant's usual
+capture outputs in ``DIR/<variant>/``, the comparison figures, the animation and report.html."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from freefloat.capture_output import GIF
+
+if TYPE_CHECKING:
+    from freefloat.compare import Comparison, VariantRun
+
+TABLES = ("metrics.md", "metrics.csv", "metrics.json")
+REPORT = "report.html"
+
+
+def animated(c: Comparison) -> VariantRun | None:
+    """The variant whose animation the report shows: the candidate (multi-layer), else the
+    baseline (unoptimized), else none (neither has a trajectory)."""
+    for name in (c.candidate, c.baseline):
+        run = c.runs.get(name)
+        if run is not None and run.solved:
+            return run
+    return None
+
+
+def steps(c: Comparison, *, figures: bool, gif: bool, report: bool) -> list[str]:
+    """What :func:`write_all` writes, one label per step, in order."""
+    from freefloat.compare_plots import PLOTS
+
+    out = [f"{n}/ trajectory.csv, summary.json" for n, r in c.runs.items() if r.result is not None]
+    out.append("metrics tables")
+    if figures and any(r.solved for r in c.runs.values()):
+        out += list(PLOTS)
+    anim = animated(c)
+    if gif and anim is not None:
+        out.append(f"{anim.variant.name}/{GIF}")
+    if report:
+        out.append(REPORT)
+    return out
+
+
+def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: bool, variant_figures: bool,
+              progress: Callable[[str], None] | None) -> list[Path]:
+    from freefloat import capture_plots, compare_plots, compare_report
+
+    labels = iter(steps(c, figures=figures, gif=gif, report=report))
+
+    def step() -> None:
+        label = next(labels)
+        if progress is not None:
+            progress(label)
+
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    for name, run in c.runs.items():
+        if run.result is None:
+            continue
+        step()
+        written += run.result.write(out / name, figures=variant_figures, gif=False)
+    step()
+    for name, text in zip(TABLES, (c.to_markdown(), c.to_csv(), c.to_json())):
+        (out / name).write_text(text, encoding="utf-8")
+        written.append(out / name)
+    figure_paths: list[Path] = []
+    if figures and any(r.solved for r in c.runs.values()):
+        for name, plot in compare_plots.PLOTS.items():
+            step()
+            figure_paths.append(plot(c, out / name))
+    written += figure_paths
+    gif_path = None
+    anim = animated(c)
+    if gif and anim is not None:
+        step()
+        gif_path = capture_plots.write_gif(anim.result, out / anim.variant.name / GIF)
+        written.append(gif_path)
+    if report:
+        step()
+        written.append(compare_report.write_report(c, out / REPORT, figures=figure_paths, gif=gif_path,
+                                                   command=c.command(out, figures=figures, gif=gif)))
+    return written

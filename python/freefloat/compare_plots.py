@@ -1,0 +1,150 @@
+"""Figures of ``freefloat compare`` (matplotlib, Agg, imported lazily): joint velocities (paper
+Fig. 19), accelerations (Fig. 20) and torques (Fig. 21) per joint, the base's angular and linear
+velocity (Fig. 22), each with the baseline in blue and the optimized candidate in red (the other
+variants grey/orange dashed), and a bar chart of the main metrics per variant. SI units.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from freefloat.capture_plots import _plt, _save
+
+if TYPE_CHECKING:
+    from freefloat.compare import Comparison, VariantRun
+
+#: Figure files of the comparison, with the paper figure each reproduces.
+FIGURES = {
+    "fig19_joint_velocities.png": "Fig. 19",
+    "fig20_joint_accelerations.png": "Fig. 20",
+    "fig21_joint_torques.png": "Fig. 21",
+    "fig22_base_velocity.png": "Fig. 22",
+    "metrics_bars.png": "—",
+}
+
+
+def _drawn(c: Comparison) -> list[VariantRun]:
+    """Solved variants, the baseline and candidate last so that they are drawn on top."""
+    order = [n for n in c.runs if n not in (c.baseline, c.candidate)] + [c.baseline, c.candidate]
+    return [c.runs[n] for n in order if n in c.runs and c.runs[n].solved]
+
+
+def _title(c: Comparison, what: str, paper: str) -> str:
+    """Titled like the paper's figure; says which variant is missing instead of pretending."""
+    base, cand = c.runs.get(c.baseline), c.runs.get(c.candidate)
+    shown = [f"{r.variant.label} ({'blue' if r.variant.name == c.baseline else 'red'})"
+             for r in (base, cand) if r is not None and r.solved]
+    missing = [f"{n}: {c.runs[n].status if n in c.runs else 'not run'}" for n in (c.baseline, c.candidate)
+               if n not in c.runs or not c.runs[n].solved]
+    tail = f" [no curve for {', '.join(missing)}]" if missing else ""
+    return f"{paper}. {what} before and after multi-layer optimization — {c.scenario.name}: {' vs '.join(shown) or 'no solved variant'}{tail}"
+
+
+def _style(r: VariantRun, c: Comparison) -> dict[str, Any]:
+    key = r.variant.name in (c.baseline, c.candidate)
+    return {"color": r.variant.color, "linestyle": r.variant.linestyle, "linewidth": 1.6 if key else 1.0,
+            "alpha": 1.0 if key else 0.8, "label": r.variant.label}
+
+
+def _per_joint(c: Comparison, path: Path, pick: str, name: str, unit: str, paper: str) -> Path:
+    plt = _plt()
+    n = c.scenario.robot.n_joints
+    fig, axes = plt.subplots(n, 1, figsize=(9, 2.4 * n + 0.8), sharex=True, squeeze=False)
+    for r in _drawn(c):
+        tr = r.result.trajectory
+        y = {"v": tr.v[:, 3:], "a": tr.a[:, 3:], "tau": tr.tau}[pick]
+        for j in range(n):
+            axes[j, 0].plot(tr.t, y[:, j], **_style(r, c))
+    for j in range(n):
+        axes[j, 0].set_ylabel(f"joint {j + 1} {name}\n({unit})")
+        axes[j, 0].grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[0, 0].legend(fontsize=8, loc="best")
+    fig.suptitle(_title(c, name, paper), fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_joint_velocities(c: Comparison, path: Path) -> Path:
+    """Fig. 19: joint rates q̇ (rad/s) over time, one panel per joint."""
+    return _per_joint(c, path, "v", "angular velocity", "rad/s", "Fig. 19")
+
+
+def plot_joint_accelerations(c: Comparison, path: Path) -> Path:
+    """Fig. 20: joint accelerations q̈ (rad/s²) over time, one panel per joint."""
+    return _per_joint(c, path, "a", "angular acceleration", "rad/s²", "Fig. 20")
+
+
+def plot_joint_torques(c: Comparison, path: Path) -> Path:
+    """Fig. 21: joint torques τ (N m) of the free-floating inverse dynamics, one panel per joint."""
+    return _per_joint(c, path, "tau", "torque", "N m", "Fig. 21")
+
+
+def plot_base_velocity(c: Comparison, path: Path) -> Path:
+    """Fig. 22: the disturbance to the base: angular rate ω0 (rad/s) and the linear velocity
+    components v0x, v0y (m/s) of the base CoM, inertial frame."""
+    plt = _plt()
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True)
+    for r in _drawn(c):
+        tr = r.result.trajectory
+        for ax, col in zip(axes, (2, 0, 1)):
+            ax.plot(tr.t, tr.v[:, col], **_style(r, c))
+    for ax, label in zip(axes, ("base angular velocity ω0\n(rad/s)", "base linear velocity v0x\n(m/s, inertial)",
+                                "base linear velocity v0y\n(m/s, inertial)")):
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("time (s)")
+    axes[0].legend(fontsize=8, loc="best")
+    fig.suptitle(_title(c, "Disturbance to the base (angular and linear velocity)", "Fig. 22"), fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+#: The metrics of the bar chart: (label, unit, function of the metrics dict).
+BARS = (
+    ("peak |τ| (max over joints)", "N m", lambda m, n: max((m.get(f"peak_tau{j}_nm", math.nan) for j in range(1, n + 1)), default=math.nan)),
+    ("∫‖τ‖² dt", "N² m² s", lambda m, n: m.get("tau_sq_integral_n2m2s", math.nan)),
+    ("peak |q̇| (max over joints)", "rad/s", lambda m, n: max((m.get(f"peak_dq{j}_rad_s", math.nan) for j in range(1, n + 1)), default=math.nan)),
+    ("peak base |ω0|", "rad/s", lambda m, n: m.get("peak_base_omega_rad_s", math.nan)),
+    ("peak base ‖v0‖", "m/s", lambda m, n: m.get("peak_base_speed_m_s", math.nan)),
+    ("base attitude change", "rad", lambda m, n: m.get("base_attitude_change_rad", math.nan)),
+    ("EE path length", "m", lambda m, n: m.get("ee_path_length_m", math.nan)),
+    ("min clearance (higher is better)", "m", lambda m, n: m.get("min_clearance_m", math.nan)),
+)
+
+
+def plot_metric_bars(c: Comparison, path: Path) -> Path:
+    """The main metrics per variant as bars (variants without a value are marked n/a)."""
+    plt = _plt()
+    n = c.scenario.robot.n_joints
+    runs = list(c.runs.values())
+    fig, axes = plt.subplots(2, 4, figsize=(14, 6.5))
+    x = np.arange(len(runs))
+    for ax, (label, unit, get) in zip(axes.flat, BARS):
+        vals = np.array([get(r.metrics, n) for r in runs], dtype=float)
+        ok = np.isfinite(vals)
+        ax.bar(x[ok], vals[ok], color=[r.variant.color for r, k in zip(runs, ok) if k])
+        for i in np.flatnonzero(~ok):
+            ax.text(x[i], 0, "n/a", ha="center", va="bottom", fontsize=8, color="0.3")
+        ax.set_xticks(x, [r.variant.name for r in runs], rotation=25, fontsize=8)
+        ax.set_title(label, fontsize=9)
+        ax.set_ylabel(unit)
+        ax.grid(axis="y", alpha=0.3)
+    fig.suptitle(f"{c.scenario.name}: main metrics per variant (seed {c.seed}; n/a: {', '.join(f'{r.variant.name} {r.status}' for r in runs if not r.solved) or 'none'})",
+                 fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+#: File name → function, in the order they are written.
+PLOTS = {
+    "fig19_joint_velocities.png": plot_joint_velocities,
+    "fig20_joint_accelerations.png": plot_joint_accelerations,
+    "fig21_joint_torques.png": plot_joint_torques,
+    "fig22_base_velocity.png": plot_base_velocity,
+    "metrics_bars.png": plot_metric_bars,
+}
