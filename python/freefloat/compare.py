@@ -45,6 +45,9 @@ class Variant:
     overrides: dict[str, Any]
     """Keyword overrides of :func:`freefloat.plan_capture` (scenario sections)."""
     color: str
+    """matplotlib colour of its curves."""
+    color_name: str
+    """The colour in words, for figure titles."""
     linestyle: str = "-"
     needs_optimization: bool = False
     """True when the overrides use the ``[optimization]`` section (the multi-layer core)."""
@@ -56,13 +59,13 @@ def _variants() -> dict[str, Variant]:
     none = {"optimization": {"policy": "none"}} if optimization_available() else {}
     table = [
         Variant("unoptimized", "unoptimized", "tree, clearance and kinematic layers; first feasible configuration at each node",
-                none, "tab:blue"),
+                none, "tab:blue", "blue"),
         Variant("resolved-rate", "resolved rate", "pseudo-inverse of the generalized Jacobian for the tracking",
-                {**none, "tracking": {"method": "resolved_rate"}}, "0.55", "--"),
+                {**none, "tracking": {"method": "resolved_rate"}}, "0.55", "grey dashed", "--"),
         Variant("multi-layer", "multi-layer (greedy)", "all layers, energy and torque layers greedy",
-                {"optimization": {"policy": "greedy"}}, "tab:red", needs_optimization=True),
+                {"optimization": {"policy": "greedy"}}, "tab:red", "red", needs_optimization=True),
         Variant("multi-layer-dp", "multi-layer (DP)", "all layers, energy and torque layers by dynamic programming",
-                {"optimization": {"policy": "dp"}}, "tab:orange", "--", needs_optimization=True),
+                {"optimization": {"policy": "dp"}}, "tab:orange", "orange dashed", "--", needs_optimization=True),
     ]
     return {v.name: v for v in table}
 

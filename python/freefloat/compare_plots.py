@@ -36,7 +36,7 @@ def _drawn(c: Comparison) -> list[VariantRun]:
 def _title(c: Comparison, what: str, paper: str) -> str:
     """Titled like the paper's figure; says which variant is missing instead of pretending."""
     base, cand = c.runs.get(c.baseline), c.runs.get(c.candidate)
-    shown = [f"{r.variant.label} ({'blue' if r.variant.name == c.baseline else 'red'})"
+    shown = [f"{r.variant.label} ({r.variant.color_name})"
              for r in (base, cand) if r is not None and r.solved]
     missing = [f"{n}: {c.runs[n].status if n in c.runs else 'not run'}" for n in (c.baseline, c.candidate)
                if n not in c.runs or not c.runs[n].solved]

@@ -1,0 +1,349 @@
+"""`freefloat compare` (issue 5): metrics against independent computations, the table files,
+the verdicts, failed and unavailable variants, bad input, and the CLI end to end."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import freefloat as ff
+from freefloat.capture import Trajectory
+from freefloat.compare import VARIANTS, optimization_available
+from freefloat.compare_metrics import Metric, change, motion_metrics, trapezoid, variant_metrics
+from freefloat.cli import app
+
+from capture_helpers import BASE, write_scenario
+
+ROOT = Path(__file__).parent.parent
+PAPER = ROOT / "scenarios" / "paper_capture.toml"
+runner = CliRunner()
+NEEDS_CORE = pytest.mark.skipif(not optimization_available(), reason="needs the multi-layer core (issue 5 core branch)")
+
+
+#: paper_capture with only the debris body and a 1 mm tracking tolerance: there both variants
+#: the current core plans are exact (with 0.1 mm the resolved-rate tracking fails on every
+#: shipped scenario, which is a result of the comparison, not of this test).
+TWO_SOLVED = f"""
+name = "debris_only"
+description = "paper_capture without the appendages <b>1</b> & 2"
+robot = "{ROOT / 'robots' / 'paper_3link.toml'}"
+[start]
+joints_rad = [-0.713, -0.3968, 1.0597]
+[grasp]
+point_m = [1.75, 0.2]
+tolerance_m = 0.001
+[bounds]
+min_m = [0.4, -1.2]
+max_m = [2.3, 1.0]
+[[obstacles]]
+kind = "rect"
+min = [1.88, 0.05]
+max = [2.2, 0.45]
+[clearance]
+d_safe_m = 0.05
+[planner]
+seed = 2
+max_iterations = 1500
+[tracking]
+tolerance_m = 0.001
+"""
+
+
+def two_solved_scenario(tmp_path: Path) -> Path:
+    p = tmp_path / "debris_only.toml"
+    p.write_text(TWO_SOLVED)
+    return p
+
+
+@pytest.fixture(scope="module")
+def two(tmp_path_factory: pytest.TempPathFactory) -> ff.Comparison:
+    """Unoptimized and resolved rate, both exact (the variants the current core plans)."""
+    return ff.compare(two_solved_scenario(tmp_path_factory.mktemp("two")), variants=("unoptimized", "resolved-rate"))
+
+
+# ---- metrics against closed forms ----
+
+
+def _synthetic(n: int = 401, period: float = 2.0) -> dict[str, np.ndarray]:
+    t = np.linspace(0.0, period, n)
+    w = 2 * np.pi / period
+    tau = np.column_stack([3.0 * np.sin(w * t), -2.0 * np.cos(w * t), np.full(n, 0.5)])
+    q = np.zeros((n, 6))
+    q[:, 2] = 0.1 * t**2  # base attitude: θ0(T) - θ0(0) = 0.1 T²
+    q[:, :2] = np.column_stack([0.01 * t, -0.02 * t])
+    v = np.zeros((n, 6))
+    v[:, 2] = 0.2 * t  # ω0, peak 0.2 T
+    v[:, :2] = np.column_stack([3e-3 * t, 4e-3 * t])  # ‖v0‖ = 5e-3 t
+    v[:, 3:] = np.column_stack([np.sin(w * t), 2 * np.sin(w * t), t])
+    a = np.zeros((n, 6))
+    a[:, 3:] = np.column_stack([w * np.cos(w * t), 2 * w * np.cos(w * t), np.ones(n)])
+    ang = np.linspace(0, np.pi, n)  # EE on a half circle of radius 0.5 m
+    ee = 0.5 * np.column_stack([np.cos(ang), np.sin(ang)])
+    clearance = 0.2 + 0.1 * np.cos(w * t)
+    return {"t": t, "q": q, "v": v, "a": a, "tau": tau, "ee": ee, "clearance": clearance}
+
+
+def test_trapezoid_is_exact_for_a_linear_function() -> None:
+    t = np.array([0.0, 0.3, 1.0, 1.7])
+    assert trapezoid(2 * t + 1, t) == pytest.approx(1.7**2 + 1.7)
+    assert trapezoid(np.column_stack([t, 3 * t]), t) == pytest.approx([1.7**2 / 2, 3 * 1.7**2 / 2])
+
+
+def test_motion_metrics_match_closed_forms() -> None:
+    s = _synthetic()
+    T, n = 2.0, 401
+    m = motion_metrics(s["t"], s["q"], s["v"], s["a"], s["tau"], s["ee"], s["clearance"], np.array([-0.5, 0.0]))
+    # ∫‖τ‖² dt over one period of 9 sin² + 4 cos² + 0.25 = (9 + 4) T / 2 + 0.25 T
+    # (the trapezoid rule is exact for full periods of sin² on a uniform grid).
+    assert m["tau_sq_integral_n2m2s"] == pytest.approx(13 * T / 2 + 0.25 * T, rel=1e-12)
+    assert m["peak_tau1_nm"] == pytest.approx(3.0) and m["peak_tau2_nm"] == pytest.approx(2.0) and m["peak_tau3_nm"] == 0.5
+    assert m["rms_tau1_nm"] == pytest.approx(3 / math.sqrt(2), rel=1e-12)
+    assert m["rms_tau2_nm"] == pytest.approx(2 / math.sqrt(2), rel=1e-12)
+    assert m["rms_tau3_nm"] == pytest.approx(0.5, rel=1e-12)
+    assert m["peak_dq2_rad_s"] == pytest.approx(2.0) and m["peak_dq3_rad_s"] == pytest.approx(T)
+    # RMS of q̇3 = t over [0, T]: sqrt(T²/3), trapezoid error h²/6 · T / T on ∫t² dt.
+    h = T / (n - 1)
+    assert m["rms_dq3_rad_s"] == pytest.approx(math.sqrt((T**3 / 3 + h**2 * T / 6) / T), rel=1e-12)
+    assert m["peak_ddq1_rad_s2"] == pytest.approx(np.pi) and m["rms_ddq3_rad_s2"] == pytest.approx(1.0)
+    assert m["peak_base_omega_rad_s"] == pytest.approx(0.2 * T)
+    assert m["peak_base_speed_m_s"] == pytest.approx(5e-3 * T)
+    assert m["base_attitude_change_rad"] == pytest.approx(0.1 * T**2)
+    assert m["base_displacement_m"] == pytest.approx(math.hypot(0.01 * T, 0.02 * T))
+    # Polyline of n - 1 equal chords on a half circle of radius 0.5.
+    assert m["ee_path_length_m"] == pytest.approx((n - 1) * 2 * 0.5 * math.sin(np.pi / (2 * (n - 1))), rel=1e-12)
+    assert m["min_clearance_m"] == pytest.approx(0.1)
+    assert m["goal_error_m"] == pytest.approx(0.0, abs=1e-12)  # the half circle ends at (-0.5, 0)
+    assert m["duration_s"] == T
+
+
+def test_variant_metrics_of_a_result_use_its_arrays(two: ff.Comparison) -> None:
+    res = two.runs["unoptimized"].result
+    s = _synthetic(n=len(res.trajectory.t))
+    fake = dataclasses.replace(res, trajectory=Trajectory(t=s["t"], q=s["q"], v=s["v"], a=s["a"], tau=s["tau"], ee=s["ee"],
+                                                          min_clearance=s["clearance"]))
+    m = variant_metrics(fake)
+    assert m["tau_sq_integral_n2m2s"] == pytest.approx(13.0 + 0.5, rel=1e-12)
+    assert m["goal_error_m"] == pytest.approx(np.linalg.norm(s["ee"][-1] - res.scenario.grasp_point))
+    assert m["planned_path_length_m"] == res.summary["path_length_m"]
+    assert m["time_total_s"] == res.timings_s["total"]
+    # A failed plan has no motion to judge: NaN motion metrics, the measured times kept.
+    failed = variant_metrics(dataclasses.replace(res, status="no_solution"))
+    assert math.isnan(failed.get("peak_tau1_nm", math.nan)) and "peak_tau1_nm" not in failed
+    assert failed["time_total_s"] == res.timings_s["total"]
+
+
+@pytest.mark.parametrize("name", ["unoptimized", "resolved-rate"])
+def test_metrics_agree_with_the_core_summary(two: ff.Comparison, name: str) -> None:
+    run = two.runs[name]
+    assert run.status == "exact", run.message
+    s, m = run.result.summary, run.metrics
+    n = two.scenario.robot.n_joints
+    np.testing.assert_allclose([m[f"peak_tau{j}_nm"] for j in range(1, n + 1)], s["peak_tau_nm"], rtol=1e-9)
+    np.testing.assert_allclose([m[f"peak_dq{j}_rad_s"] for j in range(1, n + 1)], s["peak_joint_rate_rad_s"], rtol=1e-9)
+    assert m["min_clearance_m"] == pytest.approx(s["min_clearance_m"], rel=1e-9)
+    assert m["goal_error_m"] == pytest.approx(s["goal_error_m"], rel=1e-6, abs=1e-12)
+    assert m["sim_goal_error_m"] == pytest.approx(s["sim_goal_error_m"], rel=1e-6, abs=1e-12)
+    assert m["peak_base_omega_rad_s"] == pytest.approx(s["peak_base_omega_rad_s"], rel=1e-9)
+    assert m["peak_base_speed_m_s"] == pytest.approx(s["peak_base_speed_m_s"], rel=1e-9)
+    assert m["base_attitude_change_rad"] == pytest.approx(abs(s["base_attitude_change_rad"]), rel=1e-9)
+    assert m["base_displacement_m"] == pytest.approx(s["base_displacement_m"], rel=1e-9)
+    assert m["duration_s"] == pytest.approx(s["duration_s"], rel=1e-9)
+
+
+def test_variants_share_scenario_seed_and_goal(two: ff.Comparison) -> None:
+    a, b = (two.runs[n].result for n in ("unoptimized", "resolved-rate"))
+    assert a.seed == b.seed == two.seed == 2  # the scenario's
+    # Same tree (same seed, same layers), a different tracking.
+    np.testing.assert_array_equal(a.tree.nodes, b.tree.nodes)
+    assert not np.array_equal(a.trajectory.q, b.trajectory.q)
+    seeded = ff.compare(two.scenario, variants="unoptimized", seed=3)
+    assert seeded.seed == 3 and seeded.runs["unoptimized"].result.seed == 3
+
+
+# ---- verdicts ----
+
+
+def test_change_verdicts() -> None:
+    lower, higher, info = Metric("x", "x", "m", "lower"), Metric("c", "c", "m", "higher"), Metric("t", "t", "s", None)
+    assert change(lower, 2.0, 1.0).improved is True and change(lower, 2.0, 1.0).change_pct == pytest.approx(-50.0)
+    assert change(lower, 2.0, 3.0).verdict == "NOT improved"
+    assert change(lower, 2.0, 2.0).improved is False  # equal is not an improvement
+    assert change(higher, 0.05, 0.07).improved is True and change(higher, 0.05, 0.04).improved is False
+    assert change(info, 1.0, 0.5).improved is None and change(info, 1.0, 0.5).verdict == "n/a"
+    assert change(lower, math.nan, 1.0).improved is None
+    assert math.isnan(change(lower, 0.0, 1.0).change_pct) and change(lower, 0.0, 1.0).improved is False
+
+
+def test_candidate_against_baseline_lists_what_did_not_improve(two: ff.Comparison) -> None:
+    c = dataclasses.replace(two, candidate="resolved-rate")
+    assert c.comparable() is None
+    ch = c.changes()
+    for m in c.metrics:
+        base, cand = c.value("unoptimized", m.key), c.value("resolved-rate", m.key)
+        if m.direction == "lower":
+            assert ch[m.key].improved is (cand < base)
+        elif m.direction == "higher":
+            assert ch[m.key].improved is (cand > base)
+        else:
+            assert ch[m.key].improved is None
+    bad = [m.key for m, _ in c.not_improved()]
+    assert bad == [m.key for m in c.metrics if ch[m.key].improved is False]
+    md = c.to_markdown()
+    assert ("NOT improved" in md) == bool(bad)
+    assert json.loads(c.to_json())["not_improved"] == bad
+
+
+def test_without_the_candidate_there_is_no_verdict(two: ff.Comparison) -> None:
+    # The default candidate `multi-layer` was not run in `two`.
+    assert two.candidate == "multi-layer"
+    assert "multi-layer" in two.comparable() and "not run" in two.comparable()
+    assert two.changes() == {} and two.not_improved() == []
+    assert "NOT improved" not in two.to_markdown()
+
+
+# ---- table files ----
+
+
+def test_csv_and_json_round_trip_to_the_same_numbers(two: ff.Comparison) -> None:
+    rows = list(csv.DictReader(io.StringIO(two.to_csv())))
+    assert [r["metric"] for r in rows] == [m.key for m in two.metrics]
+    data = json.loads(two.to_json())
+    assert data["seed"] == two.seed and set(data["variants"]) == {"unoptimized", "resolved-rate"}
+    for row in rows:
+        for name in ("unoptimized", "resolved-rate"):
+            value = two.value(name, row["metric"])
+            from_json = data["variants"][name]["metrics"][row["metric"]]
+            if math.isnan(value):
+                assert row[name] == "" and from_json is None
+            else:
+                assert float(row[name]) == value and from_json == value  # exact: repr round-trips
+    assert data["variants"]["unoptimized"]["status"] == "exact"
+    assert data["variants"]["resolved-rate"]["overrides"]["tracking"] == {"method": "resolved_rate"}
+
+
+def test_markdown_table_has_every_metric_and_status(two: ff.Comparison) -> None:
+    md = two.to_markdown().splitlines()
+    assert md[0].startswith("| metric | unit | unoptimized | resolved-rate |")
+    assert md[2] == "| status | – | exact | exact | – |"
+    assert len(md) == 3 + len(two.metrics)
+    assert any(line.startswith("| ∫‖τ‖² dt | N² m² s |") for line in md)
+
+
+# ---- failed and unavailable variants, bad input ----
+
+
+def test_a_failed_plan_stays_in_the_table(tmp_path: Path) -> None:
+    p = write_scenario(tmp_path, BASE.replace("[1.55, 0.9]", "[3.5, 0.0]"))  # out of reach
+    c = ff.compare(p, variants="unoptimized,resolved-rate")
+    assert {r.status for r in c.runs.values()} == {"unreachable_goal"}
+    assert math.isnan(c.value("unoptimized", "peak_tau1_nm"))
+    assert "| status | – | unreachable_goal | unreachable_goal | – |" in c.to_markdown()
+    written = c.write(tmp_path / "out", gif=False)
+    html = (tmp_path / "out" / "report.html").read_text()
+    assert "unreachable_goal" in html and "without a solved plan" in html and "No verdict" in html
+    assert (tmp_path / "out" / "metrics.json") in written
+
+
+@pytest.mark.skipif(optimization_available(), reason="only before the multi-layer core: then the multi-layer variants are unavailable")
+def test_multi_layer_is_unavailable_without_the_core() -> None:
+    c = ff.compare(PAPER, variants="unoptimized,multi-layer")
+    run = c.runs["multi-layer"]
+    assert run.status == "unavailable" and "optimization" in run.message and run.result is None
+    assert "not run" not in c.comparable() and "unavailable" in c.comparable()
+
+
+def test_unknown_variant_is_a_clear_error() -> None:
+    with pytest.raises(ff.InvalidParameterError, match=r"`variants`.*'fast'.*allowed: unoptimized, resolved-rate, multi-layer, multi-layer-dp"):
+        ff.compare(PAPER, variants="unoptimized,fast")
+    with pytest.raises(ff.InvalidParameterError, match="`candidate`"):
+        ff.compare(PAPER, candidate="best")
+    res = runner.invoke(app, ["compare", str(PAPER), "--variants", "fast"])
+    assert res.exit_code == 2 and "error:" in res.output and "'fast'" in res.output and "multi-layer-dp" in res.output
+
+
+def test_bad_scenario_is_a_scenario_error(tmp_path: Path) -> None:
+    p = write_scenario(tmp_path, BASE + "[planner]\nmax_iteration = 5\n")
+    with pytest.raises(ff.ScenarioError, match="max_iteration"):
+        ff.compare(p)
+    res = runner.invoke(app, ["compare", str(p)])
+    assert res.exit_code == 2 and "max_iteration" in res.output
+
+
+def test_variant_table_is_one_structure() -> None:
+    assert list(VARIANTS) == ["unoptimized", "resolved-rate", "multi-layer", "multi-layer-dp"]
+    assert VARIANTS["resolved-rate"].overrides["tracking"] == {"method": "resolved_rate"}
+    assert VARIANTS["multi-layer"].overrides == {"optimization": {"policy": "greedy"}}
+    assert VARIANTS["multi-layer-dp"].overrides == {"optimization": {"policy": "dp"}}
+    assert VARIANTS["unoptimized"].color == "tab:blue" and VARIANTS["multi-layer"].color == "tab:red"
+
+
+# ---- CLI ----
+
+
+def test_cli_end_to_end(tmp_path: Path) -> None:
+    out = tmp_path / "cmp"
+    res = runner.invoke(app, ["compare", str(two_solved_scenario(tmp_path)), "--out", str(out), "--variants", "unoptimized,resolved-rate", "--no-gif"])
+    assert res.exit_code == 0, res.output
+    for name in ("metrics.md", "metrics.csv", "metrics.json", "report.html", "fig19_joint_velocities.png",
+                 "fig20_joint_accelerations.png", "fig21_joint_torques.png", "fig22_base_velocity.png", "metrics_bars.png",
+                 "unoptimized/trajectory.csv", "unoptimized/summary.json", "resolved-rate/trajectory.csv"):
+        assert (out / name).is_file(), name
+    assert not (out / "unoptimized" / "capture.gif").exists()
+    assert f"report: {out / 'report.html'}" in res.output
+    assert "∫‖τ‖² dt" in res.output and "peak |τ| joint 1" in res.output
+    assert "no verdict of multi-layer against unoptimized" in res.output
+    summary = json.loads((out / "unoptimized" / "summary.json").read_text())
+    assert summary["status"] == "exact"
+    html = (out / "report.html").read_text()
+    assert "--variants unoptimized,resolved-rate --no-gif" in html
+
+
+def test_cli_on_paper_capture_reports_each_status(tmp_path: Path) -> None:
+    """On the shipped scenario (0.1 mm tracking tolerance) the resolved-rate tracking currently
+    fails; whatever a variant's status, it is its row of the table and the CLI still writes
+    everything (exit 0); a variant without a solved plan has empty metrics and is named."""
+    out = tmp_path / "cmp"
+    res = runner.invoke(app, ["compare", str(PAPER), "--out", str(out), "--variants", "unoptimized,resolved-rate", "--no-gif", "--no-figures"])
+    assert res.exit_code == 0, res.output
+    data = json.loads((out / "metrics.json").read_text())
+    for name in ("unoptimized", "resolved-rate"):
+        v = data["variants"][name]
+        direct = ff.plan_capture(PAPER, **VARIANTS[name].overrides)
+        assert v["status"] == direct.status
+        assert (v["metrics"]["peak_tau1_nm"] is None) == (direct.status != "exact")
+        assert (f"{name}: {direct.status}" in res.output) == (direct.status != "exact")
+    assert data["variants"]["unoptimized"]["status"] == "exact"
+
+
+def test_cli_default_out_is_under_out_compare(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, ["compare", str(PAPER), "--variants", "unoptimized", "--no-figures", "--no-gif"])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "out" / "compare" / "paper_capture" / "report.html").is_file()
+
+
+# ---- with the multi-layer core ----
+
+
+@NEEDS_CORE
+def test_multi_layer_variants_plan_and_get_a_verdict() -> None:
+    c = ff.compare(PAPER)
+    assert c.runs["multi-layer"].status == "exact", c.runs["multi-layer"].message
+    assert c.comparable() is None and c.changes()
+    res = c.runs["multi-layer"].result
+    n = c.scenario.robot.n_joints
+    np.testing.assert_allclose([c.value("multi-layer", f"peak_tau{j}_nm") for j in range(1, n + 1)], res.summary["peak_tau_nm"], rtol=1e-9)
+    for key in ("torque_objective", "greedy_objective"):
+        if key in res.summary:
+            assert c.value("multi-layer", key) == pytest.approx(float(res.summary[key]))
+    for layer in ("energy", "torque"):
+        if layer in res.timings_s:
+            assert c.value("multi-layer", f"time_{layer}_s") == res.timings_s[layer]
