@@ -267,6 +267,8 @@ def test_unknown_variant_is_a_clear_error() -> None:
         ff.compare(PAPER, candidate="best")
     res = runner.invoke(app, ["compare", str(PAPER), "--variants", "fast"])
     assert res.exit_code == 2 and "error:" in res.output and "'fast'" in res.output and "multi-layer-dp" in res.output
+    res = runner.invoke(app, ["compare", str(PAPER), "--candidate", "best"])
+    assert res.exit_code == 2 and "`candidate`" in res.output and "'best'" in res.output
 
 
 def test_bad_scenario_is_a_scenario_error(tmp_path: Path) -> None:
@@ -300,6 +302,13 @@ def test_cli_end_to_end(tmp_path: Path) -> None:
     assert f"report: {out / 'report.html'}" in res.output
     assert "∫‖τ‖² dt" in res.output and "peak |τ| joint 1" in res.output
     assert "no verdict of multi-layer against unoptimized" in res.output
+    verdict = runner.invoke(app, ["compare", str(two_solved_scenario(tmp_path)), "--out", str(tmp_path / "v"), "--variants",
+                                  "unoptimized,resolved-rate", "--candidate", "resolved-rate", "--no-gif", "--no-figures"])
+    assert verdict.exit_code == 0, verdict.output
+    data = json.loads((tmp_path / "v" / "metrics.json").read_text())
+    assert data["comparable"] and data["candidate"] == "resolved-rate"
+    line = "resolved-rate vs unoptimized: " + (f"NOT improved: {', '.join(data['not_improved'])}" if data["not_improved"] else "every metric improved")
+    assert line in verdict.output
     summary = json.loads((out / "unoptimized" / "summary.json").read_text())
     assert summary["status"] == "exact"
     html = (out / "report.html").read_text()

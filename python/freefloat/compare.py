@@ -273,6 +273,10 @@ class Comparison:
             parts += ["--seed", str(self.seed)]
         if tuple(self.runs) != ALL:
             parts += ["--variants", ",".join(self.runs)]
+        if self.baseline != BASELINE:
+            parts += ["--baseline", self.baseline]
+        if self.candidate != CANDIDATE:
+            parts += ["--candidate", self.candidate]
         if not figures:
             parts.append("--no-figures")
         if not gif:

@@ -41,7 +41,7 @@ def _title(c: Comparison, what: str, paper: str) -> str:
     missing = [f"{n}: {c.runs[n].status if n in c.runs else 'not run'}" for n in (c.baseline, c.candidate)
                if n not in c.runs or not c.runs[n].solved]
     tail = f" [no curve for {', '.join(missing)}]" if missing else ""
-    return f"{paper}. {what} before and after multi-layer optimization — {c.scenario.name}: {' vs '.join(shown) or 'no solved variant'}{tail}"
+    return f"{paper}. {what[0].upper() + what[1:]} before and after multi-layer optimization — {c.scenario.name}: {' vs '.join(shown) or 'no solved variant'}{tail}"
 
 
 def _style(r: VariantRun, c: Comparison) -> dict[str, Any]:

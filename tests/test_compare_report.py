@@ -1,0 +1,124 @@
+"""report.html of `freefloat compare`, rendered by headless Chromium (Debian's `chromium`,
+installed by `make test`): the page loads from the file alone, every image is an inline data URI
+that decodes to a real PNG/GIF, and Chromium decoded every one of them (naturalWidth > 0, read
+by the page's small load hook into `<body data-loaded="n/N">`). Also: text is escaped, and the
+page names what did not improve."""
+
+from __future__ import annotations
+
+import base64
+import html.parser
+import io
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from PIL import Image
+
+import freefloat as ff
+
+from test_compare import TWO_SOLVED
+
+
+def _chromium() -> str:
+    for name in ("chromium", "chromium-browser"):
+        path = shutil.which(name)
+        if path:
+            return path
+    pytest.fail("headless Chromium is needed to test report.html and was not found: `make test` installs it "
+                "(`apt-get install chromium`); install it, or put `chromium` on PATH")
+
+
+class _Images(html.parser.HTMLParser):
+    """Every `<img src>` and every `src`/`href` of the page."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.imgs: list[str] = []
+        self.refs: list[str] = []
+        self.scripts = 0
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        a = dict(attrs)
+        if tag == "img":
+            self.imgs.append(a.get("src") or "")
+        if tag == "script":
+            self.scripts += 1
+        self.refs += [v for k, v in attrs if k in ("src", "href") and v]
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory: pytest.TempPathFactory) -> tuple[ff.Comparison, Path]:
+    """Two solved variants, resolved rate judged against unoptimized (so the verdicts exist
+    with the current core), figures and the GIF; the description holds HTML."""
+    d = tmp_path_factory.mktemp("report")
+    p = d / "debris_only.toml"
+    p.write_text(TWO_SOLVED.replace('description = "paper_capture without the appendages <b>1</b> & 2"',
+                                    'description = "<script>alert(1)</script> & <b>bold</b>"'))
+    c = ff.compare(p, variants="unoptimized,resolved-rate", candidate="resolved-rate")
+    c.write(d / "out")
+    return c, d / "out" / "report.html"
+
+
+def _render(page: Path, tmp_path: Path) -> str:
+    cmd = [_chromium(), "--headless", "--disable-gpu", "--no-sandbox", "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}",
+           "--virtual-time-budget=10000", "--dump-dom", page.resolve().as_uri()]
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    assert done.returncode == 0 and "<body" in done.stdout, f"chromium failed ({done.returncode}): {done.stderr[-2000:]}"
+    return done.stdout
+
+
+def test_report_renders_with_every_image(report: tuple[ff.Comparison, Path], tmp_path: Path) -> None:
+    _, page = report
+    source = _Images()
+    source.feed(page.read_text(encoding="utf-8"))
+    # 5 figures (Figs. 19-22, bars) and the animation, all inline; nothing fetched from anywhere.
+    assert len(source.imgs) == 6
+    assert all(r.startswith("data:") for r in source.refs), [r[:40] for r in source.refs if not r.startswith("data:")]
+    kinds = []
+    for src in source.imgs:
+        m = re.fullmatch(r"data:image/(png|gif);base64,([A-Za-z0-9+/=]+)", src)
+        assert m, src[:60]
+        raw = base64.b64decode(m.group(2), validate=True)
+        with Image.open(io.BytesIO(raw)) as im:
+            im.load()
+            assert im.format.lower() == m.group(1) and im.width > 100 and im.height > 100
+            kinds.append(im.format)
+    assert kinds.count("GIF") == 1 and kinds.count("PNG") == 5
+    dom = _render(page, tmp_path)
+    loaded = re.search(r'<body[^>]*data-loaded="(\d+)/(\d+)"', dom)
+    assert loaded, "the load hook did not run: Chromium did not finish loading the page"
+    assert loaded.group(1) == loaded.group(2) == str(len(source.imgs)), f"Chromium decoded {loaded.group(1)} of {loaded.group(2)} images"
+    rendered = _Images()
+    rendered.feed(dom)
+    assert rendered.imgs == source.imgs
+    for heading in ("Scenario", "Variants", "Metrics", "Metrics that did not improve", "Figures", "Animation", "Time per layer", "Regenerate"):
+        assert f"<h2>{heading}</h2>" in dom, heading
+
+
+def test_report_content(report: tuple[ff.Comparison, Path]) -> None:
+    c, page = report
+    text = page.read_text(encoding="utf-8")
+    # Text from the scenario is escaped: the only script is the image-count hook of the head.
+    assert "&lt;script&gt;alert(1)&lt;/script&gt; &amp; &lt;b&gt;bold&lt;/b&gt;" in text
+    parsed = _Images()
+    parsed.feed(text)
+    assert parsed.scripts == 1
+    # The verdict of every metric that did not improve, in words.
+    bad = c.not_improved()
+    section = text[text.index("<h2>Metrics that did not improve</h2>"):text.index("<h2>Figures</h2>")]
+    if bad:
+        assert f"{len(bad)} metric(s) did <b>not</b> improve" in section
+        for m, _ in bad:
+            assert f"<b>{m.label}</b> did not improve" in section.replace("&#x27;", "'"), m.key
+    else:
+        assert "Every metric that has a better direction improved" in section
+    assert section.count("did not improve:") == len(bad)
+    # Every metric row, both statuses, the seed and the command that regenerates the page.
+    for m in c.metrics:
+        assert m.label.replace("&", "&amp;") in text, m.key
+    assert text.count(">exact<") >= 2 and f"<td>seed</td><td class=\"text\">{c.seed}</td>" in text
+    assert "freefloat compare" in text and "--variants unoptimized,resolved-rate --candidate resolved-rate" in text
+    assert "variant unoptimized" not in text and "variant resolved-rate" in text  # the candidate's animation
