@@ -116,8 +116,8 @@ def _run(sc: CaptureScenario, v: Variant, seed: int | None) -> VariantRun:
         # Only the missing [optimization] section of a core without the multi-layer optimizer
         # makes a variant unavailable; every other bad input is the caller's error.
         if v.needs_optimization and not optimization_available() and err.key_path.split(".")[0] == "optimization":
-            return VariantRun(v, "unavailable", f"needs the multi-layer core (no [optimization] section in this freefloat): {err}",
-                              None, {}, time.perf_counter() - t0)
+            return VariantRun(v, "unavailable", f"needs the multi-layer core: this freefloat's scenario schema has no "
+                              f"`[{err.key_path}]` section (asked for {v.overrides})", None, {}, time.perf_counter() - t0)
         raise
     return VariantRun(v, result.status, result.message, result, variant_metrics(result), time.perf_counter() - t0)
 
