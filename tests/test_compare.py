@@ -16,9 +16,9 @@ from typer.testing import CliRunner
 
 import freefloat as ff
 from freefloat.capture import Trajectory
+from freefloat.cli import app
 from freefloat.compare import VARIANTS, optimization_available
 from freefloat.compare_metrics import Metric, change, motion_metrics, trapezoid, variant_metrics
-from freefloat.cli import app
 
 from capture_helpers import BASE, write_scenario
 
@@ -356,3 +356,10 @@ def test_multi_layer_variants_plan_and_get_a_verdict() -> None:
     for layer in ("energy", "torque"):
         if layer in res.timings_s:
             assert c.value("multi-layer", f"time_{layer}_s") == res.timings_s[layer]
+
+
+def test_cli_rejects_a_2d_scenario_and_a_missing_file(tmp_path: Path) -> None:
+    res = runner.invoke(app, ["compare", str(ROOT / "scenarios" / "paper_2d.toml")])
+    assert res.exit_code == 2 and "not a capture scenario" in res.output
+    res = runner.invoke(app, ["compare", str(tmp_path / "nope.toml")])
+    assert res.exit_code == 2 and "nope.toml" in res.output and "cannot be read" in res.output

@@ -18,6 +18,7 @@ import pytest
 from PIL import Image
 
 import freefloat as ff
+from freefloat.capture_scenario import CaptureScenarioFile
 
 from test_compare import TWO_SOLVED
 
@@ -65,7 +66,7 @@ def report(tmp_path_factory: pytest.TempPathFactory) -> tuple[ff.Comparison, Pat
 def _render(page: Path, tmp_path: Path) -> str:
     cmd = [_chromium(), "--headless", "--disable-gpu", "--no-sandbox", "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}",
            "--virtual-time-budget=10000", "--dump-dom", page.resolve().as_uri()]
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    done = subprocess.run(cmd, check=False, capture_output=True, text=True, timeout=180)
     assert done.returncode == 0 and "<body" in done.stdout, f"chromium failed ({done.returncode}): {done.stderr[-2000:]}"
     return done.stdout
 
@@ -122,3 +123,35 @@ def test_report_content(report: tuple[ff.Comparison, Path]) -> None:
     assert text.count(">exact<") >= 2 and f"<td>seed</td><td class=\"text\">{c.seed}</td>" in text
     assert "freefloat compare" in text and "--variants unoptimized,resolved-rate --candidate resolved-rate" in text
     assert "variant unoptimized" not in text and "variant resolved-rate" in text  # the candidate's animation
+
+
+def _has_colour(path: Path, rgb: tuple[int, int, int], tol: int = 12) -> int:
+    """How many pixels of the PNG are within ``tol`` of ``rgb``."""
+    import numpy as np
+
+    with Image.open(path) as im:
+        a = np.asarray(im.convert("RGB"), dtype=int)
+    return int(np.sum(np.all(np.abs(a - np.array(rgb)) <= tol, axis=2)))
+
+
+TAB_BLUE, TAB_RED = (31, 119, 180), (214, 39, 40)
+
+
+def test_figures_draw_the_baseline_blue(report: tuple[ff.Comparison, Path]) -> None:
+    _, page = report
+    for name in ("fig19_joint_velocities.png", "fig20_joint_accelerations.png", "fig21_joint_torques.png", "fig22_base_velocity.png"):
+        assert _has_colour(page.parent / name, TAB_BLUE) > 300, name  # the unoptimized curves
+        assert _has_colour(page.parent / name, TAB_RED) == 0, name  # no multi-layer run here
+
+
+@pytest.mark.skipif("optimization" not in CaptureScenarioFile.model_fields, reason="needs the multi-layer core (issue 5 core branch)")
+def test_report_with_the_multi_layer_core(tmp_path: Path) -> None:
+    c = ff.compare(Path(__file__).parent.parent / "scenarios" / "paper_capture.toml", variants="unoptimized,multi-layer")
+    assert c.comparable() is None, c.comparable()
+    c.write(tmp_path, gif=False)
+    for name in ("fig19_joint_velocities.png", "fig21_joint_torques.png", "fig22_base_velocity.png"):
+        assert _has_colour(tmp_path / name, TAB_BLUE) > 300 and _has_colour(tmp_path / name, TAB_RED) > 300, name
+    text = (tmp_path / "report.html").read_text(encoding="utf-8")
+    section = text[text.index("<h2>Metrics that did not improve</h2>"):text.index("<h2>Figures</h2>")]
+    assert section.count("did not improve:") == len(c.not_improved())
+    assert "No animation: not written (--no-gif)" in text

@@ -26,7 +26,7 @@ from typing import Any
 
 from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
 from freefloat.capture_scenario import CaptureScenarioFile
-from freefloat.compare_metrics import Change, Metric, change, metric_specs, variant_metrics, SUMMARY_OBJECTIVES
+from freefloat.compare_metrics import SUMMARY_OBJECTIVES, Change, Metric, change, metric_specs, variant_metrics
 from freefloat.errors import InvalidParameterError, ScenarioError
 
 

@@ -25,7 +25,7 @@ h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2e
 table { border-collapse: collapse; font-size: .85em; margin: .6em 0; }
 th, td { border: 1px solid #ccc; padding: .25em .5em; text-align: right; }
 th:first-child, td:first-child, td.text { text-align: left; }
-thead th { background: #f0f0f0; }
+thead th { background: #f0f0f0; text-align: left; }
 td.improved { color: #17631c; } td.not-improved { color: #b00020; font-weight: bold; }
 td.bad-status { color: #b00020; }
 figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
@@ -173,7 +173,7 @@ def write_report(c: Comparison, path: Path, *, figures: list[Path], gif: Path | 
         why = "no variant has a trajectory" if anim is None else "not written (--no-gif)"
         animation = f"<p>No animation: {escape(why)}.</p>"
     title = f"freefloat compare: {c.scenario.name}"
-    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     body = f"""<h1>{escape(title)}</h1>
 <p>Variants of the same capture (same scenario, goal, seed and time law), freefloat {escape(__version__)}, {escape(stamp)}.
 Blue: <b>{escape(c.baseline)}</b>; red: <b>{escape(c.candidate)}</b> (the verdict column judges it against {escape(c.baseline)}).</p>
