@@ -21,8 +21,8 @@ def compare_command(
     seed: Optional[int] = typer.Option(None, "--seed", help="Random seed for every variant (default: the scenario's)."),
     variants: Optional[str] = typer.Option(None, "--variants", help="Comma-separated variants (default: all): "
                                            "unoptimized, resolved-rate, multi-layer, multi-layer-dp."),
-    baseline: str = typer.Option("unoptimized", "--baseline", help="The variant drawn blue and judged against."),
-    candidate: str = typer.Option("multi-layer", "--candidate", help="The variant drawn red and judged (improved / NOT improved)."),
+    baseline: str = typer.Option("unoptimized", "--baseline", help="The variant the candidate is judged against."),
+    candidate: str = typer.Option("multi-layer", "--candidate", help="The variant judged against the baseline, metric by metric (improved / NOT improved)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write Figs. 19-22 and the metric bar chart."),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Write the animation embedded in the report."),
 ) -> None:

@@ -159,6 +159,12 @@ def _timings(c: Comparison) -> str:
     return _table(["layer (ms)", *map(escape, names)], rows)
 
 
+def _roles(c: Comparison) -> str:
+    """Which curve is which (colours belong to the variants, docs/compare.md)."""
+    colours = ", ".join(f"{r.variant.name} {r.variant.color_name}" for r in c.runs.values())
+    return f"Curves: {colours}. The verdict column judges {c.candidate} against {c.baseline}."
+
+
 def write_report(c: Comparison, path: Path, *, figures: list[Path], gif: Path | None, command: str) -> Path:
     """Writes the page; ``figures`` and ``gif`` are the image files to inline (in order)."""
     from freefloat.compare_output import animated
@@ -176,7 +182,7 @@ def write_report(c: Comparison, path: Path, *, figures: list[Path], gif: Path | 
     stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     body = f"""<h1>{escape(title)}</h1>
 <p>Variants of the same capture (same scenario, goal, seed and time law), freefloat {escape(__version__)}, {escape(stamp)}.
-Blue: <b>{escape(c.baseline)}</b>; red: <b>{escape(c.candidate)}</b> (the verdict column judges it against {escape(c.baseline)}).</p>
+{escape(_roles(c))}</p>
 <h2>Scenario</h2>{_scenario(c)}
 <h2>Variants</h2>{_variants(c)}
 <h2>Metrics</h2>{_metrics(c)}
