@@ -34,6 +34,10 @@
 //! checker keeps the extra `margin` (m). The tracking layer computes the true base motion and
 //! the pipeline checks the final trajectory exactly (docs/decisions.md).
 //!
+//! **Sampling.** The checker weights the planners' uniform samples by flexibility
+//! ([`StateValidityChecker::sample_weight`]): a sample is kept with probability
+//! `min(1, f / flexibility_saturation)`, `f` the flexibility at the start attitude.
+//!
 //! With `whole_arm = false` (the Fig. 23b ablation) only the end effector is checked against
 //! obstacles; links and base are ignored while planning.
 

@@ -111,7 +111,7 @@ impl<'a> RunContext<'a> {
 
     /// A sample in the bounds (m), uniform up to the checker's
     /// `StateValidityChecker::sample_weight`: a candidate of weight `w < 1` is
-    /// kept with probability `w`. After [`MAX_SAMPLE_TRIES`] rejections the last candidate is
+    /// kept with probability `w`. After `MAX_SAMPLE_TRIES` (16) rejections the last candidate is
     /// returned, so a region of weight 0 everywhere slows nothing down and never hangs. With
     /// weight 1 no extra random number is drawn (uniform planners are unchanged).
     pub fn sample_uniform(&mut self) -> Point2 {

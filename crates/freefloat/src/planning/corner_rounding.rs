@@ -105,6 +105,7 @@ fn corner_arc(a: Point2, v: Point2, b: Point2, radius: Real) -> Option<Vec<Point
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use crate::geometry::{Bounds, Obstacle, World};
