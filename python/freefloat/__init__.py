@@ -10,6 +10,7 @@ from freefloat._core import __version__
 from freefloat.capture import (
     CaptureResult,
     CaptureScenario,
+    EnergyMap,
     KinematicMaps,
     TrajectoryCheck,
     load_capture_scenario,
@@ -76,6 +77,7 @@ __all__ = [
     # capture planning (issue 4)
     "CaptureResult",
     "CaptureScenario",
+    "EnergyMap",
     "KinematicMaps",
     "TrajectoryCheck",
     "load_capture_scenario",

@@ -82,6 +82,7 @@ def _print_summary(result: Any, layers: tuple[str, ...]) -> None:
         typer.echo(f"  peak joint rate {_fmt(s['peak_joint_rate_rad_s'])} rad/s, peak torque {_fmt(s['peak_tau_nm'])} N m")
         typer.echo(f"  base: moved {s['base_displacement_m'] * 1e3:.2f} mm, turned {np.degrees(s['base_attitude_change_rad']):.3f}°, "
                    f"peak speed {s['peak_base_speed_m_s'] * 1e3:.2f} mm/s, peak rate {s['peak_base_omega_rad_s']:.4f} rad/s")
+        typer.echo(f"  ∫‖τ‖² dt {s['torque_squared_integral_n2m2s']:.4g} N² m² s, rms torque {_fmt(s['rms_tau_nm'])} N m")
 
 
 def _fmt(x: Any) -> str:

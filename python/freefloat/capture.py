@@ -37,7 +37,10 @@ Array = npt.NDArray[np.float64]
 STATUSES = ("exact", "unreachable_goal", "invalid_start", "no_solution", "timeout", "tracking_failed", "in_collision")
 
 #: The layers timed in ``CaptureResult.timings_s`` (s), in pipeline order, then ``total``.
-LAYERS = ("tree", "clearance", "kinematic", "tracking", "time_law", "dynamics", "simulation")
+LAYERS = ("tree", "clearance", "kinematic", "energy", "torque", "tracking", "time_law", "dynamics", "simulation")
+
+#: Values of ``optimization.policy`` (docs/capture-pipeline.md, "Multi-layer optimization").
+POLICIES = ("none", "greedy", "dp")
 
 
 class CaptureScenario:
@@ -132,6 +135,20 @@ class CaptureScenario:
         return KinematicMaps(xs=xa, ys=ya, flexibility=np.asarray(raw["flexibility"]), manipulability=np.asarray(raw["manipulability"]),
                              orientations_rad=np.asarray(raw["orientations_rad"]))
 
+    def energy_map(self, xs: npt.ArrayLike, ys: npt.ArrayLike, direction_rad: float) -> EnergyMap:
+        """The energy layer's field (Fig. 16) on the grid ``xs`` × ``ys`` (inertial, m), base at its
+        start pose: the lowest minimum-energy cost ``T_min`` per unit end-effector speed along
+        ``direction_rad`` (inertial, rad) over the feasible configurations (J per (m/s)²), NaN
+        where none is feasible, and the end-effector orientation attaining it."""
+        xa, ya = _axis("xs", xs), _axis("ys", ys)
+        if isinstance(direction_rad, bool) or not isinstance(direction_rad, (int, float, np.integer, np.floating)):
+            from freefloat.errors import InvalidParameterError
+
+            raise InvalidParameterError(f"invalid value for `direction_rad`: {direction_rad!r}; allowed: a finite angle (rad)")
+        raw = _core.energy_map(self.spec_json(), xa, ya, float(direction_rad))
+        return EnergyMap(xs=xa, ys=ya, direction_rad=float(direction_rad), energy=np.asarray(raw["energy"]),
+                         orientation_rad=np.asarray(raw["orientation_rad"]))
+
     def check_trajectory(self, q: npt.ArrayLike) -> TrajectoryCheck:
         """Exact distances of every body (base and links) to every obstacle for each row of
         ``q`` (N, nq), obstacles placed in the inertial frame (base-frame ones moved with the base)."""
@@ -225,6 +242,22 @@ class KinematicMaps:
     """(ny, nx, n_orient) sqrt(det(J* J*ᵀ)) of the best feasible configuration; NaN where infeasible."""
     orientations_rad: Array
     """(n_orient,) end-effector orientations, inertial frame, rad."""
+
+
+@dataclasses.dataclass(frozen=True)
+class EnergyMap:
+    """The energy layer's field on a grid (Fig. 16), base at its start pose."""
+
+    xs: Array
+    """(nx,) inertial x, m."""
+    ys: Array
+    """(ny,) inertial y, m."""
+    direction_rad: float
+    """End-effector velocity direction, inertial, rad."""
+    energy: Array
+    """(ny, nx) lowest T_min per unit speed, J per (m/s)² (= kg); NaN where infeasible."""
+    orientation_rad: Array
+    """(ny, nx) end-effector orientation of that configuration, rad; NaN where infeasible."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -336,6 +369,9 @@ class CaptureResult:
     tree: CaptureTree
     pruned: Pruned
     ee_path: Array
+    """(m, 2) planned EE path vertices, inertial, m (after the energy layer when it ran)."""
+    ee_path_kinematic: Array
+    """(m', 2) the path of the tree and kinematic layers before the energy layer (Fig. 17)."""
     waypoints: Waypoints
     trajectory: Trajectory
     simulation: SimulationTrace
@@ -422,6 +458,7 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
                          iteration=np.asarray(tr.get("iteration", []), dtype=np.int64)),
         pruned=Pruned(points=_arr(pr.get("points"), (2,)), reason=[str(r) for r in pr.get("reason", [])]),
         ee_path=_arr(raw.get("ee_path"), (2,)),
+        ee_path_kinematic=_arr(raw.get("ee_path_kinematic"), (2,)),
         waypoints=Waypoints(q=_arr(wp.get("q"), (nq,)), ee_error_m=_arr(wp.get("ee_error_m"))),
         trajectory=Trajectory(t=_arr(tj.get("t")), q=_arr(tj.get("q"), (nq,)), v=_arr(tj.get("v"), (nv,)), a=_arr(tj.get("a"), (nv,)),
                               tau=_arr(tj.get("tau"), (n,)), ee=_arr(tj.get("ee"), (2,)), min_clearance=_arr(tj.get("min_clearance"))),
@@ -442,7 +479,8 @@ def plan_capture(scenario_or_path: CaptureScenario | str | Path, *, seed: int | 
 
     ``seed`` and ``whole_arm_checking`` override the scenario's (``False``: only the end
     effector is checked, the Fig. 23b ablation); other keywords override scenario sections
-    (:meth:`CaptureScenario.with_overrides`), e.g. ``planner={"max_iterations": 2000}``.
+    (:meth:`CaptureScenario.with_overrides`), e.g. ``planner={"max_iterations": 2000}`` or
+    ``optimization={"policy": "greedy"}`` (the energy and torque layers, :data:`POLICIES`).
     Planner outcomes are the ``status``; bad input raises a :class:`freefloat.InvalidInputError`.
     """
     sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)

@@ -146,6 +146,27 @@ class SimulationFile(StrictModel):
     kd: NonNegative | None = None
 
 
+class OptimizationFile(StrictModel):
+    """The dynamic layers (docs/capture-pipeline.md, "Multi-layer optimization"): ``policy``
+    ``none`` (default: first feasible configuration per node), ``greedy`` (energy layer + torque
+    layer with the paper's greedy policy) or ``dp`` (the same layers, exact DP selection)."""
+
+    policy: Literal["none", "greedy", "dp"] | None = None
+    #: Energy layer: sampling disc radius (m), samples per iteration, pickup probability p,
+    #: iterations per vertex, relative convergence tolerance.
+    radius_m: Annotated[float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
+    samples: Annotated[int, pydantic.Field(ge=1, le=1000)] | None = None
+    pickup_probability: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
+    max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
+    tolerance: Annotated[float, pydantic.Field(gt=0, lt=1)] | None = None
+    #: Torque layer: orientation step h (rad), steps M on each side, weights w_E (1/J) and
+    #: w_τ (1/(N² m² s)).
+    orientation_step_rad: Annotated[float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
+    orientation_steps: Annotated[int, pydantic.Field(ge=0, le=20)] | None = None
+    weight_energy: NonNegative | None = None
+    weight_torque: NonNegative | None = None
+
+
 class CaptureScenarioFile(StrictModel):
     """A capture scenario file."""
 
@@ -166,6 +187,7 @@ class CaptureScenarioFile(StrictModel):
     tracking: TrackingFile = TrackingFile()
     simulation: SimulationFile = SimulationFile()
     checker: CheckerFile = CheckerFile()
+    optimization: OptimizationFile = OptimizationFile()
     #: false: only the end effector is checked against obstacles (the Fig. 23b ablation).
     whole_arm_checking: bool = True
 
@@ -198,6 +220,7 @@ class CaptureScenarioFile(StrictModel):
             "tracking": section(self.tracking),
             "simulation": section(self.simulation),
             "checker": section(self.checker),
+            "optimization": section(self.optimization),
             "whole_arm_checking": self.whole_arm_checking,
             "seed": self.planner.seed,
         }

@@ -54,6 +54,8 @@ fn plan_dict<'py>(
         ("tree", t.tree),
         ("clearance", t.clearance),
         ("kinematic", t.kinematic),
+        ("energy", t.energy),
+        ("torque", t.torque),
         ("tracking", t.tracking),
         ("time_law", t.time_law),
         ("dynamics", t.dynamics),
@@ -80,6 +82,7 @@ fn plan_dict<'py>(
     )?;
     d.set_item("pruned", pruned)?;
     d.set_item("ee_path", points(py, &p.ee_path)?)?;
+    d.set_item("ee_path_kinematic", points(py, &p.ee_path_kinematic)?)?;
     let k = p.waypoints_ee_error.len();
     let wp = PyDict::new(py);
     wp.set_item("q", arr(py, p.waypoints_q.clone(), &[k, nq])?)?;
@@ -143,6 +146,17 @@ fn plan_dict<'py>(
     sum.set_item("torque_limits_ok", m.torque_limits_ok)?;
     sum.set_item("angular_momentum_drift", m.angular_momentum_drift)?;
     sum.set_item("linear_momentum_drift", m.linear_momentum_drift)?;
+    sum.set_item("rms_joint_rate_rad_s", m.rms_joint_rate_rad_s.clone())?;
+    sum.set_item("peak_joint_acc_rad_s2", m.peak_joint_acc_rad_s2.clone())?;
+    sum.set_item("rms_joint_acc_rad_s2", m.rms_joint_acc_rad_s2.clone())?;
+    sum.set_item("rms_tau_nm", m.rms_tau_nm.clone())?;
+    sum.set_item(
+        "torque_squared_integral_n2m2s",
+        m.torque_squared_integral_n2m2s,
+    )?;
+    sum.set_item("torque_objective", m.torque_objective)?;
+    sum.set_item("greedy_objective", m.greedy_objective)?;
+    sum.set_item("energy_layer_moves", m.energy_layer_moves)?;
     d.set_item("summary", sum)?;
     Ok(d)
 }
@@ -203,6 +217,33 @@ fn kinematic_maps<'py>(
     Ok(d)
 }
 
+/// `energy_map(spec_json, xs, ys, direction_rad) -> dict` at the start base pose (Fig. 16).
+#[pyfunction]
+fn energy_map<'py>(
+    py: Python<'py>,
+    spec_json: &str,
+    xs: PyReadonlyArray1<'py, f64>,
+    ys: PyReadonlyArray1<'py, f64>,
+    direction_rad: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let text = spec_json.to_string();
+    let xs = xs.as_slice()?.to_vec();
+    let ys = ys.as_slice()?.to_vec();
+    let (nx, ny) = (xs.len(), ys.len());
+    let map = py
+        .allow_threads(|| {
+            no_panic("energy_map", || {
+                let (problem, options) = capture::parse_spec(&text)?;
+                capture::energy_map(&problem, &options, &xs, &ys, direction_rad)
+            })
+        })
+        .map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("energy", arr(py, map.energy, &[ny, nx])?)?;
+    d.set_item("orientation_rad", arr(py, map.orientation_rad, &[ny, nx])?)?;
+    Ok(d)
+}
+
 /// `check_trajectory(spec_json, q (N, nq)) -> dict`: exact whole-arm check.
 #[pyfunction]
 fn check_trajectory<'py>(
@@ -244,6 +285,7 @@ fn check_trajectory<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_capture, m)?)?;
     m.add_function(wrap_pyfunction!(kinematic_maps, m)?)?;
+    m.add_function(wrap_pyfunction!(energy_map, m)?)?;
     m.add_function(wrap_pyfunction!(check_trajectory, m)?)?;
     Ok(())
 }

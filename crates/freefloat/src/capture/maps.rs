@@ -1,11 +1,12 @@
-//! Kinematic maps at the start base pose (Figs. 12 and 14) and the exact whole-arm check of
-//! given configurations (trajectory replay, Fig. 23b).
+//! Kinematic maps at the start base pose (Figs. 12 and 14), the energy map of the energy layer
+//! (Fig. 16) and the exact whole-arm check of given configurations (trajectory replay, Fig. 23b).
 
 use super::options::CaptureOptions;
 use super::plan::prepare;
 use super::problem::CaptureProblem;
-use crate::error::Result;
-use crate::math::{Point2, Real};
+use crate::error::{Error, Result};
+use crate::layers::energy_layer::EnergyField;
+use crate::math::{Point2, Real, Vector2};
 use crate::trajectory::metrics::{check_configurations, Collision};
 
 /// Flexibility and manipulability over a grid of end-effector points.
@@ -47,6 +48,60 @@ pub fn kinematic_maps(
             );
             out.flexibility.push(f);
             out.manipulability.extend(m);
+        }
+    }
+    Ok(out)
+}
+
+/// The energy map over a grid of end-effector points (Fig. 16).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergyMap {
+    /// Lowest `T_min` per unit speed (J per (m/s)²) over the feasible configurations, rows of
+    /// `xs.len()` (one row per y); NaN where no configuration is feasible.
+    pub energy: Vec<Real>,
+    /// The orientation attaining it (rad, inertial), NaN where infeasible.
+    pub orientation_rad: Vec<Real>,
+}
+
+/// At the start base attitude (base position from the fixed centre of mass), for an end-effector
+/// velocity direction `direction_rad` (inertial): the lowest minimum-energy cost over the
+/// orientation grid and both elbow branches of the configurations inside the joint limits, with
+/// every body `clearance.d_safe_m` from every obstacle and non-singular (as the kinematic maps).
+pub fn energy_map(
+    problem: &CaptureProblem,
+    options: &CaptureOptions,
+    xs: &[Real],
+    ys: &[Real],
+    direction_rad: Real,
+) -> Result<EnergyMap> {
+    crate::error::ensure_finite("xs", xs)?;
+    crate::error::ensure_finite("ys", ys)?;
+    if !direction_rad.is_finite() {
+        return Err(Error::invalid(
+            "direction_rad",
+            direction_rad,
+            "a finite angle (rad)",
+        ));
+    }
+    let prep = prepare(problem, options)?;
+    let mut field = EnergyField::new(&prep.layer, options.clearance.d_safe_m);
+    let dir = Vector2::new(direction_rad.cos(), direction_rad.sin());
+    let mut out = EnergyMap {
+        energy: Vec::with_capacity(xs.len() * ys.len()),
+        orientation_rad: Vec::with_capacity(xs.len() * ys.len()),
+    };
+    for &y in ys {
+        for &x in xs {
+            let best = field.best(
+                &Point2::new(x, y),
+                &dir,
+                prep.theta_start,
+                &prep.q_start,
+                &[1.0, -1.0],
+            );
+            out.energy.push(best.map_or(Real::NAN, |b| b.energy));
+            out.orientation_rad
+                .push(best.map_or(Real::NAN, |b| b.candidate.phi));
         }
     }
     Ok(out)

@@ -8,14 +8,18 @@
 //! handling of the base drift.
 
 mod maps;
+mod optimize;
 mod options;
 mod plan;
 mod problem;
 mod result;
 mod spec;
+mod summary;
 
-pub use maps::{check_trajectory, kinematic_maps, KinematicMaps, TrajectoryCheck};
-pub use options::{CaptureOptions, CheckerOptions};
+pub use maps::{
+    check_trajectory, energy_map, kinematic_maps, EnergyMap, KinematicMaps, TrajectoryCheck,
+};
+pub use options::{CaptureOptions, CheckerOptions, OptimizationOptions, OptimizationPolicy};
 pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};

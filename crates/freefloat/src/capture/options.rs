@@ -2,6 +2,8 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::Bounds;
+use crate::layers::energy_layer::EnergyOptions;
+use crate::layers::torque::TorqueOptions;
 use crate::layers::{ClearanceOptions, KinematicOptions};
 use crate::math::Real;
 use crate::planning::planners::ImprovedRrtStarOptions;
@@ -40,6 +42,51 @@ impl Default for CheckerOptions {
     }
 }
 
+/// Which multi-layer optimization runs after the tree (docs/decisions.md, "Multi-layer
+/// optimization").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OptimizationPolicy {
+    /// None: the first feasible (canonical) configuration per node, as before issue 5.
+    None,
+    /// Energy layer, then the torque layer with the paper's greedy policy.
+    Greedy,
+    /// Energy layer, then the torque layer with the exact DP selection.
+    Dp,
+}
+
+impl OptimizationPolicy {
+    /// The name used in the spec and the files.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            OptimizationPolicy::None => "none",
+            OptimizationPolicy::Greedy => "greedy",
+            OptimizationPolicy::Dp => "dp",
+        }
+    }
+}
+
+/// Options of the dynamic layers (spec section `optimization`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OptimizationOptions {
+    /// Which optimization runs.
+    pub policy: OptimizationPolicy,
+    /// Energy layer.
+    pub energy: EnergyOptions,
+    /// Torque layer.
+    pub torque: TorqueOptions,
+}
+
+impl Default for OptimizationOptions {
+    /// Policy `none`; each layer's defaults.
+    fn default() -> Self {
+        OptimizationOptions {
+            policy: OptimizationPolicy::None,
+            energy: EnergyOptions::default(),
+            torque: TorqueOptions::default(),
+        }
+    }
+}
+
 /// Every option of [`plan_capture`](super::plan_capture).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaptureOptions {
@@ -59,6 +106,8 @@ pub struct CaptureOptions {
     pub simulation: PlanSimulationOptions,
     /// Whole-arm checker and retries.
     pub checker: CheckerOptions,
+    /// Energy and torque layers.
+    pub optimization: OptimizationOptions,
     /// Check links and base while planning (false = the Fig. 23b ablation).
     pub whole_arm_checking: bool,
     /// Seed of every random choice.
@@ -94,6 +143,7 @@ impl Default for CaptureOptions {
             tracking: TrackingOptions::default(),
             simulation: PlanSimulationOptions::default(),
             checker: CheckerOptions::default(),
+            optimization: OptimizationOptions::default(),
             whole_arm_checking: true,
             seed: 0,
         }
@@ -110,6 +160,8 @@ impl CaptureOptions {
         self.time_law.validate()?;
         self.tracking.validate()?;
         self.simulation.validate()?;
+        self.optimization.energy.validate()?;
+        self.optimization.torque.validate()?;
         self.termination.validate().map_err(|e| match e {
             Error::InvalidParameter {
                 field,

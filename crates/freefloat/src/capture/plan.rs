@@ -1,7 +1,8 @@
 //! The capture pipeline: checks, tree expansion with the whole-arm checker, tracking, time law,
 //! torques, exact final check (with retries), simulation, summary.
 
-use super::options::CaptureOptions;
+use super::optimize;
+use super::options::{CaptureOptions, OptimizationPolicy};
 use super::problem::CaptureProblem;
 use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
 use crate::error::{Error, Result};
@@ -260,16 +261,26 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 continue;
             }
         }
-        let path = solution.simplified_path.clone();
+        let mut path = solution.simplified_path.clone();
+        plan.ee_path_kinematic = path.clone();
+        let mut phis: Vec<Real> = path
+            .iter()
+            .map(|p| checker.node(p).map(|c| c.phi).unwrap_or(start_pose.phi))
+            .collect();
+        let optimizing = options.optimization.policy != OptimizationPolicy::None;
+        if optimizing && path.len() >= 3 {
+            let t_energy = Instant::now();
+            let e = optimize::energy_stage(&checker, &path, &phis, &options.optimization, seed)?;
+            timings.energy += t_energy.elapsed().as_secs_f64();
+            plan.summary.energy_layer_moves = e.moves;
+            path = e.path;
+            phis = e.phis;
+        }
         plan.ee_path = path.clone();
         plan.summary.path_length_m = crate::planning::path_length(&path);
 
         // Tracking.
         let t_track = Instant::now();
-        let phis: Vec<Real> = path
-            .iter()
-            .map(|p| checker.node(p).map(|c| c.phi).unwrap_or(start_pose.phi))
-            .collect();
         let tracked = if path.len() >= 2 {
             track(
                 layer,
@@ -312,6 +323,58 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                     .into()
             };
             return finish(plan, timings);
+        };
+        // Torque layer, then tracking again with the orientations it chose per waypoint.
+        let tracked = if optimizing && tracked.converged {
+            let t_torque = Instant::now();
+            let threshold = if options.whole_arm_checking {
+                checker.body_threshold()
+            } else {
+                Real::NEG_INFINITY
+            };
+            let chosen = optimize::torque_stage(
+                layer,
+                &tracked,
+                &options.time_law,
+                branch,
+                threshold,
+                g.approach_rad,
+                &options.optimization,
+            )?;
+            timings.torque += t_torque.elapsed().as_secs_f64();
+            plan.summary.torque_objective = chosen.objective;
+            if options.optimization.policy == OptimizationPolicy::Dp {
+                plan.summary.greedy_objective = chosen.greedy_objective;
+            }
+            let t_track = Instant::now();
+            let again = track(
+                layer,
+                &tracked.targets,
+                &chosen.phis,
+                branch,
+                &prep.q_start,
+                prep.theta_start,
+                options
+                    .whole_arm_checking
+                    .then_some(d_safe + options.checker.delta_m),
+                g.approach_rad,
+                &options.tracking,
+            )?;
+            timings.tracking += t_track.elapsed().as_secs_f64();
+            let Some(again) = again else {
+                plan.status = CaptureStatus::TrackingFailed;
+                plan.message = format!(
+                    "tracking the torque layer's orientations: a waypoint has no \
+                     inverse-kinematics solution inside the joint limits at the base pose the \
+                     motion produces (attempt {})",
+                    attempt + 1
+                );
+                last = Some(plan);
+                continue;
+            };
+            again
+        } else {
+            tracked
         };
         for j in 0..tracked.s.len() {
             plan.waypoints_q.extend(tracked.q_full(layer, j));
@@ -416,6 +479,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             .all(|k| s.peak_joint_rate_rad_s[k] <= arm_velocity_limit(robot, k) * (1.0 + 1e-9));
         s.torque_limits_ok = (0..N_JOINTS)
             .all(|k| s.peak_tau_nm[k] <= robot.joint_body(k).torque_limit * (1.0 + 1e-9));
+        super::summary::motion_metrics(s, &traj, nv);
         plan.trajectory_min_clearance = check.min_clearance.clone();
         let mut collisions = check.collisions;
         collisions.extend(between);

@@ -48,6 +48,11 @@ pub struct Timings {
     pub clearance: Real,
     /// Kinematic layer: inverse kinematics, flexibility, manipulability while planning.
     pub kinematic: Real,
+    /// Energy layer (local search on the path vertices; eqs. 13–14).
+    pub energy: Real,
+    /// Torque layer (candidate tables and greedy/DP selection; eqs. 15–16), without the
+    /// re-tracking it asks for (counted in `tracking`).
+    pub torque: Real,
     /// Free-floating tracking.
     pub tracking: Real,
     /// Time law and sampling of the trajectory (including the final exact check).
@@ -120,6 +125,23 @@ pub struct CaptureSummary {
     pub angular_momentum_drift: Real,
     /// Largest |P(t) − P(0)| in the simulation (kg m/s).
     pub linear_momentum_drift: Real,
+    /// Per joint, time-RMS of q̇ over the trajectory samples (rad/s).
+    pub rms_joint_rate_rad_s: Vec<Real>,
+    /// Per joint, peak |q̈| (rad/s²).
+    pub peak_joint_acc_rad_s2: Vec<Real>,
+    /// Per joint, time-RMS of q̈ (rad/s²).
+    pub rms_joint_acc_rad_s2: Vec<Real>,
+    /// Per joint, time-RMS of τ (N m).
+    pub rms_tau_nm: Vec<Real>,
+    /// `∫ ‖τ‖² dt` over the trajectory, trapezoid rule on the samples (N² m² s).
+    pub torque_squared_integral_n2m2s: Real,
+    /// The torque layer's objective of the chosen sequence (NaN for policy `none`).
+    pub torque_objective: Real,
+    /// For policy `dp`: the objective the greedy policy reaches on the same candidate sets
+    /// (NaN otherwise).
+    pub greedy_objective: Real,
+    /// Interior path vertices the energy layer moved (accepted moves, 0 for policy `none`).
+    pub energy_layer_moves: usize,
 }
 
 impl Default for CaptureSummary {
@@ -149,6 +171,14 @@ impl Default for CaptureSummary {
             torque_limits_ok: false,
             angular_momentum_drift: nan,
             linear_momentum_drift: nan,
+            rms_joint_rate_rad_s: Vec::new(),
+            peak_joint_acc_rad_s2: Vec::new(),
+            rms_joint_acc_rad_s2: Vec::new(),
+            rms_tau_nm: Vec::new(),
+            torque_squared_integral_n2m2s: nan,
+            torque_objective: nan,
+            greedy_objective: nan,
+            energy_layer_moves: 0,
         }
     }
 }
@@ -166,8 +196,11 @@ pub struct CapturePlan {
     pub tree: TreeOutput,
     /// Rejected points with the reason (last attempt).
     pub pruned: Vec<(Point2, PruneReason)>,
-    /// Planned end-effector path vertices (m, inertial).
+    /// Planned end-effector path vertices (m, inertial), after the energy layer when it ran.
     pub ee_path: Vec<Point2>,
+    /// The path of the tree and kinematic layers before the energy layer (m, inertial); the same
+    /// as `ee_path` for policy `none` (Fig. 17).
+    pub ee_path_kinematic: Vec<Point2>,
     /// Joint waypoints `[x0, y0, θ0, q]` (rows of nq).
     pub waypoints_q: Vec<Real>,
     /// End-effector error at each waypoint (m).
@@ -196,6 +229,7 @@ impl CapturePlan {
             tree: TreeOutput::default(),
             pruned: Vec::new(),
             ee_path: Vec::new(),
+            ee_path_kinematic: Vec::new(),
             waypoints_q: Vec::new(),
             waypoints_ee_error: Vec::new(),
             trajectory: Trajectory::default(),

@@ -4,7 +4,7 @@
 //! (`clearance.d_safe_m`), the value and what is allowed. Unknown keys are errors too, so a typo
 //! is not silently ignored.
 
-use super::options::CaptureOptions;
+use super::options::{CaptureOptions, OptimizationOptions, OptimizationPolicy};
 use super::problem::{CaptureProblem, Grasp};
 use crate::error::{Error, Result};
 use crate::geometry::{Bounds, Obstacle};
@@ -174,6 +174,7 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
             "tracking",
             "simulation",
             "checker",
+            "optimization",
             "whole_arm_checking",
             "seed",
         ],
@@ -427,6 +428,9 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
                 as usize;
         }
     }
+    if let Some(v) = m.get("optimization") {
+        optimization(v, &mut o.optimization)?;
+    }
     if let Some(v) = m.get("whole_arm_checking") {
         o.whole_arm_checking = v
             .as_bool()
@@ -448,6 +452,70 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
         grasp,
     };
     Ok((problem, o))
+}
+
+fn count(v: &Value, path: &str, lo: u64, hi: u64) -> Result<usize> {
+    v.as_u64()
+        .filter(|n| (lo..=hi).contains(n))
+        .map(|n| n as usize)
+        .ok_or_else(|| bad(path, v, &format!("an integer in [{lo}, {hi}]")))
+}
+
+/// The `optimization` section (docs/capture-pipeline.md, options table).
+fn optimization(v: &Value, o: &mut OptimizationOptions) -> Result<()> {
+    let p = "optimization";
+    let m = object(
+        v,
+        p,
+        &[
+            "policy",
+            "radius_m",
+            "samples",
+            "pickup_probability",
+            "max_iterations",
+            "tolerance",
+            "orientation_step_rad",
+            "orientation_steps",
+            "weight_energy",
+            "weight_torque",
+        ],
+    )?;
+    if let Some(x) = m.get("policy") {
+        o.policy = match x.as_str() {
+            Some("none") => OptimizationPolicy::None,
+            Some("greedy") => OptimizationPolicy::Greedy,
+            Some("dp") => OptimizationPolicy::Dp,
+            _ => return Err(bad("optimization.policy", x, "none, greedy, dp")),
+        };
+    }
+    if let Some(x) = opt_number(m, p, "radius_m")? {
+        o.energy.radius_m = x;
+    }
+    if let Some(x) = m.get("samples") {
+        o.energy.samples = count(x, "optimization.samples", 1, 1000)?;
+    }
+    if let Some(x) = opt_number(m, p, "pickup_probability")? {
+        o.energy.pickup_probability = x;
+    }
+    if let Some(x) = m.get("max_iterations") {
+        o.energy.max_iterations = count(x, "optimization.max_iterations", 1, 10_000)?;
+    }
+    if let Some(x) = opt_number(m, p, "tolerance")? {
+        o.energy.tolerance = x;
+    }
+    if let Some(x) = opt_number(m, p, "orientation_step_rad")? {
+        o.torque.orientation_step_rad = x;
+    }
+    if let Some(x) = m.get("orientation_steps") {
+        o.torque.orientation_steps = count(x, "optimization.orientation_steps", 0, 20)?;
+    }
+    if let Some(x) = opt_number(m, p, "weight_energy")? {
+        o.torque.weight_energy = x;
+    }
+    if let Some(x) = opt_number(m, p, "weight_torque")? {
+        o.torque.weight_torque = x;
+    }
+    Ok(())
 }
 
 /// Robot errors name their field inside the robot object: prefix `robot.`.

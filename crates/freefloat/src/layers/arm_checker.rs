@@ -190,8 +190,14 @@ impl<'l> ArmChecker<'l> {
         &self.s
     }
 
-    /// The distance every body must keep from obstacles at a checked configuration (m).
-    fn body_threshold(&self) -> Real {
+    /// The kinematic layer the checker works on.
+    pub fn layer(&self) -> &'l KinematicLayer {
+        self.layer
+    }
+
+    /// The distance every body must keep from obstacles at a checked configuration (m):
+    /// `d_safe + margin + δ`.
+    pub fn body_threshold(&self) -> Real {
         self.s.clearance.d_safe_m + self.s.margin_m + self.s.delta_m
     }
 

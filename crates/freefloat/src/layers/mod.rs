@@ -1,7 +1,9 @@
 //! The multi-layer optimizer of the paper (§4.1) for capture planning: obstacle clearance
 //! (eq. 12), exact whole-arm collision distances, the kinematic layer (analytic inverse
 //! kinematics over end-effector orientations, flexibility, manipulability) and the whole-arm
-//! state-validity checker that lets the improved RRT* grow the end-effector path unchanged.
+//! state-validity checker that lets the improved RRT* grow the end-effector path unchanged; the
+//! dynamic layers: energy (eqs. 13–14, [`energy`], [`energy_layer`]) and torque (eqs. 15–16,
+//! [`torque`], with the greedy and DP selections in [`torque_select`]).
 //!
 //! Frames: everything is in the inertial frame (m, rad) unless a doc comment says "base frame".
 
@@ -11,8 +13,12 @@
 pub mod arm_checker;
 pub mod arm_collision;
 pub mod clearance;
+pub mod energy;
+pub mod energy_layer;
 pub mod kinematic;
 pub mod planar_arm;
+pub mod torque;
+pub mod torque_select;
 
 pub use arm_checker::{ArmChecker, PruneReason};
 pub use arm_collision::{ArmObstacles, BodyDistance};

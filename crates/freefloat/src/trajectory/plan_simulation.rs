@@ -140,15 +140,8 @@ impl Reference<'_> {
             .arm
             .pose_com(&self.layer.com, self.theta_at(s), &q);
         let qf = full_q(&pose, &q);
-        base_reaction_map(&self.layer.robot, data, &qf)?;
         let qd: [Real; N_JOINTS] = std::array::from_fn(|k| d1[k] * sd);
-        let mut v = vec![0.0; 3 + N_JOINTS];
-        for i in 0..3 {
-            v[i] = -(0..N_JOINTS)
-                .map(|k| data.base_map[(i, k)] * qd[k])
-                .sum::<Real>();
-        }
-        v[3..].copy_from_slice(&qd);
+        let v = zero_momentum_velocity(&self.layer.robot, data, &qf, &qd)?;
         Ok(RefState {
             q: qf,
             v,
@@ -157,6 +150,26 @@ impl Reference<'_> {
             ee: pose.ee,
         })
     }
+}
+
+/// The full velocity `[ẋ0, ẏ0, θ̇0, q̇]` at `q_full` for joint rates `qd` at zero momentum: the
+/// base twist `v_b = −H_b⁻¹ H_bm q̇` (the base terms every consumer of free-floating inverse
+/// dynamics along a joint motion needs).
+pub fn zero_momentum_velocity(
+    robot: &crate::model::Robot,
+    data: &mut Data,
+    q_full: &[Real],
+    qd: &[Real; N_JOINTS],
+) -> Result<Vec<Real>> {
+    base_reaction_map(robot, data, q_full)?;
+    let mut v = vec![0.0; 3 + N_JOINTS];
+    for i in 0..3 {
+        v[i] = -(0..N_JOINTS)
+            .map(|k| data.base_map[(i, k)] * qd[k])
+            .sum::<Real>();
+    }
+    v[3..].copy_from_slice(qd);
+    Ok(v)
 }
 
 /// The timed trajectory at the output sample rate (row-major).

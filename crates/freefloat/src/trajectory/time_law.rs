@@ -116,6 +116,27 @@ impl TimeLaw {
         TimeLaw { duration, ..*self }
     }
 
+    /// The time (s) at which the law reaches arc length `s` (m), clamped to `[0, L]`: bisection
+    /// on the non-decreasing `s(t)` to 1e-12 of the duration.
+    pub fn time_at(&self, s: Real) -> Real {
+        if self.duration <= 0.0 || s <= 0.0 {
+            return 0.0;
+        }
+        if s >= self.length {
+            return self.duration;
+        }
+        let (mut lo, mut hi) = (0.0, self.duration);
+        while hi - lo > 1e-12 * self.duration {
+            let mid = 0.5 * (lo + hi);
+            if self.eval(mid).0 < s {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
     /// `(s, ṡ, s̈)` at time `t` (s), clamped to `[0, T]` (at rest before and after).
     pub fn eval(&self, t: Real) -> (Real, Real, Real) {
         let (l, tt) = (self.length, self.duration);
