@@ -4,7 +4,7 @@
 
 use super::options::{OptimizationOptions, OptimizationPolicy};
 use crate::error::Result;
-use crate::layers::energy_layer::{energy_layer, EnergyLayerOutput};
+use crate::layers::energy_layer::{energy_layer, EnergyLayerOutput, EnergyOptions};
 use crate::layers::torque::{torque_layer, TorqueLayerOutput, TorqueWaypoints};
 use crate::layers::{ArmChecker, KinematicLayer};
 use crate::math::{Point2, Real};
@@ -22,7 +22,13 @@ pub(crate) fn energy_stage(
     options: &OptimizationOptions,
     seed: u64,
 ) -> Result<EnergyLayerOutput> {
-    energy_layer(checker, path, phis, &options.energy, seed ^ ENERGY_STREAM)
+    // The energy layer searches the orientations of the torque layer's window.
+    let energy = EnergyOptions {
+        orientation_step_rad: options.torque.orientation_step_rad,
+        orientation_steps: options.torque.orientation_steps,
+        ..options.energy
+    };
+    energy_layer(checker, path, phis, &energy, seed ^ ENERGY_STREAM)
 }
 
 /// The torque layer on the waypoints of `tracked`, timed by the time law of the tracked length

@@ -49,6 +49,12 @@ pub struct EnergyOptions {
     pub max_iterations: usize,
     /// Relative energy decrease below which a vertex counts as converged, > 0.
     pub tolerance: Real,
+    /// Orientations tried at a point: `φ_c + m h`, `|m| ≤ orientation_steps`, with `φ_c` the
+    /// canonical orientation of the vertex and `h = orientation_step_rad` (the torque layer's
+    /// window; docs/decisions.md says why not the whole grid).
+    pub orientation_step_rad: Real,
+    /// See `orientation_step_rad`.
+    pub orientation_steps: usize,
 }
 
 impl Default for EnergyOptions {
@@ -61,6 +67,8 @@ impl Default for EnergyOptions {
             pickup_probability: 0.8,
             max_iterations: 10,
             tolerance: 1e-3,
+            orientation_step_rad: 0.05,
+            orientation_steps: 4,
         }
     }
 }
@@ -154,9 +162,25 @@ impl<'l> EnergyField<'l> {
         branches: &[Real],
     ) -> Option<EnergyChoice> {
         let layer = self.layer;
+        let grid: Vec<Real> = (0..layer.options.orientation_samples)
+            .map(|i| layer.orientation(i))
+            .collect();
+        self.best_over(p, dir, theta0, reference, branches, &grid)
+    }
+
+    /// As [`EnergyField::best`], over the given orientations (rad) instead of the grid.
+    pub fn best_over(
+        &mut self,
+        p: &Point2,
+        dir: &Vector2,
+        theta0: Real,
+        reference: &[Real; 3],
+        branches: &[Real],
+        orientations: &[Real],
+    ) -> Option<EnergyChoice> {
+        let layer = self.layer;
         let mut best: Option<EnergyChoice> = None;
-        for i in 0..layer.options.orientation_samples {
-            let phi = layer.orientation(i);
+        for &phi in orientations {
             for &br in branches {
                 let Some(c) = layer.configuration(p, phi, br, theta0, reference) else {
                     continue;
@@ -296,13 +320,14 @@ pub fn energy_layer(
         // The predicted base attitude and joint representatives of the vertex's canonical
         // configuration serve every candidate of its (small) disc.
         let (theta0, reference) = (node.pose.theta0, node.q);
-        let Some(start) = field.best(
-            &vertex,
-            &direction(&prev, &vertex, &next),
-            theta0,
-            &reference,
-            &[branch],
-        ) else {
+        let window: Vec<Real> = (-(options.orientation_steps as i64)
+            ..=options.orientation_steps as i64)
+            .map(|m| node.phi + m as Real * options.orientation_step_rad)
+            .collect();
+        let best = |f: &mut EnergyField<'_>, p: &Point2, dir: &Vector2| {
+            f.best_over(p, dir, theta0, &reference, &[branch], &window)
+        };
+        let Some(start) = best(&mut field, &vertex, &direction(&prev, &vertex, &next)) else {
             continue;
         };
         out.energy_before[i] = start.energy;
@@ -315,7 +340,7 @@ pub fn energy_layer(
                 let ang = std::f64::consts::TAU * rng.random::<Real>();
                 let c = vertex + Vector2::new(rad * ang.cos(), rad * ang.sin());
                 let dir = direction(&prev, &c, &next);
-                if let Some(ch) = field.best(&c, &dir, theta0, &reference, &[branch]) {
+                if let Some(ch) = best(&mut field, &c, &dir) {
                     let g = field.gradient(&c, &ch.candidate, &dir, theta0);
                     cands.push((c, ch, g));
                 }
@@ -330,7 +355,7 @@ pub fn energy_layer(
                     let d = -g / gn;
                     let target = c + d * (gn / k_max * to_edge(&c, &d, &vertex, r));
                     let dir = direction(&prev, &target, &next);
-                    if let Some(tch) = field.best(&target, &dir, theta0, &reference, &[branch]) {
+                    if let Some(tch) = best(&mut field, &target, &dir) {
                         pick = (target, tch);
                     }
                 }

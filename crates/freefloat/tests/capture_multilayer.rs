@@ -1,0 +1,266 @@
+//! The dynamic layers (issue 5): the energy of eq. 13 through H*, the minimum-energy joint rate,
+//! the energy layer's guarantees, and the optimization policies in the pipeline.
+#![allow(clippy::unwrap_used)]
+
+mod capture_support;
+
+use capture_support::{paper_capture, Q_START};
+use freefloat::capture::{parse_spec, plan_capture, CapturePlan, CaptureStatus};
+use freefloat::geometry::{Bounds, Obstacle};
+use freefloat::layers::arm_checker::ArmCheckerSettings;
+use freefloat::layers::energy::{min_energy_rate, system_energy};
+use freefloat::layers::energy_layer::{energy_layer, EnergyOptions};
+use freefloat::layers::{
+    ArmChecker, ArmObstacles, ClearanceOptions, KinematicLayer, KinematicOptions, PlanarArm,
+};
+use freefloat::math::{Point2, Real, Vector2, Vector3};
+use freefloat::model::{generalized_jacobian, kinetic_energy, Data, Robot, RobotSpec};
+use freefloat::planning::StateValidityChecker;
+use freefloat::trajectory::plan_simulation::zero_momentum_velocity;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::{json, Value};
+
+fn paper() -> Robot {
+    let spec: RobotSpec = serde_json::from_value(capture_support::paper_robot()).unwrap();
+    Robot::from_spec(&spec).unwrap()
+}
+
+fn random_state(rng: &mut ChaCha8Rng) -> (Vec<Real>, [Real; 3]) {
+    let q: Vec<Real> = vec![
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-3.0..3.0),
+        rng.random_range(-3.0..3.0),
+        rng.random_range(-3.0..3.0),
+        rng.random_range(-3.0..3.0),
+    ];
+    let qd = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+    (q, qd)
+}
+
+#[test]
+fn energy_through_the_generalized_inertia_equals_the_body_sum_of_eq_13() {
+    let robot = paper();
+    let mut data = Data::new(&robot);
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..100 {
+        let (q, qd) = random_state(&mut rng);
+        let t = system_energy(&robot, &mut data, &q, &qd).unwrap();
+        // Eq. 13 body by body (validated against Pinocchio) with the zero-momentum base twist.
+        let v = zero_momentum_velocity(&robot, &mut data, &q, &qd).unwrap();
+        let sum = kinetic_energy(&robot, &mut data, &q, &v).unwrap();
+        assert!((t - sum).abs() <= 1e-10 * sum.max(1e-6), "{t} vs {sum}");
+        assert!(t > 0.0);
+    }
+}
+
+#[test]
+fn minimum_energy_rate_produces_the_velocity_and_beats_every_other_rate_that_does() {
+    let robot = paper();
+    let mut data = Data::new(&robot);
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let mut checked = 0;
+    while checked < 100 {
+        let (q, _) = random_state(&mut rng);
+        let v = Vector2::new(rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2));
+        let Some(m) = min_energy_rate(&robot, &mut data, &q, &v).unwrap() else {
+            continue;
+        };
+        generalized_jacobian(&robot, &mut data, &q).unwrap();
+        let rows: [Vector3; 2] = std::array::from_fn(|r| {
+            Vector3::new(data.jstar[(r, 0)], data.jstar[(r, 1)], data.jstar[(r, 2)])
+        });
+        if rows[0].cross(&rows[1]).norm() < 1e-3 {
+            continue; // near-singular: the null space is ill-defined numerically
+        }
+        let rate = Vector3::new(m.rate[0], m.rate[1], m.rate[2]);
+        // It produces v (the end-effector point velocity of the generalized Jacobian) ...
+        assert!(
+            (rows[0].dot(&rate) - v.x).abs() < 1e-10 && (rows[1].dot(&rate) - v.y).abs() < 1e-10
+        );
+        // ... its energy is ½ q̇ᵀ H* q̇ ...
+        let e = system_energy(&robot, &mut data, &q, &m.rate).unwrap();
+        assert!((e - m.energy).abs() <= 1e-10 * e.max(1e-9));
+        // ... and every other rate with the same end-effector velocity costs more.
+        let null = rows[0].cross(&rows[1]).normalize();
+        for _ in 0..10 {
+            let alpha = rng.random_range(-0.5..0.5);
+            let other = rate + null * alpha;
+            assert!((rows[0].dot(&other) - v.x).abs() < 1e-9);
+            let eo = system_energy(&robot, &mut data, &q, &[other.x, other.y, other.z]).unwrap();
+            assert!(eo >= m.energy - 1e-12, "{eo} < {}", m.energy);
+        }
+        checked += 1;
+    }
+}
+
+fn run(spec: &Value) -> CapturePlan {
+    let (problem, options) = parse_spec(&spec.to_string()).expect("valid spec");
+    plan_capture(&problem, &options).expect("no input error")
+}
+
+#[test]
+fn the_energy_layer_never_raises_a_vertex_energy_and_keeps_the_path_valid() {
+    let plan = run(&paper_capture());
+    assert_eq!(plan.status, CaptureStatus::Exact);
+    let path = plan.ee_path_kinematic.clone();
+    assert!(path.len() >= 3, "{path:?}");
+    // The checker of the pipeline's first attempt (docs/capture-pipeline.md defaults).
+    let robot = paper();
+    let arm = PlanarArm::from_robot(&robot).unwrap();
+    let obstacles = vec![
+        Obstacle::Circle {
+            center: Point2::new(1.3, -0.3),
+            radius: 0.08,
+        },
+        Obstacle::Circle {
+            center: Point2::new(1.95, -0.35),
+            radius: 0.08,
+        },
+        Obstacle::Rect {
+            min: Point2::new(1.88, 0.05),
+            max: Point2::new(2.2, 0.45),
+        },
+    ];
+    let com = Point2::origin() + arm.com_offset(0.0, &Q_START);
+    let start = arm.pose(Point2::origin(), 0.0, &Q_START);
+    let layer = KinematicLayer::new(
+        robot,
+        ArmObstacles::new(obstacles, vec![]).unwrap(),
+        KinematicOptions::default(),
+        com,
+    )
+    .unwrap();
+    let checker = ArmChecker::new(
+        &layer,
+        ArmCheckerSettings {
+            bounds: Bounds::new(Point2::new(0.4, -1.2), Point2::new(2.3, 1.0)).unwrap(),
+            keep_out: vec![],
+            clearance: ClearanceOptions::default(),
+            theta_pred: 0.0,
+            predict_attitude: true,
+            margin_m: 0.01,
+            delta_m: 0.01,
+            ee_step_m: 0.02,
+            whole_arm: true,
+            start: start.ee,
+            q_start: Q_START,
+            phi_start: start.phi,
+            branch: arm.branch_of(&Q_START),
+            grasp: Point2::new(1.75, 0.2),
+            grasp_tolerance_m: 0.001,
+            approach_rad: None,
+        },
+    )
+    .unwrap();
+    let phis: Vec<Real> = path
+        .iter()
+        .map(|p| checker.node(p).map(|c| c.phi).unwrap_or(start.phi))
+        .collect();
+    let mut moved_any = false;
+    for seed in 0..4 {
+        let out = energy_layer(&checker, &path, &phis, &EnergyOptions::default(), seed).unwrap();
+        let n = path.len();
+        assert_eq!(out.path[0], path[0]);
+        assert_eq!(out.path[n - 1], path[n - 1]);
+        for i in 1..n - 1 {
+            let (b, a) = (out.energy_before[i], out.energy_after[i]);
+            assert!(
+                b.is_finite() && a.is_finite() && a <= b,
+                "vertex {i}: {b} -> {a}"
+            );
+            // Each accepted move stays in the 5 cm disc around the current vertex.
+            assert!((out.path[i] - path[i]).norm() <= 0.05 * out.moves as Real + 1e-12);
+            if out.path[i] != path[i] {
+                moved_any = true;
+                assert!(a < b);
+            }
+        }
+        for p in &out.path {
+            assert!(checker.is_valid(p));
+        }
+        for w in out.path.windows(2) {
+            assert!(checker.is_motion_valid(&w[0], &w[1]), "{:?}", w);
+        }
+        // Deterministic for a seed.
+        let again = energy_layer(&checker, &path, &phis, &EnergyOptions::default(), seed).unwrap();
+        assert_eq!(
+            (&again.path, &again.phis, again.moves),
+            (&out.path, &out.phis, out.moves)
+        );
+        let bits = |v: &[Real]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&again.energy_after), bits(&out.energy_after));
+    }
+    assert!(moved_any, "the energy layer never moved a vertex");
+}
+
+#[test]
+fn policy_none_is_the_default_pipeline_and_reports_no_optimization() {
+    let default = run(&paper_capture());
+    let mut spec = paper_capture();
+    spec["optimization"] = json!({"policy": "none", "radius_m": 0.2});
+    let none = run(&spec);
+    assert_eq!(none.status, CaptureStatus::Exact);
+    assert_eq!(none.trajectory, default.trajectory);
+    assert_eq!(none.ee_path, default.ee_path);
+    assert_eq!(none.ee_path_kinematic, none.ee_path);
+    assert_eq!(none.summary.peak_tau_nm, default.summary.peak_tau_nm);
+    assert!(none.summary.torque_objective.is_nan() && none.summary.greedy_objective.is_nan());
+    assert_eq!(none.summary.energy_layer_moves, 0);
+    assert_eq!(none.timings.energy, 0.0);
+    assert_eq!(none.timings.torque, 0.0);
+}
+
+#[test]
+fn greedy_and_dp_plans_are_exact_and_dp_reaches_at_most_the_greedy_objective() {
+    for policy in ["greedy", "dp"] {
+        let mut spec = paper_capture();
+        spec["optimization"] = json!({ "policy": policy });
+        let plan = run(&spec);
+        assert_eq!(
+            plan.status,
+            CaptureStatus::Exact,
+            "{policy}: {}",
+            plan.message
+        );
+        assert!(plan.collisions.is_empty());
+        assert!(plan.summary.goal_error_m <= 1e-3);
+        let s = &plan.summary;
+        assert!(s.torque_objective.is_finite() && s.torque_objective > 0.0);
+        if policy == "dp" {
+            assert!(s.torque_objective <= s.greedy_objective + 1e-12 * s.greedy_objective);
+        } else {
+            assert!(s.greedy_objective.is_nan());
+        }
+        assert!(plan.timings.energy > 0.0 && plan.timings.torque > 0.0);
+        // The same seed gives the same plan.
+        assert_eq!(run(&spec).trajectory, plan.trajectory);
+    }
+}
+
+#[test]
+fn bad_optimization_values_name_the_key_path() {
+    for (key, value, field) in [
+        ("policy", json!("fastest"), "optimization.policy"),
+        ("radius_m", json!(-1.0), "optimization.radius_m"),
+        ("samples", json!(0), "optimization.samples"),
+        (
+            "pickup_probability",
+            json!(1.5),
+            "optimization.pickup_probability",
+        ),
+        (
+            "orientation_steps",
+            json!(99),
+            "optimization.orientation_steps",
+        ),
+        ("weight_torque", json!(-2.0), "optimization.weight_torque"),
+        ("typo", json!(1), "optimization.typo"),
+    ] {
+        let mut spec = paper_capture();
+        spec["optimization"] = json!({ key: value });
+        let err = parse_spec(&spec.to_string()).unwrap_err().to_string();
+        assert!(err.contains(field), "{key}: {err}");
+    }
+}
