@@ -8,7 +8,6 @@ joint limits of the robot file, the grasp point of the scenario file and momentu
 
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 
@@ -19,7 +18,7 @@ from typer.testing import CliRunner
 import freefloat as ff
 from freefloat.cli import app
 
-from capture_helpers import BASE
+from capture_helpers import BASE, read_csv, replay
 from capture_helpers import write_scenario as _write
 
 ROOT = Path(__file__).parent.parent
@@ -52,9 +51,7 @@ def planned(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
 
 
 def _read_csv(path: Path) -> tuple[list[str], np.ndarray]:
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    return rows[0], np.array(rows[1:], dtype=float)
+    return read_csv(path)
 
 
 def _limits(robot: ff.Robot) -> np.ndarray:
@@ -94,18 +91,9 @@ def _min_capsule_disc_clearance(sc: ff.CaptureScenario, qs: np.ndarray) -> float
 
 def _replay(name: str, data: np.ndarray) -> tuple[ff.CaptureScenario, ff.SimulationResult, float]:
     """Forward simulation of the full dynamics from the CSV's first state under the CSV's
-    torques (linear between samples, evaluated at the middle of each integration step)."""
+    torques (:func:`capture_helpers.replay`)."""
     sc = ff.load_capture_scenario(ROOT / "scenarios" / name)
-    t = data[:, 0]
-    q0 = np.concatenate([data[0, 1:4], data[0, 7:10]])
-    v0 = np.concatenate([data[0, 4:7], data[0, 10:13]])
-    tau = data[:, 16:19]
-    sub = 4
-    dt = float(t[1] - t[0]) / sub
-    steps = int(round(t[-1] / dt))
-    mid = (np.arange(steps) + 0.5) * dt
-    table = np.column_stack([np.interp(mid, t, tau[:, j]) for j in range(tau.shape[1])])
-    sim = sc.robot.simulate(q0, v0, table, dt_s=dt, duration_s=steps * dt, integrator="rk4", record_every=sub)
+    sim, dt = replay(sc, data)
     return sc, sim, dt
 
 
