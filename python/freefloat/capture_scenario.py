@@ -161,10 +161,11 @@ class OptimizationFile(StrictModel):
     pickup_probability: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
     max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
     tolerance: Annotated[float, pydantic.Field(gt=0, lt=1)] | None = None
-    #: Torque layer: orientation step h (rad), steps M on each side, weights w_E (1/J) and
-    #: w_τ (1/(N² m² s)).
+    #: Torque layer: orientation lattice step h (rad), window M steps on each side, largest
+    #: change R steps per waypoint, weights w_E (1/J) and w_τ (1/(N² m² s)).
     orientation_step_rad: Annotated[float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
-    orientation_steps: Annotated[int, pydantic.Field(ge=0, le=20)] | None = None
+    orientation_steps: Annotated[int, pydantic.Field(ge=0, le=50)] | None = None
+    orientation_rate_steps: Annotated[int, pydantic.Field(ge=1, le=20)] | None = None
     weight_energy: NonNegative | None = None
     weight_torque: NonNegative | None = None
 

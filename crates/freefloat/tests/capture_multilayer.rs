@@ -101,6 +101,7 @@ fn run(spec: &Value) -> CapturePlan {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)] // i indexes the path and both energy tables
 fn the_energy_layer_never_raises_a_vertex_energy_and_keeps_the_path_valid() {
     let plan = run(&paper_capture());
     assert_eq!(plan.status, CaptureStatus::Exact);

@@ -64,7 +64,10 @@ fn samples_follow_the_weights() {
     // Binomial standard deviation at n = 40 000 is below 0.0025; allow 4 of them.
     for (w, expected) in [(0.5, 1.0 / 3.0), (0.2, 0.2 / 1.2), (1.0, 0.5)] {
         let f = left_fraction(w, n, 11);
-        assert!((f - expected).abs() < 0.01, "weight {w}: left fraction {f}, expected {expected}");
+        assert!(
+            (f - expected).abs() < 0.01,
+            "weight {w}: left fraction {f}, expected {expected}"
+        );
     }
     // Weight 0: a left sample only when all 16 candidates fell left (2^-16).
     assert!(left_fraction(0.0, n, 12) < 0.001);

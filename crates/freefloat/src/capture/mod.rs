@@ -19,7 +19,10 @@ mod summary;
 pub use maps::{
     check_trajectory, energy_map, kinematic_maps, EnergyMap, KinematicMaps, TrajectoryCheck,
 };
-pub use options::{CaptureOptions, CheckerOptions, OptimizationOptions, OptimizationPolicy};
+pub use options::{
+    CaptureOptions, CheckerOptions, OptimizationOptions, OptimizationPolicy,
+    DYNAMIC_CORNER_RADIUS_M,
+};
 pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};

@@ -65,6 +65,12 @@ impl OptimizationPolicy {
     }
 }
 
+/// Corner radius (m) of the end-effector path when the dynamic layers run (policy `greedy` or
+/// `dp`) and `tracking.corner_radius_m` is not given: at a corner the path's velocity direction
+/// jumps, which no choice of arm configuration can follow without a torque spike
+/// (docs/decisions.md, "Multi-layer optimization").
+pub const DYNAMIC_CORNER_RADIUS_M: Real = 0.1;
+
 /// Options of the dynamic layers (spec section `optimization`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OptimizationOptions {

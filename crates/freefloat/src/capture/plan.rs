@@ -261,12 +261,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 continue;
             }
         }
-        // Corners rounded (checked by the same whole-arm checker; off by default).
-        let mut path = crate::planning::round_corners(
-            &solution.simplified_path,
-            &checker,
-            options.tracking.corner_radius_m,
-        );
+        let mut path = solution.simplified_path.clone();
         plan.ee_path_kinematic = path.clone();
         let mut phis: Vec<Real> = path
             .iter()
@@ -281,6 +276,14 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             path = e.path;
             phis = e.phis;
         }
+        // The dynamic layers round the corners by default: at a corner the velocity direction
+        // jumps, which no choice of configuration can follow without a torque spike.
+        let radius = options.tracking.corner_radius_m.unwrap_or(if optimizing {
+            super::DYNAMIC_CORNER_RADIUS_M
+        } else {
+            0.0
+        });
+        (path, phis) = round_path_corners(&checker, path, phis, radius);
         plan.ee_path = path.clone();
         plan.summary.path_length_m = crate::planning::path_length(&path);
 
@@ -545,6 +548,47 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
     let plan = last
         .unwrap_or_else(|| CapturePlan::outcome(CaptureStatus::NoSolution, "no attempt".into()));
     finish(plan, timings)
+}
+
+/// The path with its corners rounded ([`crate::planning::round_corners`], checked by the
+/// whole-arm checker). Each new point takes the orientation the unrounded path has at the point's
+/// projection on it (linear between the vertices, as tracking interpolates), so rounding leaves
+/// the orientation profile along the path as it was.
+fn round_path_corners(
+    checker: &crate::layers::ArmChecker<'_>,
+    path: Vec<Point2>,
+    phis: Vec<Real>,
+    radius: Real,
+) -> (Vec<Point2>, Vec<Real>) {
+    let rounded = crate::planning::round_corners(&path, checker, radius);
+    if rounded.len() == path.len() {
+        return (path, phis);
+    }
+    // Unwrapped vertex orientations, so that interpolation never goes the long way round.
+    let mut unwrapped = phis.clone();
+    for i in 1..unwrapped.len() {
+        unwrapped[i] =
+            unwrapped[i - 1] + crate::layers::planar_arm::wrap(phis[i] - unwrapped[i - 1]);
+    }
+    let orientation = |p: &Point2| -> Real {
+        let mut best = (Real::INFINITY, unwrapped[0]);
+        for (i, w) in path.windows(2).enumerate() {
+            let d = w[1] - w[0];
+            let len2 = d.norm_squared();
+            let u = if len2 > 0.0 {
+                ((p - w[0]).dot(&d) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let dist = (w[0] + d * u - p).norm();
+            if dist < best.0 {
+                best = (dist, unwrapped[i] + u * (unwrapped[i + 1] - unwrapped[i]));
+            }
+        }
+        best.1
+    };
+    let phis = rounded.iter().map(orientation).collect();
+    (rounded, phis)
 }
 
 fn arm_velocity_limit(robot: &crate::model::Robot, k: usize) -> Real {

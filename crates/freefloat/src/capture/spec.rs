@@ -369,7 +369,7 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
             o.tracking.waypoint_spacing_m = x;
         }
         if let Some(x) = opt_number(t, "tracking", "corner_radius_m")? {
-            o.tracking.corner_radius_m = x;
+            o.tracking.corner_radius_m = Some(x);
         }
         if let Some(x) = t.get("max_iterations") {
             o.tracking.max_iterations = x
@@ -484,6 +484,7 @@ fn optimization(v: &Value, o: &mut OptimizationOptions) -> Result<()> {
             "tolerance",
             "orientation_step_rad",
             "orientation_steps",
+            "orientation_rate_steps",
             "weight_energy",
             "weight_torque",
         ],
@@ -515,7 +516,10 @@ fn optimization(v: &Value, o: &mut OptimizationOptions) -> Result<()> {
         o.torque.orientation_step_rad = x;
     }
     if let Some(x) = m.get("orientation_steps") {
-        o.torque.orientation_steps = count(x, "optimization.orientation_steps", 0, 20)?;
+        o.torque.orientation_steps = count(x, "optimization.orientation_steps", 0, 50)?;
+    }
+    if let Some(x) = m.get("orientation_rate_steps") {
+        o.torque.orientation_rate_steps = count(x, "optimization.orientation_rate_steps", 1, 20)?;
     }
     if let Some(x) = opt_number(m, p, "weight_energy")? {
         o.torque.weight_energy = x;

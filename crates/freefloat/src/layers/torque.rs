@@ -2,40 +2,49 @@
 //! orientation (the arm's redundancy) so that the kinetic energy changes little from waypoint to
 //! waypoint and the joint torques stay small.
 //!
-//! Waypoint `j` (uniform along the end-effector path, time `t_j` from the time law) gets the
-//! candidate orientations `φ̄_j + m h`, `m = 0, −1, 1, …, ±M` (in that order of preference), where
-//! `φ̄_j` is the orientation the energy layer led the tracking to. A candidate is kept when its
-//! configuration exists at the waypoint's predicted base attitude (from the tracking), respects
-//! the joint limits, keeps every body clear by the checker's threshold, is non-singular, and does
-//! not jump (≤ 0.5 rad per joint) from the tracked configuration; waypoint 0 has only the start
-//! configuration; the last keeps the approach range; a waypoint without any keeps the tracked
-//! configuration.
+//! Waypoint `j` (uniform along the end-effector path, time `t_j` from the time law) takes an
+//! orientation `φ_0 + n h` on a lattice of step `h` (`φ_0` the start orientation), `n` within
+//! `±M` steps of the orientation `φ̄_j` the tracking reached with the energy layer's vertex
+//! orientations. A lattice orientation is feasible when its configuration exists at the
+//! waypoint's predicted base attitude (from the tracking), respects the joint limits, keeps every
+//! body clear by the checker's threshold, is non-singular, and does not jump (≤ 0.5 rad per
+//! joint) from the tracked configuration; waypoint 0 has only the start configuration, the last
+//! keeps the approach range. The sequence changes its orientation step by at most one lattice
+//! step per waypoint and by at most `R` steps in all ([`super::torque_select`]: a smooth
+//! profile, so that what the finite differences score is what the joint spline executes).
 //!
 //! For a choice, joint rates and accelerations are finite differences on the non-uniform time
 //! grid (three points, second order for the rate), with rest (`q̇ = q̈ = 0`) at both ends.
 //! At waypoint j: `T_j = ½ q̇_jᵀ H*(q_j) q̇_j` (the generalized inertia of each candidate, as in
 //! [`super::energy::system_energy`]), `τ_j` = free-floating inverse
 //! dynamics at `(q_j, q̇_j, q̈_j)` with the zero-momentum base velocity
-//! ([`zero_momentum_velocity`]), and the stage cost `w_E |T_j − T_{j−1}| + w_τ ‖τ_j‖² Δt_j`
-//! (`Δt_j` = half the time between the neighbours: the trapezoid weights of `∫ ‖τ‖² dt`).
-//! The greedy policy and the exact DP over the candidate sets are in [`super::torque_select`].
+//! ([`zero_momentum_velocity`]), and the stage cost `(w_E T_j + w_τ ‖τ_j‖²) Δt_j`
+//! (`Δt_j` = half the time between the neighbours: the trapezoid weights of
+//! `∫ (w_E T + w_τ ‖τ‖²) dt`). Minimizing `T_j` is eq. 15's smallest energy step
+//! `T_j − T_{j−1}` (the previous energy is fixed when `j`'s step is chosen); a sum of signed
+//! steps would telescope to zero for a rest-to-rest motion, so the objective integrates the
+//! energy itself.
+//! The greedy policy and the exact DP over the lattice are in [`super::torque_select`].
 
 use super::kinematic::{full_q, KinematicLayer};
 use super::planar_arm::N_JOINTS;
-use super::torque_select::{dp, greedy, StageTables};
+use super::torque_select::Lattice;
 use crate::error::{Error, Result};
 use crate::layers::arm_checker::MAX_JOINT_STEP;
 use crate::math::{Point2, Real};
 use crate::model::{inverse_dynamics, Data};
 use crate::trajectory::plan_simulation::zero_momentum_velocity;
+use std::collections::HashMap;
 
 /// Options of the torque layer (spec section `optimization`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TorqueOptions {
-    /// Spacing h of the candidate orientations (rad), > 0.
+    /// Lattice step h of the candidate orientations (rad), > 0.
     pub orientation_step_rad: Real,
-    /// Candidates on each side M (the set has 2M + 1), ≤ 20.
+    /// Lattice steps M on each side of the tracked orientation (the window has 2M + 1), ≤ 50.
     pub orientation_steps: usize,
+    /// Largest orientation change per waypoint R, in lattice steps, in [1, 20].
+    pub orientation_rate_steps: usize,
     /// Weight w_E of the energy change (1/J), ≥ 0.
     pub weight_energy: Real,
     /// Weight w_τ of the torque effort (1/(N² m² s)), ≥ 0.
@@ -43,11 +52,13 @@ pub struct TorqueOptions {
 }
 
 impl Default for TorqueOptions {
-    /// h = 0.05 rad, M = 4 (±0.2 rad), w_E = 1 J⁻¹, w_τ = 1 (N² m² s)⁻¹.
+    /// h = 0.01 rad, M = 20 (±0.2 rad), R = 4 (0.04 rad per waypoint, 2 rad/m at 2 cm
+    /// waypoints), w_E = 1 J⁻¹, w_τ = 1 (N² m² s)⁻¹.
     fn default() -> Self {
         TorqueOptions {
-            orientation_step_rad: 0.05,
-            orientation_steps: 4,
+            orientation_step_rad: 0.01,
+            orientation_steps: 20,
+            orientation_rate_steps: 4,
             weight_energy: 1.0,
             weight_torque: 1.0,
         }
@@ -65,11 +76,18 @@ impl TorqueOptions {
                 "a step in (0, 1] rad",
             ));
         }
-        if self.orientation_steps > 20 {
+        if self.orientation_steps > 50 {
             return Err(Error::invalid(
                 "optimization.orientation_steps",
                 self.orientation_steps,
-                "an integer in [0, 20]",
+                "an integer in [0, 50]",
+            ));
+        }
+        if !(1..=20).contains(&self.orientation_rate_steps) {
+            return Err(Error::invalid(
+                "optimization.orientation_rate_steps",
+                self.orientation_rate_steps,
+                "an integer in [1, 20]",
             ));
         }
         for (k, v) in [
@@ -110,9 +128,10 @@ pub struct TorqueWaypoints<'a> {
 pub struct TorqueLayerOutput {
     /// The chosen orientation per waypoint (rad, continuous with the tracked ones).
     pub phis: Vec<Real>,
-    /// Objective of the chosen sequence.
+    /// Objective of the chosen sequence (NaN when no lattice sequence is feasible: the tracked
+    /// orientations are kept).
     pub objective: Real,
-    /// Objective the greedy policy reaches on the same candidate sets.
+    /// Objective the greedy policy reaches on the same lattice (NaN when it finds none).
     pub greedy_objective: Real,
     /// Candidates per waypoint.
     pub sizes: Vec<usize>,
@@ -125,13 +144,16 @@ struct Cand {
     hstar: [[Real; N_JOINTS]; N_JOINTS],
 }
 
+/// The feasible lattice candidates of every waypoint, keyed by lattice index (sorted).
 fn candidates(
     layer: &KinematicLayer,
     w: &TorqueWaypoints<'_>,
     options: &TorqueOptions,
     data: &mut Data,
-) -> Result<Vec<Vec<Cand>>> {
+) -> Result<Vec<Vec<(i64, Cand)>>> {
     let k = w.targets.len();
+    let h = options.orientation_step_rad;
+    let phi0 = w.phi[0];
     let mut out = Vec::with_capacity(k);
     let make = |data: &mut Data, phi: Real, q: [Real; N_JOINTS], theta: Real| -> Result<Cand> {
         let pose = layer.arm.pose_com(&layer.com, theta, &q);
@@ -145,40 +167,33 @@ fn candidates(
             hstar,
         })
     };
-    for j in 0..k {
+    out.push(vec![(0, make(data, phi0, w.joints[0], w.theta0[0])?)]);
+    let m = options.orientation_steps as i64;
+    for j in 1..k {
+        let centre = ((w.phi[j] - phi0) / h).round() as i64;
         let mut set = Vec::new();
-        if j > 0 {
-            for i in 0..=2 * options.orientation_steps {
-                let m = if i % 2 == 1 {
-                    -(i.div_ceil(2) as Real)
-                } else {
-                    (i / 2) as Real
-                };
-                let phi = w.phi[j] + m * options.orientation_step_rad;
-                if j + 1 == k {
-                    if let Some([lo, hi]) = w.approach_rad {
-                        if lo + (phi - lo).rem_euclid(std::f64::consts::TAU) > hi {
-                            continue;
-                        }
+        for n in centre - m..=centre + m {
+            let phi = phi0 + n as Real * h;
+            if j + 1 == k {
+                if let Some([lo, hi]) = w.approach_rad {
+                    if lo + (phi - lo).rem_euclid(std::f64::consts::TAU) > hi {
+                        continue;
                     }
                 }
-                let Some(c) =
-                    layer.configuration(&w.targets[j], phi, w.branch, w.theta0[j], &w.joints[j])
-                else {
-                    continue;
-                };
-                let continuous =
-                    (0..N_JOINTS).all(|i| (c.q[i] - w.joints[j][i]).abs() <= MAX_JOINT_STEP);
-                if continuous
-                    && layer.is_clear(&c.pose, w.threshold)
-                    && layer.candidate_manipulability(&c) >= layer.options.manipulability_threshold
-                {
-                    set.push(make(data, phi, c.q, w.theta0[j])?);
-                }
             }
-        }
-        if set.is_empty() {
-            set.push(make(data, w.phi[j], w.joints[j], w.theta0[j])?);
+            let Some(c) =
+                layer.configuration(&w.targets[j], phi, w.branch, w.theta0[j], &w.joints[j])
+            else {
+                continue;
+            };
+            let continuous =
+                (0..N_JOINTS).all(|i| (c.q[i] - w.joints[j][i]).abs() <= MAX_JOINT_STEP);
+            if continuous
+                && layer.is_clear(&c.pose, w.threshold)
+                && layer.candidate_manipulability(&c) >= layer.options.manipulability_threshold
+            {
+                set.push((n, make(data, phi, c.q, w.theta0[j])?));
+            }
         }
         out.push(set);
     }
@@ -230,55 +245,66 @@ pub fn torque_layer(
     let mut data = Data::new(robot);
     let cands = candidates(layer, w, options, &mut data)?;
     let sizes: Vec<usize> = cands.iter().map(Vec::len).collect();
-    let mut tables = StageTables::zeros(sizes.clone());
+    let lookup: Vec<HashMap<i64, &Cand>> = cands
+        .iter()
+        .map(|set| set.iter().map(|(n, c)| (*n, c)).collect())
+        .collect();
+    let nodes: Vec<Vec<i64>> = cands
+        .iter()
+        .map(|set| set.iter().map(|(n, _)| *n).collect())
+        .collect();
+    let mut lattice = Lattice::new(options.orientation_rate_steps, nodes);
     for j in 0..k {
-        let (na, nb, nc) = tables.dims(j);
         let dt = 0.5 * (w.times[(j + 1).min(k - 1)] - w.times[j.saturating_sub(1)]);
-        for a in 0..na {
-            for b in 0..nb {
-                for c in 0..nc {
-                    let cb = &cands[j][b];
-                    let (qd, qdd) = if j == 0 || j + 1 == k {
-                        ([0.0; N_JOINTS], [0.0; N_JOINTS])
-                    } else {
-                        differences(
-                            &cands[j - 1][a].q,
-                            &cb.q,
-                            &cands[j + 1][c].q,
-                            w.times[j] - w.times[j - 1],
-                            w.times[j + 1] - w.times[j],
-                        )
-                    };
-                    let mut t = 0.0;
-                    for r in 0..N_JOINTS {
-                        for s in 0..N_JOINTS {
-                            t += qd[r] * cb.hstar[r][s] * qd[s];
-                        }
-                    }
-                    let v = zero_momentum_velocity(robot, &mut data, &cb.q_full, &qd)?;
-                    inverse_dynamics(robot, &mut data, &cb.q_full, &v, &qdd, None)?;
-                    let tau2: Real = data.tau_joints.iter().map(|x| x * x).sum();
-                    let i = tables.index(j, a, b, c);
-                    tables.energy[j][i] = options.weight_energy * 0.5 * t;
-                    tables.effort[j][i] = options.weight_torque * tau2 * dt;
+        for t in lattice.triples(j) {
+            let (n, r_in, r_out) = t;
+            let cb = lookup[j][&n];
+            let (qd, qdd) = if j == 0 || j + 1 == k {
+                ([0.0; N_JOINTS], [0.0; N_JOINTS])
+            } else {
+                differences(
+                    &lookup[j - 1][&(n - r_in)].q,
+                    &cb.q,
+                    &lookup[j + 1][&(n + r_out)].q,
+                    w.times[j] - w.times[j - 1],
+                    w.times[j + 1] - w.times[j],
+                )
+            };
+            let mut energy = 0.0;
+            for r in 0..N_JOINTS {
+                for s in 0..N_JOINTS {
+                    energy += qd[r] * cb.hstar[r][s] * qd[s];
                 }
             }
+            let v = zero_momentum_velocity(robot, &mut data, &cb.q_full, &qd)?;
+            inverse_dynamics(robot, &mut data, &cb.q_full, &v, &qdd, None)?;
+            let tau2: Real = data.tau_joints.iter().map(|x| x * x).sum();
+            lattice.set(
+                j,
+                t,
+                options.weight_energy * 0.5 * energy * dt,
+                options.weight_torque * tau2 * dt,
+            );
         }
     }
-    let g = greedy(&tables);
-    let greedy_objective = tables.objective(&g);
-    let (choice, objective) = if exact {
-        let d = dp(&tables);
-        let o = tables.objective(&d);
-        (d, o)
-    } else {
-        (g, greedy_objective)
+    let g = lattice.greedy();
+    let greedy_objective = g.as_ref().map_or(Real::NAN, |c| lattice.objective(c));
+    let choice = if exact { lattice.dp() } else { g };
+    let Some(choice) = choice else {
+        // No smooth lattice sequence is feasible: keep the tracked orientations.
+        return Ok(TorqueLayerOutput {
+            phis: w.phi.to_vec(),
+            objective: Real::NAN,
+            greedy_objective,
+            sizes,
+        });
     };
+    let objective = lattice.objective(&choice);
     Ok(TorqueLayerOutput {
         phis: choice
             .iter()
             .enumerate()
-            .map(|(j, &c)| cands[j][c].phi)
+            .map(|(j, n)| lookup[j][n].phi)
             .collect(),
         objective,
         greedy_objective,

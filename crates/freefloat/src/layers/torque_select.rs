@@ -1,214 +1,321 @@
-//! Choosing one candidate per waypoint for the torque layer: the paper's greedy policy and an
-//! exact dynamic programme over the same objective.
+//! Choosing one orientation per waypoint for the torque layer: the paper's greedy policy and an
+//! exact dynamic programme over the same objective, on an orientation lattice.
 //!
-//! Waypoints `j = 0..K−1` have candidate sets of sizes `n_j ≥ 1`. The joint velocity and
-//! acceleration at `j` are finite differences over `(c_{j−1}, c_j, c_{j+1})`, so every quantity
-//! at `j` is a table over that triple (a missing neighbour at the ends counts as one slot):
-//! `e_j` (weighted kinetic energy `w_E T_j`) and `f_j` (weighted effort `w_τ ‖τ_j‖² Δt_j`). The
-//! objective of a choice is `Σ_j stage_j` with
-//! `stage_j = f_j + |e_j − e_{j−1}|` (the energy difference only for `j ≥ 1`).
+//! Waypoint `j = 0..K−1` takes an orientation `φ_0 + n_j h` with an integer lattice index `n_j`
+//! from its feasible set (`nodes[j]`; waypoint 0 has exactly one, the start). The choice
+//! sequence is *smooth by construction*: the orientation step per waypoint `r_j = n_j − n_{j−1}`
+//! (the redundant part of the joint velocity) stays within `±R`, and changes by at most one
+//! lattice step per waypoint (`|r_{j+1} − r_j| ≤ 1`, the redundant part of the acceleration);
+//! the motion starts at rest (`r_0 = 0`). Without these bounds a per-waypoint choice can
+//! zig-zag, which the finite differences of the stage costs do not see but the executed spline
+//! does (measured: an objective of 0.67 executed as ∫‖τ‖² dt = 13 N² m² s).
 //!
-//! - **greedy** (eqs. 15–16, Fig. 10): `c_0` is the first candidate (the caller orders them by
-//!   preference); then for `j = 0..K−2`, with `c_0..c_j` fixed, `c_{j+1}` minimizes `stage_j`
-//!   (ties: the earlier candidate).
-//! - **dp**: because `stage_j` couples four consecutive choices (`e_{j−1}` depends on `c_{j−2}`),
-//!   the state is the triple `(c_{j−1}, c_j, c_{j+1})`:
-//!   `V_j(a, b, c) = min_z V_{j−1}(z, a, b) + f_j(a, b, c) + |e_j(a, b, c) − e_{j−1}(z, a, b)|`,
-//!   exact, `O(K n⁴)` for `n` candidates per waypoint.
+//! The joint velocity and acceleration at `j` are finite differences over
+//! `(n_{j−1}, n_j, n_{j+1})`, i.e. over `(n_j, r_in = r_j, r_out = r_{j+1})`, so every quantity
+//! at `j` is a table over that triple: `e_j` (weighted kinetic energy `w_E T_j Δt_j`) and `f_j`
+//! (weighted effort `w_τ ‖τ_j‖² Δt_j`); a triple that leaves the feasible sets or breaks the
+//! bounds is not allowed (+∞). The objective of a choice is `Σ_j stage_j`,
+//! `stage_j = e_j + f_j`, a trapezoid estimate of `∫ (w_E T + w_τ ‖τ‖²) dt`.
+//!
+//! - **greedy** (eqs. 15–16, Fig. 10): from the start, for `j = 0..K−2`, with `n_0..n_j` fixed,
+//!   choose the next step `r_{j+1} ∈ {r_j, r_j − 1, r_j + 1}` (ties in that order) minimizing
+//!   `stage_j`, among the steps from which the last waypoint can still be reached (a backward
+//!   feasibility pass: "from the feasible candidates"). `T_j` depends on the step chosen, and
+//!   minimizing it is minimizing eq. 15's energy step `T_j − T_{j−1}` (`T_{j−1}` is fixed by
+//!   then); `f_j` is eq. 16's torque.
+//! - **dp**: the state is the triple `(n_j, r_j, r_{j+1})`:
+//!   `V_j = e_j + f_j + min_{r_{j−1}} V_{j−1}(n_{j−1}, r_{j−1}, r_j)`, three predecessors per
+//!   state, `O(K · |nodes| · (2R + 1) · 9)`; exact for the objective.
 
 use crate::math::Real;
 
-/// The tables of one instance (see the module documentation).
+/// Acceleration slots per (node, incoming step): the outgoing step is `r_in − 1, r_in, r_in + 1`.
+const ACC: usize = 3;
+
+/// One instance (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
-pub struct StageTables {
-    /// Candidates per waypoint (each ≥ 1).
-    pub sizes: Vec<usize>,
-    /// `e_j` per waypoint over the triple `(c_{j−1}, c_j, c_{j+1})`, index [`StageTables::index`].
-    pub energy: Vec<Vec<Real>>,
-    /// `f_j`, same layout.
-    pub effort: Vec<Vec<Real>>,
+pub struct Lattice {
+    /// Largest orientation step per waypoint, in lattice steps (R).
+    pub rate_max: i64,
+    /// Feasible lattice indices per waypoint, sorted; waypoint 0 has exactly one.
+    pub nodes: Vec<Vec<i64>>,
+    energy: Vec<Vec<Real>>,
+    effort: Vec<Vec<Real>>,
 }
 
-impl StageTables {
-    /// Zero tables for `sizes` (every size must be ≥ 1).
-    pub fn zeros(sizes: Vec<usize>) -> StageTables {
-        let mut t = StageTables {
-            energy: Vec::with_capacity(sizes.len()),
-            effort: Vec::with_capacity(sizes.len()),
-            sizes,
-        };
-        for j in 0..t.sizes.len() {
-            let (a, b, c) = t.dims(j);
-            t.energy.push(vec![0.0; a * b * c]);
-            t.effort.push(vec![0.0; a * b * c]);
+impl Lattice {
+    /// An instance with every triple not allowed yet (fill with [`Lattice::set`]). `nodes` must
+    /// be sorted, `nodes[0]` of length 1.
+    pub fn new(rate_max: usize, nodes: Vec<Vec<i64>>) -> Lattice {
+        let r = rate_max as i64;
+        let width = (2 * r + 1) as usize;
+        let size = |j: usize| nodes[j].len() * width * ACC;
+        Lattice {
+            rate_max: r,
+            energy: (0..nodes.len())
+                .map(|j| vec![Real::INFINITY; size(j)])
+                .collect(),
+            effort: (0..nodes.len())
+                .map(|j| vec![Real::INFINITY; size(j)])
+                .collect(),
+            nodes,
         }
-        t
     }
 
     /// Waypoints.
     pub fn len(&self) -> usize {
-        self.sizes.len()
+        self.nodes.len()
     }
 
     /// True without waypoints.
     pub fn is_empty(&self) -> bool {
-        self.sizes.is_empty()
+        self.nodes.is_empty()
     }
 
-    /// Slots of `(c_{j−1}, c_j, c_{j+1})` at waypoint j.
-    pub fn dims(&self, j: usize) -> (usize, usize, usize) {
-        let k = self.sizes.len();
-        (
-            if j > 0 { self.sizes[j - 1] } else { 1 },
-            self.sizes[j],
-            if j + 1 < k { self.sizes[j + 1] } else { 1 },
-        )
-    }
-
-    /// Flat index of `(a, b, c)` in the tables of waypoint j.
-    pub fn index(&self, j: usize, a: usize, b: usize, c: usize) -> usize {
-        let (_, nb, nc) = self.dims(j);
-        (a * nb + b) * nc + c
-    }
-
-    /// The triple index of waypoint j under a (possibly partial, at least up to j + 1) choice.
-    fn at(&self, j: usize, choice: &[usize]) -> usize {
-        let a = if j > 0 { choice[j - 1] } else { 0 };
-        let c = if j + 1 < self.sizes.len() {
-            choice[j + 1]
-        } else {
-            0
-        };
-        self.index(j, a, choice[j], c)
-    }
-
-    /// `stage_j` of a choice defined at least up to waypoint j + 1.
-    pub fn stage(&self, j: usize, choice: &[usize]) -> Real {
-        let i = self.at(j, choice);
-        let mut s = self.effort[j][i];
-        if j > 0 {
-            s += (self.energy[j][i] - self.energy[j - 1][self.at(j - 1, choice)]).abs();
-        }
-        s
-    }
-
-    /// The objective `Σ_j stage_j` of a full choice.
-    pub fn objective(&self, choice: &[usize]) -> Real {
-        (0..self.sizes.len()).map(|j| self.stage(j, choice)).sum()
-    }
-}
-
-/// The greedy choice (see the module documentation).
-pub fn greedy(t: &StageTables) -> Vec<usize> {
-    let k = t.len();
-    let mut choice = vec![0; k];
-    for j in 0..k.saturating_sub(1) {
-        let mut best = (Real::INFINITY, 0);
-        for c in 0..t.sizes[j + 1] {
-            choice[j + 1] = c;
-            let s = t.stage(j, &choice);
-            if s < best.0 {
-                best = (s, c);
-            }
-        }
-        choice[j + 1] = best.1;
-    }
-    choice
-}
-
-/// The exact minimum of the objective (see the module documentation).
-pub fn dp(t: &StageTables) -> Vec<usize> {
-    let k = t.len();
-    if k == 0 {
-        return Vec::new();
-    }
-    // value[j][index(j, a, b, c)], arg[j][...] = the best c_{j−2} (j ≥ 2).
-    let mut value: Vec<Vec<Real>> = Vec::with_capacity(k);
-    let mut arg: Vec<Vec<usize>> = Vec::with_capacity(k);
-    value.push(t.effort[0].clone());
-    arg.push(vec![0; t.effort[0].len()]);
-    for j in 1..k {
-        let (na, nb, nc) = t.dims(j);
-        let nz = t.dims(j - 1).0;
-        let mut v = vec![Real::INFINITY; na * nb * nc];
-        let mut g = vec![0; na * nb * nc];
-        for a in 0..na {
-            for b in 0..nb {
-                for c in 0..nc {
-                    let i = t.index(j, a, b, c);
-                    let (e, f) = (t.energy[j][i], t.effort[j][i]);
-                    for z in 0..nz {
-                        let ip = t.index(j - 1, z, a, b);
-                        let x = value[j - 1][ip] + f + (e - t.energy[j - 1][ip]).abs();
-                        if x < v[i] {
-                            v[i] = x;
-                            g[i] = z;
-                        }
+    /// The triples `(n, r_in, r_out)` the bounds allow at waypoint j (whether or not their
+    /// neighbours are feasible): `r_in = 0` at the start, `r_out = r_in` at the last waypoint.
+    pub fn triples(&self, j: usize) -> Vec<(i64, i64, i64)> {
+        let r = self.rate_max;
+        let last = j + 1 == self.len();
+        let mut out = Vec::new();
+        for &n in &self.nodes[j] {
+            let ins = if j == 0 { 0..=0 } else { -r..=r };
+            for r_in in ins {
+                if j > 0 && !self.has(j - 1, n - r_in) {
+                    continue;
+                }
+                let outs = if last {
+                    r_in..=r_in
+                } else {
+                    (r_in - 1).max(-r)..=(r_in + 1).min(r)
+                };
+                for r_out in outs {
+                    if last || self.has(j + 1, n + r_out) {
+                        out.push((n, r_in, r_out));
                     }
                 }
             }
         }
-        value.push(v);
-        arg.push(g);
+        out
     }
-    // Best final state (c_{K−2}, c_{K−1}, ·), then back along the stored arguments.
-    let (na, nb, _) = t.dims(k - 1);
-    let mut best = (Real::INFINITY, 0, 0);
-    for a in 0..na {
-        for b in 0..nb {
-            let x = value[k - 1][t.index(k - 1, a, b, 0)];
-            if x < best.0 {
-                best = (x, a, b);
-            }
+
+    fn has(&self, j: usize, n: i64) -> bool {
+        self.nodes[j].binary_search(&n).is_ok()
+    }
+
+    fn slot(&self, j: usize, n: i64, r_in: i64, r_out: i64) -> Option<usize> {
+        let pos = self.nodes[j].binary_search(&n).ok()?;
+        let (r, acc) = (self.rate_max, r_out - r_in);
+        if r_in.abs() > r || r_out.abs() > r || acc.abs() > 1 {
+            return None;
+        }
+        let width = (2 * r + 1) as usize;
+        Some((pos * width + (r_in + r) as usize) * ACC + (acc + 1) as usize)
+    }
+
+    /// Sets `e_j` and `f_j` of an allowed triple (one of [`Lattice::triples`]).
+    pub fn set(&mut self, j: usize, (n, r_in, r_out): (i64, i64, i64), e: Real, f: Real) {
+        if let Some(i) = self.slot(j, n, r_in, r_out) {
+            self.energy[j][i] = e;
+            self.effort[j][i] = f;
         }
     }
-    let mut choice = vec![0; k];
-    choice[k - 1] = best.2;
-    if k >= 2 {
-        choice[k - 2] = best.1;
+
+    /// `(e_j, f_j)` of a triple, `None` when not allowed.
+    fn get(&self, j: usize, t: (i64, i64, i64)) -> Option<(Real, Real)> {
+        let i = self.slot(j, t.0, t.1, t.2)?;
+        let f = self.effort[j][i];
+        f.is_finite().then(|| (self.energy[j][i], f))
     }
-    for j in (2..k).rev() {
-        let c = if j + 1 < k { choice[j + 1] } else { 0 };
-        choice[j - 2] = arg[j][t.index(j, choice[j - 1], choice[j], c)];
+
+    /// The triple of waypoint j under a choice defined at least up to j + 1.
+    fn triple(&self, j: usize, choice: &[i64]) -> (i64, i64, i64) {
+        let n = choice[j];
+        let r_in = if j > 0 { n - choice[j - 1] } else { 0 };
+        let r_out = if j + 1 < self.len() {
+            choice[j + 1] - n
+        } else {
+            r_in
+        };
+        (n, r_in, r_out)
     }
-    choice
+
+    /// `stage_j` of a choice defined at least up to waypoint j + 1 (+∞ when not allowed).
+    pub fn stage(&self, j: usize, choice: &[i64]) -> Real {
+        self.get(j, self.triple(j, choice))
+            .map_or(Real::INFINITY, |(e, f)| e + f)
+    }
+
+    /// The objective `Σ_j stage_j` of a full choice (+∞ when some triple is not allowed).
+    pub fn objective(&self, choice: &[i64]) -> Real {
+        if choice.len() != self.len() || choice.first() != self.nodes[0].first() {
+            return Real::INFINITY;
+        }
+        (0..self.len()).map(|j| self.stage(j, choice)).sum()
+    }
+
+    /// `alive[j]` per slot: the triple is allowed and the last waypoint can be reached from it.
+    fn alive(&self) -> Vec<Vec<bool>> {
+        let k = self.len();
+        let mut alive: Vec<Vec<bool>> = self.effort.iter().map(|v| vec![false; v.len()]).collect();
+        for j in (0..k).rev() {
+            for t in self.triples(j) {
+                let Some(i) = self.slot(j, t.0, t.1, t.2) else {
+                    continue;
+                };
+                if !self.effort[j][i].is_finite() {
+                    continue;
+                }
+                let reach = j + 1 == k || {
+                    let (n1, r1) = (t.0 + t.2, t.2);
+                    (r1 - 1..=r1 + 1).any(|r2| {
+                        self.slot(j + 1, n1, r1, r2)
+                            .is_some_and(|i1| alive[j + 1][i1])
+                    })
+                };
+                alive[j][i] = reach;
+            }
+        }
+        alive
+    }
+
+    /// The greedy choice (see the module documentation), `None` when no feasible sequence
+    /// exists.
+    pub fn greedy(&self) -> Option<Vec<i64>> {
+        let k = self.len();
+        let alive = self.alive();
+        let mut choice = vec![*self.nodes.first()?.first()?; k];
+        let mut r_in = 0;
+        for j in 0..k.saturating_sub(1) {
+            let n = choice[j];
+            let mut best: Option<(Real, i64)> = None;
+            for r_out in [r_in, r_in - 1, r_in + 1] {
+                let ok = self.slot(j, n, r_in, r_out).is_some_and(|i| alive[j][i]);
+                if !ok {
+                    continue;
+                }
+                choice[j + 1] = n + r_out;
+                let s = self.stage(j, &choice);
+                if best.is_none_or(|(b, _)| s < b) {
+                    best = Some((s, r_out));
+                }
+            }
+            let (_, r_out) = best?;
+            choice[j + 1] = n + r_out;
+            r_in = r_out;
+        }
+        let last = self.triple(k - 1, &choice);
+        self.get(k - 1, last).map(|_| choice)
+    }
+
+    /// The exact minimum of the objective (see the module documentation), `None` when no
+    /// feasible sequence exists.
+    pub fn dp(&self) -> Option<Vec<i64>> {
+        let k = self.len();
+        if k == 0 {
+            return None;
+        }
+        // value[j][slot] and the best r_{j−1} for j ≥ 1.
+        let mut value: Vec<Vec<Real>> = self
+            .effort
+            .iter()
+            .map(|v| vec![Real::INFINITY; v.len()])
+            .collect();
+        let mut arg: Vec<Vec<i64>> = self.effort.iter().map(|v| vec![0; v.len()]).collect();
+        for t in self.triples(0) {
+            if let (Some(i), Some((e, f))) = (self.slot(0, t.0, t.1, t.2), self.get(0, t)) {
+                value[0][i] = e + f;
+            }
+        }
+        for j in 1..k {
+            for t in self.triples(j) {
+                let (Some(i), Some((e, f))) = (self.slot(j, t.0, t.1, t.2), self.get(j, t)) else {
+                    continue;
+                };
+                let (n_prev, r) = (t.0 - t.1, t.1);
+                for r_prev in r - 1..=r + 1 {
+                    let Some(ip) = self.slot(j - 1, n_prev, r_prev, r) else {
+                        continue;
+                    };
+                    let x = value[j - 1][ip] + e + f;
+                    if x < value[j][i] {
+                        value[j][i] = x;
+                        arg[j][i] = r_prev;
+                    }
+                }
+            }
+        }
+        // Best final triple, then back along the stored steps.
+        let mut best: Option<(Real, (i64, i64, i64))> = None;
+        for t in self.triples(k - 1) {
+            if let Some(i) = self.slot(k - 1, t.0, t.1, t.2) {
+                let x = value[k - 1][i];
+                if x.is_finite() && best.is_none_or(|(b, _)| x < b) {
+                    best = Some((x, t));
+                }
+            }
+        }
+        let (_, mut t) = best?;
+        let mut choice = vec![0; k];
+        for j in (0..k).rev() {
+            choice[j] = t.0;
+            if j == 0 {
+                break;
+            }
+            let i = self.slot(j, t.0, t.1, t.2)?;
+            t = (t.0 - t.1, arg[j][i], t.1);
+        }
+        Some(choice)
+    }
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    fn random(rng: &mut ChaCha8Rng, sizes: Vec<usize>) -> StageTables {
-        let mut t = StageTables::zeros(sizes);
-        for j in 0..t.len() {
-            for x in t.energy[j].iter_mut() {
-                *x = rng.random::<Real>() * 3.0;
-            }
-            for x in t.effort[j].iter_mut() {
-                *x = rng.random::<Real>();
+    /// Random feasible sets (a window of lattice indices with holes) and random costs.
+    fn random(rng: &mut ChaCha8Rng, k: usize, rate_max: usize) -> Lattice {
+        let mut nodes = vec![vec![0]];
+        for _ in 1..k {
+            let lo = rng.random_range(-4..=0);
+            let set: Vec<i64> = (lo..lo + 6)
+                .filter(|_| rng.random::<Real>() < 0.7)
+                .collect();
+            nodes.push(if set.is_empty() { vec![lo] } else { set });
+        }
+        let mut l = Lattice::new(rate_max, nodes);
+        for j in 0..k {
+            for t in l.triples(j) {
+                let (e, f) = (rng.random::<Real>() * 3.0, rng.random::<Real>());
+                l.set(j, t, e, f);
             }
         }
-        t
+        l
     }
 
-    /// Every choice, by enumeration (odometer over the candidate indices).
-    fn brute_force(t: &StageTables) -> Real {
-        let mut choice = vec![0; t.len()];
+    /// Every sequence of lattice indices with the start fixed, by enumeration.
+    fn brute_force(l: &Lattice) -> Real {
+        let k = l.len();
+        let mut choice: Vec<i64> = l.nodes.iter().map(|s| s[0]).collect();
+        let mut pos = vec![0usize; k];
         let mut best = Real::INFINITY;
         loop {
-            best = best.min(t.objective(&choice));
-            let mut j = 0;
+            best = best.min(l.objective(&choice));
+            let mut j = 1;
             loop {
-                if j == choice.len() {
+                if j >= k {
                     return best;
                 }
-                choice[j] += 1;
-                if choice[j] < t.sizes[j] {
+                pos[j] += 1;
+                if pos[j] < l.nodes[j].len() {
+                    choice[j] = l.nodes[j][pos[j]];
                     break;
                 }
-                choice[j] = 0;
+                pos[j] = 0;
+                choice[j] = l.nodes[j][0];
                 j += 1;
             }
         }
@@ -217,46 +324,72 @@ mod tests {
     #[test]
     fn dp_equals_brute_force_on_small_instances() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        for _ in 0..200 {
+        let mut solved = 0;
+        for _ in 0..300 {
             let k = rng.random_range(1..=6);
-            let sizes: Vec<usize> = (0..k).map(|_| rng.random_range(1..=3)).collect();
-            let t = random(&mut rng, sizes);
-            let c = dp(&t);
-            let exact = brute_force(&t);
-            assert!(
-                (t.objective(&c) - exact).abs() <= 1e-12 * exact.max(1.0),
-                "{t:?}"
-            );
+            let rate_max = rng.random_range(1..=3);
+            let l = random(&mut rng, k, rate_max);
+            let exact = brute_force(&l);
+            match l.dp() {
+                Some(c) => {
+                    solved += 1;
+                    assert!(
+                        (l.objective(&c) - exact).abs() <= 1e-12 * exact.max(1.0),
+                        "{l:?}"
+                    );
+                }
+                None => assert!(exact.is_infinite(), "dp found nothing, enumeration {exact}"),
+            }
         }
-        // The instance of the brief: K = 5 waypoints, 3 candidates each.
-        let t = random(&mut rng, vec![3; 5]);
-        assert!((t.objective(&dp(&t)) - brute_force(&t)).abs() < 1e-12);
+        assert!(solved > 100, "{solved}");
     }
 
     #[test]
-    fn dp_is_never_worse_than_greedy() {
+    fn dp_is_never_worse_than_greedy_and_both_respect_the_bounds() {
         let mut rng = ChaCha8Rng::seed_from_u64(6);
-        let mut strictly = 0;
+        let (mut strictly, mut both) = (0, 0);
         for _ in 0..300 {
             let k = rng.random_range(2..=40);
-            let sizes: Vec<usize> = (0..k).map(|_| rng.random_range(1..=9)).collect();
-            let t = random(&mut rng, sizes);
-            let (d, g) = (t.objective(&dp(&t)), t.objective(&greedy(&t)));
-            assert!(d <= g + 1e-12, "dp {d} > greedy {g}");
-            if d < g - 1e-9 {
+            let l = random(&mut rng, k, 3);
+            let (Some(d), g) = (l.dp(), l.greedy()) else {
+                // Greedy never finds a sequence when none exists.
+                assert!(l.greedy().is_none());
+                continue;
+            };
+            // With the feasibility pass the greedy policy always completes when DP does.
+            let g = g.unwrap();
+            both += 1;
+            for c in [&d, &g] {
+                assert_eq!(c[0], 0);
+                for j in 1..k {
+                    let r = c[j] - c[j - 1];
+                    let r_prev = if j >= 2 { c[j - 1] - c[j - 2] } else { 0 };
+                    assert!(r.abs() <= 3 && (r - r_prev).abs() <= 1);
+                }
+            }
+            let (od, og) = (l.objective(&d), l.objective(&g));
+            assert!(od <= og + 1e-12, "dp {od} > greedy {og}");
+            if od < og - 1e-9 {
                 strictly += 1;
             }
         }
         // Greedy is myopic: on random instances it is usually beaten.
-        assert!(strictly > 200, "{strictly}");
+        assert!(both > 100 && strictly > both / 2, "{strictly} of {both}");
     }
 
     #[test]
-    fn greedy_takes_the_first_of_ties_and_the_cheapest_next_candidate() {
-        // Two waypoints: stage_0 = f_0(c_0, c_1) decides c_1; c_0 is the first candidate.
-        let mut t = StageTables::zeros(vec![2, 3]);
-        t.effort[0] = vec![5.0, 1.0, 3.0, 0.0, 0.0, 0.0];
-        assert_eq!(greedy(&t), vec![0, 1]);
-        assert_eq!(dp(&t), vec![1, 0]);
+    fn greedy_keeps_the_step_on_ties_and_takes_the_cheapest_next_step() {
+        // Three waypoints, start 0; waypoint 1 can be −1, 0 or 1, waypoint 2 the same.
+        let mut l = Lattice::new(1, vec![vec![0], vec![-1, 0, 1], vec![-1, 0, 1]]);
+        for j in 0..3 {
+            for t in l.triples(j) {
+                l.set(j, t, 0.0, 1.0);
+            }
+        }
+        // All equal: keep the rest step (0, 0, 0).
+        assert_eq!(l.greedy().unwrap(), vec![0, 0, 0]);
+        // Make stepping up at waypoint 0 cheaper: greedy takes it, then keeps the step if it can.
+        l.set(0, (0, 0, 1), 0.0, 0.5);
+        assert_eq!(l.greedy().unwrap()[1], 1);
     }
 }

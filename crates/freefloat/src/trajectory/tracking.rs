@@ -51,20 +51,21 @@ pub struct TrackingOptions {
     /// Largest number of correction passes (momentum) or steps per waypoint (resolved rate).
     pub max_iterations: usize,
     /// Radius (m) of the arcs that round the corners of the planned end-effector path before
-    /// tracking (0 = keep the corners; [`round_corners`](crate::planning::round_corners)).
-    pub corner_radius_m: Real,
+    /// tracking (0 = keep the corners; [`round_corners`](crate::planning::round_corners));
+    /// `None`: the pipeline's default, 0 without the dynamic layers and
+    /// [`DYNAMIC_CORNER_RADIUS_M`](crate::capture::DYNAMIC_CORNER_RADIUS_M) with them.
+    pub corner_radius_m: Option<Real>,
 }
 
 impl Default for TrackingOptions {
-    /// Momentum method, 0.1 mm, waypoints every 2 cm, at most 50 passes, corners kept (rounding
-    /// them raised the peak torques of the shipped plans, docs/decisions.md).
+    /// Momentum method, 0.1 mm, waypoints every 2 cm, at most 50 passes, corner radius by policy.
     fn default() -> Self {
         TrackingOptions {
             method: TrackingMethod::Momentum,
             tolerance_m: 1e-4,
             waypoint_spacing_m: 0.02,
             max_iterations: 50,
-            corner_radius_m: 0.0,
+            corner_radius_m: None,
         }
     }
 }
@@ -92,10 +93,13 @@ impl TrackingOptions {
         if self.max_iterations == 0 {
             return Err(Error::invalid("tracking.max_iterations", 0, "at least 1"));
         }
-        if !(self.corner_radius_m.is_finite() && (0.0..=10.0).contains(&self.corner_radius_m)) {
+        if let Some(r) = self
+            .corner_radius_m
+            .filter(|r| !(r.is_finite() && (0.0..=10.0).contains(r)))
+        {
             return Err(Error::invalid(
                 "tracking.corner_radius_m",
-                self.corner_radius_m,
+                r,
                 "a radius in [0, 10] m (0 = keep the corners)",
             ));
         }
