@@ -1,5 +1,5 @@
 """`freefloat compare` (issue 5): metrics against independent computations, the table files,
-the verdicts, failed and unavailable variants, bad input, and the CLI end to end."""
+the verdicts, failed variants, bad input, and the CLI end to end."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 import freefloat as ff
 from freefloat.capture import Trajectory
 from freefloat.cli import app
-from freefloat.compare import VARIANTS, optimization_available
+from freefloat.compare import VARIANTS
 from freefloat.compare_metrics import Metric, change, motion_metrics, trapezoid, variant_metrics
 
 from capture_helpers import BASE, write_scenario
@@ -25,7 +25,6 @@ from capture_helpers import BASE, write_scenario
 ROOT = Path(__file__).parent.parent
 PAPER = ROOT / "scenarios" / "paper_capture.toml"
 runner = CliRunner()
-NEEDS_CORE = pytest.mark.skipif(not optimization_available(), reason="needs the multi-layer core (issue 5 core branch)")
 
 
 #: paper_capture with only the debris body and a 1 mm tracking tolerance: there both variants
@@ -188,7 +187,10 @@ def test_candidate_against_baseline_lists_what_did_not_improve(two: ff.Compariso
     ch = c.changes()
     for m in c.metrics:
         base, cand = c.value("unoptimized", m.key), c.value("resolved-rate", m.key)
-        if m.direction == "lower":
+        if math.isnan(base) or math.isnan(cand):
+            # e.g. the torque layer's objective, which neither variant has: no verdict.
+            assert ch[m.key].improved is None
+        elif m.direction == "lower":
             assert ch[m.key].improved is (cand < base)
         elif m.direction == "higher":
             assert ch[m.key].improved is (cand > base)
@@ -237,7 +239,7 @@ def test_markdown_table_has_every_metric_and_status(two: ff.Comparison) -> None:
     assert any(line.startswith("| ∫‖τ‖² dt | N² m² s |") for line in md)
 
 
-# ---- failed and unavailable variants, bad input ----
+# ---- failed variants, bad input ----
 
 
 def test_a_failed_plan_stays_in_the_table(tmp_path: Path) -> None:
@@ -250,14 +252,6 @@ def test_a_failed_plan_stays_in_the_table(tmp_path: Path) -> None:
     html = (tmp_path / "out" / "report.html").read_text()
     assert "unreachable_goal" in html and "without a solved plan" in html and "No verdict" in html
     assert (tmp_path / "out" / "metrics.json") in written
-
-
-@pytest.mark.skipif(optimization_available(), reason="only before the multi-layer core: then the multi-layer variants are unavailable")
-def test_multi_layer_is_unavailable_without_the_core() -> None:
-    c = ff.compare(PAPER, variants="unoptimized,multi-layer")
-    run = c.runs["multi-layer"]
-    assert run.status == "unavailable" and "optimization" in run.message and run.result is None
-    assert "not run" not in c.comparable() and "unavailable" in c.comparable()
 
 
 def test_unknown_variant_is_a_clear_error() -> None:
@@ -342,7 +336,6 @@ def test_cli_default_out_is_under_out_compare(tmp_path: Path, monkeypatch: pytes
 # ---- with the multi-layer core ----
 
 
-@NEEDS_CORE
 def test_multi_layer_variants_plan_and_get_a_verdict() -> None:
     c = ff.compare(PAPER)
     assert c.runs["multi-layer"].status == "exact", c.runs["multi-layer"].message
@@ -350,9 +343,9 @@ def test_multi_layer_variants_plan_and_get_a_verdict() -> None:
     res = c.runs["multi-layer"].result
     n = c.scenario.robot.n_joints
     np.testing.assert_allclose([c.value("multi-layer", f"peak_tau{j}_nm") for j in range(1, n + 1)], res.summary["peak_tau_nm"], rtol=1e-9)
-    for key in ("torque_objective", "greedy_objective"):
-        if key in res.summary:
-            assert c.value("multi-layer", key) == pytest.approx(float(res.summary[key]))
+    assert c.value("multi-layer", "torque_objective") == pytest.approx(float(res.summary["torque_objective"]))
+    # The greedy run has no separate greedy objective (NaN, like the summary's).
+    assert math.isnan(c.value("multi-layer", "greedy_objective")) and math.isnan(res.summary["greedy_objective"])
     for layer in ("energy", "torque"):
         if layer in res.timings_s:
             assert c.value("multi-layer", f"time_{layer}_s") == res.timings_s[layer]

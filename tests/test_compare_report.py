@@ -18,7 +18,6 @@ import pytest
 from PIL import Image
 
 import freefloat as ff
-from freefloat.capture_scenario import CaptureScenarioFile
 
 from test_compare import TWO_SOLVED
 
@@ -144,7 +143,6 @@ def test_figures_draw_the_baseline_blue(report: tuple[ff.Comparison, Path]) -> N
         assert _has_colour(page.parent / name, TAB_RED) == 0, name  # no multi-layer run here
 
 
-@pytest.mark.skipif("optimization" not in CaptureScenarioFile.model_fields, reason="needs the multi-layer core (issue 5 core branch)")
 def test_report_with_the_multi_layer_core(tmp_path: Path) -> None:
     c = ff.compare(Path(__file__).parent.parent / "scenarios" / "paper_capture.toml", variants="unoptimized,multi-layer")
     assert c.comparable() is None, c.comparable()

@@ -29,31 +29,6 @@ ROOT = Path(__file__).parent.parent
 SCENARIOS = ("paper_capture", "capture_base_fixed", "capture_cluttered")
 POLICIES = ("greedy", "dp")
 
-#: Plans whose open-loop replay drifts from the planned joints by more than 1e-3 rad (measured:
-#: paper_capture/dp 1.5e-3, capture_base_fixed/greedy 2.1e-3, capture_cluttered/greedy 2.7e-2,
-#: capture_cluttered/dp 1.9e-3 rad; the unoptimized capture_cluttered plan drifts 4.8e-3 rad too,
-#: so this is not the optimization's doing: the reference's base attitude is a Hermite
-#: interpolant of the integrated one, so its torques are not exactly those of a free-floating
-#: motion). Strict: a case that starts passing fails the run and must leave this list.
-OPEN_LOOP_DRIFT = {("paper_capture", "dp"), ("capture_base_fixed", "greedy"), ("capture_cluttered", "greedy"),
-                   ("capture_cluttered", "dp")}
-
-
-def test_open_loop_joint_drift_of_the_unoptimized_plans() -> None:
-    """The same 1e-3 rad dynamics check on policy none, to show where the drift comes from."""
-    drift = {}
-    for name in SCENARIOS:
-        sc = ff.load_capture_scenario(ROOT / "scenarios" / f"{name}.toml")
-        res = ff.plan_capture(sc)
-        tr = res.trajectory
-        data = np.column_stack([tr.t, tr.q[:, :3], tr.v[:, :3], tr.q[:, 3:], tr.v[:, 3:], tr.a[:, 3:], tr.tau])
-        sim, _ = replay(sc, data)
-        n = min(len(sim.q), len(tr.q))
-        drift[name] = float(np.max(np.abs(sim.q[:n, 3:] - tr.q[:n, 3:])))
-    assert drift["paper_capture"] < 1e-3 and drift["capture_base_fixed"] < 1e-3
-    assert drift["capture_cluttered"] > 1e-3  # known: see OPEN_LOOP_DRIFT
-
-
 @pytest.fixture(scope="module")
 def plans(tmp_path_factory: pytest.TempPathFactory) -> dict[tuple[str, str], tuple[ff.CaptureResult, np.ndarray]]:
     out = {}
@@ -79,10 +54,7 @@ def test_optimized_plan_passes_the_capture_checks_in_open_loop_replay(plans, nam
     assert n >= len(planned) - 1
     # Independent dynamics check: the torques alone reproduce the planned joint motion.
     drift = float(np.max(np.abs(sim.q[:n, 3:] - planned[:n, 3:])))
-    if (name, policy) in OPEN_LOOP_DRIFT:
-        assert drift >= 1e-3, f"{name}/{policy} now replays within {drift} rad: remove it from OPEN_LOOP_DRIFT"
-    else:
-        assert drift < 1e-3, drift
+    assert drift < 1e-3, drift
     # Every body at least d_safe from every obstacle at every replayed sample (exact distances).
     d_safe = sc.file.clearance.d_safe_m
     check = sc.check_trajectory(sim.q)
@@ -90,15 +62,9 @@ def test_optimized_plan_passes_the_capture_checks_in_open_loop_replay(plans, nam
     # Joint limits of the robot file.
     lim = np.array([b["position_limits"] for b in sc.robot.bodies() if b["kind"] == "revolute"])
     assert np.all(sim.q[:, 3:] >= lim[:, 0]) and np.all(sim.q[:, 3:] <= lim[:, 1]) and check.joint_limits_ok
-    # The grasp within 1 mm, inertial frame: by the open-loop replay; for the drifting plans
-    # (OPEN_LOOP_DRIFT: capture_cluttered/greedy ends 1.07 mm off open loop) by the planned
-    # trajectory and the pipeline's own simulation with its joint PD.
+    # The grasp within 1 mm, inertial frame, at the end of the open-loop replay.
     ee_final = sc.robot.forward_kinematics(sim.q[-1]).ee_position[:2]
-    if (name, policy) in OPEN_LOOP_DRIFT:
-        assert res.summary["goal_error_m"] <= 1e-3 and res.summary["sim_goal_error_m"] <= 1e-3
-        assert np.linalg.norm(ee_final - sc.grasp_point) <= 2e-3
-    else:
-        assert np.linalg.norm(ee_final - sc.grasp_point) <= 1e-3
+    assert np.linalg.norm(ee_final - sc.grasp_point) <= 1e-3
     # The base was free: it moved and turned.
     assert np.linalg.norm(sim.q[-1, :2] - sim.q[0, :2]) > 1e-3 and abs(sim.q[-1, 2] - sim.q[0, 2]) > 1e-3
 

@@ -1,7 +1,7 @@
 """``freefloat compare``: plan the variants of a capture, print the metrics table and write the
 tables, figures, animation and report.html (docs/compare.md). Registered on the app in
-:mod:`freefloat.cli`. Exit codes: 0 when the outputs were written (a variant that failed or is
-unavailable is a row of the table, not an error), 2 for bad input."""
+:mod:`freefloat.cli`. Exit codes: 0 when the outputs were written (a variant whose plan failed is
+a row of the table, not an error), 2 for bad input."""
 
 from __future__ import annotations
 

@@ -25,14 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
-from freefloat.capture_scenario import CaptureScenarioFile
 from freefloat.compare_metrics import SUMMARY_OBJECTIVES, Change, Metric, change, metric_specs, variant_metrics
-from freefloat.errors import InvalidParameterError, ScenarioError
-
-
-def optimization_available() -> bool:
-    """True once the scenario schema has the ``[optimization]`` section of the multi-layer core."""
-    return "optimization" in CaptureScenarioFile.model_fields
+from freefloat.errors import InvalidParameterError
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,23 +43,21 @@ class Variant:
     color_name: str
     """The colour in words, for figure titles."""
     linestyle: str = "-"
-    needs_optimization: bool = False
-    """True when the overrides use the ``[optimization]`` section (the multi-layer core)."""
 
 
 def _variants() -> dict[str, Variant]:
-    # `unoptimized` asks for policy "none" explicitly once the section exists, so a change of
-    # the core's default policy cannot silently turn the baseline into an optimized run.
-    none = {"optimization": {"policy": "none"}} if optimization_available() else {}
+    # `unoptimized` asks for policy "none" explicitly, so a change of the core's default policy
+    # cannot silently turn the baseline into an optimized run.
+    none = {"optimization": {"policy": "none"}}
     table = [
         Variant("unoptimized", "unoptimized", "tree, clearance and kinematic layers; first feasible configuration at each node",
                 none, "tab:blue", "blue"),
         Variant("resolved-rate", "resolved rate", "pseudo-inverse of the generalized Jacobian for the tracking",
                 {**none, "tracking": {"method": "resolved_rate"}}, "0.55", "grey dashed", "--"),
         Variant("multi-layer", "multi-layer (greedy)", "all layers, energy and torque layers greedy",
-                {"optimization": {"policy": "greedy"}}, "tab:red", "red", needs_optimization=True),
+                {"optimization": {"policy": "greedy"}}, "tab:red", "red"),
         Variant("multi-layer-dp", "multi-layer (DP)", "all layers, energy and torque layers by dynamic programming",
-                {"optimization": {"policy": "dp"}}, "tab:orange", "orange dashed", "--", needs_optimization=True),
+                {"optimization": {"policy": "dp"}}, "tab:orange", "orange dashed", "--"),
     ]
     return {v.name: v for v in table}
 
@@ -79,8 +71,7 @@ CANDIDATE = "multi-layer"
 
 @dataclasses.dataclass(frozen=True)
 class VariantRun:
-    """One variant's plan and metrics. ``status`` is the plan's status, or ``unavailable`` when
-    the installed core cannot plan the variant (``message`` says why)."""
+    """One variant's plan and metrics; ``status`` and ``message`` are the plan's."""
 
     variant: Variant
     status: str
@@ -110,15 +101,7 @@ def parse_variants(names: str | Sequence[str]) -> tuple[str, ...]:
 
 def _run(sc: CaptureScenario, v: Variant, seed: int | None) -> VariantRun:
     t0 = time.perf_counter()
-    try:
-        result = plan_capture(sc, seed=seed, **v.overrides)
-    except ScenarioError as err:
-        # Only the missing [optimization] section of a core without the multi-layer optimizer
-        # makes a variant unavailable; every other bad input is the caller's error.
-        if v.needs_optimization and not optimization_available() and err.key_path.split(".")[0] == "optimization":
-            return VariantRun(v, "unavailable", f"needs the multi-layer core: this freefloat's scenario schema has no "
-                              f"`[{err.key_path}]` section (asked for {v.overrides})", None, {}, time.perf_counter() - t0)
-        raise
+    result = plan_capture(sc, seed=seed, **v.overrides)
     return VariantRun(v, result.status, result.message, result, variant_metrics(result), time.perf_counter() - t0)
 
 
@@ -170,7 +153,7 @@ class Comparison:
 
     @property
     def results(self) -> dict[str, CaptureResult | None]:
-        """Each variant's :class:`~freefloat.CaptureResult` (None when unavailable)."""
+        """Each variant's :class:`~freefloat.CaptureResult`."""
         return {k: r.result for k, r in self.runs.items()}
 
     @property
