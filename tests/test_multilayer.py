@@ -138,3 +138,16 @@ def test_optimization_section_in_a_scenario_file(tmp_path: Path) -> None:
         assert str(bad) in str(err.value) and key in str(err.value), str(err.value)
     with pytest.raises(ScenarioError, match="optimization.policy"):
         ff.plan_capture(sc, optimization={"policy": "fastest"})
+
+
+def test_resolved_rate_baseline_reaches_its_waypoints_but_a_link_cuts_the_clearance() -> None:
+    """The classical baseline (J*⁺ steps) tracks the same end-effector path within 0.1 mm, but its
+    minimum-norm joint motion does not know the links' obstacles: on paper_capture the exact
+    check finds a link closer than d_safe, and the status says so (not a later no_solution)."""
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
+    res = ff.plan_capture(sc, tracking={"method": "resolved_rate"})
+    assert res.status == "in_collision", res.message
+    assert res.summary["max_waypoint_error_m"] <= 1e-4
+    # Independently of the status: the exact distances of the returned trajectory.
+    check = sc.check_trajectory(res.trajectory.q)
+    assert check.min_clearance.min() < sc.file.clearance.d_safe_m and check.collisions

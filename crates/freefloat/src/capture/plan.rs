@@ -159,6 +159,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
 
     let branch = arm.branch_of(&prep.q_start);
     let mut last: Option<CapturePlan> = None;
+    let mut collided: Option<CapturePlan> = None;
     // The margin doubles after a final-check violation only (a planner or tracking failure
     // retries with the next seed and the same margin).
     let mut margin = options.checker.margin_m;
@@ -540,13 +541,26 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             plan.collisions.first().map_or(0, |c| c.sample),
         );
         let retry = options.whole_arm_checking;
+        collided = Some(plan.clone());
         last = Some(plan);
         if !retry {
             break;
         }
     }
-    let plan = last
+    let mut plan = last
         .unwrap_or_else(|| CapturePlan::outcome(CaptureStatus::NoSolution, "no attempt".into()));
+    // A trajectory that collides says more than a later attempt without any: report the last
+    // in-collision plan, with what the later attempts ended in.
+    if let Some(mut c) = collided.filter(|_| plan.status != CaptureStatus::InCollision) {
+        c.message = format!(
+            "{}; the later attempts ended `{}`: {}",
+            c.message,
+            plan.status.as_str(),
+            plan.message
+        );
+        c.summary.attempts = plan.summary.attempts;
+        plan = c;
+    }
     finish(plan, timings)
 }
 
