@@ -288,13 +288,12 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         plan.ee_path = path.clone();
         plan.summary.path_length_m = crate::planning::path_length(&path);
 
-        // Tracking.
-        let t_track = Instant::now();
-        let tracked = if path.len() >= 2 {
+        // Tracking (bodies keep d_safe + δ at every waypoint with whole-arm checking).
+        let track_path = |path: &[Point2], phis: &[Real]| {
             track(
                 layer,
-                &path,
-                &phis,
+                path,
+                phis,
                 branch,
                 &prep.q_start,
                 prep.theta_start,
@@ -303,7 +302,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                     .then_some(d_safe + options.checker.delta_m),
                 g.approach_rad,
                 &options.tracking,
-            )?
+            )
+        };
+        let t_track = Instant::now();
+        let tracked = if path.len() >= 2 {
+            track_path(&path, &phis)?
         } else {
             None
         };
@@ -356,19 +359,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 plan.summary.greedy_objective = chosen.greedy_objective;
             }
             let t_track = Instant::now();
-            let again = track(
-                layer,
-                &tracked.targets,
-                &chosen.phis,
-                branch,
-                &prep.q_start,
-                prep.theta_start,
-                options
-                    .whole_arm_checking
-                    .then_some(d_safe + options.checker.delta_m),
-                g.approach_rad,
-                &options.tracking,
-            )?;
+            let again = track_path(&tracked.targets, &chosen.phis)?;
             timings.tracking += t_track.elapsed().as_secs_f64();
             let Some(again) = again else {
                 plan.status = CaptureStatus::TrackingFailed;
