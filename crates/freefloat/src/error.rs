@@ -158,6 +158,81 @@ impl Error {
             allowed: allowed.into(),
         }
     }
+
+    /// The same error with the field it names rewritten by `f`, for a caller that knows the
+    /// field's full key path (`planner.options.step`, `keep_out[2]`, `q[row 3]`); errors that
+    /// name no field are unchanged.
+    pub fn map_field(self, f: impl FnOnce(String) -> String) -> Error {
+        match self {
+            Error::InvalidParameter {
+                field,
+                value,
+                allowed,
+            } => Error::InvalidParameter {
+                field: f(field),
+                value,
+                allowed,
+            },
+            Error::NonFinite {
+                field,
+                index,
+                value,
+            } => Error::NonFinite {
+                field: f(field),
+                index,
+                value,
+            },
+            Error::DimensionMismatch {
+                field,
+                expected,
+                got,
+            } => Error::DimensionMismatch {
+                field: f(field),
+                expected,
+                got,
+            },
+            Error::InvalidMass { link, field, value } => Error::InvalidMass {
+                link,
+                field: f(field),
+                value,
+            },
+            Error::InvalidInertia {
+                link,
+                field,
+                reason,
+                value,
+            } => Error::InvalidInertia {
+                link,
+                field: f(field),
+                reason,
+                value,
+            },
+            Error::UnknownJointKind { joint, field, kind } => Error::UnknownJointKind {
+                joint,
+                field: f(field),
+                kind,
+            },
+            Error::UnknownParent {
+                joint,
+                field,
+                parent,
+            } => Error::UnknownParent {
+                joint,
+                field: f(field),
+                parent,
+            },
+            Error::NotPositiveDefinite {
+                field,
+                pivot,
+                value,
+            } => Error::NotPositiveDefinite {
+                field: f(field),
+                pivot,
+                value,
+            },
+            other => other,
+        }
+    }
 }
 
 /// Checks that every entry of `values` is finite; the error names `field` and the first bad index.

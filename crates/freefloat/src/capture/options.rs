@@ -168,23 +168,14 @@ impl CaptureOptions {
         self.simulation.validate()?;
         self.optimization.energy.validate()?;
         self.optimization.torque.validate()?;
-        self.termination.validate().map_err(|e| match e {
-            Error::InvalidParameter {
-                field,
-                value,
-                allowed,
-            } => Error::InvalidParameter {
-                field: format!("planner.{field}"),
-                value,
-                allowed,
-            },
-            other => other,
-        })?;
+        self.termination
+            .validate()
+            .map_err(|e| e.map_field(|f| format!("planner.{f}")))?;
         if let Some(bounds) = bounds {
             self.planner
                 .planner()
                 .validate(bounds)
-                .map_err(prefix_planner_option)?;
+                .map_err(|e| e.map_field(|f| format!("planner.options.{f}")))?;
         }
         let c = &self.checker;
         for (k, v) in [
@@ -214,21 +205,5 @@ impl CaptureOptions {
             ));
         }
         Ok(())
-    }
-}
-
-/// Puts `planner.options.` before the option an error names, so it reads as the spec key path.
-fn prefix_planner_option(err: Error) -> Error {
-    match err {
-        Error::InvalidParameter {
-            field,
-            value,
-            allowed,
-        } => Error::InvalidParameter {
-            field: format!("planner.options.{field}"),
-            value,
-            allowed,
-        },
-        other => other,
     }
 }

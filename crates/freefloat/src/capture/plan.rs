@@ -55,18 +55,8 @@ pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Res
         problem.obstacles_base.clone(),
     )?;
     // Keep-out zones are validated like obstacles.
-    ArmObstacles::new(problem.keep_out.clone(), Vec::new()).map_err(|e| match e {
-        Error::InvalidParameter {
-            field,
-            value,
-            allowed,
-        } => Error::InvalidParameter {
-            field: field.replacen("obstacles_inertial", "keep_out", 1),
-            value,
-            allowed,
-        },
-        other => other,
-    })?;
+    ArmObstacles::new(problem.keep_out.clone(), Vec::new())
+        .map_err(|e| e.map_field(|f| f.replacen("obstacles_inertial", "keep_out", 1)))?;
     let q = &problem.q0;
     let q_start = [q[3], q[4], q[5]];
     let theta_start = q[2];
@@ -569,12 +559,7 @@ fn round_path_corners(
     if rounded.len() == path.len() {
         return (path, phis);
     }
-    // Unwrapped vertex orientations, so that interpolation never goes the long way round.
-    let mut unwrapped = phis.clone();
-    for i in 1..unwrapped.len() {
-        unwrapped[i] =
-            unwrapped[i - 1] + crate::layers::planar_arm::wrap(phis[i] - unwrapped[i - 1]);
-    }
+    let unwrapped = crate::layers::planar_arm::unwrap_angles(&phis);
     let orientation = |p: &Point2| -> Real {
         let mut best = (Real::INFINITY, unwrapped[0]);
         for (i, w) in path.windows(2).enumerate() {

@@ -293,14 +293,7 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
                 let path = format!("planner.options.{k}");
                 o.planner
                     .set_option(k, &option_value(val, &path)?)
-                    .map_err(|e| match e {
-                        Error::InvalidParameter { value, allowed, .. } => Error::InvalidParameter {
-                            field: path.clone(),
-                            value,
-                            allowed,
-                        },
-                        other => other,
-                    })?;
+                    .map_err(|e| e.map_field(|_| path.clone()))?;
             }
         }
         match p.get("max_iterations") {
@@ -532,16 +525,5 @@ fn optimization(v: &Value, o: &mut OptimizationOptions) -> Result<()> {
 
 /// Robot errors name their field inside the robot object: prefix `robot.`.
 fn prefix_robot(e: Error) -> Error {
-    match e {
-        Error::InvalidParameter {
-            field,
-            value,
-            allowed,
-        } => Error::InvalidParameter {
-            field: format!("robot.{field}"),
-            value,
-            allowed,
-        },
-        other => other,
-    }
+    e.map_field(|f| format!("robot.{f}"))
 }

@@ -111,28 +111,7 @@ fn aabb_gap(a: (Point2, Point2), b: (Point2, Point2)) -> Real {
 }
 
 fn rename(err: Error, prefix: &str) -> Error {
-    let fix = |f: String| f.replacen("obstacles[", &format!("{prefix}["), 1);
-    match err {
-        Error::InvalidParameter {
-            field,
-            value,
-            allowed,
-        } => Error::InvalidParameter {
-            field: fix(field),
-            value,
-            allowed,
-        },
-        Error::NonFinite {
-            field,
-            index,
-            value,
-        } => Error::NonFinite {
-            field: fix(field),
-            index,
-            value,
-        },
-        other => other,
-    }
+    err.map_field(|f| f.replacen("obstacles[", &format!("{prefix}["), 1))
 }
 
 impl ArmObstacles {

@@ -128,6 +128,18 @@ pub fn wrap(x: Real) -> Real {
     }
 }
 
+/// The angles made continuous (rad): each differs from the previous one by at most π, shifted
+/// by multiples of 2π from the input, so interpolating between neighbours never goes the long
+/// way round.
+pub fn unwrap_angles(angles: &[Real]) -> Vec<Real> {
+    let mut out: Vec<Real> = Vec::with_capacity(angles.len());
+    for &a in angles {
+        let next = out.last().map_or(a, |&prev| prev + wrap(a - prev));
+        out.push(next);
+    }
+    out
+}
+
 impl PlanarArm {
     /// Extracts the closed form from `robot`; the error says what the capture layers support.
     pub fn from_robot(robot: &Robot) -> Result<PlanarArm> {

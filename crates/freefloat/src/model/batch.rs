@@ -45,44 +45,5 @@ where
 
 /// Adds the batch row to the field an error names.
 pub fn with_row(err: Error, row: usize) -> Error {
-    let tag = |field: String| format!("{field}[row {row}]");
-    match err {
-        Error::InvalidParameter {
-            field,
-            value,
-            allowed,
-        } => Error::InvalidParameter {
-            field: tag(field),
-            value,
-            allowed,
-        },
-        Error::NonFinite {
-            field,
-            index,
-            value,
-        } => Error::NonFinite {
-            field: tag(field),
-            index,
-            value,
-        },
-        Error::DimensionMismatch {
-            field,
-            expected,
-            got,
-        } => Error::DimensionMismatch {
-            field: tag(field),
-            expected,
-            got,
-        },
-        Error::NotPositiveDefinite {
-            field,
-            pivot,
-            value,
-        } => Error::NotPositiveDefinite {
-            field: tag(field),
-            pivot,
-            value,
-        },
-        other => other,
-    }
+    err.map_field(|field| format!("{field}[row {row}]"))
 }

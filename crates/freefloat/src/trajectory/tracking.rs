@@ -26,7 +26,7 @@ use super::simulation::reduced_kinematics;
 use crate::error::{Error, Result};
 use crate::layers::arm_checker::MAX_JOINT_STEP;
 use crate::layers::kinematic::full_q;
-use crate::layers::planar_arm::{wrap, N_JOINTS};
+use crate::layers::planar_arm::{unwrap_angles, N_JOINTS};
 use crate::layers::KinematicLayer;
 use crate::math::{Point2, Real};
 
@@ -155,11 +155,7 @@ pub fn waypoints(
     let mut s_out = Vec::with_capacity(count + 1);
     let mut p_out = Vec::with_capacity(count + 1);
     let mut phi_out = Vec::with_capacity(count + 1);
-    let mut unwrapped = vec![phis[0]];
-    for i in 1..phis.len() {
-        let prev = unwrapped[i - 1];
-        unwrapped.push(prev + wrap(phis[i] - prev));
-    }
+    let unwrapped = unwrap_angles(phis);
     let mut k = 0;
     let mut acc = 0.0;
     for j in 0..=count {
