@@ -23,11 +23,7 @@ pub fn forward_dynamics(
     tau: &[Real],
     ee_wrench: Option<&[Real; 6]>,
 ) -> Result<()> {
-    robot.check_data(data)?;
-    robot.check_q("q", q)?;
-    robot.check_v("v", v)?;
-    robot.check_joint_vector("tau", tau)?;
-    robot.check_ee_wrench(ee_wrench)?;
+    robot.check_dynamics_inputs(data, q, v, ("tau", tau), ee_wrench)?;
     forward_kinematics_unchecked(robot, data, q);
     forward_dynamics_after_kinematics(robot, data, v, tau, ee_wrench)
 }

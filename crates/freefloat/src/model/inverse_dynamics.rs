@@ -23,11 +23,7 @@ pub fn inverse_dynamics(
     a_joints: &[Real],
     ee_wrench: Option<&[Real; 6]>,
 ) -> Result<()> {
-    robot.check_data(data)?;
-    robot.check_q("q", q)?;
-    robot.check_v("v", v)?;
-    robot.check_joint_vector("a_joints", a_joints)?;
-    robot.check_ee_wrench(ee_wrench)?;
+    robot.check_dynamics_inputs(data, q, v, ("a_joints", a_joints), ee_wrench)?;
     let nv = robot.nv();
     let nvb = robot.nv_base();
     let n = robot.n_joints();

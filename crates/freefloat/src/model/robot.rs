@@ -408,6 +408,24 @@ impl Robot {
         Ok(())
     }
 
+    /// The input checks shared by forward and inverse dynamics: `data` made for this robot,
+    /// `q` and `v`, the joint vector (torques or accelerations, named `field`) and the optional
+    /// EE wrench.
+    pub fn check_dynamics_inputs(
+        &self,
+        data: &super::Data,
+        q: &[Real],
+        v: &[Real],
+        (field, joints): (&str, &[Real]),
+        ee_wrench: Option<&[Real; 6]>,
+    ) -> Result<()> {
+        self.check_data(data)?;
+        self.check_q("q", q)?;
+        self.check_v("v", v)?;
+        self.check_joint_vector(field, joints)?;
+        self.check_ee_wrench(ee_wrench)
+    }
+
     /// Checks that `data` was made for this robot (same sizes), so a mixed-up workspace is an
     /// error instead of an out-of-bounds panic.
     pub fn check_data(&self, data: &super::Data) -> Result<()> {

@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::math::{Point2, Real};
 use crate::planning::context::RunContext;
+use crate::planning::planner::Growth;
 use crate::planning::tree::Tree;
 
 /// The point at most `step` (m) from `from` towards `to`; `to` itself when it is closer.
@@ -97,6 +98,43 @@ impl Closest {
 }
 
 /// Number of edges in a tree (live nodes minus the root).
-pub(crate) fn motions(tree: &Tree) -> usize {
+fn motions(tree: &Tree) -> usize {
     tree.live().saturating_sub(1)
+}
+
+/// What a tree planner returns: its answers, the size of its trees (states, motions, nearest
+/// queries, summed) and their snapshot (tree `i` tagged `i`).
+pub(crate) fn growth_of(
+    trees: &[&Tree],
+    exact: Option<Vec<Point2>>,
+    approximate: Option<Vec<Point2>>,
+) -> Growth {
+    let mut growth = Growth {
+        exact,
+        approximate,
+        graph_states: trees.iter().map(|t| t.live()).sum(),
+        graph_motions: trees.iter().map(|t| motions(t)).sum(),
+        nn_queries: trees.iter().map(|t| t.nn.queries).sum(),
+        ..Default::default()
+    };
+    for (i, t) in trees.iter().enumerate() {
+        t.append_snapshot(&mut growth.tree, i as u8);
+    }
+    growth
+}
+
+/// The RRT family's extension towards a sample: the nearest tree state and the state one `step`
+/// from it towards `target`; `None` when the sample already is a tree state (nothing to extend
+/// towards; the tree always holds its root, so a nearest state exists).
+pub(crate) fn extension(
+    tree: &mut Tree,
+    target: &Point2,
+    step: Real,
+) -> Option<(u32, Point2, Point2)> {
+    let (near, d) = tree.nn.nearest(target)?;
+    if d == 0.0 {
+        return None;
+    }
+    let from = tree.point(near);
+    Some((near, from, steer(&from, target, step)))
 }

@@ -22,7 +22,7 @@
 //! Once a solution exists the goal is in the tree, so (a) has nothing left to aim at: the
 //! planner then samples uniformly and improves the path like RRT* (anytime).
 
-use super::common::{check_probability, check_step, check_step_named, motions, sample, Closest};
+use super::common::{check_probability, check_step, check_step_named, growth_of, sample, Closest};
 use super::direction_library::DirectionLibrary;
 use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer};
 use crate::error::{Error, Result};
@@ -345,15 +345,6 @@ impl Planner for ImprovedRrtStar {
         let best = g.goals.best(tree);
         let exact = best.map(|b| tree.path_to(b));
         let approximate = exact.is_none().then(|| tree.path_to(g.closest.node));
-        let mut growth = Growth {
-            exact,
-            approximate,
-            graph_states: tree.live(),
-            graph_motions: motions(tree),
-            nn_queries: tree.nn.queries,
-            ..Default::default()
-        };
-        tree.append_snapshot(&mut growth.tree, 0);
-        growth
+        growth_of(&[tree], exact, approximate)
     }
 }

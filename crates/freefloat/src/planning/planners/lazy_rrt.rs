@@ -2,7 +2,7 @@
 //! check the edges of its branch from the root, and remove the first invalid edge together with
 //! the subtree below it. Edges that passed are remembered and never checked again.
 
-use super::common::{motions, sample, steer, Closest};
+use super::common::{extension, growth_of, sample, Closest};
 use super::rrt::TreeOptions;
 use crate::error::Result;
 use crate::geometry::Bounds;
@@ -71,14 +71,9 @@ impl Planner for LazyRrt {
         }
         while exact.is_none() && ctx.next_iteration() {
             let target = sample(ctx, self.options.goal_bias);
-            let Some((near, d)) = tree.nn.nearest(&target) else {
-                break;
+            let Some((near, from, new)) = extension(&mut tree, &target, self.options.step) else {
+                continue; // the sample is already a state
             };
-            if d == 0.0 {
-                continue;
-            }
-            let from = tree.point(near);
-            let new = steer(&from, &target, self.options.step);
             if new == from {
                 continue; // no progress (the step rounded away): a duplicate adds nothing
             }
@@ -104,15 +99,6 @@ impl Planner for LazyRrt {
                 }
             }
         }
-        let mut growth = Growth {
-            exact,
-            approximate,
-            graph_states: tree.live(),
-            graph_motions: motions(&tree),
-            nn_queries: tree.nn.queries,
-            ..Default::default()
-        };
-        tree.append_snapshot(&mut growth.tree, 0);
-        growth
+        growth_of(&[&tree], exact, approximate)
     }
 }

@@ -1,7 +1,7 @@
 //! RRT (LaValle 1998): grow towards a random sample by one step from the nearest state, keep
 //! the step if its motion is valid, stop when a state reaches the goal region.
 
-use super::common::{check_probability, check_step, motions, sample, steer, Closest};
+use super::common::{check_probability, check_step, extension, growth_of, sample, Closest};
 use crate::error::Result;
 use crate::geometry::Bounds;
 use crate::math::Real;
@@ -87,14 +87,9 @@ impl Planner for Rrt {
         }
         while exact.is_none() && ctx.next_iteration() {
             let target = sample(ctx, self.options.goal_bias);
-            let Some((near, d)) = tree.nn.nearest(&target) else {
-                break;
-            };
-            if d == 0.0 {
+            let Some((near, from, new)) = extension(&mut tree, &target, self.options.step) else {
                 continue; // the sample is already a state
-            }
-            let from = tree.point(near);
-            let new = steer(&from, &target, self.options.step);
+            };
             // No progress (the step rounded away): a duplicate state would add nothing.
             if new == from || !ctx.is_motion_valid(&from, &new) {
                 continue;
@@ -107,15 +102,6 @@ impl Planner for Rrt {
             }
         }
         let approximate = exact.is_none().then(|| tree.path_to(closest.node));
-        let mut growth = Growth {
-            exact,
-            approximate,
-            graph_states: tree.live(),
-            graph_motions: motions(&tree),
-            nn_queries: tree.nn.queries,
-            ..Default::default()
-        };
-        tree.append_snapshot(&mut growth.tree, 0);
-        growth
+        growth_of(&[&tree], exact, approximate)
     }
 }

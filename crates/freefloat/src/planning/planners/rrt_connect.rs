@@ -2,7 +2,7 @@
 //! Each iteration extends one tree by a step towards a uniform sample, then greedily extends the
 //! other tree towards the new state until it connects or is blocked; then the trees swap roles.
 
-use super::common::{check_step, motions, steer, Closest};
+use super::common::{check_step, growth_of, steer, Closest};
 use crate::error::Result;
 use crate::geometry::Bounds;
 use crate::math::{Point2, Real};
@@ -140,16 +140,6 @@ impl Planner for RrtConnect {
             a = b;
         }
         let approximate = exact.is_none().then(|| trees[0].path_to(closest.node));
-        let mut growth = Growth {
-            exact,
-            approximate,
-            graph_states: trees[0].live() + trees[1].live(),
-            graph_motions: motions(&trees[0]) + motions(&trees[1]),
-            nn_queries: trees[0].nn.queries + trees[1].nn.queries,
-            ..Default::default()
-        };
-        trees[0].append_snapshot(&mut growth.tree, 0);
-        trees[1].append_snapshot(&mut growth.tree, 1);
-        growth
+        growth_of(&[&trees[0], &trees[1]], exact, approximate)
     }
 }

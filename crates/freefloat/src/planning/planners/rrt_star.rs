@@ -2,7 +2,7 @@
 //! their neighbours and then rewire those neighbours through themselves when that is cheaper.
 //! Anytime: it keeps improving the best path until the termination condition.
 
-use super::common::{check_probability, check_step, motions, sample, steer, Closest};
+use super::common::{check_probability, check_step, extension, growth_of, sample, Closest};
 use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer};
 use crate::error::Result;
 use crate::geometry::Bounds;
@@ -94,14 +94,9 @@ impl Planner for RrtStar {
         }
         while ctx.next_iteration() {
             let target = sample(ctx, o.goal_bias);
-            let Some((near, d)) = tree.nn.nearest(&target) else {
-                break;
+            let Some((near, from, new)) = extension(&mut tree, &target, o.step) else {
+                continue; // the sample is already a state
             };
-            if d == 0.0 {
-                continue;
-            }
-            let from = tree.point(near);
-            let new = steer(&from, &target, o.step);
             if !ctx.is_motion_valid(&from, &new) {
                 continue;
             }
@@ -120,15 +115,6 @@ impl Planner for RrtStar {
         let best = goals.best(&tree);
         let exact = best.map(|b| tree.path_to(b));
         let approximate = exact.is_none().then(|| tree.path_to(closest.node));
-        let mut growth = Growth {
-            exact,
-            approximate,
-            graph_states: tree.live(),
-            graph_motions: motions(&tree),
-            nn_queries: tree.nn.queries,
-            ..Default::default()
-        };
-        tree.append_snapshot(&mut growth.tree, 0);
-        growth
+        growth_of(&[&tree], exact, approximate)
     }
 }
