@@ -1,55 +1,20 @@
 //! Per-call times of the model algorithms (docs/benchmarks.md, "Dynamics"):
-//! `cargo bench -p freefloat --bench dynamics`. Robots: the paper's planar 3-link (nv = 6) and the
-//! spatial 7-joint arm of robots/spatial_7dof.toml (nv = 13), written out here as specs.
+//! `cargo bench -p freefloat --bench dynamics`. Robots: the paper's planar 3-link (nv = 6, the
+//! model tests' spec, tests/common) and the spatial 7-joint arm of robots/spatial_7dof.toml
+//! (nv = 13), written out here as a spec.
 
 // criterion's macros generate undocumented items.
 #![allow(missing_docs)]
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use freefloat::model::{
-    self, batch::for_each_row, BaseSpec, Data, DhRowSpec, DhSpec, EeSpec, JointSpec, LinkSpec,
-    Robot, RobotSpec,
+    self, batch::for_each_row, BaseSpec, Data, EeSpec, JointSpec, LinkSpec, Robot, RobotSpec,
 };
 
-fn diag(a: f64, b: f64, c: f64) -> [[f64; 3]; 3] {
-    [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]]
-}
+#[path = "../tests/common/mod.rs"]
+mod common;
 
-fn paper() -> Robot {
-    let row = DhRowSpec {
-        name: None,
-        a_m: 0.5,
-        alpha_rad: 0.0,
-        d_m: 0.0,
-        theta_rad: 0.0,
-        position_limits: [-3.2, 3.2],
-        velocity_limit: 1.0,
-        torque_limit: 20.0,
-        link: LinkSpec {
-            mass_kg: 8.0,
-            com_m: [0.25, 0.0, 0.0],
-            inertia_kg_m2: diag(0.0048, 0.169067, 0.169067),
-            shape: None,
-        },
-    };
-    let spec = RobotSpec {
-        name: "paper_3link".into(),
-        kind: "planar".into(),
-        base: BaseSpec {
-            mass_kg: 200.0,
-            inertia_kg_m2: diag(33.33, 33.33, 33.33),
-            shape: None,
-        },
-        joints: vec![],
-        dh: Some(DhSpec {
-            mount_xyz_m: [0.5, 0.0, 0.0],
-            mount_rpy_rad: [0.0; 3],
-            rows: vec![row.clone(), row.clone(), row],
-        }),
-        ee: None,
-    };
-    Robot::from_spec(&spec).expect("valid")
-}
+use common::{diag, paper};
 
 fn spatial_7dof() -> Robot {
     let h = std::f64::consts::FRAC_PI_2;
