@@ -15,10 +15,9 @@ import pytest
 from typer.testing import CliRunner
 
 import freefloat as ff
-from freefloat.capture import Trajectory
 from freefloat.cli import app
 from freefloat.compare import VARIANTS
-from freefloat.compare_metrics import Metric, change, motion_metrics, trapezoid, variant_metrics
+from freefloat.compare_metrics import Metric, change, variant_metrics
 
 from capture_helpers import BASE, write_scenario
 
@@ -71,66 +70,22 @@ def two(tmp_path_factory: pytest.TempPathFactory) -> ff.Comparison:
 # ---- metrics against closed forms ----
 
 
-def _synthetic(n: int = 401, period: float = 2.0) -> dict[str, np.ndarray]:
-    t = np.linspace(0.0, period, n)
-    w = 2 * np.pi / period
-    tau = np.column_stack([3.0 * np.sin(w * t), -2.0 * np.cos(w * t), np.full(n, 0.5)])
-    q = np.zeros((n, 6))
-    q[:, 2] = 0.1 * t**2  # base attitude: θ0(T) - θ0(0) = 0.1 T²
-    q[:, :2] = np.column_stack([0.01 * t, -0.02 * t])
-    v = np.zeros((n, 6))
-    v[:, 2] = 0.2 * t  # ω0, peak 0.2 T
-    v[:, :2] = np.column_stack([3e-3 * t, 4e-3 * t])  # ‖v0‖ = 5e-3 t
-    v[:, 3:] = np.column_stack([np.sin(w * t), 2 * np.sin(w * t), t])
-    a = np.zeros((n, 6))
-    a[:, 3:] = np.column_stack([w * np.cos(w * t), 2 * w * np.cos(w * t), np.ones(n)])
-    ang = np.linspace(0, np.pi, n)  # EE on a half circle of radius 0.5 m
-    ee = 0.5 * np.column_stack([np.cos(ang), np.sin(ang)])
-    clearance = 0.2 + 0.1 * np.cos(w * t)
-    return {"t": t, "q": q, "v": v, "a": a, "tau": tau, "ee": ee, "clearance": clearance}
-
-
-def test_trapezoid_is_exact_for_a_linear_function() -> None:
-    t = np.array([0.0, 0.3, 1.0, 1.7])
-    assert trapezoid(2 * t + 1, t) == pytest.approx(1.7**2 + 1.7)
-    assert trapezoid(np.column_stack([t, 3 * t]), t) == pytest.approx([1.7**2 / 2, 3 * 1.7**2 / 2])
-
-
-def test_motion_metrics_match_closed_forms() -> None:
-    s = _synthetic()
-    T, n = 2.0, 401
-    m = motion_metrics(s["t"], s["q"], s["v"], s["a"], s["tau"], s["ee"], s["clearance"], np.array([-0.5, 0.0]))
-    # ∫‖τ‖² dt over one period of 9 sin² + 4 cos² + 0.25 = (9 + 4) T / 2 + 0.25 T
-    # (the trapezoid rule is exact for full periods of sin² on a uniform grid).
-    assert m["tau_sq_integral_n2m2s"] == pytest.approx(13 * T / 2 + 0.25 * T, rel=1e-12)
-    assert m["peak_tau1_nm"] == pytest.approx(3.0) and m["peak_tau2_nm"] == pytest.approx(2.0) and m["peak_tau3_nm"] == 0.5
-    assert m["rms_tau1_nm"] == pytest.approx(3 / math.sqrt(2), rel=1e-12)
-    assert m["rms_tau2_nm"] == pytest.approx(2 / math.sqrt(2), rel=1e-12)
-    assert m["rms_tau3_nm"] == pytest.approx(0.5, rel=1e-12)
-    assert m["peak_dq2_rad_s"] == pytest.approx(2.0) and m["peak_dq3_rad_s"] == pytest.approx(T)
-    # RMS of q̇3 = t over [0, T]: sqrt(T²/3), trapezoid error h²/6 · T / T on ∫t² dt.
-    h = T / (n - 1)
-    assert m["rms_dq3_rad_s"] == pytest.approx(math.sqrt((T**3 / 3 + h**2 * T / 6) / T), rel=1e-12)
-    assert m["peak_ddq1_rad_s2"] == pytest.approx(np.pi) and m["rms_ddq3_rad_s2"] == pytest.approx(1.0)
-    assert m["peak_base_omega_rad_s"] == pytest.approx(0.2 * T)
-    assert m["peak_base_speed_m_s"] == pytest.approx(5e-3 * T)
-    assert m["base_attitude_change_rad"] == pytest.approx(0.1 * T**2)
-    assert m["base_displacement_m"] == pytest.approx(math.hypot(0.01 * T, 0.02 * T))
-    # Polyline of n - 1 equal chords on a half circle of radius 0.5.
-    assert m["ee_path_length_m"] == pytest.approx((n - 1) * 2 * 0.5 * math.sin(np.pi / (2 * (n - 1))), rel=1e-12)
-    assert m["min_clearance_m"] == pytest.approx(0.1)
-    assert m["goal_error_m"] == pytest.approx(0.0, abs=1e-12)  # the half circle ends at (-0.5, 0)
-    assert m["duration_s"] == T
-
-
-def test_variant_metrics_of_a_result_use_its_arrays(two: ff.Comparison) -> None:
+def test_metrics_are_the_core_summary_one_row_per_joint(two: ff.Comparison) -> None:
     res = two.runs["unoptimized"].result
-    s = _synthetic(n=len(res.trajectory.t))
-    fake = dataclasses.replace(res, trajectory=Trajectory(t=s["t"], q=s["q"], v=s["v"], a=s["a"], tau=s["tau"], ee=s["ee"],
-                                                          min_clearance=s["clearance"]))
-    m = variant_metrics(fake)
-    assert m["tau_sq_integral_n2m2s"] == pytest.approx(13.0 + 0.5, rel=1e-12)
-    assert m["goal_error_m"] == pytest.approx(np.linalg.norm(s["ee"][-1] - res.scenario.grasp_point))
+    n = len(res.trajectory.t)
+    # A made-up summary and an end effector on a half circle of radius 0.5 m (n − 1 equal chords).
+    summary = dict(res.summary, peak_joint_rate_rad_s=[1.0, 2.0, 3.0], rms_joint_rate_rad_s=[0.1, 0.2, 0.3],
+                   peak_joint_acc_rad_s2=[4.0, 5.0, 6.0], rms_joint_acc_rad_s2=[0.4, 0.5, 0.6],
+                   peak_tau_nm=[7.0, 8.0, 9.0], rms_tau_nm=[0.7, 0.8, 0.9], torque_squared_integral_n2m2s=13.5,
+                   base_attitude_change_rad=-0.25)
+    ang = np.linspace(0, np.pi, n)
+    trajectory = dataclasses.replace(res.trajectory, ee=0.5 * np.column_stack([np.cos(ang), np.sin(ang)]))
+    m = variant_metrics(dataclasses.replace(res, summary=summary, trajectory=trajectory))
+    assert [m[f"peak_dq{j}_rad_s"] for j in (1, 2, 3)] == [1.0, 2.0, 3.0]
+    assert [m[f"rms_ddq{j}_rad_s2"] for j in (1, 2, 3)] == [0.4, 0.5, 0.6]
+    assert [m[f"peak_tau{j}_nm"] for j in (1, 2, 3)] == [7.0, 8.0, 9.0] and m["rms_tau3_nm"] == 0.9
+    assert m["tau_sq_integral_n2m2s"] == 13.5 and m["base_attitude_change_rad"] == 0.25
+    assert m["ee_path_length_m"] == pytest.approx((n - 1) * 2 * 0.5 * math.sin(np.pi / (2 * (n - 1))), rel=1e-12)
     assert m["planned_path_length_m"] == res.summary["path_length_m"]
     assert m["time_total_s"] == res.timings_s["total"]
     # A failed plan has no motion to judge: NaN motion metrics, the measured times kept.
@@ -140,21 +95,28 @@ def test_variant_metrics_of_a_result_use_its_arrays(two: ff.Comparison) -> None:
 
 
 @pytest.mark.parametrize("name", ["unoptimized", "resolved-rate"])
-def test_metrics_agree_with_the_core_summary(two: ff.Comparison, name: str) -> None:
+def test_metrics_agree_with_the_trajectory_arrays(two: ff.Comparison, name: str) -> None:
+    """The core's summary numbers against an independent numpy computation on the samples."""
     run = two.runs[name]
     assert run.status == "exact", run.message
-    s, m = run.result.summary, run.metrics
-    n = two.scenario.robot.n_joints
-    np.testing.assert_allclose([m[f"peak_tau{j}_nm"] for j in range(1, n + 1)], s["peak_tau_nm"], rtol=1e-9)
-    np.testing.assert_allclose([m[f"peak_dq{j}_rad_s"] for j in range(1, n + 1)], s["peak_joint_rate_rad_s"], rtol=1e-9)
-    assert m["min_clearance_m"] == pytest.approx(s["min_clearance_m"], rel=1e-9)
-    assert m["goal_error_m"] == pytest.approx(s["goal_error_m"], rel=1e-6, abs=1e-12)
-    assert m["sim_goal_error_m"] == pytest.approx(s["sim_goal_error_m"], rel=1e-6, abs=1e-12)
-    assert m["peak_base_omega_rad_s"] == pytest.approx(s["peak_base_omega_rad_s"], rel=1e-9)
-    assert m["peak_base_speed_m_s"] == pytest.approx(s["peak_base_speed_m_s"], rel=1e-9)
-    assert m["base_attitude_change_rad"] == pytest.approx(abs(s["base_attitude_change_rad"]), rel=1e-9)
-    assert m["base_displacement_m"] == pytest.approx(s["base_displacement_m"], rel=1e-9)
-    assert m["duration_s"] == pytest.approx(s["duration_s"], rel=1e-9)
+    m, tr = run.metrics, run.result.trajectory
+    T = tr.t[-1] - tr.t[0]
+    for sym, suffix, x in (("dq", "rad_s", tr.v[:, 3:]), ("ddq", "rad_s2", tr.a[:, 3:]), ("tau", "nm", tr.tau)):
+        rms = np.sqrt(np.trapezoid(x**2, tr.t, axis=0) / T)
+        for j in range(3):
+            assert m[f"peak_{sym}{j + 1}_{suffix}"] == pytest.approx(np.abs(x[:, j]).max(), rel=1e-9)
+            assert m[f"rms_{sym}{j + 1}_{suffix}"] == pytest.approx(rms[j], rel=1e-9)
+    assert m["tau_sq_integral_n2m2s"] == pytest.approx(np.trapezoid(np.sum(tr.tau**2, axis=1), tr.t), rel=1e-9)
+    assert m["peak_base_omega_rad_s"] == pytest.approx(np.abs(tr.v[:, 2]).max(), rel=1e-9)
+    assert m["peak_base_speed_m_s"] == pytest.approx(np.linalg.norm(tr.v[:, :2], axis=1).max(), rel=1e-9)
+    assert m["base_attitude_change_rad"] == pytest.approx(abs(tr.q[-1, 2] - tr.q[0, 2]), rel=1e-9)
+    assert m["base_displacement_m"] == pytest.approx(np.linalg.norm(tr.q[-1, :2] - tr.q[0, :2]), rel=1e-9)
+    assert m["min_clearance_m"] == pytest.approx(tr.min_clearance.min(), rel=1e-9)
+    grasp = two.scenario.grasp_point
+    assert m["goal_error_m"] == pytest.approx(np.linalg.norm(tr.ee[-1] - grasp), rel=1e-6, abs=1e-12)
+    sim = run.result.simulation.ee
+    assert m["sim_goal_error_m"] == pytest.approx(np.linalg.norm(sim[-1] - grasp), rel=1e-6, abs=1e-12)
+    assert m["duration_s"] == pytest.approx(T, rel=1e-9)
 
 
 def test_variants_share_scenario_seed_and_goal(two: ff.Comparison) -> None:

@@ -1,10 +1,11 @@
 """The metrics of ``freefloat compare`` (docs/compare.md): what each variant's motion costs
 (joint rates, accelerations, torques, base disturbance, path, clearance, goal error, time per
-layer), computed from the arrays of a :class:`~freefloat.CaptureResult` with vectorized numpy,
-and the verdict of a candidate variant against a baseline.
+layer), and the verdict of a candidate variant against a baseline.
 
-Integrals and RMS values use the trapezoid rule on the trajectory's own time stamps, so they do
-not depend on the sample rate being uniform: RMS x = sqrt(∫ x² dt / T).
+The values are the core's own summary of each plan (``CaptureResult.summary``, the numbers of
+``summary.json``; integrals and RMS values by the trapezoid rule on the output samples,
+RMS x = sqrt(∫ x² dt / T)), laid out one row per joint; only the length of the sampled
+end-effector trajectory, which the summary does not carry, is computed here.
 """
 
 from __future__ import annotations
@@ -65,44 +66,25 @@ def metric_specs(n_joints: int, timing_keys: list[str], objective_keys: list[str
     return rows
 
 
-def trapezoid(y: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """∫ y dt over ``t`` (N,) for ``y`` (N,) or (N, k), trapezoid rule (numpy's own is named
-    differently in numpy 1.x and 2.x)."""
-    dt = np.diff(t)
-    mid = 0.5 * (y[1:] + y[:-1])
-    return np.tensordot(dt, mid, axes=(0, 0))
+#: Per-joint summary lists and the row names they fill: (symbol, unit suffix, peak key, RMS key).
+_PER_JOINT = (
+    ("dq", "rad_s", "peak_joint_rate_rad_s", "rms_joint_rate_rad_s"),
+    ("ddq", "rad_s2", "peak_joint_acc_rad_s2", "rms_joint_acc_rad_s2"),
+    ("tau", "nm", "peak_tau_nm", "rms_tau_nm"),
+)
 
-
-def _rms(x: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Time RMS of each column of ``x`` (N, k) over ``t`` (N,), trapezoid rule."""
-    span = float(t[-1] - t[0])
-    if span <= 0:
-        return np.sqrt(np.mean(x * x, axis=0))
-    return np.sqrt(trapezoid(x * x, t) / span)
-
-
-def motion_metrics(t: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray, tau: np.ndarray, ee: np.ndarray,
-                   clearance: np.ndarray, grasp: np.ndarray) -> dict[str, float]:
-    """Metrics of one sampled planar motion: ``t`` (N,) s; ``q`` (N, 3 + n) = [x0, y0, θ0, q…];
-    ``v``, ``a`` (N, 3 + n) their rates; ``tau`` (N, n) N m; ``ee`` (N, 2) and ``grasp`` (2,)
-    inertial m; ``clearance`` (N,) m."""
-    n = tau.shape[1]
-    out: dict[str, float] = {}
-    for sym, suffix, x in (("dq", "rad_s", v[:, 3:]), ("ddq", "rad_s2", a[:, 3:]), ("tau", "nm", tau)):
-        peak, rms = np.max(np.abs(x), axis=0), _rms(x, t)
-        for j in range(n):
-            out[f"peak_{sym}{j + 1}_{suffix}"] = float(peak[j])
-            out[f"rms_{sym}{j + 1}_{suffix}"] = float(rms[j])
-    out["tau_sq_integral_n2m2s"] = float(trapezoid(np.sum(tau * tau, axis=1), t))
-    out["peak_base_omega_rad_s"] = float(np.max(np.abs(v[:, 2])))
-    out["peak_base_speed_m_s"] = float(np.max(np.linalg.norm(v[:, :2], axis=1)))
-    out["base_attitude_change_rad"] = float(abs(q[-1, 2] - q[0, 2]))
-    out["base_displacement_m"] = float(np.linalg.norm(q[-1, :2] - q[0, :2]))
-    out["ee_path_length_m"] = float(np.sum(np.linalg.norm(np.diff(ee, axis=0), axis=1)))
-    out["min_clearance_m"] = float(np.min(clearance))
-    out["goal_error_m"] = float(np.linalg.norm(ee[-1] - grasp))
-    out["duration_s"] = float(t[-1] - t[0])
-    return out
+#: Summary scalars taken as they are: (metric key, summary key).
+_SCALARS = (
+    ("tau_sq_integral_n2m2s", "torque_squared_integral_n2m2s"),
+    ("peak_base_omega_rad_s", "peak_base_omega_rad_s"),
+    ("peak_base_speed_m_s", "peak_base_speed_m_s"),
+    ("base_displacement_m", "base_displacement_m"),
+    ("planned_path_length_m", "path_length_m"),
+    ("min_clearance_m", "min_clearance_m"),
+    ("goal_error_m", "goal_error_m"),
+    ("sim_goal_error_m", "sim_goal_error_m"),
+    ("duration_s", "duration_s"),
+)
 
 
 def variant_metrics(result: CaptureResult) -> dict[str, float]:
@@ -110,14 +92,18 @@ def variant_metrics(result: CaptureResult) -> dict[str, float]:
     failed plan has no motion to judge); the layer times are kept, they were measured."""
     out: dict[str, float] = {}
     if result.solved and len(result.trajectory.t):
-        tr = result.trajectory
-        out.update(motion_metrics(tr.t, tr.q, tr.v, tr.a, tr.tau, tr.ee, tr.min_clearance, result.scenario.grasp_point))
-        sim = result.simulation.ee
-        out["sim_goal_error_m"] = float(np.linalg.norm(sim[-1] - result.scenario.grasp_point)) if len(sim) else math.nan
-        out["planned_path_length_m"] = _number(result.summary.get("path_length_m"))
+        s = result.summary
+        for sym, suffix, peak_key, rms_key in _PER_JOINT:
+            for j, (peak, rms) in enumerate(zip(s[peak_key], s[rms_key]), start=1):
+                out[f"peak_{sym}{j}_{suffix}"] = _number(peak)
+                out[f"rms_{sym}{j}_{suffix}"] = _number(rms)
+        out.update({key: _number(s.get(source)) for key, source in _SCALARS})
+        out["base_attitude_change_rad"] = abs(_number(s.get("base_attitude_change_rad")))
+        ee = result.trajectory.ee
+        out["ee_path_length_m"] = float(np.sum(np.linalg.norm(np.diff(ee, axis=0), axis=1)))
         for key in SUMMARY_OBJECTIVES:
-            if key in result.summary:
-                out[key] = _number(result.summary[key])
+            if key in s:
+                out[key] = _number(s[key])
     out.update({f"time_{k}_s": float(v) for k, v in result.timings_s.items()})
     return out
 
