@@ -297,3 +297,19 @@ fn batch_rows_equal_single_calls_and_name_the_bad_row() {
         "`q[row 1234]` must be finite, got NaN at index 4"
     );
 }
+
+#[test]
+fn jacobian_and_inertia_together_equal_the_separate_calls() {
+    for robot in robots() {
+        let mut rng = Rng::new(21);
+        let (mut both, mut one) = (Data::new(&robot), Data::new(&robot));
+        for _ in 0..50 {
+            let (q, _) = random_state(&robot, &mut rng);
+            model::generalized_jacobian_and_inertia(&robot, &mut both, &q).unwrap();
+            model::generalized_jacobian(&robot, &mut one, &q).unwrap();
+            assert_eq!(both.jstar, one.jstar);
+            model::generalized_inertia(&robot, &mut one, &q).unwrap();
+            assert_eq!(both.hstar, one.hstar);
+        }
+    }
+}

@@ -12,7 +12,7 @@
 use super::planar_arm::N_JOINTS;
 use crate::error::{Error, Result};
 use crate::math::{Matrix3, Real, Vector2, Vector3};
-use crate::model::{generalized_inertia, generalized_jacobian, Data, Robot};
+use crate::model::{generalized_inertia, generalized_jacobian_and_inertia, Data, Robot};
 
 /// `T = ½ q̇ᵀ H*(q) q̇` (J) at full configuration `q_full` for joint rates `qd` (rad/s).
 pub fn system_energy(robot: &Robot, data: &mut Data, q_full: &[Real], qd: &[Real]) -> Result<Real> {
@@ -60,7 +60,7 @@ pub fn min_energy_rate(
             "a planar arm with 3 joints",
         ));
     }
-    generalized_jacobian(robot, data, q_full)?;
+    generalized_jacobian_and_inertia(robot, data, q_full)?;
     let j: [Vector3; 2] = [
         Vector3::new(data.jstar[(0, 0)], data.jstar[(0, 1)], data.jstar[(0, 2)]),
         Vector3::new(data.jstar[(1, 0)], data.jstar[(1, 1)], data.jstar[(1, 2)]),
@@ -68,7 +68,6 @@ pub fn min_energy_rate(
     let manipulability = (j[0].norm_squared() * j[1].norm_squared() - j[0].dot(&j[1]).powi(2))
         .max(0.0)
         .sqrt();
-    generalized_inertia(robot, data, q_full)?;
     let h = Matrix3::from_fn(|r, c| data.hstar[(r, c)]);
     let Some(chol) = h.cholesky() else {
         return Ok(None);

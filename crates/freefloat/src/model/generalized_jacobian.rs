@@ -65,6 +65,19 @@ pub(crate) fn jstar_after_base_map(robot: &Robot, data: &mut Data) {
 /// Computes `data.hstar = H_m − H_bmᵀ H_b⁻¹ H_bm` (n_joints × n_joints). Runs kinematics and CRBA.
 pub fn generalized_inertia(robot: &Robot, data: &mut Data, q: &[Real]) -> Result<()> {
     base_reaction_map(robot, data, q)?;
+    hstar_after_base_map(robot, data);
+    Ok(())
+}
+
+/// [`generalized_jacobian()`] and [`generalized_inertia()`] together: `data.jstar` and
+/// `data.hstar` from one kinematics, CRBA and base-reaction pass.
+pub fn generalized_jacobian_and_inertia(robot: &Robot, data: &mut Data, q: &[Real]) -> Result<()> {
+    generalized_jacobian(robot, data, q)?;
+    hstar_after_base_map(robot, data);
+    Ok(())
+}
+
+fn hstar_after_base_map(robot: &Robot, data: &mut Data) {
     let nvb = robot.nv_base();
     let n = robot.n_joints();
     for i in 0..n {
@@ -76,5 +89,4 @@ pub fn generalized_inertia(robot: &Robot, data: &mut Data, q: &[Real]) -> Result
             data.hstar[(i, j)] = s;
         }
     }
-    Ok(())
 }

@@ -36,7 +36,9 @@ pub use data::Data;
 pub use dh::Placement;
 pub use energy::kinetic_energy;
 pub use forward_dynamics::forward_dynamics;
-pub use generalized_jacobian::{base_reaction_map, generalized_inertia, generalized_jacobian};
+pub use generalized_jacobian::{
+    base_reaction_map, generalized_inertia, generalized_jacobian, generalized_jacobian_and_inertia,
+};
 pub use inverse_dynamics::inverse_dynamics;
 pub use jacobians::{ee_jacobian, ee_jacobian_time_derivative};
 pub use kinematics::forward_kinematics;
