@@ -157,6 +157,15 @@ fn plan_dict<'py>(
     sum.set_item("torque_objective", m.torque_objective)?;
     sum.set_item("greedy_objective", m.greedy_objective)?;
     sum.set_item("energy_layer_moves", m.energy_layer_moves)?;
+    sum.set_item("executed_objective", m.executed_objective)?;
+    sum.set_item("objective_before_layers", m.objective_before_layers)?;
+    sum.set_item("objective_energy_layer", m.objective_energy_layer)?;
+    sum.set_item("objective_corner_rounding", m.objective_corner_rounding)?;
+    sum.set_item("objective_torque_layer", m.objective_torque_layer)?;
+    sum.set_item("energy_layer_kept", m.energy_layer_kept)?;
+    sum.set_item("corner_rounding_kept", m.corner_rounding_kept)?;
+    sum.set_item("torque_layer_kept", m.torque_layer_kept)?;
+    sum.set_item("torque_layer_rounds", m.torque_layer_rounds)?;
     d.set_item("summary", sum)?;
     Ok(d)
 }

@@ -15,6 +15,7 @@ mod problem;
 mod result;
 mod spec;
 mod summary;
+mod timed;
 
 pub use maps::{
     check_trajectory, energy_map, kinematic_maps, EnergyMap, KinematicMaps, TrajectoryCheck,

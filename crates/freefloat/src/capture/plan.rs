@@ -5,6 +5,7 @@ use super::optimize;
 use super::options::{CaptureOptions, OptimizationPolicy};
 use super::problem::CaptureProblem;
 use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
+use super::timed::{peak, Timed};
 use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::layers::arm_checker::ArmCheckerSettings;
@@ -13,9 +14,8 @@ use crate::layers::{ArmChecker, ArmObstacles, KinematicLayer, PlanarArm};
 use crate::math::{Point2, Real};
 use crate::planning::{Problem, Status};
 use crate::trajectory::metrics::{check_between, check_configurations};
-use crate::trajectory::plan_simulation::{sample_trajectory, simulate_plan, Reference};
-use crate::trajectory::time_law::{TimeLaw, TimeLawTiming};
-use crate::trajectory::tracking::track;
+use crate::trajectory::plan_simulation::simulate_plan;
+use crate::trajectory::tracking::{track, Tracked};
 use std::time::Instant;
 
 /// Everything built once per problem.
@@ -82,10 +82,23 @@ pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Res
     })
 }
 
-fn peak(rows: &[Real], width: usize, col: usize) -> Real {
-    rows.chunks_exact(width)
-        .map(|r| r[col].abs())
-        .fold(0.0, Real::max)
+/// The waypoints of `tracked` and what they say about the tracking, into `plan`.
+fn record_waypoints(plan: &mut CapturePlan, layer: &KinematicLayer, tracked: &Tracked) {
+    plan.waypoints_q.clear();
+    for j in 0..tracked.s.len() {
+        plan.waypoints_q.extend(tracked.q_full(layer, j));
+    }
+    plan.waypoints_ee_error = tracked.ee_error.clone();
+    let s = &mut plan.summary;
+    s.tracking_iterations = tracked.iterations;
+    s.max_waypoint_error_m = tracked.ee_error.iter().copied().fold(0.0, Real::max);
+    s.min_manipulability_m2 = (0..tracked.s.len())
+        .map(|j| {
+            layer
+                .manipulability(&tracked.q_full(layer, j))
+                .unwrap_or(0.0)
+        })
+        .fold(Real::INFINITY, Real::min);
 }
 
 /// Plans a capture motion. `Err` only for bad input; outcomes are the plan's status.
@@ -252,31 +265,21 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 continue;
             }
         }
-        let mut path = solution.simplified_path.clone();
+        let path = solution.simplified_path.clone();
         plan.ee_path_kinematic = path.clone();
-        let mut phis: Vec<Real> = path
+        let phis: Vec<Real> = path
             .iter()
             .map(|p| checker.node(p).map(|c| c.phi).unwrap_or(start_pose.phi))
             .collect();
         let optimizing = options.optimization.policy != OptimizationPolicy::None;
-        if optimizing && path.len() >= 3 {
-            let t_energy = Instant::now();
-            let e = optimize::energy_stage(&checker, &path, &phis, &options.optimization, seed)?;
-            timings.energy += t_energy.elapsed().as_secs_f64();
-            plan.summary.energy_layer_moves = e.moves;
-            path = e.path;
-            phis = e.phis;
-        }
-        // The dynamic layers round the corners by default: at a corner the velocity direction
-        // jumps, which no choice of configuration can follow without a torque spike.
-        let radius = options.tracking.corner_radius_m.unwrap_or(if optimizing {
-            super::DYNAMIC_CORNER_RADIUS_M
+        // Without the dynamic layers the corners are rounded only when asked for; with them,
+        // rounding is one of the greedy stages (optimize.rs).
+        let (path, phis) = if optimizing {
+            (path, phis)
         } else {
-            0.0
-        });
-        (path, phis) = round_path_corners(&checker, path, phis, radius);
-        plan.ee_path = path.clone();
-        plan.summary.path_length_m = crate::planning::path_length(&path);
+            let radius = options.tracking.corner_radius_m.unwrap_or(0.0);
+            round_path_corners(&checker, path, phis, radius)
+        };
 
         // Tracking (bodies keep d_safe + δ at every waypoint with whole-arm checking).
         let track_path = |path: &[Point2], phis: &[Real]| {
@@ -302,6 +305,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         };
         timings.tracking += t_track.elapsed().as_secs_f64();
         let Some(tracked) = tracked else {
+            plan.ee_path = path.clone();
             if path.len() >= 2 {
                 plan.status = CaptureStatus::TrackingFailed;
                 plan.message = format!(
@@ -312,74 +316,13 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 last = Some(plan);
                 continue;
             }
-            plan.status = if path.len() < 2 {
-                CaptureStatus::Exact
-            } else {
-                CaptureStatus::TrackingFailed
-            };
-            plan.message = if path.len() < 2 {
-                "the end effector already is at the grasp point".into()
-            } else {
-                "tracking: a waypoint has no inverse-kinematics solution inside the joint limits \
-                 at the base pose the motion produces"
-                    .into()
-            };
+            plan.status = CaptureStatus::Exact;
+            plan.message = "the end effector already is at the grasp point".into();
             return finish(plan, timings);
         };
-        // Torque layer, then tracking again with the orientations it chose per waypoint.
-        let tracked = if optimizing && tracked.converged {
-            let t_torque = Instant::now();
-            let threshold = if options.whole_arm_checking {
-                checker.body_threshold()
-            } else {
-                Real::NEG_INFINITY
-            };
-            let chosen = optimize::torque_stage(
-                layer,
-                &tracked,
-                &options.time_law,
-                branch,
-                threshold,
-                g.approach_rad,
-                &options.optimization,
-            )?;
-            timings.torque += t_torque.elapsed().as_secs_f64();
-            plan.summary.torque_objective = chosen.objective;
-            if options.optimization.policy == OptimizationPolicy::Dp {
-                plan.summary.greedy_objective = chosen.greedy_objective;
-            }
-            let t_track = Instant::now();
-            let again = track_path(&tracked.targets, &chosen.phis)?;
-            timings.tracking += t_track.elapsed().as_secs_f64();
-            let Some(again) = again else {
-                plan.status = CaptureStatus::TrackingFailed;
-                plan.message = format!(
-                    "tracking the torque layer's orientations: a waypoint has no \
-                     inverse-kinematics solution inside the joint limits at the base pose the \
-                     motion produces (attempt {})",
-                    attempt + 1
-                );
-                last = Some(plan);
-                continue;
-            };
-            again
-        } else {
-            tracked
-        };
-        for j in 0..tracked.s.len() {
-            plan.waypoints_q.extend(tracked.q_full(layer, j));
-        }
-        plan.waypoints_ee_error = tracked.ee_error.clone();
-        plan.summary.tracking_iterations = tracked.iterations;
-        plan.summary.max_waypoint_error_m = tracked.ee_error.iter().copied().fold(0.0, Real::max);
-        plan.summary.min_manipulability_m2 = (0..tracked.s.len())
-            .map(|j| {
-                layer
-                    .manipulability(&tracked.q_full(layer, j))
-                    .unwrap_or(0.0)
-            })
-            .fold(Real::INFINITY, Real::min);
         if !tracked.converged {
+            plan.ee_path = path.clone();
+            record_waypoints(&mut plan, layer, &tracked);
             plan.status = CaptureStatus::TrackingFailed;
             plan.message = format!(
                 "tracking did not bring every waypoint within {} m (worst {:.3e} m after {} \
@@ -393,40 +336,46 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             last = Some(plan);
             continue;
         }
-
-        // Time law, trajectory, torques.
-        let t_law = Instant::now();
-        let length = *tracked.s.last().unwrap_or(&0.0);
-        let mut law = TimeLaw::new(length, &options.time_law)?;
-        let mut reference = Reference {
-            layer,
-            spline: tracked.spline.clone(),
-            s: tracked.s.clone(),
-            theta0: tracked.theta0.clone(),
-            dtheta0_ds: tracked.dtheta0_ds.clone(),
-            law,
-        };
-        let mut note = String::new();
-        let t_dyn = Instant::now();
-        let mut traj = sample_trajectory(&reference, options.simulation.sample_dt_s)?;
-        // Joint rate limits: with a peak-speed timing the duration is stretched to respect them
-        // (reported in the message); with a given duration they are only reported.
-        let ratio = (0..N_JOINTS)
-            .map(|k| peak(&traj.v, nv, 3 + k) / arm_velocity_limit(robot, k))
-            .fold(0.0, Real::max);
-        if ratio > 1.0 {
-            if let TimeLawTiming::MaxEeSpeed(_) = options.time_law.timing {
-                law = law.with_duration(law.duration * ratio * 1.01);
-                reference.law = law;
-                traj = sample_trajectory(&reference, options.simulation.sample_dt_s)?;
-                note = format!(
-                    "; duration stretched by {:.3} to respect the joint rate limits",
-                    ratio * 1.01
-                );
-            }
+        let mut best = optimize::stage(layer, path, phis, tracked, options, &mut timings)?;
+        if optimizing {
+            let inputs = optimize::StageInputs {
+                checker: &checker,
+                layer,
+                track: &track_path,
+                options,
+                branch,
+                threshold: if options.whole_arm_checking {
+                    checker.body_threshold()
+                } else {
+                    Real::NEG_INFINITY
+                },
+                approach_rad: g.approach_rad,
+                seed,
+            };
+            let radius = options
+                .tracking
+                .corner_radius_m
+                .unwrap_or(super::DYNAMIC_CORNER_RADIUS_M);
+            best = optimize::optimize(&inputs, best, radius, &mut plan.summary, &mut timings)?;
         }
-        let dyn_time = t_dyn.elapsed().as_secs_f64();
-        timings.dynamics += dyn_time;
+        let optimize::Stage {
+            path,
+            tracked,
+            timed,
+            objective,
+            ..
+        } = best;
+        plan.ee_path = path;
+        plan.summary.path_length_m = crate::planning::path_length(&plan.ee_path);
+        plan.summary.executed_objective = objective;
+        record_waypoints(&mut plan, layer, &tracked);
+        let Timed {
+            reference,
+            traj,
+            note,
+        } = timed;
+        let law = reference.law.clone();
+        let t_law = Instant::now();
         // Exact final check at every output sample and conservatively between samples.
         let check = check_configurations(arm, &layer.obstacles, &traj.q, d_safe);
         let (between, between_limits) = check_between(
@@ -436,7 +385,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             d_safe,
             options.checker.delta_m,
         );
-        timings.time_law += (t_law.elapsed().as_secs_f64() - dyn_time).max(0.0);
+        timings.time_law += t_law.elapsed().as_secs_f64();
         let n_samples = traj.t.len();
         let last_q = &traj.q[(n_samples - 1) * nq..];
         let final_ee = Point2::new(
@@ -549,7 +498,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
 /// whole-arm checker). Each new point takes the orientation the unrounded path has at the point's
 /// projection on it (linear between the vertices, as tracking interpolates), so rounding leaves
 /// the orientation profile along the path as it was.
-fn round_path_corners(
+pub(crate) fn round_path_corners(
     checker: &crate::layers::ArmChecker<'_>,
     path: Vec<Point2>,
     phis: Vec<Real>,

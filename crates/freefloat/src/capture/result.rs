@@ -142,6 +142,27 @@ pub struct CaptureSummary {
     pub greedy_objective: Real,
     /// Interior path vertices the energy layer moved (accepted moves, 0 for policy `none`).
     pub energy_layer_moves: usize,
+    /// `∫ (w_E T + w_τ ‖τ‖²) dt` of the returned trajectory (the dynamic layers' objective on
+    /// the executed motion, weights of `optimization`; any policy).
+    pub executed_objective: Real,
+    /// Executed objective of the plan before the dynamic layers (NaN for policy `none`).
+    pub objective_before_layers: Real,
+    /// Executed objective of the energy layer's plan (NaN when it moved nothing or its path
+    /// could not be tracked).
+    pub objective_energy_layer: Real,
+    /// Executed objective with the corners rounded (NaN when nothing was rounded).
+    pub objective_corner_rounding: Real,
+    /// Executed objective with the torque layer's orientations (NaN when it found no sequence
+    /// or they could not be tracked).
+    pub objective_torque_layer: Real,
+    /// The energy layer's plan was kept (it lowered the executed objective).
+    pub energy_layer_kept: bool,
+    /// The rounded corners were kept.
+    pub corner_rounding_kept: bool,
+    /// The torque layer's orientations were kept.
+    pub torque_layer_kept: bool,
+    /// Rounds of the torque layer kept (each starts from the last kept tracking).
+    pub torque_layer_rounds: usize,
 }
 
 impl Default for CaptureSummary {
@@ -179,6 +200,15 @@ impl Default for CaptureSummary {
             torque_objective: nan,
             greedy_objective: nan,
             energy_layer_moves: 0,
+            executed_objective: nan,
+            objective_before_layers: nan,
+            objective_energy_layer: nan,
+            objective_corner_rounding: nan,
+            objective_torque_layer: nan,
+            energy_layer_kept: false,
+            corner_rounding_kept: false,
+            torque_layer_kept: false,
+            torque_layer_rounds: 0,
         }
     }
 }

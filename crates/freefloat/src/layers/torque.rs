@@ -170,10 +170,9 @@ fn candidates(
     out.push(vec![(0, make(data, phi0, w.joints[0], w.theta0[0])?)]);
     let m = options.orientation_steps as i64;
     for j in 1..k {
-        let centre = ((w.phi[j] - phi0) / h).round() as i64;
         let mut set = Vec::new();
-        for n in centre - m..=centre + m {
-            let phi = phi0 + n as Real * h;
+        for n in -m..=m {
+            let phi = w.phi[j] + n as Real * h;
             if j + 1 == k {
                 if let Some([lo, hi]) = w.approach_rad {
                     if lo + (phi - lo).rem_euclid(std::f64::consts::TAU) > hi {

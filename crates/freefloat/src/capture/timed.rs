@@ -1,0 +1,109 @@
+//! A tracked joint path timed by the time law and sampled at the output rate: the trajectory the
+//! robot executes, and the objective of the dynamic layers measured on it.
+
+use super::options::CaptureOptions;
+use crate::error::Result;
+use crate::layers::planar_arm::N_JOINTS;
+use crate::layers::KinematicLayer;
+use crate::math::Real;
+use crate::model::{kinetic_energy, Data, Robot};
+use crate::trajectory::plan_simulation::{sample_trajectory, Reference, Trajectory};
+use crate::trajectory::time_law::{TimeLaw, TimeLawTiming};
+use crate::trajectory::tracking::Tracked;
+
+/// The executed trajectory of one tracked path.
+pub(crate) struct Timed<'l> {
+    /// The reference the simulation follows.
+    pub reference: Reference<'l>,
+    /// Its samples at `simulation.sample_dt_s`, with the inverse-dynamics torques.
+    pub traj: Trajectory,
+    /// What the timing changed, for the plan's message ("" when nothing).
+    pub note: String,
+}
+
+/// Peak |column `col`| over rows of `width`.
+pub(crate) fn peak(rows: &[Real], width: usize, col: usize) -> Real {
+    rows.chunks_exact(width)
+        .map(|r| r[col].abs())
+        .fold(0.0, Real::max)
+}
+
+/// Times `tracked` by the time law and samples it. Joint rate limits: with a peak-speed timing
+/// the duration is stretched to respect them (said in `note`); with a given duration they are
+/// only reported by the summary.
+pub(crate) fn time_tracked<'l>(
+    layer: &'l KinematicLayer,
+    tracked: &Tracked,
+    options: &CaptureOptions,
+) -> Result<Timed<'l>> {
+    let robot = &layer.robot;
+    let nv = robot.nv();
+    let length = *tracked.s.last().unwrap_or(&0.0);
+    let law = TimeLaw::new(length, &options.time_law)?;
+    let mut reference = Reference {
+        layer,
+        spline: tracked.spline.clone(),
+        s: tracked.s.clone(),
+        theta0: tracked.theta0.clone(),
+        dtheta0_ds: tracked.dtheta0_ds.clone(),
+        law,
+    };
+    let dt = options.simulation.sample_dt_s;
+    let mut traj = sample_trajectory(&reference, dt)?;
+    let ratio = (0..N_JOINTS)
+        .map(|k| peak(&traj.v, nv, 3 + k) / robot.joint_body(k).velocity_limit)
+        .fold(0.0, Real::max);
+    let mut note = String::new();
+    if ratio > 1.0 {
+        if let TimeLawTiming::MaxEeSpeed(_) = options.time_law.timing {
+            reference.law = law.with_duration(law.duration * ratio * 1.01);
+            traj = sample_trajectory(&reference, dt)?;
+            note = format!(
+                "; duration stretched by {:.3} to respect the joint rate limits",
+                ratio * 1.01
+            );
+        }
+    }
+    Ok(Timed {
+        reference,
+        traj,
+        note,
+    })
+}
+
+/// `∫ (w_E T + w_τ ‖τ‖²) dt` over the samples of `traj` (trapezoid rule): the objective of the
+/// dynamic layers (the torque layer's, [`crate::layers::torque`]) on the executed motion, with
+/// `T` the system kinetic energy (eq. 13, base included) and `τ` the joint torques.
+pub(crate) fn executed_objective(
+    robot: &Robot,
+    traj: &Trajectory,
+    weight_energy: Real,
+    weight_torque: Real,
+) -> Result<Real> {
+    let (nq, nv) = (robot.nq(), robot.nv());
+    let mut data = Data::new(robot);
+    let mut stage = Vec::with_capacity(traj.t.len());
+    for i in 0..traj.t.len() {
+        let energy = if weight_energy > 0.0 {
+            kinetic_energy(
+                robot,
+                &mut data,
+                &traj.q[i * nq..(i + 1) * nq],
+                &traj.v[i * nv..(i + 1) * nv],
+            )?
+        } else {
+            0.0
+        };
+        let tau2: Real = traj.tau[i * N_JOINTS..(i + 1) * N_JOINTS]
+            .iter()
+            .map(|x| x * x)
+            .sum();
+        stage.push(weight_energy * energy + weight_torque * tau2);
+    }
+    Ok(traj
+        .t
+        .windows(2)
+        .zip(stage.windows(2))
+        .map(|(t, f)| 0.5 * (t[1] - t[0]) * (f[0] + f[1]))
+        .sum())
+}
