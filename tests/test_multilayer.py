@@ -81,6 +81,41 @@ def test_dp_reaches_at_most_the_greedy_objective_on_the_same_candidates(plans, n
     assert d["greedy_objective"] == pytest.approx(g["torque_objective"], rel=1e-12)
 
 
+@pytest.fixture(scope="module")
+def unoptimized() -> dict[str, ff.CaptureResult]:
+    return {
+        name: ff.plan_capture(ff.load_capture_scenario(ROOT / "scenarios" / f"{name}.toml"), optimization={"policy": "none"})
+        for name in SCENARIOS
+    }
+
+
+@pytest.mark.parametrize("policy", POLICIES)
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_each_stage_is_kept_only_when_it_lowers_the_executed_objective(plans, unoptimized, name: str, policy: str) -> None:
+    s = plans[(name, policy)][0].summary
+    # The stages start from the unoptimized plan itself (a separate run with policy none).
+    assert s["objective_before_layers"] == pytest.approx(unoptimized[name].summary["executed_objective"], rel=1e-12)
+    best = s["objective_before_layers"]
+    for stage in ("energy_layer", "corner_rounding", "torque_layer"):
+        o, kept = s[f"objective_{stage}"], s[f"{stage}_kept"]
+        # (the torque layer reports its last kept round, or its first round when none was kept)
+        assert kept == (math.isfinite(o) and o < best), (stage, o, best)
+        if kept:
+            best = o
+    assert s["executed_objective"] == pytest.approx(best, rel=1e-12)
+    assert s["executed_objective"] <= s["objective_before_layers"]
+    assert s["torque_layer_kept"] == (s["torque_layer_rounds"] > 0)
+
+
+def test_executed_objective_is_the_integral_of_pinocchio_energy_and_torque(plans) -> None:
+    res, _ = plans[("capture_cluttered", "dp")]
+    p = build(load_model(RobotFile, ROOT / "robots" / "paper_3link.toml"))
+    tr = res.trajectory
+    energy = np.array([pin.computeKineticEnergy(p.model, p.data, q, p.T(q) @ v) for q, v in zip(tr.q, tr.v)])
+    integrand = energy + np.sum(tr.tau**2, axis=1)  # default weights w_E = w_tau = 1
+    assert res.summary["executed_objective"] == pytest.approx(np.trapezoid(integrand, tr.t), rel=1e-9)
+
+
 def test_summary_metrics_agree_with_the_trajectory(plans) -> None:
     res, _ = plans[("paper_capture", "dp")]
     s, tr = res.summary, res.trajectory

@@ -249,7 +249,7 @@ fn with_waypoint_orientations(
     // A waypoint on a vertex appears twice: keep one point per place (the waypoint's, first).
     let mut out: Vec<(Real, Point2, Real)> = Vec::with_capacity(points.len());
     for p in points {
-        if out.last().map_or(true, |q| (p.1 - q.1).norm() > 1e-9) {
+        if out.last().is_none_or(|q| (p.1 - q.1).norm() > 1e-9) {
             out.push(p);
         }
     }

@@ -374,7 +374,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             traj,
             note,
         } = timed;
-        let law = reference.law.clone();
+        let law = reference.law;
         let t_law = Instant::now();
         // Exact final check at every output sample and conservatively between samples.
         let check = check_configurations(arm, &layer.obstacles, &traj.q, d_safe);
