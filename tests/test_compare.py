@@ -298,8 +298,13 @@ def test_cli_default_out_is_under_out_compare(tmp_path: Path, monkeypatch: pytes
 # ---- with the multi-layer core ----
 
 
-def test_multi_layer_variants_plan_and_get_a_verdict() -> None:
-    c = ff.compare(PAPER)
+@pytest.fixture(scope="module")
+def paper() -> ff.Comparison:
+    return ff.compare(PAPER)
+
+
+def test_multi_layer_variants_plan_and_get_a_verdict(paper: ff.Comparison) -> None:
+    c = paper
     assert c.runs["multi-layer"].status == "exact", c.runs["multi-layer"].message
     assert c.comparable() is None and c.changes()
     res = c.runs["multi-layer"].result
@@ -311,6 +316,30 @@ def test_multi_layer_variants_plan_and_get_a_verdict() -> None:
     for layer in ("energy", "torque"):
         if layer in res.timings_s:
             assert c.value("multi-layer", f"time_{layer}_s") == res.timings_s[layer]
+
+
+def test_stage_decisions_follow_the_summary_and_explain_what_did_not_improve(paper: ff.Comparison) -> None:
+    stages = paper.stages()
+    assert set(stages) == {"multi-layer", "multi-layer-dp"}  # policy none runs no stage
+    for name, ds in stages.items():
+        s = paper.runs[name].result.summary
+        assert [d.stage for d in ds] == ["energy_layer", "corner_rounding", "torque_layer"]
+        before = s["objective_before_layers"]
+        for d in ds:
+            assert d.objective_before == before and d.kept == s[f"{d.stage}_kept"]
+            assert d.verdict == "kept" if d.kept else d.verdict.startswith(("not kept", "no candidate"))
+            before = d.objective if d.kept else before
+        assert paper.value(name, "executed_objective") == pytest.approx(before, rel=1e-12)
+    data = json.loads(paper.to_json())
+    assert [x["stage"] for x in data["stages"]["multi-layer"]] == ["energy_layer", "corner_rounding", "torque_layer"]
+    assert data["explanations"] == paper.explanations()
+    assert ("**multi-layer**" in paper.stages_markdown()) and ("**multi-layer-dp**" in paper.stages_markdown())
+    # A candidate that kept no stage is the baseline's plan (equal metrics): the explanation says so.
+    ml, base = paper.runs["multi-layer"], paper.runs["unoptimized"]
+    s = dict(ml.result.summary, energy_layer_kept=False, corner_rounding_kept=False, torque_layer_kept=False)
+    stuck_run = dataclasses.replace(ml, result=dataclasses.replace(ml.result, summary=s), metrics=base.metrics)
+    stuck = dataclasses.replace(paper, runs={"unoptimized": base, "multi-layer": stuck_run})
+    assert stuck.not_improved() and "kept none of its dynamic stages" in stuck.explanations()[0]
 
 
 def test_cli_rejects_a_2d_scenario_and_a_missing_file(tmp_path: Path) -> None:

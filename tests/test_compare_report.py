@@ -94,7 +94,7 @@ def test_report_renders_with_every_image(report: tuple[ff.Comparison, Path], tmp
     rendered = _Images()
     rendered.feed(dom)
     assert rendered.imgs == source.imgs
-    for heading in ("Scenario", "Variants", "Metrics", "Metrics that did not improve", "Figures", "Animation", "Time per layer", "Regenerate"):
+    for heading in ("Scenario", "Variants", "Metrics", "Metrics that did not improve", "What the dynamic layers did", "Figures", "Animation", "Time per layer", "Regenerate"):
         assert f"<h2>{heading}</h2>" in dom, heading
 
 
@@ -150,6 +150,9 @@ def test_report_with_the_multi_layer_core(tmp_path: Path) -> None:
     for name in ("fig19_joint_velocities.png", "fig21_joint_torques.png", "fig22_base_velocity.png"):
         assert _has_colour(tmp_path / name, TAB_BLUE) > 300 and _has_colour(tmp_path / name, TAB_RED) > 300, name
     text = (tmp_path / "report.html").read_text(encoding="utf-8")
-    section = text[text.index("<h2>Metrics that did not improve</h2>"):text.index("<h2>Figures</h2>")]
+    section = text[text.index("<h2>Metrics that did not improve</h2>"):text.index("<h2>What the dynamic layers did</h2>")]
     assert section.count("did not improve:") == len(c.not_improved())
+    assert all(html.escape(e) in section for e in c.explanations()) and (not c.not_improved() or c.explanations())
+    stages = text[text.index("<h2>What the dynamic layers did</h2>"):text.index("<h2>Figures</h2>")]
+    assert "<h3>multi-layer</h3>" in stages and stages.count("<tr>") == 1 + len(c.stages()["multi-layer"])
     assert "No animation: not written (--no-gif)" in text

@@ -68,6 +68,8 @@ def compare_command(
         bar.advance(task)
     console = Console(width=max(120, Console().width))
     console.print(Markdown(comparison.to_markdown()))
+    if stages := comparison.stages_markdown():
+        console.print(Markdown(stages))
     for run in comparison.runs.values():
         if not run.solved:
             typer.echo(f"{run.variant.name}: {run.status}" + (f": {run.message}" if run.message else ""))
@@ -78,6 +80,8 @@ def compare_command(
         bad = comparison.not_improved()
         typer.echo(f"{comparison.candidate} vs {comparison.baseline}: " +
                    ("every metric improved" if not bad else f"NOT improved: {', '.join(m.key for m, _ in bad)}"))
+        for line in comparison.explanations():
+            typer.echo(f"  why: {line}")
     typer.echo(f"wrote {len(written)} files to {out}")
     typer.echo(f"report: {out / 'report.html'}")
 

@@ -25,7 +25,17 @@ from pathlib import Path
 from typing import Any
 
 from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
-from freefloat.compare_metrics import SUMMARY_OBJECTIVES, Change, Metric, change, metric_specs, variant_metrics
+from freefloat.compare_metrics import (
+    OBJECTIVE_METRICS,
+    SUMMARY_OBJECTIVES,
+    Change,
+    Metric,
+    StageDecision,
+    change,
+    metric_specs,
+    stage_decisions,
+    variant_metrics,
+)
 from freefloat.errors import InvalidParameterError
 
 
@@ -192,6 +202,56 @@ class Comparison:
         ch = self.changes()
         return [(m, ch[m.key]) for m in self.metrics if m.key in ch and ch[m.key].improved is False]
 
+    def stages(self) -> dict[str, list[StageDecision]]:
+        """Per optimizing variant with a plan, what each dynamic stage did (in pipeline order)."""
+        out = {}
+        for n, r in self.runs.items():
+            if r.result is not None and (d := stage_decisions(r.result)):
+                out[n] = d
+        return out
+
+    def explanations(self) -> list[str]:
+        """Why metrics did not improve, in words, from what the candidate's stages did (empty
+        when every metric improved or there is no verdict)."""
+        bad = self.not_improved()
+        if not bad:
+            return []
+        stages = self.stages().get(self.candidate, [])
+        out = []
+        kept = [d.label for d in stages if d.kept]
+        rejected = [d for d in stages if not d.kept and math.isfinite(d.objective)]
+        if stages and not kept:
+            out.append(f"{self.candidate} kept none of its dynamic stages: each one's plan raised (or did not lower) the "
+                       f"executed objective ∫(w_E T + w_τ‖τ‖²) dt, so its plan is {self.baseline}'s and the metrics are "
+                       "equal (equal counts as not improved).")
+        elif kept:
+            out.append(f"{self.candidate} kept {', '.join(kept)}; the layers lower the executed objective "
+                       "∫(w_E T + w_τ‖τ‖²) dt, and metrics outside it (peaks, base motion, path length, clearance, "
+                       "RMS rates) can get worse in the trade.")
+        reasons = {
+            "energy_layer": "it lowers the kinetic energy per unit speed at the path vertices, and the curvature its "
+                            "moves add costs more along the executed joint spline",
+            "corner_rounding": "the arcs did not lower the cost of this path's corners",
+            "torque_layer": "its finite-difference model at the base attitude predicted from the tracking disagreed with "
+                            "the executed spline at every orientation window tried",
+        }
+        for d in rejected:
+            out.append(f"The {d.label}'s plan was not kept: executed objective {_fmt(d.objective)} against "
+                       f"{_fmt(d.objective_before)} before it; {reasons[d.stage]}.")
+        if any(m.key in OBJECTIVE_METRICS for m, _ in bad) and kept:
+            out.append("∫‖τ‖² dt alone can rise while the objective falls when the kinetic-energy term gains more.")
+        return out
+
+    def stages_markdown(self) -> str:
+        """One table per optimizing variant: each dynamic stage, its executed objective, kept or not."""
+        parts = []
+        for n, ds in self.stages().items():
+            lines = [f"**{n}**: executed objective ∫(w_E T + w_τ‖τ‖²) dt per dynamic stage (kept only when lower)", "",
+                     "| stage | objective before | objective of its plan | decision | detail |", "|---|---|---|---|---|"]
+            lines += [f"| {d.label} | {_fmt(d.objective_before)} | {_fmt(d.objective)} | {d.verdict} | {d.detail} |" for d in ds]
+            parts.append("\n".join(lines) + "\n")
+        return "\n".join(parts)
+
     @property
     def change_header(self) -> str:
         return f"{self.candidate} vs {self.baseline}"
@@ -244,6 +304,10 @@ class Comparison:
                             "change_pct": _json_num(c.change_pct), "improved": c.improved, "verdict": c.verdict}
                         for k, c in ch.items()},
             "not_improved": [m.key for m, _ in self.not_improved()],
+            "explanations": self.explanations(),
+            "stages": {n: [{"stage": d.stage, "objective_before": _json_num(d.objective_before), "objective": _json_num(d.objective),
+                            "kept": d.kept, "decision": d.verdict, "detail": d.detail} for d in ds]
+                       for n, ds in self.stages().items()},
         }
 
     def to_json(self) -> str:

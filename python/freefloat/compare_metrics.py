@@ -49,6 +49,7 @@ def metric_specs(n_joints: int, timing_keys: list[str], objective_keys: list[str
                 rows.append(Metric(f"{stat}_{sym}{j}_{suffix}", f"{stat} {name} joint {j}", unit, "lower"))
     rows += [
         Metric("tau_sq_integral_n2m2s", "∫‖τ‖² dt", "N² m² s", "lower"),
+        Metric("executed_objective", "layer objective ∫(w_E T + w_τ‖τ‖²) dt", "–", "lower"),
         Metric("peak_base_omega_rad_s", "peak base angular speed |ω0|", "rad/s", "lower"),
         Metric("peak_base_speed_m_s", "peak base linear speed ‖v0‖", "m/s", "lower"),
         Metric("base_attitude_change_rad", "base attitude change |θ0(T) − θ0(0)|", "rad", "lower"),
@@ -76,6 +77,7 @@ _PER_JOINT = (
 #: Summary scalars taken as they are: (metric key, summary key).
 _SCALARS = (
     ("tau_sq_integral_n2m2s", "torque_squared_integral_n2m2s"),
+    ("executed_objective", "executed_objective"),
     ("peak_base_omega_rad_s", "peak_base_omega_rad_s"),
     ("peak_base_speed_m_s", "peak_base_speed_m_s"),
     ("base_displacement_m", "base_displacement_m"),
@@ -105,6 +107,60 @@ def variant_metrics(result: CaptureResult) -> dict[str, float]:
             if key in s:
                 out[key] = _number(s[key])
     out.update({f"time_{k}_s": float(v) for k, v in result.timings_s.items()})
+    return out
+
+
+#: The dynamic stages in pipeline order: (summary key stem, label).
+STAGES = (
+    ("energy_layer", "energy layer"),
+    ("corner_rounding", "corner rounding"),
+    ("torque_layer", "torque layer"),
+)
+
+#: Metrics that are part of the layers' objective ∫(w_E T + w_τ‖τ‖²) dt (the rest, peaks, base
+#: motion, path and clearance, are not what the layers minimize).
+OBJECTIVE_METRICS = ("executed_objective", "tau_sq_integral_n2m2s")
+
+
+@dataclasses.dataclass(frozen=True)
+class StageDecision:
+    """What one dynamic stage of an optimizing variant did (the core's summary)."""
+
+    stage: str
+    label: str
+    objective_before: float
+    """Executed objective of the plan the stage started from."""
+    objective: float
+    """Executed objective of the stage's plan (NaN: it produced none, e.g. nothing to move)."""
+    kept: bool
+    detail: str
+    """Moves, rounds: what the stage changed, in words."""
+
+    @property
+    def verdict(self) -> str:
+        if self.kept:
+            return "kept"
+        if not math.isfinite(self.objective):
+            return "no candidate"
+        return "not kept (raised the objective)" if self.objective > self.objective_before else "not kept (no gain)"
+
+
+def stage_decisions(result: CaptureResult) -> list[StageDecision]:
+    """The dynamic stages of one plan in order, empty for policy ``none`` or without a plan.
+    Each stage's plan is kept only when it lowers the executed objective (docs/decisions.md)."""
+    s = result.summary
+    before = _number(s.get("objective_before_layers"))
+    if not result.solved or not math.isfinite(before):
+        return []
+    out = []
+    for stem, label in STAGES:
+        objective, kept = _number(s.get(f"objective_{stem}")), bool(s.get(f"{stem}_kept"))
+        detail = {"energy_layer": f"{int(s.get('energy_layer_moves', 0))} vertex move(s)",
+                  "corner_rounding": f"arcs of {_number(s.get('corner_radius_m')):g} m",
+                  "torque_layer": f"{int(s.get('torque_layer_rounds', 0))} round(s) kept"}[stem]
+        out.append(StageDecision(stem, label, before, objective, kept, detail))
+        if kept:
+            before = objective
     return out
 
 

@@ -42,6 +42,11 @@ def steps(c: Comparison, *, figures: bool, gif: bool, report: bool) -> list[str]
     return out
 
 
+def _stages_section(c: Comparison) -> str:
+    md = c.stages_markdown()
+    return f"\n## What the dynamic layers did\n\n{md}" if md else ""
+
+
 def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: bool, variant_figures: bool,
               progress: Callable[[str], None] | None) -> list[Path]:
     from freefloat import capture_plots, compare_plots, compare_report
@@ -61,7 +66,7 @@ def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: boo
         step()
         written += run.result.write(out / name, figures=variant_figures, gif=False)
     step()
-    for name, text in zip(TABLES, (c.to_markdown(), c.to_csv(), c.to_json())):
+    for name, text in zip(TABLES, (c.to_markdown() + _stages_section(c), c.to_csv(), c.to_json())):
         (out / name).write_text(text, encoding="utf-8")
         written.append(out / name)
     figure_paths: list[Path] = []

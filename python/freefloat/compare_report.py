@@ -145,6 +145,22 @@ def _not_improved(c: Comparison) -> str:
                      f"{escape(pct)}; {goal} is better.</li>")
     parts.append(f"<p>{len(bad)} metric(s) did <b>not</b> improve with <b>{escape(c.candidate)}</b> against "
                  f"<b>{escape(c.baseline)}</b>:</p><ul>{''.join(items)}</ul>")
+    why = "".join(f"<li>{escape(e)}</li>" for e in c.explanations())
+    if why:
+        parts.append(f'<p>Why:</p><ul class="why">{why}</ul>')
+    return "".join(parts)
+
+
+def _stages(c: Comparison) -> str:
+    stages = c.stages()
+    if not stages:
+        return "<p>No optimizing variant has a plan.</p>"
+    parts = ["<p>Each dynamic stage's plan is tracked, timed and sampled like the final trajectory and kept only when it "
+             "lowers the executed objective ∫(w_E T + w_τ‖τ‖²) dt of the plan so far (docs/decisions.md).</p>"]
+    for n, ds in stages.items():
+        rows = [[(escape(d.label), ""), (escape(_fmt(d.objective_before)), ""), (escape(_fmt(d.objective)), ""),
+                 (escape(d.verdict), "improved" if d.kept else "not-improved"), (escape(d.detail), "text")] for d in ds]
+        parts.append(f"<h3>{escape(n)}</h3>" + _table(["stage", "objective before", "objective of its plan", "decision", "detail"], rows))
     return "".join(parts)
 
 
@@ -187,6 +203,7 @@ def write_report(c: Comparison, path: Path, *, figures: list[Path], gif: Path | 
 <h2>Variants</h2>{_variants(c)}
 <h2>Metrics</h2>{_metrics(c)}
 <h2>Metrics that did not improve</h2>{_not_improved(c)}
+<h2>What the dynamic layers did</h2>{_stages(c)}
 <h2>Figures</h2>{figs}
 <h2>Animation</h2>{animation}
 <h2>Time per layer</h2>{_timings(c)}

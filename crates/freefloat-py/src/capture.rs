@@ -166,6 +166,7 @@ fn plan_dict<'py>(
     sum.set_item("corner_rounding_kept", m.corner_rounding_kept)?;
     sum.set_item("torque_layer_kept", m.torque_layer_kept)?;
     sum.set_item("torque_layer_rounds", m.torque_layer_rounds)?;
+    sum.set_item("corner_radius_m", m.corner_radius_m)?;
     d.set_item("summary", sum)?;
     Ok(d)
 }

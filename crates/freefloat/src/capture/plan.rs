@@ -278,6 +278,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             (path, phis)
         } else {
             let radius = options.tracking.corner_radius_m.unwrap_or(0.0);
+            plan.summary.corner_radius_m = radius;
             round_path_corners(&checker, path, phis, radius)
         };
 
@@ -356,6 +357,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 .tracking
                 .corner_radius_m
                 .unwrap_or(super::DYNAMIC_CORNER_RADIUS_M);
+            plan.summary.corner_radius_m = radius;
             best = optimize::optimize(&inputs, best, radius, &mut plan.summary, &mut timings)?;
         }
         let optimize::Stage {

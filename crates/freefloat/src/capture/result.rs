@@ -163,6 +163,8 @@ pub struct CaptureSummary {
     pub torque_layer_kept: bool,
     /// Rounds of the torque layer kept (each starts from the last kept tracking).
     pub torque_layer_rounds: usize,
+    /// Radius of the corner arcs tried or applied (m; 0 = none).
+    pub corner_radius_m: Real,
 }
 
 impl Default for CaptureSummary {
@@ -209,6 +211,7 @@ impl Default for CaptureSummary {
             corner_rounding_kept: false,
             torque_layer_kept: false,
             torque_layer_rounds: 0,
+            corner_radius_m: 0.0,
         }
     }
 }
