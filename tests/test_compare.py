@@ -323,7 +323,7 @@ def test_stage_decisions_follow_the_summary_and_explain_what_did_not_improve(pap
     assert set(stages) == {"multi-layer", "multi-layer-dp"}  # policy none runs no stage
     for name, ds in stages.items():
         s = paper.runs[name].result.summary
-        assert [d.stage for d in ds] == ["energy_layer", "corner_rounding", "torque_layer"]
+        assert [d.stage for d in ds] == ["corner_rounding", "energy_layer", "torque_layer"]
         before = s["objective_before_layers"]
         for d in ds:
             assert d.objective_before == before and d.kept == s[f"{d.stage}_kept"]
@@ -331,7 +331,7 @@ def test_stage_decisions_follow_the_summary_and_explain_what_did_not_improve(pap
             before = d.objective if d.kept else before
         assert paper.value(name, "executed_objective") == pytest.approx(before, rel=1e-12)
     data = json.loads(paper.to_json())
-    assert [x["stage"] for x in data["stages"]["multi-layer"]] == ["energy_layer", "corner_rounding", "torque_layer"]
+    assert [x["stage"] for x in data["stages"]["multi-layer"]] == ["corner_rounding", "energy_layer", "torque_layer"]
     assert data["explanations"] == paper.explanations()
     assert ("**multi-layer**" in paper.stages_markdown()) and ("**multi-layer-dp**" in paper.stages_markdown())
     # A candidate that kept no stage is the baseline's plan (equal metrics): the explanation says so.

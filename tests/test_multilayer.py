@@ -96,7 +96,7 @@ def test_each_stage_is_kept_only_when_it_lowers_the_executed_objective(plans, un
     # The stages start from the unoptimized plan itself (a separate run with policy none).
     assert s["objective_before_layers"] == pytest.approx(unoptimized[name].summary["executed_objective"], rel=1e-12)
     best = s["objective_before_layers"]
-    for stage in ("energy_layer", "corner_rounding", "torque_layer"):
+    for stage in ("corner_rounding", "energy_layer", "torque_layer"):
         o, kept = s[f"objective_{stage}"], s[f"{stage}_kept"]
         # (the torque layer reports its last kept round, or its first round when none was kept)
         assert kept == (math.isfinite(o) and o < best), (stage, o, best)

@@ -112,8 +112,8 @@ def variant_metrics(result: CaptureResult) -> dict[str, float]:
 
 #: The dynamic stages in pipeline order: (summary key stem, label).
 STAGES = (
-    ("energy_layer", "energy layer"),
     ("corner_rounding", "corner rounding"),
+    ("energy_layer", "energy layer"),
     ("torque_layer", "torque layer"),
 )
 

@@ -1,5 +1,5 @@
 //! The dynamic layers as stages of the capture pipeline (policy ≠ `none`), applied greedily:
-//! the energy layer on the simplified path of the tree, corner rounding, then the torque layer on
+//! corner rounding, the energy layer on the simplified path of the tree, then the torque layer on
 //! the tracked waypoints. Each stage's result is tracked, timed and sampled like the final
 //! trajectory, and kept only when it lowers the executed objective `∫ (w_E T + w_τ ‖τ‖²) dt`
 //! of the current plan (docs/decisions.md, "Multi-layer optimization"): a layer optimizes its
@@ -108,7 +108,7 @@ pub(crate) struct StageInputs<'a, 'l> {
     pub seed: u64,
 }
 
-/// Runs the energy layer, corner rounding (`radius`, m) and the torque layer on `start` (the
+/// Runs corner rounding (`radius`, m), the energy layer and the torque layer on `start` (the
 /// unoptimized plan), each kept only when it lowers the executed objective; records the
 /// objectives and decisions in `summary`.
 pub(crate) fn optimize<'l>(
@@ -122,26 +122,16 @@ pub(crate) fn optimize<'l>(
     summary.objective_before_layers = start.objective;
     let mut best = start;
 
-    if best.path.len() >= 3 {
-        let t = Instant::now();
-        let e = energy_stage(inp.checker, &best.path, &best.phis, opt, inp.seed)?;
-        timings.energy += t.elapsed().as_secs_f64();
-        summary.energy_layer_moves = e.moves;
-        let next = if e.moves > 0 {
-            candidate(inp.layer, inp.track, e.path, e.phis, inp.options, timings)?
-        } else {
-            None
-        };
-        (summary.objective_energy_layer, summary.energy_layer_kept) = keep_better(&mut best, next);
-    }
-
+    // Corner rounding first: the energy layer's moves make new corners, and its plan is judged
+    // with them rounded the same way when rounding helped (measured: unrounded, the energy
+    // layer's plan never won).
+    let vertices = (best.path.clone(), best.phis.clone());
+    let round = |path: Vec<Point2>, phis: Vec<Real>| {
+        super::plan::round_path_corners(inp.checker, path, phis, radius)
+    };
+    let mut rounded = false;
     if radius > 0.0 {
-        let (path, phis) = super::plan::round_path_corners(
-            inp.checker,
-            best.path.clone(),
-            best.phis.clone(),
-            radius,
-        );
+        let (path, phis) = round(best.path.clone(), best.phis.clone());
         let next = if path.len() != best.path.len() {
             candidate(inp.layer, inp.track, path, phis, inp.options, timings)?
         } else {
@@ -151,6 +141,25 @@ pub(crate) fn optimize<'l>(
             summary.objective_corner_rounding,
             summary.corner_rounding_kept,
         ) = keep_better(&mut best, next);
+        rounded = summary.corner_rounding_kept;
+    }
+
+    if vertices.0.len() >= 3 {
+        let t = Instant::now();
+        let e = energy_stage(inp.checker, &vertices.0, &vertices.1, opt, inp.seed)?;
+        timings.energy += t.elapsed().as_secs_f64();
+        summary.energy_layer_moves = e.moves;
+        let next = if e.moves > 0 {
+            let (path, phis) = if rounded {
+                round(e.path, e.phis)
+            } else {
+                (e.path, e.phis)
+            };
+            candidate(inp.layer, inp.track, path, phis, inp.options, timings)?
+        } else {
+            None
+        };
+        (summary.objective_energy_layer, summary.energy_layer_kept) = keep_better(&mut best, next);
     }
 
     // The torque layer predicts the base attitude (and so each candidate's configuration) from
