@@ -81,6 +81,39 @@ def test_dp_reaches_at_most_the_greedy_objective_on_the_same_candidates(plans, n
     assert d["greedy_objective"] == pytest.approx(g["torque_objective"], rel=1e-12)
 
 
+def _replay_drift(res: ff.CaptureResult, out: Path) -> float:
+    """Largest joint-angle difference (rad) between the plan and the open-loop replay of its
+    trajectory.csv torques."""
+    res.write(out, figures=False, gif=False)
+    data = read_csv(out / "trajectory.csv")[1]
+    sim, _ = replay(res.scenario, data)
+    planned = np.column_stack([data[:, 1:4], data[:, 7:10]])
+    n = min(len(sim.q), len(planned))
+    return float(np.max(np.abs(sim.q[:n, 3:] - planned[:n, 3:])))
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_unoptimized_plan_torques_reproduce_its_motion(name: str, tmp_path: Path) -> None:
+    """The baselines' torques are dynamically consistent too. The unoptimized paths keep the
+    tree's corners, which put kinks into τ(t); between 5 ms samples linear interpolation misses
+    an impulse ≈ Δτ̇ dt²/8 that open loop turns into a rate error (paper_capture: 1.9e-3 rad at
+    5 ms, 5.0e-4 at 2.5 ms, 1.3e-4 at 1.25 ms — the dt² of sampling, not of the plan). So the
+    check runs at 2.5 ms samples (and 2.5 ms simulation steps, which sample_dt_s may not undercut)."""
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / f"{name}.toml")
+    res = ff.plan_capture(sc, optimization={"policy": "none"}, simulation={"dt_s": 0.0025, "sample_dt_s": 0.0025})
+    assert res.status == "exact", res.message
+    assert _replay_drift(res, tmp_path) < 1e-3
+
+
+def test_resolved_rate_plan_torques_reproduce_its_motion(tmp_path: Path) -> None:
+    # The resolved-rate plan is exact on capture_base_fixed only (see the test below); at the
+    # shipped 5 ms samples its replay follows it.
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / "capture_base_fixed.toml")
+    res = ff.plan_capture(sc, optimization={"policy": "none"}, tracking={"method": "resolved_rate"})
+    assert res.status == "exact", res.message
+    assert _replay_drift(res, tmp_path) < 1e-3
+
+
 @pytest.fixture(scope="module")
 def unoptimized() -> dict[str, ff.CaptureResult]:
     return {
