@@ -16,6 +16,7 @@ from freefloat._cli_util import fail
 from freefloat.errors import FreefloatError
 from freefloat.robot import Robot
 
+#: The shipped robot files of a source checkout (``make`` installs freefloat editable from it).
 ROBOTS_DIR = Path(__file__).resolve().parent.parent.parent / "robots"
 
 
@@ -149,9 +150,15 @@ def _per_call_us(fn, calls: int) -> float:
     return best * 1e6
 
 
-def bench_dynamics(calls: int, batch: int) -> None:
+def bench_dynamics(calls: int, batch: int, robots_dir: Path = ROBOTS_DIR) -> None:
     """Per-call times (µs) from Python of H, C v, J*, forward dynamics for the paper robot and the
-    spatial 7-joint arm, with Pinocchio's beside them when ``pin`` is installed."""
+    spatial 7-joint arm (``robots_dir``/paper_3link.toml, spatial_7dof.toml), with Pinocchio's
+    beside them when ``pin`` is installed."""
+    for name in ("paper_3link", "spatial_7dof"):
+        if not (robots_dir / f"{name}.toml").is_file():
+            fail(FileNotFoundError(
+                f"`--robots` {robots_dir}: no {name}.toml there; the benchmark uses the robot files of a source "
+                "checkout (robots/), found automatically with the editable install `make bench` does"))
     try:
         import pinocchio as pin
 
@@ -160,7 +167,7 @@ def bench_dynamics(calls: int, batch: int) -> None:
         pin = None
     rows = []
     for name in ("paper_3link", "spatial_7dof"):
-        robot = Robot.from_file(ROBOTS_DIR / f"{name}.toml")
+        robot = Robot.from_file(robots_dir / f"{name}.toml")
         rng = np.random.default_rng(0)
         q = robot.neutral_configuration()
         q[robot.nq_base:] = rng.uniform(-1, 1, robot.n_joints)
@@ -238,6 +245,7 @@ def register(app: typer.Typer, bench_app: typer.Typer) -> None:
     def _bench_dynamics(
         calls: int = typer.Option(20000, "--calls", help="Calls per timing."),
         batch: int = typer.Option(100000, "--batch", help="Rows of the J* batch."),
+        robots: Path = typer.Option(ROBOTS_DIR, "--robots", help="Folder with paper_3link.toml and spatial_7dof.toml."),
     ) -> None:
         """Per-call times of H, C v, J*, forward dynamics from Python, beside Pinocchio's."""
-        bench_dynamics(calls, batch)
+        bench_dynamics(calls, batch, robots)
