@@ -107,6 +107,22 @@ def test_each_stage_is_kept_only_when_it_lowers_the_executed_objective(plans, un
     assert s["torque_layer_kept"] == (s["torque_layer_rounds"] > 0)
 
 
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_the_energy_layer_lowers_the_executed_kinetic_energy_integral(name: str) -> None:
+    """With w_tau = 0 the executed objective is ∫T dt alone, the energy layer's own objective: its
+    plan must lower it (its model is the executed motion's, crates/.../path_energy.rs)."""
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / f"{name}.toml")
+    s = ff.plan_capture(sc, optimization={"policy": "greedy", "weight_torque": 0.0}).summary
+    assert s["energy_layer_kept"], s
+    assert s["objective_energy_layer"] < s["objective_before_layers"]
+    assert s["executed_objective"] <= s["objective_energy_layer"]
+
+
+def test_the_energy_layer_plan_is_kept_with_the_default_weights(plans) -> None:
+    kept = [key for key, (res, _) in plans.items() if res.summary["energy_layer_kept"]]
+    assert kept, "the energy layer's plan never lowered the executed objective"
+
+
 def test_executed_objective_is_the_integral_of_pinocchio_energy_and_torque(plans) -> None:
     res, _ = plans[("capture_cluttered", "dp")]
     p = build(load_model(RobotFile, ROOT / "robots" / "paper_3link.toml"))

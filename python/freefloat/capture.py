@@ -136,7 +136,7 @@ class CaptureScenario:
                              orientations_rad=np.asarray(raw["orientations_rad"]))
 
     def energy_map(self, xs: npt.ArrayLike, ys: npt.ArrayLike, direction_rad: float) -> EnergyMap:
-        """The energy layer's field (Fig. 16) on the grid ``xs`` × ``ys`` (inertial, m), base at its
+        """The energy field of Fig. 16 on the grid ``xs`` × ``ys`` (inertial, m), base at its
         start pose: the lowest minimum-energy cost ``T_min`` per unit end-effector speed along
         ``direction_rad`` (inertial, rad) over the feasible configurations (J per (m/s)²), NaN
         where none is feasible, and the end-effector orientation attaining it."""

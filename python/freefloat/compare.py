@@ -229,8 +229,8 @@ class Comparison:
                        "∫(w_E T + w_τ‖τ‖²) dt, and metrics outside it (peaks, base motion, path length, clearance, "
                        "RMS rates) can get worse in the trade.")
         reasons = {
-            "energy_layer": "it lowers the kinetic energy per unit speed at the path vertices, and the curvature its "
-                            "moves add costs more along the executed joint spline",
+            "energy_layer": "it lowers the modelled kinetic energy ∫T dt of the path, and the torques of the corners "
+                            "and turn-rate jumps its moves make are not in its model",
             "corner_rounding": "the arcs did not lower the cost of this path's corners",
             "torque_layer": "its finite-difference model at the base attitude predicted from the tracking disagreed with "
                             "the executed spline at every orientation window tried",

@@ -8,15 +8,21 @@ use capture_support::{paper_capture, Q_START};
 use freefloat::capture::{parse_spec, plan_capture, CapturePlan, CaptureStatus};
 use freefloat::geometry::{Bounds, Obstacle};
 use freefloat::layers::arm_checker::ArmCheckerSettings;
-use freefloat::layers::energy::{min_energy_rate, system_energy};
-use freefloat::layers::energy_layer::{energy_layer, EnergyOptions};
+use freefloat::layers::energy::{min_energy_rate, system_energy, PathFrame};
+use freefloat::layers::energy_layer::{energy_layer, EnergyInput, EnergyOptions};
+use freefloat::layers::path_energy::{model_vertices, PathModel, VertexStates};
+use freefloat::layers::planar_arm::wrap;
 use freefloat::layers::{
     ArmChecker, ArmObstacles, ClearanceOptions, KinematicLayer, KinematicOptions, PlanarArm,
 };
 use freefloat::math::{Point2, Real, Vector2, Vector3};
 use freefloat::model::{generalized_jacobian, kinetic_energy, Data, Robot, RobotSpec};
 use freefloat::planning::StateValidityChecker;
-use freefloat::trajectory::plan_simulation::zero_momentum_velocity;
+use freefloat::trajectory::plan_simulation::{
+    sample_trajectory, zero_momentum_velocity, Reference,
+};
+use freefloat::trajectory::time_law::{TimeLaw, TimeLawOptions};
+use freefloat::trajectory::tracking::{track, Tracked, TrackingOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
@@ -100,14 +106,8 @@ fn run(spec: &Value) -> CapturePlan {
     plan_capture(&problem, &options).expect("no input error")
 }
 
-#[test]
-#[allow(clippy::needless_range_loop)] // i indexes the path and both energy tables
-fn the_energy_layer_never_raises_a_vertex_energy_and_keeps_the_path_valid() {
-    let plan = run(&paper_capture());
-    assert_eq!(plan.status, CaptureStatus::Exact);
-    let path = plan.ee_path_kinematic.clone();
-    assert!(path.len() >= 3, "{path:?}");
-    // The checker of the pipeline's first attempt (docs/capture-pipeline.md defaults).
+/// The kinematic layer of paper_capture (the spec of [`paper_capture`]).
+fn paper_layer() -> KinematicLayer {
     let robot = paper();
     let arm = PlanarArm::from_robot(&robot).unwrap();
     let obstacles = vec![
@@ -125,16 +125,22 @@ fn the_energy_layer_never_raises_a_vertex_energy_and_keeps_the_path_valid() {
         },
     ];
     let com = Point2::origin() + arm.com_offset(0.0, &Q_START);
-    let start = arm.pose(Point2::origin(), 0.0, &Q_START);
-    let layer = KinematicLayer::new(
+    KinematicLayer::new(
         robot,
         ArmObstacles::new(obstacles, vec![]).unwrap(),
         KinematicOptions::default(),
         com,
     )
-    .unwrap();
-    let checker = ArmChecker::new(
-        &layer,
+    .unwrap()
+}
+
+/// The checker of the pipeline's first attempt on paper_capture (docs/capture-pipeline.md
+/// defaults).
+fn paper_checker(layer: &KinematicLayer) -> ArmChecker<'_> {
+    let arm = &layer.arm;
+    let start = arm.pose(Point2::origin(), 0.0, &Q_START);
+    ArmChecker::new(
+        layer,
         ArmCheckerSettings {
             bounds: Bounds::new(Point2::new(0.4, -1.2), Point2::new(2.3, 1.0)).unwrap(),
             keep_out: vec![],
@@ -154,30 +160,102 @@ fn the_energy_layer_never_raises_a_vertex_energy_and_keeps_the_path_valid() {
             approach_rad: None,
         },
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// Distance the tracking keeps at its waypoints on paper_capture (d_safe + δ).
+fn tracking_threshold() -> Real {
+    ClearanceOptions::default().d_safe_m + 0.01
+}
+
+/// The pipeline's tracking of `path` with the checker's canonical vertex orientations, and what
+/// it executed at the vertices.
+fn tracked_start(checker: &ArmChecker<'_>, path: &[Point2]) -> (Tracked, VertexStates) {
+    let layer = checker.layer();
+    let start_phi = checker.settings().phi_start;
     let phis: Vec<Real> = path
         .iter()
-        .map(|p| checker.node(p).map(|c| c.phi).unwrap_or(start.phi))
+        .map(|p| checker.node(p).map(|c| c.phi).unwrap_or(start_phi))
         .collect();
-    let mut moved_any = false;
+    let tracked = track(
+        layer,
+        path,
+        &phis,
+        checker.settings().branch,
+        &Q_START,
+        0.0,
+        Some(tracking_threshold()),
+        None,
+        &TrackingOptions::default(),
+    )
+    .unwrap()
+    .unwrap();
+    assert!(tracked.converged);
+    let states = VertexStates::from_tracking(path, &tracked);
+    (tracked, states)
+}
+
+#[test]
+#[allow(clippy::needless_range_loop)] // i indexes the path and both energy tables
+fn the_energy_layer_never_raises_a_vertex_energy_and_keeps_the_path_valid() {
+    // A vertex's energy is the modelled ∫ T dt of the whole path (a move changes both segments
+    // at the vertex and the path's length, so the whole path is what it is judged by).
+    let plan = run(&paper_capture());
+    assert_eq!(plan.status, CaptureStatus::Exact);
+    let path = plan.ee_path_kinematic.clone();
+    assert!(path.len() >= 3, "{path:?}");
+    let layer = paper_layer();
+    let checker = paper_checker(&layer);
+    let (_, states) = tracked_start(&checker, &path);
+    let input = EnergyInput {
+        path: &path,
+        states: &states,
+        threshold: tracking_threshold(),
+        time_law: TimeLawOptions::default(),
+    };
+    let mut model = PathModel::new(
+        &layer,
+        checker.settings().branch,
+        tracking_threshold(),
+        TimeLawOptions::default(),
+    );
+    let initial = model
+        .path_energy(&model_vertices(&path, &states).unwrap())
+        .unwrap();
+    let mut lowered = false;
     for seed in 0..4 {
-        let out = energy_layer(&checker, &path, &phis, &EnergyOptions::default(), seed).unwrap();
+        let out = energy_layer(&checker, &input, &EnergyOptions::default(), seed).unwrap();
         let n = path.len();
         assert_eq!(out.path[0], path[0]);
         assert_eq!(out.path[n - 1], path[n - 1]);
+        assert_eq!(out.energy_before[1], initial);
         for i in 1..n - 1 {
             let (b, a) = (out.energy_before[i], out.energy_after[i]);
             assert!(
                 b.is_finite() && a.is_finite() && a <= b,
                 "vertex {i}: {b} -> {a}"
             );
+            // Each vertex starts from the path the previous one left.
+            if i + 1 < n - 1 {
+                assert!((out.energy_before[i + 1] - a).abs() <= 1e-12 * a, "{i}");
+            }
             // Each accepted move stays in the 5 cm disc around the current vertex.
             assert!((out.path[i] - path[i]).norm() <= 0.05 * out.moves as Real + 1e-12);
-            if out.path[i] != path[i] {
-                moved_any = true;
+            if out.path[i] != path[i] || wrap(out.phis[i] - states.phis[i]).abs() > 1e-12 {
                 assert!(a < b);
             }
         }
+        // The layer's bookkeeping is the model of the path it returns.
+        let returned = VertexStates {
+            phis: out.phis.clone(),
+            ..states.clone()
+        };
+        let last = out.energy_after[n - 2];
+        let again = model
+            .path_energy(&model_vertices(&out.path, &returned).unwrap())
+            .unwrap();
+        assert!((again - last).abs() <= 1e-9 * last, "{again} vs {last}");
+        lowered |= last < initial * (1.0 - 1e-3);
         for p in &out.path {
             assert!(checker.is_valid(p));
         }
@@ -185,7 +263,7 @@ fn the_energy_layer_never_raises_a_vertex_energy_and_keeps_the_path_valid() {
             assert!(checker.is_motion_valid(&w[0], &w[1]), "{:?}", w);
         }
         // Deterministic for a seed.
-        let again = energy_layer(&checker, &path, &phis, &EnergyOptions::default(), seed).unwrap();
+        let again = energy_layer(&checker, &input, &EnergyOptions::default(), seed).unwrap();
         assert_eq!(
             (&again.path, &again.phis, again.moves),
             (&out.path, &out.phis, out.moves)
@@ -193,7 +271,120 @@ fn the_energy_layer_never_raises_a_vertex_energy_and_keeps_the_path_valid() {
         let bits = |v: &[Real]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&again.energy_after), bits(&out.energy_after));
     }
-    assert!(moved_any, "the energy layer never moved a vertex");
+    assert!(
+        lowered,
+        "the energy layer never lowered the modelled energy"
+    );
+}
+
+#[test]
+fn the_path_rate_and_energy_equal_finite_differences_of_the_ik_along_the_path() {
+    // Independently of J*: configurations by the analytic IK at points and orientations along a
+    // straight end-effector motion, the base attitude by integrating the zero-momentum reaction
+    // along the joint motion (fixed point), the energy as eq. 13's body sum.
+    let layer = paper_layer();
+    let arm = &layer.arm;
+    let branch = arm.branch_of(&Q_START);
+    let mut data = Data::new(&layer.robot);
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut checked = 0;
+    while checked < 20 {
+        let q0 = [
+            rng.random_range(-1.5..1.5),
+            rng.random_range(0.4..2.2) * branch,
+            rng.random_range(-1.5..1.5),
+        ];
+        let theta0 = rng.random_range(-0.5..0.5);
+        let pose = arm.pose_com(&layer.com, theta0, &q0);
+        let ang: Real = rng.random_range(0.0..std::f64::consts::TAU);
+        let dir = Vector2::new(ang.cos(), ang.sin());
+        let turn = rng.random_range(-2.0..2.0);
+        let full = freefloat::layers::kinematic::full_q(&pose, &q0);
+        let Some(frame) = PathFrame::at(&layer.robot, &mut data, &full).unwrap() else {
+            continue;
+        };
+        if frame.manipulability < 0.05 {
+            continue;
+        }
+        const H: Real = 1e-5;
+        let at = |sign: Real| -> Option<[Real; 3]> {
+            let p = pose.ee + dir * (sign * H);
+            let phi = pose.phi + sign * H * turn;
+            let mut theta = theta0;
+            let mut q = q0;
+            for _ in 0..20 {
+                q = arm.ik(&p, phi, branch, theta, &layer.com)?;
+                q = arm.within_limits(&q, &q0).unwrap_or(q);
+                theta = theta0 + layer.attitude_change(&q0, &q);
+            }
+            Some(q)
+        };
+        let (Some(qp), Some(qm)) = (at(1.0), at(-1.0)) else {
+            continue;
+        };
+        let fd: [Real; 3] = std::array::from_fn(|k| (qp[k] - qm[k]) / (2.0 * H));
+        let rate = frame.joint_rate(&dir, turn);
+        let scale = fd.iter().map(|x| x.abs()).fold(1.0, Real::max);
+        for k in 0..3 {
+            assert!(
+                (rate[k] - fd[k]).abs() <= 1e-5 * scale,
+                "{rate:?} vs {fd:?}"
+            );
+        }
+        let v = zero_momentum_velocity(&layer.robot, &mut data, &full, &fd).unwrap();
+        let body_sum = kinetic_energy(&layer.robot, &mut data, &full, &v).unwrap();
+        let e = frame.energy(&dir, turn);
+        assert!((e - body_sum).abs() <= 1e-5 * body_sum, "{e} vs {body_sum}");
+        checked += 1;
+    }
+}
+
+#[test]
+fn the_modelled_energy_of_a_tracked_path_is_its_executed_kinetic_energy_integral() {
+    // The energy layer's model against what tracking, the time law and sampling execute: the
+    // trapezoid of the kinetic energy (eq. 13, body sum) along the sampled trajectory.
+    let plan = run(&paper_capture());
+    let path = plan.ee_path_kinematic.clone();
+    let layer = paper_layer();
+    let checker = paper_checker(&layer);
+    let (tracked, states) = tracked_start(&checker, &path);
+    let law_options = TimeLawOptions::default();
+    let reference = Reference {
+        layer: &layer,
+        spline: tracked.spline.clone(),
+        s: tracked.s.clone(),
+        theta0: tracked.theta0.clone(),
+        dtheta0_ds: tracked.dtheta0_ds.clone(),
+        law: TimeLaw::new(*tracked.s.last().unwrap(), &law_options).unwrap(),
+    };
+    let traj = sample_trajectory(&reference, 0.005).unwrap();
+    let robot = &layer.robot;
+    let (nq, nv) = (robot.nq(), robot.nv());
+    let mut data = Data::new(robot);
+    let energy: Vec<Real> = (0..traj.t.len())
+        .map(|i| {
+            let q = &traj.q[i * nq..(i + 1) * nq];
+            kinetic_energy(robot, &mut data, q, &traj.v[i * nv..(i + 1) * nv]).unwrap()
+        })
+        .collect();
+    let executed: Real = (1..traj.t.len())
+        .map(|i| 0.5 * (traj.t[i] - traj.t[i - 1]) * (energy[i] + energy[i - 1]))
+        .sum();
+    let mut model = PathModel::new(
+        &layer,
+        checker.settings().branch,
+        tracking_threshold(),
+        law_options,
+    );
+    let modelled = model
+        .path_energy(&model_vertices(&path, &states).unwrap())
+        .unwrap();
+    assert!(executed > 0.1, "{executed}");
+    // Measured 0.3 %: the spline's smoothing of the rate jumps at the vertices is not modelled.
+    assert!(
+        (modelled - executed).abs() <= 0.02 * executed,
+        "model {modelled} vs executed {executed}"
+    );
 }
 
 #[test]

@@ -1,11 +1,12 @@
-//! Kinematic maps at the start base pose (Figs. 12 and 14), the energy map of the energy layer
-//! (Fig. 16) and the exact whole-arm check of given configurations (trajectory replay, Fig. 23b).
+//! Kinematic maps at the start base pose (Figs. 12 and 14), the energy map (Fig. 16: the lowest
+//! minimum-energy cost at a point) and the exact whole-arm check of given configurations
+//! (trajectory replay, Fig. 23b).
 
 use super::options::CaptureOptions;
 use super::plan::prepare;
 use super::problem::CaptureProblem;
 use crate::error::{Error, Result};
-use crate::layers::energy_layer::EnergyField;
+use crate::layers::energy::EnergyField;
 use crate::math::{Point2, Real, Vector2};
 use crate::trajectory::metrics::{check_configurations, Collision};
 

@@ -3,15 +3,17 @@
 //! the tracked waypoints. Each stage's result is tracked, timed and sampled like the final
 //! trajectory, and kept only when it lowers the executed objective `∫ (w_E T + w_τ ‖τ‖²) dt`
 //! of the current plan (docs/decisions.md, "Multi-layer optimization"): a layer optimizes its
-//! own model (vertex energies, finite differences on waypoints), and that model can disagree
-//! with the joint spline the robot executes; a layer's change that makes the executed motion
-//! worse on the very objective it is there to lower is not applied, and the summary says so.
+//! own model (the path's kinetic energy, finite differences on waypoints), and that model can
+//! disagree with the joint spline the robot executes; a layer's change that makes the executed
+//! motion worse on the very objective it is there to lower is not applied, and the summary says
+//! so.
 
 use super::options::{CaptureOptions, OptimizationOptions, OptimizationPolicy};
 use super::result::{CaptureSummary, Timings};
 use super::timed::{executed_objective, time_tracked, Timed};
 use crate::error::Result;
-use crate::layers::energy_layer::{energy_layer, EnergyLayerOutput, EnergyOptions};
+use crate::layers::energy_layer::{energy_layer, EnergyInput, EnergyLayerOutput, EnergyOptions};
+use crate::layers::path_energy::VertexStates;
 use crate::layers::torque::{torque_layer, TorqueLayerOutput, TorqueOptions, TorqueWaypoints};
 use crate::layers::{ArmChecker, KinematicLayer};
 use crate::math::{Point2, Real};
@@ -104,6 +106,8 @@ pub(crate) struct StageInputs<'a, 'l> {
     pub branch: Real,
     /// Distance every body keeps in the torque layer's candidates (m).
     pub threshold: Real,
+    /// Distance every body keeps at the tracking's waypoints (m; −∞ without whole-arm checks).
+    pub tracking_threshold: Real,
     pub approach_rad: Option<[Real; 2]>,
     pub seed: u64,
 }
@@ -124,8 +128,11 @@ pub(crate) fn optimize<'l>(
 
     // Corner rounding first: the energy layer's moves make new corners, and its plan is judged
     // with them rounded the same way when rounding helped (measured: unrounded, the energy
-    // layer's plan never won).
-    let vertices = (best.path.clone(), best.phis.clone());
+    // layer's plan never won; on paper_capture its executed objective is 5.69 unrounded, 1.99
+    // rounded). The energy layer starts from the unrounded path and what its tracking executed
+    // at the vertices (orientations as tracked, base attitudes, joints): its model holds them.
+    let vertices = best.path.clone();
+    let states = VertexStates::from_tracking(&vertices, &best.tracked);
     let round = |path: Vec<Point2>, phis: Vec<Real>| {
         super::plan::round_path_corners(inp.checker, path, phis, radius)
     };
@@ -144,9 +151,15 @@ pub(crate) fn optimize<'l>(
         rounded = summary.corner_rounding_kept;
     }
 
-    if vertices.0.len() >= 3 {
+    if vertices.len() >= 3 {
         let t = Instant::now();
-        let e = energy_stage(inp.checker, &vertices.0, &vertices.1, opt, inp.seed)?;
+        let input = EnergyInput {
+            path: &vertices,
+            states: &states,
+            threshold: inp.tracking_threshold,
+            time_law: inp.options.time_law,
+        };
+        let e = energy_stage(inp.checker, &input, opt, inp.seed)?;
         timings.energy += t.elapsed().as_secs_f64();
         summary.energy_layer_moves = e.moves;
         let next = if e.moves > 0 {
@@ -268,11 +281,10 @@ fn with_waypoint_orientations(
     )
 }
 
-/// The energy layer on `path` with the canonical vertex orientations `phis`.
+/// The energy layer on `input`.
 fn energy_stage(
     checker: &ArmChecker<'_>,
-    path: &[Point2],
-    phis: &[Real],
+    input: &EnergyInput<'_>,
     options: &OptimizationOptions,
     seed: u64,
 ) -> Result<EnergyLayerOutput> {
@@ -282,7 +294,7 @@ fn energy_stage(
         orientation_steps: options.torque.orientation_steps,
         ..options.energy
     };
-    energy_layer(checker, path, phis, &energy, seed ^ ENERGY_STREAM)
+    energy_layer(checker, input, &energy, seed ^ ENERGY_STREAM)
 }
 
 /// The torque layer on the waypoints of `tracked`, timed by the time law of the tracked length

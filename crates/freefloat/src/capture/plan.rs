@@ -350,6 +350,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 } else {
                     Real::NEG_INFINITY
                 },
+                tracking_threshold: if options.whole_arm_checking {
+                    d_safe + options.checker.delta_m
+                } else {
+                    Real::NEG_INFINITY
+                },
                 approach_rad: g.approach_rad,
                 seed,
             };

@@ -140,7 +140,7 @@ pub struct CaptureSummary {
     /// For policy `dp`: the objective the greedy policy reaches on the same candidate sets
     /// (NaN otherwise).
     pub greedy_objective: Real,
-    /// Interior path vertices the energy layer moved (accepted moves, 0 for policy `none`).
+    /// Changes the energy layer accepted (a vertex moved or re-oriented; 0 for policy `none`).
     pub energy_layer_moves: usize,
     /// `∫ (w_E T + w_τ ‖τ‖²) dt` of the returned trajectory (the dynamic layers' objective on
     /// the executed motion, weights of `optimization`; any policy).

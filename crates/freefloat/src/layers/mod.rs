@@ -16,6 +16,7 @@ pub mod clearance;
 pub mod energy;
 pub mod energy_layer;
 pub mod kinematic;
+pub mod path_energy;
 pub mod planar_arm;
 pub mod torque;
 pub mod torque_select;
