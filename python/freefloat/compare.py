@@ -225,7 +225,7 @@ class Comparison:
                        f"executed objective ∫(w_E T + w_τ‖τ‖²) dt, so its plan is {self.baseline}'s and the metrics are "
                        "equal (equal counts as not improved).")
         elif kept:
-            out.append(f"{self.candidate} kept {', '.join(kept)}; the layers lower the executed objective "
+            out.append(f"{self.candidate} kept: {', '.join(kept)}. The layers lower the executed objective "
                        "∫(w_E T + w_τ‖τ‖²) dt, and metrics outside it (peaks, base motion, path length, clearance, "
                        "RMS rates) can get worse in the trade.")
         reasons = {
