@@ -26,9 +26,8 @@ PAPER = ROOT / "scenarios" / "paper_capture.toml"
 runner = CliRunner()
 
 
-#: paper_capture with only the debris body and a 1 mm tracking tolerance: there both variants
-#: the current core plans are exact (with 0.1 mm the resolved-rate tracking fails on every
-#: shipped scenario, which is a result of the comparison, not of this test).
+#: paper_capture with only the debris body and a 1 mm tracking tolerance: a small scenario on
+#: which both the unoptimized and the resolved-rate variant plan exactly (fast fixture).
 TWO_SOLVED = f"""
 name = "debris_only"
 description = "paper_capture without the appendages <b>1</b> & 2"

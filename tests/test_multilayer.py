@@ -225,13 +225,18 @@ def test_optimization_section_in_a_scenario_file(tmp_path: Path) -> None:
 
 
 def test_resolved_rate_baseline_reaches_its_waypoints_but_a_link_cuts_the_clearance() -> None:
-    """The classical baseline (J*⁺ steps) tracks the same end-effector path within 0.1 mm, but its
-    minimum-norm joint motion does not know the links' obstacles: on paper_capture the exact
-    check finds a link closer than d_safe, and the status says so (not a later no_solution)."""
+    """The position-only baseline (J_p*⁺ steps) tracks the same end-effector path within 0.1 mm,
+    but its minimum-norm joint motion does not know the links' obstacles: on paper_capture the
+    exact check finds a link closer than d_safe, and the status says so (not a later no_solution).
+    The default pose task (the whole J*, the planned orientations) plans it exactly."""
     sc = ff.load_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
-    res = ff.plan_capture(sc, tracking={"method": "resolved_rate"})
+    res = ff.plan_capture(sc, tracking={"method": "resolved_rate", "resolved_rate_task": "position"})
     assert res.status == "in_collision", res.message
     assert res.summary["max_waypoint_error_m"] <= 1e-4
     # Independently of the status: the exact distances of the returned trajectory.
     check = sc.check_trajectory(res.trajectory.q)
     assert check.min_clearance.min() < sc.file.clearance.d_safe_m and check.collisions
+    pose = ff.plan_capture(sc, tracking={"method": "resolved_rate"})
+    assert pose.status == "exact", pose.message
+    assert pose.summary["max_waypoint_error_m"] <= 1e-4
+    assert sc.check_trajectory(pose.trajectory.q).min_clearance.min() >= sc.file.clearance.d_safe_m

@@ -123,6 +123,9 @@ class TrackingFile(StrictModel):
     waypoint_spacing_m: Positive | None = None
     max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
     corner_radius_m: Annotated[float, pydantic.Field(ge=0, le=10)] | None = None
+    resolved_rate_task: Literal["pose", "position"] | None = None
+    """Resolved rate only: track the EE pose (position and planned orientation, the whole J*) or
+    the position only (minimum-norm joint motion)."""
 
 
 class CheckerFile(StrictModel):

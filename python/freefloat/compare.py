@@ -62,7 +62,7 @@ def _variants() -> dict[str, Variant]:
     table = [
         Variant("unoptimized", "unoptimized", "tree, clearance and kinematic layers; first feasible configuration at each node",
                 none, "tab:blue", "blue"),
-        Variant("resolved-rate", "resolved rate", "pseudo-inverse of the generalized Jacobian for the tracking",
+        Variant("resolved-rate", "resolved rate", "tracking by the pseudo-inverse of the generalized Jacobian (EE position and planned orientation)",
                 {**none, "tracking": {"method": "resolved_rate"}}, "0.55", "grey dashed", "--"),
         Variant("multi-layer", "multi-layer (greedy)", "all layers, energy and torque layers greedy",
                 {"optimization": {"policy": "greedy"}}, "tab:red", "red"),

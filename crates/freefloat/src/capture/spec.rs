@@ -12,7 +12,7 @@ use crate::math::{Point2, Real, Vector2};
 use crate::model::{Robot, RobotSpec};
 use crate::planning::{OptionValue, PlannerConfig};
 use crate::trajectory::time_law::{TimeLawKind, TimeLawTiming};
-use crate::trajectory::tracking::TrackingMethod;
+use crate::trajectory::tracking::{ResolvedRateTask, TrackingMethod};
 use serde_json::{Map, Value};
 
 fn bad(path: &str, v: &Value, allowed: &str) -> Error {
@@ -346,6 +346,7 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
                 "waypoint_spacing_m",
                 "max_iterations",
                 "corner_radius_m",
+                "resolved_rate_task",
             ],
         )?;
         if let Some(k) = t.get("method") {
@@ -353,6 +354,13 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
                 Some("momentum") => TrackingMethod::Momentum,
                 Some("resolved_rate") => TrackingMethod::ResolvedRate,
                 _ => return Err(bad("tracking.method", k, "momentum, resolved_rate")),
+            };
+        }
+        if let Some(k) = t.get("resolved_rate_task") {
+            o.tracking.resolved_rate_task = match k.as_str() {
+                Some("pose") => ResolvedRateTask::Pose,
+                Some("position") => ResolvedRateTask::Position,
+                _ => return Err(bad("tracking.resolved_rate_task", k, "pose, position")),
             };
         }
         if let Some(x) = opt_number(t, "tracking", "tolerance_m")? {

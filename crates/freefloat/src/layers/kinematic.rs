@@ -177,18 +177,16 @@ impl KinematicLayer {
         Ok((a * c - b * b).max(0.0).sqrt())
     }
 
-    /// Position rows of the generalized Jacobian J* (m/rad) and the base-attitude row of the
-    /// zero-momentum base reaction (`θ̇0 = r · q̇`, rad/rad) at `q_full`.
-    pub fn jacobians(&self, q_full: &[Real]) -> Result<([[Real; N_JOINTS]; 2], [Real; N_JOINTS])> {
+    /// The generalized Jacobian J* of the planar end-effector twist (rows ẋ, ẏ in m/rad and the
+    /// turn rate φ̇ in rad/rad) and the base-attitude row of the zero-momentum base reaction
+    /// (`θ̇0 = r · q̇`, rad/rad) at `q_full`.
+    pub fn jacobians(&self, q_full: &[Real]) -> Result<([[Real; N_JOINTS]; 3], [Real; N_JOINTS])> {
         let mut data = self.data.lock().unwrap_or_else(|e| e.into_inner());
         generalized_jacobian(&self.robot, &mut data, q_full)?;
         let j = &data.jstar;
-        let jp = [
-            std::array::from_fn(|k| j[(0, k)]),
-            std::array::from_fn(|k| j[(1, k)]),
-        ];
+        let rows = std::array::from_fn(|r| std::array::from_fn(|k| j[(r, k)]));
         let r = std::array::from_fn(|k| -data.base_map[(2, k)]);
-        Ok((jp, r))
+        Ok((rows, r))
     }
 
     /// The attitude row of the zero-momentum base reaction at joints q: `θ̇0 = r(q) · q̇`

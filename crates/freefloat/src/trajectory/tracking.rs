@@ -26,9 +26,9 @@ use super::simulation::reduced_kinematics;
 use crate::error::{Error, Result};
 use crate::layers::arm_checker::MAX_JOINT_STEP;
 use crate::layers::kinematic::full_q;
-use crate::layers::planar_arm::{unwrap_angles, N_JOINTS};
+use crate::layers::planar_arm::{unwrap_angles, wrap, N_JOINTS};
 use crate::layers::KinematicLayer;
-use crate::math::{Point2, Real};
+use crate::math::{Matrix3, Point2, Real, Vector3};
 
 /// The tracking method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,6 +37,17 @@ pub enum TrackingMethod {
     Momentum,
     /// Resolved-rate with the pseudo-inverse of J* (baseline).
     ResolvedRate,
+}
+
+/// What the resolved-rate baseline tracks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResolvedRateTask {
+    /// The end-effector pose: position and the planned orientation, `Δq = J*⁺ [e_p; e_φ]` with
+    /// the whole generalized Jacobian (the usual generalized-Jacobian resolved rate).
+    Pose,
+    /// The end-effector position only, `Δq = J_p*⁺ e_p` (minimum-norm joint motion, the
+    /// orientation left free; it ignores the links' obstacles, docs/decisions.md).
+    Position,
 }
 
 /// Options of the tracking layer.
@@ -55,6 +66,8 @@ pub struct TrackingOptions {
     /// `None`: the pipeline's default, 0 without the dynamic layers and
     /// [`DYNAMIC_CORNER_RADIUS_M`](crate::capture::DYNAMIC_CORNER_RADIUS_M) with them.
     pub corner_radius_m: Option<Real>,
+    /// The resolved-rate baseline's task (ignored by the momentum method).
+    pub resolved_rate_task: ResolvedRateTask,
 }
 
 impl Default for TrackingOptions {
@@ -66,6 +79,7 @@ impl Default for TrackingOptions {
             waypoint_spacing_m: 0.02,
             max_iterations: 50,
             corner_radius_m: None,
+            resolved_rate_task: ResolvedRateTask::Pose,
         }
     }
 }
@@ -235,6 +249,37 @@ fn errors(
         .collect()
 }
 
+/// `Δq = J*⁻¹ [e_x, e_y, e_φ]`: the generalized Jacobian of the whole planar end-effector twist
+/// (square for the 3-joint arm, so its pseudo-inverse is its inverse); `None` where singular.
+fn pose_step(rows: &[[Real; N_JOINTS]; 3], e: [Real; 3]) -> Option<[Real; N_JOINTS]> {
+    let j = Matrix3::from_fn(|r, c| rows[r][c]);
+    let scale: Real = (0..3).map(|r| j.row(r).norm()).product();
+    if !(j.determinant().abs() > 1e-12 * scale) {
+        return None;
+    }
+    let dq = j.lu().solve(&Vector3::new(e[0], e[1], e[2]))?;
+    Some([dq.x, dq.y, dq.z])
+}
+
+/// `Δq = J_pᵀ (J_p J_pᵀ)⁻¹ e` with the position rows `J_p` of J*: the minimum-norm joint step,
+/// the orientation left free; `None` where singular.
+fn min_norm_position_step(rows: &[[Real; N_JOINTS]; 3], e: [Real; 2]) -> Option<[Real; N_JOINTS]> {
+    let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+    for i in 0..N_JOINTS {
+        a += rows[0][i] * rows[0][i];
+        b += rows[0][i] * rows[1][i];
+        c += rows[1][i] * rows[1][i];
+    }
+    let det = a * c - b * b;
+    if det.abs() < 1e-14 {
+        return None;
+    }
+    let y = [(c * e[0] - b * e[1]) / det, (a * e[1] - b * e[0]) / det];
+    Some(std::array::from_fn(|i| {
+        rows[0][i] * y[0] + rows[1][i] * y[1]
+    }))
+}
+
 /// Tracks the end-effector `path` (vertices, m, inertial; the first is the start end-effector
 /// position) from the start joints `q_start` and attitude `theta_start`, with vertex
 /// orientations `phis` (rad) and elbow `branch`; bodies keep `clear_threshold` (m) when given,
@@ -359,25 +404,29 @@ pub fn track(
                 for _ in 0..options.max_iterations {
                     let pose = layer.arm.pose_com(&layer.com, theta, &q);
                     let e = targets[j] - pose.ee;
-                    if e.norm() <= options.tolerance_m / 10.0 {
+                    // The orientation error counts as the lever of the last link (m), so that
+                    // one tolerance serves both rows.
+                    let e_phi = wrap(phi[j] - pose.phi);
+                    let pose_task = options.resolved_rate_task == ResolvedRateTask::Pose;
+                    let lever = layer.arm.len[N_JOINTS - 1];
+                    let err = if pose_task {
+                        e.norm().max(e_phi.abs() * lever)
+                    } else {
+                        e.norm()
+                    };
+                    if err <= options.tolerance_m / 10.0 {
                         break;
                     }
                     steps += 1;
-                    let (jp, r) = layer.jacobians(&full_q(&pose, &q))?;
-                    // Δq = Jᵀ (J Jᵀ)⁻¹ e.
-                    let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
-                    for i in 0..N_JOINTS {
-                        a += jp[0][i] * jp[0][i];
-                        b += jp[0][i] * jp[1][i];
-                        c += jp[1][i] * jp[1][i];
-                    }
-                    let det = a * c - b * b;
-                    if det.abs() < 1e-14 {
+                    let (rows, r) = layer.jacobians(&full_q(&pose, &q))?;
+                    let dq = if pose_task {
+                        pose_step(&rows, [e.x, e.y, e_phi])
+                    } else {
+                        min_norm_position_step(&rows, [e.x, e.y])
+                    };
+                    let Some(dq) = dq else {
                         return Ok(None);
-                    }
-                    let y = [(c * e.x - b * e.y) / det, (a * e.y - b * e.x) / det];
-                    let dq: [Real; N_JOINTS] =
-                        std::array::from_fn(|i| jp[0][i] * y[0] + jp[1][i] * y[1]);
+                    };
                     // The attitude follows by the trapezoid rule, ½ (r(q) + r(q + Δq)) · Δq: the
                     // Euler step r(q) · Δq alone left 0.3–1 mm at the waypoints once the base
                     // was integrated along the joint spline.
@@ -409,5 +458,34 @@ pub fn track(
                 converged: worst <= options.tolerance_m,
             }))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resolved_rate_steps_solve_their_task() {
+        // A generic (non-symmetric) Jacobian of a 3-joint planar arm's twist.
+        let rows = [[-0.9, -0.5, -0.2], [1.1, 0.6, 0.1], [1.2, 1.1, 1.05]];
+        let e = [0.01, -0.02, 0.03];
+        let dq = pose_step(&rows, e).unwrap();
+        for r in 0..3 {
+            let got: Real = (0..3).map(|c| rows[r][c] * dq[c]).sum();
+            assert!((got - e[r]).abs() < 1e-14, "row {r}: {got} vs {}", e[r]);
+        }
+        // Position only: the position rows are met, and the step is the shortest that meets
+        // them (orthogonal to the null space of the position rows).
+        let dq = min_norm_position_step(&rows, [e[0], e[1]]).unwrap();
+        for r in 0..2 {
+            let got: Real = (0..3).map(|c| rows[r][c] * dq[c]).sum();
+            assert!((got - e[r]).abs() < 1e-14);
+        }
+        let (a, b) = (Vector3::from(rows[0]), Vector3::from(rows[1]));
+        let null = a.cross(&b);
+        assert!(Vector3::from(dq).dot(&null).abs() < 1e-14 * null.norm());
+        // A singular twist Jacobian (two equal rows) has no pose step.
+        assert!(pose_step(&[rows[0], rows[0], rows[2]], e).is_none());
     }
 }
