@@ -254,7 +254,9 @@ fn errors(
 fn pose_step(rows: &[[Real; N_JOINTS]; 3], e: [Real; 3]) -> Option<[Real; N_JOINTS]> {
     let j = Matrix3::from_fn(|r, c| rows[r][c]);
     let scale: Real = (0..3).map(|r| j.row(r).norm()).product();
-    if !(j.determinant().abs() > 1e-12 * scale) {
+    let det = j.determinant();
+    // NaN (a non-finite Jacobian) counts as singular too.
+    if det.is_nan() || det.abs() <= 1e-12 * scale {
         return None;
     }
     let dq = j.lu().solve(&Vector3::new(e[0], e[1], e[2]))?;
