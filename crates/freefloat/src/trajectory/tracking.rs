@@ -472,14 +472,14 @@ mod tests {
         // A generic (non-symmetric) Jacobian of a 3-joint planar arm's twist.
         let rows = [[-0.9, -0.5, -0.2], [1.1, 0.6, 0.1], [1.2, 1.1, 1.05]];
         let e = [0.01, -0.02, 0.03];
-        let dq = pose_step(&rows, e).unwrap();
+        let dq = pose_step(&rows, e).expect("a regular Jacobian has a pose step");
         for r in 0..3 {
             let got: Real = (0..3).map(|c| rows[r][c] * dq[c]).sum();
             assert!((got - e[r]).abs() < 1e-14, "row {r}: {got} vs {}", e[r]);
         }
         // Position only: the position rows are met, and the step is the shortest that meets
         // them (orthogonal to the null space of the position rows).
-        let dq = min_norm_position_step(&rows, [e[0], e[1]]).unwrap();
+        let dq = min_norm_position_step(&rows, [e[0], e[1]]).expect("independent position rows");
         for r in 0..2 {
             let got: Real = (0..3).map(|c| rows[r][c] * dq[c]).sum();
             assert!((got - e[r]).abs() < 1e-14);
