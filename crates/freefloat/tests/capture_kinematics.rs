@@ -256,8 +256,9 @@ fn both_tracking_methods_reach_every_waypoint_while_the_base_moves() {
         .unwrap()
         .expect("reachable path");
         // Both methods reach every waypoint within 0.1 mm once the base is integrated along
-        // the joint spline (the resolved-rate steps integrate the attitude by the trapezoid
-        // rule; with Euler steps it missed by 0.3–1 mm).
+        // the joint spline (the resolved-rate steps integrate the attitude by Simpson's rule
+        // along each step; with Euler steps it missed by 0.3–1 mm, with the trapezoid rule and
+        // the pose task by 0.13 mm on this path).
         assert!(t.converged, "{method:?} tracking converged");
         assert!(t.ee_error.iter().all(|e| *e <= 1e-4), "{method:?}");
         // Independent check with the model: EE of the waypoint configurations.

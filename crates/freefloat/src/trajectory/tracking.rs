@@ -14,8 +14,11 @@
 //!   with the base pose so obtained, and re-solve the analytic IK of every waypoint at that base
 //!   pose; stop when every error is ≤ the tolerance.
 //! - **resolved_rate** (classical baseline): step along the waypoints with
-//!   `Δq = J*⁺ (p_j − ee)` (pseudo-inverse of the position rows of the generalized Jacobian) and
-//!   `Δθ0 = r(q) · Δq`, iterating at each waypoint until the error is ≤ tolerance / 10; the
+//!   `Δq = J*⁺ e` — with the pose task (default) the whole generalized Jacobian and
+//!   `e = (p_j − ee, φ_j − φ)`, the planned orientation repaired like the momentum method's where
+//!   it has no clear configuration; with the position task its position rows and `e = p_j − ee`
+//!   (minimum norm) — and `Δθ0 = ∫ r(q) · dq` along the step, iterating at each waypoint until
+//!   the error is ≤ tolerance / 10; the
 //!   errors reported are then measured, like for the momentum method, after integrating the base
 //!   along the resulting joint spline.
 //!
@@ -402,14 +405,25 @@ pub fn track(
             let mut theta = theta_start;
             let mut q = *q_start;
             let mut steps = 0;
+            let pose_task = options.resolved_rate_task == ResolvedRateTask::Pose;
+            let mut carry = 0.0;
             for j in 1..k {
+                if pose_task {
+                    // The same orientation repair as the momentum method's, at the attitude
+                    // reached so far: where the planned orientation has no clear configuration,
+                    // the nearest one that has is the target (carried to the next waypoint).
+                    let Some((f, _)) = solve(j, phi[j] + carry, theta, &q) else {
+                        return Ok(None);
+                    };
+                    carry = f - phi[j];
+                    phi[j] = f;
+                }
                 for _ in 0..options.max_iterations {
                     let pose = layer.arm.pose_com(&layer.com, theta, &q);
                     let e = targets[j] - pose.ee;
                     // The orientation error counts as the lever of the last link (m), so that
                     // one tolerance serves both rows.
                     let e_phi = wrap(phi[j] - pose.phi);
-                    let pose_task = options.resolved_rate_task == ResolvedRateTask::Pose;
                     let lever = layer.arm.len[N_JOINTS - 1];
                     let err = if pose_task {
                         e.norm().max(e_phi.abs() * lever)
@@ -420,7 +434,7 @@ pub fn track(
                         break;
                     }
                     steps += 1;
-                    let (rows, r) = layer.jacobians(&full_q(&pose, &q))?;
+                    let (rows, _) = layer.jacobians(&full_q(&pose, &q))?;
                     let dq = if pose_task {
                         pose_step(&rows, [e.x, e.y, e_phi])
                     } else {
@@ -429,14 +443,12 @@ pub fn track(
                     let Some(dq) = dq else {
                         return Ok(None);
                     };
-                    // The attitude follows by the trapezoid rule, ½ (r(q) + r(q + Δq)) · Δq: the
-                    // Euler step r(q) · Δq alone left 0.3–1 mm at the waypoints once the base
-                    // was integrated along the joint spline.
+                    // The attitude follows the step by Simpson's rule along it
+                    // (`attitude_change`): the Euler step r(q) · Δq left 0.3–1 mm at the
+                    // waypoints once the base was integrated along the joint spline, the
+                    // trapezoid rule up to 0.13 mm with the pose task's larger steps.
                     let q_next: [Real; N_JOINTS] = std::array::from_fn(|i| q[i] + dq[i]);
-                    let r_next = layer.attitude_rate(&q_next);
-                    for i in 0..N_JOINTS {
-                        theta += 0.5 * (r[i] + r_next[i]) * dq[i];
-                    }
+                    theta += layer.attitude_change(&q, &q_next);
                     q = q_next;
                 }
                 let Some(qq) = layer.arm.within_limits(&q, &q) else {
