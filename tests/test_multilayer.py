@@ -19,6 +19,7 @@ import pytest
 
 import freefloat as ff
 from freefloat._toml import load_model
+from freefloat.compare import VARIANTS
 from freefloat.errors import ScenarioError
 from freefloat.pinocchio_model import build
 from freefloat.robot_file import RobotFile
@@ -42,10 +43,11 @@ def plans(tmp_path_factory: pytest.TempPathFactory) -> dict[tuple[str, str], tup
     return out
 
 
-@pytest.mark.parametrize("policy", POLICIES)
-@pytest.mark.parametrize("name", SCENARIOS)
-def test_optimized_plan_passes_the_capture_checks_in_open_loop_replay(plans, name: str, policy: str) -> None:
-    res, data = plans[(name, policy)]
+def _assert_capture_checks(res: ff.CaptureResult, data: np.ndarray) -> None:
+    """Issue 4's checks on the open-loop replay of trajectory.csv (rows ``data``): the torques
+    reproduce the planned joint motion (1e-3 rad), every body keeps d_safe from every obstacle at
+    every replayed sample (exact distances), the joint limits hold, the end effector ends within
+    1 mm of the grasp point, and the base moved and turned."""
     assert res.status == "exact", res.message
     sc = res.scenario
     sim, _ = replay(sc, data)
@@ -55,18 +57,36 @@ def test_optimized_plan_passes_the_capture_checks_in_open_loop_replay(plans, nam
     # Independent dynamics check: the torques alone reproduce the planned joint motion.
     drift = float(np.max(np.abs(sim.q[:n, 3:] - planned[:n, 3:])))
     assert drift < 1e-3, drift
-    # Every body at least d_safe from every obstacle at every replayed sample (exact distances).
     d_safe = sc.file.clearance.d_safe_m
     check = sc.check_trajectory(sim.q)
     assert check.collisions == [] and check.min_clearance.min() >= d_safe
-    # Joint limits of the robot file.
     lim = np.array([b["position_limits"] for b in sc.robot.bodies() if b["kind"] == "revolute"])
     assert np.all(sim.q[:, 3:] >= lim[:, 0]) and np.all(sim.q[:, 3:] <= lim[:, 1]) and check.joint_limits_ok
-    # The grasp within 1 mm, inertial frame, at the end of the open-loop replay.
     ee_final = sc.robot.forward_kinematics(sim.q[-1]).ee_position[:2]
     assert np.linalg.norm(ee_final - sc.grasp_point) <= 1e-3
-    # The base was free: it moved and turned.
     assert np.linalg.norm(sim.q[-1, :2] - sim.q[0, :2]) > 1e-3 and abs(sim.q[-1, 2] - sim.q[0, 2]) > 1e-3
+
+
+@pytest.mark.parametrize("policy", POLICIES)
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_optimized_plan_passes_the_capture_checks_in_open_loop_replay(plans, name: str, policy: str) -> None:
+    res, data = plans[(name, policy)]
+    _assert_capture_checks(res, data)
+
+
+@pytest.mark.parametrize("variant", ["unoptimized", "resolved-rate"])
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_baseline_plan_passes_the_capture_checks_in_open_loop_replay(name: str, variant: str, tmp_path: Path) -> None:
+    """Every variant passes the checks. The baselines keep the tree's corners, which put kinks
+    into τ(t); between 5 ms samples linear interpolation misses an impulse ≈ Δτ̇ dt²/8 that open
+    loop turns into a rate error (unoptimized paper_capture: 1.9e-3 rad at 5 ms, 5.0e-4 at 2.5 ms,
+    1.3e-4 at 1.25 ms — the dt² of sampling, not of the plan). So these replays use 2.5 ms
+    samples (and 2.5 ms simulation steps, which sample_dt_s may not undercut)."""
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / f"{name}.toml")
+    overrides = VARIANTS[variant].overrides  # exactly what `freefloat compare` plans
+    res = ff.plan_capture(sc, **overrides, simulation={"dt_s": 0.0025, "sample_dt_s": 0.0025})
+    res.write(tmp_path, figures=False, gif=False)
+    _assert_capture_checks(res, read_csv(tmp_path / "trajectory.csv")[1])
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
@@ -79,39 +99,6 @@ def test_dp_reaches_at_most_the_greedy_objective_on_the_same_candidates(plans, n
     # Same seed, same energy layer and tracking: the same candidate sets, so the greedy run
     # reaches exactly the greedy objective the dp run reports.
     assert d["greedy_objective"] == pytest.approx(g["torque_objective"], rel=1e-12)
-
-
-def _replay_drift(res: ff.CaptureResult, out: Path) -> float:
-    """Largest joint-angle difference (rad) between the plan and the open-loop replay of its
-    trajectory.csv torques."""
-    res.write(out, figures=False, gif=False)
-    data = read_csv(out / "trajectory.csv")[1]
-    sim, _ = replay(res.scenario, data)
-    planned = np.column_stack([data[:, 1:4], data[:, 7:10]])
-    n = min(len(sim.q), len(planned))
-    return float(np.max(np.abs(sim.q[:n, 3:] - planned[:n, 3:])))
-
-
-@pytest.mark.parametrize("name", SCENARIOS)
-def test_unoptimized_plan_torques_reproduce_its_motion(name: str, tmp_path: Path) -> None:
-    """The baselines' torques are dynamically consistent too. The unoptimized paths keep the
-    tree's corners, which put kinks into τ(t); between 5 ms samples linear interpolation misses
-    an impulse ≈ Δτ̇ dt²/8 that open loop turns into a rate error (paper_capture: 1.9e-3 rad at
-    5 ms, 5.0e-4 at 2.5 ms, 1.3e-4 at 1.25 ms — the dt² of sampling, not of the plan). So the
-    check runs at 2.5 ms samples (and 2.5 ms simulation steps, which sample_dt_s may not undercut)."""
-    sc = ff.load_capture_scenario(ROOT / "scenarios" / f"{name}.toml")
-    res = ff.plan_capture(sc, optimization={"policy": "none"}, simulation={"dt_s": 0.0025, "sample_dt_s": 0.0025})
-    assert res.status == "exact", res.message
-    assert _replay_drift(res, tmp_path) < 1e-3
-
-
-def test_resolved_rate_plan_torques_reproduce_its_motion(tmp_path: Path) -> None:
-    # The resolved-rate plan is exact on capture_base_fixed only (see the test below); at the
-    # shipped 5 ms samples its replay follows it.
-    sc = ff.load_capture_scenario(ROOT / "scenarios" / "capture_base_fixed.toml")
-    res = ff.plan_capture(sc, optimization={"policy": "none"}, tracking={"method": "resolved_rate"})
-    assert res.status == "exact", res.message
-    assert _replay_drift(res, tmp_path) < 1e-3
 
 
 @pytest.fixture(scope="module")
