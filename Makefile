@@ -45,6 +45,7 @@ bench: build-test
 	cargo bench -p freefloat
 	$(BIN)/freefloat bench dynamics
 	$(BIN)/freefloat bench planners scenarios/paper_2d.toml --runs 100 --time-limit 1.0 --out out/bench/planners
+	$(BIN)/python benches/compare_seeds.py 6
 
 lint: build-test
 	cargo fmt --all --check
