@@ -326,7 +326,7 @@ def test_stage_decisions_follow_the_summary_and_explain_what_did_not_improve(pap
         before = s["objective_before_layers"]
         for d in ds:
             assert d.objective_before == before and d.kept == s[f"{d.stage}_kept"]
-            assert d.verdict == "kept" if d.kept else d.verdict.startswith(("not kept", "no candidate"))
+            assert (d.verdict == "kept") if d.kept else d.verdict.startswith(("not kept", "no candidate"))
             before = d.objective if d.kept else before
         assert paper.value(name, "executed_objective") == pytest.approx(before, rel=1e-12)
     data = json.loads(paper.to_json())

@@ -119,7 +119,8 @@ def test_each_stage_is_kept_only_when_it_lowers_the_executed_objective(plans, un
     for stage in ("corner_rounding", "energy_layer", "torque_layer"):
         o, kept = s[f"objective_{stage}"], s[f"{stage}_kept"]
         # (the torque layer reports its last kept round, or its first round when none was kept)
-        assert kept == (math.isfinite(o) and o < best), (stage, o, best)
+        # (kept only for a relative gain above MIN_RELATIVE_GAIN = 1e-9, capture/optimize.rs)
+        assert kept == (math.isfinite(o) and o < best * (1 - 1e-9)), (stage, o, best)
         if kept:
             best = o
     assert s["executed_objective"] == pytest.approx(best, rel=1e-12)
@@ -227,3 +228,11 @@ def test_resolved_rate_baseline_reaches_its_waypoints_but_a_link_cuts_the_cleara
     assert pose.status == "exact", pose.message
     assert pose.summary["max_waypoint_error_m"] <= 1e-4
     assert sc.check_trajectory(pose.trajectory.q).min_clearance.min() >= sc.file.clearance.d_safe_m
+
+def test_a_torque_layer_that_can_only_return_its_input_is_not_kept() -> None:
+    # With a zero-width window the torque layer's only choice is the tracked profile itself;
+    # re-tracking it moves J by float noise (~1e-13 relative), which must not count as a kept
+    # stage (it did before the 1e-9 relative-gain rule).
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
+    s = ff.plan_capture(sc, optimization={"policy": "dp", "orientation_steps": 0}).summary
+    assert not s["torque_layer_kept"] and s["torque_layer_rounds"] == 0

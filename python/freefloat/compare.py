@@ -26,7 +26,6 @@ from typing import Any
 
 from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
 from freefloat.compare_metrics import (
-    OBJECTIVE_METRICS,
     SUMMARY_OBJECTIVES,
     Change,
     Metric,
@@ -221,9 +220,10 @@ class Comparison:
         kept = [d.label for d in stages if d.kept]
         rejected = [d for d in stages if not d.kept and math.isfinite(d.objective)]
         if stages and not kept:
-            out.append(f"{self.candidate} kept none of its dynamic stages: each one's plan raised (or did not lower) the "
-                       f"executed objective ∫(w_E T + w_τ‖τ‖²) dt, so its plan is {self.baseline}'s and the metrics are "
-                       "equal (equal counts as not improved).")
+            same = (f", {self.baseline}'s, and the metrics are equal (equal counts as not improved)"
+                    if self.baseline == BASELINE else "")
+            out.append(f"{self.candidate} kept none of its dynamic stages (none lowered the executed objective "
+                       f"∫(w_E T + w_τ‖τ‖²) dt, or produced no plan), so its plan is the unoptimized plan{same}.")
         elif kept:
             out.append(f"{self.candidate} kept: {', '.join(kept)}. The layers lower the executed objective "
                        "∫(w_E T + w_τ‖τ‖²) dt, and metrics outside it (peaks, base motion, path length, clearance, "
@@ -238,8 +238,12 @@ class Comparison:
         for d in rejected:
             out.append(f"The {d.label}'s plan was not kept: executed objective {_fmt(d.objective)} against "
                        f"{_fmt(d.objective_before)} before it; {reasons[d.stage]}.")
-        if any(m.key in OBJECTIVE_METRICS for m, _ in bad) and kept:
+        bad_keys = {m.key for m, _ in bad}
+        if "tau_sq_integral_n2m2s" in bad_keys and "executed_objective" not in bad_keys and kept:
             out.append("∫‖τ‖² dt alone can rise while the objective falls when the kinetic-energy term gains more.")
+        for d in stages:
+            if not d.kept and not math.isfinite(d.objective):
+                out.append(f"The {d.label} produced no plan to judge ({d.detail}).")
         return out
 
     def stages_markdown(self) -> str:

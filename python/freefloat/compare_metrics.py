@@ -117,11 +117,6 @@ STAGES = (
     ("torque_layer", "torque layer"),
 )
 
-#: Metrics that are part of the layers' objective ∫(w_E T + w_τ‖τ‖²) dt (the rest, peaks, base
-#: motion, path and clearance, are not what the layers minimize).
-OBJECTIVE_METRICS = ("executed_objective", "tau_sq_integral_n2m2s")
-
-
 @dataclasses.dataclass(frozen=True)
 class StageDecision:
     """What one dynamic stage of an optimizing variant did (the core's summary)."""

@@ -84,10 +84,15 @@ fn candidate<'l>(
     }
 }
 
-/// Keeps `next` when it lowers the objective of `best`; returns (its objective or NaN, kept).
+/// Relative decrease of the executed objective a stage must bring to be kept: re-tracking an
+/// unchanged profile through the merged path moves J by ~1e-13 relative, which is not a change.
+pub const MIN_RELATIVE_GAIN: Real = 1e-9;
+
+/// Keeps `next` when it lowers the objective of `best` by more than [`MIN_RELATIVE_GAIN`];
+/// returns (its objective or NaN, kept).
 fn keep_better<'l>(best: &mut Stage<'l>, next: Option<Stage<'l>>) -> (Real, bool) {
     match next {
-        Some(next) if next.objective < best.objective => {
+        Some(next) if next.objective < best.objective * (1.0 - MIN_RELATIVE_GAIN) => {
             let o = next.objective;
             *best = next;
             (o, true)

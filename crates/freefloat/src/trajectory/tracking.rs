@@ -252,6 +252,9 @@ fn errors(
         .collect()
 }
 
+/// Largest joint change of one resolved-rate step (rad).
+const MAX_NEWTON_STEP_RAD: Real = 0.2;
+
 /// `Δq = J*⁻¹ [e_x, e_y, e_φ]`: the generalized Jacobian of the whole planar end-effector twist
 /// (square for the 3-joint arm, so its pseudo-inverse is its inverse); `None` where singular.
 fn pose_step(rows: &[[Real; N_JOINTS]; 3], e: [Real; 3]) -> Option<[Real; N_JOINTS]> {
@@ -440,9 +443,19 @@ pub fn track(
                     } else {
                         min_norm_position_step(&rows, [e.x, e.y])
                     };
-                    let Some(dq) = dq else {
+                    let Some(mut dq) = dq else {
                         return Ok(None);
                     };
+                    // Near a singularity the Newton step grows without bound; a step of at
+                    // most MAX_NEWTON_STEP_RAD per joint keeps it a step along the path (and
+                    // the attitude quadrature bounded), the loop takes more of them.
+                    if dq.iter().any(|x| !x.is_finite()) {
+                        return Ok(None);
+                    }
+                    let largest = dq.iter().fold(0.0, |m: Real, x| m.max(x.abs()));
+                    if largest > MAX_NEWTON_STEP_RAD {
+                        dq = dq.map(|x| x * MAX_NEWTON_STEP_RAD / largest);
+                    }
                     // The attitude follows the step by Simpson's rule along it
                     // (`attitude_change`): the Euler step r(q) · Δq left 0.3–1 mm at the
                     // waypoints once the base was integrated along the joint spline, the
