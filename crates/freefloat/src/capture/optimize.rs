@@ -225,26 +225,15 @@ fn torque_round<'l>(
     if !chosen.objective.is_finite() {
         return Ok(None);
     }
-    let t = Instant::now();
     let (path, phis) = with_waypoint_orientations(
         &best.path,
         &best.tracked.s,
         &best.tracked.targets,
         &chosen.phis,
     );
-    let tracked = (inp.track)(&path, &phis)?;
-    timings.tracking += t.elapsed().as_secs_f64();
-    match tracked {
-        Some(tr) if tr.converged => Ok(Some(stage(
-            inp.layer,
-            best.path.clone(),
-            best.phis.clone(),
-            tr,
-            inp.options,
-            timings,
-        )?)),
-        _ => Ok(None),
-    }
+    // The candidate's path is the merged one, so its vertex orientations are what it tracked
+    // (same geometry as the path before; the waypoints are vertices of it now).
+    candidate(inp.layer, inp.track, path, phis, inp.options, timings)
 }
 
 /// `path` with its waypoints (arc lengths `s`, points `targets`, which lie on it) inserted as

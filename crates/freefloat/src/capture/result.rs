@@ -135,7 +135,8 @@ pub struct CaptureSummary {
     pub rms_tau_nm: Vec<Real>,
     /// `∫ ‖τ‖² dt` over the trajectory, trapezoid rule on the samples (N² m² s).
     pub torque_squared_integral_n2m2s: Real,
-    /// The torque layer's objective of the chosen sequence (NaN for policy `none`).
+    /// The torque layer's own objective of its choice in the first round that found a sequence
+    /// (finite differences on the waypoints; NaN for policy `none` or when no round found one).
     pub torque_objective: Real,
     /// For policy `dp`: the objective the greedy policy reaches on the same candidate sets
     /// (NaN otherwise).
