@@ -141,6 +141,8 @@ def test_figures_draw_the_baseline_blue(report: tuple[ff.Comparison, Path]) -> N
     for name in ("fig19_joint_velocities.png", "fig20_joint_accelerations.png", "fig21_joint_torques.png", "fig22_base_velocity.png"):
         assert _has_colour(page.parent / name, TAB_BLUE) > 300, name  # the unoptimized curves
         assert _has_colour(page.parent / name, TAB_RED) == 0, name  # no multi-layer run here
+    # Figs. 16–17 need a variant the dynamic layers ran on: none here.
+    assert not (page.parent / "fig16_energy_map.png").exists() and not (page.parent / "fig17_dynamic_path.png").exists()
 
 
 def test_report_with_the_multi_layer_core(tmp_path: Path) -> None:
@@ -156,3 +158,7 @@ def test_report_with_the_multi_layer_core(tmp_path: Path) -> None:
     stages = text[text.index("<h2>What the dynamic layers did</h2>"):text.index("<h2>Figures</h2>")]
     assert "<h3>multi-layer</h3>" in stages and stages.count("<tr>") == 1 + len(c.stages()["multi-layer"])
     assert "No animation: not written (--no-gif)" in text
+    # Figs. 16–17 of the optimized candidate: the path before (blue) and after (red) the layers.
+    for name in ("fig16_energy_map.png", "fig17_dynamic_path.png"):
+        assert f'alt="{name}"' in text, name
+        assert _has_colour(tmp_path / name, TAB_BLUE) > 100 and _has_colour(tmp_path / name, TAB_RED) > 100, name

@@ -236,3 +236,13 @@ def test_a_torque_layer_that_can_only_return_its_input_is_not_kept() -> None:
     sc = ff.load_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
     s = ff.plan_capture(sc, optimization={"policy": "dp", "orientation_steps": 0}).summary
     assert not s["torque_layer_kept"] and s["torque_layer_rounds"] == 0
+
+
+def test_figures_16_and_17_are_written_for_optimized_plans_only(tmp_path: Path) -> None:
+    sc = ff.load_capture_scenario(ROOT / "scenarios" / "capture_base_fixed.toml")
+    dp = ff.plan_capture(sc, optimization={"policy": "dp"})
+    written = {p.name for p in dp.write(tmp_path / "dp", gif=False)}
+    assert {"fig16_energy_map.png", "fig17_dynamic_path.png"} <= written
+    none = ff.plan_capture(sc, optimization={"policy": "none"})
+    written = {p.name for p in none.write(tmp_path / "none", gif=False)}
+    assert "fig15_path.png" in written and not written & {"fig16_energy_map.png", "fig17_dynamic_path.png"}

@@ -40,7 +40,10 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
         raise typer.Exit(2) from None
     written: list[Path] = []
     if out is not None:
-        n_files = 2 + ((7 if result.solved else 4) if figures and len(result.tree.nodes) else 0) + (1 if gif and result.solved else 0)
+        from freefloat.capture_plots import optimized
+
+        solved_figures = 7 + (2 if result.solved and optimized(result) else 0)
+        n_files = 2 + ((solved_figures if result.solved else 4) if figures and len(result.tree.nodes) else 0) + (1 if gif and result.solved else 0)
         with Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                       console=console, transient=True) as bar:
             task = bar.add_task("writing", total=n_files)

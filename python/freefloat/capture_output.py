@@ -21,6 +21,8 @@ FIGURES = {
     "fig13_pruned.png": "Fig. 13",
     "fig14_manipulability.png": "Fig. 14",
     "fig15_path.png": "Fig. 15",
+    "fig16_energy_map.png": "Fig. 16 (policy greedy / dp only)",
+    "fig17_dynamic_path.png": "Fig. 17 (policy greedy / dp only)",
     "fig23a_snapshots.png": "Fig. 23a",
     "fig23b_no_whole_arm.png": "Fig. 23b",
 }
@@ -87,6 +89,11 @@ def write_all(result: CaptureResult, out: Path, *, figures: bool = True, gif: bo
     if figures and result.solved:
         step("Fig. 15 planned path")
         written.append(cp.plot_path(result, out / "fig15_path.png"))
+        if cp.optimized(result):
+            step("Fig. 16 energy distribution")
+            written.append(cp.plot_energy_map(result, out / "fig16_energy_map.png"))
+            step("Fig. 17 path after the dynamic layers")
+            written.append(cp.plot_dynamic_path(result, out / "fig17_dynamic_path.png"))
         step("Fig. 23a arm snapshots")
         written.append(cp.plot_snapshots(result, out / "fig23a_snapshots.png"))
         step("Fig. 23b plan without whole-arm checking")

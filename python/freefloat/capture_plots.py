@@ -348,6 +348,72 @@ def plot_path(result: CaptureResult, path: Path) -> Path:
     return _save(fig, path)
 
 
+# ---- Figs. 16–17: the dynamic layers ----
+
+
+def optimized(result: CaptureResult) -> bool:
+    """True when the dynamic layers ran on this plan (policy greedy or dp)."""
+    return bool(np.isfinite(result.summary.get("objective_before_layers", np.nan)))
+
+
+def plot_energy_map(result: CaptureResult, path: Path, n: int = 60) -> Path:
+    """The energy distribution (Fig. 16): at each point the lowest kinetic energy per unit
+    end-effector speed, ``T_min`` (J per (m/s)²), over the feasible configurations at the start
+    base pose, for a velocity along the straight line from start to grasp; blank where no
+    configuration is feasible. The paths before and after the dynamic layers on top."""
+    plt = _plt()
+    sc = result.scenario
+    grid = default_maps(sc, n=2)  # the same extent as the kinematic maps
+    xs = np.linspace(grid.xs[0], grid.xs[-1], n)
+    ys = np.linspace(grid.ys[0], grid.ys[-1], n)
+    start, goal = result.ee_path_kinematic[0], sc.grasp_point
+    direction = float(np.arctan2(goal[1] - start[1], goal[0] - start[0]))
+    emap = sc.energy_map(xs, ys, direction)
+    extent = [xs[0], xs[-1], ys[0], ys[-1]]
+    fig, ax = plt.subplots(figsize=(7, 6))
+    finite = emap.energy[np.isfinite(emap.energy)]
+    # Near the edge of the reach T_min grows without bound; the 95th percentile keeps the
+    # scale on the workspace (higher values saturate).
+    vmax = float(np.percentile(finite, 95)) if finite.size else None
+    im = ax.imshow(emap.energy, origin="lower", extent=extent, cmap="magma_r", vmax=vmax, zorder=1, interpolation="nearest")
+    fig.colorbar(im, ax=ax, label="T_min per unit EE speed (J per (m/s)², saturated at the 95th percentile)", extend="max")
+    draw_obstacles(ax, sc, sc.q0)
+    ax.plot(result.ee_path_kinematic[:, 0], result.ee_path_kinematic[:, 1], "o--", color="tab:blue", markersize=3, linewidth=1.0, zorder=5, label="before the dynamic layers")
+    ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color="tab:red", linewidth=1.2, zorder=6, label="after (executed)")
+    _start_goal(ax, result)
+    ax.set_xlim(*extent[:2])
+    ax.set_ylim(*extent[2:])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m, inertial)")
+    ax.set_ylabel("y (m, inertial)")
+    ax.set_title(f"{result.scenario_name}: energy distribution, EE velocity at {np.degrees(direction):.0f}°")
+    ax.legend(loc="lower right", fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_dynamic_path(result: CaptureResult, path: Path) -> Path:
+    """The end-effector path of the tree and kinematic layers and the one after the dynamic
+    layers (Fig. 17), with the executed trajectory and the stage decisions in the title."""
+    plt = _plt()
+    sc = result.scenario
+    fig, ax = plt.subplots(figsize=(7, 7))
+    draw_obstacles(ax, sc, sc.q0)
+    before, after = result.ee_path_kinematic, result.ee_path
+    ax.plot(before[:, 0], before[:, 1], "o--", color="tab:blue", markersize=4, linewidth=1.0, zorder=5, label="tree + kinematic layers")
+    ax.plot(after[:, 0], after[:, 1], color="tab:orange", linewidth=2.0, alpha=0.7, zorder=5, label="after the dynamic layers (planned)")
+    ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color="tab:red", linewidth=0.8, zorder=6, label="executed trajectory")
+    _start_goal(ax, result)
+    _frame(ax, result, [before, after])
+    s = result.summary
+    kept = [name for key, name in (("corner_rounding_kept", "corners"), ("energy_layer_kept", "energy"), ("torque_layer_kept", "torque")) if s.get(key)]
+    ax.set_title(f"{result.scenario_name}: dynamic layers (kept: {', '.join(kept) or 'none'}); "
+                 f"J {s['objective_before_layers']:.3g} → {s['executed_objective']:.3g}", fontsize=10)
+    ax.legend(loc="lower right", fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 # ---- Figs. 23a/b: snapshots ----
 
 

@@ -73,7 +73,8 @@ def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: boo
     if figures and any(r.solved for r in c.runs.values()):
         for name, plot in compare_plots.PLOTS.items():
             step()
-            figure_paths.append(plot(c, out / name))
+            if (written_path := plot(c, out / name)) is not None:  # Figs. 16–17 need an optimized variant
+                figure_paths.append(written_path)
     written += figure_paths
     gif_path = None
     anim = animated(c)

@@ -24,6 +24,8 @@ FIGURES = {
     "fig21_joint_torques.png": "Fig. 21",
     "fig22_base_velocity.png": "Fig. 22",
     "metrics_bars.png": "—",
+    "fig16_energy_map.png": "Fig. 16",
+    "fig17_dynamic_path.png": "Fig. 17",
 }
 
 
@@ -141,10 +143,38 @@ def plot_metric_bars(c: Comparison, path: Path) -> Path:
 
 
 #: File name → function, in the order they are written.
+def _optimized_run(c: Comparison) -> VariantRun | None:
+    """The candidate if the dynamic layers ran on its solved plan, else the first variant where
+    they did (None when no variant ran them)."""
+    from freefloat.capture_plots import optimized
+
+    runs = [c.runs[c.candidate]] if c.candidate in c.runs else []
+    runs += [r for n, r in c.runs.items() if n != c.candidate]
+    return next((r for r in runs if r.solved and r.result is not None and optimized(r.result)), None)
+
+
+def plot_energy_map(c: Comparison, path: Path) -> Path | None:
+    """Fig. 16 of the optimized variant (:func:`freefloat.capture_plots.plot_energy_map`)."""
+    from freefloat import capture_plots
+
+    run = _optimized_run(c)
+    return None if run is None else capture_plots.plot_energy_map(run.result, path)
+
+
+def plot_dynamic_path(c: Comparison, path: Path) -> Path | None:
+    """Fig. 17 of the optimized variant (:func:`freefloat.capture_plots.plot_dynamic_path`)."""
+    from freefloat import capture_plots
+
+    run = _optimized_run(c)
+    return None if run is None else capture_plots.plot_dynamic_path(run.result, path)
+
+
 PLOTS = {
     "fig19_joint_velocities.png": plot_joint_velocities,
     "fig20_joint_accelerations.png": plot_joint_accelerations,
     "fig21_joint_torques.png": plot_joint_torques,
     "fig22_base_velocity.png": plot_base_velocity,
     "metrics_bars.png": plot_metric_bars,
+    "fig16_energy_map.png": plot_energy_map,
+    "fig17_dynamic_path.png": plot_dynamic_path,
 }

@@ -47,6 +47,8 @@ CAPTIONS = {
     "fig21_joint_torques.png": "Fig. 21 — joint torques τ (N m) of the free-floating inverse dynamics",
     "fig22_base_velocity.png": "Fig. 22 — disturbance to the base: angular velocity ω0 and linear velocity v0 (inertial)",
     "metrics_bars.png": "Main metrics per variant",
+    "fig16_energy_map.png": "Fig. 16 — energy distribution (T_min per unit EE speed at the start base pose) with the path before and after the dynamic layers",
+    "fig17_dynamic_path.png": "Fig. 17 — end-effector path of the tree and kinematic layers and after the dynamic layers",
 }
 
 
