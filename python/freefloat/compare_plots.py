@@ -1,17 +1,20 @@
 """Figures of ``freefloat compare`` (matplotlib, Agg, imported lazily): joint velocities (paper
 Fig. 19), accelerations (Fig. 20) and torques (Fig. 21) per joint, the base's angular and linear
 velocity (Fig. 22), each with the baseline in blue and the optimized candidate in red (the other
-variants grey/orange dashed), and a bar chart of the main metrics per variant. SI units.
+variants grey/orange dashed), a bar chart of the main metrics per variant, and the optimized
+variant's energy distribution (Fig. 16) and path after the dynamic layers (Fig. 17). SI units.
 """
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from freefloat import capture_plots
 from freefloat.capture_plots import _plt, _save
 
 if TYPE_CHECKING:
@@ -146,27 +149,20 @@ def plot_metric_bars(c: Comparison, path: Path) -> Path:
 def _optimized_run(c: Comparison) -> VariantRun | None:
     """The candidate if the dynamic layers ran on its solved plan, else the first variant where
     they did (None when no variant ran them)."""
-    from freefloat.capture_plots import optimized
-
     runs = [c.runs[c.candidate]] if c.candidate in c.runs else []
     runs += [r for n, r in c.runs.items() if n != c.candidate]
-    return next((r for r in runs if r.solved and r.result is not None and optimized(r.result)), None)
+    return next((r for r in runs if r.solved and r.result is not None and capture_plots.optimized(r.result)), None)
 
 
-def plot_energy_map(c: Comparison, path: Path) -> Path | None:
-    """Fig. 16 of the optimized variant (:func:`freefloat.capture_plots.plot_energy_map`)."""
-    from freefloat import capture_plots
+def _of_optimized_run(plot: Callable[[Any, Path], Path]) -> Callable[[Comparison, Path], Path | None]:
+    """A comparison figure drawn by ``plot`` (a capture figure, Figs. 16–17) from the plan of
+    :func:`_optimized_run`; ``None`` (nothing written) when no variant ran the dynamic layers."""
 
-    run = _optimized_run(c)
-    return None if run is None else capture_plots.plot_energy_map(run.result, path)
+    def draw(c: Comparison, path: Path) -> Path | None:
+        run = _optimized_run(c)
+        return None if run is None else plot(run.result, path)
 
-
-def plot_dynamic_path(c: Comparison, path: Path) -> Path | None:
-    """Fig. 17 of the optimized variant (:func:`freefloat.capture_plots.plot_dynamic_path`)."""
-    from freefloat import capture_plots
-
-    run = _optimized_run(c)
-    return None if run is None else capture_plots.plot_dynamic_path(run.result, path)
+    return draw
 
 
 PLOTS = {
@@ -175,6 +171,6 @@ PLOTS = {
     "fig21_joint_torques.png": plot_joint_torques,
     "fig22_base_velocity.png": plot_base_velocity,
     "metrics_bars.png": plot_metric_bars,
-    "fig16_energy_map.png": plot_energy_map,
-    "fig17_dynamic_path.png": plot_dynamic_path,
+    "fig16_energy_map.png": _of_optimized_run(capture_plots.plot_energy_map),
+    "fig17_dynamic_path.png": _of_optimized_run(capture_plots.plot_dynamic_path),
 }

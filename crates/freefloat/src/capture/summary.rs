@@ -8,7 +8,7 @@ use crate::math::Real;
 use crate::trajectory::plan_simulation::Trajectory;
 
 /// `∫ f(t) dt` by the trapezoid rule over the samples `t` of a per-sample value.
-fn trapezoid(t: &[Real], f: impl Fn(usize) -> Real) -> Real {
+pub(crate) fn trapezoid(t: &[Real], f: impl Fn(usize) -> Real) -> Real {
     t.windows(2)
         .enumerate()
         .map(|(i, w)| 0.5 * (w[1] - w[0]) * (f(i) + f(i + 1)))

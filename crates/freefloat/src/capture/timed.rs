@@ -100,10 +100,5 @@ pub(crate) fn executed_objective(
             .sum();
         stage.push(weight_energy * energy + weight_torque * tau2);
     }
-    Ok(traj
-        .t
-        .windows(2)
-        .zip(stage.windows(2))
-        .map(|(t, f)| 0.5 * (t[1] - t[0]) * (f[0] + f[1]))
-        .sum())
+    Ok(super::summary::trapezoid(&traj.t, |i| stage[i]))
 }

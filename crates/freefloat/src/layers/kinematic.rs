@@ -177,16 +177,13 @@ impl KinematicLayer {
         Ok((a * c - b * b).max(0.0).sqrt())
     }
 
-    /// The generalized Jacobian J* of the planar end-effector twist (rows ẋ, ẏ in m/rad and the
-    /// turn rate φ̇ in rad/rad) and the base-attitude row of the zero-momentum base reaction
-    /// (`θ̇0 = r · q̇`, rad/rad) at `q_full`.
-    pub fn jacobians(&self, q_full: &[Real]) -> Result<([[Real; N_JOINTS]; 3], [Real; N_JOINTS])> {
+    /// The generalized Jacobian J* of the planar end-effector twist at `q_full`: rows ẋ, ẏ
+    /// (m/rad) and the turn rate φ̇ (rad/rad) per joint rate, at zero momentum.
+    pub fn twist_jacobian(&self, q_full: &[Real]) -> Result<[[Real; N_JOINTS]; 3]> {
         let mut data = self.data.lock().unwrap_or_else(|e| e.into_inner());
         generalized_jacobian(&self.robot, &mut data, q_full)?;
         let j = &data.jstar;
-        let rows = std::array::from_fn(|r| std::array::from_fn(|k| j[(r, k)]));
-        let r = std::array::from_fn(|k| -data.base_map[(2, k)]);
-        Ok((rows, r))
+        Ok(std::array::from_fn(|r| std::array::from_fn(|k| j[(r, k)])))
     }
 
     /// The attitude row of the zero-momentum base reaction at joints q: `θ̇0 = r(q) · q̇`

@@ -409,6 +409,9 @@ pub fn track(
             let mut q = *q_start;
             let mut steps = 0;
             let pose_task = options.resolved_rate_task == ResolvedRateTask::Pose;
+            // The orientation error counts as the lever of the last link (m), so that one
+            // tolerance serves both rows of the stop test.
+            let lever = layer.arm.len[N_JOINTS - 1];
             let mut carry = 0.0;
             for j in 1..k {
                 if pose_task {
@@ -424,10 +427,7 @@ pub fn track(
                 for _ in 0..options.max_iterations {
                     let pose = layer.arm.pose_com(&layer.com, theta, &q);
                     let e = targets[j] - pose.ee;
-                    // The orientation error counts as the lever of the last link (m), so that
-                    // one tolerance serves both rows.
                     let e_phi = wrap(phi[j] - pose.phi);
-                    let lever = layer.arm.len[N_JOINTS - 1];
                     let err = if pose_task {
                         e.norm().max(e_phi.abs() * lever)
                     } else {
@@ -437,21 +437,18 @@ pub fn track(
                         break;
                     }
                     steps += 1;
-                    let (rows, _) = layer.jacobians(&full_q(&pose, &q))?;
+                    let rows = layer.twist_jacobian(&full_q(&pose, &q))?;
                     let dq = if pose_task {
                         pose_step(&rows, [e.x, e.y, e_phi])
                     } else {
                         min_norm_position_step(&rows, [e.x, e.y])
                     };
-                    let Some(mut dq) = dq else {
+                    let Some(mut dq) = dq.filter(|d| d.iter().all(|x| x.is_finite())) else {
                         return Ok(None);
                     };
                     // Near a singularity the Newton step grows without bound; a step of at
                     // most MAX_NEWTON_STEP_RAD per joint keeps it a step along the path (and
                     // the attitude quadrature bounded), the loop takes more of them.
-                    if dq.iter().any(|x| !x.is_finite()) {
-                        return Ok(None);
-                    }
                     let largest = dq.iter().fold(0.0, |m: Real, x| m.max(x.abs()));
                     if largest > MAX_NEWTON_STEP_RAD {
                         dq = dq.map(|x| x * MAX_NEWTON_STEP_RAD / largest);
