@@ -95,3 +95,22 @@ def test_bench_ablation_variants(tmp_path: Path) -> None:
     with open(out / "runs.csv") as f:
         labels = [r["planner"] for r in csv.DictReader(f)]
     assert labels == ["rrt_connect", "improved_rrt_star-no_goal_sampling", "improved_rrt_star-no_fast_growing", "improved_rrt_star-no_steer_library"]
+
+
+def test_bench_planners_on_a_walled_off_goal_reports_without_a_traceback(tmp_path: Path) -> None:
+    # The goal sits inside a closed ring of four walls: no planner can reach it, every run is
+    # approximate or a timeout, and the box plots have no exact run to put on a log axis.
+    scenario = tmp_path / "walled.toml"
+    scenario.write_text(
+        'name = "walled"\n[bounds]\nmin = [0.0, 0.0]\nmax = [100.0, 100.0]\n'
+        "[problem]\nstart = [5.0, 5.0]\ngoal = [80.0, 80.0]\n"
+        '[[obstacles]]\nkind = "rect"\nmin = [70.0, 70.0]\nmax = [90.0, 72.0]\n'
+        '[[obstacles]]\nkind = "rect"\nmin = [70.0, 88.0]\nmax = [90.0, 90.0]\n'
+        '[[obstacles]]\nkind = "rect"\nmin = [70.0, 70.0]\nmax = [72.0, 90.0]\n'
+        '[[obstacles]]\nkind = "rect"\nmin = [88.0, 70.0]\nmax = [90.0, 90.0]\n'
+    )
+    res = runner.invoke(app, ["bench", "planners", str(scenario), "--runs", "2", "--time-limit", "0.02", "--planners", "rrt,improved_rrt_star", "--out", str(tmp_path / "b")])
+    assert res.exit_code == 0, res.output
+    assert res.exception is None or isinstance(res.exception, SystemExit)
+    assert "unreachable" in res.output
+    assert (tmp_path / "b" / "boxplots.png").exists()

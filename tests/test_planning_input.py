@@ -105,3 +105,16 @@ def test_shortest_path_from_a_start_next_to_an_obstacle() -> None:
     assert sp is not None
     assert sp.length == pytest.approx(3 + math.sqrt(2), abs=1e-6)
     assert world.is_path_valid(sp.path)
+
+
+def test_the_largest_rewire_factor_runs_and_larger_ones_are_clear_errors() -> None:
+    # Issue 11: rewire_factor 1e8 asked kiddo for a k of ~4e8 · ln n slots (a 25 GB allocation,
+    # SIGABRT) and 1e18 overflowed the capacity. k is now clamped to the tree size and the
+    # factor bounded at 100: at 100 every state is a neighbour of every new state.
+    world = ff.World(((0, 0), (100, 100)))
+    for planner in ("rrt_star", "improved_rrt_star"):
+        r = ff.plan(world, (5, 5), (95, 95), planner=planner, rewire_factor=100, max_iterations=300, time_limit_s=None)
+        assert r.status == "exact", planner
+        for bad in (100.5, 1e8, 1e18):
+            with pytest.raises(InvalidParameterError, match=r"`rewire_factor`.*≤ 100"):
+                ff.plan(world, (5, 5), (95, 95), planner=planner, rewire_factor=bad, max_iterations=300, time_limit_s=None)

@@ -48,6 +48,7 @@ from freefloat.planning import (
 )
 from freefloat.robot import Drift, Kinematics, Momentum, ReducedKinematicsResult, Robot, SimulationResult
 from freefloat.scenario import Circle, Polygon, Rect, RotatedRect, Scenario, load_scenario
+from freefloat.worlds import FAMILIES, FamilyParam, GeneratedWorld, family_params, generate_world
 
 __all__ = [
     "__version__",
@@ -102,4 +103,10 @@ __all__ = [
     "plan_scenario",
     "shortest_path",
     "shortest_to_goal_region",
+    # generated worlds (issue 16)
+    "FAMILIES",
+    "FamilyParam",
+    "GeneratedWorld",
+    "family_params",
+    "generate_world",
 ]

@@ -1,4 +1,4 @@
-"""The planning commands of the ``freefloat`` CLI: ``plan`` and ``bench planners``.
+"""The planning commands of the ``freefloat`` CLI: ``plan``, ``generate`` and ``bench planners``.
 Registered on the app in :mod:`freefloat.cli`."""
 
 from __future__ import annotations
@@ -126,7 +126,9 @@ def bench_planners(
         except FreefloatError as err:  # e.g. a PlannerBugError in one run
             bar.stop()
             fail(err)
-    table = Table(title=f"{sc.name}: {runs} runs per planner, time limit {time_limit} s, shortest to the goal region {summary['shortest_length']:.3f} m")
+    shortest = summary["shortest_length"]
+    reach = f"shortest to the goal region {shortest:.3f} m" if shortest is not None else "the goal is unreachable"
+    table = Table(title=f"{sc.name}: {runs} runs per planner, time limit {time_limit} s, {reach}")
     table.add_column("planner", no_wrap=True)
     table.add_column("success")
     cols = [("time", "time ms", 1e3), ("time_first_solution", "first sol. ms", 1e3), ("solution_length", "length m", 1), ("length_ratio", "length/shortest", 1), ("path_states", "path states", 1), ("graph_states", "graph states", 1)]
@@ -143,7 +145,47 @@ def bench_planners(
     typer.echo(f"wrote {out}/runs.csv, summary.json, boxplots.png, trees.png, best_cost.png")
 
 
+def _param(text: str) -> tuple[str, int | float]:
+    """``key=value`` with a number value (an integer when it is written as one)."""
+    key, sep, value = text.partition("=")
+    try:
+        if not sep or not key:
+            raise ValueError
+        return key, int(value) if value.strip().lstrip("+-").isdigit() else float(value)
+    except ValueError:
+        fail(ValueError(f"invalid value for `--param`: {text!r}; allowed: KEY=NUMBER, e.g. walls=5"))
+
+
+def generate_command(
+    family: str = typer.Argument(..., help="World family: slalom, bug_trap, narrow_passage, clutter, open_field."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the generator."),
+    param: Optional[List[str]] = typer.Option(None, "--param", help="Family parameter KEY=NUMBER (repeatable; docs/world-families.md)."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Scenario file to write (default: print it)."),
+    force: bool = typer.Option(False, "--force", help="Overwrite an existing --out file."),
+) -> None:
+    """Generate a seeded 2D planning problem and write it as a scenario file (replay it with
+    `freefloat plan FILE`)."""
+    from freefloat.worlds import generate_world
+
+    params = dict(_param(p) for p in (param or []))
+    try:
+        g = generate_world(family, seed, **params)
+    except FreefloatError as err:
+        fail(err)
+    if out is None:
+        typer.echo(g.toml, nl=False)
+        return
+    if out.exists() and (out.is_dir() or not force):
+        fail(ValueError(f"`--out` {out} exists; " + ("it is a directory" if out.is_dir() else "pass --force to overwrite it")))
+    try:
+        g.write(out)
+    except OSError as err:
+        fail(ValueError(f"cannot write `--out` {out}: {err.strerror}"))
+    typer.echo(f"wrote {out} ({g.family}, seed {g.seed}, {len(g.scenario.obstacles)} obstacles)")
+
+
 def register(app: typer.Typer, bench_app: typer.Typer) -> None:
-    """Adds ``plan`` to ``app`` and ``planners`` to the ``bench`` sub-app."""
+    """Adds ``plan`` and ``generate`` to ``app`` and ``planners`` to the ``bench`` sub-app."""
     app.command("plan")(plan_command)
+    app.command("generate")(generate_command)
     bench_app.command("planners")(bench_planners)

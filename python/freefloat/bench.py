@@ -44,7 +44,7 @@ def resolve(label: str) -> tuple[str, dict[str, bool]]:
 COLUMNS = [
     "planner", "seed", "status", "time", "time_first_solution", "first_solution_length", "iterations",
     "iterations_first_solution", "graph_states", "graph_motions", "path_states", "solution_length",
-    "simplified_solution_length", "solution_clearance", "state_validity_checks", "motion_validity_checks",
+    "simplified_solution_length", "solution_clearance", "motion_validity_checks",
     "nearest_neighbor_queries", "length_ratio", "first_length_ratio", "cost_at_0.25s", "cost_at_1s",
 ]
 

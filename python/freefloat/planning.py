@@ -10,6 +10,7 @@ path, and the result object. Units: metres, seconds, radians; world frame.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Any, Sequence
 
 import numpy as np
@@ -136,7 +137,9 @@ class PlanResult:
     ``status`` is one of ``exact``, ``approximate``, ``timeout``, ``invalid_start``,
     ``invalid_goal``; ``path`` is an (n, 2) array (m), empty unless exact or approximate;
     ``stats`` holds the run statistics (OMPL names, see docs/plan-json.md);
-    ``best_cost_trace`` is an (m, 3) array of (time s, iteration, length m).
+    ``best_cost_trace`` is an (m, 3) array of (time s, iteration, length m);
+    ``tree`` (the planner's graph) is converted into arrays on first access only, so a call
+    that does not look at it does not pay for it.
     """
 
     planner: str
@@ -147,8 +150,21 @@ class PlanResult:
     simplified_path: np.ndarray
     stats: dict[str, Any]
     best_cost_trace: np.ndarray
-    tree: Tree
     options: dict[str, Any]
+    #: A :class:`Tree`, or the native handle it is fetched from on first access.
+    tree_source: Any = dataclasses.field(repr=False, compare=False, default=None)
+
+    @functools.cached_property
+    def tree(self) -> Tree:
+        """The planner's final graph (fetched from the core on first access)."""
+        src = self.tree_source
+        if isinstance(src, Tree):
+            return src
+        if src is None:
+            empty = np.zeros(0)
+            return Tree(points=np.zeros((0, 2)), parents=empty.astype(np.int64), tree_ids=empty.astype(np.uint8), costs=empty)
+        t = src.arrays()
+        return Tree(points=t["points"], parents=t["parents"], tree_ids=t["tree_ids"], costs=t["costs"])
 
     @property
     def solved(self) -> bool:
@@ -221,7 +237,6 @@ def plan(
         bool(first_solution),
         None if cost_threshold is None else float(cost_threshold),
     )
-    t = raw["tree"]
     return PlanResult(
         planner=raw["planner"],
         status=raw["status"],
@@ -231,8 +246,8 @@ def plan(
         simplified_path=raw["simplified_path"],
         stats=raw["stats"],
         best_cost_trace=raw["best_cost_trace"],
-        tree=Tree(points=t["points"], parents=t["parents"], tree_ids=t["tree_ids"], costs=t["costs"]),
         options=dict(options),
+        tree_source=raw["tree"],
     )
 
 

@@ -118,8 +118,12 @@ def plot_boxes(path: str | Path, rows: list[dict[str, Any]], planners: Sequence[
         ax.boxplot(data, tick_labels=list(planners))
         ax.set_ylabel(label)
         ax.tick_params(axis="x", rotation=30, labelsize=8)
-        if log:
+        # A log axis needs a positive value; with no exact run (a walled-off goal) the panel
+        # stays linear and says so instead of failing.
+        if log and any(v > 0 for d in data for v in d):
             ax.set_yscale("log")
+        if not any(data):
+            ax.text(0.5, 0.5, "no exact run", transform=ax.transAxes, ha="center", va="center")
     fig.tight_layout()
     out = Path(path)
     fig.savefig(out, dpi=110)

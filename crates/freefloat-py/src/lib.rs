@@ -7,6 +7,7 @@ mod capture;
 mod error;
 mod model;
 mod planning;
+mod worlds;
 
 /// The native module `freefloat._core`.
 #[pymodule]
@@ -15,5 +16,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     model::register(m)?;
     planning::register(m)?;
     capture::register(m)?;
+    worlds::register(m)?;
     Ok(())
 }

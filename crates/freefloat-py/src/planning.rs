@@ -4,7 +4,9 @@
 use crate::error::to_py;
 use freefloat::geometry::{Bounds, Obstacle, World};
 use freefloat::math::{Point2, Vector2};
-use freefloat::planning::{self, OptionValue, PlannerConfig, Problem, Solution, Termination};
+use freefloat::planning::{
+    self, OptionValue, PlannerConfig, Problem, Solution, Termination, TreeSnapshot,
+};
 use freefloat::Error;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -139,7 +141,7 @@ impl PyWorld {
     }
 }
 
-fn option_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<OptionValue> {
+pub(crate) fn option_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<OptionValue> {
     if v.is_instance_of::<PyBool>() {
         Ok(OptionValue::Bool(v.extract()?))
     } else if v.is_instance_of::<PyInt>() || v.is_instance_of::<PyFloat>() {
@@ -162,7 +164,39 @@ fn points<'py>(py: Python<'py>, pts: &[Point2]) -> PyResult<Bound<'py, PyAny>> {
         .into_any())
 }
 
-fn solution_dict<'py>(py: Python<'py>, s: &Solution) -> PyResult<Bound<'py, PyDict>> {
+/// The planner's graph, kept on the Rust side until Python asks for it: converting a large tree
+/// into arrays on every call cost more than a fast plan itself (issue 16).
+#[pyclass(name = "PlanTree", module = "freefloat._core", frozen)]
+pub struct PyPlanTree {
+    inner: TreeSnapshot,
+}
+
+#[pymethods]
+impl PyPlanTree {
+    /// Number of states.
+    fn __len__(&self) -> usize {
+        self.inner.points.len()
+    }
+
+    /// `{"points": (n, 2), "parents": (n,) int64 (-1 for roots), "tree_ids": (n,) uint8,
+    /// "costs": (n,)}` as new arrays.
+    fn arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let t = &self.inner;
+        let tree = PyDict::new(py);
+        tree.set_item("points", points(py, &t.points)?)?;
+        let parents: Vec<i64> = t
+            .parents
+            .iter()
+            .map(|p| p.map_or(-1, |q| q as i64))
+            .collect();
+        tree.set_item("parents", PyArray1::from_vec(py, parents))?;
+        tree.set_item("tree_ids", PyArray1::from_slice(py, &t.tree_ids))?;
+        tree.set_item("costs", PyArray1::from_slice(py, &t.costs))?;
+        Ok(tree)
+    }
+}
+
+fn solution_dict<'py>(py: Python<'py>, s: Solution) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("planner", s.planner)?;
     d.set_item("status", s.status.as_str())?;
@@ -185,7 +219,6 @@ fn solution_dict<'py>(py: Python<'py>, s: &Solution) -> PyResult<Bound<'py, PyDi
     stats.set_item("simplified_solution_length", st.simplified_solution_length)?;
     stats.set_item("solution_clearance", st.solution_clearance)?;
     stats.set_item("simplification_time", st.simplification_time)?;
-    stats.set_item("state_validity_checks", st.state_validity_checks)?;
     stats.set_item("motion_validity_checks", st.motion_validity_checks)?;
     stats.set_item("nearest_neighbor_queries", st.nearest_neighbor_queries)?;
     d.set_item("stats", stats)?;
@@ -198,18 +231,7 @@ fn solution_dict<'py>(py: Python<'py>, s: &Solution) -> PyResult<Bound<'py, PyDi
         "best_cost_trace",
         PyArray1::from_vec(py, trace).reshape([st.best_cost_trace.len(), 3])?,
     )?;
-    let tree = PyDict::new(py);
-    tree.set_item("points", points(py, &s.tree.points)?)?;
-    let parents: Vec<i64> = s
-        .tree
-        .parents
-        .iter()
-        .map(|p| p.map_or(-1, |q| q as i64))
-        .collect();
-    tree.set_item("parents", PyArray1::from_vec(py, parents))?;
-    tree.set_item("tree_ids", PyArray1::from_vec(py, s.tree.tree_ids.clone()))?;
-    tree.set_item("costs", PyArray1::from_vec(py, s.tree.costs.clone()))?;
-    d.set_item("tree", tree)?;
+    d.set_item("tree", Py::new(py, PyPlanTree { inner: s.tree })?)?;
     Ok(d)
 }
 
@@ -269,7 +291,7 @@ fn plan<'py>(
     let solution = py
         .allow_threads(|| no_panic(planner, || config.solve(&problem, w, &termination, seed)))
         .map_err(to_py)?;
-    solution_dict(py, &solution)
+    solution_dict(py, solution)
 }
 
 /// Applies `options` to `planner`'s defaults through the core's option setter, then checks the
@@ -341,6 +363,7 @@ fn planner_option_keys(name: &str) -> PyResult<Vec<&'static str>> {
 /// Registers the planning bindings on the native module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWorld>()?;
+    m.add_class::<PyPlanTree>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(shortest_path, m)?)?;
     m.add_function(wrap_pyfunction!(planner_names, m)?)?;

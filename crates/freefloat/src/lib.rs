@@ -8,7 +8,8 @@
 //! - [`planning`]: the planner interface, RRT-family planners and the paper's improved RRT*;
 //! - [`model`]: the free-floating robot model (kinematics, Jacobians, dynamics);
 //! - [`layers`]: the multi-layer optimizer (clearance, kinematic, energy, torque);
-//! - [`trajectory`]: time law, free-floating tracking and simulation.
+//! - [`trajectory`]: time law, free-floating tracking and simulation;
+//! - [`worlds`]: seeded generators of 2D planning problems (slaloms, bug traps, ...).
 //!
 //! Units are SI (metres, radians, seconds, kilograms) and every vector names its frame.
 
@@ -20,5 +21,6 @@ pub mod math;
 pub mod model;
 pub mod planning;
 pub mod trajectory;
+pub mod worlds;
 
 pub use error::{Error, Result};

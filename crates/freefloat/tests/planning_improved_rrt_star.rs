@@ -88,3 +88,58 @@ fn detailed_mode_uses_the_small_step_next_to_an_obstacle() {
     assert_eq!(s.status, Status::Exact);
     assert!(s.path.windows(2).all(|q| w.is_segment_valid(&q[0], &q[1])));
 }
+
+#[test]
+fn every_strategy_on_generated_worlds_gives_exact_checked_deterministic_paths() {
+    // Every family, a few seeds, with the additions (e)–(g) on (the default): iteration-limited
+    // runs repeat bit for bit, and every returned path passes the exact segment test again here.
+    use freefloat::worlds::{generate, Family};
+    for family in Family::ALL {
+        for seed in 0..3 {
+            let g = generate(family, seed, &[]).expect("generated");
+            let w = g.world().expect("world");
+            let problem = Problem::new(g.start, g.goal, g.goal_tolerance).expect("problem");
+            let t = Termination::iterations(3000);
+            let a = planner(&[]).solve(&problem, &w, &t, seed).expect("ok");
+            let b = planner(&[]).solve(&problem, &w, &t, seed).expect("ok");
+            assert_eq!(a.path, b.path, "{} seed {seed}", family.name());
+            assert_eq!(a.stats.best_cost_trace.len(), b.stats.best_cost_trace.len());
+            assert!(a.path.windows(2).all(|q| w.is_segment_valid(&q[0], &q[1])));
+            if a.status == Status::Exact {
+                let end = a.path.last().expect("a path");
+                assert!((end - g.goal).norm() <= g.goal_tolerance);
+            }
+        }
+    }
+}
+
+#[test]
+fn informed_sampling_and_pruning_shorten_the_path_within_the_same_iterations() {
+    // An open world with one disc between start and goal: with (f) and (g) the path after
+    // 4000 iterations is no longer than without them, on every seed, and pruning keeps the
+    // tree smaller. The optimum wraps the disc: 2 tangents + arc, computed from geometry.
+    let w = world(vec![Obstacle::Circle {
+        center: p(50.0, 50.0),
+        radius: 10.0,
+    }]);
+    let problem = Problem::new(p(10.0, 50.0), p(90.0, 50.0), 0.0).expect("problem");
+    // Tangent length √(40² − 10²), arc 10·(π − 2·acos(10/40)).
+    let optimum = 2.0 * (1500.0f64).sqrt() + 10.0 * (std::f64::consts::PI - 2.0 * (0.25f64).acos());
+    let t = Termination::iterations(4000);
+    let (mut on_total, mut off_total) = (0.0, 0.0);
+    for seed in 0..6 {
+        let on = planner(&[]).solve(&problem, &w, &t, seed).expect("ok");
+        let off = planner(&[
+            ("informed", OptionValue::Bool(false)),
+            ("prune", OptionValue::Bool(false)),
+        ])
+        .solve(&problem, &w, &t, seed)
+        .expect("ok");
+        let (a, b) = (on.stats.solution_length.expect("solved"), off.stats.solution_length.expect("solved"));
+        assert!(a >= optimum - 1e-9 && b >= optimum - 1e-9);
+        assert!(on.stats.graph_states < off.stats.graph_states, "seed {seed}");
+        on_total += a - optimum;
+        off_total += b - optimum;
+    }
+    assert!(on_total < off_total, "excess with (f), (g): {on_total}, without: {off_total}");
+}

@@ -121,12 +121,14 @@ pub struct CaptureOptions {
 }
 
 impl CaptureOptions {
-    /// The default planner: the improved RRT* with a 0.1 m step (exploring nodes at 0.1, 0.2,
-    /// 0.3 m; detailed step 2.5 cm), other options at their defaults.
+    /// The default planner: the paper's improved RRT* ([`ImprovedRrtStarOptions::paper`],
+    /// without the adaptive goal bias, informed sampling and pruning, which were tuned on 2D
+    /// worlds and not yet measured on captures) with a 0.1 m step (exploring nodes at 0.1, 0.2,
+    /// 0.3 m; detailed step 2.5 cm). Scenario options may switch them on.
     pub fn default_planner() -> PlannerConfig {
         PlannerConfig::ImprovedRrtStar(ImprovedRrtStarOptions {
             step: 0.1,
-            ..Default::default()
+            ..ImprovedRrtStarOptions::paper()
         })
     }
 }

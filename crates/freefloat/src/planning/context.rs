@@ -28,7 +28,6 @@ pub struct RunContext<'a> {
     started: Instant,
     /// Iterations started so far.
     pub iterations: u64,
-    state_checks: u64,
     motion_checks: u64,
     best_cost: Real,
     first: Option<(Real, u64, Real)>,
@@ -51,7 +50,6 @@ impl<'a> RunContext<'a> {
             termination,
             started: Instant::now(),
             iterations: 0,
-            state_checks: 0,
             motion_checks: 0,
             best_cost: Real::INFINITY,
             first: None,
@@ -90,13 +88,6 @@ impl<'a> RunContext<'a> {
             .is_some_and(|s| self.elapsed() >= s)
     }
 
-    /// The exact state test, counted.
-    #[inline]
-    pub fn is_valid(&mut self, p: &Point2) -> bool {
-        self.state_checks += 1;
-        self.checker.is_valid(p)
-    }
-
     /// The exact motion test, counted.
     #[inline]
     pub fn is_motion_valid(&mut self, a: &Point2, b: &Point2) -> bool {
@@ -130,6 +121,14 @@ impl<'a> RunContext<'a> {
         p
     }
 
+    /// The rejection test of [`sample_uniform`](Self::sample_uniform) for a candidate drawn
+    /// elsewhere (e.g. in an informed set): kept with probability of the checker's sample
+    /// weight; no random number is drawn at weight 1.
+    pub fn keep_sample(&mut self, p: &Point2) -> bool {
+        let w = self.checker.sample_weight(p);
+        w >= 1.0 || self.rng.random::<Real>() < w
+    }
+
     /// A uniform number in [0, 1).
     pub fn uniform(&mut self) -> Real {
         self.rng.random::<Real>()
@@ -157,9 +156,10 @@ impl<'a> RunContext<'a> {
         self.first
     }
 
-    /// State and motion checks made so far.
-    pub fn check_counts(&self) -> (u64, u64) {
-        (self.state_checks, self.motion_checks)
+    /// Motion checks made so far. (No planner tests single states: start and goal are
+    /// checked before the run, and every new state is the end of a checked motion.)
+    pub fn motion_checks(&self) -> u64 {
+        self.motion_checks
     }
 
     /// The best-cost record, moved out at the end of the run.

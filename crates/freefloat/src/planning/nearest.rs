@@ -61,10 +61,12 @@ impl NearestNeighbors {
         Some((nn.item as u32, nn.distance.sqrt()))
     }
 
-    /// The `k` closest states into `out` (cleared first), closest first.
+    /// The `k` closest states into `out` (cleared first), closest first; all of them when `k`
+    /// exceeds the number of states (kiddo reserves `k` slots, so `k` is clamped first).
     pub fn k_nearest(&mut self, p: &Point2, k: usize, out: &mut Vec<u32>) {
         out.clear();
-        if self.len == 0 || k == 0 {
+        let k = k.min(self.len);
+        if k == 0 {
             return;
         }
         self.queries += 1;

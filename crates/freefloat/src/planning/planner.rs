@@ -75,7 +75,6 @@ fn empty_stats(status: Status, seed: u64) -> Stats {
         simplified_solution_length: None,
         solution_clearance: None,
         simplification_time: 0.0,
-        state_validity_checks: 0,
         motion_validity_checks: 0,
         nearest_neighbor_queries: 0,
         status,
@@ -140,7 +139,7 @@ fn solve_with<P: Planner + ?Sized>(
     let (simplified_path, _) = shortcut(checker, &path);
     let simplification_time = t_simplify.elapsed().as_secs_f64();
 
-    let (state_checks, motion_checks) = ctx.check_counts();
+    let motion_checks = ctx.motion_checks();
     let first = ctx.first_solution();
     let has_path = !path.is_empty();
     let stats = Stats {
@@ -156,7 +155,6 @@ fn solve_with<P: Planner + ?Sized>(
         simplified_solution_length: has_path.then(|| path_length(&simplified_path)),
         solution_clearance: has_path.then(|| path_min_clearance(checker, &path)),
         simplification_time,
-        state_validity_checks: state_checks,
         motion_validity_checks: motion_checks,
         nearest_neighbor_queries: growth.nn_queries,
         status,

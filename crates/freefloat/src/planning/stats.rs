@@ -33,8 +33,6 @@ pub struct Stats {
     pub solution_clearance: Option<Real>,
     /// Time (s) spent shortcutting the path.
     pub simplification_time: Real,
-    /// Calls to the checker's state test.
-    pub state_validity_checks: u64,
     /// Calls to the checker's motion (segment) test.
     pub motion_validity_checks: u64,
     /// Nearest-neighbour queries (nearest, k-nearest and radius queries each count one).

@@ -19,12 +19,22 @@
 //!
 //! Each of (a)–(c) can be switched off: without (a) sampling is RRT*'s (goal bias 0.05); without
 //! (b) every extension is one plain step; without (c) a pruned branch is simply dropped.
-//! Once a solution exists the goal is in the tree, so (a) has nothing left to aim at: the
-//! planner then samples uniformly and improves the path like RRT* (anytime).
+//!
+//! Beyond the paper (docs/decisions.md, measured in docs/benchmarks.md), each switchable:
+//! (e) adaptive goal bias: the goal probability `1 − ε` halves (down to RRT*'s 0.05) after each
+//!     goal-directed iteration that does not bring the tree closer to the goal, and returns to
+//!     `1 − ε` as soon as any iteration does, so a goal behind a wall (slalom, bug trap) stops
+//!     eating half the iterations while an open goal keeps its pull;
+//! (f) informed sampling: once a solution of cost `c` exists, samples are drawn uniformly in
+//!     the ellipse of states that can still shorten it (Informed RRT*; before, (a) had nothing
+//!     left to aim at and sampling was uniform over the whole world);
+//! (g) pruning: each time the best cost drops by 1 %, the subtrees wholly outside that
+//!     ellipse are removed, so neighbour queries and rewiring work on useful states only.
 
 use super::common::{check_probability, check_step, check_step_named, growth_of, sample, Closest};
 use super::direction_library::DirectionLibrary;
-use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer};
+use super::informed::InformedSet;
+use super::rewire::{check_rewire_factor, MAX_REWIRE_FACTOR, GoalNodes, Neighborhood, Rewirer};
 use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::math::{Point2, Real, Vector2};
@@ -57,11 +67,18 @@ pub struct ImprovedRrtStarOptions {
     pub neighborhood: Neighborhood,
     /// Factor (≥ 1) on the neighbourhood constants.
     pub rewire_factor: Real,
+    /// (e) goal bias that backs off while goal-directed iterations make no progress.
+    pub adaptive_goal_bias: bool,
+    /// (f) informed sampling after the first solution.
+    pub informed: bool,
+    /// (g) pruning of the states that cannot improve the solution.
+    pub prune: bool,
 }
 
 impl Default for ImprovedRrtStarOptions {
     /// Step 2 m (exploring nodes 2, 4, 6 m), ε = 0.5, detailed step 0.25 × step, N = 72
-    /// directions (5° apart), σ = 0.2 rad (≈ 11°), k-nearest with factor 1.1; all of (a)–(c) on.
+    /// directions (5° apart), σ = 0.2 rad (≈ 11°), k-nearest with factor 1.1; all of (a)–(c)
+    /// and (e)–(g) on.
     fn default() -> Self {
         ImprovedRrtStarOptions {
             step: 2.0,
@@ -74,6 +91,9 @@ impl Default for ImprovedRrtStarOptions {
             sigma_rad: 0.2,
             neighborhood: Neighborhood::KNearest,
             rewire_factor: 1.1,
+            adaptive_goal_bias: true,
+            informed: true,
+            prune: true,
         }
     }
 }
@@ -91,6 +111,9 @@ impl ImprovedRrtStarOptions {
         "sigma_rad",
         "neighborhood",
         "rewire_factor",
+        "adaptive_goal_bias",
+        "informed",
+        "prune",
     ];
 
     /// Sets one option by key.
@@ -108,13 +131,33 @@ impl ImprovedRrtStarOptions {
             "sigma_rad" => self.sigma_rad = value.as_number(key, 0.0, PI, true)?,
             "neighborhood" => self.neighborhood = Neighborhood::parse(key, value)?,
             "rewire_factor" => {
-                self.rewire_factor = value.as_number(key, 1.0, Real::INFINITY, false)?
+                self.rewire_factor = value.as_number(key, 1.0, MAX_REWIRE_FACTOR, false)?
             }
+            "adaptive_goal_bias" => self.adaptive_goal_bias = value.as_bool(key)?,
+            "informed" => self.informed = value.as_bool(key)?,
+            "prune" => self.prune = value.as_bool(key)?,
             _ => return Err(unknown("improved_rrt_star", key, Self::KEYS)),
         }
         Ok(())
     }
+
+    /// The paper's planner: (a)–(d) as the defaults, (e)–(g) off.
+    pub fn paper() -> Self {
+        ImprovedRrtStarOptions {
+            adaptive_goal_bias: false,
+            informed: false,
+            prune: false,
+            ..Default::default()
+        }
+    }
 }
+
+/// Smallest goal probability of the adaptive goal bias: plain RRT*'s goal bias.
+const MIN_GOAL_PROBABILITY: Real = 0.05;
+
+/// Relative drop of the best cost that triggers a pruning pass (each pass is linear in the
+/// tree size, so it runs once per 1 % gained, not at every improvement).
+const PRUNE_GAIN: Real = 0.01;
 
 /// The improved RRT*.
 #[derive(Debug, Clone)]
@@ -225,6 +268,9 @@ impl Grower<'_> {
     /// One iteration of an open steer session: grow along a direction drawn from the library;
     /// on failure remove the Gaussian group around it and keep the session open.
     fn steer_step(&mut self, ctx: &mut RunContext<'_>, s: Session) {
+        if !self.tree.is_alive(s.node) {
+            return; // pruned (g): nothing better can grow from it
+        }
         let Some(j) = self.library.draw(ctx.uniform()) else {
             return;
         };
@@ -291,16 +337,28 @@ impl Planner for ImprovedRrtStar {
             g.goals.push(0);
             ctx.report_solution(0.0);
         }
+        // (e): a goal sample when `uniform() > threshold`; the paper's threshold is ε.
+        let mut threshold = o.epsilon;
+        // (f), (g): the informed set of the best solution, and when it was last pruned.
+        let tol = ctx.problem.goal_tolerance;
+        let mut informed: Option<InformedSet> = None;
+        let mut pruned_at = Real::INFINITY;
+        let (mut order, mut keep) = (Vec::new(), Vec::new());
         while ctx.next_iteration() {
+            let closest_before = g.closest.distance;
+            let mut goal_directed = false;
             if let Some(s) = g.session.take() {
                 g.steer_step(ctx, s);
             } else {
                 let solved = ctx.best_cost().is_finite();
-                let target = if !o.goal_sampling {
+                let target = if let Some(set) = informed.filter(|_| o.informed) {
+                    set.sample(ctx)
+                } else if !o.goal_sampling {
                     sample(ctx, 0.05)
                 } else if solved {
                     ctx.sample_uniform()
-                } else if ctx.uniform() > o.epsilon {
+                } else if ctx.uniform() > threshold {
+                    goal_directed = true;
                     goal
                 } else {
                     ctx.sample_uniform()
@@ -337,8 +395,27 @@ impl Planner for ImprovedRrtStar {
                     }
                 }
             }
+            if o.adaptive_goal_bias {
+                if g.closest.distance < closest_before {
+                    threshold = o.epsilon; // progress: the goal's full pull again
+                } else if goal_directed {
+                    // No progress towards the goal: halve its probability 1 − threshold.
+                    threshold = (1.0 - (1.0 - threshold) / 2.0).min(1.0 - MIN_GOAL_PROBABILITY);
+                    threshold = threshold.max(o.epsilon);
+                }
+            }
             if let Some(best) = g.goals.best(&g.tree) {
-                ctx.report_solution(g.tree.cost(best));
+                let cost = g.tree.cost(best);
+                ctx.report_solution(cost);
+                if o.informed || o.prune {
+                    informed = Some(InformedSet::new(start, goal, tol, cost));
+                }
+                if o.prune && cost < pruned_at * (1.0 - PRUNE_GAIN) {
+                    if let Some(set) = informed {
+                        set.prune(&mut g.tree, &mut order, &mut keep);
+                    }
+                    pruned_at = cost;
+                }
             }
         }
         let tree = &g.tree;

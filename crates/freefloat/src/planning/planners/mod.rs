@@ -3,6 +3,7 @@
 mod common;
 mod direction_library;
 mod improved_rrt_star;
+mod informed;
 mod lazy_rrt;
 mod rewire;
 mod rrt;

@@ -33,14 +33,20 @@ impl Neighborhood {
     }
 }
 
+/// Largest rewire factor accepted. At 100 the k-nearest neighbourhood of a 10⁵-state tree is
+/// already ~4 700 states per iteration (and is clamped to the tree size); larger factors only
+/// make every iteration scan the whole tree, and before the clamp existed 1e8 asked for a
+/// 25 GB neighbour buffer and 1e18 overflowed the capacity.
+pub const MAX_REWIRE_FACTOR: Real = 100.0;
+
 pub(crate) fn check_rewire_factor(f: Real) -> Result<()> {
-    if f.is_finite() && f >= 1.0 {
+    if f.is_finite() && (1.0..=MAX_REWIRE_FACTOR).contains(&f) {
         Ok(())
     } else {
         Err(Error::invalid(
             "rewire_factor",
             f,
-            "a finite factor ≥ 1 (1 is the asymptotic-optimality bound)",
+            format!("a factor ≥ 1 (the asymptotic-optimality bound) and ≤ {MAX_REWIRE_FACTOR}"),
         ))
     }
 }
@@ -72,7 +78,9 @@ impl Rewirer {
         let n = tree.live() as Real;
         match self.neighborhood {
             Neighborhood::KNearest => {
-                let k = (self.k_rrt * (n + 1.0).ln()).ceil() as usize;
+                // Never more neighbours than states: k is a bound on the result, and kiddo
+                // allocates k slots up front.
+                let k = (self.k_rrt * (n + 1.0).ln()).ceil().min(n) as usize;
                 tree.nn.k_nearest(p, k.max(1), &mut self.neighbors);
             }
             Neighborhood::Radius => {
@@ -166,11 +174,13 @@ impl GoalNodes {
         self.nodes.push(node);
     }
 
-    /// The cheapest goal state (costs change under rewiring, so this is recomputed).
+    /// The cheapest live goal state (costs change under rewiring, so this is recomputed;
+    /// pruning may have removed some).
     pub(crate) fn best(&self, tree: &Tree) -> Option<u32> {
         self.nodes
             .iter()
             .copied()
+            .filter(|&n| tree.is_alive(n))
             .min_by(|a, b| tree.cost(*a).total_cmp(&tree.cost(*b)).then(a.cmp(b)))
     }
 }

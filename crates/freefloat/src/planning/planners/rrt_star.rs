@@ -3,7 +3,7 @@
 //! Anytime: it keeps improving the best path until the termination condition.
 
 use super::common::{check_probability, check_step, extension, growth_of, sample, Closest};
-use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer};
+use super::rewire::{check_rewire_factor, MAX_REWIRE_FACTOR, GoalNodes, Neighborhood, Rewirer};
 use crate::error::Result;
 use crate::geometry::Bounds;
 use crate::math::Real;
@@ -49,7 +49,7 @@ impl RrtStarOptions {
             "goal_bias" => self.goal_bias = value.as_number(key, 0.0, 1.0, false)?,
             "neighborhood" => self.neighborhood = Neighborhood::parse(key, value)?,
             "rewire_factor" => {
-                self.rewire_factor = value.as_number(key, 1.0, Real::INFINITY, false)?
+                self.rewire_factor = value.as_number(key, 1.0, MAX_REWIRE_FACTOR, false)?
             }
             _ => return Err(unknown("rrt_star", key, Self::KEYS)),
         }
