@@ -114,7 +114,10 @@ def test_the_largest_rewire_factor_runs_and_larger_ones_are_clear_errors() -> No
     world = ff.World(((0, 0), (100, 100)))
     for planner in ("rrt_star", "improved_rrt_star"):
         r = ff.plan(world, (5, 5), (95, 95), planner=planner, rewire_factor=100, max_iterations=300, time_limit_s=None)
-        assert r.status == "exact", planner
+        # 300 iterations of 2 m steps may fall short of the 127 m diagonal (RRT*): a status
+        # with a checked path either way, and never more neighbours than states.
+        assert r.status in ("exact", "approximate"), planner
+        assert world.is_path_valid(r.path) and r.stats["graph_states"] <= 301
         for bad in (100.5, 1e8, 1e18):
             with pytest.raises(InvalidParameterError, match=r"`rewire_factor`.*≤ 100"):
                 ff.plan(world, (5, 5), (95, 95), planner=planner, rewire_factor=bad, max_iterations=300, time_limit_s=None)

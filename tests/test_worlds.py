@@ -49,7 +49,7 @@ def test_parameters_are_applied_and_listed() -> None:
         ("slalom", {"walls": 2.5}, ["walls", "integer"]),
         ("slalom", {"wals": 3}, ["wals", "walls, gap, thickness"]),
         ("maze", {}, ["family", "slalom, bug_trap"]),
-        ("open_field", {"count": "7"}, ["count", "a number"]),
+        ("open_field", {"count": "7"}, ["count", "integer", "\"7\""]),
     ],
 )
 def test_bad_parameters_are_clear_errors(family: str, params: dict, words: list[str]) -> None:

@@ -156,6 +156,11 @@ def plot_best_cost(path: str | Path, traces: dict[str, list[np.ndarray]], shorte
         ax.axhline(shortest_length, color="k", linestyle="--", linewidth=0.8, label="exact shortest")
         ax.axhline(1.02 * shortest_length, color="k", linestyle=":", linewidth=0.8, label="+2 %")
     ax.set_xscale("log")
+    # Explicit limits: with no solved run (a walled-off goal) every line is NaN and the
+    # automatic limits (0, 1) cannot be log-scaled.
+    ax.set_xlim(grid[0], grid[-1])
+    if not any(len(tr) for runs in traces.values() for tr in runs):
+        ax.text(0.5, 0.5, "no exact run", transform=ax.transAxes, ha="center", va="center")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("best path length (m): median, IQR of solved runs")
     ax.legend(fontsize=8)

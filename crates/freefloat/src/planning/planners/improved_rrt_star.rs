@@ -29,7 +29,9 @@
 //!     the ellipse of states that can still shorten it (Informed RRT*; before, (a) had nothing
 //!     left to aim at and sampling was uniform over the whole world);
 //! (g) pruning: each time the best cost drops by 1 %, the subtrees wholly outside that
-//!     ellipse are removed, so neighbour queries and rewiring work on useful states only.
+//!     ellipse are removed, so neighbour queries and rewiring work on useful states only;
+//! (h) adaptive σ: within one steer session σ doubles after each failed direction (up to
+//!     π/2), so a wide obstacle empties the library in a few iterations.
 
 use super::common::{check_probability, check_step, check_step_named, growth_of, sample, Closest};
 use super::direction_library::DirectionLibrary;
@@ -73,12 +75,14 @@ pub struct ImprovedRrtStarOptions {
     pub informed: bool,
     /// (g) pruning of the states that cannot improve the solution.
     pub prune: bool,
+    /// (h) σ doubled after each failed direction of a steer session.
+    pub adaptive_sigma: bool,
 }
 
 impl Default for ImprovedRrtStarOptions {
     /// Step 2 m (exploring nodes 2, 4, 6 m), ε = 0.5, detailed step 0.25 × step, N = 72
     /// directions (5° apart), σ = 0.2 rad (≈ 11°), k-nearest with factor 1.1; all of (a)–(c)
-    /// and (e)–(g) on.
+    /// and (e)–(h) on.
     fn default() -> Self {
         ImprovedRrtStarOptions {
             step: 2.0,
@@ -94,6 +98,7 @@ impl Default for ImprovedRrtStarOptions {
             adaptive_goal_bias: true,
             informed: true,
             prune: true,
+            adaptive_sigma: true,
         }
     }
 }
@@ -114,6 +119,7 @@ impl ImprovedRrtStarOptions {
         "adaptive_goal_bias",
         "informed",
         "prune",
+        "adaptive_sigma",
     ];
 
     /// Sets one option by key.
@@ -136,21 +142,26 @@ impl ImprovedRrtStarOptions {
             "adaptive_goal_bias" => self.adaptive_goal_bias = value.as_bool(key)?,
             "informed" => self.informed = value.as_bool(key)?,
             "prune" => self.prune = value.as_bool(key)?,
+            "adaptive_sigma" => self.adaptive_sigma = value.as_bool(key)?,
             _ => return Err(unknown("improved_rrt_star", key, Self::KEYS)),
         }
         Ok(())
     }
 
-    /// The paper's planner: (a)–(d) as the defaults, (e)–(g) off.
+    /// The paper's planner: (a)–(d) as the defaults, (e)–(h) off.
     pub fn paper() -> Self {
         ImprovedRrtStarOptions {
             adaptive_goal_bias: false,
             informed: false,
             prune: false,
+            adaptive_sigma: false,
             ..Default::default()
         }
     }
 }
+
+/// Widest σ (rad) of the adaptive removal (h): a quarter turn.
+const MAX_ADAPTIVE_SIGMA: Real = PI / 2.0;
 
 /// Smallest goal probability of the adaptive goal bias: plain RRT*'s goal bias.
 const MIN_GOAL_PROBABILITY: Real = 0.05;
@@ -176,6 +187,8 @@ impl ImprovedRrtStar {
 /// [`Grower::library`].
 struct Session {
     node: u32,
+    /// σ (rad) of the next removal: the option's σ, doubled after each failure with (h).
+    sigma: Real,
 }
 
 struct Grower<'o> {
@@ -261,7 +274,10 @@ impl Grower<'_> {
                 .remove_around(angle, self.o.sigma_rad, None, || ctx.uniform());
         }
         if self.library.remaining() > 0 {
-            self.session = Some(Session { node });
+            self.session = Some(Session {
+                node,
+                sigma: self.o.sigma_rad,
+            });
         }
     }
 
@@ -281,9 +297,17 @@ impl Grower<'_> {
             return; // session over
         }
         self.library
-            .remove_around(theta, self.o.sigma_rad, Some(j), || ctx.uniform());
+            .remove_around(theta, s.sigma, Some(j), || ctx.uniform());
         if self.library.remaining() > 0 {
-            self.session = Some(s);
+            let sigma = if self.o.adaptive_sigma {
+                // Every failure in a row says the obstacle spans more directions than σ
+                // covers: widen the removal so the session ends in O(log N) iterations
+                // instead of sweeping the blocked half-plane 11° at a time.
+                (s.sigma * 2.0).min(MAX_ADAPTIVE_SIGMA)
+            } else {
+                s.sigma
+            };
+            self.session = Some(Session { sigma, ..s });
         }
     }
 }
