@@ -157,7 +157,9 @@ def run_benchmark(
                 scenario,
                 planner=name,
                 seed=0,
-                time_limit_s=None,
+                # The run's time limit bounds a goal no planner reaches (a walled-off goal:
+                # 10^6 RRT iterations took minutes); solvable worlds stop earlier.
+                time_limit_s=time_limit_s,
                 max_iterations=1000 if anytime_planner else 1_000_000,
                 first_solution=not anytime_planner,
                 cost_threshold=None,
