@@ -6,7 +6,7 @@ solution, of the first path's length over the exact optimum into the goal region
 (`shortest_to_goal_region`, visibility graph), and of the best length at 0.25 s over the
 optimum; success rate. Every exact path is re-checked with the exact segment test.
 
-    .venv/bin/python benches/planner_families.py [W] [--ablation]   (W defaults to 10)
+    .venv/bin/python benches/planner_families.py [W] [--ablation] [--limit S]   (W: 10, S: 0.25)
 """
 
 from __future__ import annotations
@@ -33,6 +33,8 @@ ABLATION: dict[str, tuple[str, dict[str, Any]]] = {
     for key in ("goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma")
 }
 
+#: Time limit per run (s); `--limit S` overrides it. The length "at 0.25 s" is read from the
+#: best-cost trace.
 LIMIT_S = 0.25
 
 
@@ -43,7 +45,7 @@ def quartiles(values: list[float]) -> str:
     return f"{med:.4g} [{q1:.4g}, {q3:.4g}]"
 
 
-def main(worlds: int, ablation: bool) -> None:
+def main(worlds: int, ablation: bool, limit_s: float) -> None:
     planners = dict(PLANNERS, **(ABLATION if ablation else {}))
     rows: dict[tuple[str, str], dict[str, list[float]]] = {}
     for family in ff.FAMILIES:
@@ -54,8 +56,8 @@ def main(worlds: int, ablation: bool) -> None:
             optimum = ff.shortest_to_goal_region(world, sc.problem.start, sc.problem.goal, sc.problem.goal_tolerance)
             assert optimum is not None, g.name
             for label, (name, options) in planners.items():
-                r = ff.plan_scenario(sc, planner=name, seed=w, time_limit_s=LIMIT_S, max_iterations=None, **options)
-                cell = rows.setdefault((family, label), {"t": [], "first": [], "at": [], "ok": []})
+                r = ff.plan_scenario(sc, planner=name, seed=w, time_limit_s=limit_s, max_iterations=None, **options)
+                cell = rows.setdefault((family, label), {"t": [], "it": [], "first": [], "at": [], "end": [], "ok": []})
                 cell["ok"].append(float(r.status == "exact"))
                 if r.status != "exact":
                     continue
@@ -63,19 +65,23 @@ def main(worlds: int, ablation: bool) -> None:
                     raise AssertionError(f"{label} on {g.name}: path fails the exact check")
                 s = r.stats
                 cell["t"].append(s["time_first_solution"] * 1e3)
+                cell["it"].append(float(s["iterations_first_solution"]))
+                cell["end"].append(s["solution_length"] / optimum)
                 cell["first"].append(s["first_solution_length"] / optimum)
-                best = cost_at(r.best_cost_trace, LIMIT_S)
+                best = cost_at(r.best_cost_trace, 0.25) if limit_s >= 0.25 else None
                 if best is not None:
                     cell["at"].append(best / optimum)
-    print(f"{worlds} worlds per family, 1 run per world and planner, limit {LIMIT_S} s; median [Q1, Q3]")
+    print(f"{worlds} worlds per family, 1 run per world and planner, limit {limit_s} s; median [Q1, Q3] over solved runs")
     print()
-    print("| family | planner | solved | first solution ms | first length / optimum | length at 0.25 s / optimum |")
-    print("|---|---|---|---|---|---|")
+    print(f"| family | planner | solved | first solution ms | iterations to first | first length / optimum | length at 0.25 s / optimum | length at {limit_s} s / optimum |")
+    print("|---|---|---|---|---|---|---|---|")
     for (family, label), c in rows.items():
         solved = f"{statistics.mean(c['ok']) * 100:.0f} %"
-        print(f"| {family} | {label} | {solved} | {quartiles(c['t'])} | {quartiles(c['first'])} | {quartiles(c['at'])} |")
+        print(f"| {family} | {label} | {solved} | {quartiles(c['t'])} | {quartiles(c['it'])} | {quartiles(c['first'])} | {quartiles(c['at'])} | {quartiles(c['end'])} |")
 
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(int(args[0]) if args else 10, "--ablation" in sys.argv)
+    argv = sys.argv[1:]
+    limit = float(argv[argv.index("--limit") + 1]) if "--limit" in argv else LIMIT_S
+    args = [a for i, a in enumerate(argv) if not a.startswith("--") and (i == 0 or argv[i - 1] != "--limit")]
+    main(int(args[0]) if args else 10, "--ablation" in argv, limit)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 from typing import Any, Sequence
 
 import numpy as np
@@ -25,6 +26,12 @@ PLANNERS: tuple[str, ...] = tuple(_core.planner_names())
 
 def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
     """``value`` as a finite ``(x, y)`` pair of floats; the error names the argument."""
+    # Fast path for the common (x, y) tuple or list of Python numbers: numpy's conversion cost
+    # more than a fast plan's whole Python overhead budget (issue 16).
+    if type(value) in (tuple, list) and len(value) == 2:
+        x, y = value
+        if type(x) in (float, int) and type(y) in (float, int) and math.isfinite(x) and math.isfinite(y):
+            return float(x), float(y)
     from freefloat.errors import DimensionMismatchError, InvalidParameterError, NonFiniteError
 
     try:
@@ -40,6 +47,8 @@ def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
 
 
 def _count(name: str, value: Any, minimum: int, maximum: int = 2**64 - 1) -> int:
+    if type(value) is int and minimum <= value <= maximum:
+        return value
     from freefloat.errors import InvalidParameterError
 
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not (minimum <= int(value) <= maximum):
