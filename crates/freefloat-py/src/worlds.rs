@@ -29,7 +29,9 @@ fn world_families() -> Vec<&'static str> {
 /// `(key, default, min, max, is_count, doc)` for each parameter of `family`.
 #[pyfunction]
 #[allow(clippy::type_complexity)]
-fn world_family_params(family: &str) -> PyResult<Vec<(&'static str, f64, f64, f64, bool, &'static str)>> {
+fn world_family_params(
+    family: &str,
+) -> PyResult<Vec<(&'static str, f64, f64, f64, bool, &'static str)>> {
     let family = Family::from_name(family).map_err(to_py)?;
     Ok(family
         .params()

@@ -135,11 +135,20 @@ fn informed_sampling_and_pruning_shorten_the_path_within_the_same_iterations() {
         ])
         .solve(&problem, &w, &t, seed)
         .expect("ok");
-        let (a, b) = (on.stats.solution_length.expect("solved"), off.stats.solution_length.expect("solved"));
+        let (a, b) = (
+            on.stats.solution_length.expect("solved"),
+            off.stats.solution_length.expect("solved"),
+        );
         assert!(a >= optimum - 1e-9 && b >= optimum - 1e-9);
-        assert!(on.stats.graph_states < off.stats.graph_states, "seed {seed}");
+        assert!(
+            on.stats.graph_states < off.stats.graph_states,
+            "seed {seed}"
+        );
         on_total += a - optimum;
         off_total += b - optimum;
     }
-    assert!(on_total < off_total, "excess with (f), (g): {on_total}, without: {off_total}");
+    assert!(
+        on_total < off_total,
+        "excess with (f), (g): {on_total}, without: {off_total}"
+    );
 }

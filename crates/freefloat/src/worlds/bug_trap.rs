@@ -11,14 +11,47 @@ use rand_chacha::ChaCha8Rng;
 use std::f64::consts::TAU;
 
 pub(crate) const PARAMS: &[ParamSpec] = &[
-    ParamSpec { key: "width", default: 36.0, min: 6.0, max: 50.0, count: false, doc: "inner width of the trap (m)" },
-    ParamSpec { key: "depth", default: 30.0, min: 6.0, max: 40.0, count: false, doc: "inner depth of the trap (m)" },
-    ParamSpec { key: "mouth", default: 8.0, min: 1.0, max: 50.0, count: false, doc: "width of the opening between the lips (m), < width" },
-    ParamSpec { key: "thickness", default: 2.0, min: 0.5, max: 5.0, count: false, doc: "wall thickness (m)" },
+    ParamSpec {
+        key: "width",
+        default: 36.0,
+        min: 6.0,
+        max: 50.0,
+        count: false,
+        doc: "inner width of the trap (m)",
+    },
+    ParamSpec {
+        key: "depth",
+        default: 30.0,
+        min: 6.0,
+        max: 40.0,
+        count: false,
+        doc: "inner depth of the trap (m)",
+    },
+    ParamSpec {
+        key: "mouth",
+        default: 8.0,
+        min: 1.0,
+        max: 50.0,
+        count: false,
+        doc: "width of the opening between the lips (m), < width",
+    },
+    ParamSpec {
+        key: "thickness",
+        default: 2.0,
+        min: 0.5,
+        max: 5.0,
+        count: false,
+        doc: "wall thickness (m)",
+    },
 ];
 
 pub(crate) fn generate(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout> {
-    let (w, d, m, t) = (p.get("width"), p.get("depth"), p.get("mouth"), p.get("thickness"));
+    let (w, d, m, t) = (
+        p.get("width"),
+        p.get("depth"),
+        p.get("mouth"),
+        p.get("thickness"),
+    );
     if m >= w {
         return Err(Error::invalid(
             "bug_trap.mouth",
@@ -43,6 +76,13 @@ pub(crate) fn generate(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout>
     // quarter of the width; the goal 5–15 m behind the back wall. The parameter ranges keep
     // both at least 2 m inside the bounds: |goal − centre| ≤ 3√2 + √(40² + 12.5²) < 47 m.
     let start = at(-hd + d * 0.25, uniform(rng, -0.25, 0.25) * w);
-    let goal = at(-hd - t - uniform(rng, 5.0, 15.0), uniform(rng, -0.25, 0.25) * w);
-    Ok(Layout { obstacles, start, goal })
+    let goal = at(
+        -hd - t - uniform(rng, 5.0, 15.0),
+        uniform(rng, -0.25, 0.25) * w,
+    );
+    Ok(Layout {
+        obstacles,
+        start,
+        goal,
+    })
 }

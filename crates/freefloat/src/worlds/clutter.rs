@@ -14,15 +14,57 @@ use crate::planning::{shortest_path, ShortestPathOptions};
 use rand_chacha::ChaCha8Rng;
 
 pub(crate) const CLUTTER_PARAMS: &[ParamSpec] = &[
-    ParamSpec { key: "count", default: 64.0, min: 1.0, max: 400.0, count: true, doc: "number of obstacles" },
-    ParamSpec { key: "max_size", default: 9.0, min: 1.0, max: 20.0, count: false, doc: "largest obstacle diameter (m)" },
-    ParamSpec { key: "clearance", default: 1.0, min: 0.0, max: 10.0, count: false, doc: "free distance around start and goal (m)" },
+    ParamSpec {
+        key: "count",
+        default: 64.0,
+        min: 1.0,
+        max: 400.0,
+        count: true,
+        doc: "number of obstacles",
+    },
+    ParamSpec {
+        key: "max_size",
+        default: 9.0,
+        min: 1.0,
+        max: 20.0,
+        count: false,
+        doc: "largest obstacle diameter (m)",
+    },
+    ParamSpec {
+        key: "clearance",
+        default: 1.0,
+        min: 0.0,
+        max: 10.0,
+        count: false,
+        doc: "free distance around start and goal (m)",
+    },
 ];
 
 pub(crate) const OPEN_FIELD_PARAMS: &[ParamSpec] = &[
-    ParamSpec { key: "count", default: 6.0, min: 0.0, max: 40.0, count: true, doc: "number of obstacles" },
-    ParamSpec { key: "max_size", default: 12.0, min: 1.0, max: 20.0, count: false, doc: "largest obstacle diameter (m)" },
-    ParamSpec { key: "clearance", default: 2.0, min: 0.0, max: 10.0, count: false, doc: "free distance around start and goal (m)" },
+    ParamSpec {
+        key: "count",
+        default: 6.0,
+        min: 0.0,
+        max: 40.0,
+        count: true,
+        doc: "number of obstacles",
+    },
+    ParamSpec {
+        key: "max_size",
+        default: 12.0,
+        min: 1.0,
+        max: 20.0,
+        count: false,
+        doc: "largest obstacle diameter (m)",
+    },
+    ParamSpec {
+        key: "clearance",
+        default: 2.0,
+        min: 0.0,
+        max: 10.0,
+        count: false,
+        doc: "free distance around start and goal (m)",
+    },
 ];
 
 /// Layouts drawn at most before giving up (a blocked goal is rare at the default densities).
@@ -35,14 +77,22 @@ const REACH_SEGMENTS: usize = 16;
 pub(crate) fn generate_clutter(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout> {
     generate_scattered("clutter", p, rng, |rng| {
         let start = Point2::new(uniform(rng, 2.0, 8.0), uniform(rng, 5.0, WORLD_SIZE - 5.0));
-        let goal = Point2::new(uniform(rng, WORLD_SIZE - 8.0, WORLD_SIZE - 2.0), uniform(rng, 5.0, WORLD_SIZE - 5.0));
+        let goal = Point2::new(
+            uniform(rng, WORLD_SIZE - 8.0, WORLD_SIZE - 2.0),
+            uniform(rng, 5.0, WORLD_SIZE - 5.0),
+        );
         (start, goal)
     })
 }
 
 pub(crate) fn generate_open_field(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout> {
     generate_scattered("open_field", p, rng, |rng| loop {
-        let mut point = || Point2::new(uniform(rng, 2.0, WORLD_SIZE - 2.0), uniform(rng, 2.0, WORLD_SIZE - 2.0));
+        let mut point = || {
+            Point2::new(
+                uniform(rng, 2.0, WORLD_SIZE - 2.0),
+                uniform(rng, 2.0, WORLD_SIZE - 2.0),
+            )
+        };
         let (start, goal) = (point(), point());
         if (goal - start).norm() >= 60.0 {
             return (start, goal);
@@ -77,9 +127,15 @@ fn generate_scattered(
             continue;
         }
         let world = World::new(bounds, obstacles)?;
-        let options = ShortestPathOptions { circle_segments: REACH_SEGMENTS };
+        let options = ShortestPathOptions {
+            circle_segments: REACH_SEGMENTS,
+        };
         if shortest_path(&world, start, goal, options)?.is_some() {
-            return Ok(Layout { obstacles: world.obstacles().to_vec(), start, goal });
+            return Ok(Layout {
+                obstacles: world.obstacles().to_vec(),
+                start,
+                goal,
+            });
         }
     }
     Err(Error::invalid(

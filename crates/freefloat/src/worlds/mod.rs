@@ -148,7 +148,11 @@ pub(crate) struct Layout {
 
 /// Generates the problem of `family` with `seed` and `params` (unknown keys and values out of
 /// range are errors naming the key, the value and the range).
-pub fn generate(family: Family, seed: u64, params: &[(String, OptionValue)]) -> Result<GeneratedWorld> {
+pub fn generate(
+    family: Family,
+    seed: u64,
+    params: &[(String, OptionValue)],
+) -> Result<GeneratedWorld> {
     let p = FamilyParams::parse(family, params)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let layout = match family {

@@ -10,9 +10,30 @@ use crate::math::Point2;
 use rand_chacha::ChaCha8Rng;
 
 pub(crate) const PARAMS: &[ParamSpec] = &[
-    ParamSpec { key: "gap", default: 1.5, min: 0.2, max: 10.0, count: false, doc: "corridor width (m)" },
-    ParamSpec { key: "thickness", default: 10.0, min: 1.0, max: 30.0, count: false, doc: "wall thickness = corridor length (m)" },
-    ParamSpec { key: "passages", default: 1.0, min: 1.0, max: 5.0, count: true, doc: "number of corridors" },
+    ParamSpec {
+        key: "gap",
+        default: 1.5,
+        min: 0.2,
+        max: 10.0,
+        count: false,
+        doc: "corridor width (m)",
+    },
+    ParamSpec {
+        key: "thickness",
+        default: 10.0,
+        min: 1.0,
+        max: 30.0,
+        count: false,
+        doc: "wall thickness = corridor length (m)",
+    },
+    ParamSpec {
+        key: "passages",
+        default: 1.0,
+        min: 1.0,
+        max: 5.0,
+        count: true,
+        doc: "number of corridors",
+    },
 ];
 
 pub(crate) fn generate(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout> {
@@ -39,7 +60,17 @@ pub(crate) fn generate(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout>
         max: Point2::new(x1, WORLD_SIZE),
     });
     // x0 ≥ 50 − 5 − 15 = 30 m and x1 ≤ 70 m, so both sides have 28 m of room.
-    let start = Point2::new(uniform(rng, 2.0, x0 - 2.0), uniform(rng, 2.0, WORLD_SIZE - 2.0));
-    let goal = Point2::new(uniform(rng, x1 + 2.0, WORLD_SIZE - 2.0), uniform(rng, 2.0, WORLD_SIZE - 2.0));
-    Ok(Layout { obstacles, start, goal })
+    let start = Point2::new(
+        uniform(rng, 2.0, x0 - 2.0),
+        uniform(rng, 2.0, WORLD_SIZE - 2.0),
+    );
+    let goal = Point2::new(
+        uniform(rng, x1 + 2.0, WORLD_SIZE - 2.0),
+        uniform(rng, 2.0, WORLD_SIZE - 2.0),
+    );
+    Ok(Layout {
+        obstacles,
+        start,
+        goal,
+    })
 }

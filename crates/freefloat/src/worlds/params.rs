@@ -71,6 +71,9 @@ impl FamilyParams {
 
     /// `(key, value)` pairs in the family's order.
     pub fn pairs(&self) -> impl Iterator<Item = (&'static str, Real)> + '_ {
-        self.specs.iter().map(|s| s.key).zip(self.values.iter().copied())
+        self.specs
+            .iter()
+            .map(|s| s.key)
+            .zip(self.values.iter().copied())
     }
 }

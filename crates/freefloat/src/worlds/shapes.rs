@@ -17,7 +17,12 @@ pub(crate) fn uniform(rng: &mut ChaCha8Rng, lo: Real, hi: Real) -> Real {
 
 /// The rectangle `[u0, u1] × [v0, v1]` of a frame turned by `angle` (rad) about `origin`, as an
 /// obstacle in the world frame.
-pub(crate) fn local_rect(origin: Point2, angle: Real, u: (Real, Real), v: (Real, Real)) -> Obstacle {
+pub(crate) fn local_rect(
+    origin: Point2,
+    angle: Real,
+    u: (Real, Real),
+    v: (Real, Real),
+) -> Obstacle {
     let c = Vector2::new((u.0 + u.1) / 2.0, (v.0 + v.1) / 2.0);
     Obstacle::RotatedRect {
         center: origin + rotate(c, angle),
@@ -35,10 +40,21 @@ pub(crate) fn rotate(v: Vector2, angle: Real) -> Vector2 {
 /// One obstacle of kind `kind` (0 circle, 1 rect, 2 rotated rect, 3 polygon) centred at
 /// `center`, about `size` (m) across at most, and the radius (m) of a disc about `center` that
 /// contains it.
-pub(crate) fn mixed_obstacle(rng: &mut ChaCha8Rng, kind: usize, center: Point2, size: Real) -> (Obstacle, Real) {
+pub(crate) fn mixed_obstacle(
+    rng: &mut ChaCha8Rng,
+    kind: usize,
+    center: Point2,
+    size: Real,
+) -> (Obstacle, Real) {
     let half = size / 2.0;
     match kind % 4 {
-        0 => (Obstacle::Circle { center, radius: half }, half),
+        0 => (
+            Obstacle::Circle {
+                center,
+                radius: half,
+            },
+            half,
+        ),
         1 => {
             let (hx, hy) = (half * uniform(rng, 0.4, 1.0), half * uniform(rng, 0.4, 1.0));
             let o = Obstacle::Rect {

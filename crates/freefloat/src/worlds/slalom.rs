@@ -11,9 +11,30 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 pub(crate) const PARAMS: &[ParamSpec] = &[
-    ParamSpec { key: "walls", default: 4.0, min: 1.0, max: 12.0, count: true, doc: "number of walls" },
-    ParamSpec { key: "gap", default: 12.0, min: 1.0, max: 50.0, count: false, doc: "mean gap at the open end of each wall (m)" },
-    ParamSpec { key: "thickness", default: 3.0, min: 0.5, max: 4.0, count: false, doc: "wall thickness (m)" },
+    ParamSpec {
+        key: "walls",
+        default: 4.0,
+        min: 1.0,
+        max: 12.0,
+        count: true,
+        doc: "number of walls",
+    },
+    ParamSpec {
+        key: "gap",
+        default: 12.0,
+        min: 1.0,
+        max: 50.0,
+        count: false,
+        doc: "mean gap at the open end of each wall (m)",
+    },
+    ParamSpec {
+        key: "thickness",
+        default: 3.0,
+        min: 0.5,
+        max: 4.0,
+        count: false,
+        doc: "wall thickness (m)",
+    },
 ];
 
 pub(crate) fn generate(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout> {
@@ -28,7 +49,11 @@ pub(crate) fn generate(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout>
         // Jitter of ±15 % of the spacing keeps neighbouring walls more than half a spacing apart.
         let x = spacing * (i as f64 + 1.0) + spacing * uniform(rng, -0.15, 0.15);
         let g = gap * uniform(rng, 0.8, 1.2);
-        let (y0, y1) = if bottom { (0.0, WORLD_SIZE - g) } else { (g, WORLD_SIZE) };
+        let (y0, y1) = if bottom {
+            (0.0, WORLD_SIZE - g)
+        } else {
+            (g, WORLD_SIZE)
+        };
         obstacles.push(Obstacle::Rect {
             min: Point2::new(x - t / 2.0, y0),
             max: Point2::new(x + t / 2.0, y1),
@@ -47,5 +72,9 @@ pub(crate) fn generate(p: &FamilyParams, rng: &mut ChaCha8Rng) -> Result<Layout>
         right + (WORLD_SIZE - right) * uniform(rng, 0.3, 0.7),
         uniform(rng, 5.0, WORLD_SIZE - 5.0),
     );
-    Ok(Layout { obstacles, start, goal })
+    Ok(Layout {
+        obstacles,
+        start,
+        goal,
+    })
 }

@@ -36,7 +36,7 @@
 use super::common::{check_probability, check_step, check_step_named, growth_of, sample, Closest};
 use super::direction_library::DirectionLibrary;
 use super::informed::InformedSet;
-use super::rewire::{check_rewire_factor, MAX_REWIRE_FACTOR, GoalNodes, Neighborhood, Rewirer};
+use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer, MAX_REWIRE_FACTOR};
 use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::math::{Point2, Real, Vector2};

@@ -70,7 +70,12 @@ impl InformedSet {
     /// Removes every subtree of `tree` whose states all lie outside the informed set (none of
     /// them can be on a shorter path, nor lead to one); keeps any state with a kept descendant,
     /// so the tree stays connected. Returns the number of states removed.
-    pub(crate) fn prune(&self, tree: &mut Tree, order: &mut Vec<u32>, keep: &mut Vec<bool>) -> usize {
+    pub(crate) fn prune(
+        &self,
+        tree: &mut Tree,
+        order: &mut Vec<u32>,
+        keep: &mut Vec<bool>,
+    ) -> usize {
         let before = tree.live();
         // Pre-order from the root; reversed, children come before their parents.
         order.clear();
@@ -144,7 +149,10 @@ mod tests {
         let mean = sum / n as Real;
         assert!(mean.x.abs() < 4.0 * 17.5 / (n as Real).sqrt(), "{mean:?}");
         let frac = inner as Real / n as Real;
-        assert!((frac - 0.5).abs() < 4.0 * (0.25 / n as Real).sqrt(), "{frac}");
+        assert!(
+            (frac - 0.5).abs() < 4.0 * (0.25 / n as Real).sqrt(),
+            "{frac}"
+        );
     }
 
     #[test]

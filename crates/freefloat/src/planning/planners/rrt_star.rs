@@ -3,7 +3,7 @@
 //! Anytime: it keeps improving the best path until the termination condition.
 
 use super::common::{check_probability, check_step, extension, growth_of, sample, Closest};
-use super::rewire::{check_rewire_factor, MAX_REWIRE_FACTOR, GoalNodes, Neighborhood, Rewirer};
+use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer, MAX_REWIRE_FACTOR};
 use crate::error::Result;
 use crate::geometry::Bounds;
 use crate::math::Real;
