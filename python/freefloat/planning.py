@@ -28,10 +28,14 @@ def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
     """``value`` as a finite ``(x, y)`` pair of floats; the error names the argument."""
     # Fast path for the common (x, y) tuple or list of Python numbers: numpy's conversion cost
     # more than a fast plan's whole Python overhead budget (issue 16).
-    if type(value) in (tuple, list) and len(value) == 2:
-        x, y = value
-        if type(x) in (float, int) and type(y) in (float, int) and math.isfinite(x) and math.isfinite(y):
-            return float(x), float(y)
+    if type(value) in (tuple, list) and len(value) == 2 and all(type(v) in (float, int) for v in value):
+        try:
+            x, y = float(value[0]), float(value[1])
+        except OverflowError:  # an int beyond f64: the general path below says so
+            pass
+        else:
+            if math.isfinite(x) and math.isfinite(y):
+                return x, y
     from freefloat.errors import DimensionMismatchError, InvalidParameterError, NonFiniteError
 
     try:

@@ -200,3 +200,36 @@ fn start_equal_to_goal_has_length_plus_zero() {
         assert!(len == 0.0 && len.is_sign_positive(), "{name}: {len:?}");
     }
 }
+
+#[test]
+fn k_nearest_never_asks_for_more_neighbours_than_states() {
+    // Issue 11: RRT*'s k was handed to kiddo unclamped (rewire_factor 1e8 reserved ~25 GB).
+    // The index now answers a huge k with every state, closest first.
+    let mut nn = freefloat::planning::NearestNeighbors::new();
+    for (i, x) in [3.0, 1.0, 2.0].into_iter().enumerate() {
+        nn.add(&p(x, 0.0), i as u32);
+    }
+    let mut out = Vec::new();
+    nn.k_nearest(&p(0.0, 0.0), usize::MAX, &mut out);
+    assert_eq!(out, vec![1, 2, 0]);
+    // And the largest allowed factor plans on a tree of a few hundred states.
+    let world = World::new(
+        Bounds::new(p(0.0, 0.0), p(100.0, 100.0)).expect("bounds"),
+        vec![],
+    )
+    .expect("world");
+    let problem = Problem::new(p(5.0, 5.0), p(95.0, 95.0), 0.5).expect("problem");
+    for name in ["rrt_star", "improved_rrt_star"] {
+        let mut c = PlannerConfig::from_name(name).expect("known");
+        c.set_option("rewire_factor", &OptionValue::Number(100.0))
+            .expect("100 is allowed");
+        let s = c
+            .solve(&problem, &world, &Termination::iterations(300), 1)
+            .expect("runs");
+        assert!(s.stats.graph_states <= 301);
+        let err = c
+            .set_option("rewire_factor", &OptionValue::Number(1e18))
+            .expect_err("above the bound");
+        assert!(err.to_string().contains("≤ 100"), "{err}");
+    }
+}
