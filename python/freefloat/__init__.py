@@ -35,6 +35,8 @@ from freefloat.errors import (
     UnknownParentError,
     UnknownPlannerError,
 )
+from freefloat.figure_style import FigureOptions
+from freefloat.figure_style import options as figure_options
 from freefloat.planning import (
     PLANNERS,
     PlanResult,
@@ -86,6 +88,9 @@ __all__ = [
     # comparison of variants and the report (issue 5)
     "Comparison",
     "compare",
+    # figures (issue 15)
+    "FigureOptions",
+    "figure_options",
     # planning (issue 2)
     "Circle",
     "PLANNERS",

@@ -163,7 +163,8 @@ def run_benchmark(
                 cost_threshold=None,
                 **options,
             )
-        plotting.plot_trees(out / "trees.png", world, examples, start, goal, sp.path if sp else None)
+        when = {p: ("at 1000 iterations" if specs[p][0] in ANYTIME else "at its first solution") for p in planners}
+        plotting.plot_trees(out / "trees.png", world, examples, start, goal, sp.path if sp else None, when)
         anytime = {p: traces[p] for p in planners if specs[p][0] in ANYTIME}
         if anytime:
             plotting.plot_best_cost(out / "best_cost.png", anytime, shortest, time_limit_s)

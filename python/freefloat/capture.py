@@ -411,12 +411,14 @@ class CaptureResult:
         return _plain(out)
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
-              progress: Callable[[str], None] | None = None) -> list[Path]:
+              progress: Callable[[str], None] | None = None, figure_options: Any = None) -> list[Path]:
         """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
-        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file."""
+        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file;
+        ``figure_options`` (a :class:`freefloat.FigureOptions`) sets formats, dpi and titles."""
         from freefloat import capture_output
 
-        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress)
+        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress,
+                                        figure_options=figure_options)
 
 
 def _arr(x: Any, shape_tail: tuple[int, ...] = ()) -> Array:

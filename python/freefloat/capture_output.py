@@ -11,10 +11,15 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from freefloat import figure_style
+from freefloat.figure_style import FigureOptions
+
 if TYPE_CHECKING:
     from freefloat.capture import CaptureResult
 
-#: Figure files written by :func:`write_all` (``figures=True``), with the paper figure each reproduces.
+#: Figure files written by :func:`write_all` (``figures=True``), with the paper figure each
+#: reproduces; with other formats (``FigureOptions.formats``) the suffix changes, and each figure
+#: has its caption beside it (``fig11_tree_expansion.txt``).
 FIGURES = {
     "fig11_tree_expansion.png": "Fig. 11",
     "fig12_flexibility.png": "Fig. 12",
@@ -27,6 +32,7 @@ FIGURES = {
     "fig23b_no_whole_arm.png": "Fig. 23b",
 }
 GIF = "capture.gif"
+_FIGURE_STEMS = {Path(n).stem for n in FIGURES}
 
 
 def csv_columns(n_joints: int) -> list[str]:
@@ -63,9 +69,15 @@ def write_summary(result: CaptureResult, path: Path, files: list[str]) -> Path:
 
 
 def write_all(result: CaptureResult, out: Path, *, figures: bool = True, gif: bool = True,
-              progress: Callable[[str], None] | None = None) -> list[Path]:
+              progress: Callable[[str], None] | None = None, figure_options: FigureOptions | None = None) -> list[Path]:
     """Writes every output of a run into ``out``; figures need a trajectory (status ``exact``),
-    the tree and pruned-node figures are written for any status that grew a tree."""
+    the tree and pruned-node figures are written for any status that grew a tree. Figures are
+    written with ``figure_options`` (default: the current :func:`freefloat.figure_options`)."""
+    with figure_style.options(figure_options or figure_style.current()):
+        return _write_all(result, out, figures=figures, gif=gif, progress=progress)
+
+
+def _write_all(result: CaptureResult, out: Path, *, figures: bool, gif: bool, progress: Callable[[str], None] | None) -> list[Path]:
     from freefloat import capture_plots as cp
 
     def step(label: str) -> None:
@@ -104,6 +116,8 @@ def write_all(result: CaptureResult, out: Path, *, figures: bool = True, gif: bo
     if gif and result.solved:
         step("capture.gif")
         written.append(cp.write_gif(result, out / GIF))
+    # Each figure's other formats and its caption (figure_style.save) are outputs too.
+    written = [f for p in written for f in (figure_style.written_files(p) if p.stem in _FIGURE_STEMS and p.suffix != ".gif" else [p])]
     step("summary.json")
     written.append(write_summary(result, out / "summary.json", [p.name for p in written] + ["summary.json"]))
     return written

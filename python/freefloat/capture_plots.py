@@ -18,7 +18,9 @@ if TYPE_CHECKING:
     from freefloat.capture import CaptureResult, CaptureScenario, KinematicMaps
     from freefloat.robot import Robot
 
-OBSTACLE = {"facecolor": "0.55", "edgecolor": "0.25", "linewidth": 0.6, "zorder": 2}
+from freefloat import figure_style as fs
+from freefloat.figure_style import OBSTACLE, save, styled, title
+
 BASE_OBSTACLE = {"facecolor": "tab:olive", "edgecolor": "0.25", "linewidth": 0.6, "alpha": 0.7, "zorder": 2}
 #: The core's default of ``kinematic.manipulability_threshold`` (m², docs/capture-pipeline.md),
 #: drawn when a scenario leaves it out (the core does not report the value it used).
@@ -26,20 +28,9 @@ CORE_MANIPULABILITY_THRESHOLD = 0.01
 KEEP_OUT = {"facecolor": "none", "edgecolor": "tab:red", "linewidth": 1.0, "linestyle": "--", "zorder": 2}
 
 
-def _plt() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig: Any, path: Path, dpi: int = 120) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi)
-    _plt().close(fig)
-    return path
+_plt = fs.pyplot
+#: Size of the one-panel map figures (in): one and a half columns, square.
+SQUARE = (fs.COLUMN_WIDTH * 1.5, fs.COLUMN_WIDTH * 1.5)
 
 
 # ---- geometry of obstacles and robot bodies ----
@@ -147,23 +138,26 @@ def draw_robot(ax: Axes, outlines: list[tuple[str, Any]], *, color: str = "tab:b
     return artists
 
 
-def _frame(ax: Axes, result: CaptureResult, extra: Sequence[np.ndarray] = ()) -> None:
-    """Equal axes covering the sampling bounds, the robot at start and the extra points."""
+def _frame(ax: Axes, result: CaptureResult, extra: Sequence[np.ndarray] = (), *, paths_only: bool = False) -> None:
+    """Equal axes covering the sampling bounds, the robot at start and the extra points
+    (``paths_only``: only the extra points and the grasp point, for a close-up of the paths)."""
     sc = result.scenario
-    pts = [sc.grasp_point[None, :], sc.q0[None, :2]]
+    pts = [sc.grasp_point[None, :]] if paths_only else [sc.grasp_point[None, :], sc.q0[None, :2]]
     f = sc.file
-    if f.bounds is not None:
+    if paths_only:
+        pass
+    elif f.bounds is not None:
         pts.append(np.array([f.bounds.min_m, f.bounds.max_m]))
-    for o in f.obstacles:
+    for o in [] if paths_only else f.obstacles:
         kind, geo = obstacle_outline(o)
         pts.append(geo[0][None, :] + np.array([[-geo[1], -geo[1]], [geo[1], geo[1]]]) if kind == "circle" else geo)
-    for outline in body_outlines(sc.robot, sc.q0):
+    for outline in [] if paths_only else body_outlines(sc.robot, sc.q0):
         for kind, geo in outline:
             pts.append(np.array([geo[0], geo[1]]) if kind == "capsule" else geo)
     pts.extend(np.asarray(e, dtype=float).reshape(-1, 2) for e in extra if len(e))
     allp = np.vstack(pts)
     lo, hi = allp.min(axis=0), allp.max(axis=0)
-    pad = 0.08 * float(max(hi - lo))
+    pad = (0.25 if paths_only else 0.08) * float(max(hi - lo))
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
     ax.set_ylim(lo[1] - pad, hi[1] + pad)
     ax.set_aspect("equal")
@@ -181,6 +175,24 @@ def _start_goal(ax: Axes, result: CaptureResult) -> None:
 # ---- Fig. 11: tree expansion ----
 
 
+def snapshot_edges(tree: Any, up_to_iteration: int) -> np.ndarray:
+    """(m, 2, 2) segments of the tree as it stood at ``up_to_iteration``, every one reaching the
+    root. The core reports each node's final parent only, and rewiring may later have given a
+    node a parent added after the snapshot; such a node is joined to its nearest ancestor (in the
+    final tree) that already existed, so no branch floats unconnected (docs/decisions.md)."""
+    present = tree.iteration <= up_to_iteration
+    parents = tree.parents
+    segments = []
+    for child in np.flatnonzero(present & (parents >= 0)):
+        p = int(parents[child])
+        while p >= 0 and not present[p]:
+            p = int(parents[p])
+        if p >= 0:
+            segments.append((tree.nodes[p], tree.nodes[child]))
+    return np.asarray(segments, dtype=float).reshape(-1, 2, 2)
+
+
+@styled
 def plot_tree_expansion(result: CaptureResult, path: Path) -> Path:
     """Four panels of the end-effector tree at increasing stages of its growth (Fig. 11 a–d):
     nodes in the order they were added (``tree.iteration``), 10 %, 25 %, 50 %, 100 %."""
@@ -190,20 +202,21 @@ def plot_tree_expansion(result: CaptureResult, path: Path) -> Path:
     tree = result.tree
     last = int(tree.iteration.max()) if len(tree.iteration) else 0
     marks = [max(1, int(round(last * f))) for f in (0.1, 0.25, 0.5, 1.0)]
-    fig, axes = plt.subplots(2, 2, figsize=(10, 10))
+    fig, axes = plt.subplots(2, 2, figsize=(fs.FULL_WIDTH, fs.FULL_WIDTH), sharex=True, sharey=True)
     for ax, it, tag in zip(axes.flat, marks, "abcd"):
         draw_obstacles(ax, result.scenario, result.scenario.q0)
-        edges = tree.edges(it)
-        ax.add_collection(LineCollection(edges, colors="tab:blue", linewidths=0.4, alpha=0.7, zorder=3))
+        ax.add_collection(LineCollection(snapshot_edges(tree, it), colors=fs.TREE, linewidths=0.4, alpha=0.7, zorder=3))
         if tag == "d" and len(result.ee_path):
-            ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], color="tab:green", linewidth=2, zorder=5, label="EE path")
+            ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], color=fs.PATH, linewidth=2, zorder=5, label="EE path")
         _start_goal(ax, result)
         _frame(ax, result, [tree.nodes])
-        ax.set_title(f"({tag}) growth up to node {it}: {int((tree.iteration <= it).sum())} nodes")
-    axes.flat[-1].legend(loc="lower right", fontsize=7)
-    fig.suptitle(f"{result.scenario_name}: tree expansion of the improved RRT* (end effector, inertial frame)")
-    fig.tight_layout()
-    return _save(fig, path)
+        ax.set_title(f"({tag}) iteration {it}: {int((tree.iteration <= it).sum())} nodes")
+        ax.label_outer()
+    axes.flat[-1].legend(loc="lower right")
+    title(fig, "Tree expansion (end effector)")
+    return save(fig, path, f"Fig. 11. {result.scenario_name}: growth of the improved RRT* tree of the end effector "
+                           f"(inertial frame, m) at iterations {', '.join(map(str, marks))} of {last}; each node is joined to "
+                           "its nearest ancestor that existed at that iteration; (d) with the planned end-effector path.")
 
 
 # ---- Figs. 12 and 14: kinematic maps ----
@@ -228,12 +241,13 @@ def _extent(maps: KinematicMaps) -> list[float]:
     return [maps.xs[0] - dx, maps.xs[-1] + dx, maps.ys[0] - dy, maps.ys[-1] + dy]
 
 
+@styled
 def plot_flexibility(result: CaptureResult, maps: KinematicMaps, path: Path) -> Path:
     """Fraction of feasible end-effector orientations at each point (Fig. 12), base at start."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 6))
+    fig, ax = plt.subplots(figsize=(fs.COLUMN_WIDTH * 1.5, fs.COLUMN_WIDTH * 1.3))
     im = ax.imshow(maps.flexibility, origin="lower", extent=_extent(maps), cmap="inferno", vmin=0, vmax=1, zorder=1, interpolation="nearest")
-    fig.colorbar(im, ax=ax, label="flexibility (fraction of feasible orientations)")
+    fig.colorbar(im, ax=ax, label="flexibility (fraction of feasible orientations, –)")
     draw_obstacles(ax, result.scenario, result.scenario.q0)
     draw_robot(ax, body_outlines(result.scenario.robot, result.scenario.q0)[0], color="tab:cyan")
     _start_goal(ax, result)
@@ -242,22 +256,25 @@ def plot_flexibility(result: CaptureResult, maps: KinematicMaps, path: Path) -> 
     ax.set_aspect("equal")
     ax.set_xlabel("x (m, inertial)")
     ax.set_ylabel("y (m, inertial)")
-    ax.set_title(f"{result.scenario_name}: flexibility ({len(maps.orientations_rad)} orientations)")
-    fig.tight_layout()
-    return _save(fig, path)
+    title(ax, "Flexibility")
+    ax.legend(loc="lower right")
+    return save(fig, path, f"Fig. 12. {result.scenario_name}: flexibility, the fraction of {len(maps.orientations_rad)} end-effector "
+                           "orientations with a feasible configuration at each point (base at its start pose; inertial frame, m); "
+                           "arm at its start configuration, obstacles numbered as in the scenario file.")
 
 
+@styled
 def plot_manipulability(result: CaptureResult, maps: KinematicMaps, path: Path, n_points: int = 10) -> Path:
     """Left: best manipulability over orientations (NaN → blank). Right: its distribution over
     the orientations at points along the end-effector path (box plots, Fig. 14); values under
     the singularity threshold are circled."""
     plt = _plt()
     sc = result.scenario
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(13, 5.5), gridspec_kw={"width_ratios": [1, 1.2]})
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(fs.FULL_WIDTH * 1.3, fs.FULL_WIDTH * 0.55), gridspec_kw={"width_ratios": [1, 1.2]})
     with np.errstate(invalid="ignore"):
         best = np.where(np.all(np.isnan(maps.manipulability), axis=2), np.nan, np.nanmax(np.where(np.isnan(maps.manipulability), -np.inf, maps.manipulability), axis=2))
     im = ax.imshow(best, origin="lower", extent=_extent(maps), cmap="viridis", zorder=1, interpolation="nearest")
-    fig.colorbar(im, ax=ax, label="max manipulability over orientations")
+    fig.colorbar(im, ax=ax, label="max manipulability over orientations (m²)")
     draw_obstacles(ax, sc, sc.q0)
     path_pts = result.ee_path if len(result.ee_path) else np.vstack([sc.robot.ee_position_batch(sc.q0[None, :])[0, :2], sc.grasp_point])
     ax.plot(path_pts[:, 0], path_pts[:, 1], color="tab:red", linewidth=1.5, zorder=5)
@@ -268,7 +285,9 @@ def plot_manipulability(result: CaptureResult, maps: KinematicMaps, path: Path, 
     ax.set_xlim(*_extent(maps)[:2])
     ax.set_ylim(*_extent(maps)[2:])
     ax.set_aspect("equal")
-    ax.set_title("manipulability sqrt(det(J* J*ᵀ))")
+    ax.set_xlabel("x (m, inertial)")
+    ax.set_ylabel("y (m, inertial)")
+    title(ax, "(a) manipulability map")
     along = sc.kinematic_maps(pts[:, 0], pts[:, 1])
     data = [along.manipulability[i, i][np.isfinite(along.manipulability[i, i])] for i in range(len(pts))]
     positions = [i + 1 for i, d in enumerate(data) if len(d)]
@@ -280,13 +299,16 @@ def plot_manipulability(result: CaptureResult, maps: KinematicMaps, path: Path, 
         for i, d in enumerate(data):
             low = d[d < threshold]
             bx.plot(np.full(len(low), i + 1), low, "o", markerfacecolor="none", markeredgecolor="tab:blue")
-        bx.legend(fontsize=7)
+        bx.legend()
     bx.set_xticks(range(1, len(pts) + 1))
     bx.set_xlabel("point along the path")
-    bx.set_ylabel("manipulability (m²) over feasible orientations 0–360°")
-    bx.set_title("distribution over orientations (min, IQR, max)")
-    fig.tight_layout()
-    return _save(fig, path)
+    bx.set_ylabel("manipulability (m²)")
+    title(bx, "(b) over the feasible orientations")
+    return save(fig, path, f"Fig. 14. {sc.name}: (a) the best manipulability sqrt(det(J* J*ᵀ)) (m²) over end-effector "
+                           f"orientations at each point (blank: no feasible orientation), with the end-effector path and "
+                           f"{len(pts)} points along it; (b) at each point, the distribution of the manipulability over the "
+                           "feasible orientations 0–360° (whiskers min and max, box the interquartile range); values under "
+                           "the singularity threshold circled.")
 
 
 def _along(path: np.ndarray, n: int) -> np.ndarray:
@@ -302,12 +324,23 @@ def _along(path: np.ndarray, n: int) -> np.ndarray:
 # ---- Fig. 13: pruned nodes ----
 
 
+#: The kinematic layer's prune reasons (the core's names) in words, for legends.
+PRUNE_REASONS = {
+    "keep_out": "in a keep-out zone",
+    "low_flexibility": "low flexibility",
+    "clearance": "too close to an obstacle",
+    "no_ik": "no feasible configuration",
+    "singular": "near a singularity",
+}
+
+
+@styled
 def plot_pruned(result: CaptureResult, path: Path) -> Path:
     """Tree nodes kept (blue) and pruned by the kinematic layer, coloured by reason (Fig. 13)."""
     from matplotlib.collections import LineCollection
 
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = plt.subplots(figsize=SQUARE)
     draw_obstacles(ax, result.scenario, result.scenario.q0)
     ax.add_collection(LineCollection(result.tree.edges(), colors="tab:blue", linewidths=0.3, alpha=0.5, zorder=3))
     ax.plot(result.tree.nodes[:, 0], result.tree.nodes[:, 1], ".", color="tab:blue", markersize=2, zorder=3, label=f"kept ({len(result.tree.nodes)})")
@@ -315,24 +348,25 @@ def plot_pruned(result: CaptureResult, path: Path) -> Path:
     reasons = np.array(result.pruned.reason)
     for reason in sorted(set(result.pruned.reason)):
         pts = result.pruned.points[reasons == reason]
-        ax.plot(pts[:, 0], pts[:, 1], "x", color=colors.get(reason, "tab:orange"), markersize=4, zorder=5, label=f"{reason} ({len(pts)})")
+        ax.plot(pts[:, 0], pts[:, 1], "x", color=colors.get(reason, "tab:orange"), markersize=4, zorder=5, label=f"pruned: {PRUNE_REASONS.get(reason, reason.replace('_', ' '))} ({len(pts)})")
     _start_goal(ax, result)
     _frame(ax, result, [result.tree.nodes, result.pruned.points])
-    ax.legend(loc="lower right", fontsize=7)
-    ax.set_title(f"{result.scenario_name}: nodes pruned by the kinematic layer")
-    fig.tight_layout()
-    return _save(fig, path)
+    ax.legend(loc="lower right")
+    title(ax, "Nodes pruned by the kinematic layer")
+    return save(fig, path, f"Fig. 13. {result.scenario_name}: end-effector tree nodes kept (blue) and pruned by the kinematic "
+                           "layer, marked by the reason (inertial frame, m).")
 
 
 # ---- Fig. 15: planned path ----
 
 
+@styled
 def plot_path(result: CaptureResult, path: Path) -> Path:
     """The planned end-effector path, the timed trajectory and the simulated one (Fig. 15)."""
     from matplotlib.collections import LineCollection
 
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = plt.subplots(figsize=SQUARE)
     draw_obstacles(ax, result.scenario, result.scenario.q0)
     ax.add_collection(LineCollection(result.tree.edges(), colors="0.7", linewidths=0.3, zorder=3))
     ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], "o-", color="tab:green", markersize=3, linewidth=1.2, zorder=5, label="planned EE path (tree-expanding layer)")
@@ -342,10 +376,11 @@ def plot_path(result: CaptureResult, path: Path) -> Path:
     _start_goal(ax, result)
     _frame(ax, result, [result.ee_path])
     s = result.summary
-    ax.set_title(f"{result.scenario_name}: planned path, goal error {s.get('goal_error_m', float('nan')) * 1e3:.3f} mm")
-    ax.legend(loc="lower right", fontsize=7)
-    fig.tight_layout()
-    return _save(fig, path)
+    ax.legend(loc="lower right")
+    title(ax, "Planned path")
+    return save(fig, path, f"Fig. 15. {result.scenario_name}: the planned end-effector path (green), the timed trajectory "
+                           f"(red) and its forward simulation (black dashed) over the tree (grey); inertial frame, m; goal "
+                           f"error {s.get('goal_error_m', float('nan')) * 1e3:.3f} mm.")
 
 
 # ---- Figs. 16–17: the dynamic layers ----
@@ -356,6 +391,7 @@ def optimized(result: CaptureResult) -> bool:
     return bool(np.isfinite(result.summary.get("objective_before_layers", np.nan)))
 
 
+@styled
 def plot_energy_map(result: CaptureResult, path: Path, n: int = 60) -> Path:
     """The energy distribution (Fig. 16): at each point the lowest kinetic energy per unit
     end-effector speed, ``T_min`` (J per (m/s)²), over the feasible configurations at the start
@@ -370,48 +406,54 @@ def plot_energy_map(result: CaptureResult, path: Path, n: int = 60) -> Path:
     direction = float(np.arctan2(goal[1] - start[1], goal[0] - start[0]))
     emap = sc.energy_map(xs, ys, direction)
     extent = [xs[0], xs[-1], ys[0], ys[-1]]
-    fig, ax = plt.subplots(figsize=(7, 6))
+    fig, ax = plt.subplots(figsize=(fs.COLUMN_WIDTH * 1.5, fs.COLUMN_WIDTH * 1.3))
     finite = emap.energy[np.isfinite(emap.energy)]
     # Near the edge of the reach T_min grows without bound; the 95th percentile keeps the
     # scale on the workspace (higher values saturate).
     vmax = float(np.percentile(finite, 95)) if finite.size else None
     im = ax.imshow(emap.energy, origin="lower", extent=extent, cmap="magma_r", vmax=vmax, zorder=1, interpolation="nearest")
-    fig.colorbar(im, ax=ax, label="T_min per unit EE speed (J per (m/s)², saturated at the 95th percentile)", extend="max")
+    fig.colorbar(im, ax=ax, label="T_min per unit EE speed (J/(m/s)²)", extend="max")
     draw_obstacles(ax, sc, sc.q0)
-    ax.plot(result.ee_path_kinematic[:, 0], result.ee_path_kinematic[:, 1], "o--", color="tab:blue", markersize=3, linewidth=1.0, zorder=5, label="before the dynamic layers")
-    ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color="tab:red", linewidth=1.2, zorder=6, label="after (executed)")
+    ax.plot(result.ee_path_kinematic[:, 0], result.ee_path_kinematic[:, 1], "o--", color=fs.BEFORE, markersize=3, linewidth=1.0, zorder=5, label="before the dynamic layers")
+    ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color=fs.AFTER, linewidth=1.2, zorder=6, label="after (executed)")
     _start_goal(ax, result)
     ax.set_xlim(*extent[:2])
     ax.set_ylim(*extent[2:])
     ax.set_aspect("equal")
     ax.set_xlabel("x (m, inertial)")
     ax.set_ylabel("y (m, inertial)")
-    ax.set_title(f"{result.scenario_name}: energy distribution, EE velocity at {np.degrees(direction):.0f}°")
-    ax.legend(loc="lower right", fontsize=7)
-    fig.tight_layout()
-    return _save(fig, path)
+    ax.legend(loc="lower right")
+    title(ax, "Energy distribution")
+    return save(fig, path, f"Fig. 16. {result.scenario_name}: energy distribution, the lowest kinetic energy per unit "
+                           f"end-effector speed T_min (J/(m/s)², colour saturated at the 95th percentile) over the feasible "
+                           f"configurations at the start base pose, for an end-effector velocity at {np.degrees(direction):.0f}° "
+                           "(start to grasp point); the path before the dynamic layers (blue) and the executed one after them "
+                           "(red); inertial frame, m.")
 
 
+@styled
 def plot_dynamic_path(result: CaptureResult, path: Path) -> Path:
     """The end-effector path of the tree and kinematic layers and the one after the dynamic
-    layers (Fig. 17), with the executed trajectory and the stage decisions in the title."""
+    layers (Fig. 17), with the executed trajectory, framed on the paths (the rest of the
+    workspace is Fig. 15); the stage decisions go to the caption."""
     plt = _plt()
     sc = result.scenario
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = plt.subplots(figsize=SQUARE)
     draw_obstacles(ax, sc, sc.q0)
     before, after = result.ee_path_kinematic, result.ee_path
-    ax.plot(before[:, 0], before[:, 1], "o--", color="tab:blue", markersize=4, linewidth=1.0, zorder=5, label="tree + kinematic layers")
+    ax.plot(before[:, 0], before[:, 1], "o--", color=fs.BEFORE, markersize=4, linewidth=1.0, zorder=5, label="tree + kinematic layers")
     ax.plot(after[:, 0], after[:, 1], color="tab:orange", linewidth=2.0, alpha=0.7, zorder=5, label="after the dynamic layers (planned)")
-    ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color="tab:red", linewidth=0.8, zorder=6, label="executed trajectory")
+    ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color=fs.AFTER, linewidth=0.8, zorder=6, label="executed trajectory")
     _start_goal(ax, result)
-    _frame(ax, result, [before, after])
+    _frame(ax, result, [before, after, result.trajectory.ee], paths_only=True)
     s = result.summary
     kept = [name for key, name in (("corner_rounding_kept", "corners"), ("energy_layer_kept", "energy"), ("torque_layer_kept", "torque")) if s.get(key)]
-    ax.set_title(f"{result.scenario_name}: dynamic layers (kept: {', '.join(kept) or 'none'}); "
-                 f"J {s['objective_before_layers']:.3g} → {s['executed_objective']:.3g}", fontsize=10)
-    ax.legend(loc="lower right", fontsize=7)
-    fig.tight_layout()
-    return _save(fig, path)
+    ax.legend(loc="best")
+    title(ax, "Path after the dynamic layers")
+    return save(fig, path, f"Fig. 17. {result.scenario_name}: the end-effector path of the tree and kinematic layers (blue), "
+                           f"after the dynamic layers (orange, planned) and executed (red); inertial frame, m. Stages kept: "
+                           f"{', '.join(kept) or 'none'}; executed objective J = ∫(w_E T + w_τ‖τ‖²) dt "
+                           f"{s['objective_before_layers']:.4g} → {s['executed_objective']:.4g}.")
 
 
 # ---- Figs. 23a/b: snapshots ----
@@ -437,27 +479,33 @@ def _draw_snapshots(ax: Axes, result: CaptureResult, collisions_by_sample: dict[
     _frame(ax, result, [result.trajectory.ee])
 
 
+@styled
 def plot_snapshots(result: CaptureResult, path: Path) -> Path:
     """Arm snapshots (light → dark in time) with the drifting base (Fig. 23a)."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = plt.subplots(figsize=SQUARE)
     _draw_snapshots(ax, result)
     s = result.summary
-    ax.set_title(f"{result.scenario_name}: whole-arm checking; base moved {s.get('base_displacement_m', float('nan')) * 1e3:.1f} mm, "
-                 f"turned {np.degrees(s.get('base_attitude_change_rad', float('nan'))):.2f}°", fontsize=9)
-    ax.legend(loc="lower right", fontsize=7)
-    fig.tight_layout()
-    return _save(fig, path)
+    ax.legend(loc="lower right")
+    title(ax, "Whole-arm checking")
+    return save(fig, path, f"Fig. 23a. {result.scenario_name}: the arm at {len(_snapshot_indices(len(result.trajectory.q)))} "
+                           "instants (light to dark in time) planned with whole-arm checking, the drifting base CoM (brown) and "
+                           f"the end effector (green); inertial frame, m. The base moved "
+                           f"{s.get('base_displacement_m', float('nan')) * 1e3:.1f} mm and turned "
+                           f"{np.degrees(s.get('base_attitude_change_rad', float('nan'))):.2f}°.")
 
 
+@styled
 def plot_ablation(result: CaptureResult, path: Path) -> Path:
     """The plan made with only the end effector checked (Fig. 23b): the links that cut through
     obstacles at a snapshot are red, and every colliding sample's link is marked."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = plt.subplots(figsize=SQUARE)
     if len(result.trajectory.q) == 0:
         ax.text(0.5, 0.5, f"no trajectory: {result.status}\n{result.message}", ha="center", va="center", transform=ax.transAxes, wrap=True)
-        return _save(fig, path)
+        ax.set_axis_off()
+        return save(fig, path, f"Fig. 23b. {result.scenario_name}: planning with only the end effector checked gave no "
+                               f"trajectory ({result.status}: {result.message}).")
     names = [b["name"] for b in result.scenario.robot.bodies() if b.get("shape") is not None]
     by_sample: dict[int, set[int]] = {}
     for c in result.collisions:
@@ -474,63 +522,22 @@ def plot_ablation(result: CaptureResult, path: Path) -> Path:
         bodies = sorted({c["body"] for c in result.collisions})
         obstacles = sorted({str(c["obstacle"]) for c in result.collisions})
         obstacles = sorted({o.split(" (")[0] for o in obstacles})
-        title = (f"without whole-arm checking: {len(by_sample)} of {len(result.trajectory.q)} samples closer than d_safe\n"
-                 f"({', '.join(bodies)} into {', '.join(obstacles)}; closest {worst['distance_m'] * 1e3:.0f} mm, 0 = touching/through)")
+        what = (f"{len(by_sample)} of {len(result.trajectory.q)} samples bring a link closer than d_safe to an obstacle "
+                f"({', '.join(bodies)} into {', '.join(obstacles)}; closest {worst['distance_m'] * 1e3:.0f} mm, 0 = touching or "
+                "through); the offending links are red")
     else:
-        title = "without whole-arm checking: no collision"
-    ax.set_title(f"{result.scenario_name}: {title}", fontsize=9)
-    ax.legend(loc="lower right", fontsize=7)
-    fig.tight_layout()
-    return _save(fig, path)
+        what = "no link comes closer than d_safe to an obstacle"
+    ax.legend(loc="lower right")
+    title(ax, "End effector checked only")
+    return save(fig, path, f"Fig. 23b. {result.scenario_name}: the plan made with only the end effector collision-checked, "
+                           f"arm snapshots as in Fig. 23a: {what}; inertial frame, m.")
 
 
-# ---- GIF ----
+# ---- GIF (freefloat.capture_animation) ----
 
 
 def write_gif(result: CaptureResult, path: Path, frames: int = 36, fps: int = 10) -> Path:
-    """Animated GIF of the arm and the drifting base, base-frame obstacles moving with the base
-    (frames rendered by matplotlib, assembled by pillow)."""
-    from matplotlib.patches import Circle, Polygon
-    from PIL import Image
+    """Animated GIF of one run (:func:`freefloat.capture_animation.write_gif`)."""
+    from freefloat.capture_animation import write_gif as write
 
-    plt = _plt()
-    sc = result.scenario
-    q, ee, t = result.trajectory.q, result.trajectory.ee, result.trajectory.t
-    idx = np.unique(np.linspace(0, len(q) - 1, frames).round().astype(int))
-    outlines = body_outlines(sc.robot, q[idx])
-    fig, ax = plt.subplots(figsize=(5, 5))
-    _frame(ax, result, [ee])
-    draw_obstacles(ax, sc, q[0], base=False)
-    _start_goal(ax, result)
-    moving = []
-    for o in sc.file.base_obstacles:
-        kind, geo = obstacle_outline(o, q[0])
-        patch = Circle(geo[0], geo[1], **BASE_OBSTACLE) if kind == "circle" else Polygon(geo, closed=True, **BASE_OBSTACLE)
-        moving.append((o, ax.add_patch(patch)))
-    body_artists = draw_robot(ax, outlines[0])
-    (base_trace,) = ax.plot([], [], color="tab:brown", linewidth=1.2, zorder=6)
-    (ee_trace,) = ax.plot([], [], color="tab:green", linewidth=1.0, zorder=6)
-    title = ax.set_title(f"{result.scenario_name}  t = 0.00 s", fontsize=9)
-    fig.tight_layout()
-    images = []
-    for k, i in enumerate(idx):
-        for o, patch in moving:
-            kind, geo = obstacle_outline(o, q[i])
-            if kind == "circle":
-                patch.set_center(geo[0])
-            else:
-                patch.set_xy(geo)
-        for artist, (kind, geo) in zip(body_artists, outlines[k]):
-            if kind == "box":
-                artist.set_xy(geo)
-            else:
-                artist.set_data([geo[0][0], geo[1][0]], [geo[0][1], geo[1][1]])
-        base_trace.set_data(q[: i + 1, 0], q[: i + 1, 1])
-        ee_trace.set_data(ee[: i + 1, 0], ee[: i + 1, 1])
-        title.set_text(f"{result.scenario_name}  t = {t[i]:.2f} s")
-        fig.canvas.draw()
-        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]).quantize(colors=128))
-    plt.close(fig)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
-    return path
+    return write([(result.scenario_name, result)], path, frames=frames, fps=fps)

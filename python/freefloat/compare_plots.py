@@ -15,7 +15,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from freefloat import capture_plots
-from freefloat.capture_plots import _plt, _save
+from freefloat import figure_style as fs
+from freefloat.figure_style import save, styled, title
+
+_plt = fs.pyplot
 
 if TYPE_CHECKING:
     from freefloat.compare import Comparison, VariantRun
@@ -33,32 +36,38 @@ FIGURES = {
 
 
 def _drawn(c: Comparison) -> list[VariantRun]:
-    """Solved variants, the baseline and candidate last so that they are drawn on top."""
-    order = [n for n in c.runs if n not in (c.baseline, c.candidate)] + [c.baseline, c.candidate]
+    """Solved variants: the baseline and candidate first (solid), the others after them, thin
+    and dashed, so that a curve close to the baseline's (resolved rate tracks the same path)
+    shows on top of it instead of hiding under it."""
+    order = [c.baseline, c.candidate] + [n for n in c.runs if n not in (c.baseline, c.candidate)]
     return [c.runs[n] for n in order if n in c.runs and c.runs[n].solved]
 
 
-def _title(c: Comparison, what: str, paper: str) -> str:
-    """Titled like the paper's figure; says which variant is missing instead of pretending."""
+def _caption(c: Comparison, what: str, paper: str) -> str:
+    """The caption, like the paper's figure; says which variant is missing instead of pretending."""
     base, cand = c.runs.get(c.baseline), c.runs.get(c.candidate)
     shown = [f"{r.variant.label} ({r.variant.color_name})"
              for r in (base, cand) if r is not None and r.solved]
     missing = [f"{n}: {c.runs[n].status if n in c.runs else 'not run'}" for n in (c.baseline, c.candidate)
                if n not in c.runs or not c.runs[n].solved]
+    others = [f"{r.variant.label} ({r.variant.color_name})" for r in _drawn(c) if r.variant.name not in (c.baseline, c.candidate)]
     tail = f" [no curve for {', '.join(missing)}]" if missing else ""
-    return f"{paper}. {what[0].upper() + what[1:]} before and after multi-layer optimization — {c.scenario.name}: {' vs '.join(shown) or 'no solved variant'}{tail}"
+    also = f"; also {', '.join(others)}" if others else ""
+    return (f"{paper}. {what[0].upper() + what[1:]} before and after multi-layer optimization, {c.scenario.name} (seed {c.seed}): "
+            f"{' vs '.join(shown) or 'no solved variant'}{also}{tail}.")
 
 
 def _style(r: VariantRun, c: Comparison) -> dict[str, Any]:
     key = r.variant.name in (c.baseline, c.candidate)
-    return {"color": r.variant.color, "linestyle": r.variant.linestyle, "linewidth": 1.6 if key else 1.0,
-            "alpha": 1.0 if key else 0.8, "label": r.variant.label}
+    return {"color": r.variant.color, "linestyle": r.variant.linestyle if key else "--", "linewidth": 1.6 if key else 1.1,
+            "alpha": 1.0 if key else 0.9, "label": r.variant.label, "zorder": 2 if key else 3}
 
 
+@styled
 def _per_joint(c: Comparison, path: Path, pick: str, name: str, unit: str, paper: str) -> Path:
     plt = _plt()
     n = c.scenario.robot.n_joints
-    fig, axes = plt.subplots(n, 1, figsize=(9, 2.4 * n + 0.8), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(fs.FULL_WIDTH, 1.8 * n + 0.6), sharex=True, squeeze=False)
     for r in _drawn(c):
         tr = r.result.trajectory
         y = {"v": tr.v[:, 3:], "a": tr.a[:, 3:], "tau": tr.tau}[pick]
@@ -68,10 +77,10 @@ def _per_joint(c: Comparison, path: Path, pick: str, name: str, unit: str, paper
         axes[j, 0].set_ylabel(f"joint {j + 1} {name}\n({unit})")
         axes[j, 0].grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
-    axes[0, 0].legend(fontsize=8, loc="best")
-    fig.suptitle(_title(c, name, paper), fontsize=9)
+    axes[0, 0].legend(loc="best")
+    title(fig, f"Joint {name}")
     fig.tight_layout()
-    return _save(fig, path)
+    return save(fig, path, _caption(c, f"joint {name} ({unit}) per joint", paper))
 
 
 def plot_joint_velocities(c: Comparison, path: Path) -> Path:
@@ -89,11 +98,12 @@ def plot_joint_torques(c: Comparison, path: Path) -> Path:
     return _per_joint(c, path, "tau", "torque", "N m", "Fig. 21")
 
 
+@styled
 def plot_base_velocity(c: Comparison, path: Path) -> Path:
     """Fig. 22: the disturbance to the base: angular rate ω0 (rad/s) and the linear velocity
     components v0x, v0y (m/s) of the base CoM, inertial frame."""
     plt = _plt()
-    fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(fs.FULL_WIDTH, 6.0), sharex=True)
     for r in _drawn(c):
         tr = r.result.trajectory
         for ax, col in zip(axes, (2, 0, 1)):
@@ -103,10 +113,11 @@ def plot_base_velocity(c: Comparison, path: Path) -> Path:
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("time (s)")
-    axes[0].legend(fontsize=8, loc="best")
-    fig.suptitle(_title(c, "Disturbance to the base (angular and linear velocity)", "Fig. 22"), fontsize=9)
+    axes[0].legend(loc="best")
+    title(fig, "Disturbance to the base")
     fig.tight_layout()
-    return _save(fig, path)
+    return save(fig, path, _caption(c, "disturbance to the base: angular velocity ω0 (rad/s) and linear velocity v0x, v0y "
+                                       "(m/s) of the base CoM, inertial frame", "Fig. 22"))
 
 
 #: The metrics of the bar chart: (label, unit, function of the metrics dict).
@@ -122,12 +133,13 @@ BARS = (
 )
 
 
+@styled
 def plot_metric_bars(c: Comparison, path: Path) -> Path:
     """The main metrics per variant as bars (variants without a value are marked n/a)."""
     plt = _plt()
     n = c.scenario.robot.n_joints
     runs = list(c.runs.values())
-    fig, axes = plt.subplots(2, 4, figsize=(14, 6.5))
+    fig, axes = plt.subplots(2, 4, figsize=(fs.FULL_WIDTH * 1.6, 5.6))
     x = np.arange(len(runs))
     for ax, (label, unit, get) in zip(axes.flat, BARS):
         vals = np.array([get(r.metrics, n) for r in runs], dtype=float)
@@ -139,10 +151,10 @@ def plot_metric_bars(c: Comparison, path: Path) -> Path:
         ax.set_title(label, fontsize=9)
         ax.set_ylabel(unit)
         ax.grid(axis="y", alpha=0.3)
-    fig.suptitle(f"{c.scenario.name}: main metrics per variant (seed {c.seed}; n/a: {', '.join(f'{r.variant.name} {r.status}' for r in runs if not r.solved) or 'none'})",
-                 fontsize=10)
+    title(fig, "Main metrics per variant")
     fig.tight_layout()
-    return _save(fig, path)
+    failed = ", ".join(f"{r.variant.name} {r.status}" for r in runs if not r.solved) or "none"
+    return save(fig, path, f"The main metrics of each variant, {c.scenario.name} (seed {c.seed}); n/a (no solved plan): {failed}.")
 
 
 #: File name → function, in the order they are written.
