@@ -6,7 +6,6 @@ of scenario. Exit codes: 0 exact, 1 another planner status, 2 bad input."""
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -18,12 +17,9 @@ from freefloat.errors import InvalidInputError
 
 def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | None, time_limit: float | None,
         max_iterations: int | None, json_out: Path | None, figures: bool, gif: bool, whole_arm_checking: bool | None = None) -> None:
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
-
+    from freefloat._progress import Progress
     from freefloat.capture import LAYERS, load_capture_scenario, plan_capture
 
-    console = Console(file=sys.stderr)
     planner_over: dict[str, Any] = {}
     if planner is not None:
         planner_over["name"] = planner
@@ -33,7 +29,8 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
         planner_over["max_iterations"] = max_iterations
     try:
         sc = load_capture_scenario(scenario)
-        with console.status(f"planning {sc.name} (tree, layers, tracking, time law, dynamics, simulation)"):
+        with Progress(f"planning {sc.name}") as bar:
+            bar.step("tree, layers, tracking, time law, dynamics, simulation")
             result = plan_capture(sc, seed=seed, whole_arm_checking=whole_arm_checking, **({"planner": planner_over} if planner_over else {}))
     except InvalidInputError as err:
         typer.echo(f"error: {err}", err=True)
@@ -44,19 +41,17 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
 
         solved_figures = 7 + (2 if result.solved and optimized(result) else 0)
         n_files = 2 + ((solved_figures if result.solved else 4) if figures and len(result.tree.nodes) else 0) + (1 if gif and result.solved else 0)
-        with Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                      console=console, transient=True) as bar:
-            task = bar.add_task("writing", total=n_files)
+        with Progress("writing", total=n_files) as bar:
             first = [True]
 
             def tick(label: str) -> None:
                 if not first[0]:
-                    bar.advance(task)
+                    bar.advance()
                 first[0] = False
-                bar.update(task, description=f"writing {label}")
+                bar.step(label)
 
             written = result.write(out, figures=figures, gif=gif, progress=tick)
-            bar.advance(task)
+            bar.advance(bar.label)
     if json_out is not None:
         json_out.parent.mkdir(parents=True, exist_ok=True)
         json_out.write_text(json.dumps(result.to_dict(), allow_nan=False))

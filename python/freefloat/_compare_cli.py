@@ -5,13 +5,12 @@ a row of the table, not an error), 2 for bad input."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
-from typing import Optional
+from typing import List, Optional
 
 import typer
 
-from freefloat._cli_util import fail
+from freefloat._cli_util import DPI_HELP, FORMAT_HELP, TITLES_HELP, fail, figure_options
 from freefloat.errors import FreefloatError
 
 
@@ -19,21 +18,27 @@ def compare_command(
     scenario: Path = typer.Argument(..., help="Capture scenario TOML file (docs/scenario-format.md)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Output directory (default: out/compare/<scenario name>)."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Random seed for every variant (default: the scenario's)."),
-    variants: Optional[str] = typer.Option(None, "--variants", help="Comma-separated variants (default: all): "
+    variants: Optional[str] = typer.Option(None, "--variants", metavar="NAMES", help="Comma-separated variants (default: all): "
                                            "unoptimized, resolved-rate, multi-layer, multi-layer-dp."),
-    baseline: str = typer.Option("unoptimized", "--baseline", help="The variant the candidate is judged against."),
-    candidate: str = typer.Option("multi-layer", "--candidate", help="The variant judged against the baseline, metric by metric (improved / NOT improved)."),
+    baseline: str = typer.Option("unoptimized", "--baseline", metavar="VARIANT", help="The variant the candidate is judged against (one of --variants)."),
+    candidate: str = typer.Option("multi-layer", "--candidate", metavar="VARIANT", help="The variant judged against the baseline, metric by metric (improved / unchanged / NOT improved)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write Figs. 19-22 and the metric bar chart."),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Write the animation embedded in the report."),
+    formats: Optional[List[str]] = typer.Option(None, "--format", metavar="png|svg|pdf", help=FORMAT_HELP + " The report shows the PNG (or SVG)."),
+    dpi: Optional[int] = typer.Option(None, "--dpi", help=DPI_HELP),
+    titles: bool = typer.Option(True, "--titles/--no-titles", help=TITLES_HELP),
 ) -> None:
     """Plan the variants of one capture on the same seed and compare them: metrics table
     (Markdown, CSV, JSON), Figs. 19-22 before (blue) / after (red), and a self-contained report.html."""
     from rich.console import Console
     from rich.markdown import Markdown
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
+    from freefloat._progress import Progress
     from freefloat.capture import is_capture_scenario, load_capture_scenario
     from freefloat.compare import ALL, compare, parse_variants
+    from freefloat.figure_style import options as style_options
+
+    fig_opts = figure_options(formats, dpi, titles)
 
     if not is_capture_scenario(scenario) and scenario.is_file():
         fail(ValueError(f"{scenario}: not a capture scenario (it names no `robot`); `freefloat compare` needs one"))
@@ -43,29 +48,26 @@ def compare_command(
     except FreefloatError as err:
         fail(err)
     out = out if out is not None else Path("out") / "compare" / sc.name
-    err_console = Console(file=sys.stderr)
-    columns = (SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-    with Progress(*columns, console=err_console, transient=True) as bar:
-        task = bar.add_task("planning", total=len(names))
+    with Progress("compare", total=len(names)) as bar:
         started = [False]
 
         def tick(label: str) -> None:
             if started[0]:
-                bar.advance(task)
+                bar.advance()
             started[0] = True
-            bar.update(task, description=label)
+            bar.step(label)
 
         try:
             comparison = compare(sc, variants=names, seed=seed, baseline=baseline, candidate=candidate, progress=tick)
         except FreefloatError as err:
-            bar.stop()
+            bar.close(failed=True)
             fail(err)
-        bar.advance(task)
-        labels = comparison.output_steps(figures=figures, gif=gif)
-        bar.reset(task, total=len(labels), description="writing")
+        bar.advance(bar.label)
+    labels = comparison.output_steps(figures=figures, gif=gif)
+    with Progress("writing", total=len(labels)) as bar, style_options(fig_opts):
         started[0] = False
-        written = comparison.write(out, figures=figures, gif=gif, progress=lambda label: tick(f"writing {label}"))
-        bar.advance(task)
+        written = comparison.write(out, figures=figures, gif=gif, progress=tick)
+        bar.advance(bar.label)
     console = Console(width=max(120, Console().width))
     console.print(Markdown(comparison.to_markdown()))
     if stages := comparison.stages_markdown():

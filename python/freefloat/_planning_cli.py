@@ -4,44 +4,51 @@ Registered on the app in :mod:`freefloat.cli`."""
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 from typing import List, Optional
 
 import typer
 
-from freefloat._cli_util import fail
+from freefloat._cli_util import DPI_HELP, FORMAT_HELP, TITLES_HELP, fail, figure_options
+from freefloat._progress import Progress
 from freefloat.errors import FreefloatError
+from freefloat.planning import PLANNERS
 
 
 def plan_command(
     scenario: Path = typer.Argument(..., help="Scenario TOML file (docs/scenario-format.md)."),
-    planner: Optional[str] = typer.Option(None, "--planner", help="Planner name (default: the scenario's)."),
+    planner: Optional[str] = typer.Option(None, "--planner", metavar="NAME", help=f"Planner (default: the scenario's): {', '.join(PLANNERS)}."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Random seed (default: the scenario's)."),
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="Time limit in s (default: the scenario's)."),
     max_iterations: Optional[int] = typer.Option(None, "--max-iterations", help="Iteration limit (reproducible runs)."),
     first_solution: bool = typer.Option(False, "--first-solution", help="Stop at the first solution."),
     json_out: Optional[Path] = typer.Option(None, "--json", help="Write the result as JSON (docs/plan-json.md)."),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="Write a PNG of world, tree and path."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Write a figure of world, tree and path (2D scenarios; format from the suffix, or --format)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Directory for plan.json and plan.png (capture scenarios: trajectory.csv, summary.json, figures, GIF)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Capture scenarios: write the figures (Figs. 11-15, 23a/b) into --out."),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Capture scenarios: write the animated GIF into --out."),
     whole_arm: Optional[bool] = typer.Option(None, "--whole-arm-checking/--no-whole-arm-checking",
                                               help="Capture scenarios: check every body (default: the scenario's) or only the end effector (Fig. 23b)."),
+    formats: Optional[List[str]] = typer.Option(None, "--format", metavar="png|svg|pdf", help=FORMAT_HELP),
+    dpi: Optional[int] = typer.Option(None, "--dpi", help=DPI_HELP),
+    titles: bool = typer.Option(True, "--titles/--no-titles", help=TITLES_HELP),
 ) -> None:
     """Plan on a scenario and print a short summary. A 2D scenario plans a point path; a capture
     scenario (one that names a robot, docs/scenario-format.md) plans the free-floating arm."""
     from freefloat.capture import is_capture_scenario
     from freefloat.planning import plan_scenario, shortest_path, shortest_to_goal_region
+    from freefloat.figure_style import options as style_options
     from freefloat.scenario import load_scenario
 
+    fig_opts = figure_options(formats if formats or plot is None else [plot.suffix.lstrip(".") or "png"], dpi, titles)
     if is_capture_scenario(scenario):
         from freefloat import _capture_cli
 
         if first_solution or plot is not None:
             fail(ValueError("`--first-solution` and `--plot` are for 2D scenarios; a capture scenario writes its figures with `--out`"))
-        _capture_cli.run(scenario, out=out, seed=seed, planner=planner, time_limit=time_limit, max_iterations=max_iterations,
-                         json_out=json_out, figures=figures, gif=gif, whole_arm_checking=whole_arm)
+        with style_options(fig_opts):
+            _capture_cli.run(scenario, out=out, seed=seed, planner=planner, time_limit=time_limit, max_iterations=max_iterations,
+                             json_out=json_out, figures=figures, gif=gif, whole_arm_checking=whole_arm)
         return
 
     try:
@@ -53,7 +60,9 @@ def plan_command(
             overrides["max_iterations"] = max_iterations
         if first_solution:
             overrides["first_solution"] = True
-        result = plan_scenario(sc, planner=planner, seed=seed, **overrides)
+        with Progress(f"planning {sc.name}") as bar:
+            bar.step(planner or sc.planner.name)
+            result = plan_scenario(sc, planner=planner, seed=seed, **overrides)
         world = sc.world()
         sp = shortest_path(world, sc.problem.start, sc.problem.goal)
         region = shortest_to_goal_region(world, sc.problem.start, sc.problem.goal, sc.problem.goal_tolerance)
@@ -72,7 +81,8 @@ def plan_command(
     if plot is not None:
         from freefloat import plotting
 
-        plotting.plot_plan(plot, world, result, sc.problem.start, sc.problem.goal, sp.path if sp else None)
+        with style_options(fig_opts):
+            plotting.plot_plan(plot, world, result, sc.problem.start, sc.problem.goal, sp.path if sp else None)
     s = result.stats
     if result.status in ("invalid_start", "invalid_goal"):
         typer.echo(f"{result.planner}: {result.status}: {result.message}")
@@ -88,19 +98,23 @@ def plan_command(
 def bench_planners(
     scenario: Path = typer.Argument(..., help="Scenario TOML file."),
     runs: int = typer.Option(100, "--runs", min=1, help="Seeded runs per planner (seeds 0..runs-1)."),
-    planners: Optional[List[str]] = typer.Option(None, "--planners", help="Planners to run (repeat or comma-separate; default all)."),
+    planners: Optional[List[str]] = typer.Option(None, "--planners", metavar="NAMES", help=f"Planners to run (repeat or comma-separate; default all): {', '.join(PLANNERS)}."),
     time_limit: float = typer.Option(1.0, "--time-limit", help="Time limit per run (s); anytime planners use all of it."),
     out: Path = typer.Option(Path("out/bench/planners"), "--out", help="Output directory."),
     ablation: bool = typer.Option(False, "--ablation", help="Add the improved RRT* with each of its strategies (a)-(c) switched off."),
+    formats: Optional[List[str]] = typer.Option(None, "--format", metavar="png|svg|pdf", help=FORMAT_HELP),
+    dpi: Optional[int] = typer.Option(None, "--dpi", help=DPI_HELP),
+    titles: bool = typer.Option(True, "--titles/--no-titles", help=TITLES_HELP),
 ) -> None:
     """Benchmark the planners on one scenario: CSV, summary, box plots, tree plots, best cost."""
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
     from rich.table import Table
 
     from freefloat.bench import VARIANTS, run_benchmark
-    from freefloat.planning import PLANNERS
+    from freefloat.figure_style import options as style_options
     from freefloat.scenario import load_scenario
+
+    fig_opts = figure_options(formats, dpi, titles)
 
     names = [n for item in (planners or list(PLANNERS)) for n in item.split(",") if n]
     if ablation:
@@ -114,17 +128,15 @@ def bench_planners(
         sc = load_scenario(scenario)
     except FreefloatError as err:
         fail(err)
-    console = Console(file=sys.stderr)
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console) as bar:
-        task = bar.add_task("planning", total=runs * len(names))
+    with Progress(f"bench {sc.name}", total=runs * len(names)) as bar, style_options(fig_opts):
 
         def tick(planner_name: str, seed: int) -> None:
-            bar.update(task, advance=1, description=f"{planner_name} seed {seed}")
+            bar.advance(f"{planner_name} seed {seed}")
 
         try:
             summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick)
         except FreefloatError as err:  # e.g. a PlannerBugError in one run
-            bar.stop()
+            bar.close(failed=True)
             fail(err)
     table = Table(title=f"{sc.name}: {runs} runs per planner, time limit {time_limit} s, shortest to the goal region {summary['shortest_length']:.3f} m")
     table.add_column("planner", no_wrap=True)
@@ -140,7 +152,8 @@ def bench_planners(
             cells.append("-" if m is None else f"{m['median'] * scale:.4g} [{m['iqr'] * scale:.3g}]")
         table.add_row(p, f"{e['success_rate'] * 100:.0f} %", *cells)
     Console(width=max(160, Console().width)).print(table)
-    typer.echo(f"wrote {out}/runs.csv, summary.json, boxplots.png, trees.png, best_cost.png")
+    exts = "/".join(fig_opts.formats)
+    typer.echo(f"wrote {out}/runs.csv, summary.json, boxplots.{exts}, trees.{exts}, best_cost.{exts} (captions in .txt)")
 
 
 def register(app: typer.Typer, bench_app: typer.Typer) -> None:

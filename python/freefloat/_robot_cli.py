@@ -165,49 +165,54 @@ def bench_dynamics(calls: int, batch: int, robots_dir: Path = ROBOTS_DIR) -> Non
         from freefloat.pinocchio_model import build
     except ImportError:
         pin = None
+    from freefloat._progress import Progress
+
     rows = []
-    for name in ("paper_3link", "spatial_7dof"):
-        robot = Robot.from_file(robots_dir / f"{name}.toml")
-        rng = np.random.default_rng(0)
-        q = robot.neutral_configuration()
-        q[robot.nq_base:] = rng.uniform(-1, 1, robot.n_joints)
-        v = rng.uniform(-0.5, 0.5, robot.nv)
-        tau = rng.uniform(-1, 1, robot.n_joints)
-        ours = {
-            "H": _per_call_us(lambda: robot.mass_matrix(q), calls),
-            "C v": _per_call_us(lambda: robot.nonlinear_effects(q, v), calls),
-            "J*": _per_call_us(lambda: robot.generalized_jacobian(q), calls),
-            "forward dynamics": _per_call_us(lambda: robot.forward_dynamics(q, v, tau), calls),
-        }
-        qs = np.tile(q, (batch, 1))
-        t0 = time.perf_counter()
-        robot.generalized_jacobian_batch(qs)
-        batch_s = time.perf_counter() - t0
-        theirs: dict[str, float] = {}
-        if pin is not None:
-            p = build(robot.spec)
-            m, d, b = p.model, p.data, p.nvb
-            v_pin = p.T(q) @ v
-            tau_pin = np.concatenate([np.zeros(b), tau])
-
-            def jstar() -> np.ndarray:
-                pin.computeJointJacobians(m, d, q)
-                pin.updateFramePlacements(m, d)
-                j = pin.getFrameJacobian(m, d, p.ee_frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-                h = pin.crba(m, d, q)
-                h = np.triu(h) + np.triu(h, 1).T
-                return j[:, b:] - j[:, :b] @ np.linalg.solve(h[:b, :b], h[:b, b:])
-
-            theirs = {
-                "H": _per_call_us(lambda: pin.crba(m, d, q), calls),
-                "C v": _per_call_us(lambda: pin.nonLinearEffects(m, d, q, v_pin), calls),
-                "J*": _per_call_us(jstar, calls),
-                "forward dynamics": _per_call_us(lambda: pin.aba(m, d, q, v_pin, tau_pin), calls),
+    with Progress("bench dynamics", total=2) as bar:
+        for name in ("paper_3link", "spatial_7dof"):
+            bar.step(f"timing {name}")
+            robot = Robot.from_file(robots_dir / f"{name}.toml")
+            rng = np.random.default_rng(0)
+            q = robot.neutral_configuration()
+            q[robot.nq_base:] = rng.uniform(-1, 1, robot.n_joints)
+            v = rng.uniform(-0.5, 0.5, robot.nv)
+            tau = rng.uniform(-1, 1, robot.n_joints)
+            ours = {
+                "H": _per_call_us(lambda: robot.mass_matrix(q), calls),
+                "C v": _per_call_us(lambda: robot.nonlinear_effects(q, v), calls),
+                "J*": _per_call_us(lambda: robot.generalized_jacobian(q), calls),
+                "forward dynamics": _per_call_us(lambda: robot.forward_dynamics(q, v, tau), calls),
             }
-        for key, us in ours.items():
-            rows.append((name, robot.nv, key, us, theirs.get(key)))
-        rows.append((name, robot.nv, f"J* batch of {batch} rows, per row (total {batch_s * 1e3:.1f} ms)",
-                     batch_s / batch * 1e6, None))
+            qs = np.tile(q, (batch, 1))
+            t0 = time.perf_counter()
+            robot.generalized_jacobian_batch(qs)
+            batch_s = time.perf_counter() - t0
+            theirs: dict[str, float] = {}
+            if pin is not None:
+                p = build(robot.spec)
+                m, d, b = p.model, p.data, p.nvb
+                v_pin = p.T(q) @ v
+                tau_pin = np.concatenate([np.zeros(b), tau])
+
+                def jstar() -> np.ndarray:
+                    pin.computeJointJacobians(m, d, q)
+                    pin.updateFramePlacements(m, d)
+                    j = pin.getFrameJacobian(m, d, p.ee_frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+                    h = pin.crba(m, d, q)
+                    h = np.triu(h) + np.triu(h, 1).T
+                    return j[:, b:] - j[:, :b] @ np.linalg.solve(h[:b, :b], h[:b, b:])
+
+                theirs = {
+                    "H": _per_call_us(lambda: pin.crba(m, d, q), calls),
+                    "C v": _per_call_us(lambda: pin.nonLinearEffects(m, d, q, v_pin), calls),
+                    "J*": _per_call_us(jstar, calls),
+                    "forward dynamics": _per_call_us(lambda: pin.aba(m, d, q, v_pin, tau_pin), calls),
+                }
+            for key, us in ours.items():
+                rows.append((name, robot.nv, key, us, theirs.get(key)))
+            rows.append((name, robot.nv, f"J* batch of {batch} rows, per row (total {batch_s * 1e3:.1f} ms)",
+                         batch_s / batch * 1e6, None))
+            bar.advance(name)
     typer.echo("| robot | nv | quantity | freefloat from Python, µs/call | Pinocchio from Python, µs/call |")
     typer.echo("|---|---|---|---|---|")
     for name, nv, key, us, pin_us in rows:

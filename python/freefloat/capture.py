@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from freefloat import _core
+from freefloat import _core, _repr
 from freefloat._toml import load_model, validate
 from freefloat.capture_scenario import CaptureScenarioFile
 from freefloat.errors import DimensionMismatchError, InvalidInputError, ScenarioError
@@ -232,6 +232,8 @@ def _plain(x: Any) -> Any:
 class KinematicMaps:
     """Kinematic-layer maps on a grid, base at its start pose."""
 
+    __repr__ = _repr.compact
+
     xs: Array
     """(nx,) inertial x, m."""
     ys: Array
@@ -247,6 +249,8 @@ class KinematicMaps:
 @dataclasses.dataclass(frozen=True)
 class EnergyMap:
     """The energy layer's field on a grid (Fig. 16), base at its start pose."""
+
+    __repr__ = _repr.compact
 
     xs: Array
     """(nx,) inertial x, m."""
@@ -264,6 +268,8 @@ class EnergyMap:
 class TrajectoryCheck:
     """Exact-distance check of a joint trajectory (:meth:`CaptureScenario.check_trajectory`)."""
 
+    __repr__ = _repr.compact
+
     min_clearance: Array
     """(N,) smallest distance of any body to any obstacle, m (negative: penetration)."""
     body_clearance: Array
@@ -277,6 +283,8 @@ class TrajectoryCheck:
 @dataclasses.dataclass(frozen=True)
 class CaptureTree:
     """The end-effector tree of the tree-expanding layer (inertial frame)."""
+
+    __repr__ = _repr.compact
 
     nodes: Array
     """(n, 2) m."""
@@ -300,6 +308,8 @@ class CaptureTree:
 class Pruned:
     """Nodes removed by the kinematic layer (Fig. 13)."""
 
+    __repr__ = _repr.compact
+
     points: Array
     """(m, 2) inertial, m."""
     reason: list[str]
@@ -310,6 +320,8 @@ class Pruned:
 class Waypoints:
     """Joint waypoints of the free-floating tracking, one per inertial EE waypoint."""
 
+    __repr__ = _repr.compact
+
     q: Array
     """(k, nq) configuration including the base pose the motion so far has produced."""
     ee_error_m: Array
@@ -319,6 +331,8 @@ class Waypoints:
 @dataclasses.dataclass(frozen=True)
 class Trajectory:
     """The timed plan at the output sample rate (SI; v and a include the base)."""
+
+    __repr__ = _repr.compact
 
     t: Array
     """(N,) s."""
@@ -339,6 +353,8 @@ class Trajectory:
 @dataclasses.dataclass(frozen=True)
 class SimulationTrace:
     """The forward simulation of the full dynamics under the planned torques."""
+
+    __repr__ = _repr.compact
 
     t: Array
     q: Array

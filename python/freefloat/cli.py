@@ -9,6 +9,7 @@ from __future__ import annotations
 import typer
 
 from freefloat import __version__
+from freefloat._cli_util import fail, hide_flag_metavars
 
 app = typer.Typer(
     name="freefloat",
@@ -22,7 +23,14 @@ app = typer.Typer(
 @app.callback(invoke_without_command=True)
 def _main(
     version: bool = typer.Option(False, "--version", help="Print the version and exit."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress output (results and errors only)."),
+    verbose: bool = typer.Option(False, "--verbose", "-v", help="Every step of a run as its own line, with its time."),
 ) -> None:
+    from freefloat import _progress
+
+    if quiet and verbose:
+        fail(ValueError("`--quiet` and `--verbose` exclude each other; give one"))
+    _progress.set_verbosity(_progress.QUIET if quiet else _progress.VERBOSE if verbose else _progress.NORMAL)
     if version:
         typer.echo(f"freefloat {__version__}")
         raise typer.Exit()
@@ -47,3 +55,4 @@ from freefloat._robot_cli import register as _register_robot_commands  # noqa: E
 _register_planning_commands(app, bench_app)  # plan, bench planners
 _register_robot_commands(app, bench_app)  # robot info, simulate, bench dynamics
 _register_compare_commands(app)  # compare (variants of a capture, report.html)
+hide_flag_metavars(app)  # on/off flags take no value: no `<bool>` in --help

@@ -14,7 +14,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from freefloat import _core
+from freefloat import _core, _repr
 from freefloat.scenario import Circle, Obstacle, Polygon, Rect, RotatedRect, Scenario
 
 #: The planner names, as accepted by :func:`plan` and ``freefloat plan --planner``.
@@ -123,6 +123,9 @@ class Tree:
     tree_ids: np.ndarray
     costs: np.ndarray
 
+    def __repr__(self) -> str:
+        return f"Tree({len(self.points)} states, {int(np.sum(self.parents >= 0))} edges)"
+
     def edges(self) -> np.ndarray:
         """Edges as an (m, 2, 2) array of segments, for plotting."""
         child = np.flatnonzero(self.parents >= 0)
@@ -154,6 +157,11 @@ class PlanResult:
     def solved(self) -> bool:
         """True for an exact solution."""
         return self.status == "exact"
+
+    def __repr__(self) -> str:
+        length = f", length {self.length:.3f} m" if self.length is not None else ""
+        return (f"PlanResult({self.planner!r}, seed={self.seed}, status={self.status!r}{length}, {len(self.path)} path states, "
+                f"{self.tree!r}, {self.stats.get('iterations')} iterations)")
 
     @property
     def length(self) -> float | None:
@@ -263,6 +271,8 @@ def plan_scenario(scenario: Scenario, planner: str | None = None, seed: int | No
 class ShortestPath:
     """The exact shortest path: ``path`` (n, 2) m and ``length`` m (an infimum: the path
     grazes obstacle vertices)."""
+
+    __repr__ = _repr.compact
 
     path: np.ndarray
     length: float

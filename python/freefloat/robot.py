@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from freefloat import _core
+from freefloat import _core, _repr
 from freefloat._toml import load_model, validate
 from freefloat.errors import DimensionMismatchError, InvalidInputError
 from freefloat.robot_file import RobotFile
@@ -65,6 +65,8 @@ def _to_dict(obj: Any) -> dict[str, Any]:
 class Momentum:
     """System momentum, inertial frame."""
 
+    __repr__ = _repr.compact
+
     linear: Array
     """Linear momentum P, kg m/s."""
     angular_origin: Array
@@ -83,6 +85,8 @@ class Momentum:
 @dataclasses.dataclass(frozen=True)
 class Kinematics:
     """Placements in the inertial frame (m); bodies in model order, base first."""
+
+    __repr__ = _repr.compact
 
     body_names: list[str]
     body_positions: Array
@@ -106,6 +110,8 @@ class Kinematics:
 class Drift:
     """Largest deviation of each invariant over a run (checked at every step)."""
 
+    __repr__ = _repr.compact
+
     linear_momentum: float
     """max |P(t) − P(0)|, kg m/s."""
     angular_momentum: float
@@ -124,6 +130,8 @@ class Drift:
 @dataclasses.dataclass(frozen=True)
 class SimulationResult:
     """A simulated run; one row per recorded sample."""
+
+    __repr__ = _repr.compact
 
     t: Array
     """(N,) s."""
@@ -152,6 +160,8 @@ class SimulationResult:
 @dataclasses.dataclass(frozen=True)
 class ReducedKinematicsResult:
     """Base motion for a prescribed joint motion at zero momentum; one row per sample."""
+
+    __repr__ = _repr.compact
 
     t: Array
     q: Array
