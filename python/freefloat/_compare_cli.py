@@ -79,9 +79,16 @@ def compare_command(
     if reason is not None:
         typer.echo(f"no verdict of {comparison.candidate} against {comparison.baseline}: {reason}")
     else:
+        from freefloat.compare_verdict import verdict_paragraph
+
         bad = comparison.not_improved()
-        typer.echo(f"{comparison.candidate} vs {comparison.baseline}: " +
-                   ("every metric improved" if not bad else f"NOT improved: {', '.join(m.key for m, _ in bad)}"))
+        worse = [m.key for m, x in bad if x.worse]
+        same = [m.key for m, x in bad if x.unchanged]
+        typer.echo(verdict_paragraph(comparison))
+        typer.echo(f"{comparison.candidate} vs {comparison.baseline}: " + (
+            "every metric improved" if not bad else
+            "NOT improved: " + "; ".join(part for part in (f"worse {', '.join(worse)}" if worse else "",
+                                                            f"unchanged (±{comparison.noise_band_pct:g} %) {', '.join(same)}" if same else "") if part)))
         for line in comparison.explanations():
             typer.echo(f"  why: {line}")
     typer.echo(f"wrote {len(written)} files to {out}")

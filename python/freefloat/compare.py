@@ -26,6 +26,7 @@ from typing import Any
 
 from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
 from freefloat.compare_metrics import (
+    NOISE_BAND_PCT,
     SUMMARY_OBJECTIVES,
     Change,
     Metric,
@@ -115,14 +116,19 @@ def _run(sc: CaptureScenario, v: Variant, seed: int | None) -> VariantRun:
 
 
 def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
-            baseline: str = BASELINE, candidate: str = CANDIDATE,
+            baseline: str = BASELINE, candidate: str = CANDIDATE, noise_band_pct: float = NOISE_BAND_PCT,
             progress: Callable[[str], None] | None = None) -> Comparison:
     """Plans every variant on the same scenario and seed (default: the scenario's) and computes
     their metrics. A variant whose plan fails keeps its status and NaN motion metrics; bad input
     (a bad scenario, an unknown variant name) raises :class:`~freefloat.InvalidInputError`.
-    ``candidate`` is judged against ``baseline`` metric by metric; ``progress(label)`` is called
-    before each plan."""
+    ``candidate`` is judged against ``baseline`` metric by metric, a change within
+    ``noise_band_pct`` % counting as unchanged; ``progress(label)`` is called before each plan.
+    The machine and its load are recorded with the timings (:func:`freefloat.machine.machine_info`)."""
+    from freefloat.machine import machine_info
+
     names = parse_variants(variants)
+    if not (isinstance(noise_band_pct, (int, float)) and 0 <= noise_band_pct < 100):
+        raise InvalidParameterError(f"invalid value for `noise_band_pct`: {noise_band_pct!r}; allowed: a percentage from 0 to below 100")
     for key, value in (("baseline", baseline), ("candidate", candidate)):
         if value not in VARIANTS:
             raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(ALL)}")
@@ -133,7 +139,8 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
             progress(f"planning {name}")
         runs[name] = _run(sc, VARIANTS[name], seed)
     used_seed = next((r.result.seed for r in runs.values() if r.result is not None), seed if seed is not None else sc.file.planner.seed)
-    return Comparison(sc, used_seed, runs, baseline, candidate, seed_given=seed is not None)
+    return Comparison(sc, used_seed, runs, baseline, candidate, seed_given=seed is not None, noise_band_pct=float(noise_band_pct),
+                      machine=machine_info())
 
 
 def _fmt(x: float) -> str:
@@ -157,6 +164,10 @@ class Comparison:
     baseline: str = BASELINE
     candidate: str = CANDIDATE
     seed_given: bool = False
+    noise_band_pct: float = NOISE_BAND_PCT
+    """A change within this many percent is "unchanged" (docs/decisions.md)."""
+    machine: dict[str, Any] = dataclasses.field(default_factory=dict)
+    """The machine the variants were planned (and timed) on, with its load then."""
 
     # ---- the table ----
 
@@ -167,14 +178,22 @@ class Comparison:
 
     @property
     def metrics(self) -> list[Metric]:
-        """The rows of the table (timings and summary objectives as far as any variant has them)."""
-        timing: dict[str, None] = {}
+        """The rows of the table (summary objectives as far as any variant has them); the layer
+        times are :attr:`timing_keys`, in a table of their own."""
         objectives: dict[str, None] = {}
         for r in self.runs.values():
             if r.result is not None:
-                timing.update(dict.fromkeys(r.result.timings_s))
                 objectives.update(dict.fromkeys(k for k in SUMMARY_OBJECTIVES if k in r.result.summary))
-        return metric_specs(self.scenario.robot.n_joints, list(timing), list(objectives))
+        return metric_specs(self.scenario.robot.n_joints, [], list(objectives))
+
+    @property
+    def timing_keys(self) -> list[str]:
+        """The keys of ``timings_s`` (layers, ``total``) seen in any variant, in order."""
+        keys: dict[str, None] = {}
+        for r in self.runs.values():
+            if r.result is not None:
+                keys.update(dict.fromkeys(r.result.timings_s))
+        return list(keys)
 
     def value(self, variant: str, key: str) -> float:
         return self.runs[variant].metrics.get(key, math.nan)
@@ -190,16 +209,30 @@ class Comparison:
                 return f"the {role} `{name}` has status `{run.status}`{why}"
         return None
 
-    def changes(self) -> dict[str, Change]:
-        """Candidate vs baseline per metric (empty when they cannot be compared)."""
-        if self.comparable() is not None:
+    def changes(self, candidate: str | None = None) -> dict[str, Change]:
+        """``candidate`` (default: the comparison's) vs the baseline per metric, changes within
+        the noise band unchanged (empty when they cannot be compared)."""
+        name = self.candidate if candidate is None else candidate
+        if candidate is None and self.comparable() is not None:
             return {}
-        return {m.key: change(m, self.value(self.baseline, m.key), self.value(self.candidate, m.key)) for m in self.metrics}
+        if not (self._solved(name) and self._solved(self.baseline)):
+            return {}
+        return {m.key: change(m, self.value(self.baseline, m.key), self.value(name, m.key), self.noise_band_pct) for m in self.metrics}
+
+    def _solved(self, name: str) -> bool:
+        return name in self.runs and self.runs[name].solved
 
     def not_improved(self) -> list[tuple[Metric, Change]]:
-        """The metrics with a direction where the candidate is not better than the baseline."""
+        """The metrics with a direction where the candidate is not better than the baseline by
+        more than the noise band (worse, or unchanged)."""
         ch = self.changes()
         return [(m, ch[m.key]) for m in self.metrics if m.key in ch and ch[m.key].improved is False]
+
+    def optimizing(self) -> list[str]:
+        """The variants that ran the dynamic layers (their stages are in :meth:`stages`), in
+        table order; a variant whose plan failed before the layers is not among them."""
+        stages = self.stages()
+        return [n for n in self.runs if n in stages]
 
     def stages(self) -> dict[str, list[StageDecision]]:
         """Per optimizing variant with a plan, what each dynamic stage did (in pipeline order)."""
@@ -296,16 +329,20 @@ class Comparison:
             "seed": self.seed,
             "baseline": self.baseline,
             "candidate": self.candidate,
+            "noise_band_pct": self.noise_band_pct,
+            "machine": self.machine,
             "comparable": self.comparable() is None,
             "not_comparable_reason": self.comparable(),
             "metrics": [{"key": m.key, "label": m.label, "unit": m.unit, "direction": m.direction} for m in self.metrics],
             "variants": {
                 n: {"label": r.variant.label, "status": r.status, "message": r.message, "overrides": r.variant.overrides,
-                    "wall_time_s": r.wall_time_s, "metrics": {m.key: _json_num(self.value(n, m.key)) for m in self.metrics}}
+                    "wall_time_s": r.wall_time_s, "metrics": {m.key: _json_num(self.value(n, m.key)) for m in self.metrics},
+                    "timings_s": dict(r.result.timings_s) if r.result is not None else {}}
                 for n, r in self.runs.items()
             },
             "changes": {k: {"baseline": _json_num(c.baseline), "candidate": _json_num(c.candidate),
-                            "change_pct": _json_num(c.change_pct), "improved": c.improved, "verdict": c.verdict}
+                            "change_pct": _json_num(c.change_pct), "improved": c.improved, "unchanged": c.unchanged,
+                            "verdict": c.verdict}
                         for k, c in ch.items()},
             "not_improved": [m.key for m, _ in self.not_improved()],
             "explanations": self.explanations(),

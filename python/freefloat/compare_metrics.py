@@ -49,7 +49,7 @@ def metric_specs(n_joints: int, timing_keys: list[str], objective_keys: list[str
                 rows.append(Metric(f"{stat}_{sym}{j}_{suffix}", f"{stat} {name} joint {j}", unit, "lower"))
     rows += [
         Metric("tau_sq_integral_n2m2s", "∫‖τ‖² dt", "N² m² s", "lower"),
-        Metric("executed_objective", "layer objective ∫(w_E T + w_τ‖τ‖²) dt", "–", "lower"),
+        Metric("executed_objective", "executed objective J = ∫(w_E T + w_τ‖τ‖²) dt", "–", "lower"),
         Metric("peak_base_omega_rad_s", "peak base angular speed |ω0|", "rad/s", "lower"),
         Metric("peak_base_speed_m_s", "peak base linear speed ‖v0‖", "m/s", "lower"),
         Metric("base_attitude_change_rad", "base attitude change |θ0(T) − θ0(0)|", "rad", "lower"),
@@ -166,6 +166,11 @@ def _number(x: Any) -> float:
         return math.nan
 
 
+#: The noise band of a verdict, percent: a change smaller than this (relative to the larger of the
+#: two values) is "unchanged", neither improved nor worse (docs/decisions.md).
+NOISE_BAND_PCT = 1.0
+
+
 @dataclasses.dataclass(frozen=True)
 class Change:
     """A candidate's value against the baseline's for one metric."""
@@ -175,20 +180,33 @@ class Change:
     change_pct: float
     """100 (candidate − baseline) / |baseline|; NaN when the baseline is 0 or a value is missing."""
     improved: bool | None
-    """True when strictly better in the metric's direction; None when it cannot be judged
-    (missing value or an informational metric)."""
+    """True when better in the metric's direction by more than the noise band; False when not
+    (worse, or unchanged: within the band); None when it cannot be judged (missing value or an
+    informational metric)."""
+    unchanged: bool = False
+    """True when the change is within the noise band (then ``improved`` is False)."""
 
     @property
     def verdict(self) -> str:
         if self.improved is None:
             return "n/a"
+        if self.unchanged:
+            return "unchanged"
         return "improved" if self.improved else "NOT improved"
 
+    @property
+    def worse(self) -> bool:
+        """Worse in the metric's direction by more than the noise band."""
+        return self.improved is False and not self.unchanged
 
-def change(metric: Metric, baseline: float, candidate: float) -> Change:
-    """The verdict of ``candidate`` against ``baseline`` for ``metric`` (equal is not improved)."""
+
+def change(metric: Metric, baseline: float, candidate: float, band_pct: float = NOISE_BAND_PCT) -> Change:
+    """The verdict of ``candidate`` against ``baseline`` for ``metric``: a difference within
+    ``band_pct`` % of the larger magnitude is unchanged (equal values are unchanged, not improved)."""
     pct = 100.0 * (candidate - baseline) / abs(baseline) if baseline != 0 and math.isfinite(baseline) else math.nan
     if metric.direction is None or not (math.isfinite(baseline) and math.isfinite(candidate)):
         return Change(baseline, candidate, pct, None)
+    if abs(candidate - baseline) <= band_pct / 100.0 * max(abs(baseline), abs(candidate)):
+        return Change(baseline, candidate, pct, False, unchanged=True)
     better = candidate < baseline if metric.direction == "lower" else candidate > baseline
     return Change(baseline, candidate, pct, bool(better))

@@ -7,23 +7,22 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from freefloat.capture_output import GIF
+from freefloat import figure_style
 
 if TYPE_CHECKING:
     from freefloat.compare import Comparison, VariantRun
 
 TABLES = ("metrics.md", "metrics.csv", "metrics.json")
 REPORT = "report.html"
+#: The before/after animation: the baseline and the candidate side by side.
+GIF = "before_after.gif"
 
 
-def animated(c: Comparison) -> VariantRun | None:
-    """The variant whose animation the report shows: the candidate (multi-layer), else the
-    baseline (unoptimized), else none (neither has a trajectory)."""
-    for name in (c.candidate, c.baseline):
-        run = c.runs.get(name)
-        if run is not None and run.solved:
-            return run
-    return None
+def animated(c: Comparison) -> list[VariantRun]:
+    """The variants the animation shows, side by side: the baseline (before) and the candidate
+    (after), as far as they have a trajectory."""
+    runs = [c.runs.get(n) for n in dict.fromkeys((c.baseline, c.candidate))]
+    return [r for r in runs if r is not None and r.solved]
 
 
 def steps(c: Comparison, *, figures: bool, gif: bool, report: bool) -> list[str]:
@@ -34,9 +33,8 @@ def steps(c: Comparison, *, figures: bool, gif: bool, report: bool) -> list[str]
     out.append("metrics tables")
     if figures and any(r.solved for r in c.runs.values()):
         out += list(PLOTS)
-    anim = animated(c)
-    if gif and anim is not None:
-        out.append(f"{anim.variant.name}/{GIF}")
+    if gif and animated(c):
+        out.append(GIF)
     if report:
         out.append(REPORT)
     return out
@@ -49,7 +47,7 @@ def _stages_section(c: Comparison) -> str:
 
 def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: bool, variant_figures: bool,
               progress: Callable[[str], None] | None) -> list[Path]:
-    from freefloat import capture_plots, compare_plots, compare_report
+    from freefloat import capture_animation, compare_plots, compare_report
 
     labels = iter(steps(c, figures=figures, gif=gif, report=report))
 
@@ -75,12 +73,13 @@ def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: boo
             step()
             if (written_path := plot(c, out / name)) is not None:  # Figs. 16–17 need an optimized variant
                 figure_paths.append(written_path)
-    written += figure_paths
+    written += [f for p in figure_paths for f in figure_style.written_files(p)]
     gif_path = None
     anim = animated(c)
-    if gif and anim is not None:
+    if gif and anim:
         step()
-        gif_path = capture_plots.write_gif(anim.result, out / anim.variant.name / GIF)
+        before_after = [(f"{'before' if r.variant.name == c.baseline else 'after'}: {r.variant.label}", r.result) for r in anim]
+        gif_path = capture_animation.write_gif(before_after, out / GIF)
         written.append(gif_path)
     if report:
         step()

@@ -25,6 +25,7 @@ if TYPE_CHECKING:
 
 #: Figure files of the comparison, with the paper figure each reproduces.
 FIGURES = {
+    "scenario.png": "— (the report's first picture)",
     "fig19_joint_velocities.png": "Fig. 19",
     "fig20_joint_accelerations.png": "Fig. 20",
     "fig21_joint_torques.png": "Fig. 21",
@@ -120,6 +121,30 @@ def plot_base_velocity(c: Comparison, path: Path) -> Path:
                                        "(m/s) of the base CoM, inertial frame", "Fig. 22"))
 
 
+@styled
+def plot_scenario(c: Comparison, path: Path) -> Path:
+    """The scenario with the paths before and after: obstacles, the arm at its start, the
+    executed end-effector path of every solved variant in its colour, start and grasp point."""
+    plt = _plt()
+    sc = c.scenario
+    fig, ax = plt.subplots(figsize=(fs.COLUMN_WIDTH * 1.6, fs.COLUMN_WIDTH * 1.6))
+    capture_plots.draw_obstacles(ax, sc, sc.q0)
+    capture_plots.draw_robot(ax, capture_plots.body_outlines(sc.robot, sc.q0)[0], color="0.35")
+    drawn = _drawn(c)
+    for r in drawn:
+        ee = r.result.trajectory.ee
+        ax.plot(ee[:, 0], ee[:, 1], **{**_style(r, c), "linewidth": 2.0 if r.variant.name in (c.baseline, c.candidate) else 1.3})
+    any_result = next((r.result for r in c.runs.values() if r.result is not None), None)
+    if any_result is not None:
+        capture_plots._start_goal(ax, any_result)
+        capture_plots._frame(ax, any_result, [r.result.trajectory.ee for r in drawn])
+    ax.legend(loc="best")
+    title(ax, sc.name)
+    names = ", ".join(f"{r.variant.label} ({r.variant.color_name})" for r in drawn) or "no solved variant"
+    return save(fig, path, f"{sc.name}: the arm at its start (grey), the obstacles (numbered as in the scenario file) and the "
+                           f"executed end-effector path of each variant: {names}; inertial frame, m.")
+
+
 #: The metrics of the bar chart: (label, unit, function of the metrics dict).
 BARS = (
     ("peak |τ| (max over joints)", "N m", lambda m, n: max((m.get(f"peak_tau{j}_nm", math.nan) for j in range(1, n + 1)), default=math.nan)),
@@ -178,6 +203,7 @@ def _of_optimized_run(plot: Callable[[Any, Path], Path]) -> Callable[[Comparison
 
 
 PLOTS = {
+    "scenario.png": plot_scenario,
     "fig19_joint_velocities.png": plot_joint_velocities,
     "fig20_joint_accelerations.png": plot_joint_accelerations,
     "fig21_joint_torques.png": plot_joint_torques,

@@ -1,7 +1,11 @@
 """``report.html`` of ``freefloat compare``: one self-contained page (figures and the GIF inlined
-as base64 data URIs, CSS inline, no network) with the scenario, the variants and their statuses,
-the metrics table, the metrics that did not improve (in words), every figure, the animation, the
-per-layer timings and the command that regenerates the page. Every text is HTML-escaped.
+as data URIs, CSS inline, no network). It leads with the result: the first screen is the
+scenario picture with the paths before and after and a one-paragraph verdict over every
+optimizing variant; then a table of contents, the paper's claims reproduced or not, the metrics
+(changes within the noise band are "unchanged", the objective defined), the metrics that did
+not improve (in words), what each dynamic layer did, every figure with its caption, the
+before/after animation side by side, the timings with the machine and its load, the scenario,
+the variants and the command that regenerates the page. Every text is HTML-escaped.
 """
 
 from __future__ import annotations
@@ -29,6 +33,10 @@ thead th { background: #f0f0f0; text-align: left; }
 td.improved { color: #17631c; } td.not-improved { color: #b00020; font-weight: bold; }
 td.bad-status { color: #b00020; }
 figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+.lead { display: flex; gap: 1.5em; align-items: flex-start; flex-wrap: wrap; }
+.lead figure { flex: 0 1 480px; margin: 0; } .lead .verdict { flex: 1 1 360px; font-size: 1.05em; }
+nav ol { columns: 2; font-size: .9em; margin: .3em 0; } td.unchanged { color: #555; }
+.definition { background: #f6f8ff; border-left: 4px solid #4060c0; padding: .4em .8em; font-size: .9em; }
 figcaption { font-size: .9em; color: #555; }
 pre { background: #f6f6f6; padding: .6em; overflow-x: auto; }
 .warning { background: #fff3f3; border-left: 4px solid #b00020; padding: .4em .8em; }
@@ -41,20 +49,47 @@ IMAGE_CHECK = ("window.addEventListener('load', function () { var im = document.
                " for (var i = 0; i < im.length; i++) { if (im[i].complete && im[i].naturalWidth > 0) n++; }"
                " document.body.setAttribute('data-loaded', n + '/' + im.length); });")
 
-CAPTIONS = {
-    "fig19_joint_velocities.png": "Fig. 19 — joint angular velocities q̇ (rad/s) per joint",
-    "fig20_joint_accelerations.png": "Fig. 20 — joint angular accelerations q̈ (rad/s²) per joint",
-    "fig21_joint_torques.png": "Fig. 21 — joint torques τ (N m) of the free-floating inverse dynamics",
-    "fig22_base_velocity.png": "Fig. 22 — disturbance to the base: angular velocity ω0 and linear velocity v0 (inertial)",
-    "metrics_bars.png": "Main metrics per variant",
-    "fig16_energy_map.png": "Fig. 16 — energy distribution (T_min per unit EE speed at the start base pose) with the path before and after the dynamic layers",
-    "fig17_dynamic_path.png": "Fig. 17 — end-effector path of the tree and kinematic layers and after the dynamic layers",
-}
+#: The first picture of the page (compare_plots.plot_scenario).
+SCENARIO_FIGURE = "scenario"
+
+#: The page's sections: (anchor, heading), in order (the table of contents).
+SECTIONS = (
+    ("claims", "The paper's claims, reproduced or not"),
+    ("metrics", "Metrics"),
+    ("not-improved", "Metrics that did not improve"),
+    ("stages", "What the dynamic layers did"),
+    ("figures", "Figures"),
+    ("animation", "Animation"),
+    ("timings", "Time per layer"),
+    ("scenario", "Scenario"),
+    ("variants", "Variants"),
+    ("regenerate", "Regenerate"),
+)
 
 
 def data_uri(path: Path) -> str:
-    mime = {".png": "image/png", ".gif": "image/gif"}[path.suffix.lower()]
+    mime = {".png": "image/png", ".gif": "image/gif", ".svg": "image/svg+xml"}[path.suffix.lower()]
     return f"data:{mime};base64,{base64.b64encode(path.read_bytes()).decode('ascii')}"
+
+
+def _shown(path: Path) -> Path | None:
+    """The file of a figure a browser can show inline: its PNG, else its SVG (a PDF-only
+    figure is linked by name instead)."""
+    for suffix in (".png", ".svg"):
+        if path.with_suffix(suffix).is_file():
+            return path.with_suffix(suffix)
+    return None
+
+
+def _figure(path: Path) -> str:
+    from freefloat.figure_style import read_caption
+
+    caption = read_caption(path) or path.stem
+    shown = _shown(path)
+    if shown is None:
+        return f"<figure><p>{escape(path.name)} (not shown: written as PDF only)</p><figcaption>{escape(caption)}</figcaption></figure>"
+    return (f'<figure><img alt="{escape(shown.name)}" src="{data_uri(shown)}"><figcaption>{escape(caption)} '
+            f"({escape(shown.name)})</figcaption></figure>")
 
 
 def _fmt(x: float) -> str:
@@ -113,11 +148,29 @@ def _metrics(c: Comparison) -> str:
             verdict = ("n/a", "")
         else:
             pct = f"{x.change_pct:+.1f} % " if math.isfinite(x.change_pct) else ""
-            verdict = (escape(pct + x.verdict), "improved" if x.improved else "not-improved")
+            verdict = (escape(pct + x.verdict), "improved" if x.improved else "unchanged" if x.unchanged else "not-improved")
         better = {"lower": "lower", "higher": "higher", None: "–"}[m.direction]
         rows.append([(escape(m.label), ""), (escape(m.unit), "text"), (better, "text"),
                      *((escape(_fmt(c.value(n, m.key))), "") for n in names), verdict])
-    return _table(["metric", "unit", "better", *map(escape, names), escape(c.change_header)], rows)
+    table = _table(["metric", "unit", "better", *map(escape, names), escape(c.change_header)], rows)
+    return (_objective_definition(c) + table + f"<p>A change within ±{c.noise_band_pct:g} % of the larger value is "
+            "<i>unchanged</i> (neither improved nor worse); equal values are unchanged. Times are in "
+            '<a href="#timings">their own table</a>.</p>')
+
+
+def _objective_definition(c: Comparison) -> str:
+    """Where the executed objective is used, what it is (with this scenario's weights)."""
+    opt = c.scenario.spec().get("optimization", {})
+    w_e, w_t = opt.get("weight_energy"), opt.get("weight_torque")
+
+    def weight(x: Any, unit: str) -> str:
+        return f"{x:g} {unit}" if x is not None else f"the core's default (docs/scenario-format.md), {unit}"
+
+    return ('<p class="definition"><b>Executed objective</b> J = ∫ (w_E T + w_τ ‖τ‖²) dt over the executed trajectory: '
+            "T the kinetic energy of the whole system (J), τ the joint torques of the free-floating inverse dynamics (N m), "
+            f"w_E = {escape(weight(w_e, '1/(J s)'))}, w_τ = {escape(weight(w_t, '1/(N² m² s)'))} "
+            "(<code>optimization.weight_energy</code>, <code>weight_torque</code>). It is dimensionless, and it is what "
+            "the dynamic layers lower: each layer's plan is kept only when it lowers J (docs/decisions.md).</p>")
 
 
 def _not_improved(c: Comparison) -> str:
@@ -139,7 +192,10 @@ def _not_improved(c: Comparison) -> str:
         return "".join(parts)
     items = []
     for m, x in bad:
-        worse = "equal to" if x.candidate == x.baseline else ("higher than" if x.candidate > x.baseline else "lower than")
+        if x.unchanged:
+            worse = "equal to" if x.candidate == x.baseline else f"within ±{c.noise_band_pct:g} % (unchanged) of"
+        else:
+            worse = "higher than" if x.candidate > x.baseline else "lower than"
         pct = f" ({x.change_pct:+.1f} %)" if math.isfinite(x.change_pct) else ""
         goal = "lower" if m.direction == "lower" else "higher"
         items.append(f"<li><b>{escape(m.label)}</b> did not improve: {escape(_fmt(x.candidate))} {escape(m.unit)} with "
@@ -153,28 +209,75 @@ def _not_improved(c: Comparison) -> str:
     return "".join(parts)
 
 
-def _stages(c: Comparison) -> str:
-    stages = c.stages()
-    if not stages:
+def stage_records(c: Comparison) -> dict[str, list[dict[str, Any]]]:
+    """Per optimizing variant, its dynamic stages as records ``{name, objective_before,
+    objective_after, kept, detail, time_s}`` — the one place that adapts the core's summary
+    (:meth:`Comparison.stages`) to the shape the page draws."""
+    out = {}
+    for variant, decisions in c.stages().items():
+        timings = c.runs[variant].result.timings_s
+        layer_time = {"energy_layer": "energy", "torque_layer": "torque"}
+        out[variant] = [{"name": d.label, "objective_before": d.objective_before, "objective_after": d.objective, "kept": d.kept,
+                         "detail": d.detail, "time_s": timings.get(layer_time.get(d.stage, d.stage), math.nan)} for d in decisions]
+    return out
+
+
+def _decision(r: dict[str, Any]) -> str:
+    if r["kept"]:
+        return "kept"
+    if not math.isfinite(r["objective_after"]):
+        return "no candidate"
+    return "not kept (raised the objective)" if r["objective_after"] > r["objective_before"] else "not kept (no gain)"
+
+
+def stages_section(records: dict[str, list[dict[str, Any]]]) -> str:
+    """One table per optimizing variant over its stage records (:func:`stage_records`)."""
+    if not records:
         return "<p>No optimizing variant has a plan.</p>"
     parts = ["<p>Each dynamic stage's plan is tracked, timed and sampled like the final trajectory and kept only when it "
-             "lowers the executed objective ∫(w_E T + w_τ‖τ‖²) dt of the plan so far (docs/decisions.md).</p>"]
-    for n, ds in stages.items():
-        rows = [[(escape(d.label), ""), (escape(_fmt(d.objective_before)), ""), (escape(_fmt(d.objective)), ""),
-                 (escape(d.verdict), "improved" if d.kept else "not-improved"), (escape(d.detail), "text")] for d in ds]
-        parts.append(f"<h3>{escape(n)}</h3>" + _table(["stage", "objective before", "objective of its plan", "decision", "detail"], rows))
+             'lowers the <a href="#metrics">executed objective</a> J = ∫(w_E T + w_τ‖τ‖²) dt of the plan so far '
+             "(docs/decisions.md).</p>"]
+    for variant, rows in records.items():
+        cells = [[(escape(r["name"]), ""), (escape(_fmt(r["objective_before"])), ""), (escape(_fmt(r["objective_after"])), ""),
+                  (escape(_decision(r)), "improved" if r["kept"] else "not-improved"), (escape(r["detail"]), "text"),
+                  (escape(_fmt(r["time_s"] * 1e3)), "")] for r in rows]
+        parts.append(f"<h3>{escape(variant)}</h3>" + _table(["stage", "J before", "J of its plan", "decision", "detail", "time (ms)"], cells))
     return "".join(parts)
 
 
 def _timings(c: Comparison) -> str:
+    from freefloat.machine import describe
+
     names = [n for n, r in c.runs.items() if r.result is not None]
-    keys: dict[str, None] = {}
-    for n in names:
-        keys.update(dict.fromkeys(c.runs[n].result.timings_s))
+    keys = c.timing_keys
+    machine = (f"<p>Measured on {escape(describe(c.machine))}, load taken when the variants were planned; on a loaded "
+               "machine the times are longer (docs/benchmarks.md has medians over repeated runs).</p>") if c.machine else ""
     if not names or not keys:
-        return "<p>No variant was planned, so no layer was timed.</p>"
+        return machine + "<p>No variant was planned, so no layer was timed.</p>"
     rows = [[(escape(k), ""), *((escape(_fmt(c.runs[n].result.timings_s.get(k, math.nan) * 1e3)), "") for n in names)] for k in keys]
-    return _table(["layer (ms)", *map(escape, names)], rows)
+    rows.append([("wall time of the variant (plan and metrics)", ""), *((escape(_fmt(c.runs[n].wall_time_s * 1e3)), "") for n in names)])
+    return machine + _table(["layer (ms)", *map(escape, names)], rows)
+
+
+def _claims(c: Comparison) -> str:
+    from freefloat.compare_verdict import claim_outcome, claims
+
+    names = [n for n in c.optimizing() if c.runs[n].solved]
+    if not names or not c._solved(c.baseline):
+        return (f"<p>No optimizing variant with a plan to judge against {escape(c.baseline)}, so the paper's claims about the "
+                "multi-layer optimization (§5.1) are not tested by this run.</p>")
+    rows = []
+    for claim in claims(c.scenario.robot.n_joints):
+        cells = [(escape(claim.text), "text"), (escape(claim.figure), "text")]
+        for n in names:
+            outcome, detail = claim_outcome(c, claim, n)
+            cls = {"reproduced": "improved", "partly": "unchanged", "not reproduced": "not-improved"}.get(outcome, "")
+            cells.append((f"<b>{escape(outcome)}</b> ({escape(detail)})", cls))
+        rows.append(cells)
+    return (f"<p>The paper (§5.1) claims that the multi-layer optimization, against the plan before it, gives the effects below. "
+            f"Each is <b>reproduced</b> here when every metric of it improved beyond the ±{c.noise_band_pct:g} % band against "
+            f"{escape(c.baseline)}, <b>partly</b> when some did.</p>"
+            + _table(["claim", "paper", *(escape(c.runs[n].variant.label) for n in names)], rows))
 
 
 def _roles(c: Comparison) -> str:
@@ -183,34 +286,49 @@ def _roles(c: Comparison) -> str:
     return f"Curves: {colours}. The verdict column judges {c.candidate} against {c.baseline}."
 
 
-def write_report(c: Comparison, path: Path, *, figures: list[Path], gif: Path | None, command: str) -> Path:
-    """Writes the page; ``figures`` and ``gif`` are the image files to inline (in order)."""
+def _lead(c: Comparison, figures: list[Path]) -> str:
+    """The first screen: the scenario picture and the verdict paragraph."""
+    from freefloat.compare_verdict import verdict_paragraph
+
+    hero = next((p for p in figures if p.stem == SCENARIO_FIGURE), None)
+    picture = _figure(hero) if hero is not None else "<p>No scenario picture (<code>--no-figures</code> or no solved variant).</p>"
+    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    return (f'<div class="lead">{picture}<div class="verdict"><p id="verdict">{escape(verdict_paragraph(c))}</p>'
+            f"<p>Variants of the same capture (same scenario, goal, seed {c.seed} and time law), freefloat "
+            f"{escape(__version__)}, {escape(stamp)}. {escape(_roles(c))}</p></div></div>")
+
+
+def _contents() -> str:
+    return "<nav><b>Contents</b><ol>" + "".join(f'<li><a href="#{a}">{escape(h)}</a></li>' for a, h in SECTIONS) + "</ol></nav>"
+
+
+def _animation(c: Comparison, gif: Path | None) -> str:
     from freefloat.compare_output import animated
 
-    figs = "".join(f'<figure><img alt="{escape(p.name)}" src="{data_uri(p)}"><figcaption>{escape(CAPTIONS.get(p.name, p.name))}'
-                   f" ({escape(p.name)})</figcaption></figure>" for p in figures) or "<p>Figures were not written (<code>--no-figures</code> or no solved variant).</p>"
-    anim = animated(c)
-    if gif is not None and anim is not None:
-        animation = (f'<figure><img alt="{escape(gif.name)}" src="{data_uri(gif)}"><figcaption>The arm and the drifting base, '
-                     f"variant {escape(anim.variant.name)} ({escape(anim.variant.label)})</figcaption></figure>")
-    else:
-        why = "no variant has a trajectory" if anim is None else "not written (--no-gif)"
-        animation = f"<p>No animation: {escape(why)}.</p>"
+    runs = animated(c)
+    if gif is not None and runs:
+        shown = " and ".join(f"{r.variant.name} ({r.variant.label})" for r in runs)
+        side = "side by side, on the same clock" if len(runs) > 1 else "alone (no other variant has a trajectory)"
+        return (f'<figure><img alt="{escape(gif.name)}" src="{data_uri(gif)}"><figcaption>The arm and the drifting base, '
+                f"before and after: variant {escape(shown)}, {escape(side)}.</figcaption></figure>")
+    why = "no variant has a trajectory" if not runs else "not written (--no-gif)"
+    return f"<p>No animation: {escape(why)}.</p>"
+
+
+def write_report(c: Comparison, path: Path, *, figures: list[Path], gif: Path | None, command: str) -> Path:
+    """Writes the page; ``figures`` (first file of each, its caption beside it) and ``gif`` are
+    the images to inline, the scenario picture first on the page, the others in order."""
+    others = [p for p in figures if p.stem != SCENARIO_FIGURE]
+    figs = "".join(_figure(p) for p in others) or "<p>Figures were not written (<code>--no-figures</code> or no solved variant).</p>"
     title = f"freefloat compare: {c.scenario.name}"
-    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
-    body = f"""<h1>{escape(title)}</h1>
-<p>Variants of the same capture (same scenario, goal, seed and time law), freefloat {escape(__version__)}, {escape(stamp)}.
-{escape(_roles(c))}</p>
-<h2>Scenario</h2>{_scenario(c)}
-<h2>Variants</h2>{_variants(c)}
-<h2>Metrics</h2>{_metrics(c)}
-<h2>Metrics that did not improve</h2>{_not_improved(c)}
-<h2>What the dynamic layers did</h2>{_stages(c)}
-<h2>Figures</h2>{figs}
-<h2>Animation</h2>{animation}
-<h2>Time per layer</h2>{_timings(c)}
-<h2>Regenerate</h2><pre>{escape(command)}</pre>
-<p>Tables: metrics.md, metrics.csv, metrics.json; each variant's trajectory.csv and summary.json in its own folder (docs/compare.md).</p>"""
+    sections = {
+        "claims": _claims(c), "metrics": _metrics(c), "not-improved": _not_improved(c), "stages": stages_section(stage_records(c)),
+        "figures": figs, "animation": _animation(c, gif), "timings": _timings(c), "scenario": _scenario(c),
+        "variants": _variants(c), "regenerate": f"<pre>{escape(command)}</pre><p>Tables: metrics.md, metrics.csv, metrics.json; "
+                                                 "each variant's trajectory.csv and summary.json in its own folder (docs/compare.md).</p>",
+    }
+    body = f"<h1>{escape(title)}</h1>\n{_lead(c, figures)}\n{_contents()}\n" + "\n".join(
+        f'<h2 id="{a}">{escape(h)}</h2>{sections[a]}' for a, h in SECTIONS)
     page = (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>{escape(title)}</title>'
             f"<style>{CSS}</style><script>{IMAGE_CHECK}</script></head>\n<body>\n{body}\n</body></html>\n")
     path.parent.mkdir(parents=True, exist_ok=True)
