@@ -19,9 +19,10 @@ $(BIN)/maturin:
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet "maturin>=1.7,<2"
 
-# Release build: the planners and the dynamics are only representative when optimized.
+# Release build: the planners and the dynamics are only representative when optimized. Not
+# --quiet: the first build compiles the core for minutes, and `make demo` shows its progress.
 build: $(BIN)/maturin
-	$(BIN)/maturin develop --release --quiet
+	$(BIN)/maturin develop --release
 
 build-test: $(BIN)/maturin
 	$(BIN)/maturin develop --release --quiet --extras test
