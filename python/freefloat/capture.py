@@ -15,6 +15,7 @@ Frames: inertial unless a name says ``base``; q = ``[x0, y0, θ0, q1..qn]`` (doc
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import math
 import tomllib
@@ -172,6 +173,18 @@ class CaptureScenario:
         f = self.file
         return (f"CaptureScenario({f.name!r}, robot={self.robot.name!r}, {len(f.obstacles)} inertial + "
                 f"{len(f.base_obstacles)} base-frame obstacles, {len(f.keep_out)} keep-out zones)")
+
+
+@functools.cache
+def _defaults_json() -> str:
+    return _core.capture_defaults()
+
+
+def capture_defaults() -> dict[str, Any]:
+    """Every optional key of a capture scenario at the value the core uses when it is left out
+    (the core's own defaults, not a copy; docs/capture-pipeline.md's table is tested against
+    them). ``tracking.corner_radius_m`` maps each ``optimization.policy`` to its default."""
+    return json.loads(_defaults_json())
 
 
 def load_capture_scenario(path: str | Path) -> CaptureScenario:

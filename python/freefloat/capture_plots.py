@@ -22,9 +22,6 @@ from freefloat import figure_style as fs
 from freefloat.figure_style import OBSTACLE, save, styled, title
 
 BASE_OBSTACLE = {"facecolor": "tab:olive", "edgecolor": "0.25", "linewidth": 0.6, "alpha": 0.7, "zorder": 2}
-#: The core's default of ``kinematic.manipulability_threshold`` (m², docs/capture-pipeline.md),
-#: drawn when a scenario leaves it out (the core does not report the value it used).
-CORE_MANIPULABILITY_THRESHOLD = 0.01
 KEEP_OUT = {"facecolor": "none", "edgecolor": "tab:red", "linewidth": 1.0, "linestyle": "--", "zorder": 2}
 
 
@@ -293,7 +290,9 @@ def plot_manipulability(result: CaptureResult, maps: KinematicMaps, path: Path, 
     positions = [i + 1 for i, d in enumerate(data) if len(d)]
     if positions:
         bx.boxplot([d for d in data if len(d)], positions=positions, whis=(0, 100))
-    threshold = sc.spec().get("kinematic", {}).get("manipulability_threshold", CORE_MANIPULABILITY_THRESHOLD)
+    from freefloat.capture import capture_defaults
+
+    threshold = sc.spec().get("kinematic", {}).get("manipulability_threshold", capture_defaults()["kinematic"]["manipulability_threshold"])
     if threshold is not None:
         bx.axhline(threshold, color="tab:blue", linestyle=":", label=f"singularity threshold {threshold:g} m²")
         for i, d in enumerate(data):

@@ -160,11 +160,13 @@ def _metrics(c: Comparison) -> str:
 
 def _objective_definition(c: Comparison) -> str:
     """Where the executed objective is used, what it is (with this scenario's weights)."""
-    opt = c.scenario.spec().get("optimization", {})
-    w_e, w_t = opt.get("weight_energy"), opt.get("weight_torque")
+    from freefloat.capture import capture_defaults
 
-    def weight(x: Any, unit: str) -> str:
-        return f"{x:g} {unit}" if x is not None else f"the core's default (docs/scenario-format.md), {unit}"
+    given, default = c.scenario.spec().get("optimization", {}), capture_defaults()["optimization"]
+    w_e, w_t = (given.get(k, default[k]) for k in ("weight_energy", "weight_torque"))
+
+    def weight(x: float, unit: str) -> str:
+        return f"{x:g} {unit}"
 
     return ('<p class="definition"><b>Executed objective</b> J = ∫ (w_E T + w_τ ‖τ‖²) dt over the executed trajectory: '
             "T the kinetic energy of the whole system (J), τ the joint torques of the free-floating inverse dynamics (N m), "

@@ -172,6 +172,12 @@ fn plan_dict<'py>(
 }
 
 /// `plan_capture(spec_json) -> dict` (docs/capture-pipeline.md).
+/// Every optional key of the capture spec at its default, as JSON (docs are tested against it).
+#[pyfunction]
+fn capture_defaults() -> String {
+    capture::default_spec().to_string()
+}
+
 #[pyfunction]
 fn plan_capture<'py>(py: Python<'py>, spec_json: &str) -> PyResult<Bound<'py, PyDict>> {
     let text = spec_json.to_string();
@@ -294,6 +300,7 @@ fn check_trajectory<'py>(
 /// Registers the capture bindings on the native module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_capture, m)?)?;
+    m.add_function(wrap_pyfunction!(capture_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(kinematic_maps, m)?)?;
     m.add_function(wrap_pyfunction!(energy_map, m)?)?;
     m.add_function(wrap_pyfunction!(check_trajectory, m)?)?;

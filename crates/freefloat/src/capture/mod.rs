@@ -7,6 +7,7 @@
 //! See docs/capture-pipeline.md for the pipeline, the options and their defaults, and the
 //! handling of the base drift.
 
+mod defaults;
 mod maps;
 mod optimize;
 mod options;
@@ -17,6 +18,7 @@ mod spec;
 mod summary;
 mod timed;
 
+pub use defaults::default_spec;
 pub use maps::{
     check_trajectory, energy_map, kinematic_maps, EnergyMap, KinematicMaps, TrajectoryCheck,
 };

@@ -219,7 +219,8 @@ pub fn parse_spec(text: &str) -> Result<(CaptureProblem, CaptureOptions)> {
     };
     let grasp = Grasp {
         point: point(required(gm, "grasp", "point")?, "grasp.point")?,
-        tolerance_m: opt_number(gm, "grasp", "tolerance_m")?.unwrap_or(1e-3),
+        tolerance_m: opt_number(gm, "grasp", "tolerance_m")?
+            .unwrap_or(super::defaults::GRASP_TOLERANCE_M),
         approach_rad,
     };
 
