@@ -260,7 +260,8 @@ def test_start_in_collision_names_link_and_obstacle(tmp_path: Path) -> None:
     p = _write(tmp_path, BASE + f"[[obstacles]]\nkind = \"circle\"\ncenter = [{mid[0]}, {mid[1]}]\nradius = 0.05\n")
     res = ff.plan_capture(p)
     assert res.status == "invalid_start"
-    assert names[2] in res.message and "obstacles[0]" in res.message
+    # Obstacles are numbered from 1 in messages, as in the figures and the paper.
+    assert names[2] in res.message and "obstacle 1 (circle" in res.message and "obstacles[0]" not in res.message
 
 
 @pytest.mark.parametrize("name", SCENARIOS)

@@ -1,31 +1,47 @@
-"""The README's Planning examples run as written (so the docs cannot rot)."""
+"""Every command and Python snippet of the README runs as written (so the docs cannot rot): the
+``freefloat ...`` lines of its command blocks through the CLI (output folders moved under a
+temporary directory), and its Python blocks in the repository root."""
 
 from __future__ import annotations
 
 import os
 import re
+import shlex
 from pathlib import Path
 
 import pytest
+from typer.testing import CliRunner
+
+from freefloat.cli import app
 
 ROOT = Path(__file__).resolve().parent.parent
+README = (ROOT / "README.md").read_text()
 
 
-def planning_blocks() -> list[str]:
-    text = (ROOT / "README.md").read_text()
-    start = text.index("\n## Planning")
-    end = text.find("\n## ", start + 1)
-    section = text[start : end if end >= 0 else len(text)]
-    return re.findall(r"```python\n(.*?)```", section, flags=re.S)
+def python_blocks() -> list[str]:
+    return re.findall(r"```python\n(.*?)```", README, flags=re.S)
 
 
-def test_the_planning_section_has_python_examples() -> None:
-    assert len(planning_blocks()) >= 1
+def commands() -> list[str]:
+    blocks = re.findall(r"```\n(.*?)```", README, flags=re.S)
+    return [line.strip() for b in blocks for line in b.splitlines() if line.strip().startswith("freefloat ")]
 
 
-@pytest.mark.parametrize("index", range(len(planning_blocks())))
-def test_readme_planning_block_runs(index: int, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_readme_has_commands_and_snippets() -> None:
+    assert len(python_blocks()) >= 4 and len(commands()) >= 8
+
+
+@pytest.mark.parametrize("index", range(len(python_blocks())))
+def test_readme_python_block_runs(index: int, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
-    code = planning_blocks()[index]
-    exec(compile(code, f"README.md (Planning, python block {index})", "exec"), {"__name__": "__readme__"})
+    code = python_blocks()[index]
+    exec(compile(code, f"README.md (python block {index})", "exec"), {"__name__": "__readme__"})
     assert os.getcwd() == str(ROOT)
+
+
+@pytest.mark.parametrize("command", commands())
+def test_readme_command_runs(command: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(ROOT)
+    args = [str(tmp_path / a) if a.startswith("out/") else a for a in shlex.split(command)[1:]]
+    res = CliRunner().invoke(app, ["--quiet", *args])
+    assert res.exit_code == 0, f"{command}\n{res.output}"

@@ -18,6 +18,7 @@ import dataclasses
 import functools
 import json
 import math
+import re
 import tomllib
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -464,10 +465,15 @@ def _largest(x: Any) -> float:
 
 
 def file_names(text: Any) -> Any:
-    """Core names of obstacles (``obstacles_inertial[1]``, ``obstacles_base[0]``) as the key
-    paths of the scenario file (``obstacles[1]``, ``base_obstacles[0]``)."""
+    """The core's obstacle names in the words of the scenario file. An obstacle named with its
+    description (``obstacles_inertial[0] (circle at …)``, in collisions and statuses) becomes
+    ``obstacle 1 (circle at …)`` — numbered from 1 as in the paper and in every figure; base-frame
+    ones ``base obstacle 1 (…)``. A field of one (``obstacles_inertial[1].radius``, in input
+    errors) becomes the scenario file's key path ``obstacles[1].radius`` (docs/decisions.md)."""
     if not isinstance(text, str):
         return text
+    text = re.sub(r"obstacles_inertial\[(\d+)\] \(", lambda m: f"obstacle {int(m[1]) + 1} (", text)
+    text = re.sub(r"obstacles_base\[(\d+)\] \(", lambda m: f"base obstacle {int(m[1]) + 1} (", text)
     return text.replace("obstacles_inertial[", "obstacles[").replace("obstacles_base[", "base_obstacles[")
 
 
