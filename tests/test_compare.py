@@ -135,7 +135,12 @@ def test_change_verdicts() -> None:
     lower, higher, info = Metric("x", "x", "m", "lower"), Metric("c", "c", "m", "higher"), Metric("t", "t", "s", None)
     assert change(lower, 2.0, 1.0).improved is True and change(lower, 2.0, 1.0).change_pct == pytest.approx(-50.0)
     assert change(lower, 2.0, 3.0).verdict == "NOT improved"
-    assert change(lower, 2.0, 2.0).improved is False  # equal is not an improvement
+    assert change(lower, 2.0, 2.0).improved is False and change(lower, 2.0, 2.0).verdict == "unchanged"  # equal is not an improvement
+    # Within the noise band (1 % of the larger value) a change is neither improved nor worse.
+    assert change(lower, 1.0, 0.995).verdict == "unchanged" and change(lower, 1.0, 0.995).improved is False
+    assert change(lower, 1.0, 1.005).unchanged and not change(lower, 1.0, 1.005).worse
+    assert change(lower, 1.0, 0.98).improved is True and change(lower, 1.0, 1.02).worse
+    assert change(lower, 1.0, 0.995, band_pct=0.0).improved is True
     assert change(higher, 0.05, 0.07).improved is True and change(higher, 0.05, 0.04).improved is False
     assert change(info, 1.0, 0.5).improved is None and change(info, 1.0, 0.5).verdict == "n/a"
     assert change(lower, math.nan, 1.0).improved is None
@@ -151,10 +156,12 @@ def test_candidate_against_baseline_lists_what_did_not_improve(two: ff.Compariso
         if math.isnan(base) or math.isnan(cand):
             # e.g. the torque layer's objective, which neither variant has: no verdict.
             assert ch[m.key].improved is None
+        elif abs(cand - base) <= c.noise_band_pct / 100 * max(abs(base), abs(cand)):
+            assert ch[m.key].unchanged and ch[m.key].improved is False
         elif m.direction == "lower":
-            assert ch[m.key].improved is (cand < base)
+            assert ch[m.key].improved is (cand < base) and not ch[m.key].unchanged
         elif m.direction == "higher":
-            assert ch[m.key].improved is (cand > base)
+            assert ch[m.key].improved is (cand > base) and not ch[m.key].unchanged
         else:
             assert ch[m.key].improved is None
     bad = [m.key for m, _ in c.not_improved()]
@@ -253,7 +260,9 @@ def test_cli_end_to_end(tmp_path: Path) -> None:
                  "fig20_joint_accelerations.png", "fig21_joint_torques.png", "fig22_base_velocity.png", "metrics_bars.png",
                  "unoptimized/trajectory.csv", "unoptimized/summary.json", "resolved-rate/trajectory.csv"):
         assert (out / name).is_file(), name
-    assert not (out / "unoptimized" / "capture.gif").exists()
+    assert not (out / "unoptimized" / "capture.gif").exists() and not (out / "before_after.gif").exists()
+    for name in ("scenario.png", "scenario.txt", "fig19_joint_velocities.txt"):  # the first picture, captions
+        assert (out / name).is_file(), name
     assert f"report: {out / 'report.html'}" in res.output
     assert "∫‖τ‖² dt" in res.output and "peak |τ| joint 1" in res.output
     assert "no verdict of multi-layer against unoptimized" in res.output
@@ -262,8 +271,15 @@ def test_cli_end_to_end(tmp_path: Path) -> None:
     assert verdict.exit_code == 0, verdict.output
     data = json.loads((tmp_path / "v" / "metrics.json").read_text())
     assert data["comparable"] and data["candidate"] == "resolved-rate"
-    line = "resolved-rate vs unoptimized: " + (f"NOT improved: {', '.join(data['not_improved'])}" if data["not_improved"] else "every metric improved")
-    assert line in verdict.output
+    worse = [k for k in data["not_improved"] if not data["changes"][k]["unchanged"]]
+    same = [k for k in data["not_improved"] if data["changes"][k]["unchanged"]]
+    assert "resolved-rate vs unoptimized: " in verdict.output
+    assert all(k in verdict.output for k in data["not_improved"])
+    if worse:
+        assert f"worse {', '.join(worse)}" in verdict.output
+    if same:
+        assert f"unchanged (±1 %) {', '.join(same)}" in verdict.output
+    assert "Against unoptimized (changes within ±1 % count as unchanged): resolved rate:" in verdict.output
     summary = json.loads((out / "unoptimized" / "summary.json").read_text())
     assert summary["status"] == "exact"
     html = (out / "report.html").read_text()

@@ -1,8 +1,9 @@
 """report.html of `freefloat compare`, rendered by headless Chromium (Debian's `chromium`,
 installed by `make test`): the page loads from the file alone, every image is an inline data URI
 that decodes to a real PNG/GIF, and Chromium decoded every one of them (naturalWidth > 0, read
-by the page's small load hook into `<body data-loaded="n/N">`). Also: text is escaped, and the
-page names what did not improve."""
+by the page's small load hook into `<body data-loaded="n/N">`); a screenshot of the first screen
+shows the scenario picture. Also: text is escaped, the page leads with the verdict, and names
+what did not improve."""
 
 from __future__ import annotations
 
@@ -74,8 +75,8 @@ def test_report_renders_with_every_image(report: tuple[ff.Comparison, Path], tmp
     _, page = report
     source = _Images()
     source.feed(page.read_text(encoding="utf-8"))
-    # 5 figures (Figs. 19-22, bars) and the animation, all inline; nothing fetched from anywhere.
-    assert len(source.imgs) == 6
+    # The scenario picture, 5 figures (Figs. 19-22, bars) and the animation, all inline; nothing fetched from anywhere.
+    assert len(source.imgs) == 7
     assert all(r.startswith("data:") for r in source.refs), [r[:40] for r in source.refs if not r.startswith("data:")]
     kinds = []
     for src in source.imgs:
@@ -86,7 +87,7 @@ def test_report_renders_with_every_image(report: tuple[ff.Comparison, Path], tmp
             im.load()
             assert im.format.lower() == m.group(1) and im.width > 100 and im.height > 100
             kinds.append(im.format)
-    assert kinds.count("GIF") == 1 and kinds.count("PNG") == 5
+    assert kinds.count("GIF") == 1 and kinds.count("PNG") == 6
     dom = _render(page, tmp_path)
     loaded = re.search(r'<body[^>]*data-loaded="(\d+)/(\d+)"', dom)
     assert loaded, "the load hook did not run: Chromium did not finish loading the page"
@@ -94,8 +95,11 @@ def test_report_renders_with_every_image(report: tuple[ff.Comparison, Path], tmp
     rendered = _Images()
     rendered.feed(dom)
     assert rendered.imgs == source.imgs
-    for heading in ("Scenario", "Variants", "Metrics", "Metrics that did not improve", "What the dynamic layers did", "Figures", "Animation", "Time per layer", "Regenerate"):
-        assert f"<h2>{heading}</h2>" in dom, heading
+    from freefloat.compare_report import SECTIONS
+
+    for anchor, heading in SECTIONS:
+        assert f'<h2 id="{anchor}">{html.escape(heading)}</h2>' in dom, heading
+        assert f'<a href="#{anchor}">' in dom, anchor  # in the table of contents
 
 
 def test_report_content(report: tuple[ff.Comparison, Path]) -> None:
@@ -108,7 +112,7 @@ def test_report_content(report: tuple[ff.Comparison, Path]) -> None:
     assert parsed.scripts == 1
     # The verdict of every metric that did not improve, in words.
     bad = c.not_improved()
-    section = text[text.index("<h2>Metrics that did not improve</h2>"):text.index("<h2>Figures</h2>")]
+    section = text[text.index('<h2 id="not-improved">'):text.index('<h2 id="stages">')]
     if bad:
         assert f"{len(bad)} metric(s) did <b>not</b> improve" in section
         for m, _ in bad:
@@ -121,7 +125,15 @@ def test_report_content(report: tuple[ff.Comparison, Path]) -> None:
         assert m.label.replace("&", "&amp;") in text, m.key
     assert text.count(">exact<") >= 2 and f"<td>seed</td><td class=\"text\">{c.seed}</td>" in text
     assert "freefloat compare" in text and "--variants unoptimized,resolved-rate --candidate resolved-rate" in text
-    assert "variant unoptimized" not in text and "variant resolved-rate" in text  # the candidate's animation
+    # The animation: before (the baseline) and after (the candidate) side by side.
+    assert "variant unoptimized (unoptimized) and resolved-rate (resolved rate), side by side" in text
+    # The first screen: the scenario picture, then the verdict over the judged variants.
+    lead = text[text.index('<div class="lead">'):text.index("<nav>")]
+    assert 'alt="scenario.png"' in lead and "resolved rate:" in lead and "metrics improved" in lead
+    # Timings in their own table with the machine; none in the metrics table.
+    metrics = text[text.index('<h2 id="metrics">'):text.index('<h2 id="not-improved">')]
+    assert "time:" not in metrics and "Executed objective" in metrics
+    assert "cores, load" in text[text.index('<h2 id="timings">'):]
 
 
 def _has_colour(path: Path, rgb: tuple[int, int, int], tol: int = 12) -> int:
@@ -152,13 +164,39 @@ def test_report_with_the_multi_layer_core(tmp_path: Path) -> None:
     for name in ("fig19_joint_velocities.png", "fig21_joint_torques.png", "fig22_base_velocity.png"):
         assert _has_colour(tmp_path / name, TAB_BLUE) > 300 and _has_colour(tmp_path / name, TAB_RED) > 300, name
     text = (tmp_path / "report.html").read_text(encoding="utf-8")
-    section = text[text.index("<h2>Metrics that did not improve</h2>"):text.index("<h2>What the dynamic layers did</h2>")]
+    section = text[text.index('<h2 id="not-improved">'):text.index('<h2 id="stages">')]
     assert section.count("did not improve:") == len(c.not_improved())
     assert all(html.escape(e) in section for e in c.explanations()) and (not c.not_improved() or c.explanations())
-    stages = text[text.index("<h2>What the dynamic layers did</h2>"):text.index("<h2>Figures</h2>")]
+    stages = text[text.index('<h2 id="stages">'):text.index('<h2 id="figures">')]
     assert "<h3>multi-layer</h3>" in stages and stages.count("<tr>") == 1 + len(c.stages()["multi-layer"])
     assert "No animation: not written (--no-gif)" in text
+    claims = text[text.index('<h2 id="claims">'):text.index('<h2 id="metrics">')]
+    assert claims.count("<tr>") == 1 + 6 and any(w in claims for w in ("reproduced", "partly"))
     # Figs. 16–17 of the optimized candidate: the path before (blue) and after (red) the layers.
     for name in ("fig16_energy_map.png", "fig17_dynamic_path.png"):
         assert f'alt="{name}"' in text, name
         assert _has_colour(tmp_path / name, TAB_BLUE) > 100 and _has_colour(tmp_path / name, TAB_RED) > 100, name
+
+
+def test_first_screen_shows_the_scenario_picture(report: tuple[ff.Comparison, Path], tmp_path: Path) -> None:
+    """A 1280 × 800 screenshot of the page's top: the scenario picture (its blue unoptimized path
+    and grey obstacles) is on it, not three screens down."""
+    import numpy as np
+
+    _, page = report
+    shot = tmp_path / "first_screen.png"
+    cmd = [_chromium(), "--headless", "--disable-gpu", "--no-sandbox", "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}",
+           "--hide-scrollbars", "--window-size=1280,800", "--virtual-time-budget=10000", f"--screenshot={shot}", page.resolve().as_uri()]
+    done = subprocess.run(cmd, check=False, capture_output=True, text=True, timeout=180)
+    assert done.returncode == 0 and shot.is_file(), f"chromium failed ({done.returncode}): {done.stderr[-2000:]}"
+    with Image.open(shot) as im:
+        assert im.size == (1280, 800)
+    # The scenario picture alone: how much of its blue (the unoptimized path) a screen must show.
+    blue_in_picture = _has_colour(page.parent / "scenario.png", TAB_BLUE)
+    assert blue_in_picture > 200
+    on_screen = _has_colour(shot, TAB_BLUE)
+    # Scaled to fit the column, the picture keeps a good part of its blue pixels.
+    assert on_screen > 0.1 * blue_in_picture, (on_screen, blue_in_picture)
+    with Image.open(shot) as im:
+        grey = np.all(np.abs(np.asarray(im.convert("RGB"), dtype=int) - 140) <= 6, axis=2).sum()
+    assert grey > 500, "no obstacle (grey) on the first screen"
