@@ -22,6 +22,8 @@ from typing import Any, TextIO
 
 #: Seconds between two one-line updates off a terminal.
 LINE_INTERVAL_S = 5.0
+#: Off a terminal, a run shorter than this that printed no update prints no closing line either.
+QUIET_BELOW_S = 1.0
 
 QUIET, NORMAL, VERBOSE = 0, 1, 2
 _verbosity = NORMAL
@@ -53,6 +55,7 @@ class Progress:
         self._stop = threading.Event()
         self._heartbeat: threading.Thread | None = None
         self._lock = threading.Lock()
+        self._printed = False
 
     # ---- lifecycle ----
 
@@ -85,8 +88,10 @@ class Progress:
         if self._heartbeat is not None:
             self._heartbeat.join()
             self._heartbeat = None
-            if not failed:
-                self._line(f"{self.what}: done{self._count()} in {time.perf_counter() - self._t0:.1f} s")
+            elapsed = time.perf_counter() - self._t0
+            # A run under a second that printed nothing stays silent (a 2D plan, a small file).
+            if not failed and (elapsed >= QUIET_BELOW_S or self._printed):
+                self._line(f"{self.what}: done{self._count()} in {elapsed:.1f} s")
         if self._bar is not None:
             self._bar.stop()
             self._bar = None
@@ -134,4 +139,5 @@ class Progress:
     def _line(self, text: str) -> None:
         with self._lock:
             self._last_line = time.perf_counter()
+            self._printed = True
             print(text, file=self.stream, flush=True)

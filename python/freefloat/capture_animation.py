@@ -87,10 +87,9 @@ def write_gif(runs: Sequence[tuple[str, CaptureResult]], path: Path, frames: int
     if not runs:
         raise ValueError("no run with a trajectory to animate")
     plt = fs.pyplot()
-    fig, axes = plt.subplots(1, len(runs), figsize=(4.2 * len(runs), 4.4), squeeze=False, dpi=100)
+    fig, axes = plt.subplots(1, len(runs), figsize=(4.2 * len(runs), 3.9), squeeze=False, dpi=100)
     panels = [_Panel(ax, label, r, np.unique(np.linspace(0, len(r.trajectory.q) - 1, frames).round().astype(int)))
               for ax, (label, r) in zip(axes[0], runs)]
-    fig.tight_layout()
     canvas = fig.canvas
     canvas.draw()
     background = canvas.copy_from_bbox(fig.bbox)

@@ -162,6 +162,13 @@ def _frame(ax: Axes, result: CaptureResult, extra: Sequence[np.ndarray] = (), *,
     ax.set_ylabel("y (m, inertial)")
 
 
+def legend_below(ax: Axes) -> None:
+    """The legend under the axes, outside the map (on the map it covers nodes and paths)."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=min(3, len(labels)), frameon=False)
+
+
 def _start_goal(ax: Axes, result: CaptureResult) -> None:
     sc = result.scenario
     ee0 = sc.robot.ee_position_batch(sc.q0[None, :])[0, :2]
@@ -207,13 +214,18 @@ def plot_tree_expansion(result: CaptureResult, path: Path) -> Path:
             ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], color=fs.PATH, linewidth=2, zorder=5, label="EE path")
         _start_goal(ax, result)
         _frame(ax, result, [tree.nodes])
-        ax.set_title(f"({tag}) iteration {it}: {int((tree.iteration <= it).sum())} nodes")
+        ax.set_title(f"({tag}) first {int((tree.iteration <= it).sum())} of {len(tree.nodes)} nodes")
         ax.label_outer()
-    axes.flat[-1].legend(loc="lower right")
+    # Panels as high as the equal-aspect frame needs (no blank band between the rows).
+    (x0, x1), (y0, y1) = axes[0, 0].get_xlim(), axes[0, 0].get_ylim()
+    fig.set_size_inches(fs.FULL_WIDTH, fs.FULL_WIDTH * (y1 - y0) / (x1 - x0) + 1.0)
+    handles, labels = axes[1, 1].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels), frameon=False)
     title(fig, "Tree expansion (end effector)")
     return save(fig, path, f"Fig. 11. {result.scenario_name}: growth of the improved RRT* tree of the end effector "
-                           f"(inertial frame, m) at iterations {', '.join(map(str, marks))} of {last}; each node is joined to "
-                           "its nearest ancestor that existed at that iteration; (d) with the planned end-effector path.")
+                           f"(inertial frame, m) after the first {', '.join(str(int((tree.iteration <= m).sum())) for m in marks)} "
+                           "nodes (in the order they were added); each node is joined to its nearest ancestor that existed "
+                           "then; (d) with the planned end-effector path.")
 
 
 # ---- Figs. 12 and 14: kinematic maps ----
@@ -254,7 +266,7 @@ def plot_flexibility(result: CaptureResult, maps: KinematicMaps, path: Path) -> 
     ax.set_xlabel("x (m, inertial)")
     ax.set_ylabel("y (m, inertial)")
     title(ax, "Flexibility")
-    ax.legend(loc="lower right")
+    legend_below(ax)
     return save(fig, path, f"Fig. 12. {result.scenario_name}: flexibility, the fraction of {len(maps.orientations_rad)} end-effector "
                            "orientations with a feasible configuration at each point (base at its start pose; inertial frame, m); "
                            "arm at its start configuration, obstacles numbered as in the scenario file.")
@@ -271,7 +283,7 @@ def plot_manipulability(result: CaptureResult, maps: KinematicMaps, path: Path, 
     with np.errstate(invalid="ignore"):
         best = np.where(np.all(np.isnan(maps.manipulability), axis=2), np.nan, np.nanmax(np.where(np.isnan(maps.manipulability), -np.inf, maps.manipulability), axis=2))
     im = ax.imshow(best, origin="lower", extent=_extent(maps), cmap="viridis", zorder=1, interpolation="nearest")
-    fig.colorbar(im, ax=ax, label="max manipulability over orientations (m²)")
+    fig.colorbar(im, ax=ax, label="best manipulability (m²)")
     draw_obstacles(ax, sc, sc.q0)
     path_pts = result.ee_path if len(result.ee_path) else np.vstack([sc.robot.ee_position_batch(sc.q0[None, :])[0, :2], sc.grasp_point])
     ax.plot(path_pts[:, 0], path_pts[:, 1], color="tab:red", linewidth=1.5, zorder=5)
@@ -350,7 +362,7 @@ def plot_pruned(result: CaptureResult, path: Path) -> Path:
         ax.plot(pts[:, 0], pts[:, 1], "x", color=colors.get(reason, "tab:orange"), markersize=4, zorder=5, label=f"pruned: {PRUNE_REASONS.get(reason, reason.replace('_', ' '))} ({len(pts)})")
     _start_goal(ax, result)
     _frame(ax, result, [result.tree.nodes, result.pruned.points])
-    ax.legend(loc="lower right")
+    legend_below(ax)
     title(ax, "Nodes pruned by the kinematic layer")
     return save(fig, path, f"Fig. 13. {result.scenario_name}: end-effector tree nodes kept (blue) and pruned by the kinematic "
                            "layer, marked by the reason (inertial frame, m).")
@@ -375,7 +387,7 @@ def plot_path(result: CaptureResult, path: Path) -> Path:
     _start_goal(ax, result)
     _frame(ax, result, [result.ee_path])
     s = result.summary
-    ax.legend(loc="lower right")
+    legend_below(ax)
     title(ax, "Planned path")
     return save(fig, path, f"Fig. 15. {result.scenario_name}: the planned end-effector path (green), the timed trajectory "
                            f"(red) and its forward simulation (black dashed) over the tree (grey); inertial frame, m; goal "
@@ -421,7 +433,7 @@ def plot_energy_map(result: CaptureResult, path: Path, n: int = 60) -> Path:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m, inertial)")
     ax.set_ylabel("y (m, inertial)")
-    ax.legend(loc="lower right")
+    legend_below(ax)
     title(ax, "Energy distribution")
     return save(fig, path, f"Fig. 16. {result.scenario_name}: energy distribution, the lowest kinetic energy per unit "
                            f"end-effector speed T_min (J/(m/s)², colour saturated at the 95th percentile) over the feasible "
@@ -447,7 +459,7 @@ def plot_dynamic_path(result: CaptureResult, path: Path) -> Path:
     _frame(ax, result, [before, after, result.trajectory.ee], paths_only=True)
     s = result.summary
     kept = [name for key, name in (("corner_rounding_kept", "corners"), ("energy_layer_kept", "energy"), ("torque_layer_kept", "torque")) if s.get(key)]
-    ax.legend(loc="best")
+    legend_below(ax)
     title(ax, "Path after the dynamic layers")
     return save(fig, path, f"Fig. 17. {result.scenario_name}: the end-effector path of the tree and kinematic layers (blue), "
                            f"after the dynamic layers (orange, planned) and executed (red); inertial frame, m. Stages kept: "
@@ -485,7 +497,7 @@ def plot_snapshots(result: CaptureResult, path: Path) -> Path:
     fig, ax = plt.subplots(figsize=SQUARE)
     _draw_snapshots(ax, result)
     s = result.summary
-    ax.legend(loc="lower right")
+    legend_below(ax)
     title(ax, "Whole-arm checking")
     return save(fig, path, f"Fig. 23a. {result.scenario_name}: the arm at {len(_snapshot_indices(len(result.trajectory.q)))} "
                            "instants (light to dark in time) planned with whole-arm checking, the drifting base CoM (brown) and "
@@ -526,7 +538,7 @@ def plot_ablation(result: CaptureResult, path: Path) -> Path:
                 "through); the offending links are red")
     else:
         what = "no link comes closer than d_safe to an obstacle"
-    ax.legend(loc="lower right")
+    legend_below(ax)
     title(ax, "End effector checked only")
     return save(fig, path, f"Fig. 23b. {result.scenario_name}: the plan made with only the end effector collision-checked, "
                            f"arm snapshots as in Fig. 23a: {what}; inertial frame, m.")

@@ -80,7 +80,6 @@ def _per_joint(c: Comparison, path: Path, pick: str, name: str, unit: str, paper
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].legend(loc="best")
     title(fig, f"Joint {name}")
-    fig.tight_layout()
     return save(fig, path, _caption(c, f"joint {name} ({unit}) per joint", paper))
 
 
@@ -116,7 +115,6 @@ def plot_base_velocity(c: Comparison, path: Path) -> Path:
     axes[-1].set_xlabel("time (s)")
     axes[0].legend(loc="best")
     title(fig, "Disturbance to the base")
-    fig.tight_layout()
     return save(fig, path, _caption(c, "disturbance to the base: angular velocity ω0 (rad/s) and linear velocity v0x, v0y "
                                        "(m/s) of the base CoM, inertial frame", "Fig. 22"))
 
@@ -138,7 +136,7 @@ def plot_scenario(c: Comparison, path: Path) -> Path:
     if any_result is not None:
         capture_plots._start_goal(ax, any_result)
         capture_plots._frame(ax, any_result, [r.result.trajectory.ee for r in drawn])
-    ax.legend(loc="best")
+    capture_plots.legend_below(ax)
     title(ax, sc.name)
     names = ", ".join(f"{r.variant.label} ({r.variant.color_name})" for r in drawn) or "no solved variant"
     return save(fig, path, f"{sc.name}: the arm at its start (grey), the obstacles (numbered as in the scenario file) and the "
@@ -177,7 +175,6 @@ def plot_metric_bars(c: Comparison, path: Path) -> Path:
         ax.set_ylabel(unit)
         ax.grid(axis="y", alpha=0.3)
     title(fig, "Main metrics per variant")
-    fig.tight_layout()
     failed = ", ".join(f"{r.variant.name} {r.status}" for r in runs if not r.solved) or "none"
     return save(fig, path, f"The main metrics of each variant, {c.scenario.name} (seed {c.seed}); n/a (no solved plan): {failed}.")
 

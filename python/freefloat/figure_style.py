@@ -58,6 +58,8 @@ RC: dict[str, Any] = {
     "legend.fontsize": 8,
     "figure.titlesize": 10,
     "axes.grid": False,
+    # Constrained layout keeps colorbars, outside legends and labels from overlapping.
+    "figure.constrained_layout.use": True,
     "savefig.bbox": "tight",
     "savefig.pad_inches": 0.05,
     "svg.fonttype": "none",

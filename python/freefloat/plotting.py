@@ -116,7 +116,6 @@ def plot_trees(path: str | Path, world: "World", results: dict[str, "PlanResult"
     for ax in list(axes.flat)[n:]:
         ax.axis("off")
     title(fig, "Trees and paths (seed 0)")
-    fig.tight_layout()
     whens = "; ".join(f"{planner_label(k)} {v}" for k, v in (when or {}).items())
     return save(fig, path, "Fig. 4 (as in the paper). The tree (blue from the start, green from the goal) and path (red) of each "
                            f"planner on seed 0, with the exact shortest path (dashed); x, y in m. The trees are not the benchmark's "
@@ -147,7 +146,6 @@ def plot_boxes(path: str | Path, rows: list[dict[str, Any]], planners: Sequence[
         if log:
             ax.set_yscale("log")
     title(fig, "Planner benchmark")
-    fig.tight_layout()
     return save(fig, path, "Fig. 5 (as in the paper). Box plots over the solved runs of each planner (median, interquartile box, "
                            "whiskers 1.5 IQR): time to the first solution, its length, the final length after the time limit, "
                            "and the path and graph states.")
