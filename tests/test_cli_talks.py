@@ -65,7 +65,7 @@ def test_piped_progress_prints_periodic_lines() -> None:
             bar.advance(f"seed {k}")
     lines = stream.getvalue().splitlines()
     assert len(lines) >= 3, lines
-    assert re.fullmatch(r"bench x: \d/6 \(\d+ %\), \d+ s elapsed, seed \d", lines[0]), lines[0]
+    assert re.fullmatch(r"bench x: \d/6 \(\d+ %\), \d+\.\d s elapsed, seed \d", lines[0]), lines[0]
     assert re.fullmatch(r"bench x: done 6/6 in \d+\.\d s", lines[-1]), lines[-1]
 
 

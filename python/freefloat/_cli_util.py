@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import inspect
-import typing
 from typing import Any, NoReturn
 
 import typer
-from typer.models import OptionInfo
+import typer.core
 
 
 def fail(err: Exception) -> NoReturn:
@@ -17,24 +15,20 @@ def fail(err: Exception) -> NoReturn:
     raise typer.Exit(code=2)
 
 
-def _callbacks(app: typer.Typer) -> list[Any]:
-    out = [c.callback for c in app.registered_commands]
-    if app.registered_callback is not None:
-        out.append(app.registered_callback.callback)
-    for group in app.registered_groups:
-        out += _callbacks(group.typer_instance)
-    return out
+def hide_flag_metavars() -> None:
+    """No ``<bool>`` beside on/off flags in ``--help`` (``--help`` itself included): typer's rich
+    help prints the type of every option, also of flags that take no value. Patched in one place,
+    on the class typer renders options with; a typer without that method is left alone."""
+    option = getattr(typer.core, "TyperOption", None)
+    show = getattr(option, "display_type_rich", None)
+    if show is None or getattr(show, "_freefloat_flags", False):
+        return
 
+    def display_type_rich(self: Any, ctx: Any) -> Any:
+        return None if getattr(self, "is_flag", False) else show(self, ctx)
 
-def hide_flag_metavars(app: typer.Typer) -> None:
-    """Gives every on/off flag of ``app`` (a ``bool`` option) an empty metavar: typer would show
-    ``<bool>`` beside it in ``--help`` although the flag takes no value."""
-    for fn in filter(None, _callbacks(app)):
-        hints = typing.get_type_hints(fn)
-        for name, param in inspect.signature(fn).parameters.items():
-            kind = hints.get(name)
-            if kind in (bool, typing.Optional[bool]) and isinstance(param.default, OptionInfo) and param.default.metavar is None:
-                param.default.metavar = ""
+    display_type_rich._freefloat_flags = True  # type: ignore[attr-defined]
+    option.display_type_rich = display_type_rich
 
 
 def figure_options(formats: list[str] | None, dpi: int | None, titles: bool) -> Any:

@@ -127,9 +127,12 @@ class Progress:
         return f" {self.done}/{self.total}"
 
     def _status(self, label: str = "") -> str:
-        pct = f" ({100 * self.done / self.total:.0f} %)" if self.total else ""
-        at = f", {label or self.label}" if (label or self.label) else ""
-        return f"{self.what}:{self._count()}{pct}, {time.perf_counter() - self._t0:.0f} s elapsed{at}"
+        parts = [f"{self.done}/{self.total} ({100 * self.done / self.total:.0f} %)"] if self.total else []
+        elapsed = time.perf_counter() - self._t0
+        parts.append(f"{elapsed:.1f} s elapsed" if elapsed < 10 else f"{elapsed:.0f} s elapsed")
+        if label or self.label:
+            parts.append(label or self.label)
+        return f"{self.what}: {', '.join(parts)}"
 
     def _beat(self) -> None:
         while not self._stop.wait(self.interval_s / 5):

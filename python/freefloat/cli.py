@@ -55,4 +55,4 @@ from freefloat._robot_cli import register as _register_robot_commands  # noqa: E
 _register_planning_commands(app, bench_app)  # plan, bench planners
 _register_robot_commands(app, bench_app)  # robot info, simulate, bench dynamics
 _register_compare_commands(app)  # compare (variants of a capture, report.html)
-hide_flag_metavars(app)  # on/off flags take no value: no `<bool>` in --help
+hide_flag_metavars()  # on/off flags take no value: no `<bool>` in --help
