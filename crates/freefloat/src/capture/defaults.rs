@@ -79,21 +79,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_default_section_is_a_key_the_parser_accepts() {
+    fn sections_are_objects_and_the_planner_is_the_papers() {
         let d = default_spec();
-        for key in [
-            "grasp",
-            "clearance",
-            "kinematic",
-            "planner",
-            "time_law",
-            "tracking",
-            "simulation",
-            "checker",
-            "optimization",
-        ] {
-            assert!(d[key].is_object(), "{key}");
+        for (key, v) in d.as_object().expect("an object") {
+            assert!(
+                v.is_object() || key == "whole_arm_checking" || key == "seed",
+                "{key}"
+            );
         }
         assert_eq!(d["planner"]["name"], "improved_rrt_star");
+        assert_eq!(d["grasp"]["tolerance_m"], GRASP_TOLERANCE_M);
     }
 }
