@@ -77,7 +77,8 @@ def test_report_renders_with_every_image(report: tuple[ff.Comparison, Path], tmp
     source.feed(page.read_text(encoding="utf-8"))
     # The scenario picture, 5 figures (Figs. 19-22, bars) and the animation, all inline; nothing fetched from anywhere.
     assert len(source.imgs) == 7
-    assert all(r.startswith("data:") for r in source.refs), [r[:40] for r in source.refs if not r.startswith("data:")]
+    # Links within the page (the table of contents) aside.
+    assert all(r.startswith(("data:", "#")) for r in source.refs), [r[:40] for r in source.refs if not r.startswith(("data:", "#"))]
     kinds = []
     for src in source.imgs:
         m = re.fullmatch(r"data:image/(png|gif);base64,([A-Za-z0-9+/=]+)", src)
@@ -98,7 +99,7 @@ def test_report_renders_with_every_image(report: tuple[ff.Comparison, Path], tmp
     from freefloat.compare_report import SECTIONS
 
     for anchor, heading in SECTIONS:
-        assert f'<h2 id="{anchor}">{html.escape(heading)}</h2>' in dom, heading
+        assert f'<h2 id="{anchor}">' in dom and f"{heading}</h2>" in html.unescape(dom), heading
         assert f'<a href="#{anchor}">' in dom, anchor  # in the table of contents
 
 

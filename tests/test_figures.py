@@ -277,4 +277,5 @@ def test_best_cost_quantiles_only_fall() -> None:
     assert list(med) == [np.inf, np.inf, 20.0, 20.0]
     assert list(q1) == [np.inf, 10.0, 10.0, 8.0]
     assert list(q3) == [np.inf, np.inf, 20.0, 20.0]
-    assert np.all(np.diff(med) <= 0) and np.all(np.diff(q1) <= 0)
+    for quantile in (q1, med, q3):
+        assert all(later <= earlier for earlier, later in zip(quantile, quantile[1:]))

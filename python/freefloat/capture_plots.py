@@ -312,7 +312,7 @@ def plot_manipulability(result: CaptureResult, maps: KinematicMaps, path: Path, 
             bx.plot(np.full(len(low), i + 1), low, "o", markerfacecolor="none", markeredgecolor="tab:blue")
         bx.legend()
     bx.set_xticks(range(1, len(pts) + 1))
-    bx.set_xlabel("point along the path")
+    bx.set_xlabel("point along the path (index from the start)")
     bx.set_ylabel("manipulability (m²)")
     title(bx, "(b) over the feasible orientations")
     return save(fig, path, f"Fig. 14. {sc.name}: (a) the best manipulability sqrt(det(J* J*ᵀ)) (m²) over end-effector "
