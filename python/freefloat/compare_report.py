@@ -34,7 +34,7 @@ td.improved { color: #17631c; } td.not-improved { color: #b00020; font-weight: b
 td.bad-status { color: #b00020; }
 figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
 .lead { display: flex; gap: 1.5em; align-items: flex-start; flex-wrap: wrap; }
-.lead figure { flex: 0 1 480px; margin: 0; } .lead .verdict { flex: 1 1 360px; font-size: 1.05em; }
+.lead figure { flex: 0 1 560px; margin: 0; } .lead .verdict { flex: 1 1 360px; font-size: 1.05em; }
 nav ol { columns: 2; font-size: .9em; margin: .3em 0; } td.unchanged { color: #555; }
 .definition { background: #f6f8ff; border-left: 4px solid #4060c0; padding: .4em .8em; font-size: .9em; }
 figcaption { font-size: .9em; color: #555; }
@@ -273,7 +273,7 @@ def _claims(c: Comparison) -> str:
         cells = [(escape(claim.text), "text"), (escape(claim.figure), "text")]
         for n in names:
             outcome, detail = claim_outcome(c, claim, n)
-            cls = {"reproduced": "improved", "partly": "unchanged", "not reproduced": "not-improved"}.get(outcome, "")
+            cls = {"reproduced": "improved", "partly": "unchanged", "not reproduced": "not-improved"}.get(outcome, "") + " text"
             cells.append((f"<b>{escape(outcome)}</b> ({escape(detail)})", cls))
         rows.append(cells)
     return (f"<p>The paper (§5.1) claims that the multi-layer optimization, against the plan before it, gives the effects below. "
