@@ -5,7 +5,6 @@ temporary directory), and its Python blocks in the repository root."""
 from __future__ import annotations
 
 import os
-import re
 import shlex
 from pathlib import Path
 
@@ -18,13 +17,29 @@ ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text()
 
 
+def blocks(language: str) -> list[str]:
+    """The fenced blocks of the README opened with ```<language> (``""``: a bare fence)."""
+    out, current = [], None
+    for line in README.splitlines():
+        if current is None and line.startswith("```"):
+            current = [] if line[3:].strip() == language else None
+            if current is None:
+                current = ["<other>"]
+        elif current is not None and line.startswith("```"):
+            if current[:1] != ["<other>"]:
+                out.append("\n".join(current) + "\n")
+            current = None
+        elif current is not None:
+            current.append(line)
+    return out
+
+
 def python_blocks() -> list[str]:
-    return re.findall(r"```python\n(.*?)```", README, flags=re.S)
+    return blocks("python")
 
 
 def commands() -> list[str]:
-    blocks = re.findall(r"```\n(.*?)```", README, flags=re.S)
-    return [line.strip() for b in blocks for line in b.splitlines() if line.strip().startswith("freefloat ")]
+    return [line.strip() for b in blocks("") for line in b.splitlines() if line.strip().startswith("freefloat ")]
 
 
 def test_the_readme_has_commands_and_snippets() -> None:

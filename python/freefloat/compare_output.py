@@ -14,7 +14,8 @@ if TYPE_CHECKING:
 
 TABLES = ("metrics.md", "metrics.csv", "metrics.json")
 REPORT = "report.html"
-#: The before/after animation: the baseline and the candidate side by side.
+#: The before/after animation: the baseline and the candidate side by side (frame k at the same
+#: fraction of each motion's duration).
 GIF = "before_after.gif"
 
 

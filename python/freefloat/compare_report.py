@@ -310,7 +310,8 @@ def _animation(c: Comparison, gif: Path | None) -> str:
     runs = animated(c)
     if gif is not None and runs:
         shown = " and ".join(f"{r.variant.name} ({r.variant.label})" for r in runs)
-        side = "side by side, on the same clock" if len(runs) > 1 else "alone (no other variant has a trajectory)"
+        side = ("side by side, each frame at the same fraction of each motion's duration (the clocks in the corners)"
+                if len(runs) > 1 else "alone (no other variant has a trajectory)")
         return (f'<figure><img alt="{escape(gif.name)}" src="{data_uri(gif)}"><figcaption>The arm and the drifting base, '
                 f"before and after: variant {escape(shown)}, {escape(side)}.</figcaption></figure>")
     why = "no variant has a trajectory" if not runs else "not written (--no-gif)"
