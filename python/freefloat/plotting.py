@@ -22,6 +22,7 @@ _plt = fs.pyplot
 #: Planner names in words (figure titles and legends); the planner's own name otherwise.
 PLANNER_LABELS = {
     "rrt": "RRT",
+    "lazy_rrt": "Lazy RRT",
     "rrt_connect": "RRT-Connect",
     "rrt_star": "RRT*",
     "improved_rrt_star": "improved RRT*",
