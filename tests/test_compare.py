@@ -156,14 +156,14 @@ def test_candidate_against_baseline_lists_what_did_not_improve(two: ff.Compariso
         if math.isnan(base) or math.isnan(cand):
             # e.g. the torque layer's objective, which neither variant has: no verdict.
             assert ch[m.key].improved is None
+        elif m.direction is None:
+            assert ch[m.key].improved is None
         elif abs(cand - base) <= c.noise_band_pct / 100 * max(abs(base), abs(cand)):
             assert ch[m.key].unchanged and ch[m.key].improved is False
         elif m.direction == "lower":
             assert ch[m.key].improved is (cand < base) and not ch[m.key].unchanged
-        elif m.direction == "higher":
-            assert ch[m.key].improved is (cand > base) and not ch[m.key].unchanged
         else:
-            assert ch[m.key].improved is None
+            assert ch[m.key].improved is (cand > base) and not ch[m.key].unchanged
     bad = [m.key for m, _ in c.not_improved()]
     assert bad == [m.key for m in c.metrics if ch[m.key].improved is False]
     md = c.to_markdown()
