@@ -43,7 +43,9 @@ def _data_axes(fig: Any) -> list[Any]:
 
 
 def _legend_texts(fig: Any) -> list[str]:
-    return [t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts()]
+    """The entries of the axes legends and of the figure's own (the maps put theirs below)."""
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend()] + list(fig.legends)
+    return [t.get_text() for leg in legends for t in leg.get_texts()]
 
 
 def _assert_labelled(fig: Any, name: str) -> None:

@@ -117,7 +117,8 @@ def simulate(
 def _torque_table(path: Path) -> np.ndarray:
     """Rows of joint torques (N m), one per step; a first row that is not numeric is a header."""
     try:
-        rows = list(csv.reader(path.open()))
+        with path.open() as f:
+            rows = list(csv.reader(f))
     except OSError as err:
         fail(ValueError(f"{path}: cannot be read: {err.strerror}"))
     if rows and rows[0] and not _is_number(rows[0][0]):

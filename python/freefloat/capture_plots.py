@@ -166,7 +166,9 @@ def legend_below(ax: Axes) -> None:
     """The legend under the axes, outside the map (on the map it covers nodes and paths)."""
     handles, labels = ax.get_legend_handles_labels()
     if handles:
-        ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=min(3, len(labels)), frameon=False)
+        # A figure legend "outside": constrained layout reserves a band for it under the axes
+        # (an axes legend out there made it shrink the equal-aspect map instead).
+        ax.figure.legend(handles, labels, loc="outside lower center", ncol=min(3, len(labels)), frameon=False)
 
 
 def _start_goal(ax: Axes, result: CaptureResult) -> None:
