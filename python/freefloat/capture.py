@@ -15,8 +15,10 @@ Frames: inertial unless a name says ``base``; q = ``[x0, y0, θ0, q1..qn]`` (doc
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import math
+import re
 import tomllib
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -25,7 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from freefloat import _core
+from freefloat import _core, _repr
 from freefloat._toml import load_model, validate
 from freefloat.capture_scenario import CaptureScenarioFile
 from freefloat.errors import DimensionMismatchError, InvalidInputError, ScenarioError
@@ -174,6 +176,18 @@ class CaptureScenario:
                 f"{len(f.base_obstacles)} base-frame obstacles, {len(f.keep_out)} keep-out zones)")
 
 
+@functools.cache
+def _defaults_json() -> str:
+    return _core.capture_defaults()
+
+
+def capture_defaults() -> dict[str, Any]:
+    """Every optional key of a capture scenario at the value the core uses when it is left out
+    (the core's own defaults, not a copy; docs/capture-pipeline.md's table is tested against
+    them). ``tracking.corner_radius_m`` maps each ``optimization.policy`` to its default."""
+    return json.loads(_defaults_json())
+
+
 def load_capture_scenario(path: str | Path) -> CaptureScenario:
     """Reads and validates a capture scenario file; errors name the file, key path and value."""
     path = Path(path)
@@ -232,6 +246,8 @@ def _plain(x: Any) -> Any:
 class KinematicMaps:
     """Kinematic-layer maps on a grid, base at its start pose."""
 
+    __repr__ = _repr.compact
+
     xs: Array
     """(nx,) inertial x, m."""
     ys: Array
@@ -247,6 +263,8 @@ class KinematicMaps:
 @dataclasses.dataclass(frozen=True)
 class EnergyMap:
     """The energy layer's field on a grid (Fig. 16), base at its start pose."""
+
+    __repr__ = _repr.compact
 
     xs: Array
     """(nx,) inertial x, m."""
@@ -264,6 +282,8 @@ class EnergyMap:
 class TrajectoryCheck:
     """Exact-distance check of a joint trajectory (:meth:`CaptureScenario.check_trajectory`)."""
 
+    __repr__ = _repr.compact
+
     min_clearance: Array
     """(N,) smallest distance of any body to any obstacle, m (negative: penetration)."""
     body_clearance: Array
@@ -277,6 +297,8 @@ class TrajectoryCheck:
 @dataclasses.dataclass(frozen=True)
 class CaptureTree:
     """The end-effector tree of the tree-expanding layer (inertial frame)."""
+
+    __repr__ = _repr.compact
 
     nodes: Array
     """(n, 2) m."""
@@ -300,6 +322,8 @@ class CaptureTree:
 class Pruned:
     """Nodes removed by the kinematic layer (Fig. 13)."""
 
+    __repr__ = _repr.compact
+
     points: Array
     """(m, 2) inertial, m."""
     reason: list[str]
@@ -310,6 +334,8 @@ class Pruned:
 class Waypoints:
     """Joint waypoints of the free-floating tracking, one per inertial EE waypoint."""
 
+    __repr__ = _repr.compact
+
     q: Array
     """(k, nq) configuration including the base pose the motion so far has produced."""
     ee_error_m: Array
@@ -319,6 +345,8 @@ class Waypoints:
 @dataclasses.dataclass(frozen=True)
 class Trajectory:
     """The timed plan at the output sample rate (SI; v and a include the base)."""
+
+    __repr__ = _repr.compact
 
     t: Array
     """(N,) s."""
@@ -339,6 +367,8 @@ class Trajectory:
 @dataclasses.dataclass(frozen=True)
 class SimulationTrace:
     """The forward simulation of the full dynamics under the planned torques."""
+
+    __repr__ = _repr.compact
 
     t: Array
     q: Array
@@ -411,12 +441,14 @@ class CaptureResult:
         return _plain(out)
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
-              progress: Callable[[str], None] | None = None) -> list[Path]:
+              progress: Callable[[str], None] | None = None, figure_options: Any = None) -> list[Path]:
         """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
-        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file."""
+        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file;
+        ``figure_options`` (a :class:`freefloat.FigureOptions`) sets formats, dpi and titles."""
         from freefloat import capture_output
 
-        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress)
+        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress,
+                                        figure_options=figure_options)
 
 
 def _arr(x: Any, shape_tail: tuple[int, ...] = ()) -> Array:
@@ -433,10 +465,15 @@ def _largest(x: Any) -> float:
 
 
 def file_names(text: Any) -> Any:
-    """Core names of obstacles (``obstacles_inertial[1]``, ``obstacles_base[0]``) as the key
-    paths of the scenario file (``obstacles[1]``, ``base_obstacles[0]``)."""
+    """The core's obstacle names in the words of the scenario file. An obstacle named with its
+    description (``obstacles_inertial[0] (circle at …)``, in collisions and statuses) becomes
+    ``obstacle 1 (circle at …)`` — numbered from 1 as in the paper and in every figure; base-frame
+    ones ``base obstacle 1 (…)``. A field of one (``obstacles_inertial[1].radius``, in input
+    errors) becomes the scenario file's key path ``obstacles[1].radius`` (docs/decisions.md)."""
     if not isinstance(text, str):
         return text
+    text = re.sub(r"obstacles_inertial\[(\d+)\] \(", lambda m: f"obstacle {int(m[1]) + 1} (", text)
+    text = re.sub(r"obstacles_base\[(\d+)\] \(", lambda m: f"base obstacle {int(m[1]) + 1} (", text)
     return text.replace("obstacles_inertial[", "obstacles[").replace("obstacles_base[", "base_obstacles[")
 
 
