@@ -3,6 +3,7 @@
 #   make demo   venv + build + install + the main job on shipped data
 #   make test   venv + build + install (with test extras) + cargo test + pytest
 #   make bench  venv + build + criterion benches + planner/dynamics benchmarks (never in CI)
+#   make ompl-peer  Debian's libompl-dev + the OMPL peer of `freefloat bench planners --peers ompl`
 
 PYTHON  ?= python3
 VENV    := .venv
@@ -12,7 +13,7 @@ DEMO_OUT ?= out/demo
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export CARGO_TERM_COLOR ?= never
 
-.PHONY: demo test bench lint build build-test chromium clean
+.PHONY: demo test bench lint build build-test chromium ompl-peer clean
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
@@ -41,11 +42,23 @@ test: build-test chromium
 	$(BIN)/python -m pytest
 
 # build-test: the dynamics benchmark times Pinocchio (the `pin` test extra) beside freefloat.
-bench: build-test
+bench: build-test ompl-peer
 	cargo bench -p freefloat
 	$(BIN)/freefloat bench dynamics
 	$(BIN)/freefloat bench planners scenarios/paper_2d.toml --runs 100 --time-limit 1.0 --out out/bench/planners
+	for s in paper_2d narrow_passage cluttered; do \
+	  $(BIN)/freefloat bench planners scenarios/$$s.toml --peers ompl --runs 20 --time-limit 0.5 --max-iterations 5000 --no-figures --out out/bench/peers/$$s || exit 1; done
 	$(BIN)/python benches/compare_seeds.py 6
+
+# The OMPL peer (benches/ompl_peer/): a C++ program built against Debian's OMPL, never part of
+# `make test` (benchmarks do not run in CI).
+OMPL_PEER := benches/ompl_peer/build/ompl_peer
+ompl-peer: $(OMPL_PEER)
+
+$(OMPL_PEER): benches/ompl_peer/ompl_peer.cpp benches/ompl_peer/world.cpp benches/ompl_peer/world.hpp
+	dpkg -s libompl-dev >/dev/null 2>&1 || ($(SUDO) apt-get update && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends libompl-dev g++ pkg-config)
+	mkdir -p $(dir $@)
+	g++ -O2 $$(pkg-config --cflags ompl) -std=c++17 -Wall -Wextra benches/ompl_peer/world.cpp benches/ompl_peer/ompl_peer.cpp -lompl -o $@
 
 lint: build-test
 	cargo fmt --all --check

@@ -80,3 +80,8 @@ class OptionTypeError(InvalidInputError):
 
 class PlannerBugError(FreefloatError):
     """A planner produced a path that failed the exact check: a bug in freefloat, please report."""
+
+
+class PeerError(FreefloatError):
+    """A benchmark peer (the OMPL program of ``--peers ompl``) is missing or failed; the message
+    says what is missing and how to build it."""
