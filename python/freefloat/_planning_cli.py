@@ -92,13 +92,18 @@ def bench_planners(
     time_limit: float = typer.Option(1.0, "--time-limit", help="Time limit per run (s); anytime planners use all of it."),
     out: Path = typer.Option(Path("out/bench/planners"), "--out", help="Output directory."),
     ablation: bool = typer.Option(False, "--ablation", help="Add the improved RRT* with each of its strategies (a)-(c) switched off."),
+    peers: Optional[List[str]] = typer.Option(None, "--peers", help="Peer libraries run on the same world, interleaved: `ompl` (OMPL's RRT, RRTConnect, LazyRRT, RRTstar, InformedRRTstar, BITstar; build with `make ompl-peer`)."),
+    max_iterations: Optional[int] = typer.Option(None, "--max-iterations", help="Also run every planner with this iteration limit (no time limit), next to the time-limited runs."),
+    ompl_peer: Optional[Path] = typer.Option(None, "--ompl-peer", help="The OMPL peer program (default: $FREEFLOAT_OMPL_PEER, else benches/ompl_peer/build/ompl_peer)."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the box plots, trees and best-cost figures."),
 ) -> None:
-    """Benchmark the planners on one scenario: CSV, summary, box plots, tree plots, best cost."""
+    """Benchmark the planners on one scenario: CSV, summary, OMPL benchmark log, Planner Arena
+    database (benchmark.db), box plots, tree plots, best cost."""
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
     from rich.table import Table
 
-    from freefloat.bench import VARIANTS, run_benchmark
+    from freefloat.bench import PEERS, VARIANTS, run_benchmark
     from freefloat.planning import PLANNERS
     from freefloat.scenario import load_scenario
 
@@ -110,37 +115,58 @@ def bench_planners(
         fail(ValueError(f"unknown planner(s) {', '.join(unknown)}; known planners: {', '.join(list(PLANNERS) + list(VARIANTS))}"))
     if not (time_limit > 0 and time_limit < float("inf")):
         fail(ValueError(f"invalid value for `--time-limit`: {time_limit}; allowed: a finite time > 0 s"))
+    if max_iterations is not None and not (1 <= max_iterations <= 10**12):
+        fail(ValueError(f"invalid value for `--max-iterations`: {max_iterations}; allowed: an integer from 1 to 10^12"))
+    peer_names = [n for item in (peers or []) for n in item.split(",") if n]
+    bad_peers = [n for n in peer_names if n not in PEERS]
+    if bad_peers:
+        fail(ValueError(f"invalid value for `--peers`: {', '.join(bad_peers)}; allowed: {', '.join(PEERS)}"))
     try:
         sc = load_scenario(scenario)
+        if peer_names:
+            from freefloat.ompl_peer import find_binary
+
+            find_binary(ompl_peer)  # a missing peer is reported before any run
     except FreefloatError as err:
         fail(err)
+    from freefloat.ompl_peer import labels as peer_labels
+
+    all_labels = names + (peer_labels() if peer_names else [])
+    kinds = 2 if max_iterations is not None else 1
     console = Console(file=sys.stderr)
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console) as bar:
-        task = bar.add_task("planning", total=runs * len(names))
+        task = bar.add_task("planning", total=runs * len(all_labels) * kinds)
 
         def tick(planner_name: str, seed: int) -> None:
             bar.update(task, advance=1, description=f"{planner_name} seed {seed}")
 
         try:
-            summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick)
+            summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick, figures=figures, peers=peer_names,
+                                    max_iterations=max_iterations, peer_binary=ompl_peer)
         except FreefloatError as err:  # e.g. a PlannerBugError in one run
             bar.stop()
             fail(err)
-    table = Table(title=f"{sc.name}: {runs} runs per planner, time limit {time_limit} s, shortest to the goal region {summary['shortest_length']:.3f} m")
-    table.add_column("planner", no_wrap=True)
-    table.add_column("success")
-    cols = [("time", "time ms", 1e3), ("time_first_solution", "first sol. ms", 1e3), ("solution_length", "length m", 1), ("length_ratio", "length/shortest", 1), ("path_states", "path states", 1), ("graph_states", "graph states", 1)]
-    for _, label, _ in cols:
-        table.add_column(f"{label} median [IQR]")
-    for p in names:
-        e = summary["planners"][p]
-        cells = []
-        for key, _, scale in cols:
-            m = e[key]
-            cells.append("-" if m is None else f"{m['median'] * scale:.4g} [{m['iqr'] * scale:.3g}]")
-        table.add_row(p, f"{e['success_rate'] * 100:.0f} %", *cells)
-    Console(width=max(160, Console().width)).print(table)
-    typer.echo(f"wrote {out}/runs.csv, summary.json, boxplots.png, trees.png, best_cost.png")
+    shortest = summary["shortest_length"]
+    tables = [("planners", f"time limit {time_limit} s")]
+    if max_iterations is not None:
+        tables.append(("planners_iteration_limited", f"{max_iterations} iterations"))
+    for key, limit_text in tables:
+        table = Table(title=f"{sc.name}: {runs} runs per planner, {limit_text}, shortest to the goal region " + (f"{shortest:.3f} m" if shortest else "-"))
+        table.add_column("planner", no_wrap=True)
+        table.add_column("success")
+        cols = [("time", "time ms", 1e3), ("time_first_solution", "first sol. ms", 1e3), ("solution_length", "length m", 1), ("first_length_ratio", "first/shortest", 1), ("length_ratio", "length/shortest", 1), ("graph_states", "graph states", 1)]
+        for _, label, _ in cols:
+            table.add_column(f"{label} median [IQR]")
+        for p in all_labels:
+            e = summary[key][p]
+            cells = []
+            for metric, _, scale in cols:
+                m = e[metric]
+                cells.append("-" if m is None else f"{m['median'] * scale:.4g} [{m['iqr'] * scale:.3g}]")
+            table.add_row(p, f"{e['success_rate'] * 100:.0f} %", *cells)
+        Console(width=max(160, Console().width)).print(table)
+    written = "runs.csv, summary.json, ompl_benchmark_*.log, benchmark.db (Planner Arena)"
+    typer.echo(f"wrote {out}/{written}" + (", boxplots.png, trees.png, best_cost.png" if figures else ""))
 
 
 def register(app: typer.Typer, bench_app: typer.Typer) -> None:
