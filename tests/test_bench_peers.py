@@ -150,7 +150,7 @@ def test_planner_arena_database_and_log(tmp_path: Path) -> None:
     finally:
         con.close()
     log = (tmp_path / "ompl_benchmark_time.log").read_text().splitlines()
-    assert log[0].startswith("freefloat version ") and log[1] == "Experiment paper_2d (0.05 s)"
+    assert log[0].startswith("freefloat version ") and log[1] == "Experiment paper_2d_0.05_s"
     assert "3 planners" in log and "0.05 seconds per run" in log and f"{runs} runs per planner" in log
     assert log.count(".") == len(planners)  # each planner's block ends with a lone "."
     assert (tmp_path / "ompl_benchmark_iterations.log").exists()

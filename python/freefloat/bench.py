@@ -202,7 +202,7 @@ def run_benchmark(
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     experiments = _arena_experiments(scenario, runs, labels, specs, limits, rows, traces, wall, shortest, step, ompl_version)
     for exp in experiments:
-        planner_arena.write_log(out / f"ompl_benchmark_{exp.properties['limit VARCHAR(16)']}.log", exp)
+        planner_arena.write_log(out / f"ompl_benchmark_{exp.properties["limit_kind VARCHAR(16)"]}.log", exp)
     planner_arena.write_database(out / "benchmark.db", experiments)
     if figures:
         _figures(scenario, out, rows, labels, specs, {lab: traces[("time", lab)] for lab in labels}, shortest, sp, time_limit_s)
@@ -243,7 +243,9 @@ def _arena_experiments(scenario, runs, labels, specs, limits, rows, traces, wall
                 anytime = peer in ompl_peer.ANYTIME
             planners.append(PlannerRuns(label, settings, mine, traces[(kind, label)] if anytime else None))
         limit_text = f"{t_limit} s" if kind == "time" else f"{n_limit} iterations"
-        props: dict[str, Any] = {"scenario VARCHAR(512)": scenario.name, "limit VARCHAR(16)": kind, "max_iterations INTEGER": n_limit, "shortest_length REAL": shortest}
+        props: dict[str, Any] = {"scenario VARCHAR(512)": scenario.name, "limit_kind VARCHAR(16)": kind, "shortest_length REAL": shortest}
+        if n_limit is not None:
+            props["max_iterations INTEGER"] = n_limit
         if ompl_version:
             props["ompl_version VARCHAR(128)"] = ompl_version
         setup = (
@@ -252,7 +254,7 @@ def _arena_experiments(scenario, runs, labels, specs, limits, rows, traces, wall
             "times: the planner's own clock, setup and simplification excluded; every path checked exactly\n"
         )
         out.append(Experiment(
-            name=f"{scenario.name} ({limit_text})", time_limit_s=float(t_limit or 0.0), run_count=runs, total_time_s=wall[kind],
+            name=f"{scenario.name}_{limit_text.replace(' ', '_')}", time_limit_s=float(t_limit or 0.0), run_count=runs, total_time_s=wall[kind],
             setup=setup, planners=planners, properties=props, version=f"freefloat {__version__}",
         ))
     return out

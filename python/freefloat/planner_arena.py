@@ -69,7 +69,8 @@ class PlannerRuns:
 
 @dataclasses.dataclass
 class Experiment:
-    """One OMPL experiment: a world, a limit, the planners' runs."""
+    """One OMPL experiment: a world, a limit, the planners' runs. ``name`` has no spaces
+    (OMPL's script reads the name as the last word of its line)."""
 
     name: str
     time_limit_s: float
@@ -127,7 +128,7 @@ def write_log(path: str | Path, experiment: Experiment) -> Path:
     """Writes one experiment as an OMPL benchmark log (readable by ompl_benchmark_statistics.py)."""
     name, _, number = experiment.version.partition(" ")
     lines = [f"{name} version {number}", f"Experiment {experiment.name}", f"{len(experiment.properties)} experiment properties"]
-    lines += [f"{k} = {_text(v)}" for k, v in experiment.properties.items()]
+    lines += [f"{k} = {_text(v)}" for k, v in sorted(experiment.properties.items())]
     lines += [f"Running on {experiment.host}", f"Starting at {experiment.date}", "<<<|", experiment.setup.rstrip("\n"), "|>>>", "<<<|", experiment.cpuinfo.rstrip("\n"), "|>>>"]
     lines += [
         f"{experiment.seed} is the random seed",
@@ -206,7 +207,7 @@ def write_database(path: str | Path, experiments: Sequence[Experiment], append: 
             cur.executemany("INSERT INTO enums VALUES (?, ?, ?)", [("status", i, d) for i, d in enumerate(STATUS_NAMES)])
         for exp in experiments:
             extra = {}
-            for key, value in exp.properties.items():
+            for key, value in sorted(exp.properties.items()):  # OMPL's script adds them sorted
                 col, kind = _column(key)
                 if col not in _columns(cur, "experiments"):
                     cur.execute(f"ALTER TABLE experiments ADD {col} {kind}")
