@@ -109,8 +109,9 @@ Options parse(int argc, char **argv) {
     o.world_file = argv[1];
     o.planner = argv[2];
     const std::string seed = argv[3];
-    if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos || seed.size() > 18)
-        usage("invalid value for `SEED`: `" + seed + "`; allowed: an integer from 0 to 10^18");
+    if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos || seed.size() > 10 ||
+        std::stoull(seed) > 4294967294ULL)
+        usage("invalid value for `SEED`: `" + seed + "`; allowed: an integer from 0 to 4294967294");
     o.seed = std::stoul(seed);
     for (int i = 4; i < argc; i += 2) {
         const std::string flag = argv[i];
@@ -166,7 +167,9 @@ std::string num(double v) {
 int main(int argc, char **argv) {
     const Options opt = parse(argc, argv);
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // warnings and errors go to stderr, stdout is the result
-    ompl::RNG::setSeed(opt.seed);                  // before any RNG exists
+    // Before any RNG exists. OMPL refuses seed 0 (it would use 1, making seeds 0 and 1 the same
+    // run), so freefloat's seed s is OMPL's seed s + 1.
+    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(opt.seed + 1));
     peer::World world;
     try {
         std::ifstream in(opt.world_file);

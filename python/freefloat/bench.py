@@ -201,8 +201,8 @@ def run_benchmark(
         summary["planners_iteration_limited"] = summarize([r for r in rows if r["limit"] == "iterations"], labels)
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     experiments = _arena_experiments(scenario, runs, labels, specs, limits, rows, traces, wall, shortest, step, ompl_version)
-    for exp in experiments:
-        planner_arena.write_log(out / f"ompl_benchmark_{exp.properties["limit_kind VARCHAR(16)"]}.log", exp)
+    for exp, (kind, _, _) in zip(experiments, limits):
+        planner_arena.write_log(out / f"ompl_benchmark_{kind}.log", exp)
     planner_arena.write_database(out / "benchmark.db", experiments)
     if figures:
         _figures(scenario, out, rows, labels, specs, {lab: traces[("time", lab)] for lab in labels}, shortest, sp, time_limit_s)
@@ -286,6 +286,6 @@ def _figures(scenario, out, rows, labels, specs, traces, shortest, sp, time_limi
         )
     if examples:
         plotting.plot_trees(out / "trees.png", world, examples, start, goal, sp.path if sp else None)
-    anytime = {p: traces[p] for p in labels if (p in specs and specs[p][0] in ANYTIME) or p[len(ompl_peer.LABEL_PREFIX):] in ompl_peer.ANYTIME}
+    anytime = {p: traces[p] for p in labels if (specs[p][0] in ANYTIME if p in specs else p[len(ompl_peer.LABEL_PREFIX):] in ompl_peer.ANYTIME)}
     if anytime:
         plotting.plot_best_cost(out / "best_cost.png", anytime, shortest, time_limit_s)
