@@ -168,8 +168,8 @@ def run_campaign(
                     run = by_key[fut.key]
                     try:
                         result = fut.result()
-                    except FreefloatError as err:
-                        failures.append(f"{run.label} seed {run.seed} on {run.world}: {err}")
+                    except Exception as err:  # noqa: BLE001 - any worker error is that run's failure, reported, not a traceback
+                        failures.append(f"{run.label} seed {run.seed} on {run.world}: {type(err).__name__}: {err}")
                     else:
                         store.add(run, result, session, result.get("worker"))
                         ran += 1

@@ -66,7 +66,7 @@ class Store:
         cur = self._con.execute(
             f"INSERT OR IGNORE INTO runs (key, description, world, world_kind, planner, label, options, seed, "
             f"{', '.join(n for n, _ in RESULT_COLUMNS)}, details, session, worker) "
-            f"VALUES ({', '.join('?' * (10 + len(RESULT_COLUMNS)))})",
+            f"VALUES ({', '.join('?' * (11 + len(RESULT_COLUMNS)))})",
             [run.key, run.model_dump_json(), run.world, run.world_kind, run.planner, run.label,
              json.dumps(run.options, sort_keys=True), run.seed, *values, json.dumps(result.get("details")), session, worker],
         )
