@@ -58,7 +58,7 @@ ompl-peer: $(OMPL_PEER)
 $(OMPL_PEER): benches/ompl_peer/ompl_peer.cpp benches/ompl_peer/world.cpp benches/ompl_peer/world.hpp
 	dpkg -s libompl-dev >/dev/null 2>&1 || ($(SUDO) apt-get update && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends libompl-dev g++ pkg-config)
 	mkdir -p $(dir $@)
-	g++ -O2 $$(pkg-config --cflags ompl) -std=c++17 -Wall -Wextra benches/ompl_peer/world.cpp benches/ompl_peer/ompl_peer.cpp -lompl -o $@
+	g++ -O2 $$(pkg-config --cflags ompl) -std=c++17 -Wall -Wextra benches/ompl_peer/world.cpp benches/ompl_peer/ompl_peer.cpp -lompl -Wl,-z,now -o $@
 
 lint: build-test
 	cargo fmt --all --check

@@ -6,7 +6,8 @@
 // per run, so that OMPL's process-wide seed (RNG::setSeed, settable once) makes every run depend
 // on its own seed only. The planner's time is measured around solve() alone: setup() runs
 // before the clock starts and the path is read after it stops. The termination condition is a
-// plain function evaluated in the planner's thread (no monitoring thread to join).
+// plain function evaluated in the planner's thread (no monitoring thread to join). A short
+// discarded warm-up run precedes the timed one (see main).
 #include "world.hpp"
 
 #include <ompl/config.h>
@@ -211,6 +212,24 @@ int main(int argc, char **argv) {
         const double t = std::chrono::duration<double>(Clock::now() - t0).count();
         if (trace.empty() || c.value() < trace.back()[2]) trace.push_back({t, static_cast<double>(iterations), c.value()});
     });
+
+    // Warm-up: a short run of the same planner on the same problem, discarded, so that the timed
+    // run does not pay for what a fresh process does once (first touches of OMPL's code pages,
+    // the allocator's first growth) — freefloat's runs share one warm process. It draws from the
+    // seeded RNGs too, so the timed run still depends on the seed alone.
+    {
+        auto warm_pdef = std::make_shared<ob::ProblemDefinition>(si);
+        warm_pdef->addStartState(start);
+        warm_pdef->setGoal(goal_region);
+        warm_pdef->setOptimizationObjective(pdef->getOptimizationObjective());
+        ob::PlannerPtr warm = make_planner(opt.planner, si, opt.range);
+        warm->setProblemDefinition(warm_pdef);
+        warm->setup();
+        unsigned int n = 0;
+        warm->solve(ob::PlannerTerminationCondition([&n]() { return ++n > 200; }));
+    }
+    state_checks = 0;
+    validator->resetMotionCounter();
 
     ob::PlannerPtr planner = make_planner(opt.planner, si, opt.range);
     planner->setProblemDefinition(pdef);
