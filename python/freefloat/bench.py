@@ -243,11 +243,9 @@ def _arena_experiments(scenario, runs, labels, specs, limits, rows, traces, wall
                 anytime = peer in ompl_peer.ANYTIME
             planners.append(PlannerRuns(label, settings, mine, traces[(kind, label)] if anytime else None))
         limit_text = f"{t_limit} s" if kind == "time" else f"{n_limit} iterations"
-        props: dict[str, Any] = {"scenario VARCHAR(512)": scenario.name, "limit_kind VARCHAR(16)": kind, "shortest_length REAL": shortest}
-        if n_limit is not None:
-            props["max_iterations INTEGER"] = n_limit
-        if ompl_version:
-            props["ompl_version VARCHAR(128)"] = ompl_version
+        props: dict[str, Any] = {"scenario VARCHAR(512)": scenario.name, "limit_kind VARCHAR(16)": kind, "shortest_length REAL": shortest,
+                                 "max_iterations INTEGER": n_limit, "ompl_version VARCHAR(128)": ompl_version}
+        props = {k: v for k, v in props.items() if v is not None}  # absent, not empty (OMPL's script stores '' for empty)
         setup = (
             f"freefloat bench planners on scenario {scenario.name}: {scenario.description}\n"
             f"{runs} runs per planner, seeds 0..{runs - 1}, interleaved; limit {limit_text}; step / range {step} m\n"

@@ -145,8 +145,8 @@ def run_campaign(
     """Runs the campaign's runs that the store in ``out_dir`` does not hold yet; returns what
     it did and the summary of every run of the grid. ``progress(done, total, failed)`` is
     called once before the first run and after each."""
-    spec, runs = load_campaign(spec_path)
     out = Path(out_dir)
+    spec, runs = load_campaign(spec_path, worlds_dir=out / "worlds")
     out.mkdir(parents=True, exist_ok=True)
     failures: list[str] = []
     with Store(out / STORE_NAME) as store:

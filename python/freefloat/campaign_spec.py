@@ -27,11 +27,24 @@ OptionValue = Union[bool, int, float, str]
 
 
 class WorldEntry(StrictModel):
-    """A world of the grid: a scenario file (a 2D world, or a capture scenario naming a robot)."""
+    """A world of the grid: a scenario file (a 2D world, or a capture scenario naming a robot),
+    or a generated problem (``generator`` = a family of :mod:`freefloat.worlds`, its ``seed``
+    and ``params``), written as a scenario file into the campaign's output directory."""
 
-    scenario: str
-    #: Name in the results (default: the file's stem).
+    scenario: str | None = None
+    generator: str | None = None
+    seed: Annotated[int, pydantic.Field(ge=0)] = 0
+    params: dict[str, Union[int, float]] = {}
+    #: Name in the results (default: the file's stem, or ``<family>_s<seed>``).
     name: str | None = None
+
+    @pydantic.model_validator(mode="after")
+    def _one_source(self) -> WorldEntry:
+        if (self.scenario is None) == (self.generator is None):
+            raise ValueError("give either `scenario` (a file) or `generator` (a world family)")
+        if self.scenario is not None and (self.params or self.seed):
+            raise ValueError("`seed` and `params` belong to a `generator` world")
+        return self
 
 
 class PlannerEntry(StrictModel):
@@ -91,10 +104,30 @@ def _seeds(spec: CampaignFile) -> list[int]:
     return list(dict.fromkeys(spec.seeds))  # duplicates would be the same run twice
 
 
-def load_campaign(path: str | Path) -> tuple[CampaignFile, list[Run]]:
+def _generated(source: str, i: int, w: WorldEntry, worlds_dir: Path | None) -> Path:
+    """The scenario file of a generated world, written into ``worlds_dir``."""
+    try:
+        from freefloat.worlds import generate_world
+    except ImportError:
+        raise ScenarioError(source, f"worlds[{i}].generator", w.generator, "this freefloat has no world generators (freefloat.worlds)") from None
+    if worlds_dir is None:
+        raise ScenarioError(source, f"worlds[{i}].generator", w.generator, "generated worlds need an output directory to write their scenario files")
+    try:
+        g = generate_world(str(w.generator), w.seed, **w.params)
+    except ValueError as err:
+        raise ScenarioError(source, f"worlds[{i}]", {"generator": w.generator, "seed": w.seed, "params": w.params}, str(err)) from None
+    worlds_dir.mkdir(parents=True, exist_ok=True)
+    # The file is named by its content, so two entries with the same problem share it and a
+    # changed generator writes a new file rather than changing the content of stored runs' file.
+    digest = hashlib.sha256(g.toml.encode()).hexdigest()[:16]
+    return g.write(worlds_dir / f"{g.name}_{digest}.toml").resolve()
+
+
+def load_campaign(path: str | Path, worlds_dir: str | Path | None = None) -> tuple[CampaignFile, list[Run]]:
     """Reads a campaign file and expands its grid into runs (world files relative to the
-    campaign file). Errors name the file, the key and the value; nothing is planned here, but
-    every world file is loaded and every planner and option key is checked against it."""
+    campaign file; generated worlds written into ``worlds_dir``). Errors name the file, the key
+    and the value; nothing is planned here, but every world file is loaded and every planner
+    and option key is checked against it."""
     from freefloat import __version__
     from freefloat.bench import resolve
     from freefloat.capture import is_capture_scenario, load_capture_scenario
@@ -114,12 +147,21 @@ def load_campaign(path: str | Path) -> tuple[CampaignFile, list[Run]]:
         raise ScenarioError(source, "options", total, f"the grid has {total} runs; allowed: at most {MAX_RUNS}")
     worlds: list[tuple[str, str, Path, str]] = []
     for i, w in enumerate(spec.worlds):
-        file = (base / w.scenario).resolve()
-        if not file.is_file():
-            raise ScenarioError(source, f"worlds[{i}].scenario", w.scenario, f"no such file ({file})")
+        if w.generator is not None:
+            file = _generated(source, i, w, None if worlds_dir is None else Path(worlds_dir))
+            default_name = f"{w.generator}_s{w.seed}"
+        else:
+            file = (base / str(w.scenario)).resolve()
+            default_name = file.stem
+            if not file.is_file():
+                raise ScenarioError(source, f"worlds[{i}].scenario", w.scenario, f"no such file ({file})")
         kind = "capture" if is_capture_scenario(file) else "2d"
         (load_capture_scenario if kind == "capture" else load_scenario)(file)  # errors name the world file
-        worlds.append((w.name or file.stem, kind, file, hashlib.sha256(file.read_bytes()).hexdigest()))
+        worlds.append((w.name or default_name, kind, file, hashlib.sha256(file.read_bytes()).hexdigest()))
+    world_names = [wn for wn, _, _, _ in worlds]
+    dup_worlds = sorted({wn for wn in world_names if world_names.count(wn) > 1})
+    if dup_worlds:
+        raise ScenarioError(source, "worlds", dup_worlds, "two worlds with the same name; give them distinct `name`s")
     planners: list[tuple[str, str, dict[str, OptionValue]]] = []
     for i, p in enumerate(spec.planners):
         try:
