@@ -127,7 +127,7 @@ def run_benchmark(
     """Runs ``runs`` seeds of every planner with a time limit (anytime planners use all of it;
     the others stop at their first solution), and with ``max_iterations`` the same again with
     that iteration limit instead. ``peers`` (``"ompl"``) adds OMPL's planners. Writes
-    ``runs.csv``, ``summary.json``, ``ompl_benchmark.log``, ``benchmark.db`` and the figures
+    ``runs.csv``, ``summary.json``, ``ompl_benchmark_<limit>.log``, ``benchmark.db`` and the figures
     into ``out_dir`` and returns the summary. A missing peer raises PeerError before any run."""
     from freefloat import ompl_peer, planner_arena
 
