@@ -138,3 +138,28 @@ def test_bad_campaign_files_give_one_line_errors(tmp_path: Path, body: str, need
     res = CliRunner().invoke(app, ["campaign", str(_spec(tmp_path, body)), "--out", str(tmp_path / "out")])
     assert res.exit_code == 2, res.output
     assert needle in res.output and "Traceback" not in res.output
+
+
+def test_generated_worlds_are_written_and_run(tmp_path: Path) -> None:
+    worlds = pytest.importorskip("freefloat.worlds", reason="the world generators (freefloat.worlds) come with branch `planners`")
+    spec = _spec(tmp_path, """
+name = "generated"
+seeds = [0, 1]
+[[worlds]]
+generator = "slalom"
+seed = 1
+[[planners]]
+name = "rrt_connect"
+[options]
+max_iterations = [20000]
+time_limit_s = [60.0]
+""")
+    out = tmp_path / "out"
+    res = CliRunner().invoke(app, ["campaign", str(spec), "--out", str(out), "--workers", "1"])
+    assert res.exit_code == 0, res.output
+    files = list((out / "worlds").glob("*.toml"))
+    assert len(files) == 1 and files[0].read_text() == worlds.generate_world("slalom", 1).toml
+    con = sqlite3.connect(out / "results.sqlite")
+    stored = con.execute("SELECT world, seed FROM runs ORDER BY seed").fetchall()
+    con.close()
+    assert stored == [("slalom_s1", 0), ("slalom_s1", 1)]
