@@ -131,6 +131,7 @@ time_limit_s = [60.0]
         ('name = "x"\nseeds = [0]\n[[worlds]]\nscenario = "missing.toml"\n[[planners]]\nname = "rrt"\n', "worlds[0].scenario"),
         (f'name = "x"\nseeds = [0]\n[[worlds]]\nscenario = "{ROOT / "scenarios/paper_2d.toml"}"\n[[planners]]\nname = "rrtx"\n', "planners[0].name"),
         (f'name = "x"\nseeds = [0]\n[[worlds]]\nscenario = "{ROOT / "scenarios/paper_2d.toml"}"\n[[planners]]\nname = "rrt"\n[options]\nwarp = [1]\n', "warp"),
+        ('name = "x"\nseeds = [0]\n[[worlds]]\nname = "w"\n[[planners]]\nname = "rrt"\n', "give either `scenario`"),
         (f'name = "x"\nseeds = {{ count = 2000000 }}\n[[worlds]]\nscenario = "{ROOT / "scenarios/paper_2d.toml"}"\n[[planners]]\nname = "rrt"\n', "seeds"),
     ],
 )
