@@ -2,7 +2,7 @@
 //
 //   ompl_peer WORLD PLANNER SEED [--time-limit S] [--max-iterations N] [--range M]
 //
-// prints one JSON object on stdout (format: docs/benchmarks.md, "OMPL as a peer"). One process
+// prints one JSON object on stdout (fields: python/freefloat/ompl_peer.py). One process
 // per run, so that OMPL's process-wide seed (RNG::setSeed, settable once) makes every run depend
 // on its own seed only. The planner's time is measured around solve() alone: setup() runs
 // before the clock starts and the path is read after it stops. The termination condition is a

@@ -3,7 +3,11 @@
 The peer is a small C++ program, ``benches/ompl_peer/``, built against Debian's ``libompl-dev``
 by ``make ompl-peer``. Each run is one process: it reads the world from a text file written by
 :func:`world_text`, plans with one OMPL planner under an exact segment validity checker, times
-``solve()`` alone and prints one JSON object (:func:`parse_output` reads and checks it).
+``solve()`` alone and prints one JSON object (:func:`parse_output` reads and checks it):
+``planner``, ``seed``, ``status`` (freefloat's names, or ``crash``), ``time`` (s),
+``iterations``, ``graph_states``, ``graph_motions``, ``solution_length`` (m or null),
+``state_validity_checks``, ``motion_validity_checks``, ``ompl_version``, ``path`` ([[x, y], ...]
+m) and ``best_cost_trace`` ([[time s, iteration, length m], ...], one entry per improvement).
 """
 
 from __future__ import annotations
