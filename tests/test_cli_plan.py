@@ -77,7 +77,8 @@ def test_bench_planners_small(tmp_path: Path) -> None:
     assert res.exit_code == 0, res.output
     with open(out / "runs.csv") as f:
         rows = list(csv.DictReader(f))
-    assert [(r["planner"], r["seed"]) for r in rows] == [("rrt", "0"), ("rrt", "1"), ("improved_rrt_star", "0"), ("improved_rrt_star", "1")]
+    # Interleaved: for each seed every planner in turn (so a change of load touches all alike).
+    assert [(r["planner"], r["seed"], r["limit"]) for r in rows] == [("rrt", "0", "time"), ("improved_rrt_star", "0", "time"), ("rrt", "1", "time"), ("improved_rrt_star", "1", "time")]
     # Runs of 0.05 s never reach 0.25 s or 1 s: those columns stay empty.
     assert all(r["cost_at_0.25s"] == "" and r["cost_at_1s"] == "" for r in rows)
     summary = json.loads((out / "summary.json").read_text())
