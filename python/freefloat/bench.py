@@ -50,7 +50,7 @@ def resolve(label: str) -> tuple[str, dict[str, bool]]:
 COLUMNS = [
     "planner", "seed", "status", "time", "time_first_solution", "first_solution_length", "iterations",
     "iterations_first_solution", "graph_states", "graph_motions", "path_states", "solution_length",
-    "simplified_solution_length", "solution_clearance", "state_validity_checks", "motion_validity_checks",
+    "simplified_solution_length", "solution_clearance", "motion_validity_checks",
     "nearest_neighbor_queries", "length_ratio", "first_length_ratio", "cost_at_0.25s", "cost_at_1s", "limit",
 ]
 
@@ -276,7 +276,9 @@ def _figures(scenario, out, rows, labels, specs, traces, shortest, sp, time_limi
             scenario,
             planner=name,
             seed=0,
-            time_limit_s=None,
+            # The run's time limit bounds a goal no planner reaches (a walled-off goal:
+            # 10^6 RRT iterations took minutes); solvable worlds stop earlier.
+            time_limit_s=time_limit_s,
             max_iterations=1000 if anytime_planner else 1_000_000,
             first_solution=not anytime_planner,
             cost_threshold=None,

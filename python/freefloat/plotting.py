@@ -118,8 +118,12 @@ def plot_boxes(path: str | Path, rows: list[dict[str, Any]], planners: Sequence[
         ax.boxplot(data, tick_labels=list(planners))
         ax.set_ylabel(label)
         ax.tick_params(axis="x", rotation=30, labelsize=8)
-        if log:
+        # A log axis needs a positive value; with no exact run (a walled-off goal) the panel
+        # stays linear and says so instead of failing.
+        if log and any(v > 0 for d in data for v in d):
             ax.set_yscale("log")
+        if not any(data):
+            ax.text(0.5, 0.5, "no exact run", transform=ax.transAxes, ha="center", va="center")
     fig.tight_layout()
     out = Path(path)
     fig.savefig(out, dpi=110)
@@ -152,6 +156,11 @@ def plot_best_cost(path: str | Path, traces: dict[str, list[np.ndarray]], shorte
         ax.axhline(shortest_length, color="k", linestyle="--", linewidth=0.8, label="exact shortest")
         ax.axhline(1.02 * shortest_length, color="k", linestyle=":", linewidth=0.8, label="+2 %")
     ax.set_xscale("log")
+    # Explicit limits: with no solved run (a walled-off goal) every line is NaN and the
+    # automatic limits (0, 1) cannot be log-scaled.
+    ax.set_xlim(grid[0], grid[-1])
+    if not any(len(tr) for runs in traces.values() for tr in runs):
+        ax.text(0.5, 0.5, "no exact run", transform=ax.transAxes, ha="center", va="center")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("best path length (m): median, IQR of solved runs")
     ax.legend(fontsize=8)
