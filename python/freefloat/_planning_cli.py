@@ -105,12 +105,17 @@ def bench_planners(
     formats: Optional[List[str]] = typer.Option(None, "--format", metavar="png|svg|pdf", help=FORMAT_HELP),
     dpi: Optional[int] = typer.Option(None, "--dpi", help=DPI_HELP),
     titles: bool = typer.Option(True, "--titles/--no-titles", help=TITLES_HELP),
+    peers: Optional[List[str]] = typer.Option(None, "--peers", help="Peer libraries run on the same world, interleaved: `ompl` (OMPL's RRT, RRTConnect, LazyRRT, RRTstar, InformedRRTstar, BITstar; build with `make ompl-peer`)."),
+    max_iterations: Optional[int] = typer.Option(None, "--max-iterations", help="Also run every planner with this iteration limit (no time limit), next to the time-limited runs."),
+    ompl_peer: Optional[Path] = typer.Option(None, "--ompl-peer", help="The OMPL peer program (default: $FREEFLOAT_OMPL_PEER, else benches/ompl_peer/build/ompl_peer)."),
+    figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the box plots, trees and best-cost figures."),
 ) -> None:
-    """Benchmark the planners on one scenario: CSV, summary, box plots, tree plots, best cost."""
+    """Benchmark the planners on one scenario: CSV, summary, OMPL benchmark log, Planner Arena
+    database (benchmark.db), box plots, tree plots, best cost."""
     from rich.console import Console
     from rich.table import Table
 
-    from freefloat.bench import VARIANTS, run_benchmark
+    from freefloat.bench import PEERS, VARIANTS, run_benchmark
     from freefloat.figure_style import options as style_options
     from freefloat.scenario import load_scenario
 
@@ -124,38 +129,59 @@ def bench_planners(
         fail(ValueError(f"unknown planner(s) {', '.join(unknown)}; known planners: {', '.join(list(PLANNERS) + list(VARIANTS))}"))
     if not (time_limit > 0 and time_limit < float("inf")):
         fail(ValueError(f"invalid value for `--time-limit`: {time_limit}; allowed: a finite time > 0 s"))
+    if max_iterations is not None and not (1 <= max_iterations <= 10**12):
+        fail(ValueError(f"invalid value for `--max-iterations`: {max_iterations}; allowed: an integer from 1 to 10^12"))
+    peer_names = [n for item in (peers or []) for n in item.split(",") if n]
+    bad_peers = [n for n in peer_names if n not in PEERS]
+    if bad_peers:
+        fail(ValueError(f"invalid value for `--peers`: {', '.join(bad_peers)}; allowed: {', '.join(PEERS)}"))
     try:
         sc = load_scenario(scenario)
+        if peer_names:
+            from freefloat.ompl_peer import find_binary
+
+            find_binary(ompl_peer)  # a missing peer is reported before any run
     except FreefloatError as err:
         fail(err)
-    with Progress(f"bench {sc.name}", total=runs * len(names)) as bar, style_options(fig_opts):
+    from freefloat.ompl_peer import labels as peer_labels
+
+    all_labels = names + (peer_labels() if peer_names else [])
+    kinds = 2 if max_iterations is not None else 1
+    with Progress(f"bench {sc.name}", total=runs * len(all_labels) * kinds) as bar, style_options(fig_opts):
 
         def tick(planner_name: str, seed: int) -> None:
             bar.advance(f"{planner_name} seed {seed}")
 
         try:
-            summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick)
+            summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick, figures=figures, peers=peer_names,
+                                    max_iterations=max_iterations, peer_binary=ompl_peer)
         except FreefloatError as err:  # e.g. a PlannerBugError in one run
             bar.close(failed=True)
             fail(err)
     shortest = summary["shortest_length"]
     reach = f"shortest to the goal region {shortest:.3f} m" if shortest is not None else "the goal is unreachable"
-    table = Table(title=f"{sc.name}: {runs} runs per planner, time limit {time_limit} s, {reach}")
-    table.add_column("planner", no_wrap=True)
-    table.add_column("success")
-    cols = [("time", "time ms", 1e3), ("time_first_solution", "first sol. ms", 1e3), ("solution_length", "length m", 1), ("length_ratio", "length/shortest", 1), ("path_states", "path states", 1), ("graph_states", "graph states", 1)]
-    for _, label, _ in cols:
-        table.add_column(f"{label} median [IQR]")
-    for p in names:
-        e = summary["planners"][p]
-        cells = []
-        for key, _, scale in cols:
-            m = e[key]
-            cells.append("-" if m is None else f"{m['median'] * scale:.4g} [{m['iqr'] * scale:.3g}]")
-        table.add_row(p, f"{e['success_rate'] * 100:.0f} %", *cells)
-    Console(width=max(160, Console().width)).print(table)
+    tables = [("planners", f"time limit {time_limit} s")]
+    if max_iterations is not None:
+        tables.append(("planners_iteration_limited", f"{max_iterations} iterations"))
+    for key, limit_text in tables:
+        table = Table(title=f"{sc.name}: {runs} runs per planner, {limit_text}, {reach}")
+        table.add_column("planner", no_wrap=True)
+        table.add_column("success")
+        cols = [("time", "time ms", 1e3), ("time_first_solution", "first sol. ms", 1e3), ("solution_length", "length m", 1), ("first_length_ratio", "first/shortest", 1), ("length_ratio", "length/shortest", 1), ("graph_states", "graph states", 1)]
+        for _, label, _ in cols:
+            table.add_column(f"{label} median [IQR]")
+        for p in all_labels:
+            e = summary[key][p]
+            cells = []
+            for metric, _, scale in cols:
+                m = e[metric]
+                cells.append("-" if m is None else f"{m['median'] * scale:.4g} [{m['iqr'] * scale:.3g}]")
+            table.add_row(p, f"{e['success_rate'] * 100:.0f} %", *cells)
+        Console(width=max(160, Console().width)).print(table)
+    written = "runs.csv, summary.json, ompl_benchmark_*.log, benchmark.db (Planner Arena)"
     exts = "/".join(fig_opts.formats)
-    typer.echo(f"wrote {out}/runs.csv, summary.json, boxplots.{exts}, trees.{exts}, best_cost.{exts} (captions in .txt)")
+    figs = f", boxplots.{exts}, trees.{exts}, best_cost.{exts} (captions in .txt)" if figures else ""
+    typer.echo(f"wrote {out}/{written}{figs}")
 
 
 def _param(text: str) -> tuple[str, int | float]:
