@@ -6,7 +6,7 @@ use crate::error::to_py;
 use crate::planning::no_panic;
 use freefloat::capture::{self, CapturePlan};
 use freefloat::math::Point2;
-use freefloat::trajectory::metrics::Collision;
+use freefloat::layers::trajectory_check::Collision;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};

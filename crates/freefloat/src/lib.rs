@@ -7,8 +7,9 @@
 //! - [`geometry`]: 2D worlds, exact collision and distance queries;
 //! - [`planning`]: the planner interface, RRT-family planners and the paper's improved RRT*;
 //! - [`model`]: the free-floating robot model (kinematics, Jacobians, dynamics);
-//! - [`layers`]: the multi-layer optimizer (clearance, kinematic, energy, torque);
-//! - [`trajectory`]: time law, free-floating tracking and simulation.
+//! - [`layers`]: the multi-layer optimizer of the capture arm (clearance, kinematic, tracking,
+//!   energy, torque) and the exact whole-arm check of a trajectory;
+//! - [`trajectory`]: time law, splines, the reference motion and simulation (no capture).
 //!
 //! Units are SI (metres, radians, seconds, kilograms) and every vector names its frame.
 

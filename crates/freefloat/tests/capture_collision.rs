@@ -51,7 +51,7 @@ fn link_distances_match_capsule_disc_by_hand_and_base_frame_obstacles_move_with_
         let mut d = Vec::new();
         obstacles.body_distances(&arm, &pose, &mut d);
         // Row stride: the two obstacles, then the self-collision columns.
-        let cols = obstacles.columns();
+        let cols = obstacles.columns(&arm);
         // Links: capsules of radius 3 cm from joint k to joint k + 1 (the EE for link 3).
         let pts = [pose.joints[0], pose.joints[1], pose.joints[2], pose.ee];
         for k in 0..3 {

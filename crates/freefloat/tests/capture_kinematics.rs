@@ -7,7 +7,7 @@ use freefloat::layers::{ArmObstacles, KinematicLayer, KinematicOptions, PlanarAr
 use freefloat::math::{Point2, Real};
 use freefloat::model::{forward_kinematics, Data, Robot, RobotSpec};
 use freefloat::trajectory::time_law::{TimeLaw, TimeLawKind, TimeLawOptions, TimeLawTiming};
-use freefloat::trajectory::tracking::{track, TrackingMethod, TrackingOptions};
+use freefloat::layers::tracking::{track, TrackingMethod, TrackingOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
@@ -97,18 +97,18 @@ fn analytic_ik_round_trips_through_the_model_forward_kinematics() {
 fn stretched_arm_is_singular_and_a_bent_arm_matches_the_hand_jacobian() {
     let l = layer(heavy(), 36, Point2::origin());
     // Fully stretched along x: the position rows of J* have rank 1.
-    let w = l.manipulability(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+    let w = l.manipulability(&mut l.data(), &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
     assert!(w.abs() < 1e-6, "stretched manipulability {w}");
     // q = (0, π/2, 0): J1 (0.5, 0), J2 (1, 0), J3 (1, 0.5), EE (1, 1). Columns z × (EE − J_i):
     // (−1, 0.5), (−1, 0), (−0.5, 0); J Jᵀ = [[2.25, −0.5], [−0.5, 0.25]], det 0.3125.
     let w = l
-        .manipulability(&[0.0, 0.0, 0.0, 0.0, PI / 2.0, 0.0])
+        .manipulability(&mut l.data(), &[0.0, 0.0, 0.0, 0.0, PI / 2.0, 0.0])
         .unwrap();
     assert!((w - 0.3125f64.sqrt()).abs() < 1e-6, "manipulability {w}");
     // The real (light) base lowers it: the base recoils and absorbs part of the joint motion.
     let real = layer(paper(), 36, Point2::origin());
     let wr = real
-        .manipulability(&[0.0, 0.0, 0.0, 0.0, PI / 2.0, 0.0])
+        .manipulability(&mut real.data(), &[0.0, 0.0, 0.0, 0.0, PI / 2.0, 0.0])
         .unwrap();
     assert!(wr < w && wr > 0.0, "free-floating manipulability {wr}");
 }

@@ -13,6 +13,7 @@ use freefloat::layers::energy_layer::{energy_layer, EnergyInput, EnergyOptions};
 use freefloat::layers::path_energy::{model_vertices, PathModel, VertexStates};
 use freefloat::layers::planar_arm::wrap;
 use freefloat::layers::{
+    Joints,
     ArmChecker, ArmObstacles, ClearanceOptions, KinematicLayer, KinematicOptions, PlanarArm,
 };
 use freefloat::math::{Point2, Real, Vector2, Vector3};
@@ -22,7 +23,7 @@ use freefloat::trajectory::plan_simulation::{
     sample_trajectory, zero_momentum_velocity, Reference,
 };
 use freefloat::trajectory::time_law::{TimeLaw, TimeLawOptions};
-use freefloat::trajectory::tracking::{track, Tracked, TrackingOptions};
+use freefloat::layers::tracking::{track, Tracked, TrackingOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
@@ -152,7 +153,7 @@ fn paper_checker(layer: &KinematicLayer) -> ArmChecker<'_> {
             ee_step_m: 0.02,
             whole_arm: true,
             start: start.ee,
-            q_start: Q_START,
+            q_start: Joints::from_slice(&Q_START),
             phi_start: start.phi,
             branch: arm.branch_of(&Q_START),
             grasp: Point2::new(1.75, 0.2),
@@ -307,15 +308,16 @@ fn the_path_rate_and_energy_equal_finite_differences_of_the_ik_along_the_path() 
             continue;
         }
         const H: Real = 1e-5;
-        let at = |sign: Real| -> Option<[Real; 3]> {
+        let mut scratch = layer.data();
+        let mut at = |sign: Real| -> Option<Joints> {
             let p = pose.ee + dir * (sign * H);
             let phi = pose.phi + sign * H * turn;
             let mut theta = theta0;
-            let mut q = q0;
+            let mut q = Joints::from_slice(&q0);
             for _ in 0..20 {
                 q = arm.ik(&p, phi, branch, theta, &layer.com)?;
                 q = arm.within_limits(&q, &q0).unwrap_or(q);
-                theta = theta0 + layer.attitude_change(&q0, &q);
+                theta = theta0 + layer.attitude_change(&mut scratch, &q0, &q);
             }
             Some(q)
         };
@@ -350,7 +352,7 @@ fn the_modelled_energy_of_a_tracked_path_is_its_executed_kinetic_energy_integral
     let (tracked, states) = tracked_start(&checker, &path);
     let law_options = TimeLawOptions::default();
     let reference = Reference {
-        layer: &layer,
+        arm: &layer,
         spline: tracked.spline.clone(),
         s: tracked.s.clone(),
         theta0: tracked.theta0.clone(),

@@ -10,7 +10,7 @@ mod capture_support;
 use freefloat::layers::{ArmObstacles, PlanarArm};
 use freefloat::math::Real;
 use freefloat::model::{Robot, RobotSpec};
-use freefloat::trajectory::metrics::check_configurations;
+use freefloat::layers::trajectory_check::check_configurations;
 use std::f64::consts::PI;
 
 const R: Real = 0.03;
@@ -22,7 +22,7 @@ fn arm() -> PlanarArm {
     PlanarArm::from_robot(&Robot::from_spec(&spec).unwrap()).unwrap()
 }
 
-fn check(q: [Real; 3]) -> freefloat::trajectory::metrics::ConfigurationCheck {
+fn check(q: [Real; 3]) -> freefloat::layers::trajectory_check::ConfigurationCheck {
     let obstacles = ArmObstacles::new(vec![], vec![]).unwrap();
     check_configurations(
         &arm(),
@@ -32,7 +32,7 @@ fn check(q: [Real; 3]) -> freefloat::trajectory::metrics::ConfigurationCheck {
     )
 }
 
-fn hits(c: &freefloat::trajectory::metrics::ConfigurationCheck) -> Vec<(String, String)> {
+fn hits(c: &freefloat::layers::trajectory_check::ConfigurationCheck) -> Vec<(String, String)> {
     c.collisions
         .iter()
         .map(|k| (k.body.clone(), k.obstacle.clone()))

@@ -8,7 +8,7 @@ use super::problem::CaptureProblem;
 use crate::error::{Error, Result};
 use crate::layers::energy::EnergyField;
 use crate::math::{Point2, Real, Vector2};
-use crate::trajectory::metrics::{check_configurations, Collision};
+use crate::layers::trajectory_check::{check_configurations, Collision};
 
 /// Flexibility and manipulability over a grid of end-effector points.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,9 +39,11 @@ pub fn kinematic_maps(
         orientations_rad: (0..n).map(|i| layer.orientation(i)).collect(),
     };
     let threshold = options.clearance.d_safe_m;
+    let mut data = layer.data();
     for &y in ys {
         for &x in xs {
             let (m, f) = layer.orientation_table(
+                &mut data,
                 &Point2::new(x, y),
                 prep.theta_start,
                 threshold,
@@ -98,7 +100,7 @@ pub fn energy_map(
                 &dir,
                 prep.theta_start,
                 &prep.q_start,
-                &[1.0, -1.0],
+                prep.layer.arm.branches(),
             );
             out.energy.push(best.map_or(Real::NAN, |b| b.energy));
             out.orientation_rad

@@ -18,7 +18,7 @@ use crate::layers::torque::{torque_layer, TorqueLayerOutput, TorqueOptions, Torq
 use crate::layers::{ArmChecker, KinematicLayer};
 use crate::math::{Point2, Real};
 use crate::trajectory::time_law::{TimeLaw, TimeLawOptions};
-use crate::trajectory::tracking::Tracked;
+use crate::layers::tracking::Tracked;
 use std::time::Instant;
 
 /// Mixed into the attempt seed so the energy layer's stream differs from the planner's.
@@ -328,7 +328,7 @@ fn torque_stage(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trajectory::tracking::waypoints;
+    use crate::layers::tracking::waypoints;
 
     #[test]
     fn waypoint_orientations_keep_the_path_and_the_waypoints() {

@@ -10,7 +10,7 @@ use crate::planning::planners::ImprovedRrtStarOptions;
 use crate::planning::{PlannerConfig, Termination};
 use crate::trajectory::plan_simulation::PlanSimulationOptions;
 use crate::trajectory::time_law::TimeLawOptions;
-use crate::trajectory::tracking::TrackingOptions;
+use crate::layers::tracking::TrackingOptions;
 
 /// Options of the whole-arm checker and of the retries.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -9,19 +9,18 @@ use super::timed::{peak, Timed};
 use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::layers::arm_checker::ArmCheckerSettings;
-use crate::layers::planar_arm::N_JOINTS;
-use crate::layers::{ArmChecker, ArmObstacles, KinematicLayer, PlanarArm};
+use crate::layers::{ArmChecker, ArmObstacles, Joints, KinematicLayer, PlanarArm};
 use crate::math::{Point2, Real};
 use crate::planning::{Problem, Status};
-use crate::trajectory::metrics::{check_between, check_configurations};
+use crate::layers::trajectory_check::{check_between, check_configurations};
 use crate::trajectory::plan_simulation::simulate_plan;
-use crate::trajectory::tracking::{track, Tracked};
+use crate::layers::tracking::{track, Tracked};
 use std::time::Instant;
 
 /// Everything built once per problem.
 pub(crate) struct Prepared {
     pub layer: KinematicLayer,
-    pub q_start: [Real; N_JOINTS],
+    pub q_start: Joints,
     pub theta_start: Real,
     pub bounds: Bounds,
 }
@@ -58,7 +57,7 @@ pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Res
     ArmObstacles::new(problem.keep_out.clone(), Vec::new())
         .map_err(|e| e.map_field(|f| f.replacen("obstacles_inertial", "keep_out", 1)))?;
     let q = &problem.q0;
-    let q_start = [q[3], q[4], q[5]];
+    let q_start = Joints::from_slice(&q[3..]);
     let theta_start = q[2];
     let com = Point2::new(q[0], q[1]) + arm.com_offset(theta_start, &q_start);
     let reach: Real = arm.mount.norm() + arm.len.iter().sum::<Real>();
@@ -92,10 +91,11 @@ fn record_waypoints(plan: &mut CapturePlan, layer: &KinematicLayer, tracked: &Tr
     let s = &mut plan.summary;
     s.tracking_iterations = tracked.iterations;
     s.max_waypoint_error_m = tracked.ee_error.iter().copied().fold(0.0, Real::max);
+    let mut data = layer.data();
     s.min_manipulability_m2 = (0..tracked.s.len())
         .map(|j| {
             layer
-                .manipulability(&tracked.q_full(layer, j))
+                .manipulability(&mut data, &tracked.q_full(layer, j))
                 .unwrap_or(0.0)
         })
         .fold(Real::INFINITY, Real::min);
@@ -386,6 +386,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         // Exact final check at every output sample and conservatively between samples.
         let check = check_configurations(arm, &layer.obstacles, &traj.q, d_safe);
         let (between, between_limits) = check_between(
+            layer,
             &reference,
             &layer.obstacles,
             &traj.s,
@@ -407,9 +408,10 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             .copied()
             .fold(Real::INFINITY, Real::min);
         s.peak_repulsion_n = options.clearance.repulsion(s.min_clearance_m);
-        s.peak_joint_rate_rad_s = (0..N_JOINTS).map(|k| peak(&traj.v, nv, 3 + k)).collect();
-        s.peak_tau_nm = (0..N_JOINTS)
-            .map(|k| peak(&traj.tau, N_JOINTS, k))
+        let n_joints = arm.n_joints();
+        s.peak_joint_rate_rad_s = (0..n_joints).map(|k| peak(&traj.v, nv, 3 + k)).collect();
+        s.peak_tau_nm = (0..n_joints)
+            .map(|k| peak(&traj.tau, n_joints, k))
             .collect();
         s.peak_base_omega_rad_s = peak(&traj.v, nv, 2);
         s.peak_base_speed_m_s = traj
@@ -421,9 +423,9 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         s.base_displacement_m =
             ((last_q[0] - problem.q0[0]).powi(2) + (last_q[1] - problem.q0[1]).powi(2)).sqrt();
         s.duration_s = law.duration;
-        s.joint_rate_limits_ok = (0..N_JOINTS)
+        s.joint_rate_limits_ok = (0..n_joints)
             .all(|k| s.peak_joint_rate_rad_s[k] <= arm_velocity_limit(robot, k) * (1.0 + 1e-9));
-        s.torque_limits_ok = (0..N_JOINTS)
+        s.torque_limits_ok = (0..n_joints)
             .all(|k| s.peak_tau_nm[k] <= robot.joint_body(k).torque_limit * (1.0 + 1e-9));
         super::summary::motion_metrics(s, &traj, nv);
         plan.trajectory_min_clearance = check.min_clearance.clone();

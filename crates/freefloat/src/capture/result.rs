@@ -2,7 +2,7 @@
 
 use crate::layers::PruneReason;
 use crate::math::{Point2, Real};
-use crate::trajectory::metrics::Collision;
+use crate::layers::trajectory_check::Collision;
 use crate::trajectory::plan_simulation::{PlanSimulation, Trajectory};
 
 /// How a capture planning run ended (outcomes, not errors).

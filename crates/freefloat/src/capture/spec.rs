@@ -12,7 +12,7 @@ use crate::math::{Point2, Real, Vector2};
 use crate::model::{Robot, RobotSpec};
 use crate::planning::{OptionValue, PlannerConfig};
 use crate::trajectory::time_law::{TimeLawKind, TimeLawTiming};
-use crate::trajectory::tracking::{ResolvedRateTask, TrackingMethod};
+use crate::layers::tracking::{ResolvedRateTask, TrackingMethod};
 use serde_json::{Map, Value};
 
 fn bad(path: &str, v: &Value, allowed: &str) -> Error {

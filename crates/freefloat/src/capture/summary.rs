@@ -3,7 +3,6 @@
 //! the (almost uniform: the last interval may be shorter) output samples.
 
 use super::result::CaptureSummary;
-use crate::layers::planar_arm::N_JOINTS;
 use crate::math::Real;
 use crate::trajectory::plan_simulation::Trajectory;
 
@@ -28,11 +27,13 @@ fn rms(t: &[Real], rows: &[Real], width: usize, col: usize) -> Real {
 /// the three base coordinates).
 pub(crate) fn motion_metrics(summary: &mut CaptureSummary, traj: &Trajectory, nv: usize) {
     let t = &traj.t;
-    let joint = |k: usize| nv - N_JOINTS + k;
-    summary.rms_joint_rate_rad_s = (0..N_JOINTS)
+    // Joints after the three base coordinates.
+    let n_joints = nv - 3;
+    let joint = |k: usize| nv - n_joints + k;
+    summary.rms_joint_rate_rad_s = (0..n_joints)
         .map(|k| rms(t, &traj.v, nv, joint(k)))
         .collect();
-    summary.peak_joint_acc_rad_s2 = (0..N_JOINTS)
+    summary.peak_joint_acc_rad_s2 = (0..n_joints)
         .map(|k| {
             traj.a
                 .chunks_exact(nv)
@@ -40,14 +41,14 @@ pub(crate) fn motion_metrics(summary: &mut CaptureSummary, traj: &Trajectory, nv
                 .fold(0.0, Real::max)
         })
         .collect();
-    summary.rms_joint_acc_rad_s2 = (0..N_JOINTS)
+    summary.rms_joint_acc_rad_s2 = (0..n_joints)
         .map(|k| rms(t, &traj.a, nv, joint(k)))
         .collect();
-    summary.rms_tau_nm = (0..N_JOINTS)
-        .map(|k| rms(t, &traj.tau, N_JOINTS, k))
+    summary.rms_tau_nm = (0..n_joints)
+        .map(|k| rms(t, &traj.tau, n_joints, k))
         .collect();
     summary.torque_squared_integral_n2m2s = trapezoid(t, |i| {
-        traj.tau[i * N_JOINTS..(i + 1) * N_JOINTS]
+        traj.tau[i * n_joints..(i + 1) * n_joints]
             .iter()
             .map(|x| x * x)
             .sum()

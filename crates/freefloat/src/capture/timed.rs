@@ -3,13 +3,12 @@
 
 use super::options::CaptureOptions;
 use crate::error::Result;
-use crate::layers::planar_arm::N_JOINTS;
 use crate::layers::KinematicLayer;
 use crate::math::Real;
 use crate::model::{kinetic_energy, Data, Robot};
 use crate::trajectory::plan_simulation::{sample_trajectory, Reference, Trajectory};
 use crate::trajectory::time_law::{TimeLaw, TimeLawTiming};
-use crate::trajectory::tracking::Tracked;
+use crate::layers::tracking::Tracked;
 
 /// The executed trajectory of one tracked path.
 pub(crate) struct Timed<'l> {
@@ -41,7 +40,7 @@ pub(crate) fn time_tracked<'l>(
     let length = *tracked.s.last().unwrap_or(&0.0);
     let law = TimeLaw::new(length, &options.time_law)?;
     let mut reference = Reference {
-        layer,
+        arm: layer,
         spline: tracked.spline.clone(),
         s: tracked.s.clone(),
         theta0: tracked.theta0.clone(),
@@ -50,7 +49,7 @@ pub(crate) fn time_tracked<'l>(
     };
     let dt = options.simulation.sample_dt_s;
     let mut traj = sample_trajectory(&reference, dt)?;
-    let ratio = (0..N_JOINTS)
+    let ratio = (0..robot.n_joints())
         .map(|k| peak(&traj.v, nv, 3 + k) / robot.joint_body(k).velocity_limit)
         .fold(0.0, Real::max);
     let mut note = String::new();
@@ -94,7 +93,8 @@ pub(crate) fn executed_objective(
         } else {
             0.0
         };
-        let tau2: Real = traj.tau[i * N_JOINTS..(i + 1) * N_JOINTS]
+        let n = robot.n_joints();
+        let tau2: Real = traj.tau[i * n..(i + 1) * n]
             .iter()
             .map(|x| x * x)
             .sum();

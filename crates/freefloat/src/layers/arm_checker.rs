@@ -42,10 +42,12 @@
 //! obstacles; links and base are ignored while planning.
 
 use super::clearance::ClearanceOptions;
+use super::joint_vec::{ArmVec, Joints};
 use super::kinematic::{Candidate, KinematicLayer};
-use super::planar_arm::{wrap, N_JOINTS};
+use super::planar_arm::wrap;
 use crate::geometry::{Bounds, Obstacle, World};
 use crate::math::{Point2, Real};
+use crate::model::Data;
 use crate::planning::StateValidityChecker;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -105,7 +107,7 @@ pub struct ArmCheckerSettings {
     /// The start point and its configuration (the start node uses the given joint angles).
     pub start: Point2,
     /// Start joint angles (rad).
-    pub q_start: [Real; N_JOINTS],
+    pub q_start: Joints,
     /// Start end-effector orientation (rad).
     pub phi_start: Real,
     /// Preferred elbow branch (that of the start).
@@ -124,7 +126,7 @@ pub struct ArmChecker<'l> {
     s: ArmCheckerSettings,
     keep_out: World,
     ee_world: World,
-    gains: [Real; N_JOINTS + 1],
+    gains: ArmVec<Real>,
     shoulder: Point2,
     cache: Mutex<HashMap<(u64, u64), Result<Candidate, PruneReason>>>,
     pruned: Mutex<Vec<(Point2, PruneReason)>>,
@@ -225,10 +227,6 @@ impl<'l> ArmChecker<'l> {
         self.s.phi_start + a.y.atan2(a.x) - b.y.atan2(b.x)
     }
 
-    fn config_clear(&self, c: &Candidate) -> bool {
-        !self.s.whole_arm || self.layer.is_clear(&c.pose, self.body_threshold())
-    }
-
     /// The sampling weight at `p` (see [`KinematicOptions::flexibility_saturation`]): the
     /// flexibility at the start attitude over the saturation, at most 1. Points the cheap tests
     /// reject (bounds, keep-out, end-effector clearance) get weight 1, so they reach the
@@ -301,25 +299,27 @@ impl<'l> ArmChecker<'l> {
         }
         // Predicted attitude at p: the start attitude plus the attitude change of a straight
         // joint motion from the start to the configuration found (fixed point, a few passes).
+        let mut data = layer.data();
         let mut theta = s.theta_pred;
-        let mut cand = self.search(p, theta)?;
+        let mut cand = self.search(&mut data, p, theta)?;
         for _ in 0..if s.predict_attitude { 4 } else { 0 } {
-            let next = s.theta_pred + layer.attitude_change(&s.q_start, &cand.q);
+            let next = s.theta_pred + layer.attitude_change(&mut data, &s.q_start, &cand.q);
             if (next - theta).abs() < 1e-4 {
                 break;
             }
             theta = next;
-            cand = self.search(p, theta)?;
+            cand = self.search(&mut data, p, theta)?;
         }
         Ok(cand)
     }
 
     /// The canonical configuration at `p` for base attitude θ0.
-    fn search(&self, p: &Point2, theta0: Real) -> Result<Candidate, PruneReason> {
+    fn search(&self, data: &mut Data, p: &Point2, theta0: Real) -> Result<Candidate, PruneReason> {
         let s = &self.s;
         let layer = self.layer;
         let n = layer.options.orientation_samples;
         let phi_ref = self.reference_orientation(p);
+        let threshold = s.whole_arm.then(|| self.body_threshold());
         let step = std::f64::consts::TAU / n as Real;
         let mut saw_config = false;
         for j in 0..n {
@@ -333,14 +333,13 @@ impl<'l> ArmChecker<'l> {
                 continue;
             }
             for br in [s.branch, -s.branch] {
-                let Some(c) = layer.configuration(p, phi, br, theta0, &s.q_start) else {
+                let Some(c) = layer.configuration_clear(p, phi, br, theta0, &s.q_start, threshold)
+                else {
                     continue;
                 };
-                if !self.config_clear(&c) {
-                    continue;
-                }
                 saw_config = true;
-                if layer.candidate_manipulability(&c) >= layer.options.manipulability_threshold {
+                if layer.candidate_manipulability(data, &c) >= layer.options.manipulability_threshold
+                {
                     return Ok(c);
                 }
             }
@@ -397,19 +396,31 @@ impl<'l> ArmChecker<'l> {
         let mut out = Vec::with_capacity(steps + 1);
         out.push(*ca);
         let mut prev = ca.q;
+        let n = self.layer.n_joints();
+        // A redundant arm's numerical IK returns the solution nearest its seed: seeding each
+        // step part of the way from the previous configuration to b's canonical one steers the
+        // self-motion there (a closed-form IK ignores the seed but for the joint
+        // representatives, which must stay those of the previous configuration).
+        let steer = !self.layer.arm.has_analytic_ik();
         for i in 1..steps {
             let u = i as Real / steps as Real;
             let p = a + (b - a) * u;
+            let reference = if steer {
+                let w = 1.0 / (steps - i + 1) as Real;
+                Joints::from_fn(n, |k| prev[k] + w * (cb.q[k] - prev[k]))
+            } else {
+                prev
+            };
             let c = self.layer.configuration(
                 &p,
                 ca.phi + u * dphi,
                 ca.branch,
                 ta + u * (tb - ta),
-                &prev,
+                &reference,
             )?;
             // Continuity: a joint that would have to jump (a 2π representative switch at a
             // joint limit, or a near-singular flip) makes the edge invalid.
-            if (0..N_JOINTS).any(|k| (c.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+            if (0..n).any(|k| (c.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
                 return None;
             }
             prev = c.q;
@@ -417,7 +428,7 @@ impl<'l> ArmChecker<'l> {
         }
         // The end must be b's canonical configuration itself (same joint representatives).
         let last = self.layer.arm.within_limits(&cb.q, &prev)?;
-        if last != cb.q || (0..N_JOINTS).any(|k| (cb.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+        if last != cb.q || (0..n).any(|k| (cb.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
             return None;
         }
         out.push(*cb);
@@ -429,16 +440,17 @@ impl<'l> ArmChecker<'l> {
     fn joint_segment_clear(&self, a: &Candidate, b: &Candidate) -> bool {
         let (qa, qb) = (&a.q, &b.q);
         let (ta, tb) = (a.pose.theta0, b.pose.theta0);
-        let d: Real = (0..N_JOINTS)
+        let n = qa.len();
+        let d: Real = (0..n)
             .map(|i| self.gains[i] * (qb[i] - qa[i]).abs())
             .sum::<Real>()
-            + self.gains[N_JOINTS] * (tb - ta).abs();
+            + self.gains[n] * (tb - ta).abs();
         let pieces = (d / self.s.delta_m).ceil().max(1.0) as usize;
         let t = self.body_threshold();
         // The first configuration was checked by the caller; check the rest.
         for k in 1..=pieces {
             let u = k as Real / pieces as Real;
-            let q = std::array::from_fn(|i| qa[i] + u * (qb[i] - qa[i]));
+            let q = Joints::from_fn(n, |i| qa[i] + u * (qb[i] - qa[i]));
             let pose = self
                 .layer
                 .arm

@@ -4,12 +4,12 @@
 //! queries; a body touching or penetrating an obstacle has distance 0.
 //!
 //! Self-collision (issue: links folding into the robot's own base) is checked as
-//! [`N_SELF`] extra *self columns* after the obstacles, so every consumer of
+//! n − 1 extra *self columns* after the obstacles (n joints, [`ArmObstacles::columns`]), so every consumer of
 //! [`ArmObstacles::all_clear`], [`ArmObstacles::body_distances`] and
 //! [`ArmObstacles::closest`] (kinematic layer, arm checker, exact trajectory check) requires the
 //! same clearance of them as of the obstacles:
 //!
-//! * column `self:base` (the base's shape): links 2 and 3 (not adjacent to the base) by their
+//! * column `self:base` (the base's shape): links 2..n (not adjacent to the base) by their
 //!   whole shape; link 1, which is mounted on the base and touches it at the mount by
 //!   construction, by its **distal end cap** only (the ball of the capsule's radius at the end of
 //!   its segment away from the joint; for a box link, the centre of its distal face with half
@@ -19,25 +19,23 @@
 //!   cap is `c` clear of the box, which is the joint-limit-like rule
 //!   `|q1| <= acos((r + c) / l) = π/2 − asin((r + c) / l)` (r capsule radius, c clearance,
 //!   l link length) expressed as a distance, so it enters the motion checks like any distance.
-//! * column `self:<link 1>`: link 3 vs link 1 (links 1–2 and 2–3 are adjacent, joined at a
-//!   joint, and not checked).
+//! * column `self:<link k>` (k = 1..n − 2): links k + 2..n vs link k (adjacent links are
+//!   joined at a joint and not checked); on the 3-joint arm that is link 3 vs link 1.
 //!
 //! Pairs a column does not apply to (the base vs itself, link 1 vs link 1, ...) are `+∞`.
 //! The conservative motion bounds stay valid for self columns: a distance does not depend on
 //! the frame it is computed in, and in the frame of the pair's proximal body (the base, or
-//! link 1) only joint motions move the distal body, each point by at most
+//! link k) only joint motions move the distal body, each point by at most
 //! `Σ_i reach_i |Δq_i| <= Σ_i g_i |Δq_i|` ([`PlanarArm::motion_gains`] includes each reach).
 
-use super::planar_arm::{ArmPose, LocalShape, PlanarArm, N_JOINTS};
+use super::joint_vec::MAX_BODIES;
+use super::planar_arm::{ArmPose, LocalShape, PlanarArm};
 use crate::error::{Error, Result};
 use crate::geometry::{compile, parry_pose, Compiled, Obstacle};
 use crate::math::{Point2, Real, Vector2};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, Capsule, Cuboid, Shape};
-
-/// Number of self-collision columns after the obstacles: `self:base` and `self:<link 1>`.
-pub const N_SELF: usize = 2;
 
 /// Which frame an obstacle is fixed in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,7 +52,7 @@ pub struct BodyDistance {
     /// Body index (0 = base, k = link k).
     pub body: usize,
     /// Column index: obstacle in [`ArmObstacles::names`] order (inertial first, then
-    /// base-frame), then the [`N_SELF`] self columns (see [`ArmObstacles::column_name`]).
+    /// base-frame), then the self columns (see [`ArmObstacles::column_name`]).
     pub obstacle: usize,
     /// Distance (m), 0 when touching or penetrating.
     pub distance: Real,
@@ -142,17 +140,22 @@ impl ArmObstacles {
         self.compiled.len()
     }
 
-    /// Number of distance columns: the obstacles and the [`N_SELF`] self columns.
-    pub fn columns(&self) -> usize {
-        self.compiled.len() + N_SELF
+    /// Number of self-collision columns of `arm`: one per body that has a non-adjacent distal
+    /// body (the base and links 1..n − 2), n − 1 for n joints.
+    pub fn self_columns(arm: &PlanarArm) -> usize {
+        arm.n_joints() - 1
     }
 
-    /// Name of distance column `j`: the obstacle's name, or `self:base` / `self:<link 1 name>`.
+    /// Number of distance columns: the obstacles and the self columns of `arm`.
+    pub fn columns(&self, arm: &PlanarArm) -> usize {
+        self.compiled.len() + Self::self_columns(arm)
+    }
+
+    /// Name of distance column `j`: the obstacle's name, or `self:base` / `self:<link k name>`.
     pub fn column_name(&self, arm: &PlanarArm, j: usize) -> String {
         match j.checked_sub(self.compiled.len()) {
             None => self.names[j].clone(),
-            Some(0) => format!("self:{}", arm.names[0]),
-            Some(_) => format!("self:{}", arm.names[1]),
+            Some(k) => format!("self:{}", arm.names[k]),
         }
     }
 
@@ -253,8 +256,7 @@ impl ArmObstacles {
                 };
                 return dist(base.shape(), (&ball, &at));
             }
-            (0, b) if b >= 2 => 0,
-            (1, 3) => 1,
+            (k, b) if b >= k + 2 => k,
             _ => return Real::INFINITY,
         };
         match (Self::place(arm, pose, body), Self::place(arm, pose, other)) {
@@ -269,8 +271,11 @@ impl ArmObstacles {
     /// frame, carried by the base pose) is farther than `threshold` from the body's bounding box
     /// are skipped (their exact distance is larger still).
     pub fn all_clear(&self, arm: &PlanarArm, pose: &ArmPose, threshold: Real) -> bool {
-        let placed: [Option<Placed>; N_JOINTS + 1] =
-            std::array::from_fn(|body| Self::place(arm, pose, body));
+        let mut placed: [Option<Placed>; MAX_BODIES] = Default::default();
+        let placed = &mut placed[..=arm.n_joints()];
+        for (body, slot) in placed.iter_mut().enumerate() {
+            *slot = Self::place(arm, pose, body);
+        }
         for p in placed.iter().flatten() {
             let (lo, hi) = p.aabb();
             for j in 0..self.compiled.len() {
@@ -302,7 +307,7 @@ impl ArmObstacles {
                 }
             }
         }
-        Self::self_pairs_clear(arm, pose, &placed, threshold)
+        Self::self_pairs_clear(arm, pose, placed, threshold)
     }
 
     /// The self pairs of the module documentation, each skipped when the bounding boxes are
@@ -310,7 +315,7 @@ impl ArmObstacles {
     fn self_pairs_clear(
         arm: &PlanarArm,
         pose: &ArmPose,
-        placed: &[Option<Placed>; N_JOINTS + 1],
+        placed: &[Option<Placed>],
         threshold: Real,
     ) -> bool {
         let clear = |a: &Placed, b: (&dyn Shape, &Pose), b_box: (Point2, Point2)| {
@@ -334,22 +339,28 @@ impl ArmObstacles {
         Self::link_pair_clear(placed, threshold)
     }
 
-    /// Link 3 against link 1 (the last self pair).
-    fn link_pair_clear(placed: &[Option<Placed>; N_JOINTS + 1], threshold: Real) -> bool {
-        match (&placed[1], &placed[3]) {
-            (Some(a), Some(b)) => {
-                aabb_gap(a.aabb(), b.aabb()) > threshold
-                    || shape_distance(a.shape(), b.shape()) >= threshold
+    /// Every link against the links two or more joints further out (the link self pairs).
+    fn link_pair_clear(placed: &[Option<Placed>], threshold: Real) -> bool {
+        for k in 1..placed.len() {
+            for b in k + 2..placed.len() {
+                if let (Some(a), Some(b)) = (&placed[k], &placed[b]) {
+                    if !(aabb_gap(a.aabb(), b.aabb()) > threshold
+                        || shape_distance(a.shape(), b.shape()) >= threshold)
+                    {
+                        return false;
+                    }
+                }
             }
-            _ => true,
         }
+        true
     }
 
     /// Exact distance (m) of every body to every column (obstacles, then the self columns):
     /// `out[body * columns() + j]` (`+∞` for a body without a shape or a pair not checked).
     pub fn body_distances(&self, arm: &PlanarArm, pose: &ArmPose, out: &mut Vec<Real>) {
         out.clear();
-        for body in 0..=N_JOINTS {
+        let n_self = Self::self_columns(arm);
+        for body in 0..=arm.n_joints() {
             let placed = Self::place(arm, pose, body);
             for j in 0..self.compiled.len() {
                 out.push(
@@ -358,7 +369,7 @@ impl ArmObstacles {
                         .map_or(Real::INFINITY, |p| self.exact(p, j, pose)),
                 );
             }
-            for k in 0..N_SELF {
+            for k in 0..n_self {
                 out.push(Self::self_distance(arm, pose, body, k));
             }
         }
@@ -369,7 +380,7 @@ impl ArmObstacles {
     pub fn closest(&self, arm: &PlanarArm, pose: &ArmPose) -> Option<BodyDistance> {
         let mut d = Vec::new();
         self.body_distances(arm, pose, &mut d);
-        let n = self.columns();
+        let n = self.columns(arm);
         d.iter()
             .enumerate()
             .filter(|(_, v)| v.is_finite())

@@ -1,7 +1,8 @@
 //! The kinematic layer (paper §4.1, Figs. 8, 12, 14): for an end-effector point, the set of
 //! feasible arm configurations over a grid of end-effector orientations in [0, 2π) and both elbow
-//! branches (analytic inverse kinematics of the redundant planar arm, [`PlanarArm::ik`]). A
-//! configuration is feasible when it respects the joint limits and no link, nor the base, comes
+//! branches (analytic inverse kinematics of the 3-joint arm, [`PlanarArm::ik`]; for arms of 4
+//! joints or more the numerical IK of [`super::numerical_ik`] from the reference configuration
+//! and from fixed seeds that sample the self-motion). A configuration is feasible when it respects the joint limits and no link, nor the base, comes
 //! closer than the required distance to an obstacle (exact distances, [`ArmObstacles`]).
 //!
 //! - flexibility = fraction of grid orientations with at least one feasible branch (Fig. 12);
@@ -11,14 +12,23 @@
 //!
 //! The base attitude θ0 and the system centre of mass are inputs: the base position follows from
 //! them (zero momentum, [`PlanarArm::base_for`]).
+//!
+//! A 2-joint arm has no redundancy: its end-effector orientation follows from the point, the
+//! elbow branch and θ0, so every grid orientation has the same configurations and the
+//! flexibility is 1 (some branch feasible) or 0 (docs/decisions.md).
+//!
+//! The layer is immutable and `Sync` (the model); the functions that evaluate the dynamics model
+//! take the caller's scratch [`Data`] (Model/Data as in [`crate::model`]).
 
 use super::arm_collision::ArmObstacles;
-use super::planar_arm::{wrap, ArmPose, PlanarArm, N_JOINTS};
+use super::joint_vec::Joints;
+use super::numerical_ik::{self, SELF_MOTION_SEEDS};
+use super::planar_arm::{wrap, ArmPose, PlanarArm};
 use crate::error::{Error, Result};
 use crate::math::{Point2, Real};
 use crate::model::{base_reaction_map, generalized_jacobian, Data, Robot};
+use crate::trajectory::plan_simulation::ArmPlacement;
 use std::f64::consts::TAU;
-use std::sync::Mutex;
 
 /// Options of the kinematic layer.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,16 +100,18 @@ impl KinematicOptions {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Candidate {
     /// Joint angles (rad), inside the limits.
-    pub q: [Real; N_JOINTS],
-    /// End-effector orientation (rad, inertial).
+    pub q: Joints,
+    /// End-effector orientation (rad, inertial): the one asked for (the pose's own for a 2-joint
+    /// arm, whose orientation is not free).
     pub phi: Real,
-    /// Elbow branch (+1 / −1).
+    /// Elbow branch (+1 / −1; +1 for arms of more than 3 joints).
     pub branch: Real,
     /// Placement of every body.
     pub pose: ArmPose,
 }
 
 /// The kinematic layer for one robot, obstacle set and system centre of mass.
+#[derive(Debug)]
 pub struct KinematicLayer {
     /// The robot model (for the generalized Jacobian).
     pub robot: Robot,
@@ -111,7 +123,8 @@ pub struct KinematicLayer {
     pub options: KinematicOptions,
     /// System centre of mass (m, inertial), fixed by zero momentum.
     pub com: Point2,
-    data: Mutex<Data>,
+    /// Fixed seeds of the numerical IK that sample the self-motion (empty with a closed form).
+    seeds: Vec<Joints>,
 }
 
 impl KinematicLayer {
@@ -124,15 +137,29 @@ impl KinematicLayer {
     ) -> Result<KinematicLayer> {
         options.validate()?;
         let arm = PlanarArm::from_robot(&robot)?;
-        let data = Mutex::new(Data::new(&robot));
+        let seeds = if arm.has_analytic_ik() {
+            Vec::new()
+        } else {
+            numerical_ik::self_motion_seeds(&arm, SELF_MOTION_SEEDS)
+        };
         Ok(KinematicLayer {
             robot,
             arm,
             obstacles,
             options,
             com,
-            data,
+            seeds,
         })
+    }
+
+    /// Number of joints of the arm.
+    pub fn n_joints(&self) -> usize {
+        self.arm.n_joints()
+    }
+
+    /// A scratch workspace for the functions that evaluate the model.
+    pub fn data(&self) -> Data {
+        Data::new(&self.robot)
     }
 
     /// Orientation `i` of the grid (rad): `2π i / orientation_samples`.
@@ -140,36 +167,95 @@ impl KinematicLayer {
         TAU * i as Real / self.options.orientation_samples as Real
     }
 
+    /// The candidate of joints `q` (any representatives) for orientation φ and branch, with each
+    /// joint's representative closest to `reference` inside the limits.
+    fn candidate(
+        &self,
+        q: &[Real],
+        phi: Real,
+        branch: Real,
+        theta0: Real,
+        reference: &[Real],
+    ) -> Option<Candidate> {
+        let q = self.arm.within_limits(q, reference)?;
+        let pose = self.arm.pose_com(&self.com, theta0, &q);
+        let phi = if self.arm.orientation_is_free() {
+            wrap(phi)
+        } else {
+            pose.phi
+        };
+        Some(Candidate {
+            q,
+            phi,
+            branch,
+            pose,
+        })
+    }
+
     /// The configuration for point `p`, orientation φ and branch at base attitude θ0, with each
     /// joint's representative closest to `reference` inside the limits; `None` when out of
-    /// reach or outside the joint limits.
+    /// reach or outside the joint limits. With more than 3 joints: the numerical IK's solution
+    /// closest to `reference` (the self-motion followed continuously).
     pub fn configuration(
         &self,
         p: &Point2,
         phi: Real,
         branch: Real,
         theta0: Real,
-        reference: &[Real; N_JOINTS],
+        reference: &[Real],
     ) -> Option<Candidate> {
-        let q = self.arm.ik(p, phi, branch, theta0, &self.com)?;
-        let q = self.arm.within_limits(&q, reference)?;
-        let pose = self.arm.pose_com(&self.com, theta0, &q);
-        Some(Candidate {
-            q,
-            phi: wrap(phi),
-            branch,
-            pose,
+        let q = if self.arm.has_analytic_ik() {
+            self.arm.ik(p, phi, branch, theta0, &self.com)?
+        } else {
+            if branch != 1.0 {
+                return None;
+            }
+            numerical_ik::solve(&self.arm, p, phi, theta0, &self.com, reference)?
+        };
+        self.candidate(&q, phi, branch, theta0, reference)
+    }
+
+    /// Like [`KinematicLayer::configuration`], and every body at least `threshold` (m) from
+    /// every obstacle when given. With more than 3 joints the self-motion is sampled: the
+    /// solution from `reference` first, then those from the fixed seeds, the first clear one.
+    pub fn configuration_clear(
+        &self,
+        p: &Point2,
+        phi: Real,
+        branch: Real,
+        theta0: Real,
+        reference: &[Real],
+        threshold: Option<Real>,
+    ) -> Option<Candidate> {
+        let clear = |c: &Candidate| threshold.is_none_or(|t| self.is_clear(&c.pose, t));
+        if self.arm.has_analytic_ik() {
+            return self
+                .configuration(p, phi, branch, theta0, reference)
+                .filter(clear);
+        }
+        if let Some(c) = self
+            .configuration(p, phi, branch, theta0, reference)
+            .filter(clear)
+        {
+            return Some(c);
+        }
+        if branch != 1.0 {
+            return None;
+        }
+        self.seeds.iter().find_map(|seed| {
+            let q = numerical_ik::solve(&self.arm, p, phi, theta0, &self.com, seed)?;
+            self.candidate(&q, phi, branch, theta0, reference)
+                .filter(clear)
         })
     }
 
     /// Manipulability `sqrt(det(J* J*ᵀ))` (m²) of the position rows of the generalized Jacobian
-    /// at full configuration `q_full` (`[x0, y0, θ0, q1, q2, q3]`).
-    pub fn manipulability(&self, q_full: &[Real]) -> Result<Real> {
-        let mut data = self.data.lock().unwrap_or_else(|e| e.into_inner());
-        generalized_jacobian(&self.robot, &mut data, q_full)?;
+    /// at full configuration `q_full` (`[x0, y0, θ0, q1..qn]`).
+    pub fn manipulability(&self, data: &mut Data, q_full: &[Real]) -> Result<Real> {
+        generalized_jacobian(&self.robot, data, q_full)?;
         let j = &data.jstar;
         let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
-        for k in 0..N_JOINTS {
+        for k in 0..self.n_joints() {
             a += j[(0, k)] * j[(0, k)];
             b += j[(0, k)] * j[(1, k)];
             c += j[(1, k)] * j[(1, k)];
@@ -179,36 +265,39 @@ impl KinematicLayer {
 
     /// The generalized Jacobian J* of the planar end-effector twist at `q_full`: rows ẋ, ẏ
     /// (m/rad) and the turn rate φ̇ (rad/rad) per joint rate, at zero momentum.
-    pub fn twist_jacobian(&self, q_full: &[Real]) -> Result<[[Real; N_JOINTS]; 3]> {
-        let mut data = self.data.lock().unwrap_or_else(|e| e.into_inner());
-        generalized_jacobian(&self.robot, &mut data, q_full)?;
+    pub fn twist_jacobian(&self, data: &mut Data, q_full: &[Real]) -> Result<[Joints; 3]> {
+        generalized_jacobian(&self.robot, data, q_full)?;
         let j = &data.jstar;
-        Ok(std::array::from_fn(|r| std::array::from_fn(|k| j[(r, k)])))
+        Ok(std::array::from_fn(|r| {
+            Joints::from_fn(self.n_joints(), |k| j[(r, k)])
+        }))
     }
 
     /// The attitude row of the zero-momentum base reaction at joints q: `θ̇0 = r(q) · q̇`
     /// (independent of the base pose).
-    pub fn attitude_rate(&self, q: &[Real; N_JOINTS]) -> [Real; N_JOINTS] {
-        let mut data = self.data.lock().unwrap_or_else(|e| e.into_inner());
-        let full = [0.0, 0.0, 0.0, q[0], q[1], q[2]];
+    pub fn attitude_rate(&self, data: &mut Data, q: &[Real]) -> Joints {
+        let n = self.n_joints();
+        let mut full = [0.0; 3 + super::joint_vec::MAX_JOINTS];
+        full[3..3 + n].copy_from_slice(&q[..n]);
         // A finite q of the right length: the model cannot reject it.
-        if base_reaction_map(&self.robot, &mut data, &full).is_err() {
-            return [0.0; N_JOINTS];
+        if base_reaction_map(&self.robot, data, &full[..3 + n]).is_err() {
+            return Joints::zeros(n);
         }
-        std::array::from_fn(|k| -data.base_map[(2, k)])
+        Joints::from_fn(n, |k| -data.base_map[(2, k)])
     }
 
     /// Base attitude change (rad) when the joints move in a straight line from `qa` to `qb` at
     /// zero momentum: `∫ r(q(u)) · (qb − qa) du`, composite Simpson rule with one panel per
     /// 0.2 rad of the largest joint motion.
-    pub fn attitude_change(&self, qa: &[Real; N_JOINTS], qb: &[Real; N_JOINTS]) -> Real {
-        let dq: [Real; N_JOINTS] = std::array::from_fn(|k| qb[k] - qa[k]);
+    pub fn attitude_change(&self, data: &mut Data, qa: &[Real], qb: &[Real]) -> Real {
+        let n = self.n_joints();
+        let dq = Joints::from_fn(n, |k| qb[k] - qa[k]);
         let span = dq.iter().fold(0.0, |m: Real, x| m.max(x.abs()));
         let panels = ((span / 0.2).ceil() as usize).max(1);
-        let f = |u: Real| -> Real {
-            let q = std::array::from_fn(|k| qa[k] + u * dq[k]);
-            let r = self.attitude_rate(&q);
-            (0..N_JOINTS).map(|k| r[k] * dq[k]).sum()
+        let mut f = |u: Real| -> Real {
+            let q = Joints::from_fn(n, |k| qa[k] + u * dq[k]);
+            let r = self.attitude_rate(data, &q);
+            (0..n).map(|k| r[k] * dq[k]).sum()
         };
         let h = 1.0 / panels as Real;
         (0..panels)
@@ -220,10 +309,10 @@ impl KinematicLayer {
     }
 
     /// Manipulability (m²) of a candidate.
-    pub fn candidate_manipulability(&self, c: &Candidate) -> Real {
+    pub fn candidate_manipulability(&self, data: &mut Data, c: &Candidate) -> Real {
         let full = full_q(&c.pose, &c.q);
         // The candidate's q is finite and of the right length: the model cannot reject it.
-        self.manipulability(&full).unwrap_or(0.0)
+        self.manipulability(data, &full).unwrap_or(0.0)
     }
 
     /// True when every body is at least `threshold` (m) from every obstacle.
@@ -239,18 +328,23 @@ impl KinematicLayer {
         p: &Point2,
         theta0: Real,
         threshold: Option<Real>,
-        reference: &[Real; N_JOINTS],
+        reference: &[Real],
         stop_at: usize,
     ) -> Real {
+        let feasible = |phi: Real| {
+            self.arm.branches().iter().any(|&br| {
+                self.configuration_clear(p, phi, br, theta0, reference, threshold)
+                    .is_some()
+            })
+        };
+        if !self.arm.orientation_is_free() {
+            // Every orientation of the grid has the same configurations.
+            return if feasible(0.0) { 1.0 } else { 0.0 };
+        }
         let n = self.options.orientation_samples;
         let mut count = 0;
         for i in 0..n {
-            let phi = self.orientation(i);
-            let ok = [1.0, -1.0].iter().any(|&br| {
-                self.configuration(p, phi, br, theta0, reference)
-                    .is_some_and(|c| threshold.is_none_or(|t| self.is_clear(&c.pose, t)))
-            });
-            if ok {
+            if feasible(self.orientation(i)) {
                 count += 1;
                 if count >= stop_at {
                     break;
@@ -262,25 +356,27 @@ impl KinematicLayer {
 
     /// For the maps of Figs. 12 and 14: per grid orientation, the largest manipulability (m²)
     /// over the feasible branches (`NaN` when no branch is feasible), and the flexibility.
+    /// With more than 3 joints, per branch the first clear sample of the self-motion counts.
     pub fn orientation_table(
         &self,
+        data: &mut Data,
         p: &Point2,
         theta0: Real,
         threshold: Real,
-        reference: &[Real; N_JOINTS],
+        reference: &[Real],
     ) -> (Vec<Real>, Real) {
         let n = self.options.orientation_samples;
         let mut out = vec![Real::NAN; n];
         let mut feasible = 0;
         for (i, slot) in out.iter_mut().enumerate() {
             let phi = self.orientation(i);
-            for br in [1.0, -1.0] {
-                if let Some(c) = self.configuration(p, phi, br, theta0, reference) {
-                    if self.is_clear(&c.pose, threshold) {
-                        let m = self.candidate_manipulability(&c);
-                        if slot.is_nan() || m > *slot {
-                            *slot = m;
-                        }
+            for &br in self.arm.branches() {
+                if let Some(c) =
+                    self.configuration_clear(p, phi, br, theta0, reference, Some(threshold))
+                {
+                    let m = self.candidate_manipulability(data, &c);
+                    if slot.is_nan() || m > *slot {
+                        *slot = m;
                     }
                 }
             }
@@ -292,8 +388,19 @@ impl KinematicLayer {
     }
 }
 
-/// `[x0, y0, θ0, q1..q3]` of a pose and its joint angles.
-pub fn full_q(pose: &ArmPose, q: &[Real; N_JOINTS]) -> Vec<Real> {
+impl ArmPlacement for KinematicLayer {
+    fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    fn placement(&self, theta0: Real, q: &[Real]) -> (Vec<Real>, Point2) {
+        let pose = self.arm.pose_com(&self.com, theta0, q);
+        (full_q(&pose, q), pose.ee)
+    }
+}
+
+/// `[x0, y0, θ0, q1..qn]` of a pose and its joint angles.
+pub fn full_q(pose: &ArmPose, q: &[Real]) -> Vec<Real> {
     let mut v = vec![pose.base.x, pose.base.y, pose.theta0];
     v.extend_from_slice(q);
     v

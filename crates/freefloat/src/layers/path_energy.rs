@@ -28,12 +28,13 @@
 
 use super::energy::PathFrame;
 use super::kinematic::{full_q, Candidate, KinematicLayer};
-use super::planar_arm::{unwrap_angles, N_JOINTS};
+use super::joint_vec::Joints;
+use super::planar_arm::unwrap_angles;
 use crate::error::Result;
 use crate::math::{Point2, Real, Vector2};
 use crate::model::Data;
 use crate::trajectory::time_law::{TimeLaw, TimeLawOptions, TimeLawTiming};
-use crate::trajectory::tracking::Tracked;
+use super::tracking::Tracked;
 
 /// Largest length (m) of a Simpson panel: along a segment the configuration changes smoothly, and
 /// 0.1 m panels reproduce a 1 cm quadrature of `e(s)` within 0.3 % on the shipped capture
@@ -52,14 +53,14 @@ pub struct ModelVertex {
     /// Base attitude there (rad), held while the vertex moves.
     pub theta0: Real,
     /// Joint angles there (rad): the IK takes the joint representatives nearest to them.
-    pub joints: [Real; N_JOINTS],
+    pub joints: Joints,
 }
 
 /// A feasible configuration and its path frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Node {
     /// Joint angles (rad).
-    pub q: [Real; N_JOINTS],
+    pub q: Joints,
     /// `J*` and `H*` there.
     pub frame: PathFrame,
 }
@@ -129,18 +130,13 @@ impl<'l> PathModel<'l> {
         p: &Point2,
         phi: Real,
         theta0: Real,
-        reference: &[Real; N_JOINTS],
+        reference: &[Real],
     ) -> Option<Candidate> {
         let layer = self.layer;
-        let c = layer.configuration(p, phi, self.branch, theta0, reference)?;
-        if !layer.is_clear(&c.pose, self.threshold) {
-            return None;
-        }
+        let threshold = Some(self.threshold);
+        let c = layer.configuration_clear(p, phi, self.branch, theta0, reference, threshold)?;
         if let Some(t0) = self.first_pass {
-            let c0 = layer.configuration(p, phi, self.branch, t0, reference)?;
-            if !layer.is_clear(&c0.pose, self.threshold) {
-                return None;
-            }
+            layer.configuration_clear(p, phi, self.branch, t0, reference, threshold)?;
         }
         Some(c)
     }
@@ -161,7 +157,7 @@ impl<'l> PathModel<'l> {
         p: &Point2,
         phi: Real,
         theta0: Real,
-        reference: &[Real; N_JOINTS],
+        reference: &[Real],
     ) -> Option<Node> {
         let c = self.configuration(p, phi, theta0, reference)?;
         self.frame(&c)
@@ -183,13 +179,13 @@ impl<'l> PathModel<'l> {
     pub fn interior(
         &self,
         a: &ModelVertex,
-        qa: &[Real; N_JOINTS],
+        qa: &[Real],
         b: &ModelVertex,
     ) -> Option<Vec<Candidate>> {
         let d = b.point - a.point;
         let nodes = self.node_count(d.norm());
         let mut out = Vec::with_capacity(nodes - 2);
-        let mut reference = *qa;
+        let mut reference = Joints::from_slice(qa);
         for k in 1..nodes - 1 {
             let u = k as Real / (nodes - 1) as Real;
             let c = self.configuration(
@@ -346,7 +342,7 @@ pub struct VertexStates {
     /// Base attitude (rad): held by the model while the vertex moves.
     pub theta0: Vec<Real>,
     /// Joint angles (rad): the IK's representatives are taken nearest to them.
-    pub joints: Vec<[Real; N_JOINTS]>,
+    pub joints: Vec<Joints>,
 }
 
 impl VertexStates {
@@ -372,7 +368,7 @@ impl VertexStates {
             out.theta0
                 .push(lerp(tracked.theta0[j - 1], tracked.theta0[j]));
             let (qa, qb) = (tracked.joints[j - 1], tracked.joints[j]);
-            out.joints.push(std::array::from_fn(|k| lerp(qa[k], qb[k])));
+            out.joints.push(Joints::from_fn(qa.len(), |k| lerp(qa[k], qb[k])));
         }
         out
     }

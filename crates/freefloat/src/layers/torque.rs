@@ -27,7 +27,7 @@
 //! The greedy policy and the exact DP over the lattice are in [`super::torque_select`].
 
 use super::kinematic::{full_q, KinematicLayer};
-use super::planar_arm::N_JOINTS;
+use super::joint_vec::Joints;
 use super::torque_select::Lattice;
 use crate::error::{Error, Result};
 use crate::layers::arm_checker::MAX_JOINT_STEP;
@@ -114,7 +114,7 @@ pub struct TorqueWaypoints<'a> {
     /// Orientation of the tracked configuration at each (rad): the centre of the candidates.
     pub phi: &'a [Real],
     /// The tracked joint angles (rad); the first is the start configuration.
-    pub joints: &'a [[Real; N_JOINTS]],
+    pub joints: &'a [Joints],
     /// Elbow branch of the path.
     pub branch: Real,
     /// Distance every body must keep from obstacles (m).
@@ -139,9 +139,10 @@ pub struct TorqueLayerOutput {
 
 struct Cand {
     phi: Real,
-    q: [Real; N_JOINTS],
+    q: Joints,
     q_full: Vec<Real>,
-    hstar: [[Real; N_JOINTS]; N_JOINTS],
+    /// `H*` (n × n, row-major).
+    hstar: Vec<Real>,
 }
 
 /// The feasible lattice candidates of every waypoint, keyed by lattice index (sorted).
@@ -155,11 +156,12 @@ fn candidates(
     let h = options.orientation_step_rad;
     let phi0 = w.phi[0];
     let mut out = Vec::with_capacity(k);
-    let make = |data: &mut Data, phi: Real, q: [Real; N_JOINTS], theta: Real| -> Result<Cand> {
+    let n = layer.n_joints();
+    let make = |data: &mut Data, phi: Real, q: Joints, theta: Real| -> Result<Cand> {
         let pose = layer.arm.pose_com(&layer.com, theta, &q);
         let q_full = full_q(&pose, &q);
         crate::model::generalized_inertia(&layer.robot, data, &q_full)?;
-        let hstar = std::array::from_fn(|r| std::array::from_fn(|c| data.hstar[(r, c)]));
+        let hstar = (0..n * n).map(|i| data.hstar[(i / n, i % n)]).collect();
         Ok(Cand {
             phi,
             q,
@@ -171,8 +173,8 @@ fn candidates(
     let m = options.orientation_steps as i64;
     for j in 1..k {
         let mut set = Vec::new();
-        for n in -m..=m {
-            let phi = w.phi[j] + n as Real * h;
+        for step in -m..=m {
+            let phi = w.phi[j] + step as Real * h;
             if j + 1 == k {
                 if let Some([lo, hi]) = w.approach_rad {
                     if lo + (phi - lo).rem_euclid(std::f64::consts::TAU) > hi {
@@ -180,18 +182,22 @@ fn candidates(
                     }
                 }
             }
-            let Some(c) =
-                layer.configuration(&w.targets[j], phi, w.branch, w.theta0[j], &w.joints[j])
-            else {
+            let Some(c) = layer.configuration_clear(
+                &w.targets[j],
+                phi,
+                w.branch,
+                w.theta0[j],
+                &w.joints[j],
+                Some(w.threshold),
+            ) else {
                 continue;
             };
-            let continuous =
-                (0..N_JOINTS).all(|i| (c.q[i] - w.joints[j][i]).abs() <= MAX_JOINT_STEP);
+            let continuous = (0..n).all(|i| (c.q[i] - w.joints[j][i]).abs() <= MAX_JOINT_STEP);
             if continuous
-                && layer.is_clear(&c.pose, w.threshold)
-                && layer.candidate_manipulability(&c) >= layer.options.manipulability_threshold
+                && layer.candidate_manipulability(data, &c)
+                    >= layer.options.manipulability_threshold
             {
-                set.push((n, make(data, phi, c.q, w.theta0[j])?));
+                set.push((step, make(data, phi, c.q, w.theta0[j])?));
             }
         }
         out.push(set);
@@ -200,19 +206,14 @@ fn candidates(
 }
 
 /// Three-point rate and second difference at b between a (h1 before) and c (h2 after).
-fn differences(
-    qa: &[Real; N_JOINTS],
-    qb: &[Real; N_JOINTS],
-    qc: &[Real; N_JOINTS],
-    h1: Real,
-    h2: Real,
-) -> ([Real; N_JOINTS], [Real; N_JOINTS]) {
-    let v = std::array::from_fn(|i| {
+fn differences(qa: &[Real], qb: &[Real], qc: &[Real], h1: Real, h2: Real) -> (Joints, Joints) {
+    let n = qb.len();
+    let v = Joints::from_fn(n, |i| {
         -h2 / (h1 * (h1 + h2)) * qa[i]
             + (h2 - h1) / (h1 * h2) * qb[i]
             + h1 / (h2 * (h1 + h2)) * qc[i]
     });
-    let a = std::array::from_fn(|i| {
+    let a = Joints::from_fn(n, |i| {
         2.0 * (qa[i] / (h1 * (h1 + h2)) - qb[i] / (h1 * h2) + qc[i] / (h2 * (h1 + h2)))
     });
     (v, a)
@@ -241,6 +242,7 @@ pub fn torque_layer(
         ));
     }
     let robot = &layer.robot;
+    let n_joints = layer.n_joints();
     let mut data = Data::new(robot);
     let cands = candidates(layer, w, options, &mut data)?;
     let sizes: Vec<usize> = cands.iter().map(Vec::len).collect();
@@ -259,7 +261,7 @@ pub fn torque_layer(
             let (n, r_in, r_out) = t;
             let cb = lookup[j][&n];
             let (qd, qdd) = if j == 0 || j + 1 == k {
-                ([0.0; N_JOINTS], [0.0; N_JOINTS])
+                (Joints::zeros(n_joints), Joints::zeros(n_joints))
             } else {
                 differences(
                     &lookup[j - 1][&(n - r_in)].q,
@@ -270,9 +272,9 @@ pub fn torque_layer(
                 )
             };
             let mut energy = 0.0;
-            for r in 0..N_JOINTS {
-                for s in 0..N_JOINTS {
-                    energy += qd[r] * cb.hstar[r][s] * qd[s];
+            for r in 0..n_joints {
+                for s in 0..n_joints {
+                    energy += qd[r] * cb.hstar[r * n_joints + s] * qd[s];
                 }
             }
             let v = zero_momentum_velocity(robot, &mut data, &cb.q_full, &qd)?;

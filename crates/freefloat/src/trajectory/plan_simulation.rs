@@ -13,11 +13,8 @@ use super::interpolation::CubicSpline;
 use super::simulation::{simulate, Integrator, SimulationOptions};
 use super::time_law::TimeLaw;
 use crate::error::{Error, Result};
-use crate::layers::kinematic::full_q;
-use crate::layers::planar_arm::N_JOINTS;
-use crate::layers::KinematicLayer;
 use crate::math::{Point2, Real};
-use crate::model::{base_reaction_map, inverse_dynamics, Data};
+use crate::model::{base_reaction_map, inverse_dynamics, Data, Robot};
 
 /// Options of the simulation stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,10 +70,21 @@ impl PlanSimulationOptions {
     }
 }
 
+/// What a [`Reference`] needs of the arm it moves: the model, and where the base is for given
+/// joints and attitude (the fixed system centre of mass places it). Implemented by the capture
+/// layers' arm; this module knows nothing more of it.
+pub trait ArmPlacement: Sync {
+    /// The robot model.
+    fn robot(&self) -> &Robot;
+    /// The full configuration `[x0, y0, θ0, q]` and the end effector (m, inertial) for
+    /// attitude θ0 (rad) and joints `q` (rad).
+    fn placement(&self, theta0: Real, q: &[Real]) -> (Vec<Real>, Point2);
+}
+
 /// The reference motion (see the module documentation).
 pub struct Reference<'l> {
-    /// The kinematic layer (robot, arm, centre of mass).
-    pub layer: &'l KinematicLayer,
+    /// The arm (model and base placement).
+    pub arm: &'l dyn ArmPlacement,
     /// Joint spline in s.
     pub spline: CubicSpline,
     /// Waypoint arc lengths (m).
@@ -97,7 +105,7 @@ pub struct RefState {
     /// `[ẋ0, ẏ0, θ̇0, q̇]`.
     pub v: Vec<Real>,
     /// Joint accelerations (rad/s²).
-    pub a_joints: [Real; N_JOINTS],
+    pub a_joints: Vec<Real>,
     /// Arc length (m).
     pub s: Real,
     /// End effector (m, inertial).
@@ -119,35 +127,35 @@ impl Reference<'_> {
             + (u3 - u2) * h * self.dtheta0_ds[i + 1]
     }
 
+    /// Number of joints.
+    fn n_joints(&self) -> usize {
+        self.arm.robot().n_joints()
+    }
+
     /// Joints and full configuration at arc length s.
-    pub fn config_at(&self, s: Real) -> ([Real; N_JOINTS], Vec<Real>) {
-        let (mut q, mut d1, mut d2) = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
+    pub fn config_at(&self, s: Real) -> (Vec<Real>, Vec<Real>) {
+        let n = self.n_joints();
+        let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         self.spline.eval(s, &mut q, &mut d1, &mut d2);
-        let pose = self
-            .layer
-            .arm
-            .pose_com(&self.layer.com, self.theta_at(s), &q);
-        (q, full_q(&pose, &q))
+        let (full, _) = self.arm.placement(self.theta_at(s), &q);
+        (q, full)
     }
 
     /// The state at time t (s); `data` is a workspace of the robot.
     pub fn state(&self, data: &mut Data, t: Real) -> Result<RefState> {
         let (s, sd, sdd) = self.law.eval(t);
-        let (mut q, mut d1, mut d2) = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
+        let n = self.n_joints();
+        let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         self.spline.eval(s, &mut q, &mut d1, &mut d2);
-        let pose = self
-            .layer
-            .arm
-            .pose_com(&self.layer.com, self.theta_at(s), &q);
-        let qf = full_q(&pose, &q);
-        let qd: [Real; N_JOINTS] = std::array::from_fn(|k| d1[k] * sd);
-        let v = zero_momentum_velocity(&self.layer.robot, data, &qf, &qd)?;
+        let (qf, ee) = self.arm.placement(self.theta_at(s), &q);
+        let qd: Vec<Real> = (0..n).map(|k| d1[k] * sd).collect();
+        let v = zero_momentum_velocity(self.arm.robot(), data, &qf, &qd)?;
         Ok(RefState {
             q: qf,
             v,
-            a_joints: std::array::from_fn(|k| d2[k] * sd * sd + d1[k] * sdd),
+            a_joints: (0..n).map(|k| d2[k] * sd * sd + d1[k] * sdd).collect(),
             s,
-            ee: pose.ee,
+            ee,
         })
     }
 }
@@ -156,15 +164,16 @@ impl Reference<'_> {
 /// base twist `v_b = −H_b⁻¹ H_bm q̇` (the base terms every consumer of free-floating inverse
 /// dynamics along a joint motion needs).
 pub fn zero_momentum_velocity(
-    robot: &crate::model::Robot,
+    robot: &Robot,
     data: &mut Data,
     q_full: &[Real],
-    qd: &[Real; N_JOINTS],
+    qd: &[Real],
 ) -> Result<Vec<Real>> {
     base_reaction_map(robot, data, q_full)?;
-    let mut v = vec![0.0; 3 + N_JOINTS];
+    let n = qd.len();
+    let mut v = vec![0.0; 3 + n];
     for i in 0..3 {
-        v[i] = -(0..N_JOINTS)
+        v[i] = -(0..n)
             .map(|k| data.base_map[(i, k)] * qd[k])
             .sum::<Real>();
     }
@@ -203,7 +212,7 @@ pub fn sample_times(duration: Real, dt: Real) -> Vec<Real> {
 
 /// The reference at the output sample rate, with torques from free-floating inverse dynamics.
 pub fn sample_trajectory(reference: &Reference<'_>, sample_dt: Real) -> Result<Trajectory> {
-    let robot = &reference.layer.robot;
+    let robot = reference.arm.robot();
     let mut data = Data::new(robot);
     let mut out = Trajectory::default();
     for t in sample_times(reference.law.duration, sample_dt) {
@@ -245,7 +254,7 @@ pub fn simulate_plan(
     options: &PlanSimulationOptions,
 ) -> Result<PlanSimulation> {
     options.validate()?;
-    let robot = &reference.layer.robot;
+    let robot = reference.arm.robot();
     let (nq, nv) = (robot.nq(), robot.nv());
     let mut data = Data::new(robot);
     let start = reference.state(&mut data, 0.0)?;
@@ -265,7 +274,7 @@ pub fn simulate_plan(
             tau.fill(0.0);
             return;
         }
-        for j in 0..N_JOINTS {
+        for j in 0..tau.len() {
             tau[j] =
                 data.tau_joints[j] + kp * (st.q[3 + j] - q[3 + j]) + kd * (st.v[3 + j] - v[3 + j]);
         }

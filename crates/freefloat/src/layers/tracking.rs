@@ -23,15 +23,20 @@
 //!   along the resulting joint spline.
 //!
 //! The base position always follows from the fixed system centre of mass.
+//!
+//! Arms of other lengths than 3 joints: with more joints the pose step is the minimum-norm one
+//! `J*ᵀ (J* J*ᵀ)⁻¹ e` and the IK follows the self-motion from the previous waypoint; a 2-joint
+//! arm's orientation is not free, so it tracks the position only (the resolved-rate pose task
+//! becomes the position task, the momentum method keeps the orientation its IK gives).
 
-use super::interpolation::CubicSpline;
-use super::simulation::reduced_kinematics;
+use super::arm_checker::MAX_JOINT_STEP;
+use super::joint_vec::Joints;
+use super::kinematic::{full_q, KinematicLayer};
+use super::planar_arm::{unwrap_angles, wrap};
 use crate::error::{Error, Result};
-use crate::layers::arm_checker::MAX_JOINT_STEP;
-use crate::layers::kinematic::full_q;
-use crate::layers::planar_arm::{unwrap_angles, wrap, N_JOINTS};
-use crate::layers::KinematicLayer;
 use crate::math::{Matrix3, Point2, Real, Vector3};
+use crate::trajectory::interpolation::CubicSpline;
+use crate::trajectory::simulation::reduced_kinematics;
 
 /// The tracking method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -134,7 +139,7 @@ pub struct Tracked {
     /// End-effector orientation asked at each waypoint (rad).
     pub phi: Vec<Real>,
     /// Joint angles at each waypoint (rad).
-    pub joints: Vec<[Real; N_JOINTS]>,
+    pub joints: Vec<Joints>,
     /// Base attitude at each waypoint from the base integration (rad).
     pub theta0: Vec<Real>,
     /// `dθ0/ds` at each waypoint (rad/m).
@@ -216,16 +221,17 @@ pub fn waypoints(
 fn integrate_base(
     layer: &KinematicLayer,
     s: &[Real],
-    joints: &[[Real; N_JOINTS]],
+    joints: &[Joints],
     theta_start: Real,
 ) -> Result<(CubicSpline, Vec<Real>, Vec<Real>)> {
-    let flat: Vec<Real> = joints.iter().flatten().copied().collect();
-    let spline = CubicSpline::new(s, &flat, N_JOINTS)?;
+    let n = layer.n_joints();
+    let flat: Vec<Real> = joints.iter().flat_map(|q| q.iter()).copied().collect();
+    let spline = CubicSpline::new(s, &flat, n)?;
     let mut dq = vec![0.0; flat.len()];
-    let (mut v, mut d1, mut d2) = ([0.0; N_JOINTS], [0.0; N_JOINTS], [0.0; N_JOINTS]);
+    let (mut v, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     for (j, &sj) in s.iter().enumerate() {
         spline.eval(sj, &mut v, &mut d1, &mut d2);
-        dq[j * N_JOINTS..(j + 1) * N_JOINTS].copy_from_slice(&d1);
+        dq[j * n..(j + 1) * n].copy_from_slice(&d1);
     }
     let start = layer.arm.pose_com(&layer.com, theta_start, &joints[0]);
     let q0 = full_q(&start, &joints[0]);
@@ -241,7 +247,7 @@ fn integrate_base(
 fn errors(
     layer: &KinematicLayer,
     targets: &[Point2],
-    joints: &[[Real; N_JOINTS]],
+    joints: &[Joints],
     theta: &[Real],
 ) -> Vec<Real> {
     targets
@@ -255,25 +261,41 @@ fn errors(
 /// Largest joint change of one resolved-rate step (rad).
 const MAX_NEWTON_STEP_RAD: Real = 0.2;
 
-/// `Δq = J*⁻¹ [e_x, e_y, e_φ]`: the generalized Jacobian of the whole planar end-effector twist
-/// (square for the 3-joint arm, so its pseudo-inverse is its inverse); `None` where singular.
-fn pose_step(rows: &[[Real; N_JOINTS]; 3], e: [Real; 3]) -> Option<[Real; N_JOINTS]> {
-    let j = Matrix3::from_fn(|r, c| rows[r][c]);
-    let scale: Real = (0..3).map(|r| j.row(r).norm()).product();
-    let det = j.determinant();
-    // NaN (a non-finite Jacobian) counts as singular too.
-    if det.is_nan() || det.abs() <= 1e-12 * scale {
+/// `Δq = J*⁺ [e_x, e_y, e_φ]`: the generalized Jacobian of the whole planar end-effector twist
+/// (square for the 3-joint arm, so its pseudo-inverse is its inverse; with more joints the
+/// minimum-norm step `J*ᵀ (J* J*ᵀ)⁻¹ e`); `None` where singular.
+fn pose_step<R: AsRef<[Real]>>(rows: &[R; 3], e: [Real; 3]) -> Option<Joints> {
+    let n = rows[0].as_ref().len();
+    let at = |r: usize, c: usize| rows[r].as_ref()[c];
+    let e = Vector3::new(e[0], e[1], e[2]);
+    if n == 3 {
+        let j = Matrix3::from_fn(at);
+        let scale: Real = (0..3).map(|r| j.row(r).norm()).product();
+        let det = j.determinant();
+        // NaN (a non-finite Jacobian) counts as singular too.
+        if det.is_nan() || det.abs() <= 1e-12 * scale {
+            return None;
+        }
+        let dq = j.lu().solve(&e)?;
+        return Some(Joints::from_slice(dq.as_slice()));
+    }
+    let jjt = Matrix3::from_fn(|a, b| (0..n).map(|c| at(a, c) * at(b, c)).sum());
+    let scale: Real = (0..3).map(|r| jjt[(r, r)]).product();
+    let det = jjt.determinant();
+    if det.is_nan() || det.abs() <= 1e-24 * scale {
         return None;
     }
-    let dq = j.lu().solve(&Vector3::new(e[0], e[1], e[2]))?;
-    Some([dq.x, dq.y, dq.z])
+    let y = jjt.lu().solve(&e)?;
+    Some(Joints::from_fn(n, |c| (0..3).map(|r| at(r, c) * y[r]).sum()))
 }
 
 /// `Δq = J_pᵀ (J_p J_pᵀ)⁻¹ e` with the position rows `J_p` of J*: the minimum-norm joint step,
 /// the orientation left free; `None` where singular.
-fn min_norm_position_step(rows: &[[Real; N_JOINTS]; 3], e: [Real; 2]) -> Option<[Real; N_JOINTS]> {
+fn min_norm_position_step<R: AsRef<[Real]>>(rows: &[R; 3], e: [Real; 2]) -> Option<Joints> {
+    let rows: [&[Real]; 3] = std::array::from_fn(|r| rows[r].as_ref());
+    let n = rows[0].len();
     let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
-    for i in 0..N_JOINTS {
+    for i in 0..n {
         a += rows[0][i] * rows[0][i];
         b += rows[0][i] * rows[1][i];
         c += rows[1][i] * rows[1][i];
@@ -283,9 +305,7 @@ fn min_norm_position_step(rows: &[[Real; N_JOINTS]; 3], e: [Real; 2]) -> Option<
         return None;
     }
     let y = [(c * e[0] - b * e[1]) / det, (a * e[1] - b * e[0]) / det];
-    Some(std::array::from_fn(|i| {
-        rows[0][i] * y[0] + rows[1][i] * y[1]
-    }))
+    Some(Joints::from_fn(n, |i| rows[0][i] * y[0] + rows[1][i] * y[1]))
 }
 
 /// Tracks the end-effector `path` (vertices, m, inertial; the first is the start end-effector
@@ -299,7 +319,7 @@ pub fn track(
     path: &[Point2],
     phis: &[Real],
     branch: Real,
-    q_start: &[Real; N_JOINTS],
+    q_start: &[Real],
     theta_start: Real,
     clear_threshold: Option<Real>,
     final_orientations: Option<[Real; 2]>,
@@ -315,39 +335,47 @@ pub fn track(
     }
     let (s, targets, mut phi) = waypoints(path, phis, options.waypoint_spacing_m);
     let k = s.len();
+    let n = layer.n_joints();
+    // A 2-joint arm's orientation is not free: every offset gives the same configuration.
+    let offsets = if layer.arm.orientation_is_free() { 72 } else { 0 };
     // The configuration of waypoint j at attitude θ0: the planned orientation if it is reachable
     // (and clear), else the nearest orientation that is, searched in 2.5° steps up to ±90°
     // (the orientation is the arm's redundancy; the planned one assumed a predicted attitude).
     let solve = |j: usize,
                  phi_j: Real,
                  theta: Real,
-                 reference: &[Real; N_JOINTS]|
-     -> Option<(Real, [Real; N_JOINTS])> {
+                 reference: &[Real]|
+     -> Option<(Real, Joints)> {
         let step = 2.5_f64.to_radians();
-        for m in 0..=72 {
+        for m in 0..=offsets {
             let off = if m % 2 == 1 {
                 (m / 2 + 1) as Real
             } else {
                 -((m / 2) as Real)
             } * step;
-            if let Some(c) = layer.configuration(&targets[j], phi_j + off, branch, theta, reference)
-            {
-                let continuous =
-                    (0..N_JOINTS).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
+            if let Some(c) = layer.configuration_clear(
+                &targets[j],
+                phi_j + off,
+                branch,
+                theta,
+                reference,
+                clear_threshold,
+            ) {
+                let continuous = (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
+                let phi_c = if offsets == 0 { c.phi } else { phi_j + off };
                 // The last waypoint keeps the allowed approach orientations.
                 let approach_ok = j + 1 < k
                     || final_orientations.is_none_or(|[lo, hi]| {
-                        lo + (phi_j + off - lo).rem_euclid(std::f64::consts::TAU) <= hi
+                        lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
                     });
-                let continuous = continuous && approach_ok;
-                if continuous && clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t)) {
-                    return Some((phi_j + off, c.q));
+                if continuous && approach_ok {
+                    return Some((phi_c, c.q));
                 }
             }
         }
         None
     };
-    let mut joints = vec![*q_start; k];
+    let mut joints = vec![Joints::from_slice(q_start); k];
     match options.method {
         TrackingMethod::Momentum => {
             // Initial guess: IK at the start attitude, joint representatives continuous. An
@@ -406,12 +434,14 @@ pub fn track(
         }
         TrackingMethod::ResolvedRate => {
             let mut theta = theta_start;
-            let mut q = *q_start;
+            let mut q = Joints::from_slice(q_start);
             let mut steps = 0;
-            let pose_task = options.resolved_rate_task == ResolvedRateTask::Pose;
+            let mut data = layer.data();
+            let pose_task = options.resolved_rate_task == ResolvedRateTask::Pose
+                && layer.arm.orientation_is_free();
             // The orientation error counts as the lever of the last link (m), so that one
             // tolerance serves both rows of the stop test.
-            let lever = layer.arm.len[N_JOINTS - 1];
+            let lever = layer.arm.len[n - 1];
             let mut carry = 0.0;
             for j in 1..k {
                 if pose_task {
@@ -437,7 +467,7 @@ pub fn track(
                         break;
                     }
                     steps += 1;
-                    let rows = layer.twist_jacobian(&full_q(&pose, &q))?;
+                    let rows = layer.twist_jacobian(&mut data, &full_q(&pose, &q))?;
                     let dq = if pose_task {
                         pose_step(&rows, [e.x, e.y, e_phi])
                     } else {
@@ -457,8 +487,8 @@ pub fn track(
                     // (`attitude_change`): the Euler step r(q) · Δq left 0.3–1 mm at the
                     // waypoints once the base was integrated along the joint spline, the
                     // trapezoid rule up to 0.13 mm with the pose task's larger steps.
-                    let q_next: [Real; N_JOINTS] = std::array::from_fn(|i| q[i] + dq[i]);
-                    theta += layer.attitude_change(&q, &q_next);
+                    let q_next = Joints::from_fn(n, |i| q[i] + dq[i]);
+                    theta += layer.attitude_change(&mut data, &q, &q_next);
                     q = q_next;
                 }
                 let Some(qq) = layer.arm.within_limits(&q, &q) else {
@@ -508,7 +538,7 @@ mod tests {
         }
         let (a, b) = (Vector3::from(rows[0]), Vector3::from(rows[1]));
         let null = a.cross(&b);
-        assert!(Vector3::from(dq).dot(&null).abs() < 1e-14 * null.norm());
+        assert!(Vector3::from_row_slice(&dq).dot(&null).abs() < 1e-14 * null.norm());
         // A singular twist Jacobian (two equal rows) has no pose step.
         assert!(pose_step(&[rows[0], rows[0], rows[2]], e).is_none());
     }

@@ -4,17 +4,18 @@
 //! configurations (base pose as given), joint limits. [`check_between`]: the conservative check
 //! between consecutive samples of a [`Reference`]: over the arc-length interval `[s_i, s_{i+1}]`
 //! the joints move by at most their exact total variation on the spline `V_k`
-//! ([`CubicSpline::variation`](super::interpolation::CubicSpline::variation)) and the attitude by `|Δθ0|` (θ0 is monotone between samples this
+//! ([`CubicSpline::variation`](crate::trajectory::interpolation::CubicSpline::variation)) and the attitude by `|Δθ0|` (θ0 is monotone between samples this
 //! close), so no point of any body moves farther than `D = Σ_k g_k V_k + g_θ |Δθ0|`
-//! ([`PlanarArm::motion_gains`](crate::layers::PlanarArm::motion_gains)) from where it is at
+//! ([`PlanarArm::motion_gains`]) from where it is at
 //! `s_i`. If every body keeps `d_safe + D` at `s_i` the whole interval keeps `d_safe`; otherwise
 //! the interval is split until the pieces' `D` is at most `delta` and each piece is checked the
 //! same way.
 
-use super::plan_simulation::Reference;
-use crate::layers::planar_arm::N_JOINTS;
-use crate::layers::{ArmObstacles, PlanarArm};
+use super::arm_collision::ArmObstacles;
+use super::kinematic::KinematicLayer;
+use super::planar_arm::PlanarArm;
 use crate::math::{Point2, Real};
+use crate::trajectory::plan_simulation::Reference;
 
 /// One violation of the safety distance.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,30 +44,31 @@ pub struct ConfigurationCheck {
     pub joint_limits_ok: bool,
 }
 
-/// Exact check of configurations `q` (rows of `[x0, y0, θ0, q1..q3]`) against `d_safe` (m).
+/// Exact check of configurations `q` (rows of `[x0, y0, θ0, q1..qn]`) against `d_safe` (m).
 pub fn check_configurations(
     arm: &PlanarArm,
     obstacles: &ArmObstacles,
     q: &[Real],
     d_safe: Real,
 ) -> ConfigurationCheck {
-    let nq = 3 + N_JOINTS;
-    let nb = N_JOINTS + 1;
-    let no = obstacles.columns();
+    let n = arm.n_joints();
+    let nq = 3 + n;
+    let nb = n + 1;
+    let no = obstacles.columns(arm);
     let mut out = ConfigurationCheck {
         joint_limits_ok: true,
         ..Default::default()
     };
     let mut d = Vec::new();
     for (i, row) in q.chunks_exact(nq).enumerate() {
-        let joints = [row[3], row[4], row[5]];
-        for k in 0..N_JOINTS {
+        let joints = &row[3..];
+        for k in 0..n {
             let [lo, hi] = arm.limits[k];
             if joints[k] < lo || joints[k] > hi {
                 out.joint_limits_ok = false;
             }
         }
-        let pose = arm.pose(Point2::new(row[0], row[1]), row[2], &joints);
+        let pose = arm.pose(Point2::new(row[0], row[1]), row[2], joints);
         obstacles.body_distances(arm, &pose, &mut d);
         let mut overall = Real::INFINITY;
         for b in 0..nb {
@@ -93,24 +95,26 @@ pub fn check_configurations(
 }
 
 /// The conservative check between the samples at arc lengths `s` (non-decreasing) of
-/// `reference`; returns the violations found between samples (see the module documentation).
+/// `reference` (a motion of `layer`'s arm); returns the violations found between samples (see
+/// the module documentation).
 pub fn check_between(
+    layer: &KinematicLayer,
     reference: &Reference<'_>,
     obstacles: &ArmObstacles,
     s: &[Real],
     d_safe: Real,
     delta: Real,
 ) -> (Vec<Collision>, bool) {
-    let layer = reference.layer;
     let arm = &layer.arm;
+    let n = arm.n_joints();
     let gains = arm.motion_gains();
     let mut collisions = Vec::new();
     let mut limits_ok = true;
     let bound = |a: Real, b: Real| -> (Real, bool) {
         let var = reference.spline.variation(a, b);
-        let mut d = gains[N_JOINTS] * (reference.theta_at(b) - reference.theta_at(a)).abs();
+        let mut d = gains[n] * (reference.theta_at(b) - reference.theta_at(a)).abs();
         let mut ok = true;
-        for k in 0..N_JOINTS {
+        for k in 0..n {
             d += gains[k] * var[k].0;
             let [lo, hi] = arm.limits[k];
             if var[k].1 < lo || var[k].2 > hi {
