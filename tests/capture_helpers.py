@@ -35,13 +35,38 @@ def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
     return rows[0], np.array(rows[1:], dtype=float)
 
 
+class Columns:
+    """Column ranges of a ``trajectory.csv`` for an arm of ``n`` joints, written out from the
+    issue's layout: t, base pose (3), base velocity (3), q, dq, ddq, tau (n each), ee (2),
+    min_clearance."""
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.base_q = slice(1, 4)
+        self.base_v = slice(4, 7)
+        self.q = slice(7, 7 + n)
+        self.dq = slice(7 + n, 7 + 2 * n)
+        self.ddq = slice(7 + 2 * n, 7 + 3 * n)
+        self.tau = slice(7 + 3 * n, 7 + 4 * n)
+        self.ee = slice(7 + 4 * n, 9 + 4 * n)
+        self.width = 10 + 4 * n
+
+    def names(self) -> list[str]:
+        """The header, by hand from the issue."""
+        j = range(1, self.n + 1)
+        return (["t", "base_x", "base_y", "base_theta", "base_vx", "base_vy", "base_omega"]
+                + [f"q{k}" for k in j] + [f"dq{k}" for k in j] + [f"ddq{k}" for k in j]
+                + [f"tau{k}" for k in j] + ["ee_x", "ee_y", "min_clearance"])
+
+
 def replay(sc: ff.CaptureScenario, data: np.ndarray) -> tuple[ff.SimulationResult, float]:
     """Forward simulation of the full dynamics from the CSV's first state under the CSV's torques
     alone (no feedback; linear between samples, evaluated at the middle of each integration step)."""
+    c = Columns(sc.robot.n_joints)
     t = data[:, 0]
-    q0 = np.concatenate([data[0, 1:4], data[0, 7:10]])
-    v0 = np.concatenate([data[0, 4:7], data[0, 10:13]])
-    tau = data[:, 16:19]
+    q0 = np.concatenate([data[0, c.base_q], data[0, c.q]])
+    v0 = np.concatenate([data[0, c.base_v], data[0, c.dq]])
+    tau = data[:, c.tau]
     sub = 4
     dt = float(t[1] - t[0]) / sub
     steps = int(round(t[-1] / dt))

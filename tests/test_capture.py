@@ -9,6 +9,7 @@ joint limits of the robot file, the grasp point of the scenario file and momentu
 from __future__ import annotations
 
 import json
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,7 @@ from typer.testing import CliRunner
 import freefloat as ff
 from freefloat.cli import app
 
-from capture_helpers import BASE, read_csv, replay
+from capture_helpers import BASE, Columns, read_csv, replay
 from capture_helpers import write_scenario as _write
 
 ROOT = Path(__file__).parent.parent
@@ -32,6 +33,14 @@ COLUMNS = (["t", "base_x", "base_y", "base_theta", "base_vx", "base_vy", "base_o
 
 def test_three_capture_scenarios_are_shipped() -> None:
     assert {"paper_capture.toml", "capture_base_fixed.toml", "capture_cluttered.toml"} <= set(SCENARIOS)
+    # and one for each shipped arm of another length (issue 10)
+    assert {f"capture_planar_{n}link.toml" for n in (2, 4, 7)} <= set(SCENARIOS)
+    assert Columns(3).names() == COLUMNS
+
+
+def _columns(name: str) -> Columns:
+    """The CSV layout of the scenario's arm (its joint count from the robot file)."""
+    return Columns(ff.load_capture_scenario(ROOT / "scenarios" / name).robot.n_joints)
 
 
 @pytest.fixture(scope="module")
@@ -61,13 +70,14 @@ def _limits(robot: ff.Robot) -> np.ndarray:
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_csv_columns_are_exactly_the_specified_ones(planned: dict[str, Path], name: str) -> None:
     header, data = _read_csv(planned[name] / "trajectory.csv")
-    assert header == COLUMNS
-    assert data.shape[1] == len(COLUMNS) and data.shape[0] > 10
+    c = _columns(name)
+    assert header == c.names()
+    assert data.shape[1] == c.width and data.shape[0] > 10
     t = data[:, 0]
     assert t[0] == 0.0 and np.all(np.diff(t) > 0)
     # Starts and ends at rest (base and joints): the time law of the issue.
-    assert np.allclose(data[0, 4:7], 0, atol=1e-9) and np.allclose(data[0, 10:13], 0, atol=1e-9)
-    assert np.allclose(data[-1, 10:13], 0, atol=1e-6) and np.allclose(data[-1, 4:7], 0, atol=1e-6)
+    assert np.allclose(data[0, c.base_v], 0, atol=1e-9) and np.allclose(data[0, c.dq], 0, atol=1e-9)
+    assert np.allclose(data[-1, c.dq], 0, atol=1e-6) and np.allclose(data[-1, c.base_v], 0, atol=1e-6)
 
 
 def _min_capsule_disc_clearance(sc: ff.CaptureScenario, qs: np.ndarray) -> float:
@@ -75,7 +85,7 @@ def _min_capsule_disc_clearance(sc: ff.CaptureScenario, qs: np.ndarray) -> float
     radius from the robot file) and a disc obstacle of the scenario, over all configurations."""
     kin = sc.robot.forward_kinematics_batch(qs)
     pts = np.concatenate([kin["body_positions"][:, 1:, :2], kin["ee_position"][:, None, :2]], axis=1)
-    a, b = pts[:, :-1], pts[:, 1:]  # (N, 3, 2) link segments
+    a, b = pts[:, :-1], pts[:, 1:]  # (N, n, 2) link segments
     radii = np.array([body["shape"]["radius_m"] for body in sc.robot.bodies()[1:]])
     best = np.inf
     for o in sc.file.obstacles:
@@ -101,14 +111,15 @@ def _replay(name: str, data: np.ndarray) -> tuple[ff.CaptureScenario, ff.Simulat
 def test_replayed_csv_is_collision_free_and_reaches_the_grasp_point(planned: dict[str, Path], name: str) -> None:
     _, data = _read_csv(planned[name] / "trajectory.csv")
     sc, sim, _ = _replay(name, data)
+    c = Columns(sc.robot.n_joints)
     d_safe = sc.file.clearance.d_safe_m  # every shipped scenario states it
     assert d_safe is not None and d_safe > 0
     # The replay follows the planned motion sample by sample (it is a prediction, not a copy).
-    planned_q = np.column_stack([data[:, 1:4], data[:, 7:10]])
+    planned_q = np.column_stack([data[:, c.base_q], data[:, c.q]])
     n = min(len(sim.q), len(planned_q))
     assert n >= len(planned_q) - 1
     ee_replay = sc.robot.ee_position_batch(sim.q[:n])[:, :2]
-    assert np.max(np.linalg.norm(ee_replay - data[:n, 19:21], axis=1)) < 2e-3
+    assert np.max(np.linalg.norm(ee_replay - data[:n, c.ee], axis=1)) < 2e-3
     assert np.max(np.abs(sim.q[:n, 2] - planned_q[:n, 2])) < 1e-3  # base attitude, rad
     # Every body (base and links) at least d_safe from every obstacle at every sample (exact distances).
     check = sc.check_trajectory(sim.q)
@@ -123,7 +134,7 @@ def test_replayed_csv_is_collision_free_and_reaches_the_grasp_point(planned: dic
     # Rate and torque limits of the robot file, on the replayed rates and the CSV's torques.
     joints_info = [b for b in sc.robot.bodies() if b["kind"] == "revolute"]
     assert np.all(np.abs(sim.v[:, 3:]) <= [b["velocity_limit"] for b in joints_info])
-    assert np.all(np.abs(data[:, 16:19]) <= [b["torque_limit"] for b in joints_info])
+    assert np.all(np.abs(data[:, c.tau]) <= [b["torque_limit"] for b in joints_info])
     # The final end effector within 1 mm of the grasp point, inertial frame.
     ee_final = sc.robot.forward_kinematics(sim.q[-1]).ee_position[:2]
     assert np.linalg.norm(ee_final - sc.grasp_point) <= 1e-3
@@ -265,26 +276,34 @@ def test_start_in_collision_names_link_and_obstacle(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_links_stay_out_of_their_own_base(planned: dict[str, Path], name: str) -> None:
-    """Link 1 is mounted on the middle of the base's +x face (robots/paper_3link.toml): its
-    midpoint, in the base frame at (0.5 + 0.25 cos q1, 0.25 sin q1), must not lie inside the 1 m
-    base cube by more than the capsule radius (3 cm). Stronger, by the planar forward kinematics
-    in the base frame (P1 = (0.5, 0), P_{k+1} = P_k + 0.5 (cos α_k, sin α_k), α_k = q1 + .. + qk):
-    links 2 and 3 (capsules of radius 3 cm about P_k P_{k+1}, 101 points per segment, 5 mm apart)
-    keep more than the radius from the box |x|, |y| <= 0.5, and link 1's far end P2 is in front
-    of the +x face by more than the radius (then the whole link, mounted on the face, is)."""
+    """Link 1 is mounted on the middle of the base's +x face (every shipped capture robot: a 1 m
+    cube base, mount (0.5, 0), DH rows along x, capsules of radius 3 cm, read from the robot
+    file): its midpoint, in the base frame at (0.5 + l1/2 cos q1, l1/2 sin q1), must not lie
+    inside the base cube by more than the capsule radius. Stronger, by the planar forward
+    kinematics in the base frame (P1 = (0.5, 0), P_{k+1} = P_k + l_k (cos α_k, sin α_k),
+    α_k = q1 + .. + qk): links 2..n (101 points per segment) keep more than the radius from the
+    box |x|, |y| <= 0.5, and link 1's far end P2 is in front of the +x face by more than the
+    radius (then the whole link, mounted on the face, is)."""
+    sc_file = tomllib.loads((ROOT / "scenarios" / name).read_text())
+    robot_file = tomllib.loads(((ROOT / "scenarios") / sc_file["robot"]).read_text())
+    rows = robot_file["dh"]["rows"]
+    assert robot_file["dh"]["mount_xyz_m"] == [0.5, 0.0, 0.0] and robot_file["base"]["shape"]["size_m"][:2] == [1.0, 1.0]
+    lengths = [r["a_m"] for r in rows]
+    radius = max(r["link"]["shape"]["radius_m"] for r in rows)
+    c = Columns(len(rows))
     _, data = _read_csv(planned[name] / "trajectory.csv")
-    q1 = data[:, 7]
-    mid = np.column_stack([0.5 + 0.25 * np.cos(q1), 0.25 * np.sin(q1)])
-    inside = (mid[:, 0] < 0.5 - 0.03) & (np.abs(mid[:, 1]) < 0.5 - 0.03)
-    alpha = np.cumsum(data[:, 7:10], axis=1)
+    q1 = data[:, c.q.start]
+    mid = np.column_stack([0.5 + lengths[0] / 2 * np.cos(q1), lengths[0] / 2 * np.sin(q1)])
+    inside = (mid[:, 0] < 0.5 - radius) & (np.abs(mid[:, 1]) < 0.5 - radius)
+    alpha = np.cumsum(data[:, c.q], axis=1)
     joints = [np.column_stack([np.full(len(q1), 0.5), np.zeros(len(q1))])]
-    for k in range(3):
-        joints.append(joints[-1] + 0.5 * np.column_stack([np.cos(alpha[:, k]), np.sin(alpha[:, k])]))
-    assert (joints[1][:, 0] > 0.5 + 0.03).all(), f"link 1's end comes within 3 cm of the +x face: {joints[1][:, 0].min()}"
+    for k in range(len(rows)):
+        joints.append(joints[-1] + lengths[k] * np.column_stack([np.cos(alpha[:, k]), np.sin(alpha[:, k])]))
+    assert (joints[1][:, 0] > 0.5 + radius).all(), f"link 1's end comes within {radius} m of the +x face: {joints[1][:, 0].min()}"
     u = np.linspace(0.0, 1.0, 101)[None, :, None]
-    for k in (1, 2):
+    for k in range(1, len(rows)):
         pts = joints[k][:, None, :] + u * (joints[k + 1] - joints[k])[:, None, :]
         gap = np.maximum(np.abs(pts) - 0.5, 0.0)
         dist = np.hypot(gap[..., 0], gap[..., 1]).min(axis=1)
-        assert (dist > 0.03).all(), f"link {k + 1} comes within its radius of the base: {dist.min()} m"
+        assert (dist > radius).all(), f"link {k + 1} comes within its radius of the base: {dist.min()} m"
     assert not inside.any(), f"{int(inside.sum())} of {len(q1)} samples put link 1 inside the base"

@@ -145,3 +145,47 @@ def test_unknown_planner_and_option_name_the_key(tmp_path: Path) -> None:
     with pytest.raises(ff.ScenarioError) as err:
         ff.load_capture_scenario(_write(tmp_path, BASE + "[planner.options]\nstepp = 0.1\n"))
     assert err.value.key_path == "planner.options.stepp" and "step" in str(err.value)
+
+
+_LINK = ('link = { mass_kg = 8.0, com_m = [0.25, 0.0, 0.0], inertia_kg_m2 = [[0.0048, 0.0, 0.0], '
+         '[0.0, 0.169, 0.0], [0.0, 0.0, 0.169]] }')
+_BASE = ('kind = "planar"\n[base]\nmass_kg = 200.0\n'
+         'inertia_kg_m2 = [[33.3, 0.0, 0.0], [0.0, 33.3, 0.0], [0.0, 0.0, 33.3]]\n')
+
+
+def _dh_robot(n: int) -> str:
+    rows = "".join(f'[[dh.rows]]\na_m = 0.3\n{_LINK}\n' for _ in range(n))
+    return f'name = "dh{n}"\n{_BASE}[dh]\nmount_xyz_m = [0.5, 0.0, 0.0]\n{rows}'
+
+
+def _joint(name: str, parent: str, kind: str = "revolute", xyz: str = "[0.5, 0.0, 0.0]") -> str:
+    return f'[[joints]]\nname = "{name}"\nparent = "{parent}"\nkind = "{kind}"\nxyz_m = {xyz}\n{_LINK}\n'
+
+
+@pytest.mark.parametrize(("robot", "joints", "reason"), [
+    (_dh_robot(1), 1, "2 bodies and 1 joint coordinates"),
+    (_dh_robot(8), 8, "9 bodies and 8 joint coordinates"),
+    (f'name = "p"\n{_BASE}' + _joint("j1", "base") + _joint("j2", "j1", "prismatic", "[0.5, 0.0, 0.0]")
+     + _joint("j3", "j2"), 3, "joint `j2` is prismatic, not revolute"),
+    (f'name = "b"\n{_BASE}' + _joint("j1", "base") + _joint("j2", "j1") + _joint("j3", "j1"), 3,
+     "joint `j3` branches off body 1 (not a serial chain)"),
+])
+def test_arms_capture_planning_cannot_use_are_named_with_the_reason(tmp_path: Path, robot: str, joints: int, reason: str) -> None:
+    """Capture planning takes planar serial arms of 2–7 revolute joints: any other robot file is
+    a ScenarioError naming the scenario file, the `robot` key and why (issue 10)."""
+    (tmp_path / "r.toml").write_text(robot)
+    p = tmp_path / "s.toml"
+    p.write_text(f'robot = "r.toml"\nname = "t"\n[start]\njoints_rad = {[0.1] * joints}\n[grasp]\npoint_m = [1.2, 0.3]\n')
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(p)
+    assert err.value.key_path == "robot" and str(p) in str(err.value)
+    assert reason in str(err.value) and "2 to 7 revolute joints" in str(err.value)
+
+
+def test_spatial_robot_is_refused_for_capture(tmp_path: Path) -> None:
+    p = tmp_path / "s.toml"
+    p.write_text(f'robot = "{ROOT / "robots" / "spatial_7dof.toml"}"\nname = "t"\n[start]\njoints_rad = {[0.0] * 7}\n'
+                 '[grasp]\npoint_m = [1.2, 0.3]\n')
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.load_capture_scenario(p)
+    assert err.value.key_path == "robot" and str(p) in str(err.value) and "planar" in str(err.value)

@@ -68,6 +68,9 @@ class CaptureScenario:
             raise ScenarioError(self.source, "start.joints_rad", list(joints), f"{self.robot.name} has {n} joints, so give {n} angles (rad)")
         if self.robot.kind != "planar":
             raise ScenarioError(self.source, "robot", self.robot.name, "capture planning needs a planar robot")
+        problem = self.robot.capture_arm_problem
+        if problem is not None:
+            raise ScenarioError(self.source, "robot", self.robot.name, f"capture planning cannot use this arm: {problem}")
         try:
             self.robot.check_limits(self.q0)
         except InvalidInputError as err:

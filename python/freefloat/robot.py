@@ -244,6 +244,13 @@ class Robot:
         return int(self._core.n_joints)
 
     @property
+    def capture_arm_problem(self) -> str | None:
+        """Why capture planning cannot use this robot (it needs a planar serial arm of 2–7
+        revolute joints with the end effector on the last link), or None when it can."""
+        problem = self._core.capture_arm_problem
+        return None if problem is None else str(problem)
+
+    @property
     def task_dim(self) -> int:
         """Rows of the end-effector Jacobians: 3 planar ``[vx, vy, ωz]``, 6 spatial ``[v; ω]``."""
         return int(self._core.task_dim)

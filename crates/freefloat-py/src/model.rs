@@ -198,6 +198,14 @@ impl PyRobot {
     fn n_joints(&self) -> usize {
         self.robot.n_joints()
     }
+    /// Why capture planning cannot use this robot's arm (the capture layers' own check), or
+    /// `None` when it can: a planar serial arm of 2–7 revolute joints, the EE on the last link.
+    #[getter]
+    fn capture_arm_problem(&self) -> Option<String> {
+        freefloat::layers::PlanarArm::from_robot(&self.robot)
+            .err()
+            .map(|e| e.to_string())
+    }
     #[getter]
     fn task_dim(&self) -> usize {
         self.robot.task_dim()

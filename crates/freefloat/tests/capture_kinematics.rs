@@ -277,3 +277,72 @@ fn both_tracking_methods_reach_every_waypoint_while_the_base_moves() {
         assert!(turn.abs() > 0.01, "base attitude change {turn}");
     }
 }
+
+fn planar(n: usize, a: Real) -> Robot {
+    let spec: RobotSpec = serde_json::from_value(capture_support::planar_robot(n, a)).unwrap();
+    Robot::from_spec(&spec).unwrap()
+}
+
+/// End effector, its orientation (the last link frame's x axis: DH rows along x) and the system
+/// centre of mass of `q` by the model's forward kinematics (the oracle of the IK tests).
+fn model_pose(robot: &Robot, q: &[Real]) -> (Point2, Real, Point2) {
+    let mut data = Data::new(robot);
+    forward_kinematics(robot, &mut data, q).unwrap();
+    let n = robot.n_joints();
+    let rot = &data.body[n].rot;
+    (
+        Point2::new(data.ee.pos.x, data.ee.pos.y),
+        rot[(1, 0)].atan2(rot[(0, 0)]),
+        Point2::new(data.com_system.x, data.com_system.y),
+    )
+}
+
+#[test]
+fn two_joint_closed_form_round_trips_through_the_model_forward_kinematics() {
+    let robot = planar(2, 0.75);
+    let arm = PlanarArm::from_robot(&robot).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut checked = 0;
+    for _ in 0..300 {
+        let q: Vec<Real> = (0..5).map(|k| rng.random_range(if k < 2 { -1.0..1.0 } else { -PI..PI })).collect();
+        if wrap(q[4]).abs() < 1e-3 {
+            continue; // stretched elbow: both branches coincide
+        }
+        let (ee, phi, com) = model_pose(&robot, &q);
+        let branch = arm.branch_of(&q[3..]);
+        // The orientation is not an input of a 2-joint arm: any value gives the same solution.
+        let sol = arm.ik(&ee, phi + 1.0, branch, q[2], &com).expect("reachable by construction");
+        for k in 0..2 {
+            assert!(wrap(sol[k] - q[3 + k]).abs() < 1e-8, "joint {k}: {} vs {}", sol[k], q[3 + k]);
+        }
+        checked += 1;
+    }
+    assert!(checked > 290);
+}
+
+#[test]
+fn numerical_ik_reaches_model_poses_and_follows_the_reference() {
+    for (n, a) in [(4, 0.4), (7, 0.25)] {
+        let robot = planar(n, a);
+        let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
+        for _ in 0..200 {
+            let mut q = vec![rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+            q.extend((0..=n).map(|_| rng.random_range(-PI..PI)));
+            let (ee, phi, com) = model_pose(&robot, &q);
+            let layer = layer(robot.clone(), 36, com);
+            // From a reference near the pose's joints: the solution reaches the pose and stays
+            // near the reference (the self-motion followed, not jumped).
+            let reference: Vec<Real> = q[3..].iter().map(|x| x + rng.random_range(-0.05..0.05)).collect();
+            let c = layer
+                .configuration(&ee, phi, 1.0, q[2], &reference)
+                .expect("a pose of the arm is reachable from a nearby reference");
+            let mut full = vec![c.pose.base.x, c.pose.base.y, q[2]];
+            full.extend_from_slice(&c.q);
+            let (got, got_phi, got_com) = model_pose(&robot, &full);
+            assert!((got - ee).norm() < 1e-9 && wrap(got_phi - phi).abs() < 1e-9, "{n} joints: {got} vs {ee}");
+            assert!((got_com - com).norm() < 1e-9, "the base follows the fixed centre of mass");
+            let moved = (0..n).map(|k| wrap(c.q[k] - reference[k]).abs()).fold(0.0, Real::max);
+            assert!(moved < 0.2, "{n} joints: moved {moved} rad from the reference");
+        }
+    }
+}

@@ -159,8 +159,9 @@ impl PlanarArm {
             let b = &robot.bodies[k];
             if b.kind != JointKind::Revolute {
                 return Err(unsupported(format!(
-                    "joint `{}` is {:?}, not revolute",
-                    b.name, b.kind
+                    "joint `{}` is {}, not revolute",
+                    b.name,
+                    format!("{:?}", b.kind).to_lowercase()
                 )));
             }
             if b.parent != k - 1 {

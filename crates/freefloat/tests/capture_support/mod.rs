@@ -60,3 +60,28 @@ pub fn capsule_disc(a: [f64; 2], b: [f64; 2], r: f64, c: [f64; 2], rr: f64) -> f
     let (px, py) = (a[0] + t * dx - c[0], a[1] + t * dy - c[1]);
     ((px * px + py * py).sqrt() - r - rr).max(0.0)
 }
+
+/// A planar arm of `n` links of `a` m on the paper robot's base, built like
+/// robots/planar_{2,4,7}link.toml (16 kg/m links, capsules of radius 3 cm, limits ±π).
+pub fn planar_robot(n: usize, a: f64) -> Value {
+    let m = 16.0 * a;
+    let (ixx, izz) = (m * (0.06f64.powi(2) * 2.0) / 12.0, m * (a * a + 0.06f64.powi(2)) / 12.0);
+    let rows: Vec<Value> = (1..=n)
+        .map(|k| {
+            json!({
+                "name": format!("j{k}"), "a_m": a, "alpha_rad": 0.0, "d_m": 0.0, "theta_rad": 0.0,
+                "position_limits": [-std::f64::consts::PI, std::f64::consts::PI],
+                "velocity_limit": 1.0, "torque_limit": 20.0,
+                "link": {
+                    "mass_kg": m, "com_m": [a / 2.0, 0.0, 0.0],
+                    "inertia_kg_m2": [[ixx, 0.0, 0.0], [0.0, izz, 0.0], [0.0, 0.0, izz]],
+                    "shape": {"kind": "capsule", "radius_m": 0.03, "length_m": a, "xyz_m": [a / 2.0, 0.0, 0.0]}
+                }
+            })
+        })
+        .collect();
+    let mut robot = paper_robot();
+    robot["name"] = json!(format!("planar_{n}link"));
+    robot["dh"]["rows"] = json!(rows);
+    robot
+}
