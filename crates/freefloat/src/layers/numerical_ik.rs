@@ -5,12 +5,14 @@
 //! The task is written on the virtual manipulator ([`PlanarArm::virt`]):
 //! `ee − c = R(θ0) v_0 + Σ_k R(α_k) v_{k+1}`, `φ = α_n + β_n`, `α_k = θ0 + c_k + Σ_{i≤k} s_i q_i`,
 //! so its Jacobian is closed form: `∂ee/∂q_i = s_i ⊥(Σ_{k≥i} R(α_k) v_{k+1})`, `∂φ/∂q_i = s_i`.
-//! Each iteration is a damped least-squares step towards the solution closest to the seed:
-//! linearized at the current `q`, `x = q_s + J⁺(e + J (q − q_s))` with
+//! Each iteration is a damped least-squares step from the current `q`: `Δq = J⁺ e` with
 //! `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` (the orientation row weighted by the last link's length so both
-//! rows are metres). Started from the caller's reference configuration it follows the
-//! self-motion continuously; started from the fixed seeds of [`self_motion_seeds`] it samples
-//! other points of the `(n − 3)`-dimensional self-motion manifold.
+//! rows are metres), the minimum-norm joint motion that removes the linearized error, so the
+//! solution found lies near the seed. Started from the caller's reference configuration it
+//! follows the self-motion continuously; started from the fixed seeds of [`self_motion_seeds`]
+//! it samples other points of the `(n − 3)`-dimensional self-motion manifold. (A projection onto
+//! the solution nearest the seed, `x = q_s + J⁺(e + J (q − q_s))`, was tried first: from seeds
+//! a radian or more away it oscillated instead of converging.)
 
 use super::joint_vec::Joints;
 use super::planar_arm::{wrap, PlanarArm};
@@ -79,7 +81,7 @@ fn residual_and_jacobian(
     Vector3::new(e.x, e.y, weight * e_phi)
 }
 
-/// The joint angles (rad, each wrapped into (−π, π]) closest to `seed` (locally) that put the
+/// The joint angles (rad, each wrapped into (−π, π]) reached from `seed` that put the
 /// end effector at `p` (m) with orientation φ (rad) at base attitude θ0 (rad), the system centre
 /// of mass at `com` (m); `None` when out of reach or when the iteration does not converge
 /// from this seed. Joint limits are the caller's ([`PlanarArm::within_limits`]).
@@ -108,18 +110,14 @@ pub fn solve(
         if e.x.abs().max(e.y.abs()) < TOLERANCE && e.z.abs() < TOLERANCE * weight {
             return Some(q.map(wrap));
         }
-        // r = e + J (q − q_s); x = q_s + Jᵀ (J Jᵀ + λ² I)⁻¹ r.
-        let mut r = e;
+        // Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e.
         let mut jjt = Matrix3::from_diagonal_element(DAMPING);
         for i in 0..n {
             let ji = Vector3::new(jac[i][0], jac[i][1], jac[i][2]);
-            r += ji * (q[i] - seed[i]);
             jjt += ji * ji.transpose();
         }
-        let y = jjt.cholesky()?.solve(&r);
-        let mut step = Joints::from_fn(n, |i| {
-            seed[i] + jac[i][0] * y.x + jac[i][1] * y.y + jac[i][2] * y.z - q[i]
-        });
+        let y = jjt.cholesky()?.solve(&e);
+        let mut step = Joints::from_fn(n, |i| jac[i][0] * y.x + jac[i][1] * y.y + jac[i][2] * y.z);
         let largest = step.iter().fold(0.0, |m: Real, x| m.max(x.abs()));
         if !largest.is_finite() {
             return None;
