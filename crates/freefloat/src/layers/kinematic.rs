@@ -195,7 +195,7 @@ impl KinematicLayer {
     /// The configuration for point `p`, orientation φ and branch at base attitude θ0, with each
     /// joint's representative closest to `reference` inside the limits; `None` when out of
     /// reach or outside the joint limits. With more than 3 joints: the numerical IK's solution
-    /// closest to `reference` (the self-motion followed continuously).
+    /// reached from `reference` (the self-motion followed continuously).
     pub fn configuration(
         &self,
         p: &Point2,
