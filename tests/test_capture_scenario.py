@@ -63,7 +63,7 @@ def test_robot_path_missing_and_inline_robot(tmp_path: Path) -> None:
     assert err.value.key_path == "robot.base.colour"
 
 
-def test_spec_maps_file_keys_to_the_core_json(tmp_path: Path) -> None:
+def test_spec_is_the_file_with_the_robot_inline(tmp_path: Path) -> None:
     extra = """
 [[obstacles]]
 kind = "circle"
@@ -88,18 +88,20 @@ max_iterations = 100
 """
     sc = ff.load_capture_scenario(_write(tmp_path, BASE + extra))
     spec = sc.spec()
-    assert spec["q0"] == [0.0, 0.0, 0.0, -1.4, 0.6, 0.6]
-    assert spec["grasp"] == {"point": [1.55, 0.9], "approach_rad": None}
-    assert spec["obstacles_inertial"] == [{"kind": "circle", "center": [1.0, 1.0], "radius": 0.1}]
-    assert spec["obstacles_base"] == [{"kind": "rect", "min": [-0.2, 0.6], "max": [0.2, 1.5]}]
+    # The core reads the file's own keys; absent options are left out (the core's defaults).
+    assert spec["start"] == {"base_xy_m": [0.0, 0.0], "base_theta_rad": 0.0, "joints_rad": [-1.4, 0.6, 0.6]}
+    assert spec["grasp"] == {"point_m": [1.55, 0.9]}
+    assert spec["obstacles"] == [{"kind": "circle", "center": [1.0, 1.0], "radius": 0.1}]
+    assert spec["base_obstacles"] == [{"kind": "rect", "min": [-0.2, 0.6], "max": [0.2, 1.5]}]
     assert spec["keep_out"][0]["center"] == [2.0, 0.0]
     assert spec["clearance"] == {"d_safe_m": 0.04}
     assert spec["time_law"] == {"kind": "trapezoidal", "max_ee_speed_m_s": 0.1}
-    assert spec["planner"] == {"max_iterations": 100} and spec["seed"] == 7
+    assert spec["planner"] == {"seed": 7, "max_iterations": 100, "options": {}}
     assert spec["whole_arm_checking"] is True and "bounds" not in spec
-    assert sc.spec(seed=9, whole_arm_checking=False)["seed"] == 9
+    assert spec["robot"]["name"] == "paper_3link"
+    assert sc.spec(seed=9, whole_arm_checking=False)["planner"]["seed"] == 9
     over = sc.with_overrides(planner={"max_iterations": 5}, whole_arm_checking=False).spec()
-    assert over["planner"]["max_iterations"] == 5 and over["seed"] == 7 and over["whole_arm_checking"] is False
+    assert over["planner"]["max_iterations"] == 5 and over["planner"]["seed"] == 7 and over["whole_arm_checking"] is False
     with pytest.raises(ff.ScenarioError) as err:
         sc.with_overrides(clearance={"d_safe_m": -1.0})
     assert err.value.key_path == "clearance.d_safe_m"

@@ -81,6 +81,7 @@ class CaptureScenario:
         for key, value in planner.options.items():
             if key not in keys:
                 raise ScenarioError(self.source, f"planner.options.{key}", value, f"unknown option of {name}; its options: {', '.join(keys)}")
+        self._validate_in_core()
 
     def with_overrides(self, **overrides: Any) -> CaptureScenario:
         """A copy with sections replaced: ``planner={"max_iterations": 500}`` merges into
@@ -114,16 +115,30 @@ class CaptureScenario:
         return np.array(self.file.grasp.point_m, dtype=float)
 
     def spec(self, *, seed: int | None = None, whole_arm_checking: bool | None = None) -> dict[str, Any]:
-        """The JSON object given to the core (docs/capture-pipeline.md)."""
-        spec = self.file.to_spec(self.robot.spec.to_core_dict())
+        """The capture file as the core reads it (same keys, robot as a spec object;
+        docs/capture-pipeline.md, "Binding contract")."""
+        spec = self.file.document(self.robot.spec.to_core_dict())
         if seed is not None:
-            spec["seed"] = _seed(seed)
+            spec.setdefault("planner", {})["seed"] = _seed(seed)
         if whole_arm_checking is not None:
             spec["whole_arm_checking"] = bool(whole_arm_checking)
         return spec
 
     def spec_json(self, **kwargs: Any) -> str:
         return json.dumps(self.spec(**kwargs))
+
+    def _validate_in_core(self) -> None:
+        """Runs the core's ``validate()`` (every range check lives there) and reports a bad value
+        as a :class:`ScenarioError` naming this file and the key path."""
+        try:
+            _core.validate_capture(self.spec_json())
+        except InvalidInputError as err:
+            field = getattr(err, "field", None)
+            if field is None:
+                raise type(err)(f"{self.source}: {file_names(str(err))}") from None
+            key = _file_key(field)
+            raise ScenarioError(self.source, key, _value_at(self.file, key, getattr(err, "value", None)),
+                                f"allowed: {file_names(getattr(err, 'allowed', ''))}") from None
 
     # ---- analysis ----
 
@@ -188,6 +203,24 @@ def is_capture_scenario(path: str | Path) -> bool:
     except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
         return False
     return "robot" in data
+
+
+def _file_key(field: str) -> str:
+    """A core key path as the file spells it (``q0`` is ``start.joints_rad``)."""
+    return "start.joints_rad" if field.startswith("q0") else file_names(field)
+
+
+def _value_at(file: CaptureScenarioFile, key: str, fallback: Any) -> Any:
+    """The value at ``key`` (``a.b[2].c``) in the file as given, else the core's rendering."""
+    node: Any = file.model_dump(mode="python")
+    for part in key.replace("]", "").replace("[", ".").split("."):
+        if isinstance(node, dict) and part in node:
+            node = node[part]
+        elif isinstance(node, list) and part.isdigit() and int(part) < len(node):
+            node = node[int(part)]
+        else:
+            return fallback
+    return node
 
 
 def _seed(value: Any) -> int:
@@ -440,11 +473,17 @@ def file_names(text: Any) -> Any:
     return text.replace("obstacles_inertial[", "obstacles[").replace("obstacles_base[", "base_obstacles[")
 
 
+def _rows(flat: Any, width: int) -> Array:
+    """A flat row-major list from the core as an (n, width) array."""
+    a = np.asarray(flat if flat is not None else [], dtype=np.float64)
+    return a.reshape(-1, width) if a.size else np.zeros((0, width))
+
+
 def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm: bool) -> CaptureResult:
+    """The core's serialized ``CapturePlan`` (crates/freefloat/src/capture/result.rs) as named arrays."""
     nq, nv, n = scenario.robot.nq, scenario.robot.nv, scenario.robot.n_joints
     tr = raw.get("tree") or {}
-    pr = raw.get("pruned") or {}
-    wp = raw.get("waypoints") or {}
+    pruned = raw.get("pruned") or []
     tj = raw.get("trajectory") or {}
     sm = raw.get("simulation") or {}
     return CaptureResult(
@@ -453,19 +492,20 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
         scenario_name=scenario.name,
         seed=seed,
         whole_arm_checking=whole_arm,
-        timings_s={k: float(v) for k, v in (raw.get("timings_s") or {}).items()},
+        timings_s={k: float(v) for k, v in (raw.get("timings") or {}).items()},
         tree=CaptureTree(nodes=_arr(tr.get("nodes"), (2,)), parents=np.asarray(tr.get("parents", []), dtype=np.int64),
                          iteration=np.asarray(tr.get("iteration", []), dtype=np.int64)),
-        pruned=Pruned(points=_arr(pr.get("points"), (2,)), reason=[str(r) for r in pr.get("reason", [])]),
+        pruned=Pruned(points=_arr([p for p, _ in pruned], (2,)), reason=[str(r) for _, r in pruned]),
         ee_path=_arr(raw.get("ee_path"), (2,)),
         ee_path_kinematic=_arr(raw.get("ee_path_kinematic"), (2,)),
-        waypoints=Waypoints(q=_arr(wp.get("q"), (nq,)), ee_error_m=_arr(wp.get("ee_error_m"))),
-        trajectory=Trajectory(t=_arr(tj.get("t")), q=_arr(tj.get("q"), (nq,)), v=_arr(tj.get("v"), (nv,)), a=_arr(tj.get("a"), (nv,)),
-                              tau=_arr(tj.get("tau"), (n,)), ee=_arr(tj.get("ee"), (2,)), min_clearance=_arr(tj.get("min_clearance"))),
-        simulation=SimulationTrace(t=_arr(sm.get("t")), q=_arr(sm.get("q"), (nq,)), v=_arr(sm.get("v"), (nv,)), ee=_arr(sm.get("ee"), (2,)),
-                                   ee_error_m=_arr(sm.get("ee_error_m")), momentum_drift=_largest(sm.get("momentum_drift")),
+        waypoints=Waypoints(q=_rows(raw.get("waypoints_q"), nq), ee_error_m=_arr(raw.get("waypoints_ee_error"))),
+        trajectory=Trajectory(t=_arr(tj.get("t")), q=_rows(tj.get("q"), nq), v=_rows(tj.get("v"), nv), a=_rows(tj.get("a"), nv),
+                              tau=_rows(tj.get("tau"), n), ee=_rows(tj.get("ee"), 2),
+                              min_clearance=_arr(raw.get("trajectory_min_clearance"))),
+        simulation=SimulationTrace(t=_arr(sm.get("t")), q=_rows(sm.get("q"), nq), v=_rows(sm.get("v"), nv), ee=_rows(sm.get("ee"), 2),
+                                   ee_error_m=_arr(sm.get("ee_error")), momentum_drift=_largest(sm.get("angular_momentum_drift")),
                                    linear_momentum_drift=_largest(sm.get("linear_momentum_drift")),
-                                   min_clearance=_arr(sm.get("min_clearance"))),
+                                   min_clearance=_arr(raw.get("simulation_min_clearance"))),
         collisions=[{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw.get("collisions") or []],
         summary=dict(raw.get("summary") or {}),
         scenario=scenario,
@@ -491,4 +531,4 @@ def plan_capture(scenario_or_path: CaptureScenario | str | Path, *, seed: int | 
     except InvalidInputError as err:
         # The core names the JSON key path; add the file it came from.
         raise type(err)(f"{sc.source}: {file_names(str(err))}") from None
-    return _result(dict(raw), sc, int(spec["seed"]), bool(spec["whole_arm_checking"]))
+    return _result(dict(raw), sc, int(spec["planner"]["seed"]), bool(spec["whole_arm_checking"]))

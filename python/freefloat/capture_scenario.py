@@ -7,8 +7,10 @@ in the base frame (``[[base_obstacles]]``: the servicer's own solar arrays), end
 zones, and the options of each layer. Absent options take the defaults of the Rust core
 (docs/capture-pipeline.md). Units are SI; every key with a unit carries it as a suffix.
 
-:meth:`CaptureScenarioFile.to_spec` maps the file to the JSON object ``freefloat._core.plan_capture``
-reads (the binding contract in docs/capture-pipeline.md).
+:meth:`CaptureScenarioFile.document` is the file as the core reads it (the binding contract in
+docs/capture-pipeline.md): the same keys, the robot as a spec object. These models check syntax
+(keys, types, finite numbers); every range check is the core's ``validate()``, run when the
+scenario is loaded, so a value is judged in one place however it arrives.
 """
 
 from __future__ import annotations
@@ -30,8 +32,6 @@ def _finite(v: float) -> float:
 
 
 Finite = Annotated[float, pydantic.AfterValidator(_finite)]
-Positive = Annotated[float, pydantic.Field(gt=0), pydantic.AfterValidator(_finite)]
-NonNegative = Annotated[float, pydantic.Field(ge=0), pydantic.AfterValidator(_finite)]
 Point = tuple[Finite, Finite]
 
 
@@ -40,7 +40,7 @@ class StartFile(StrictModel):
 
     base_xy_m: Point = (0.0, 0.0)
     base_theta_rad: Finite = 0.0
-    joints_rad: list[Finite] = pydantic.Field(min_length=1)
+    joints_rad: list[Finite]
 
 
 class GraspFile(StrictModel):
@@ -48,14 +48,8 @@ class GraspFile(StrictModel):
     orientations of the end effector (inertial frame, rad, ``[min, max]``)."""
 
     point_m: Point
-    tolerance_m: Positive | None = None
+    tolerance_m: Finite | None = None
     approach_rad: tuple[Finite, Finite] | None = None
-
-    @pydantic.model_validator(mode="after")
-    def _ordered(self) -> GraspFile:
-        if self.approach_rad is not None and not self.approach_rad[0] <= self.approach_rad[1]:
-            raise ValueError(f"approach_rad {list(self.approach_rad)} must be [min, max] with min <= max")
-        return self
 
 
 class BoundsFile(StrictModel):
@@ -64,37 +58,31 @@ class BoundsFile(StrictModel):
     min_m: Point
     max_m: Point
 
-    @pydantic.model_validator(mode="after")
-    def _ordered(self) -> BoundsFile:
-        if not (self.min_m[0] < self.max_m[0] and self.min_m[1] < self.max_m[1]):
-            raise ValueError(f"min_m {list(self.min_m)} must be below max_m {list(self.max_m)} on both axes")
-        return self
-
 
 class ClearanceFile(StrictModel):
     """Obstacle-clearance layer: F = k / exp(log_a(dis / d_safe)) (paper eq. 12)."""
 
-    d_safe_m: Positive | None = None
-    k: Positive | None = None
-    a: Annotated[float, pydantic.Field(gt=1), pydantic.AfterValidator(_finite)] | None = None
+    d_safe_m: Finite | None = None
+    k: Finite | None = None
+    a: Finite | None = None
 
 
 class KinematicFile(StrictModel):
     """Kinematic layer: orientation grid, flexibility pruning and singularity threshold."""
 
-    orientation_samples: Annotated[int, pydantic.Field(ge=4, le=100_000)] | None = None
-    min_flexibility: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
-    manipulability_threshold: NonNegative | None = None
-    flexibility_saturation: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
+    orientation_samples: int | None = None
+    min_flexibility: Finite | None = None
+    manipulability_threshold: Finite | None = None
+    flexibility_saturation: Finite | None = None
 
 
 class PlannerFile(StrictModel):
     """Tree-expanding layer: the planner (default the improved RRT*) and its limits."""
 
     name: str | None = None
-    seed: Annotated[int, pydantic.Field(ge=0)] = 0
-    max_iterations: Annotated[int, pydantic.Field(gt=0)] | None = None
-    time_limit_s: Positive | None = None
+    seed: int = 0
+    max_iterations: int | None = None
+    time_limit_s: Finite | None = None
     #: Options of the chosen planner (docs/scenario-format.md, planner options), e.g. ``step = 0.1``;
     #: absent: the core's defaults for capture (docs/capture-pipeline.md).
     options: dict[str, bool | int | float | str] = {}
@@ -105,24 +93,18 @@ class TimeLawFile(StrictModel):
     ``max_ee_speed_m_s`` (not both)."""
 
     kind: Literal["min_jerk", "trapezoidal"] | None = None
-    duration_s: Positive | None = None
-    max_ee_speed_m_s: Positive | None = None
-
-    @pydantic.model_validator(mode="after")
-    def _one(self) -> TimeLawFile:
-        if self.duration_s is not None and self.max_ee_speed_m_s is not None:
-            raise ValueError("give duration_s or max_ee_speed_m_s, not both")
-        return self
+    duration_s: Finite | None = None
+    max_ee_speed_m_s: Finite | None = None
 
 
 class TrackingFile(StrictModel):
     """Free-floating tracking of the inertial-frame waypoints."""
 
     method: Literal["momentum", "resolved_rate"] | None = None
-    tolerance_m: Positive | None = None
-    waypoint_spacing_m: Positive | None = None
-    max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
-    corner_radius_m: Annotated[float, pydantic.Field(ge=0, le=10)] | None = None
+    tolerance_m: Finite | None = None
+    waypoint_spacing_m: Finite | None = None
+    max_iterations: int | None = None
+    corner_radius_m: Finite | None = None
     resolved_rate_task: Literal["pose", "position"] | None = None
     """Resolved rate only: track the EE pose (position and planned orientation, the whole J*) or
     the position only (minimum-norm joint motion)."""
@@ -133,10 +115,10 @@ class CheckerFile(StrictModel):
     base-attitude prediction error, body displacement between checked configurations, IK step
     along an edge, and how many attempts (doubled margin, next seed) before ``in_collision``."""
 
-    margin_m: NonNegative | None = None
-    delta_m: Positive | None = None
-    ee_step_m: Positive | None = None
-    max_attempts: Annotated[int, pydantic.Field(ge=1, le=100)] | None = None
+    margin_m: Finite | None = None
+    delta_m: Finite | None = None
+    ee_step_m: Finite | None = None
+    max_attempts: int | None = None
     #: Base attitude predicted for a node while planning: after a straight joint motion from the
     #: start (``straight_line``) or the start attitude (``start``, for comparison).
     attitude_prediction: Literal["straight_line", "start"] | None = None
@@ -145,10 +127,10 @@ class CheckerFile(StrictModel):
 class SimulationFile(StrictModel):
     """Forward simulation of the full dynamics with the feed-forward torques (+ optional joint PD)."""
 
-    dt_s: Positive | None = None
-    sample_dt_s: Positive | None = None
-    kp: NonNegative | None = None
-    kd: NonNegative | None = None
+    dt_s: Finite | None = None
+    sample_dt_s: Finite | None = None
+    kp: Finite | None = None
+    kd: Finite | None = None
 
 
 class OptimizationFile(StrictModel):
@@ -159,18 +141,18 @@ class OptimizationFile(StrictModel):
     policy: Literal["none", "greedy", "dp"] | None = None
     #: Energy layer: sampling disc radius (m), samples per iteration, pickup probability p,
     #: iterations per vertex, relative convergence tolerance.
-    radius_m: Annotated[float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
-    samples: Annotated[int, pydantic.Field(ge=1, le=1000)] | None = None
-    pickup_probability: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
-    max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
-    tolerance: Annotated[float, pydantic.Field(gt=0, lt=1)] | None = None
+    radius_m: Finite | None = None
+    samples: int | None = None
+    pickup_probability: Finite | None = None
+    max_iterations: int | None = None
+    tolerance: Finite | None = None
     #: Torque layer: orientation lattice step h (rad), window M steps on each side, largest
     #: change R steps per waypoint, weights w_E (1/J) and w_τ (1/(N² m² s)).
-    orientation_step_rad: Annotated[float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
-    orientation_steps: Annotated[int, pydantic.Field(ge=0, le=50)] | None = None
-    orientation_rate_steps: Annotated[int, pydantic.Field(ge=1, le=20)] | None = None
-    weight_energy: NonNegative | None = None
-    weight_torque: NonNegative | None = None
+    orientation_step_rad: Finite | None = None
+    orientation_steps: int | None = None
+    orientation_rate_steps: int | None = None
+    weight_energy: Finite | None = None
+    weight_torque: Finite | None = None
 
 
 class CaptureScenarioFile(StrictModel):
@@ -196,43 +178,19 @@ class CaptureScenarioFile(StrictModel):
     optimization: OptimizationFile = OptimizationFile()
     #: false: only the end effector is checked against obstacles (the Fig. 23b ablation).
     whole_arm_checking: bool = True
+    #: Wall-time limit of the whole capture (s); absent: none (each stage has its own bounds).
+    time_limit_s: Finite | None = None
 
     def q0(self) -> list[float]:
         """``[x0, y0, θ0, q1..qn]`` of the start."""
         return [*self.start.base_xy_m, self.start.base_theta_rad, *self.start.joints_rad]
 
-    def to_spec(self, robot_spec: dict[str, Any]) -> dict[str, Any]:
-        """The JSON object of ``_core.plan_capture`` (absent options are left to the core's defaults)."""
-
-        def section(model: StrictModel) -> dict[str, Any]:
-            return model.model_dump(mode="json", exclude_none=True)
-
-        spec: dict[str, Any] = {
-            "robot": robot_spec,
-            "q0": self.q0(),
-            "grasp": {
-                "point": list(self.grasp.point_m),
-                **({"tolerance_m": self.grasp.tolerance_m} if self.grasp.tolerance_m is not None else {}),
-                "approach_rad": None if self.grasp.approach_rad is None else list(self.grasp.approach_rad),
-            },
-            "obstacles_inertial": [o.model_dump(mode="json") for o in self.obstacles],
-            "obstacles_base": [o.model_dump(mode="json") for o in self.base_obstacles],
-            "keep_out": [o.model_dump(mode="json") for o in self.keep_out],
-            "clearance": section(self.clearance),
-            "kinematic": section(self.kinematic),
-            # Empty options are left out: the core's default options (step 0.1 m) then apply.
-            "planner": {k: v for k, v in section(self.planner).items() if k != "seed" and v != {}},
-            "time_law": section(self.time_law),
-            "tracking": section(self.tracking),
-            "simulation": section(self.simulation),
-            "checker": section(self.checker),
-            "optimization": section(self.optimization),
-            "whole_arm_checking": self.whole_arm_checking,
-            "seed": self.planner.seed,
-        }
-        if self.bounds is not None:
-            spec["bounds"] = {"min": list(self.bounds.min_m), "max": list(self.bounds.max_m)}
-        return spec
+    def document(self, robot_spec: dict[str, Any]) -> dict[str, Any]:
+        """The file as the core reads it (``_core.CaptureProblem``): the same keys and sections,
+        absent options left out (the core's defaults apply), the robot as a spec object."""
+        doc = self.model_dump(mode="json", exclude_none=True)
+        doc["robot"] = robot_spec
+        return doc
 
 
 def is_capture_document(data: dict[str, Any]) -> bool:

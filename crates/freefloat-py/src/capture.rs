@@ -1,11 +1,11 @@
-//! Bindings of capture planning (docs/capture-pipeline.md, "Binding contract"): the JSON
-//! specification goes to the core parser, results come back as dicts of numpy arrays.
+//! Bindings of capture planning (docs/capture-pipeline.md, "Binding contract"): the capture file
+//! as JSON goes to the core's serde reader, results come back through serde (`pythonize`) as
+//! plain dicts and lists, which the Python package turns into named numpy fields.
 //! Conversions only; the GIL is released while the core works; no panic crosses into Python.
 
 use crate::error::to_py;
 use crate::planning::no_panic;
-use freefloat::capture::{self, CapturePlan};
-use freefloat::math::Point2;
+use freefloat::capture;
 use freefloat::trajectory::metrics::Collision;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -17,180 +17,42 @@ fn arr<'py>(py: Python<'py>, flat: Vec<f64>, shape: &[usize]) -> PyResult<Bound<
         .into_any())
 }
 
-fn points<'py>(py: Python<'py>, pts: &[Point2]) -> PyResult<Bound<'py, PyAny>> {
-    arr(
-        py,
-        pts.iter().flat_map(|p| [p.x, p.y]).collect(),
-        &[pts.len(), 2],
-    )
+/// Any serde-serializable result as Python dicts, lists, floats and strings.
+pub(crate) fn to_python<'py, T: serde::Serialize>(
+    py: Python<'py>,
+    value: &T,
+) -> PyResult<Bound<'py, PyAny>> {
+    pythonize::pythonize(py, value).map_err(|e| {
+        pyo3::exceptions::PyRuntimeError::new_err(format!("freefloat: result conversion: {e}"))
+    })
 }
 
 fn collisions<'py>(py: Python<'py>, list: &[Collision]) -> PyResult<Bound<'py, PyList>> {
-    let out = PyList::empty(py);
-    for c in list {
-        let d = PyDict::new(py);
-        d.set_item("sample", c.sample)?;
-        d.set_item("body", &c.body)?;
-        d.set_item("obstacle", &c.obstacle)?;
-        d.set_item("distance_m", c.distance_m)?;
-        out.append(d)?;
-    }
-    Ok(out)
+    Ok(to_python(py, &list)?.downcast_into::<PyList>()?)
 }
 
-fn plan_dict<'py>(
-    py: Python<'py>,
-    p: &CapturePlan,
-    nq: usize,
-    nv: usize,
-    nj: usize,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("status", p.status.as_str())?;
-    d.set_item("message", &p.message)?;
-    let t = &p.timings;
-    let tim = PyDict::new(py);
-    for (k, v) in [
-        ("tree", t.tree),
-        ("clearance", t.clearance),
-        ("kinematic", t.kinematic),
-        ("energy", t.energy),
-        ("torque", t.torque),
-        ("tracking", t.tracking),
-        ("time_law", t.time_law),
-        ("dynamics", t.dynamics),
-        ("simulation", t.simulation),
-        ("total", t.total),
-    ] {
-        tim.set_item(k, v)?;
-    }
-    d.set_item("timings_s", tim)?;
-    let tree = PyDict::new(py);
-    tree.set_item("nodes", points(py, &p.tree.nodes)?)?;
-    tree.set_item("parents", PyArray1::from_vec(py, p.tree.parents.clone()))?;
-    tree.set_item(
-        "iteration",
-        PyArray1::from_vec(py, p.tree.iteration.clone()),
-    )?;
-    d.set_item("tree", tree)?;
-    let pruned = PyDict::new(py);
-    let pts: Vec<Point2> = p.pruned.iter().map(|(q, _)| *q).collect();
-    pruned.set_item("points", points(py, &pts)?)?;
-    pruned.set_item(
-        "reason",
-        p.pruned.iter().map(|(_, r)| r.as_str()).collect::<Vec<_>>(),
-    )?;
-    d.set_item("pruned", pruned)?;
-    d.set_item("ee_path", points(py, &p.ee_path)?)?;
-    d.set_item("ee_path_kinematic", points(py, &p.ee_path_kinematic)?)?;
-    let k = p.waypoints_ee_error.len();
-    let wp = PyDict::new(py);
-    wp.set_item("q", arr(py, p.waypoints_q.clone(), &[k, nq])?)?;
-    wp.set_item(
-        "ee_error_m",
-        PyArray1::from_vec(py, p.waypoints_ee_error.clone()),
-    )?;
-    d.set_item("waypoints", wp)?;
-    let tr = &p.trajectory;
-    let n = tr.t.len();
-    let traj = PyDict::new(py);
-    traj.set_item("t", PyArray1::from_vec(py, tr.t.clone()))?;
-    traj.set_item("q", arr(py, tr.q.clone(), &[n, nq])?)?;
-    traj.set_item("v", arr(py, tr.v.clone(), &[n, nv])?)?;
-    traj.set_item("a", arr(py, tr.a.clone(), &[n, nv])?)?;
-    traj.set_item("tau", arr(py, tr.tau.clone(), &[n, nj])?)?;
-    traj.set_item("ee", arr(py, tr.ee.clone(), &[n, 2])?)?;
-    traj.set_item(
-        "min_clearance",
-        PyArray1::from_vec(py, p.trajectory_min_clearance.clone()),
-    )?;
-    d.set_item("trajectory", traj)?;
-    let s = &p.simulation;
-    let ns = s.t.len();
-    let sim = PyDict::new(py);
-    sim.set_item("t", PyArray1::from_vec(py, s.t.clone()))?;
-    sim.set_item("q", arr(py, s.q.clone(), &[ns, nq])?)?;
-    sim.set_item("v", arr(py, s.v.clone(), &[ns, nv])?)?;
-    sim.set_item("ee", arr(py, s.ee.clone(), &[ns, 2])?)?;
-    sim.set_item("ee_error_m", PyArray1::from_vec(py, s.ee_error.clone()))?;
-    sim.set_item("momentum_drift", s.angular_momentum_drift)?;
-    sim.set_item("linear_momentum_drift", s.linear_momentum_drift)?;
-    sim.set_item(
-        "min_clearance",
-        PyArray1::from_vec(py, p.simulation_min_clearance.clone()),
-    )?;
-    d.set_item("simulation", sim)?;
-    d.set_item("collisions", collisions(py, &p.collisions)?)?;
-    let m = &p.summary;
-    let sum = PyDict::new(py);
-    sum.set_item("goal_error_m", m.goal_error_m)?;
-    sum.set_item("sim_goal_error_m", m.sim_goal_error_m)?;
-    sum.set_item("min_clearance_m", m.min_clearance_m)?;
-    sum.set_item("peak_repulsion_n", m.peak_repulsion_n)?;
-    sum.set_item("peak_joint_rate_rad_s", m.peak_joint_rate_rad_s.clone())?;
-    sum.set_item("peak_tau_nm", m.peak_tau_nm.clone())?;
-    sum.set_item("peak_base_omega_rad_s", m.peak_base_omega_rad_s)?;
-    sum.set_item("peak_base_speed_m_s", m.peak_base_speed_m_s)?;
-    sum.set_item("base_attitude_change_rad", m.base_attitude_change_rad)?;
-    sum.set_item("base_displacement_m", m.base_displacement_m)?;
-    sum.set_item("iterations", m.iterations)?;
-    sum.set_item("attempts", m.attempts)?;
-    sum.set_item("margin_m", m.margin_m)?;
-    sum.set_item("path_length_m", m.path_length_m)?;
-    sum.set_item("duration_s", m.duration_s)?;
-    sum.set_item("tracking_iterations", m.tracking_iterations)?;
-    sum.set_item("max_waypoint_error_m", m.max_waypoint_error_m)?;
-    sum.set_item("max_sim_ee_error_m", m.max_sim_ee_error_m)?;
-    sum.set_item("min_manipulability_m2", m.min_manipulability_m2)?;
-    sum.set_item("joint_rate_limits_ok", m.joint_rate_limits_ok)?;
-    sum.set_item("torque_limits_ok", m.torque_limits_ok)?;
-    sum.set_item("angular_momentum_drift", m.angular_momentum_drift)?;
-    sum.set_item("linear_momentum_drift", m.linear_momentum_drift)?;
-    sum.set_item("rms_joint_rate_rad_s", m.rms_joint_rate_rad_s.clone())?;
-    sum.set_item("peak_joint_acc_rad_s2", m.peak_joint_acc_rad_s2.clone())?;
-    sum.set_item("rms_joint_acc_rad_s2", m.rms_joint_acc_rad_s2.clone())?;
-    sum.set_item("rms_tau_nm", m.rms_tau_nm.clone())?;
-    sum.set_item(
-        "torque_squared_integral_n2m2s",
-        m.torque_squared_integral_n2m2s,
-    )?;
-    sum.set_item("torque_objective", m.torque_objective)?;
-    sum.set_item("greedy_objective", m.greedy_objective)?;
-    sum.set_item("energy_layer_moves", m.energy_layer_moves)?;
-    sum.set_item("executed_objective", m.executed_objective)?;
-    sum.set_item("objective_before_layers", m.objective_before_layers)?;
-    sum.set_item("objective_energy_layer", m.objective_energy_layer)?;
-    sum.set_item("objective_corner_rounding", m.objective_corner_rounding)?;
-    sum.set_item("objective_torque_layer", m.objective_torque_layer)?;
-    sum.set_item("energy_layer_kept", m.energy_layer_kept)?;
-    sum.set_item("corner_rounding_kept", m.corner_rounding_kept)?;
-    sum.set_item("torque_layer_kept", m.torque_layer_kept)?;
-    sum.set_item("torque_layer_rounds", m.torque_layer_rounds)?;
-    sum.set_item("corner_radius_m", m.corner_radius_m)?;
-    d.set_item("summary", sum)?;
-    Ok(d)
-}
-
-/// `plan_capture(spec_json) -> dict` (docs/capture-pipeline.md).
+/// `plan_capture(capture_json) -> dict`: the serialized `CapturePlan` (docs/capture-pipeline.md).
 #[pyfunction]
-fn plan_capture<'py>(py: Python<'py>, spec_json: &str) -> PyResult<Bound<'py, PyDict>> {
+fn plan_capture<'py>(py: Python<'py>, spec_json: &str) -> PyResult<Bound<'py, PyAny>> {
     let text = spec_json.to_string();
-    let (plan, nq, nv, nj) = py
+    let plan = py
         .allow_threads(|| {
             no_panic("plan_capture", || {
-                let (problem, options) = capture::parse_spec(&text)?;
-                let r = &problem.robot;
-                let dims = (r.nq(), r.nv(), r.n_joints());
-                Ok((
-                    capture::plan_capture(&problem, &options)?,
-                    dims.0,
-                    dims.1,
-                    dims.2,
-                ))
+                let (problem, options) = capture::read_capture(&text)?;
+                capture::plan_capture(&problem, &options)
             })
         })
         .map_err(to_py)?;
-    plan_dict(py, &plan, nq, nv, nj)
+    to_python(py, &plan)
+}
+
+/// `validate_capture(capture_json)`: reads and validates the capture file (every range check
+/// of the problem and the options); raises on the first bad value, naming its key path.
+#[pyfunction]
+fn validate_capture(py: Python<'_>, spec_json: &str) -> PyResult<()> {
+    let text = spec_json.to_string();
+    py.allow_threads(|| no_panic("validate_capture", || capture::read_capture(&text).map(|_| ())))
+        .map_err(to_py)
 }
 
 /// `kinematic_maps(spec_json, xs, ys) -> dict` at the start base pose.
@@ -208,7 +70,7 @@ fn kinematic_maps<'py>(
     let maps = py
         .allow_threads(|| {
             no_panic("kinematic_maps", || {
-                let (problem, options) = capture::parse_spec(&text)?;
+                let (problem, options) = capture::read_capture(&text)?;
                 capture::kinematic_maps(&problem, &options, &xs, &ys)
             })
         })
@@ -243,7 +105,7 @@ fn energy_map<'py>(
     let map = py
         .allow_threads(|| {
             no_panic("energy_map", || {
-                let (problem, options) = capture::parse_spec(&text)?;
+                let (problem, options) = capture::read_capture(&text)?;
                 capture::energy_map(&problem, &options, &xs, &ys, direction_rad)
             })
         })
@@ -268,7 +130,7 @@ fn check_trajectory<'py>(
     let check = py
         .allow_threads(|| {
             no_panic("check_trajectory", || {
-                let (problem, options) = capture::parse_spec(&text)?;
+                let (problem, options) = capture::read_capture(&text)?;
                 let nq = problem.robot.nq();
                 if cols != nq {
                     return Err(freefloat::Error::DimensionMismatch {
@@ -294,6 +156,7 @@ fn check_trajectory<'py>(
 /// Registers the capture bindings on the native module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_capture, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_capture, m)?)?;
     m.add_function(wrap_pyfunction!(kinematic_maps, m)?)?;
     m.add_function(wrap_pyfunction!(energy_map, m)?)?;
     m.add_function(wrap_pyfunction!(check_trajectory, m)?)?;

@@ -26,6 +26,8 @@ fn class_name(err: &Error) -> &'static str {
 }
 
 /// Converts a core error into the matching Python exception (message = the core's message).
+/// An `InvalidParameter` also carries `field`, `value` and `allowed` as attributes, so the
+/// Python package can name the file and key path without parsing the message.
 pub fn to_py(err: Error) -> PyErr {
     let message = err.to_string();
     Python::with_gil(|py| {
@@ -33,10 +35,26 @@ pub fn to_py(err: Error) -> PyErr {
             .import("freefloat.errors")
             .and_then(|module| module.getattr(class_name(&err)))
             .and_then(|class| Ok(class.downcast_into::<PyType>()?));
-        match class {
-            Ok(class) => PyErr::from_type(class, message),
+        let class = match class {
+            Ok(class) => class,
             // The Python package is missing or broken: report that rather than hide the error.
-            Err(lookup_error) => lookup_error,
+            Err(lookup_error) => return lookup_error,
+        };
+        let made = PyErr::from_type(class, message);
+        if let Error::InvalidParameter {
+            field,
+            value,
+            allowed,
+        } = &err
+        {
+            let exc = made.value(py);
+            let set = [("field", field), ("value", value), ("allowed", allowed)]
+                .into_iter()
+                .try_for_each(|(k, v)| exc.setattr(k, v));
+            if let Err(e) = set {
+                return e;
+            }
         }
+        made
     })
 }

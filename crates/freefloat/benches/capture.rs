@@ -10,13 +10,13 @@
 mod capture_support;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use freefloat::capture::{parse_spec, plan_capture};
+use freefloat::capture::{read_capture, plan_capture};
 use freefloat::layers::{ArmObstacles, KinematicLayer, KinematicOptions};
 use freefloat::math::Point2;
 use std::hint::black_box;
 
 fn per_layer_report() {
-    let (problem, options) = parse_spec(&capture_support::paper_capture().to_string()).unwrap();
+    let (problem, options) = read_capture(&capture_support::paper_capture().to_string()).unwrap();
     let runs = 10;
     let mut sum = [0.0f64; 8];
     for _ in 0..runs {
@@ -56,7 +56,7 @@ fn per_layer_report() {
 
 fn capture(c: &mut Criterion) {
     per_layer_report();
-    let (problem, options) = parse_spec(&capture_support::paper_capture().to_string()).unwrap();
+    let (problem, options) = read_capture(&capture_support::paper_capture().to_string()).unwrap();
     let mut g = c.benchmark_group("plan_capture");
     g.sample_size(10);
     g.bench_function("paper_capture", |b| {

@@ -5,7 +5,7 @@
 mod capture_support;
 
 use capture_support::{paper_capture, Q_START};
-use freefloat::capture::{parse_spec, plan_capture, CapturePlan, CaptureStatus};
+use freefloat::capture::{read_capture, plan_capture, CapturePlan, CaptureStatus};
 use freefloat::geometry::{Bounds, Obstacle};
 use freefloat::layers::arm_checker::ArmCheckerSettings;
 use freefloat::layers::energy::{min_energy_rate, system_energy, PathFrame};
@@ -102,7 +102,7 @@ fn minimum_energy_rate_produces_the_velocity_and_beats_every_other_rate_that_doe
 }
 
 fn run(spec: &Value) -> CapturePlan {
-    let (problem, options) = parse_spec(&spec.to_string()).expect("valid spec");
+    let (problem, options) = read_capture(&spec.to_string()).expect("valid spec");
     plan_capture(&problem, &options).expect("no input error")
 }
 
@@ -452,7 +452,7 @@ fn bad_optimization_values_name_the_key_path() {
     ] {
         let mut spec = paper_capture();
         spec["optimization"] = json!({ key: value });
-        let err = parse_spec(&spec.to_string()).unwrap_err().to_string();
+        let err = read_capture(&spec.to_string()).unwrap_err().to_string();
         assert!(err.contains(field), "{key}: {err}");
     }
 }

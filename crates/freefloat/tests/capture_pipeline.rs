@@ -6,7 +6,7 @@
 mod capture_support;
 
 use capture_support::{paper_capture, Q_START};
-use freefloat::capture::{parse_spec, plan_capture, CapturePlan, CaptureStatus};
+use freefloat::capture::{read_capture, plan_capture, CapturePlan, CaptureStatus};
 use freefloat::geometry::{Bounds, Obstacle, World};
 use freefloat::math::Point2;
 use serde_json::{json, Value};
@@ -17,13 +17,13 @@ const RADIUS: f64 = 0.03;
 const TOTAL_MASS: f64 = 224.0;
 
 fn run(spec: &Value) -> CapturePlan {
-    let (problem, options) = parse_spec(&spec.to_string()).expect("valid spec");
+    let (problem, options) = read_capture(&spec.to_string()).expect("valid spec");
     plan_capture(&problem, &options).expect("no input error")
 }
 
 /// The obstacles of paper_capture as a World (the geometry API, independent of the layers).
 fn world(spec: &Value) -> World {
-    let obstacles = spec["obstacles_inertial"]
+    let obstacles = spec["obstacles"]
         .as_array()
         .unwrap()
         .iter()
@@ -176,8 +176,8 @@ fn without_whole_arm_checking_the_links_cut_through_an_obstacle() {
 #[test]
 fn unreachable_grasp_is_reported_before_any_search() {
     let mut spec = paper_capture();
-    spec["grasp"]["point"] = json!([3.5, 0.0]);
-    spec["bounds"] = json!({"min": [0.0, -2.0], "max": [4.0, 2.0]});
+    spec["grasp"]["point_m"] = json!([3.5, 0.0]);
+    spec["bounds"] = json!({"min_m": [0.0, -2.0], "max_m": [4.0, 2.0]});
     let plan = run(&spec);
     assert_eq!(
         plan.status,
@@ -195,7 +195,7 @@ fn start_in_collision_names_the_link_and_the_obstacle() {
     // A disc on the middle of link 2 at the start configuration.
     let c = chain(&[0.0, 0.0, 0.0, Q_START[0], Q_START[1], Q_START[2]]);
     let mid = [(c[1].x + c[2].x) / 2.0, (c[1].y + c[2].y) / 2.0];
-    spec["obstacles_inertial"]
+    spec["obstacles"]
         .as_array_mut()
         .unwrap()
         .push(json!({"kind": "circle", "center": mid, "radius": 0.02}));
@@ -213,24 +213,22 @@ fn start_in_collision_names_the_link_and_the_obstacle() {
 fn bad_values_name_the_key_path() {
     let mut spec = paper_capture();
     spec["clearance"] = json!({"d_safe_m": -0.1});
-    let err = parse_spec(&spec.to_string()).unwrap_err().to_string();
+    let err = read_capture(&spec.to_string()).unwrap_err().to_string();
     assert!(
         err.contains("clearance.d_safe_m") && err.contains("-0.1"),
         "{err}"
     );
     let mut spec = paper_capture();
     spec["tracking"] = json!({"methd": "momentum"});
-    let err = parse_spec(&spec.to_string()).unwrap_err().to_string();
+    let err = read_capture(&spec.to_string()).unwrap_err().to_string();
     assert!(err.contains("tracking.methd"), "{err}");
     let mut spec = paper_capture();
-    spec["obstacles_inertial"][1]["radius"] = json!(-1.0);
-    let (problem, options) = parse_spec(&spec.to_string()).unwrap();
-    let err = plan_capture(&problem, &options).unwrap_err().to_string();
-    assert!(err.contains("obstacles_inertial[1].radius"), "{err}");
+    spec["obstacles"][1]["radius"] = json!(-1.0);
+    let err = read_capture(&spec.to_string()).unwrap_err().to_string();
+    assert!(err.contains("obstacles[1].radius"), "{err}");
     let mut spec = paper_capture();
-    spec["q0"] = json!([0.0, 0.0, 0.0, 4.0, 0.0, 0.0]);
-    let (problem, options) = parse_spec(&spec.to_string()).unwrap();
-    let err = plan_capture(&problem, &options).unwrap_err().to_string();
+    spec["start"]["joints_rad"] = json!([4.0, 0.0, 0.0]);
+    let err = read_capture(&spec.to_string()).unwrap_err().to_string();
     assert!(err.contains("j1") && err.contains("limits"), "{err}");
 }
 
@@ -252,7 +250,7 @@ fn approach_range_keep_out_and_base_frame_obstacles_are_respected() {
     // A keep-out disc the straight start–grasp line would cross.
     spec["keep_out"] = json!([{"kind": "circle", "center": [1.5, -0.2], "radius": 0.1}]);
     // A solar-array panel fixed on the base, above it (base frame).
-    spec["obstacles_base"] = json!([{"kind": "rect", "min": [-0.5, 0.6], "max": [0.5, 0.7]}]);
+    spec["base_obstacles"] = json!([{"kind": "rect", "min": [-0.5, 0.6], "max": [0.5, 0.7]}]);
     let plan = run(&spec);
     assert_eq!(plan.status, CaptureStatus::Exact, "{}", plan.message);
     let q = &plan.trajectory.q;
@@ -303,7 +301,7 @@ fn approach_range_keep_out_and_base_frame_obstacles_are_respected() {
 fn kinematic_maps_and_trajectory_check_agree_with_the_plan() {
     use freefloat::capture::{check_trajectory, kinematic_maps};
     let spec = paper_capture();
-    let (problem, options) = parse_spec(&spec.to_string()).unwrap();
+    let (problem, options) = read_capture(&spec.to_string()).unwrap();
     let xs = [0.8, 1.2, 1.6, 2.05, 3.0];
     let ys = [-0.4, 0.0, 0.3];
     let maps = kinematic_maps(&problem, &options, &xs, &ys).unwrap();
@@ -345,7 +343,7 @@ fn paper_capture_succeeds_on_most_seeds_and_every_success_is_collision_free() {
     let mut exact = 0;
     for seed in 100..110 {
         let mut spec = paper_capture();
-        spec["seed"] = json!(seed);
+        spec["planner"]["seed"] = json!(seed);
         let plan = run(&spec);
         if plan.status != CaptureStatus::Exact {
             continue;
@@ -372,7 +370,7 @@ fn timeout_and_infeasible_grasp_are_statuses() {
     assert_eq!(plan.status, CaptureStatus::Timeout, "{}", plan.message);
     // A grasp point 0.02 m from the debris body: closer than d_safe for the end effector.
     let mut spec = paper_capture();
-    spec["grasp"]["point"] = json!([1.86, 0.2]);
+    spec["grasp"]["point_m"] = json!([1.86, 0.2]);
     let plan = run(&spec);
     assert_eq!(plan.status, CaptureStatus::NoSolution, "{}", plan.message);
     assert!(plan.message.contains("clearance"), "{}", plan.message);
@@ -386,7 +384,7 @@ fn with_the_naive_attitude_prediction_no_violation_is_ever_returned_as_exact() {
     let w = world(&paper_capture());
     for seed in 0..6 {
         let mut spec = paper_capture();
-        spec["seed"] = json!(seed);
+        spec["planner"]["seed"] = json!(seed);
         spec["checker"] = json!({"attitude_prediction": "start"});
         let plan = run(&spec);
         let q = &plan.trajectory.q;

@@ -7,13 +7,13 @@
 //! See docs/capture-pipeline.md for the pipeline, the options and their defaults, and the
 //! handling of the base drift.
 
+mod input;
 mod maps;
 mod optimize;
 mod options;
 mod plan;
 mod problem;
 mod result;
-mod spec;
 mod summary;
 mod timed;
 
@@ -27,4 +27,4 @@ pub use options::{
 pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};
-pub use spec::parse_spec;
+pub use input::{read_capture, CaptureInput};

@@ -44,7 +44,8 @@ impl Default for CheckerOptions {
 
 /// Which multi-layer optimization runs after the tree (docs/decisions.md, "Multi-layer
 /// optimization").
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum OptimizationPolicy {
     /// None: the first feasible (canonical) configuration per node, as before issue 5.
     None,
@@ -118,6 +119,9 @@ pub struct CaptureOptions {
     pub whole_arm_checking: bool,
     /// Seed of every random choice.
     pub seed: u64,
+    /// Wall-time limit of the whole capture (s; `None` = none): a stage that starts past it
+    /// stops the capture with `timeout`.
+    pub time_limit_s: Option<Real>,
 }
 
 impl CaptureOptions {
@@ -132,7 +136,9 @@ impl CaptureOptions {
 }
 
 impl Default for CaptureOptions {
-    /// Each layer's default; planner: [`CaptureOptions::default_planner`], 450 iterations or 5 s;
+    /// Each layer's default; planner: [`CaptureOptions::default_planner`], 450 iterations and no
+    /// wall-time limit (a time limit would make the tree, and so the plan, depend on the
+    /// machine's load: same seed, same plan; `time_limit_s` bounds the whole capture instead);
     /// whole-arm checking on; seed 0.
     fn default() -> Self {
         CaptureOptions {
@@ -140,7 +146,7 @@ impl Default for CaptureOptions {
             kinematic: KinematicOptions::default(),
             planner: Self::default_planner(),
             termination: Termination {
-                time_limit_s: Some(5.0),
+                time_limit_s: None,
                 max_iterations: Some(450),
                 first_solution: false,
                 cost_threshold: None,
@@ -152,6 +158,7 @@ impl Default for CaptureOptions {
             optimization: OptimizationOptions::default(),
             whole_arm_checking: true,
             seed: 0,
+            time_limit_s: None,
         }
     }
 }
@@ -196,6 +203,9 @@ impl CaptureOptions {
                     "a finite distance (> 0 m; margin >= 0 m)",
                 ));
             }
+        }
+        if let Some(t) = self.time_limit_s.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(Error::invalid("time_limit_s", t, "a finite time > 0 s"));
         }
         if c.max_attempts == 0 || c.max_attempts > 100 {
             return Err(Error::invalid(

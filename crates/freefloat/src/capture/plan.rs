@@ -6,11 +6,11 @@ use super::options::{CaptureOptions, OptimizationPolicy};
 use super::problem::CaptureProblem;
 use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
 use super::timed::{peak, Timed};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::geometry::Bounds;
 use crate::layers::arm_checker::ArmCheckerSettings;
 use crate::layers::planar_arm::N_JOINTS;
-use crate::layers::{ArmChecker, ArmObstacles, KinematicLayer, PlanarArm};
+use crate::layers::{ArmChecker, KinematicLayer, PlanarArm};
 use crate::math::{Point2, Real};
 use crate::planning::{Problem, Status};
 use crate::trajectory::metrics::{check_between, check_configurations};
@@ -29,34 +29,9 @@ pub(crate) struct Prepared {
 /// Validates the problem and builds the kinematic layer (system centre of mass from `q0`).
 pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Result<Prepared> {
     let robot = &problem.robot;
-    robot.check_q("q0", &problem.q0)?;
-    robot.check_limits(&problem.q0)?;
-    let g = &problem.grasp;
-    crate::error::ensure_finite("grasp.point", &[g.point.x, g.point.y])?;
-    if !(g.tolerance_m.is_finite() && g.tolerance_m >= 0.0) {
-        return Err(Error::invalid(
-            "grasp.tolerance_m",
-            g.tolerance_m,
-            "a finite distance >= 0 m",
-        ));
-    }
-    if let Some([lo, hi]) = g.approach_rad {
-        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            return Err(Error::invalid(
-                "grasp.approach_rad",
-                format!("[{lo}, {hi}]"),
-                "[min, max] finite with min <= max (rad)",
-            ));
-        }
-    }
+    problem.validate(options)?;
     let arm = PlanarArm::from_robot(robot)?;
-    let obstacles = ArmObstacles::new(
-        problem.obstacles_inertial.clone(),
-        problem.obstacles_base.clone(),
-    )?;
-    // Keep-out zones are validated like obstacles.
-    ArmObstacles::new(problem.keep_out.clone(), Vec::new())
-        .map_err(|e| e.map_field(|f| f.replacen("obstacles_inertial", "keep_out", 1)))?;
+    let obstacles = problem.arm_obstacles()?;
     let q = &problem.q0;
     let q_start = [q[3], q[4], q[5]];
     let theta_start = q[2];

@@ -1,7 +1,10 @@
 //! A capture problem: robot, obstacles in both frames, keep-out zones, start configuration and
 //! grasp point.
 
+use super::options::CaptureOptions;
+use crate::error::{Error, Result};
 use crate::geometry::{Bounds, Obstacle};
+use crate::layers::ArmObstacles;
 use crate::math::{Point2, Real};
 use crate::model::Robot;
 
@@ -36,4 +39,55 @@ pub struct CaptureProblem {
     pub q0: Vec<Real>,
     /// The grasp.
     pub grasp: Grasp,
+}
+
+impl CaptureProblem {
+    /// Checks every value of the problem; errors name the key path of the capture file
+    /// (`start.joints_rad`, `grasp.tolerance_m`, `obstacles[2].radius`).
+    pub fn validate(&self, options: &CaptureOptions) -> Result<()> {
+        let robot = &self.robot;
+        robot.check_q("q0", &self.q0)?;
+        robot.check_limits(&self.q0)?;
+        let g = &self.grasp;
+        crate::error::ensure_finite("grasp.point_m", &[g.point.x, g.point.y])?;
+        // The tracking puts the end effector on the last waypoint only within its own
+        // tolerance, so a tighter grasp tolerance could never be met.
+        let floor = options.tracking.tolerance_m;
+        if !(g.tolerance_m.is_finite() && g.tolerance_m >= floor && g.tolerance_m <= 1.0) {
+            return Err(Error::invalid(
+                "grasp.tolerance_m",
+                g.tolerance_m,
+                format!(
+                    "a distance in [tracking.tolerance_m = {floor} m, 1 m] (the tracking reaches \
+                     the last waypoint only within tracking.tolerance_m)"
+                ),
+            ));
+        }
+        if let Some([lo, hi]) = g.approach_rad {
+            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                return Err(Error::invalid(
+                    "grasp.approach_rad",
+                    format!("[{lo}, {hi}]"),
+                    "[min, max] finite with min <= max (rad)",
+                ));
+            }
+        }
+        self.arm_obstacles()?;
+        ArmObstacles::new(self.keep_out.clone(), Vec::new())
+            .map_err(|e| e.map_field(|f| f.replacen("obstacles_inertial", "keep_out", 1)))?;
+        Ok(())
+    }
+
+    /// The obstacles of both frames, compiled; errors name `obstacles[i]` / `base_obstacles[i]`
+    /// as the file does.
+    pub(crate) fn arm_obstacles(&self) -> Result<ArmObstacles> {
+        ArmObstacles::new(self.obstacles_inertial.clone(), self.obstacles_base.clone()).map_err(
+            |e| {
+                e.map_field(|f| {
+                    f.replacen("obstacles_inertial", "obstacles", 1)
+                        .replacen("obstacles_base", "base_obstacles", 1)
+                })
+            },
+        )
+    }
 }

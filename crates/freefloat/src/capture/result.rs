@@ -6,7 +6,8 @@ use crate::trajectory::metrics::Collision;
 use crate::trajectory::plan_simulation::{PlanSimulation, Trajectory};
 
 /// How a capture planning run ended (outcomes, not errors).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum CaptureStatus {
     /// A trajectory that ends at the grasp and passed the exact whole-arm check.
     Exact,
@@ -40,7 +41,7 @@ impl CaptureStatus {
 }
 
 /// Wall time (s) of each layer.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct Timings {
     /// Tree growth (planner time minus the clearance and kinematic checks inside it).
     pub tree: Real,
@@ -66,7 +67,7 @@ pub struct Timings {
 }
 
 /// The planner's tree.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct TreeOutput {
     /// Node positions (m, inertial).
     pub nodes: Vec<Point2>,
@@ -77,7 +78,7 @@ pub struct TreeOutput {
 }
 
 /// Summary numbers. Quantities of stages that did not run are NaN (counts 0, flags false).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CaptureSummary {
     /// Final end effector (trajectory) to grasp point (m).
     pub goal_error_m: Real,
@@ -218,7 +219,7 @@ impl Default for CaptureSummary {
 }
 
 /// The result of a capture planning run. Arrays are empty where a stage did not run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CapturePlan {
     /// Outcome.
     pub status: CaptureStatus,

@@ -7,8 +7,11 @@ use crate::math::{Point2, Real, Vector2};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Shape};
 
-/// One obstacle in the world frame (m, rad). Obstacles are closed sets.
-#[derive(Debug, Clone, PartialEq)]
+/// One obstacle in the world frame (m, rad). Obstacles are closed sets. Deserialized from the
+/// files' tables (`kind = "circle"`, ...; docs/scenario-format.md); ranges are checked when the
+/// obstacle is compiled, not while reading it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Obstacle {
     /// A disc of `radius` (m) around `center` (m).
     Circle {
@@ -31,6 +34,7 @@ pub enum Obstacle {
         /// Half width and half height before rotation (m), both > 0.
         half_extents: Vector2,
         /// Rotation (rad, counter-clockwise).
+        #[serde(rename = "angle_rad")]
         angle: Real,
     },
     /// A convex polygon; vertices in either orientation, at least 3, strictly convex (m).

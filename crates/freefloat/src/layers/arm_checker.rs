@@ -53,7 +53,8 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 /// Why a point was rejected (Fig. 13).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum PruneReason {
     /// Inside a keep-out zone.
     KeepOut,

@@ -9,7 +9,8 @@ use crate::error::{Error, Result};
 use crate::math::Real;
 
 /// Options of the clearance layer.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ClearanceOptions {
     /// Minimum distance (m) between every body (base, links, end effector) and every obstacle.
     pub d_safe_m: Real,

@@ -21,7 +21,8 @@ use std::f64::consts::TAU;
 use std::sync::Mutex;
 
 /// Options of the kinematic layer.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct KinematicOptions {
     /// Number of end-effector orientations in the grid over [0, 2π) (≥ 4).
     pub orientation_samples: usize,

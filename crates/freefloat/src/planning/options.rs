@@ -4,8 +4,9 @@
 use crate::error::{Error, Result};
 use crate::math::Real;
 
-/// A value for a named option.
-#[derive(Debug, Clone, PartialEq)]
+/// A value for a named option (in files: a bool, a number or a string).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(untagged)]
 pub enum OptionValue {
     /// A flag.
     Bool(bool),

@@ -17,7 +17,7 @@ use crate::layers::{ArmObstacles, PlanarArm};
 use crate::math::{Point2, Real};
 
 /// One violation of the safety distance.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Collision {
     /// Output sample index (for a violation between samples: the sample before it).
     pub sample: usize,

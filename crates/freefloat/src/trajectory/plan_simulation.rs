@@ -20,7 +20,8 @@ use crate::math::{Point2, Real};
 use crate::model::{base_reaction_map, inverse_dynamics, Data};
 
 /// Options of the simulation stage.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PlanSimulationOptions {
     /// RK4 step of the full-dynamics simulation (s).
     pub dt_s: Real,
@@ -173,7 +174,7 @@ pub fn zero_momentum_velocity(
 }
 
 /// The timed trajectory at the output sample rate (row-major).
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct Trajectory {
     /// Times (s).
     pub t: Vec<Real>,
@@ -221,7 +222,7 @@ pub fn sample_trajectory(reference: &Reference<'_>, sample_dt: Real) -> Result<T
 }
 
 /// The simulated run.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct PlanSimulation {
     /// Times (s).
     pub t: Vec<Real>,

@@ -16,7 +16,8 @@ use crate::math::Real;
 pub const TRAPEZOID_ACCEL_FRACTION: Real = 0.25;
 
 /// The shape of the time law.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum TimeLawKind {
     /// Quintic minimum-jerk profile.
     MinJerk,

@@ -34,7 +34,8 @@ use crate::layers::KinematicLayer;
 use crate::math::{Matrix3, Point2, Real, Vector3};
 
 /// The tracking method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum TrackingMethod {
     /// Base integration + IK correction (no Jacobian inverse).
     Momentum,
@@ -43,7 +44,8 @@ pub enum TrackingMethod {
 }
 
 /// What the resolved-rate baseline tracks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ResolvedRateTask {
     /// The end-effector pose: position and the planned orientation, `Δq = J*⁺ [e_p; e_φ]` with
     /// the whole generalized Jacobian (the usual generalized-Jacobian resolved rate).
@@ -54,7 +56,8 @@ pub enum ResolvedRateTask {
 }
 
 /// Options of the tracking layer.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct TrackingOptions {
     /// Method.
     pub method: TrackingMethod,
@@ -107,8 +110,12 @@ impl TrackingOptions {
                 "a spacing in [0.0001, 1] m",
             ));
         }
-        if self.max_iterations == 0 {
-            return Err(Error::invalid("tracking.max_iterations", 0, "at least 1"));
+        if !(1..=10_000).contains(&self.max_iterations) {
+            return Err(Error::invalid(
+                "tracking.max_iterations",
+                self.max_iterations,
+                "an integer in [1, 10000]",
+            ));
         }
         if let Some(r) = self
             .corner_radius_m

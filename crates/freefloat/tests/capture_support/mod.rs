@@ -34,20 +34,19 @@ pub fn paper_robot() -> Value {
 /// Start joints of paper_capture (rad): end effector near (1.6, −0.8) m, arm below the x axis.
 pub const Q_START: [f64; 3] = [-0.713, -0.3968, 1.0597];
 
-/// The `paper_capture` specification (docs/capture-pipeline.md).
+/// The `paper_capture` problem as its file says it (the robot inline as a spec object).
 pub fn paper_capture() -> Value {
     json!({
         "robot": paper_robot(),
-        "bounds": {"min": [0.4, -1.2], "max": [2.3, 1.0]},
-        "obstacles_inertial": [
+        "bounds": {"min_m": [0.4, -1.2], "max_m": [2.3, 1.0]},
+        "obstacles": [
             {"kind": "circle", "center": [1.3, -0.3], "radius": 0.08},
             {"kind": "circle", "center": [1.95, -0.35], "radius": 0.08},
             {"kind": "rect", "min": [1.88, 0.05], "max": [2.2, 0.45]}
         ],
-        "q0": [0.0, 0.0, 0.0, Q_START[0], Q_START[1], Q_START[2]],
-        "grasp": {"point": [1.75, 0.2], "tolerance_m": 0.001, "approach_rad": null},
-        "planner": {"max_iterations": 1500},
-        "seed": 1
+        "start": {"base_xy_m": [0.0, 0.0], "base_theta_rad": 0.0, "joints_rad": Q_START},
+        "grasp": {"point_m": [1.75, 0.2], "tolerance_m": 0.001, "approach_rad": null},
+        "planner": {"max_iterations": 1500, "seed": 1}
     })
 }
 
