@@ -31,7 +31,8 @@ use crate::trajectory::plan_simulation::ArmPlacement;
 use std::f64::consts::TAU;
 
 /// Options of the kinematic layer.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct KinematicOptions {
     /// Number of end-effector orientations in the grid over [0, 2π) (≥ 4).
     pub orientation_samples: usize,

@@ -39,7 +39,8 @@ use crate::trajectory::interpolation::CubicSpline;
 use crate::trajectory::simulation::reduced_kinematics;
 
 /// The tracking method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum TrackingMethod {
     /// Base integration + IK correction (no Jacobian inverse).
     Momentum,
@@ -48,7 +49,8 @@ pub enum TrackingMethod {
 }
 
 /// What the resolved-rate baseline tracks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ResolvedRateTask {
     /// The end-effector pose: position and the planned orientation, `Δq = J*⁺ [e_p; e_φ]` with
     /// the whole generalized Jacobian (the usual generalized-Jacobian resolved rate).
@@ -59,7 +61,8 @@ pub enum ResolvedRateTask {
 }
 
 /// Options of the tracking layer.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct TrackingOptions {
     /// Method.
     pub method: TrackingMethod,
@@ -112,8 +115,12 @@ impl TrackingOptions {
                 "a spacing in [0.0001, 1] m",
             ));
         }
-        if self.max_iterations == 0 {
-            return Err(Error::invalid("tracking.max_iterations", 0, "at least 1"));
+        if !(1..=10_000).contains(&self.max_iterations) {
+            return Err(Error::invalid(
+                "tracking.max_iterations",
+                self.max_iterations,
+                "an integer in [1, 10000]",
+            ));
         }
         if let Some(r) = self
             .corner_radius_m

@@ -18,7 +18,7 @@ use crate::math::{Point2, Real};
 use crate::trajectory::plan_simulation::Reference;
 
 /// One violation of the safety distance.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Collision {
     /// Output sample index (for a violation between samples: the sample before it).
     pub sample: usize,
