@@ -51,8 +51,12 @@ fn plan_capture<'py>(py: Python<'py>, spec_json: &str) -> PyResult<Bound<'py, Py
 #[pyfunction]
 fn validate_capture(py: Python<'_>, spec_json: &str) -> PyResult<()> {
     let text = spec_json.to_string();
-    py.allow_threads(|| no_panic("validate_capture", || capture::read_capture(&text).map(|_| ())))
-        .map_err(to_py)
+    py.allow_threads(|| {
+        no_panic("validate_capture", || {
+            capture::read_capture(&text).map(|_| ())
+        })
+    })
+    .map_err(to_py)
 }
 
 /// `kinematic_maps(spec_json, xs, ys) -> dict` at the start base pose.

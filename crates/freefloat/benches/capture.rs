@@ -10,7 +10,7 @@
 mod capture_support;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use freefloat::capture::{read_capture, plan_capture};
+use freefloat::capture::{plan_capture, read_capture};
 use freefloat::layers::{ArmObstacles, KinematicLayer, KinematicOptions};
 use freefloat::math::Point2;
 use std::hint::black_box;

@@ -3,11 +3,11 @@
 
 mod capture_support;
 
+use freefloat::layers::tracking::{track, TrackingMethod, TrackingOptions};
 use freefloat::layers::{ArmObstacles, KinematicLayer, KinematicOptions, PlanarArm};
 use freefloat::math::{Point2, Real};
 use freefloat::model::{forward_kinematics, Data, Robot, RobotSpec};
 use freefloat::trajectory::time_law::{TimeLaw, TimeLawKind, TimeLawOptions, TimeLawTiming};
-use freefloat::layers::tracking::{track, TrackingMethod, TrackingOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
@@ -97,7 +97,9 @@ fn analytic_ik_round_trips_through_the_model_forward_kinematics() {
 fn stretched_arm_is_singular_and_a_bent_arm_matches_the_hand_jacobian() {
     let l = layer(heavy(), 36, Point2::origin());
     // Fully stretched along x: the position rows of J* have rank 1.
-    let w = l.manipulability(&mut l.data(), &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+    let w = l
+        .manipulability(&mut l.data(), &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        .unwrap();
     assert!(w.abs() < 1e-6, "stretched manipulability {w}");
     // q = (0, π/2, 0): J1 (0.5, 0), J2 (1, 0), J3 (1, 0.5), EE (1, 1). Columns z × (EE − J_i):
     // (−1, 0.5), (−1, 0), (−0.5, 0); J Jᵀ = [[2.25, −0.5], [−0.5, 0.25]], det 0.3125.
@@ -304,16 +306,25 @@ fn two_joint_closed_form_round_trips_through_the_model_forward_kinematics() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let mut checked = 0;
     for _ in 0..300 {
-        let q: Vec<Real> = (0..5).map(|k| rng.random_range(if k < 2 { -1.0..1.0 } else { -PI..PI })).collect();
+        let q: Vec<Real> = (0..5)
+            .map(|k| rng.random_range(if k < 2 { -1.0..1.0 } else { -PI..PI }))
+            .collect();
         if wrap(q[4]).abs() < 1e-3 {
             continue; // stretched elbow: both branches coincide
         }
         let (ee, phi, com) = model_pose(&robot, &q);
         let branch = arm.branch_of(&q[3..]);
         // The orientation is not an input of a 2-joint arm: any value gives the same solution.
-        let sol = arm.ik(&ee, phi + 1.0, branch, q[2], &com).expect("reachable by construction");
+        let sol = arm
+            .ik(&ee, phi + 1.0, branch, q[2], &com)
+            .expect("reachable by construction");
         for k in 0..2 {
-            assert!(wrap(sol[k] - q[3 + k]).abs() < 1e-8, "joint {k}: {} vs {}", sol[k], q[3 + k]);
+            assert!(
+                wrap(sol[k] - q[3 + k]).abs() < 1e-8,
+                "joint {k}: {} vs {}",
+                sol[k],
+                q[3 + k]
+            );
         }
         checked += 1;
     }
@@ -332,17 +343,31 @@ fn numerical_ik_reaches_model_poses_and_follows_the_reference() {
             let layer = layer(robot.clone(), 36, com);
             // From a reference near the pose's joints: the solution reaches the pose and stays
             // near the reference (the self-motion followed, not jumped).
-            let reference: Vec<Real> = q[3..].iter().map(|x| x + rng.random_range(-0.05..0.05)).collect();
+            let reference: Vec<Real> = q[3..]
+                .iter()
+                .map(|x| x + rng.random_range(-0.05..0.05))
+                .collect();
             let c = layer
                 .configuration(&ee, phi, 1.0, q[2], &reference)
                 .expect("a pose of the arm is reachable from a nearby reference");
             let mut full = vec![c.pose.base.x, c.pose.base.y, q[2]];
             full.extend_from_slice(&c.q);
             let (got, got_phi, got_com) = model_pose(&robot, &full);
-            assert!((got - ee).norm() < 1e-9 && wrap(got_phi - phi).abs() < 1e-9, "{n} joints: {got} vs {ee}");
-            assert!((got_com - com).norm() < 1e-9, "the base follows the fixed centre of mass");
-            let moved = (0..n).map(|k| wrap(c.q[k] - reference[k]).abs()).fold(0.0, Real::max);
-            assert!(moved < 0.2, "{n} joints: moved {moved} rad from the reference");
+            assert!(
+                (got - ee).norm() < 1e-9 && wrap(got_phi - phi).abs() < 1e-9,
+                "{n} joints: {got} vs {ee}"
+            );
+            assert!(
+                (got_com - com).norm() < 1e-9,
+                "the base follows the fixed centre of mass"
+            );
+            let moved = (0..n)
+                .map(|k| wrap(c.q[k] - reference[k]).abs())
+                .fold(0.0, Real::max);
+            assert!(
+                moved < 0.2,
+                "{n} joints: moved {moved} rad from the reference"
+            );
         }
     }
 }

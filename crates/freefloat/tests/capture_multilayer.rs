@@ -5,16 +5,16 @@
 mod capture_support;
 
 use capture_support::{paper_capture, Q_START};
-use freefloat::capture::{read_capture, plan_capture, CapturePlan, CaptureStatus};
+use freefloat::capture::{plan_capture, read_capture, CapturePlan, CaptureStatus};
 use freefloat::geometry::{Bounds, Obstacle};
 use freefloat::layers::arm_checker::ArmCheckerSettings;
 use freefloat::layers::energy::{min_energy_rate, system_energy, PathFrame};
 use freefloat::layers::energy_layer::{energy_layer, EnergyInput, EnergyOptions};
 use freefloat::layers::path_energy::{model_vertices, PathModel, VertexStates};
 use freefloat::layers::planar_arm::wrap;
+use freefloat::layers::tracking::{track, Tracked, TrackingOptions};
 use freefloat::layers::{
-    Joints,
-    ArmChecker, ArmObstacles, ClearanceOptions, KinematicLayer, KinematicOptions, PlanarArm,
+    ArmChecker, ArmObstacles, ClearanceOptions, Joints, KinematicLayer, KinematicOptions, PlanarArm,
 };
 use freefloat::math::{Point2, Real, Vector2, Vector3};
 use freefloat::model::{generalized_jacobian, kinetic_energy, Data, Robot, RobotSpec};
@@ -23,7 +23,6 @@ use freefloat::trajectory::plan_simulation::{
     sample_trajectory, zero_momentum_velocity, Reference,
 };
 use freefloat::trajectory::time_law::{TimeLaw, TimeLawOptions};
-use freefloat::layers::tracking::{track, Tracked, TrackingOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};

@@ -7,10 +7,10 @@
 
 mod capture_support;
 
+use freefloat::layers::trajectory_check::check_configurations;
 use freefloat::layers::{ArmObstacles, PlanarArm};
 use freefloat::math::Real;
 use freefloat::model::{Robot, RobotSpec};
-use freefloat::layers::trajectory_check::check_configurations;
 use std::f64::consts::PI;
 
 const R: Real = 0.03;

@@ -7,8 +7,8 @@ use super::plan::prepare;
 use super::problem::CaptureProblem;
 use crate::error::{Error, Result};
 use crate::layers::energy::EnergyField;
-use crate::math::{Point2, Real, Vector2};
 use crate::layers::trajectory_check::{check_configurations, Collision};
+use crate::math::{Point2, Real, Vector2};
 
 /// Flexibility and manipulability over a grid of end-effector points.
 #[derive(Debug, Clone, PartialEq)]

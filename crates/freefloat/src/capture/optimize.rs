@@ -15,10 +15,10 @@ use crate::error::Result;
 use crate::layers::energy_layer::{energy_layer, EnergyInput, EnergyLayerOutput, EnergyOptions};
 use crate::layers::path_energy::VertexStates;
 use crate::layers::torque::{torque_layer, TorqueLayerOutput, TorqueOptions, TorqueWaypoints};
+use crate::layers::tracking::Tracked;
 use crate::layers::{ArmChecker, KinematicLayer};
 use crate::math::{Point2, Real};
 use crate::trajectory::time_law::{TimeLaw, TimeLawOptions};
-use crate::layers::tracking::Tracked;
 use std::time::Instant;
 
 /// Mixed into the attempt seed so the energy layer's stream differs from the planner's.

@@ -4,13 +4,13 @@ use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::layers::energy_layer::EnergyOptions;
 use crate::layers::torque::TorqueOptions;
+use crate::layers::tracking::TrackingOptions;
 use crate::layers::{ClearanceOptions, KinematicOptions};
 use crate::math::Real;
 use crate::planning::planners::ImprovedRrtStarOptions;
 use crate::planning::{PlannerConfig, Termination};
 use crate::trajectory::plan_simulation::PlanSimulationOptions;
 use crate::trajectory::time_law::TimeLawOptions;
-use crate::layers::tracking::TrackingOptions;
 
 /// Options of the whole-arm checker and of the retries.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -9,12 +9,12 @@ use super::timed::{peak, Timed};
 use crate::error::Result;
 use crate::geometry::Bounds;
 use crate::layers::arm_checker::ArmCheckerSettings;
+use crate::layers::tracking::{track, Tracked};
+use crate::layers::trajectory_check::{check_between, check_configurations};
 use crate::layers::{ArmChecker, Joints, KinematicLayer, PlanarArm};
 use crate::math::{Point2, Real};
 use crate::planning::{Problem, Status};
-use crate::layers::trajectory_check::{check_between, check_configurations};
 use crate::trajectory::plan_simulation::simulate_plan;
-use crate::layers::tracking::{track, Tracked};
 use std::time::Instant;
 
 /// Everything built once per problem.

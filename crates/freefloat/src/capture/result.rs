@@ -1,8 +1,8 @@
 //! What [`plan_capture`](super::plan_capture) returns.
 
+use crate::layers::trajectory_check::Collision;
 use crate::layers::PruneReason;
 use crate::math::{Point2, Real};
-use crate::layers::trajectory_check::Collision;
 use crate::trajectory::plan_simulation::{PlanSimulation, Trajectory};
 
 /// How a capture planning run ended (outcomes, not errors).

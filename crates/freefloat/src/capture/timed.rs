@@ -3,12 +3,12 @@
 
 use super::options::CaptureOptions;
 use crate::error::Result;
+use crate::layers::tracking::Tracked;
 use crate::layers::KinematicLayer;
 use crate::math::Real;
 use crate::model::{kinetic_energy, Data, Robot};
 use crate::trajectory::plan_simulation::{sample_trajectory, Reference, Trajectory};
 use crate::trajectory::time_law::{TimeLaw, TimeLawTiming};
-use crate::layers::tracking::Tracked;
 
 /// The executed trajectory of one tracked path.
 pub(crate) struct Timed<'l> {
@@ -94,10 +94,7 @@ pub(crate) fn executed_objective(
             0.0
         };
         let n = robot.n_joints();
-        let tau2: Real = traj.tau[i * n..(i + 1) * n]
-            .iter()
-            .map(|x| x * x)
-            .sum();
+        let tau2: Real = traj.tau[i * n..(i + 1) * n].iter().map(|x| x * x).sum();
         stage.push(weight_energy * energy + weight_torque * tau2);
     }
     Ok(super::summary::trapezoid(&traj.t, |i| stage[i]))

@@ -339,7 +339,8 @@ impl<'l> ArmChecker<'l> {
                     continue;
                 };
                 saw_config = true;
-                if layer.candidate_manipulability(data, &c) >= layer.options.manipulability_threshold
+                if layer.candidate_manipulability(data, &c)
+                    >= layer.options.manipulability_threshold
                 {
                     return Ok(c);
                 }

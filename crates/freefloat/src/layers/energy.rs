@@ -26,8 +26,8 @@ use super::joint_vec::{Joints, MAX_JOINTS};
 use super::kinematic::{full_q, Candidate, KinematicLayer};
 use crate::error::{Error, Result};
 use crate::math::{DMatrix, Matrix3, Point2, Real, Vector2, Vector3};
-use nalgebra::SMatrix;
 use crate::model::{generalized_inertia, generalized_jacobian_and_inertia, Data, Robot};
+use nalgebra::SMatrix;
 
 /// `T = ½ q̇ᵀ H*(q) q̇` (J) at full configuration `q_full` for joint rates `qd` (rad/s).
 pub fn system_energy(robot: &Robot, data: &mut Data, q_full: &[Real], qd: &[Real]) -> Result<Real> {
@@ -113,7 +113,11 @@ fn check_planar_arm(robot: &Robot) -> Result<()> {
     if !(2..=MAX_JOINTS).contains(&robot.n_joints()) || robot.task_dim() != 3 {
         return Err(Error::invalid(
             "robot",
-            format!("{} joints, task dimension {}", robot.n_joints(), robot.task_dim()),
+            format!(
+                "{} joints, task dimension {}",
+                robot.n_joints(),
+                robot.task_dim()
+            ),
             format!("a planar arm with 2 to {MAX_JOINTS} joints"),
         ));
     }

@@ -2,8 +2,9 @@
 //! feasible arm configurations over a grid of end-effector orientations in [0, 2π) and both elbow
 //! branches (analytic inverse kinematics of the 3-joint arm, [`PlanarArm::ik`]; for arms of 4
 //! joints or more the numerical IK of [`super::numerical_ik`] from the reference configuration
-//! and from fixed seeds that sample the self-motion). A configuration is feasible when it respects the joint limits and no link, nor the base, comes
-//! closer than the required distance to an obstacle (exact distances, [`ArmObstacles`]).
+//! and from fixed seeds that sample the self-motion). A configuration is feasible when it
+//! respects the joint limits and no link, nor the base, comes closer than the required distance
+//! to an obstacle (exact distances, [`ArmObstacles`]).
 //!
 //! - flexibility = fraction of grid orientations with at least one feasible branch (Fig. 12);
 //! - manipulability = `sqrt(det(J* J*ᵀ))` of the two position rows of the generalized Jacobian

@@ -27,14 +27,14 @@
 //! where the asked orientation is infeasible.
 
 use super::energy::PathFrame;
-use super::kinematic::{full_q, Candidate, KinematicLayer};
 use super::joint_vec::Joints;
+use super::kinematic::{full_q, Candidate, KinematicLayer};
 use super::planar_arm::unwrap_angles;
+use super::tracking::Tracked;
 use crate::error::Result;
 use crate::math::{Point2, Real, Vector2};
 use crate::model::Data;
 use crate::trajectory::time_law::{TimeLaw, TimeLawOptions, TimeLawTiming};
-use super::tracking::Tracked;
 
 /// Largest length (m) of a Simpson panel: along a segment the configuration changes smoothly, and
 /// 0.1 m panels reproduce a 1 cm quadrature of `e(s)` within 0.3 % on the shipped capture
@@ -368,7 +368,8 @@ impl VertexStates {
             out.theta0
                 .push(lerp(tracked.theta0[j - 1], tracked.theta0[j]));
             let (qa, qb) = (tracked.joints[j - 1], tracked.joints[j]);
-            out.joints.push(Joints::from_fn(qa.len(), |k| lerp(qa[k], qb[k])));
+            out.joints
+                .push(Joints::from_fn(qa.len(), |k| lerp(qa[k], qb[k])));
         }
         out
     }

@@ -26,8 +26,8 @@
 //! energy itself.
 //! The greedy policy and the exact DP over the lattice are in [`super::torque_select`].
 
-use super::kinematic::{full_q, KinematicLayer};
 use super::joint_vec::Joints;
+use super::kinematic::{full_q, KinematicLayer};
 use super::torque_select::Lattice;
 use crate::error::{Error, Result};
 use crate::layers::arm_checker::MAX_JOINT_STEP;

@@ -293,7 +293,9 @@ fn pose_step<R: AsRef<[Real]>>(rows: &[R; 3], e: [Real; 3]) -> Option<Joints> {
         return None;
     }
     let y = jjt.lu().solve(&e)?;
-    Some(Joints::from_fn(n, |c| (0..3).map(|r| at(r, c) * y[r]).sum()))
+    Some(Joints::from_fn(n, |c| {
+        (0..3).map(|r| at(r, c) * y[r]).sum()
+    }))
 }
 
 /// `Δq = J_pᵀ (J_p J_pᵀ)⁻¹ e` with the position rows `J_p` of J*: the minimum-norm joint step,
@@ -312,7 +314,9 @@ fn min_norm_position_step<R: AsRef<[Real]>>(rows: &[R; 3], e: [Real; 2]) -> Opti
         return None;
     }
     let y = [(c * e[0] - b * e[1]) / det, (a * e[1] - b * e[0]) / det];
-    Some(Joints::from_fn(n, |i| rows[0][i] * y[0] + rows[1][i] * y[1]))
+    Some(Joints::from_fn(n, |i| {
+        rows[0][i] * y[0] + rows[1][i] * y[1]
+    }))
 }
 
 /// Tracks the end-effector `path` (vertices, m, inertial; the first is the start end-effector
@@ -344,44 +348,46 @@ pub fn track(
     let k = s.len();
     let n = layer.n_joints();
     // A 2-joint arm's orientation is not free: every offset gives the same configuration.
-    let offsets = if layer.arm.orientation_is_free() { 72 } else { 0 };
+    let offsets = if layer.arm.orientation_is_free() {
+        72
+    } else {
+        0
+    };
     // The configuration of waypoint j at attitude θ0: the planned orientation if it is reachable
     // (and clear), else the nearest orientation that is, searched in 2.5° steps up to ±90°
     // (the orientation is the arm's redundancy; the planned one assumed a predicted attitude).
-    let solve = |j: usize,
-                 phi_j: Real,
-                 theta: Real,
-                 reference: &[Real]|
-     -> Option<(Real, Joints)> {
-        let step = 2.5_f64.to_radians();
-        for m in 0..=offsets {
-            let off = if m % 2 == 1 {
-                (m / 2 + 1) as Real
-            } else {
-                -((m / 2) as Real)
-            } * step;
-            if let Some(c) = layer.configuration_clear(
-                &targets[j],
-                phi_j + off,
-                branch,
-                theta,
-                reference,
-                clear_threshold,
-            ) {
-                let continuous = (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
-                let phi_c = if offsets == 0 { c.phi } else { phi_j + off };
-                // The last waypoint keeps the allowed approach orientations.
-                let approach_ok = j + 1 < k
-                    || final_orientations.is_none_or(|[lo, hi]| {
-                        lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
-                    });
-                if continuous && approach_ok {
-                    return Some((phi_c, c.q));
+    let solve =
+        |j: usize, phi_j: Real, theta: Real, reference: &[Real]| -> Option<(Real, Joints)> {
+            let step = 2.5_f64.to_radians();
+            for m in 0..=offsets {
+                let off = if m % 2 == 1 {
+                    (m / 2 + 1) as Real
+                } else {
+                    -((m / 2) as Real)
+                } * step;
+                if let Some(c) = layer.configuration_clear(
+                    &targets[j],
+                    phi_j + off,
+                    branch,
+                    theta,
+                    reference,
+                    clear_threshold,
+                ) {
+                    let continuous =
+                        (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
+                    let phi_c = if offsets == 0 { c.phi } else { phi_j + off };
+                    // The last waypoint keeps the allowed approach orientations.
+                    let approach_ok = j + 1 < k
+                        || final_orientations.is_none_or(|[lo, hi]| {
+                            lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
+                        });
+                    if continuous && approach_ok {
+                        return Some((phi_c, c.q));
+                    }
                 }
             }
-        }
-        None
-    };
+            None
+        };
     let mut joints = vec![Joints::from_slice(q_start); k];
     match options.method {
         TrackingMethod::Momentum => {

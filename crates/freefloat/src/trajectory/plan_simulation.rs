@@ -174,9 +174,7 @@ pub fn zero_momentum_velocity(
     let n = qd.len();
     let mut v = vec![0.0; 3 + n];
     for i in 0..3 {
-        v[i] = -(0..n)
-            .map(|k| data.base_map[(i, k)] * qd[k])
-            .sum::<Real>();
+        v[i] = -(0..n).map(|k| data.base_map[(i, k)] * qd[k]).sum::<Real>();
     }
     v[3..].copy_from_slice(qd);
     Ok(v)

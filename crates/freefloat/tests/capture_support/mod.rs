@@ -64,7 +64,10 @@ pub fn capsule_disc(a: [f64; 2], b: [f64; 2], r: f64, c: [f64; 2], rr: f64) -> f
 /// robots/planar_{2,4,7}link.toml (16 kg/m links, capsules of radius 3 cm, limits ±π).
 pub fn planar_robot(n: usize, a: f64) -> Value {
     let m = 16.0 * a;
-    let (ixx, izz) = (m * (0.06f64.powi(2) * 2.0) / 12.0, m * (a * a + 0.06f64.powi(2)) / 12.0);
+    let (ixx, izz) = (
+        m * (0.06f64.powi(2) * 2.0) / 12.0,
+        m * (a * a + 0.06f64.powi(2)) / 12.0,
+    );
     let rows: Vec<Value> = (1..=n)
         .map(|k| {
             json!({
