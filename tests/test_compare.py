@@ -321,11 +321,11 @@ def test_stage_decisions_follow_the_summary_and_explain_what_did_not_improve(pap
     stages = paper.stages()
     assert set(stages) == {"multi-layer", "multi-layer-dp"}  # policy none runs no stage
     for name, ds in stages.items():
-        s = paper.runs[name].result.summary
+        reports = paper.runs[name].result.stages
         assert [d.stage for d in ds] == ["corner_rounding", "energy_layer", "torque_layer"]
-        before = s["objective_before_layers"]
-        for d in ds:
-            assert d.objective_before == before and d.kept == s[f"{d.stage}_kept"]
+        before = reports[0]["objective_before"]
+        for d, r in zip(ds, reports, strict=True):
+            assert d.objective_before == before and d.kept == r["kept"]
             assert (d.verdict == "kept") if d.kept else d.verdict.startswith(("not kept", "no candidate"))
             before = d.objective if d.kept else before
         assert paper.value(name, "executed_objective") == pytest.approx(before, rel=1e-12)
@@ -335,8 +335,8 @@ def test_stage_decisions_follow_the_summary_and_explain_what_did_not_improve(pap
     assert ("**multi-layer**" in paper.stages_markdown()) and ("**multi-layer-dp**" in paper.stages_markdown())
     # A candidate that kept no stage is the baseline's plan (equal metrics): the explanation says so.
     ml, base = paper.runs["multi-layer"], paper.runs["unoptimized"]
-    s = dict(ml.result.summary, energy_layer_kept=False, corner_rounding_kept=False, torque_layer_kept=False)
-    stuck_run = dataclasses.replace(ml, result=dataclasses.replace(ml.result, summary=s), metrics=base.metrics)
+    unkept = [dict(r, kept=False) for r in ml.result.stages]
+    stuck_run = dataclasses.replace(ml, result=dataclasses.replace(ml.result, stages=unkept), metrics=base.metrics)
     stuck = dataclasses.replace(paper, runs={"unoptimized": base, "multi-layer": stuck_run})
     assert stuck.not_improved() and "kept none of its dynamic stages" in stuck.explanations()[0]
 

@@ -112,20 +112,25 @@ def unoptimized() -> dict[str, ff.CaptureResult]:
 @pytest.mark.parametrize("policy", POLICIES)
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_each_stage_is_kept_only_when_it_lowers_the_executed_objective(plans, unoptimized, name: str, policy: str) -> None:
-    s = plans[(name, policy)][0].summary
+    res = plans[(name, policy)][0]
+    s, stages = res.summary, res.stages
+    assert [r["name"] for r in stages] == ["corner_rounding", "energy_layer", "torque_layer"]
     # The stages start from the unoptimized plan itself (a separate run with policy none).
-    assert s["objective_before_layers"] == pytest.approx(unoptimized[name].summary["executed_objective"], rel=1e-12)
-    best = s["objective_before_layers"]
-    for stage in ("corner_rounding", "energy_layer", "torque_layer"):
-        o, kept = s[f"objective_{stage}"], s[f"{stage}_kept"]
+    start = stages[0]["objective_before"]
+    assert start == pytest.approx(unoptimized[name].summary["executed_objective"], rel=1e-12)
+    best = start
+    for r in stages:
+        o, kept = r["objective_after"], r["kept"]
+        assert r["objective_before"] == best and r["time_s"] >= 0.0
         # (the torque layer reports its last kept round, or its first round when none was kept)
-        # (kept only for a relative gain above MIN_RELATIVE_GAIN = 1e-9, capture/optimize.rs)
-        assert kept == (math.isfinite(o) and o < best * (1 - 1e-9)), (stage, o, best)
+        # (kept only for a relative gain above MIN_RELATIVE_GAIN = 1e-9, capture/candidate.rs)
+        assert kept == (math.isfinite(o) and o < best * (1 - 1e-9)), (r, best)
         if kept:
             best = o
     assert s["executed_objective"] == pytest.approx(best, rel=1e-12)
-    assert s["executed_objective"] <= s["objective_before_layers"]
-    assert s["torque_layer_kept"] == (s["torque_layer_rounds"] > 0)
+    assert s["executed_objective"] <= start
+    torque = stages[2]
+    assert torque["kept"] == (not torque["detail"].startswith("0 "))
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
@@ -133,14 +138,15 @@ def test_the_energy_layer_lowers_the_executed_kinetic_energy_integral(name: str)
     """With w_tau = 0 the executed objective is ∫T dt alone, the energy layer's own objective: its
     plan must lower it (its model is the executed motion's, crates/.../path_energy.rs)."""
     sc = ff.load_capture_scenario(ROOT / "scenarios" / f"{name}.toml")
-    s = ff.plan_capture(sc, optimization={"policy": "greedy", "weight_torque": 0.0}).summary
-    assert s["energy_layer_kept"], s
-    assert s["objective_energy_layer"] < s["objective_before_layers"]
-    assert s["executed_objective"] <= s["objective_energy_layer"]
+    res = ff.plan_capture(sc, optimization={"policy": "greedy", "weight_torque": 0.0})
+    energy = {r["name"]: r for r in res.stages}["energy_layer"]
+    assert energy["kept"], res.stages
+    assert energy["objective_after"] < res.stages[0]["objective_before"]
+    assert res.summary["executed_objective"] <= energy["objective_after"]
 
 
 def test_the_energy_layer_plan_is_kept_with_the_default_weights(plans) -> None:
-    kept = [key for key, (res, _) in plans.items() if res.summary["energy_layer_kept"]]
+    kept = [key for key, (res, _) in plans.items() if any(r["name"] == "energy_layer" and r["kept"] for r in res.stages)]
     assert kept, "the energy layer's plan never lowered the executed objective"
 
 
@@ -234,8 +240,9 @@ def test_a_torque_layer_that_can_only_return_its_input_is_not_kept() -> None:
     # re-tracking it moves J by float noise (~1e-13 relative), which must not count as a kept
     # stage (it did before the 1e-9 relative-gain rule).
     sc = ff.load_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
-    s = ff.plan_capture(sc, optimization={"policy": "dp", "orientation_steps": 0}).summary
-    assert not s["torque_layer_kept"] and s["torque_layer_rounds"] == 0
+    stages = ff.plan_capture(sc, optimization={"policy": "dp", "orientation_steps": 0}).stages
+    torque = {r["name"]: r for r in stages}["torque_layer"]
+    assert not torque["kept"] and torque["detail"] == "0 round(s) kept"
 
 
 def test_figures_16_and_17_are_written_for_optimized_plans_only(tmp_path: Path) -> None:

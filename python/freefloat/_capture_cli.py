@@ -42,7 +42,7 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
     if out is not None:
         from freefloat.capture_plots import optimized
 
-        solved_figures = 7 + (2 if result.solved and optimized(result) else 0)
+        solved_figures = 8 + (2 if result.solved and optimized(result) else 0)  # with the ablation's planning step
         n_files = 2 + ((solved_figures if result.solved else 4) if figures and len(result.tree.nodes) else 0) + (1 if gif and result.solved else 0)
         with Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                       console=console, transient=True) as bar:
@@ -55,7 +55,13 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
                 first[0] = False
                 bar.update(task, description=f"writing {label}")
 
-            written = result.write(out, figures=figures, gif=gif, progress=tick)
+            ablation = None
+            if figures and result.solved:
+                from freefloat.capture_output import plan_ablation
+
+                tick("planning the Fig. 23b ablation (whole_arm_checking = false)")
+                ablation = plan_ablation(result)
+            written = result.write(out, figures=figures, gif=gif, progress=tick, ablation=ablation)
             bar.advance(task)
     if json_out is not None:
         json_out.parent.mkdir(parents=True, exist_ok=True)

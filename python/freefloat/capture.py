@@ -34,7 +34,8 @@ from freefloat.robot import Robot
 Array = npt.NDArray[np.float64]
 
 #: Statuses of :func:`plan_capture`; only ``exact`` carries a trajectory that reaches the grasp point.
-STATUSES = ("exact", "unreachable_goal", "invalid_start", "no_solution", "timeout", "tracking_failed", "in_collision")
+STATUSES = ("exact", "unreachable_goal", "invalid_start", "no_solution", "timeout", "tracking_failed", "in_collision",
+            "limits_violated", "tolerance_not_reached", "already_at_goal")
 
 #: The layers timed in ``CaptureResult.timings_s`` (s), in pipeline order, then ``total``.
 LAYERS = ("tree", "clearance", "kinematic", "energy", "torque", "tracking", "time_law", "dynamics", "simulation")
@@ -410,6 +411,9 @@ class CaptureResult:
     simulation: SimulationTrace
     collisions: list[dict[str, Any]]
     summary: dict[str, Any]
+    stages: list[dict[str, Any]]
+    """The dynamic stages' reports in order (``name``, ``objective_before``, ``objective_after``,
+    ``kept``, ``detail``, ``time_s``); empty for policy ``none``."""
     scenario: CaptureScenario = dataclasses.field(repr=False, compare=False)
 
     @property
@@ -439,17 +443,20 @@ class CaptureResult:
             "timings_s": dict(self.timings_s),
         }
         out.update(self.summary)
+        out["stages"] = [dict(r) for r in self.stages]
         out["n_samples"] = int(len(self.trajectory.t))
         out["n_collisions"] = len(self.collisions)
         return _plain(out)
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
-              progress: Callable[[str], None] | None = None) -> list[Path]:
+              progress: Callable[[str], None] | None = None, ablation: CaptureResult | None = None) -> list[Path]:
         """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
-        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file."""
+        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file.
+        Fig. 23b is written only with ``ablation``, which the caller plans
+        (:func:`freefloat.capture_output.plan_ablation`): writers only write."""
         from freefloat import capture_output
 
-        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress)
+        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress, ablation=ablation)
 
 
 def _arr(x: Any, shape_tail: tuple[int, ...] = ()) -> Array:
@@ -508,6 +515,7 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
                                    min_clearance=_arr(raw.get("simulation_min_clearance"))),
         collisions=[{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw.get("collisions") or []],
         summary=dict(raw.get("summary") or {}),
+        stages=[dict(r) for r in raw.get("stages") or []],
         scenario=scenario,
     )
 

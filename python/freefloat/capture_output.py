@@ -62,10 +62,20 @@ def write_summary(result: CaptureResult, path: Path, files: list[str]) -> Path:
     return path
 
 
+def plan_ablation(result: CaptureResult) -> CaptureResult:
+    """The Fig. 23b ablation of ``result``: its scenario and seed planned with only the end
+    effector checked (``whole_arm_checking=False``)."""
+    from freefloat.capture import plan_capture
+
+    return plan_capture(result.scenario, seed=result.seed, whole_arm_checking=False)
+
+
 def write_all(result: CaptureResult, out: Path, *, figures: bool = True, gif: bool = True,
-              progress: Callable[[str], None] | None = None) -> list[Path]:
+              progress: Callable[[str], None] | None = None, ablation: CaptureResult | None = None) -> list[Path]:
     """Writes every output of a run into ``out``; figures need a trajectory (status ``exact``),
-    the tree and pruned-node figures are written for any status that grew a tree."""
+    the tree and pruned-node figures are written for any status that grew a tree. Writers only
+    write: Fig. 23b is drawn when the caller planned the ablation (``ablation``, the same scenario
+    and seed with ``whole_arm_checking=False``, :func:`plan_ablation`)."""
     from freefloat import capture_plots as cp
 
     def step(label: str) -> None:
@@ -96,11 +106,9 @@ def write_all(result: CaptureResult, out: Path, *, figures: bool = True, gif: bo
             written.append(cp.plot_dynamic_path(result, out / "fig17_dynamic_path.png"))
         step("Fig. 23a arm snapshots")
         written.append(cp.plot_snapshots(result, out / "fig23a_snapshots.png"))
-        step("Fig. 23b plan without whole-arm checking")
-        from freefloat.capture import plan_capture
-
-        ablation = plan_capture(result.scenario, seed=result.seed, whole_arm_checking=False)
-        written.append(cp.plot_ablation(ablation, out / "fig23b_no_whole_arm.png"))
+        if ablation is not None:
+            step("Fig. 23b plan without whole-arm checking")
+            written.append(cp.plot_ablation(ablation, out / "fig23b_no_whole_arm.png"))
     if gif and result.solved:
         step("capture.gif")
         written.append(cp.write_gif(result, out / GIF))

@@ -353,7 +353,7 @@ def plot_path(result: CaptureResult, path: Path) -> Path:
 
 def optimized(result: CaptureResult) -> bool:
     """True when the dynamic layers ran on this plan (policy greedy or dp)."""
-    return bool(np.isfinite(result.summary.get("objective_before_layers", np.nan)))
+    return bool(result.stages)
 
 
 def plot_energy_map(result: CaptureResult, path: Path, n: int = 60) -> Path:
@@ -406,9 +406,10 @@ def plot_dynamic_path(result: CaptureResult, path: Path) -> Path:
     _start_goal(ax, result)
     _frame(ax, result, [before, after])
     s = result.summary
-    kept = [name for key, name in (("corner_rounding_kept", "corners"), ("energy_layer_kept", "energy"), ("torque_layer_kept", "torque")) if s.get(key)]
+    kept = [r["name"].removesuffix("_layer").replace("corner_rounding", "corners") for r in result.stages if r["kept"]]
+    before = result.stages[0]["objective_before"] if result.stages else float("nan")
     ax.set_title(f"{result.scenario_name}: dynamic layers (kept: {', '.join(kept) or 'none'}); "
-                 f"J {s['objective_before_layers']:.3g} → {s['executed_objective']:.3g}", fontsize=10)
+                 f"J {before:.3g} → {s['executed_objective']:.3g}", fontsize=10)
     ax.legend(loc="lower right", fontsize=7)
     fig.tight_layout()
     return _save(fig, path)

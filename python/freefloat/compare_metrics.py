@@ -110,7 +110,7 @@ def variant_metrics(result: CaptureResult) -> dict[str, float]:
     return out
 
 
-#: The dynamic stages in pipeline order: (summary key stem, label).
+#: The dynamic stages in pipeline order: (stage report name, label).
 STAGES = (
     ("corner_rounding", "corner rounding"),
     ("energy_layer", "energy layer"),
@@ -141,22 +141,14 @@ class StageDecision:
 
 
 def stage_decisions(result: CaptureResult) -> list[StageDecision]:
-    """The dynamic stages of one plan in order, empty for policy ``none`` or without a plan.
-    Each stage's plan is kept only when it lowers the executed objective (docs/decisions.md)."""
-    s = result.summary
-    before = _number(s.get("objective_before_layers"))
-    if not result.solved or not math.isfinite(before):
+    """The dynamic stages of one plan in order (the core's stage reports, ``result.stages``),
+    empty for policy ``none`` or without a plan. Each stage's plan is kept only when it lowers
+    the executed objective (docs/decisions.md)."""
+    if not result.solved:
         return []
-    out = []
-    for stem, label in STAGES:
-        objective, kept = _number(s.get(f"objective_{stem}")), bool(s.get(f"{stem}_kept"))
-        detail = {"energy_layer": f"{int(s.get('energy_layer_moves', 0))} vertex move(s)",
-                  "corner_rounding": f"arcs of {_number(s.get('corner_radius_m')):g} m",
-                  "torque_layer": f"{int(s.get('torque_layer_rounds', 0))} round(s) kept"}[stem]
-        out.append(StageDecision(stem, label, before, objective, kept, detail))
-        if kept:
-            before = objective
-    return out
+    labels = dict(STAGES)
+    return [StageDecision(r["name"], labels.get(r["name"], r["name"].replace("_", " ")), _number(r["objective_before"]),
+                          _number(r["objective_after"]), bool(r["kept"]), str(r["detail"])) for r in result.stages]
 
 
 def _number(x: Any) -> float:

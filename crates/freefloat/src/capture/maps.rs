@@ -3,7 +3,7 @@
 //! (trajectory replay, Fig. 23b).
 
 use super::options::CaptureOptions;
-use super::plan::prepare;
+use super::context::prepare;
 use super::problem::CaptureProblem;
 use crate::error::{Error, Result};
 use crate::layers::energy::EnergyField;

@@ -7,13 +7,16 @@
 //! See docs/capture-pipeline.md for the pipeline, the options and their defaults, and the
 //! handling of the base drift.
 
+mod candidate;
+mod context;
 mod input;
 mod maps;
-mod optimize;
 mod options;
 mod plan;
 mod problem;
+mod refine;
 mod result;
+mod stages;
 mod summary;
 mod timed;
 
@@ -26,5 +29,6 @@ pub use options::{
 };
 pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
+pub use refine::{StageReport, MIN_RELATIVE_GAIN};
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};
 pub use input::{read_capture, CaptureInput};

@@ -12,6 +12,10 @@ use crate::trajectory::plan_simulation::PlanSimulationOptions;
 use crate::trajectory::time_law::TimeLawOptions;
 use crate::trajectory::tracking::TrackingOptions;
 
+/// Most checked configurations along one planned motion (`checker.ee_step_m`, `checker.delta_m`
+/// against the diagonal of the bounds; the defaults make about 1e2 on the shipped scenarios).
+pub const MAX_CHECKS_PER_MOTION: Real = 1e5;
+
 /// Options of the whole-arm checker and of the retries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CheckerOptions {
@@ -179,6 +183,25 @@ impl CaptureOptions {
             .validate()
             .map_err(|e| e.map_field(|f| format!("planner.{f}")))?;
         if let Some(bounds) = bounds {
+            // Checks per planned motion: an edge can be as long as the bounds' diagonal.
+            let diag = (bounds.max - bounds.min).norm();
+            for (key, step) in [
+                ("checker.ee_step_m", self.checker.ee_step_m),
+                ("checker.delta_m", self.checker.delta_m),
+            ] {
+                let count = diag / step;
+                if step > 0.0 && !(count <= MAX_CHECKS_PER_MOTION) {
+                    return Err(Error::invalid(
+                        key,
+                        step,
+                        format!(
+                            "a step of at least {:.3e} m: a motion across the {diag:.3} m bounds \
+                             would take {count:.1e} checks; the limit is {MAX_CHECKS_PER_MOTION:.0e}",
+                            diag / MAX_CHECKS_PER_MOTION
+                        ),
+                    ));
+                }
+            }
             self.planner
                 .planner()
                 .validate(bounds)

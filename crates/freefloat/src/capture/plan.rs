@@ -1,61 +1,27 @@
 //! The capture pipeline: checks, tree expansion with the whole-arm checker, tracking, time law,
-//! torques, exact final check (with retries), simulation, summary.
+//! the dynamic stages ([`super::refine`]), torques, exact final check (with retries),
+//! simulation, summary.
 
-use super::optimize;
+use super::candidate::{score, Candidate};
+use super::context::Context;
 use super::options::{CaptureOptions, OptimizationPolicy};
 use super::problem::CaptureProblem;
+use super::refine::{run_stage, Refine, StageInputs};
 use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
+use super::stages::corner_rounding::{round_path_corners, CornerRounding};
+use super::stages::energy_layer::EnergyLayer;
+use super::stages::torque_layer::TorqueLayer;
 use super::timed::{peak, Timed};
 use crate::error::Result;
-use crate::geometry::Bounds;
 use crate::layers::arm_checker::ArmCheckerSettings;
 use crate::layers::planar_arm::N_JOINTS;
-use crate::layers::{ArmChecker, KinematicLayer, PlanarArm};
+use crate::layers::{ArmChecker, KinematicLayer};
 use crate::math::{Point2, Real};
 use crate::planning::{Problem, Status};
 use crate::trajectory::metrics::{check_between, check_configurations};
 use crate::trajectory::plan_simulation::simulate_plan;
 use crate::trajectory::tracking::{track, Tracked};
 use std::time::Instant;
-
-/// Everything built once per problem.
-pub(crate) struct Prepared {
-    pub layer: KinematicLayer,
-    pub q_start: [Real; N_JOINTS],
-    pub theta_start: Real,
-    pub bounds: Bounds,
-}
-
-/// Validates the problem and builds the kinematic layer (system centre of mass from `q0`).
-pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Result<Prepared> {
-    let robot = &problem.robot;
-    problem.validate(options)?;
-    let arm = PlanarArm::from_robot(robot)?;
-    let obstacles = problem.arm_obstacles()?;
-    let q = &problem.q0;
-    let q_start = [q[3], q[4], q[5]];
-    let theta_start = q[2];
-    let com = Point2::new(q[0], q[1]) + arm.com_offset(theta_start, &q_start);
-    let reach: Real = arm.mount.norm() + arm.len.iter().sum::<Real>();
-    let bounds = match problem.bounds {
-        Some(b) => b,
-        None => {
-            let h = reach + 0.1;
-            Bounds::new(
-                Point2::new(com.x - h, com.y - h),
-                Point2::new(com.x + h, com.y + h),
-            )?
-        }
-    };
-    options.validate(Some(&bounds))?;
-    let layer = KinematicLayer::new(robot.clone(), obstacles, options.kinematic, com)?;
-    Ok(Prepared {
-        layer,
-        q_start,
-        theta_start,
-        bounds,
-    })
-}
 
 /// The waypoints of `tracked` and what they say about the tracking, into `plan`.
 fn record_waypoints(plan: &mut CapturePlan, layer: &KinematicLayer, tracked: &Tracked) {
@@ -79,7 +45,8 @@ fn record_waypoints(plan: &mut CapturePlan, layer: &KinematicLayer, tracked: &Tr
 /// Plans a capture motion. `Err` only for bad input; outcomes are the plan's status.
 pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Result<CapturePlan> {
     let t_total = Instant::now();
-    let prep = prepare(problem, options)?;
+    let ctx = Context::new(problem, options)?;
+    let prep = &ctx.prep;
     let layer = &prep.layer;
     let arm = &layer.arm;
     let robot = &layer.robot;
@@ -93,12 +60,8 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
     };
 
     // Start configuration: every body at least d_safe from every obstacle.
-    let start_pose = arm.pose(
-        Point2::new(problem.q0[0], problem.q0[1]),
-        prep.theta_start,
-        &prep.q_start,
-    );
-    if let Some(c) = layer.obstacles.closest(arm, &start_pose) {
+    let start_pose = &ctx.start_pose;
+    if let Some(c) = layer.obstacles.closest(arm, start_pose) {
         if c.distance < d_safe {
             let msg = format!(
                 "start configuration: `{}` is {:.4} m from {} (clearance.d_safe_m = {} m{})",
@@ -135,7 +98,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         );
     }
 
-    let branch = arm.branch_of(&prep.q_start);
+    let branch = ctx.branch;
     let mut last: Option<CapturePlan> = None;
     let mut collided: Option<CapturePlan> = None;
     // The margin doubles after a final-check violation only (a planner or tracking failure
@@ -148,6 +111,18 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 .is_some_and(|p| p.status == CaptureStatus::InCollision)
         {
             margin *= 2.0;
+        }
+        if let Some(t) = ctx.over_time() {
+            let mut plan = last.take().unwrap_or_else(|| {
+                CapturePlan::outcome(CaptureStatus::Timeout, String::new())
+            });
+            plan.status = CaptureStatus::Timeout;
+            plan.message = format!(
+                "the capture ran {t:.3} s, past time_limit_s = {} s, before attempt {}",
+                options.time_limit_s.unwrap_or(Real::INFINITY),
+                attempt + 1
+            );
+            return finish(plan, timings);
         }
         let seed = options.seed.wrapping_add(attempt as u64);
         let settings = ArmCheckerSettings {
@@ -292,8 +267,13 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 last = Some(plan);
                 continue;
             }
-            plan.status = CaptureStatus::Exact;
-            plan.message = "the end effector already is at the grasp point".into();
+            plan.status = CaptureStatus::AlreadyAtGoal;
+            plan.message = format!(
+                "the end effector starts {:.3e} m from the grasp point, within grasp.tolerance_m \
+                 = {} m: there is no motion to plan",
+                (start_pose.ee - g.point).norm(),
+                g.tolerance_m
+            );
             return finish(plan, timings);
         };
         if !tracked.converged {
@@ -312,9 +292,9 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             last = Some(plan);
             continue;
         }
-        let mut best = optimize::stage(layer, path, phis, tracked, options, &mut timings)?;
+        let mut best = score(layer, path, phis, tracked, options, &mut timings)?;
         if optimizing {
-            let inputs = optimize::StageInputs {
+            let inputs = StageInputs {
                 checker: &checker,
                 layer,
                 track: &track_path,
@@ -338,9 +318,25 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 .corner_radius_m
                 .unwrap_or(super::DYNAMIC_CORNER_RADIUS_M);
             plan.summary.corner_radius_m = radius;
-            best = optimize::optimize(&inputs, best, radius, &mut plan.summary, &mut timings)?;
+            // Corner rounding first: the energy layer's moves make new corners, and its plan is
+            // judged with them rounded the same way when rounding helped.
+            let mut stages: Vec<Box<dyn Refine<'_>>> = vec![
+                Box::new(CornerRounding { radius }),
+                Box::new(EnergyLayer::new(&best, radius)),
+                Box::new(TorqueLayer::new(options.optimization.torque.orientation_steps)),
+            ];
+            for stage in stages.iter_mut() {
+                run_stage(
+                    stage.as_mut(),
+                    &inputs,
+                    &mut best,
+                    &mut plan.stages,
+                    &mut plan.summary,
+                    &mut timings,
+                )?;
+            }
         }
-        let optimize::Stage {
+        let Candidate {
             path,
             tracked,
             timed,
@@ -423,6 +419,13 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         timings.simulation += t_sim.elapsed().as_secs_f64();
 
         if plan.collisions.is_empty() && limits_ok {
+            // Clear and inside the position limits; `exact` only when it also ends within the
+            // tolerance, holds the rate and torque limits and the simulation agrees.
+            if let Some((status, why)) = final_verdict(&plan, robot, g.tolerance_m) {
+                plan.status = status;
+                plan.message = format!("{why} (attempt {}){note}", attempt + 1);
+                return finish(plan, timings);
+            }
             plan.status = CaptureStatus::Exact;
             plan.message = format!(
                 "reached the grasp point within {:.2e} m; every body at least {} m from every \
@@ -476,40 +479,59 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
     finish(plan, timings)
 }
 
-/// The path with its corners rounded ([`crate::planning::round_corners`], checked by the
-/// whole-arm checker). Each new point takes the orientation the unrounded path has at the point's
-/// projection on it (linear between the vertices, as tracking interpolates), so rounding leaves
-/// the orientation profile along the path as it was.
-pub(crate) fn round_path_corners(
-    checker: &crate::layers::ArmChecker<'_>,
-    path: Vec<Point2>,
-    phis: Vec<Real>,
-    radius: Real,
-) -> (Vec<Point2>, Vec<Real>) {
-    let rounded = crate::planning::round_corners(&path, checker, radius);
-    if rounded.len() == path.len() {
-        return (path, phis);
+/// Why a clear trajectory inside the position limits is still not `exact` (`None`: it is):
+/// it ends outside the tolerance, breaks a rate or torque limit, or the forward simulation
+/// ends outside the tolerance.
+fn final_verdict(
+    plan: &CapturePlan,
+    robot: &crate::model::Robot,
+    tolerance: Real,
+) -> Option<(CaptureStatus, String)> {
+    let s = &plan.summary;
+    if !(s.goal_error_m <= tolerance) {
+        return Some((
+            CaptureStatus::ToleranceNotReached,
+            format!(
+                "the trajectory ends {:.3e} m from the grasp point; grasp.tolerance_m = {} m",
+                s.goal_error_m, tolerance
+            ),
+        ));
     }
-    let unwrapped = crate::layers::planar_arm::unwrap_angles(&phis);
-    let orientation = |p: &Point2| -> Real {
-        let mut best = (Real::INFINITY, unwrapped[0]);
-        for (i, w) in path.windows(2).enumerate() {
-            let d = w[1] - w[0];
-            let len2 = d.norm_squared();
-            let u = if len2 > 0.0 {
-                ((p - w[0]).dot(&d) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let dist = (w[0] + d * u - p).norm();
-            if dist < best.0 {
-                best = (dist, unwrapped[i] + u * (unwrapped[i + 1] - unwrapped[i]));
-            }
-        }
-        best.1
+    let over = |peaks: &[Real], limit: &dyn Fn(usize) -> Real, unit: &str| -> Vec<String> {
+        peaks
+            .iter()
+            .enumerate()
+            .filter(|(k, p)| **p > limit(*k) * (1.0 + 1e-9))
+            .map(|(k, p)| format!("joint {} {:.4} {unit} (limit {})", k + 1, p, limit(k)))
+            .collect()
     };
-    let phis = rounded.iter().map(orientation).collect();
-    (rounded, phis)
+    let mut broken = over(
+        &s.peak_joint_rate_rad_s,
+        &|k| arm_velocity_limit(robot, k),
+        "rad/s",
+    );
+    broken.extend(over(
+        &s.peak_tau_nm,
+        &|k| robot.joint_body(k).torque_limit,
+        "N m",
+    ));
+    if !broken.is_empty() {
+        return Some((
+            CaptureStatus::LimitsViolated,
+            format!("the trajectory breaks the limits: {}", broken.join(", ")),
+        ));
+    }
+    if !(s.sim_goal_error_m <= tolerance) {
+        return Some((
+            CaptureStatus::ToleranceNotReached,
+            format!(
+                "the forward simulation of the planned torques ends {:.3e} m from the grasp \
+                 point (the trajectory {:.3e} m); grasp.tolerance_m = {} m",
+                s.sim_goal_error_m, s.goal_error_m, tolerance
+            ),
+        ));
+    }
+    None
 }
 
 fn arm_velocity_limit(robot: &crate::model::Robot, k: usize) -> Real {

@@ -23,6 +23,13 @@ pub enum CaptureStatus {
     TrackingFailed,
     /// The final trajectory violates `d_safe` or the joint limits (see `collisions`).
     InCollision,
+    /// The final trajectory is clear but breaks a joint rate or torque limit.
+    LimitsViolated,
+    /// The trajectory, or the forward simulation of its torques, ends farther from the grasp
+    /// point than `grasp.tolerance_m`.
+    ToleranceNotReached,
+    /// The end effector starts within `grasp.tolerance_m` of the grasp point: nothing to plan.
+    AlreadyAtGoal,
 }
 
 impl CaptureStatus {
@@ -36,6 +43,9 @@ impl CaptureStatus {
             CaptureStatus::Timeout => "timeout",
             CaptureStatus::TrackingFailed => "tracking_failed",
             CaptureStatus::InCollision => "in_collision",
+            CaptureStatus::LimitsViolated => "limits_violated",
+            CaptureStatus::ToleranceNotReached => "tolerance_not_reached",
+            CaptureStatus::AlreadyAtGoal => "already_at_goal",
         }
     }
 }
@@ -147,24 +157,6 @@ pub struct CaptureSummary {
     /// `∫ (w_E T + w_τ ‖τ‖²) dt` of the returned trajectory (the dynamic layers' objective on
     /// the executed motion, weights of `optimization`; any policy).
     pub executed_objective: Real,
-    /// Executed objective of the plan before the dynamic layers (NaN for policy `none`).
-    pub objective_before_layers: Real,
-    /// Executed objective of the energy layer's plan (NaN when it moved nothing or its path
-    /// could not be tracked).
-    pub objective_energy_layer: Real,
-    /// Executed objective with the corners rounded (NaN when nothing was rounded).
-    pub objective_corner_rounding: Real,
-    /// Executed objective with the torque layer's orientations (NaN when it found no sequence
-    /// or they could not be tracked).
-    pub objective_torque_layer: Real,
-    /// The energy layer's plan was kept (it lowered the executed objective).
-    pub energy_layer_kept: bool,
-    /// The rounded corners were kept.
-    pub corner_rounding_kept: bool,
-    /// The torque layer's orientations were kept.
-    pub torque_layer_kept: bool,
-    /// Rounds of the torque layer kept (each starts from the last kept tracking).
-    pub torque_layer_rounds: usize,
     /// Radius of the corner arcs tried or applied (m; 0 = none).
     pub corner_radius_m: Real,
 }
@@ -205,14 +197,6 @@ impl Default for CaptureSummary {
             greedy_objective: nan,
             energy_layer_moves: 0,
             executed_objective: nan,
-            objective_before_layers: nan,
-            objective_energy_layer: nan,
-            objective_corner_rounding: nan,
-            objective_torque_layer: nan,
-            energy_layer_kept: false,
-            corner_rounding_kept: false,
-            torque_layer_kept: false,
-            torque_layer_rounds: 0,
             corner_radius_m: 0.0,
         }
     }
@@ -252,6 +236,8 @@ pub struct CapturePlan {
     pub collisions: Vec<Collision>,
     /// Summary.
     pub summary: CaptureSummary,
+    /// What each dynamic stage did, in order (empty for policy `none`).
+    pub stages: Vec<super::refine::StageReport>,
 }
 
 impl CapturePlan {
@@ -273,6 +259,7 @@ impl CapturePlan {
             simulation_min_clearance: Vec::new(),
             collisions: Vec::new(),
             summary: CaptureSummary::default(),
+            stages: Vec::new(),
         }
     }
 }

@@ -2,7 +2,7 @@
 //! robot executes, and the objective of the dynamic layers measured on it.
 
 use super::options::CaptureOptions;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::layers::planar_arm::N_JOINTS;
 use crate::layers::KinematicLayer;
 use crate::math::Real;
@@ -19,6 +19,40 @@ pub(crate) struct Timed<'l> {
     pub traj: Trajectory,
     /// What the timing changed, for the plan's message ("" when nothing).
     pub note: String,
+}
+
+/// Most trajectory samples one plan may have (1e6 rows of 25 numbers: 200 MB); the shipped
+/// scenarios have about 6e3.
+pub const MAX_SAMPLES: Real = 1e6;
+
+/// Most RK4 steps of the forward simulation of one plan (about a minute of work; the shipped
+/// scenarios take about 6e3).
+pub const MAX_SIMULATION_STEPS: Real = 1e7;
+
+/// Rejects a timing whose sample or simulation-step count would exceed the bounds above, before
+/// anything is allocated (issue 11: `duration_s = 1e9` at 5 ms is 2e11 samples).
+pub(crate) fn check_counts(duration: Real, options: &CaptureOptions) -> Result<()> {
+    let timing_key = match options.time_law.timing {
+        TimeLawTiming::Duration(_) => "time_law.duration_s",
+        TimeLawTiming::MaxEeSpeed(_) => "time_law.max_ee_speed_m_s",
+    };
+    let sim = &options.simulation;
+    for (count, limit, what, step_key, step) in [
+        (duration / sim.sample_dt_s, MAX_SAMPLES, "trajectory samples", "simulation.sample_dt_s", sim.sample_dt_s),
+        (duration / sim.dt_s, MAX_SIMULATION_STEPS, "simulation steps", "simulation.dt_s", sim.dt_s),
+    ] {
+        if !(count <= limit) {
+            return Err(Error::invalid(
+                timing_key,
+                format!("a duration of {duration:.3e} s"),
+                format!(
+                    "a timing with at most {limit:.0e} {what}: {duration:.3e} s at \
+                     {step_key} = {step} s is {count:.1e}; shorten the motion or raise {step_key}"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Peak |column `col`| over rows of `width`.
@@ -40,6 +74,7 @@ pub(crate) fn time_tracked<'l>(
     let nv = robot.nv();
     let length = *tracked.s.last().unwrap_or(&0.0);
     let law = TimeLaw::new(length, &options.time_law)?;
+    check_counts(law.duration, options)?;
     let mut reference = Reference {
         layer,
         spline: tracked.spline.clone(),
@@ -56,6 +91,7 @@ pub(crate) fn time_tracked<'l>(
     let mut note = String::new();
     if ratio > 1.0 {
         if let TimeLawTiming::MaxEeSpeed(_) = options.time_law.timing {
+            check_counts(law.duration * ratio * 1.01, options)?;
             reference.law = law.with_duration(law.duration * ratio * 1.01);
             traj = sample_trajectory(&reference, dt)?;
             note = format!(
