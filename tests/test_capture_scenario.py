@@ -155,21 +155,26 @@ _BASE = ('kind = "planar"\n[base]\nmass_kg = 200.0\n'
          'inertia_kg_m2 = [[33.3, 0.0, 0.0], [0.0, 33.3, 0.0], [0.0, 0.0, 33.3]]\n')
 
 
+_EE = '[ee]\nparent = "j3"\nxyz_m = [0.3, 0.0, 0.0]\n'
+
+
 def _dh_robot(n: int) -> str:
     rows = "".join(f'[[dh.rows]]\na_m = 0.3\n{_LINK}\n' for _ in range(n))
     return f'name = "dh{n}"\n{_BASE}[dh]\nmount_xyz_m = [0.5, 0.0, 0.0]\n{rows}'
 
 
 def _joint(name: str, parent: str, kind: str = "revolute", xyz: str = "[0.5, 0.0, 0.0]") -> str:
-    return f'[[joints]]\nname = "{name}"\nparent = "{parent}"\nkind = "{kind}"\nxyz_m = {xyz}\n{_LINK}\n'
+    # A planar prismatic joint slides in the x–y plane (docs/robot-format.md).
+    axis = "[1.0, 0.0, 0.0]" if kind == "prismatic" else "[0.0, 0.0, 1.0]"
+    return f'[[joints]]\nname = "{name}"\nparent = "{parent}"\nkind = "{kind}"\nxyz_m = {xyz}\naxis = {axis}\n{_LINK}\n'
 
 
 @pytest.mark.parametrize(("robot", "joints", "reason"), [
     (_dh_robot(1), 1, "2 bodies and 1 joint coordinates"),
     (_dh_robot(8), 8, "9 bodies and 8 joint coordinates"),
     (f'name = "p"\n{_BASE}' + _joint("j1", "base") + _joint("j2", "j1", "prismatic", "[0.5, 0.0, 0.0]")
-     + _joint("j3", "j2"), 3, "joint `j2` is prismatic, not revolute"),
-    (f'name = "b"\n{_BASE}' + _joint("j1", "base") + _joint("j2", "j1") + _joint("j3", "j1"), 3,
+     + _joint("j3", "j2") + _EE, 3, "joint `j2` is prismatic, not revolute"),
+    (f'name = "b"\n{_BASE}' + _joint("j1", "base") + _joint("j2", "j1") + _joint("j3", "j1") + _EE, 3,
      "joint `j3` branches off body 1 (not a serial chain)"),
 ])
 def test_arms_capture_planning_cannot_use_are_named_with_the_reason(tmp_path: Path, robot: str, joints: int, reason: str) -> None:
