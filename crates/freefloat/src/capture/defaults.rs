@@ -1,13 +1,13 @@
-//! The defaults of the capture specification as a spec object (the keys `parse_spec` accepts,
+//! The defaults of the capture file as a JSON object (the keys `input::CaptureInput` reads,
 //! each at the value a missing key takes), so that the documentation can be tested against the
 //! code instead of repeating numbers that drift (docs/capture-pipeline.md, options table).
 
 use super::options::{CaptureOptions, OptimizationPolicy, DYNAMIC_CORNER_RADIUS_M};
 use crate::trajectory::time_law::{TimeLawKind, TimeLawTiming};
-use crate::trajectory::tracking::{ResolvedRateTask, TrackingMethod};
+use crate::layers::tracking::{ResolvedRateTask, TrackingMethod};
 use serde_json::{json, Value};
 
-/// The default of `grasp.tolerance_m` (m), also used by `parse_spec`.
+/// The default of `grasp.tolerance_m` (m).
 pub const GRASP_TOLERANCE_M: f64 = 1e-3;
 
 /// Every optional key of the spec at its default. `tracking.corner_radius_m` depends on the
@@ -31,6 +31,7 @@ pub fn default_spec() -> Value {
             "name": o.planner.name(),
             "max_iterations": o.termination.max_iterations,
             "time_limit_s": o.termination.time_limit_s,
+            "seed": o.seed,
         },
         "time_law": {
             "kind": match o.time_law.kind { TimeLawKind::MinJerk => "min_jerk", TimeLawKind::Trapezoidal => "trapezoidal" },
@@ -70,7 +71,7 @@ pub fn default_spec() -> Value {
             "weight_torque": o.optimization.torque.weight_torque,
         },
         "whole_arm_checking": o.whole_arm_checking,
-        "seed": o.seed,
+        "time_limit_s": o.time_limit_s,
     })
 }
 
@@ -83,7 +84,7 @@ mod tests {
         let d = default_spec();
         for (key, v) in d.as_object().expect("an object") {
             assert!(
-                v.is_object() || key == "whole_arm_checking" || key == "seed",
+                v.is_object() || key == "whole_arm_checking" || key == "time_limit_s",
                 "{key}"
             );
         }

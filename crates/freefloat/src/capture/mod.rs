@@ -7,14 +7,17 @@
 //! See docs/capture-pipeline.md for the pipeline, the options and their defaults, and the
 //! handling of the base drift.
 
+mod candidate;
+mod context;
 mod defaults;
+mod input;
 mod maps;
-mod optimize;
 mod options;
 mod plan;
 mod problem;
+mod refine;
 mod result;
-mod spec;
+mod stages;
 mod summary;
 mod timed;
 
@@ -28,5 +31,6 @@ pub use options::{
 };
 pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
+pub use refine::{StageReport, MIN_RELATIVE_GAIN};
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};
-pub use spec::parse_spec;
+pub use input::{read_capture, CaptureInput};

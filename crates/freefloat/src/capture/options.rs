@@ -4,13 +4,17 @@ use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::layers::energy_layer::EnergyOptions;
 use crate::layers::torque::TorqueOptions;
+use crate::layers::tracking::TrackingOptions;
 use crate::layers::{ClearanceOptions, KinematicOptions};
 use crate::math::Real;
 use crate::planning::planners::ImprovedRrtStarOptions;
 use crate::planning::{PlannerConfig, Termination};
 use crate::trajectory::plan_simulation::PlanSimulationOptions;
 use crate::trajectory::time_law::TimeLawOptions;
-use crate::trajectory::tracking::TrackingOptions;
+
+/// Most checked configurations along one planned motion (`checker.ee_step_m`, `checker.delta_m`
+/// against the diagonal of the bounds; the defaults make about 1e2 on the shipped scenarios).
+pub const MAX_CHECKS_PER_MOTION: Real = 1e5;
 
 /// Options of the whole-arm checker and of the retries.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,7 +48,8 @@ impl Default for CheckerOptions {
 
 /// Which multi-layer optimization runs after the tree (docs/decisions.md, "Multi-layer
 /// optimization").
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum OptimizationPolicy {
     /// None: the first feasible (canonical) configuration per node, as before issue 5.
     None,
@@ -118,6 +123,9 @@ pub struct CaptureOptions {
     pub whole_arm_checking: bool,
     /// Seed of every random choice.
     pub seed: u64,
+    /// Wall-time limit of the whole capture (s; `None` = none): a stage that starts past it
+    /// stops the capture with `timeout`.
+    pub time_limit_s: Option<Real>,
 }
 
 impl CaptureOptions {
@@ -134,7 +142,9 @@ impl CaptureOptions {
 }
 
 impl Default for CaptureOptions {
-    /// Each layer's default; planner: [`CaptureOptions::default_planner`], 450 iterations or 5 s;
+    /// Each layer's default; planner: [`CaptureOptions::default_planner`], 450 iterations and no
+    /// wall-time limit (a time limit would make the tree, and so the plan, depend on the
+    /// machine's load: same seed, same plan; `time_limit_s` bounds the whole capture instead);
     /// whole-arm checking on; seed 0.
     fn default() -> Self {
         CaptureOptions {
@@ -142,7 +152,7 @@ impl Default for CaptureOptions {
             kinematic: KinematicOptions::default(),
             planner: Self::default_planner(),
             termination: Termination {
-                time_limit_s: Some(5.0),
+                time_limit_s: None,
                 max_iterations: Some(450),
                 first_solution: false,
                 cost_threshold: None,
@@ -154,6 +164,7 @@ impl Default for CaptureOptions {
             optimization: OptimizationOptions::default(),
             whole_arm_checking: true,
             seed: 0,
+            time_limit_s: None,
         }
     }
 }
@@ -174,6 +185,25 @@ impl CaptureOptions {
             .validate()
             .map_err(|e| e.map_field(|f| format!("planner.{f}")))?;
         if let Some(bounds) = bounds {
+            // Checks per planned motion: an edge can be as long as the bounds' diagonal.
+            let diag = (bounds.max - bounds.min).norm();
+            for (key, step) in [
+                ("checker.ee_step_m", self.checker.ee_step_m),
+                ("checker.delta_m", self.checker.delta_m),
+            ] {
+                let count = diag / step;
+                if step > 0.0 && !(count <= MAX_CHECKS_PER_MOTION) {
+                    return Err(Error::invalid(
+                        key,
+                        step,
+                        format!(
+                            "a step of at least {:.3e} m: a motion across the {diag:.3} m bounds \
+                             would take {count:.1e} checks; the limit is {MAX_CHECKS_PER_MOTION:.0e}",
+                            diag / MAX_CHECKS_PER_MOTION
+                        ),
+                    ));
+                }
+            }
             self.planner
                 .planner()
                 .validate(bounds)
@@ -198,6 +228,9 @@ impl CaptureOptions {
                     "a finite distance (> 0 m; margin >= 0 m)",
                 ));
             }
+        }
+        if let Some(t) = self.time_limit_s.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(Error::invalid("time_limit_s", t, "a finite time > 0 s"));
         }
         if c.max_attempts == 0 || c.max_attempts > 100 {
             return Err(Error::invalid(

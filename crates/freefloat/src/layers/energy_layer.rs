@@ -426,7 +426,7 @@ pub fn energy_layer(
         return Ok(out);
     };
     // Tracking's first pass solves every waypoint at the start attitude and keeps, for the rest
-    // of the path, any orientation shift it needs there (trajectory::tracking): an orientation
+    // of the path, any orientation shift it needs there (layers::tracking): an orientation
     // that is not feasible at the start attitude is not executed as asked. Measured on
     // paper_capture, such a shift near the goal (one 2.5° step) cost more torque than the layer
     // saved.

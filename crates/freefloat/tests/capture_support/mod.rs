@@ -34,20 +34,19 @@ pub fn paper_robot() -> Value {
 /// Start joints of paper_capture (rad): end effector near (1.6, −0.8) m, arm below the x axis.
 pub const Q_START: [f64; 3] = [-0.713, -0.3968, 1.0597];
 
-/// The `paper_capture` specification (docs/capture-pipeline.md).
+/// The `paper_capture` problem as its file says it (the robot inline as a spec object).
 pub fn paper_capture() -> Value {
     json!({
         "robot": paper_robot(),
-        "bounds": {"min": [0.4, -1.2], "max": [2.3, 1.0]},
-        "obstacles_inertial": [
+        "bounds": {"min_m": [0.4, -1.2], "max_m": [2.3, 1.0]},
+        "obstacles": [
             {"kind": "circle", "center": [1.3, -0.3], "radius": 0.08},
             {"kind": "circle", "center": [1.95, -0.35], "radius": 0.08},
             {"kind": "rect", "min": [1.88, 0.05], "max": [2.2, 0.45]}
         ],
-        "q0": [0.0, 0.0, 0.0, Q_START[0], Q_START[1], Q_START[2]],
-        "grasp": {"point": [1.75, 0.2], "tolerance_m": 0.001, "approach_rad": null},
-        "planner": {"max_iterations": 1500},
-        "seed": 1
+        "start": {"base_xy_m": [0.0, 0.0], "base_theta_rad": 0.0, "joints_rad": Q_START},
+        "grasp": {"point_m": [1.75, 0.2], "tolerance_m": 0.001, "approach_rad": null},
+        "planner": {"max_iterations": 1500, "seed": 1}
     })
 }
 
@@ -59,4 +58,32 @@ pub fn capsule_disc(a: [f64; 2], b: [f64; 2], r: f64, c: [f64; 2], rr: f64) -> f
     let t = (((c[0] - a[0]) * dx + (c[1] - a[1]) * dy) / len2).clamp(0.0, 1.0);
     let (px, py) = (a[0] + t * dx - c[0], a[1] + t * dy - c[1]);
     ((px * px + py * py).sqrt() - r - rr).max(0.0)
+}
+
+/// A planar arm of `n` links of `a` m on the paper robot's base, built like
+/// robots/planar_{2,4,7}link.toml (16 kg/m links, capsules of radius 3 cm, limits ±π).
+pub fn planar_robot(n: usize, a: f64) -> Value {
+    let m = 16.0 * a;
+    let (ixx, izz) = (
+        m * (0.06f64.powi(2) * 2.0) / 12.0,
+        m * (a * a + 0.06f64.powi(2)) / 12.0,
+    );
+    let rows: Vec<Value> = (1..=n)
+        .map(|k| {
+            json!({
+                "name": format!("j{k}"), "a_m": a, "alpha_rad": 0.0, "d_m": 0.0, "theta_rad": 0.0,
+                "position_limits": [-std::f64::consts::PI, std::f64::consts::PI],
+                "velocity_limit": 1.0, "torque_limit": 20.0,
+                "link": {
+                    "mass_kg": m, "com_m": [a / 2.0, 0.0, 0.0],
+                    "inertia_kg_m2": [[ixx, 0.0, 0.0], [0.0, izz, 0.0], [0.0, 0.0, izz]],
+                    "shape": {"kind": "capsule", "radius_m": 0.03, "length_m": a, "xyz_m": [a / 2.0, 0.0, 0.0]}
+                }
+            })
+        })
+        .collect();
+    let mut robot = paper_robot();
+    robot["name"] = json!(format!("planar_{n}link"));
+    robot["dh"]["rows"] = json!(rows);
+    robot
 }
