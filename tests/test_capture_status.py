@@ -98,4 +98,14 @@ def test_sample_and_step_counts_are_bounded_before_any_work(override: dict, key:
 def test_checker_steps_are_bounded_by_the_checks_they_make(key: str) -> None:
     with pytest.raises(ff.ScenarioError) as err:
         ff.plan_capture(PAPER, checker={key: 1e-12})
-    assert err.value.key_path == f"checker.{key}" and "1e+05" in str(err.value)
+    assert err.value.key_path == f"checker.{key}" and "the limit is 1e5" in str(err.value)
+
+
+def test_compare_at_the_goal_judges_nothing_as_improved() -> None:
+    # Issue 11: every variant was `exact` with 0 samples and "every metric improved".
+    sc = ff.load_capture_scenario(PAPER)
+    ee0 = ff.plan_capture(sc).trajectory.ee[0]  # the start end-effector point (exact plan)
+    at_goal = sc.with_overrides(grasp={"point_m": (float(ee0[0]), float(ee0[1]))})
+    c = ff.compare(at_goal, variants=["unoptimized", "multi-layer"])
+    assert {r.status for r in c.runs.values()} == {"already_at_goal"}
+    assert "already_at_goal" in (c.comparable() or "") and c.changes() == {} and c.not_improved() == []
