@@ -12,7 +12,7 @@ DEMO_OUT ?= out/demo
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export CARGO_TERM_COLOR ?= never
 
-.PHONY: demo test bench lint build build-test chromium clean
+.PHONY: demo test bench lint build build-test chromium clean fuzz
 
 $(BIN)/maturin:
 	$(PYTHON) -m venv $(VENV)
@@ -53,3 +53,9 @@ lint: build-test
 
 clean:
 	rm -rf $(VENV) target out
+
+# The long fuzz run (random seeds, FUZZ_EXAMPLES examples per property; counts in
+# docs/reliability.md). `make test` runs the same properties, bounded and derandomized.
+FUZZ_EXAMPLES ?= 3000
+fuzz: build-test
+	FREEFLOAT_FUZZ_PROFILE=long FREEFLOAT_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(BIN)/python -m pytest tests/test_fuzz.py -q --hypothesis-show-statistics

@@ -61,12 +61,12 @@ def test_plan_and_bench_report_a_planner_bug_in_one_line(tmp_path: Path, monkeyp
 
     monkeypatch.setattr("freefloat.planning.plan_scenario", bug)
     res = runner.invoke(app, ["plan", PAPER])
-    assert res.exit_code == 2, res.output
+    assert res.exit_code == 3, res.output  # an internal error, not bad input (docs/errors.md)
     assert res.output.strip() == "error: internal error in planner `rrt`: boom; please report this"
     assert not isinstance(res.exception, PlannerBugError)
     monkeypatch.setattr("freefloat.bench.run_benchmark", bug)
     res = runner.invoke(app, ["bench", "planners", PAPER, "--runs", "1", "--out", str(tmp_path / "b")])
-    assert res.exit_code == 2, res.output
+    assert res.exit_code == 3, res.output
     assert "error: internal error in planner `rrt`: boom" in res.output
     assert "Traceback" not in res.output and not isinstance(res.exception, PlannerBugError)
 

@@ -5,7 +5,6 @@ of scenario. Exit codes: 0 exact, 1 another planner status, 2 bad input."""
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -13,16 +12,23 @@ from typing import Any
 import numpy as np
 import typer
 
+from freefloat._outputs import check_dir_path, check_file_path, write_text_atomic
 from freefloat.errors import InvalidInputError
+from freefloat.json_output import strict_json
 
 
 def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | None, time_limit: float | None,
-        max_iterations: int | None, json_out: Path | None, figures: bool, gif: bool, whole_arm_checking: bool | None = None) -> None:
+        max_iterations: int | None, json_out: Path | None, figures: bool, gif: bool, whole_arm_checking: bool | None = None,
+        force: bool = False) -> None:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
     from freefloat.capture import LAYERS, load_capture_scenario, plan_capture
 
+    # Output paths are checked before the (long) planning, not after.
+    json_out = check_file_path(json_out, "--json")
+    if out is not None:
+        check_dir_path(out, "--out", "plan", force)
     console = Console(file=sys.stderr)
     planner_over: dict[str, Any] = {}
     if planner is not None:
@@ -55,11 +61,10 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
                 first[0] = False
                 bar.update(task, description=f"writing {label}")
 
-            written = result.write(out, figures=figures, gif=gif, progress=tick)
+            written = result.write(out, figures=figures, gif=gif, progress=tick, force=force)
             bar.advance(task)
     if json_out is not None:
-        json_out.parent.mkdir(parents=True, exist_ok=True)
-        json_out.write_text(json.dumps(result.to_dict(), allow_nan=False))
+        write_text_atomic(json_out, strict_json(result.to_dict()))
         written.append(json_out)
     _print_summary(result, LAYERS)
     if written:

@@ -1,14 +1,69 @@
-"""Helpers shared by the CLI modules (:mod:`freefloat._planning_cli`, :mod:`freefloat._robot_cli`)."""
+"""Helpers shared by the CLI modules (:mod:`freefloat._planning_cli`, :mod:`freefloat._robot_cli`,
+:mod:`freefloat._compare_cli`): the one error path from an exception to the user.
+
+Exit codes (docs/errors.md): 0 success (``exact`` for a plan), 1 a planner status other than
+``exact``, 2 bad input (a :class:`freefloat.InvalidInputError`, an unreadable file, an output
+path that cannot be written), 3 an internal error (any other :class:`freefloat.FreefloatError`,
+e.g. ``PlannerBugError``), 130 interrupted. Every error is one line on stderr, never a traceback.
+"""
 
 from __future__ import annotations
 
-from typing import NoReturn
+import functools
+from collections.abc import Callable
+from typing import Any, NoReturn, TypeVar
 
 import typer
 
+from freefloat.errors import FreefloatError, InvalidInputError
+
+#: Exit code of bad input.
+EXIT_INPUT = 2
+#: Exit code of an internal error (a freefloat bug or a numerical breakdown).
+EXIT_INTERNAL = 3
+#: Exit code after Ctrl-C (128 + SIGINT, the shell's convention).
+EXIT_INTERRUPTED = 130
+
+F = TypeVar("F", bound=Callable[..., Any])
+
 
 def fail(err: Exception) -> NoReturn:
-    """Prints ``error: <err>`` as one line on stderr and exits with status 2 (bad input or a
-    freefloat error: never a traceback)."""
-    typer.echo(f"error: {err}", err=True)
-    raise typer.Exit(code=2)
+    """Prints ``error: <err>`` as one line on stderr and exits with status 2 (bad input), or 3 for
+    a freefloat error that is not about the input (never a traceback)."""
+    code = EXIT_INTERNAL if isinstance(err, FreefloatError) and not isinstance(err, InvalidInputError) else EXIT_INPUT
+    message = " ".join(str(err).split("\n")) or type(err).__name__
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(code=code)
+
+
+def guarded(command: F) -> F:
+    """Wraps a command function so that every error reaches the user as one line and an exit
+    code: freefloat errors and bad values (``ValueError``) as input errors, file-system errors
+    (``OSError``: a folder that cannot be created, a disk full, ...) naming the path, Ctrl-C as
+    exit 130, anything else as an internal error (exit 3). ``typer.Exit`` and click's own usage
+    errors pass through unchanged."""
+
+    @functools.wraps(command)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return command(*args, **kwargs)
+        except (typer.Exit, typer.Abort):
+            raise
+        except FreefloatError as err:
+            fail(err)
+        except OSError as err:
+            where = f" `{err.filename}`" if err.filename else ""
+            typer.echo(f"error: cannot access{where}: {err.strerror or err}", err=True)
+            raise typer.Exit(code=EXIT_INPUT) from None
+        except ValueError as err:
+            # Input the commands pass on unchecked (a value the API rejects with a plain error).
+            fail(err)
+        except KeyboardInterrupt:
+            typer.echo("interrupted: no output was moved into place", err=True)
+            raise typer.Exit(code=EXIT_INTERRUPTED) from None
+        except Exception as err:  # a bug: still one line, with its class, and the internal code
+            message = " ".join(str(err).split("\n"))
+            typer.echo(f"error: internal error: {type(err).__name__}: {message} (a freefloat bug, please report)", err=True)
+            raise typer.Exit(code=EXIT_INTERNAL) from None
+
+    return wrapper  # type: ignore[return-value]

@@ -11,7 +11,8 @@ from typing import Optional
 
 import typer
 
-from freefloat._cli_util import fail
+from freefloat._cli_util import fail, guarded
+from freefloat._outputs import check_dir_path
 from freefloat.errors import FreefloatError
 
 
@@ -25,6 +26,7 @@ def compare_command(
     candidate: str = typer.Option("multi-layer", "--candidate", help="The variant judged against the baseline, metric by metric (improved / NOT improved)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write Figs. 19-22 and the metric bar chart."),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Write the animation embedded in the report."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out folder that is not a previous `compare` output (docs/errors.md)."),
 ) -> None:
     """Plan the variants of one capture on the same seed and compare them: metrics table
     (Markdown, CSV, JSON), Figs. 19-22 before (blue) / after (red), and a self-contained report.html."""
@@ -43,6 +45,7 @@ def compare_command(
     except FreefloatError as err:
         fail(err)
     out = out if out is not None else Path("out") / "compare" / sc.name
+    check_dir_path(out, "--out", "compare", force)  # before the (long) planning
     err_console = Console(file=sys.stderr)
     columns = (SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=err_console, transient=True) as bar:
@@ -64,7 +67,7 @@ def compare_command(
         labels = comparison.output_steps(figures=figures, gif=gif)
         bar.reset(task, total=len(labels), description="writing")
         started[0] = False
-        written = comparison.write(out, figures=figures, gif=gif, progress=lambda label: tick(f"writing {label}"))
+        written = comparison.write(out, figures=figures, gif=gif, progress=lambda label: tick(f"writing {label}"), force=force)
         bar.advance(task)
     console = Console(width=max(120, Console().width))
     console.print(Markdown(comparison.to_markdown()))
@@ -88,4 +91,4 @@ def compare_command(
 
 def register(app: typer.Typer) -> None:
     """Adds ``compare`` to ``app``."""
-    app.command("compare")(compare_command)
+    app.command("compare")(guarded(compare_command))

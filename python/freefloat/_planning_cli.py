@@ -3,15 +3,16 @@ Registered on the app in :mod:`freefloat.cli`."""
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import List, Optional
 
 import typer
 
-from freefloat._cli_util import fail
+from freefloat._cli_util import fail, guarded
+from freefloat._outputs import check_dir_path, check_file_path, staged_dir, write_text_atomic
 from freefloat.errors import FreefloatError
+from freefloat.json_output import strict_json
 
 
 def plan_command(
@@ -28,6 +29,7 @@ def plan_command(
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Capture scenarios: write the animated GIF into --out."),
     whole_arm: Optional[bool] = typer.Option(None, "--whole-arm-checking/--no-whole-arm-checking",
                                               help="Capture scenarios: check every body (default: the scenario's) or only the end effector (Fig. 23b)."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out folder that is not a previous `plan` output (docs/errors.md)."),
 ) -> None:
     """Plan on a scenario and print a short summary. A 2D scenario plans a point path; a capture
     scenario (one that names a robot, docs/scenario-format.md) plans the free-floating arm."""
@@ -41,9 +43,14 @@ def plan_command(
         if first_solution or plot is not None:
             fail(ValueError("`--first-solution` and `--plot` are for 2D scenarios; a capture scenario writes its figures with `--out`"))
         _capture_cli.run(scenario, out=out, seed=seed, planner=planner, time_limit=time_limit, max_iterations=max_iterations,
-                         json_out=json_out, figures=figures, gif=gif, whole_arm_checking=whole_arm)
+                         json_out=json_out, figures=figures, gif=gif, whole_arm_checking=whole_arm, force=force)
         return
 
+    # Output paths are checked before planning; --out is staged and moved into place whole.
+    json_out = check_file_path(json_out, "--json")
+    plot = check_file_path(plot, "--plot")
+    if out is not None:
+        check_dir_path(out, "--out", "plan", force)
     try:
         sc = load_scenario(scenario)
         overrides = {}
@@ -59,20 +66,23 @@ def plan_command(
         region = shortest_to_goal_region(world, sc.problem.start, sc.problem.goal, sc.problem.goal_tolerance)
     except FreefloatError as err:  # bad input, or a PlannerBugError: one line, never a traceback
         fail(err)
-    if out is not None:
-        json_out = json_out or out / "plan.json"
-        plot = plot or out / "plan.png"
-    if json_out is not None:
-        json_out.parent.mkdir(parents=True, exist_ok=True)
-        data = result.to_dict()
-        data["scenario"] = sc.name
-        data["shortest_length"] = sp.length if sp else None
-        data["shortest_length_to_goal_region"] = region
-        json_out.write_text(json.dumps(data, indent=2))
-    if plot is not None:
-        from freefloat import plotting
+    data = result.to_dict()
+    data["scenario"] = sc.name
+    data["shortest_length"] = sp.length if sp else None
+    data["shortest_length_to_goal_region"] = region
 
-        plotting.plot_plan(plot, world, result, sc.problem.start, sc.problem.goal, sp.path if sp else None)
+    def write(json_path: Path | None, plot_path: Path | None) -> None:
+        if json_path is not None:
+            write_text_atomic(json_path, strict_json(data))
+        if plot_path is not None:
+            from freefloat import plotting
+
+            plotting.plot_plan(plot_path, world, result, sc.problem.start, sc.problem.goal, sp.path if sp else None)
+
+    if out is not None:
+        with staged_dir(out, "plan", force) as tmp:
+            write(None if json_out else tmp / "plan.json", None if plot else tmp / "plan.png")
+    write(json_out, plot)
     s = result.stats
     if result.status in ("invalid_start", "invalid_goal"):
         typer.echo(f"{result.planner}: {result.status}: {result.message}")
@@ -145,5 +155,5 @@ def bench_planners(
 
 def register(app: typer.Typer, bench_app: typer.Typer) -> None:
     """Adds ``plan`` to ``app`` and ``planners`` to the ``bench`` sub-app."""
-    app.command("plan")(plan_command)
-    bench_app.command("planners")(bench_planners)
+    app.command("plan")(guarded(plan_command))
+    bench_app.command("planners")(guarded(bench_planners))

@@ -12,8 +12,10 @@ from typing import Any
 import numpy as np
 import typer
 
-from freefloat._cli_util import fail
-from freefloat.errors import FreefloatError
+from freefloat._cli_util import fail, guarded
+from freefloat._outputs import check_dir_path, staged_dir
+from freefloat.errors import FreefloatError, InvalidParameterError
+from freefloat.json_output import strict_json
 from freefloat.robot import Robot
 
 #: The shipped robot files of a source checkout (``make`` installs freefloat editable from it).
@@ -70,9 +72,11 @@ def simulate(
     tau: str | None,
     record_every: int,
     tau_csv: Path | None = None,
+    force: bool = False,
 ) -> None:
     """Simulates the full dynamics under joint torques (constant, or one CSV row per step);
     writes trajectory.csv and summary.json."""
+    check_dir_path(out, "--out", "simulate", force)  # before the simulation
     try:
         robot = Robot.from_file(path)
         q = _floats("q0", q0)
@@ -86,7 +90,19 @@ def simulate(
                                 integrator=integrator, record_every=record_every)
     except FreefloatError as err:
         fail(err)
-    out.mkdir(parents=True, exist_ok=True)
+    final = out
+    with staged_dir(final, "simulate", force) as out:
+        _write_simulation(out, path, robot, result, integrator, dt_s, duration_s)
+    out = final
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    d = summary["drift"]
+    typer.echo(f"{summary['samples']} samples -> {out / 'trajectory.csv'}")
+    typer.echo(f"drift: linear momentum {d['linear_momentum']:.3e} kg m/s, angular momentum "
+               f"{d['angular_momentum']:.3e} kg m^2/s, energy {d['energy']:.3e} J "
+               f"({d['energy_relative']:.3e} relative), CoM {d['com']:.3e} m")
+
+
+def _write_simulation(out: Path, path: Path, robot: Robot, result: Any, integrator: str, dt_s: float, duration_s: float) -> None:
     header = (["t_s"] + _q_names(robot) + _v_names(robot) + ["ee_x_m", "ee_y_m", "ee_z_m", "com_x_m", "com_y_m", "com_z_m",
               "px", "py", "pz", "lx", "ly", "lz", "energy_j", "work_j"])
     with (out / "trajectory.csv").open("w", newline="") as f:
@@ -106,12 +122,7 @@ def simulate(
         "units": {"linear_momentum": "kg m/s", "angular_momentum": "kg m^2/s (about the inertial origin)",
                   "energy": "J (|E - E0 - W|)", "com": "m (from uniform motion)"},
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    d = summary["drift"]
-    typer.echo(f"{summary['samples']} samples -> {out / 'trajectory.csv'}")
-    typer.echo(f"drift: linear momentum {d['linear_momentum']:.3e} kg m/s, angular momentum "
-               f"{d['angular_momentum']:.3e} kg m^2/s, energy {d['energy']:.3e} J "
-               f"({d['energy_relative']:.3e} relative), CoM {d['com']:.3e} m")
+    (out / "summary.json").write_text(strict_json(summary))
 
 
 def _torque_table(path: Path) -> np.ndarray:
@@ -150,10 +161,19 @@ def _per_call_us(fn, calls: int) -> float:
     return best * 1e6
 
 
+#: Bounds of `bench dynamics`: a timing needs one call at least; beyond these the run takes hours
+#: or the J* batch (batch × nq doubles in, batch × 2 × 7 out) needs gigabytes.
+BENCH_CALLS_RANGE = (1, 10_000_000)
+BENCH_BATCH_RANGE = (1, 10_000_000)
+
+
 def bench_dynamics(calls: int, batch: int, robots_dir: Path = ROBOTS_DIR) -> None:
     """Per-call times (µs) from Python of H, C v, J*, forward dynamics for the paper robot and the
     spatial 7-joint arm (``robots_dir``/paper_3link.toml, spatial_7dof.toml), with Pinocchio's
     beside them when ``pin`` is installed."""
+    for option, value, (lo, hi) in (("--calls", calls, BENCH_CALLS_RANGE), ("--batch", batch, BENCH_BATCH_RANGE)):
+        if not lo <= value <= hi:
+            fail(InvalidParameterError(f"invalid value for `{option}`: {value}; allowed: an integer from {lo} to {hi:,}"))
     for name in ("paper_3link", "spatial_7dof"):
         if not (robots_dir / f"{name}.toml").is_file():
             fail(FileNotFoundError(
@@ -221,11 +241,13 @@ def register(app: typer.Typer, bench_app: typer.Typer) -> None:
     app.add_typer(robot_app, name="robot")
 
     @robot_app.command("info")
+    @guarded
     def _info(path: Path = typer.Argument(..., help="Robot TOML file (docs/robot-format.md).")) -> None:
         """Print the robot's kind, DOF, masses, inertias and limits."""
         robot_info(path)
 
     @app.command("simulate")
+    @guarded
     def _simulate(
         path: Path = typer.Argument(..., help="Robot TOML file."),
         out: Path = typer.Option(Path("out/simulate"), "--out", help="Output directory (trajectory.csv, summary.json)."),
@@ -237,11 +259,13 @@ def register(app: typer.Typer, bench_app: typer.Typer) -> None:
         tau: str = typer.Option(None, "--tau", help="Constant joint torques, N m, comma-separated (default: zero)."),
         tau_csv: Path = typer.Option(None, "--tau-csv", help="CSV of joint torques, one row per step (held; last row after)."),
         record_every: int = typer.Option(10, "--record-every", help="Write every this many steps."),
+        force: bool = typer.Option(False, "--force", help="Write into a non-empty --out folder that is not a previous `simulate` output (docs/errors.md)."),
     ) -> None:
         """Simulate the full free-floating dynamics and report momentum/energy/CoM drift."""
-        simulate(path, out, duration_s, dt_s, integrator, q0, v0, tau, record_every, tau_csv)
+        simulate(path, out, duration_s, dt_s, integrator, q0, v0, tau, record_every, tau_csv, force=force)
 
     @bench_app.command("dynamics")
+    @guarded
     def _bench_dynamics(
         calls: int = typer.Option(20000, "--calls", help="Calls per timing."),
         batch: int = typer.Option(100000, "--batch", help="Rows of the J* batch."),

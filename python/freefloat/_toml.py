@@ -26,12 +26,26 @@ def _finite(v: float) -> float:
     return v
 
 
+# Strict scalars: a string is never turned into a number or a boolean ("14", "yes", "off" are
+# errors), a boolean is not a number, a number is not a boolean; an integer is a valid float.
+# Containers stay lax so that TOML arrays (lists) fill tuple fields.
+#: A float (or integer) field.
+Float = Annotated[float, pydantic.Strict()]
+#: An integer field (not a bool, not a float, not a string).
+Int = Annotated[int, pydantic.Strict()]
+#: A boolean field (``true``/``false`` only).
+Bool = Annotated[bool, pydantic.Strict()]
+#: A string field (not a number).
+Str = Annotated[str, pydantic.Strict()]
+
 #: A float field that rejects NaN and ±inf (TOML spells them ``nan`` and ``inf``).
-Finite = Annotated[float, pydantic.AfterValidator(_finite)]
+Finite = Annotated[float, pydantic.Strict(), pydantic.AfterValidator(_finite)]
 
 
 class StrictModel(pydantic.BaseModel):
-    """Base of every file model: unknown keys are errors, values are not coerced from strings."""
+    """Base of every file model: unknown keys are errors; fields use the strict scalars above
+    (:data:`Float`, :data:`Int`, :data:`Bool`, :data:`Str`, :data:`Finite`), so values are not
+    coerced from strings."""
 
     model_config = pydantic.ConfigDict(extra="forbid", strict=False, frozen=True)
 
@@ -125,6 +139,9 @@ def load_model(model: type[M], path: str | Path) -> M:
         text = path.read_text(encoding="utf-8")
     except OSError as err:
         raise ScenarioError(str(path), "<file>", str(path), f"cannot be read: {err.strerror}") from None
+    except UnicodeDecodeError as err:
+        raise ScenarioError(str(path), "<file>", str(path),
+                            f"is not UTF-8 text (byte {err.object[err.start]:#04x} at offset {err.start}); TOML files are UTF-8") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:

@@ -8,12 +8,12 @@ Runs are sequential so that wall times are not disturbed by each other; seeds ar
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from freefloat.json_output import strict_json
 from freefloat.planning import PLANNERS, PlanResult, plan_scenario, shortest_path, shortest_to_goal_region
 from freefloat.scenario import Scenario
 
@@ -142,7 +142,7 @@ def run_benchmark(
         "shortest_length_to_goal_point": sp.length if sp else None,
         "planners": summarize(rows, planners),
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "summary.json").write_text(strict_json(summary))
     if figures:
         from freefloat import plotting
 

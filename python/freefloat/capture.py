@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from freefloat import _args
 from freefloat import _core
 from freefloat._toml import load_model, validate
 from freefloat.capture_scenario import CaptureScenarioFile
@@ -119,7 +120,7 @@ class CaptureScenario:
         if seed is not None:
             spec["seed"] = _seed(seed)
         if whole_arm_checking is not None:
-            spec["whole_arm_checking"] = bool(whole_arm_checking)
+            spec["whole_arm_checking"] = _args.boolean("whole_arm_checking", whole_arm_checking)
         return spec
 
     def spec_json(self, **kwargs: Any) -> str:
@@ -145,7 +146,7 @@ class CaptureScenario:
             from freefloat.errors import InvalidParameterError
 
             raise InvalidParameterError(f"invalid value for `direction_rad`: {direction_rad!r}; allowed: a finite angle (rad)")
-        raw = _core.energy_map(self.spec_json(), xa, ya, float(direction_rad))
+        raw = _core.energy_map(self.spec_json(), xa, ya, _args.real("direction_rad", direction_rad, finite=False))
         return EnergyMap(xs=xa, ys=ya, direction_rad=float(direction_rad), energy=np.asarray(raw["energy"]),
                          orientation_rad=np.asarray(raw["orientation_rad"]))
 
@@ -411,12 +412,18 @@ class CaptureResult:
         return _plain(out)
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
-              progress: Callable[[str], None] | None = None) -> list[Path]:
+              progress: Callable[[str], None] | None = None, *, force: bool = False) -> list[Path]:
         """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
-        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file."""
-        from freefloat import capture_output
+        into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file.
+        The files are written into a temporary folder and moved into place when complete; a
+        previous plan output in ``out_dir`` is replaced whole, any other non-empty folder needs
+        ``force=True`` (:mod:`freefloat._outputs`, docs/errors.md)."""
+        from freefloat import _outputs, capture_output
 
-        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress)
+        final = Path(out_dir)
+        with _outputs.staged_dir(final, "plan", force) as tmp:
+            written = capture_output.write_all(self, tmp, figures=figures, gif=gif, progress=progress)
+        return [final / p.relative_to(tmp) for p in written]
 
 
 def _arr(x: Any, shape_tail: tuple[int, ...] = ()) -> Array:

@@ -4,12 +4,13 @@
 from __future__ import annotations
 
 import csv
-import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from freefloat.json_output import strict_json
 
 if TYPE_CHECKING:
     from freefloat.capture import CaptureResult
@@ -58,7 +59,7 @@ def write_csv(result: CaptureResult, path: Path) -> Path:
 def write_summary(result: CaptureResult, path: Path, files: list[str]) -> Path:
     data = result.summary_dict()
     data["files"] = files
-    path.write_text(json.dumps(data, indent=2, allow_nan=False))
+    path.write_text(strict_json(data))
     return path
 
 

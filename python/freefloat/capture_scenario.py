@@ -18,7 +18,7 @@ from typing import Annotated, Any, Literal
 
 import pydantic
 
-from freefloat._toml import StrictModel
+from freefloat._toml import Bool, Float, Int, Str, StrictModel
 from freefloat.robot_file import RobotFile
 from freefloat.scenario import Obstacle
 
@@ -29,9 +29,9 @@ def _finite(v: float) -> float:
     return v
 
 
-Finite = Annotated[float, pydantic.AfterValidator(_finite)]
-Positive = Annotated[float, pydantic.Field(gt=0), pydantic.AfterValidator(_finite)]
-NonNegative = Annotated[float, pydantic.Field(ge=0), pydantic.AfterValidator(_finite)]
+Finite = Annotated[Float, pydantic.AfterValidator(_finite)]
+Positive = Annotated[Float, pydantic.Field(gt=0), pydantic.AfterValidator(_finite)]
+NonNegative = Annotated[Float, pydantic.Field(ge=0), pydantic.AfterValidator(_finite)]
 Point = tuple[Finite, Finite]
 
 
@@ -76,28 +76,28 @@ class ClearanceFile(StrictModel):
 
     d_safe_m: Positive | None = None
     k: Positive | None = None
-    a: Annotated[float, pydantic.Field(gt=1), pydantic.AfterValidator(_finite)] | None = None
+    a: Annotated[Float, pydantic.Field(gt=1), pydantic.AfterValidator(_finite)] | None = None
 
 
 class KinematicFile(StrictModel):
     """Kinematic layer: orientation grid, flexibility pruning and singularity threshold."""
 
-    orientation_samples: Annotated[int, pydantic.Field(ge=4, le=100_000)] | None = None
-    min_flexibility: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
+    orientation_samples: Annotated[Int, pydantic.Field(ge=4, le=100_000)] | None = None
+    min_flexibility: Annotated[Float, pydantic.Field(ge=0, le=1)] | None = None
     manipulability_threshold: NonNegative | None = None
-    flexibility_saturation: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
+    flexibility_saturation: Annotated[Float, pydantic.Field(ge=0, le=1)] | None = None
 
 
 class PlannerFile(StrictModel):
     """Tree-expanding layer: the planner (default the improved RRT*) and its limits."""
 
-    name: str | None = None
-    seed: Annotated[int, pydantic.Field(ge=0)] = 0
-    max_iterations: Annotated[int, pydantic.Field(gt=0)] | None = None
+    name: Str | None = None
+    seed: Annotated[Int, pydantic.Field(ge=0)] = 0
+    max_iterations: Annotated[Int, pydantic.Field(gt=0)] | None = None
     time_limit_s: Positive | None = None
     #: Options of the chosen planner (docs/scenario-format.md, planner options), e.g. ``step = 0.1``;
     #: absent: the core's defaults for capture (docs/capture-pipeline.md).
-    options: dict[str, bool | int | float | str] = {}
+    options: dict[str, Bool | Int | Float | Str] = {}
 
 
 class TimeLawFile(StrictModel):
@@ -121,8 +121,8 @@ class TrackingFile(StrictModel):
     method: Literal["momentum", "resolved_rate"] | None = None
     tolerance_m: Positive | None = None
     waypoint_spacing_m: Positive | None = None
-    max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
-    corner_radius_m: Annotated[float, pydantic.Field(ge=0, le=10)] | None = None
+    max_iterations: Annotated[Int, pydantic.Field(ge=1, le=10_000)] | None = None
+    corner_radius_m: Annotated[Float, pydantic.Field(ge=0, le=10)] | None = None
     resolved_rate_task: Literal["pose", "position"] | None = None
     """Resolved rate only: track the EE pose (position and planned orientation, the whole J*) or
     the position only (minimum-norm joint motion)."""
@@ -136,7 +136,7 @@ class CheckerFile(StrictModel):
     margin_m: NonNegative | None = None
     delta_m: Positive | None = None
     ee_step_m: Positive | None = None
-    max_attempts: Annotated[int, pydantic.Field(ge=1, le=100)] | None = None
+    max_attempts: Annotated[Int, pydantic.Field(ge=1, le=100)] | None = None
     #: Base attitude predicted for a node while planning: after a straight joint motion from the
     #: start (``straight_line``) or the start attitude (``start``, for comparison).
     attitude_prediction: Literal["straight_line", "start"] | None = None
@@ -159,16 +159,16 @@ class OptimizationFile(StrictModel):
     policy: Literal["none", "greedy", "dp"] | None = None
     #: Energy layer: sampling disc radius (m), samples per iteration, pickup probability p,
     #: iterations per vertex, relative convergence tolerance.
-    radius_m: Annotated[float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
-    samples: Annotated[int, pydantic.Field(ge=1, le=1000)] | None = None
-    pickup_probability: Annotated[float, pydantic.Field(ge=0, le=1)] | None = None
-    max_iterations: Annotated[int, pydantic.Field(ge=1, le=10_000)] | None = None
-    tolerance: Annotated[float, pydantic.Field(gt=0, lt=1)] | None = None
+    radius_m: Annotated[Float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
+    samples: Annotated[Int, pydantic.Field(ge=1, le=1000)] | None = None
+    pickup_probability: Annotated[Float, pydantic.Field(ge=0, le=1)] | None = None
+    max_iterations: Annotated[Int, pydantic.Field(ge=1, le=10_000)] | None = None
+    tolerance: Annotated[Float, pydantic.Field(gt=0, lt=1)] | None = None
     #: Torque layer: orientation lattice step h (rad), window M steps on each side, largest
     #: change R steps per waypoint, weights w_E (1/J) and w_τ (1/(N² m² s)).
-    orientation_step_rad: Annotated[float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
-    orientation_steps: Annotated[int, pydantic.Field(ge=0, le=50)] | None = None
-    orientation_rate_steps: Annotated[int, pydantic.Field(ge=1, le=20)] | None = None
+    orientation_step_rad: Annotated[Float, pydantic.Field(gt=0, le=1), pydantic.AfterValidator(_finite)] | None = None
+    orientation_steps: Annotated[Int, pydantic.Field(ge=0, le=50)] | None = None
+    orientation_rate_steps: Annotated[Int, pydantic.Field(ge=1, le=20)] | None = None
     weight_energy: NonNegative | None = None
     weight_torque: NonNegative | None = None
 
@@ -176,10 +176,10 @@ class OptimizationFile(StrictModel):
 class CaptureScenarioFile(StrictModel):
     """A capture scenario file."""
 
-    name: str
-    description: str = ""
+    name: Str
+    description: Str = ""
     #: A robot file path (relative to the scenario file) or an inline robot table.
-    robot: str | RobotFile
+    robot: Str | RobotFile
     start: StartFile
     grasp: GraspFile
     bounds: BoundsFile | None = None
@@ -195,7 +195,7 @@ class CaptureScenarioFile(StrictModel):
     checker: CheckerFile = CheckerFile()
     optimization: OptimizationFile = OptimizationFile()
     #: false: only the end effector is checked against obstacles (the Fig. 23b ablation).
-    whole_arm_checking: bool = True
+    whole_arm_checking: Bool = True
 
     def q0(self) -> list[float]:
         """``[x0, y0, θ0, q1..qn]`` of the start."""

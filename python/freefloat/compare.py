@@ -16,7 +16,6 @@ from __future__ import annotations
 import csv
 import dataclasses
 import io
-import json
 import math
 import shlex
 import time
@@ -24,6 +23,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from freefloat.json_output import strict_json
 from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
 from freefloat.compare_metrics import (
     SUMMARY_OBJECTIVES,
@@ -315,7 +315,7 @@ class Comparison:
         }
 
     def to_json(self) -> str:
-        return json.dumps(self.to_dict(), indent=2, allow_nan=False)
+        return strict_json(self.to_dict())
 
     def command(self, out_dir: str | Path, *, figures: bool = True, gif: bool = True) -> str:
         """The shell command that regenerates ``out_dir``."""
@@ -343,14 +343,21 @@ class Comparison:
         return compare_output.steps(self, figures=figures, gif=gif, report=report)
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True, report: bool = True, *,
-              variant_figures: bool = False, progress: Callable[[str], None] | None = None) -> list[Path]:
+              variant_figures: bool = False, progress: Callable[[str], None] | None = None,
+              force: bool = False) -> list[Path]:
         """Writes metrics.md/.csv/.json, each variant's trajectory.csv and summary.json in
         ``out_dir/<variant>/`` (and its capture figures with ``variant_figures``), the comparison
-        figures, the animation and ``report.html``; returns the paths written."""
-        from freefloat import compare_output
+        figures, the animation and ``report.html``; returns the paths written. Everything is
+        written into a temporary folder and moved into place when complete (an interrupted
+        compare leaves no complete-looking output); a previous compare output in ``out_dir`` is
+        replaced whole, any other non-empty folder needs ``force=True`` (docs/errors.md)."""
+        from freefloat import _outputs, compare_output
 
-        return compare_output.write_all(self, Path(out_dir), figures=figures, gif=gif, report=report,
-                                        variant_figures=variant_figures, progress=progress)
+        final = Path(out_dir)
+        with _outputs.staged_dir(final, "compare", force) as tmp:
+            written = compare_output.write_all(self, tmp, figures=figures, gif=gif, report=report,
+                                               variant_figures=variant_figures, progress=progress)
+        return [final / p.relative_to(tmp) for p in written]
 
     def __repr__(self) -> str:
         runs = ", ".join(f"{n}: {r.status}" for n, r in self.runs.items())

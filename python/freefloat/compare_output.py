@@ -49,7 +49,7 @@ def _stages_section(c: Comparison) -> str:
 
 def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: bool, variant_figures: bool,
               progress: Callable[[str], None] | None) -> list[Path]:
-    from freefloat import capture_plots, compare_plots, compare_report
+    from freefloat import capture_output, capture_plots, compare_plots, compare_report
 
     labels = iter(steps(c, figures=figures, gif=gif, report=report))
 
@@ -64,7 +64,8 @@ def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: boo
         if run.result is None:
             continue
         step()
-        written += run.result.write(out / name, figures=variant_figures, gif=False)
+        # Unstaged: the whole compare output is staged by Comparison.write.
+        written += capture_output.write_all(run.result, out / name, figures=variant_figures, gif=False)
     step()
     for name, text in zip(TABLES, (c.to_markdown() + _stages_section(c), c.to_csv(), c.to_json())):
         (out / name).write_text(text, encoding="utf-8")

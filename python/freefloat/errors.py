@@ -80,3 +80,14 @@ class OptionTypeError(InvalidInputError):
 
 class PlannerBugError(FreefloatError):
     """A planner produced a path that failed the exact check: a bug in freefloat, please report."""
+
+
+class OutputPathError(InvalidInputError):
+    """An output path (``--out``, ``--json``, ``--plot`` or a ``write`` folder) that cannot or may
+    not receive the outputs: the message names the option, the path and what is allowed."""
+
+    def __init__(self, option: str, path: str, problem: str) -> None:
+        self.option = option
+        self.path = path
+        self.problem = problem
+        super().__init__(f"`{option}` {path!r}: {problem}")

@@ -14,6 +14,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from freefloat import _args
 from freefloat import _core
 from freefloat.scenario import Circle, Obstacle, Polygon, Rect, RotatedRect, Scenario
 
@@ -27,7 +28,7 @@ def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
     from freefloat.errors import DimensionMismatchError, InvalidParameterError, NonFiniteError
 
     try:
-        arr = np.asarray(value, dtype=float)
+        arr = _args.real_array(name, value)
     except (TypeError, ValueError):
         raise InvalidParameterError(f"invalid value for `{name}`: {value!r}; allowed: a point (x, y) in m") from None
     if arr.shape != (2,):
@@ -39,11 +40,15 @@ def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
 
 
 def _count(name: str, value: Any, minimum: int, maximum: int = 2**64 - 1) -> int:
-    from freefloat.errors import InvalidParameterError
+    return _args.integer(name, value, minimum, maximum)
 
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not (minimum <= int(value) <= maximum):
-        raise InvalidParameterError(f"invalid value for `{name}`: {value!r}; allowed: an integer from {minimum} to {maximum}")
-    return int(value)
+
+def _planner_name(value: Any) -> str:
+    from freefloat.errors import OptionTypeError
+
+    if not isinstance(value, str):
+        raise OptionTypeError(f"invalid type for `planner`: {value!r}; allowed: one of {', '.join(PLANNERS)}")
+    return value
 
 
 def _bounds(value: Any) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -59,7 +64,7 @@ def _bounds(value: Any) -> tuple[tuple[float, float], tuple[float, float]]:
         shape = [len(row) for row in rows]
         raise DimensionMismatchError(f"`bounds` has rows of lengths {shape}, expected 2 rows of 2: {allowed}")
     try:
-        (x0, y0), (x1, y1) = [[float(x) for x in row] for row in rows]
+        (x0, y0), (x1, y1) = [[_args.real(f"bounds[{i}][{j}]", x, finite=False) for j, x in enumerate(row)] for i, row in enumerate(rows)]
     except (TypeError, ValueError):
         raise InvalidParameterError(f"invalid value for `bounds`: {value!r}; allowed: numbers {allowed}") from None
     return (x0, y0), (x1, y1)
@@ -212,14 +217,14 @@ def plan(
         world._native,
         _point("start", start),
         _point("goal", goal),
-        float(goal_tolerance),
-        str(planner),
+        _args.real("goal_tolerance", goal_tolerance, finite=False),
+        _planner_name(planner),
         seed,
-        dict(options),
-        None if time_limit_s is None else float(time_limit_s),
+        {k: _args.option(k, v) for k, v in options.items()},
+        None if time_limit_s is None else _args.real("time_limit_s", time_limit_s, finite=False),
         max_iterations,
-        bool(first_solution),
-        None if cost_threshold is None else float(cost_threshold),
+        _args.boolean("first_solution", first_solution),
+        None if cost_threshold is None else _args.real("cost_threshold", cost_threshold, finite=False),
     )
     t = raw["tree"]
     return PlanResult(

@@ -35,14 +35,24 @@ Array = npt.NDArray[np.float64]
 
 
 def _vec(name: str, x: npt.ArrayLike) -> Array:
-    a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
+    from freefloat._args import real_array
+
+    a = np.ascontiguousarray(real_array(name, x))
     if a.ndim != 1:
         raise DimensionMismatchError(f"`{name}` must be a 1-D array, got shape {a.shape}")
     return a
 
 
+def _real_arg(name: str, x: object) -> float:
+    from freefloat._args import real
+
+    return real(name, x, finite=False)
+
+
 def _rows(name: str, x: npt.ArrayLike) -> Array:
-    a = np.ascontiguousarray(np.asarray(x, dtype=np.float64))
+    from freefloat._args import real_array
+
+    a = np.ascontiguousarray(real_array(name, x))
     if a.ndim != 2:
         raise DimensionMismatchError(f"`{name}` must be a 2-D (N, ·) array, got shape {a.shape}")
     return a
@@ -404,10 +414,17 @@ class Robot:
         not enforced (check them with :meth:`check_limits` or the planner's layers)."""
         q0a = _vec("q0", q0)
         v0a = np.zeros(self.nv) if v0 is None else _vec("v0", v0)
-        t = np.zeros((1, self.n_joints)) if tau is None else np.asarray(tau, dtype=np.float64)
+        t = np.zeros((1, self.n_joints)) if tau is None else _rows("tau", np.atleast_2d(np.asarray(tau)) if np.ndim(tau) == 1 else tau)
         if t.ndim == 1:
             t = t.reshape(1, -1)
-        r = dict(self._core.simulate(q0a, v0a, _rows("tau", t), float(dt_s), float(duration_s), integrator, int(record_every)))
+        from freefloat import _args
+
+        dt = _args.real("dt_s", dt_s, finite=False)
+        duration = _args.real("duration_s", duration_s, finite=False)
+        every = _args.integer("record_every", record_every, 1, 2**32)
+        if not isinstance(integrator, str):
+            raise _args.OptionTypeError(f"invalid type for `integrator`: {integrator!r}; allowed: rk4, rk4_projected")
+        r = dict(self._core.simulate(q0a, v0a, _rows("tau", t), dt, duration, integrator, every))
         r["drift"] = Drift(**r["drift"])
         return SimulationResult(**r)
 
@@ -416,7 +433,7 @@ class Robot:
     ) -> ReducedKinematicsResult:
         """Zero-momentum base motion for a prescribed joint motion: ``joint_q``, ``joint_v`` (N, n)
         sampled every ``dt_s`` from t = 0; the base starts at the base part of q0."""
-        r = dict(self._core.reduced_kinematics(_vec("q0", q0), _rows("joint_q", joint_q), _rows("joint_v", joint_v), float(dt_s)))
+        r = dict(self._core.reduced_kinematics(_vec("q0", q0), _rows("joint_q", joint_q), _rows("joint_v", joint_v), _real_arg("dt_s", dt_s)))
         r["drift"] = Drift(**r["drift"])
         return ReducedKinematicsResult(**r)
 

@@ -11,9 +11,10 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
+import pydantic
 from pydantic import Field
 
-from freefloat._toml import Finite, StrictModel
+from freefloat._toml import Finite, Str, StrictModel
 
 # Every number in a robot file must be finite (the core checks the physics of the values).
 Vec3 = tuple[Finite, Finite, Finite]
@@ -29,6 +30,18 @@ class ShapeFile(StrictModel):
     radius_m: Finite | None = None
     length_m: Finite | None = None
     xyz_m: Vec3 = (0.0, 0.0, 0.0)
+
+    @pydantic.model_validator(mode="after")
+    def _keys_of_kind(self) -> ShapeFile:
+        # A key of the other kind is a mistake (a box has no radius), not something to ignore.
+        own = {"box": ("size_m",), "capsule": ("radius_m", "length_m")}[self.kind]
+        given = {k for k in ("size_m", "radius_m", "length_m") if getattr(self, k) is not None}
+        if given - set(own):
+            raise ValueError(f"a {self.kind} has {', '.join(own)} (and xyz_m); "
+                             f"{', '.join(sorted(given - set(own)))} belong to another kind")
+        if set(own) - given:
+            raise ValueError(f"a {self.kind} needs {', '.join(own)}")
+        return self
 
 
 class BaseFile(StrictModel):
@@ -51,8 +64,8 @@ class LinkFile(StrictModel):
 class JointFile(StrictModel):
     """One joint given explicitly; ``parent`` is ``base`` or an earlier joint."""
 
-    name: str
-    parent: str
+    name: Str
+    parent: Str
     kind: Literal["revolute", "prismatic", "fixed"]
     xyz_m: Vec3 = (0.0, 0.0, 0.0)
     rpy_rad: Vec3 = (0.0, 0.0, 0.0)
@@ -66,7 +79,7 @@ class JointFile(StrictModel):
 class DhRowFile(StrictModel):
     """One standard DH row ``Rz(θ + q) Tz(d) Tx(a) Rx(α)`` with the link it moves."""
 
-    name: str | None = None
+    name: Str | None = None
     a_m: Finite
     alpha_rad: Finite = 0.0
     d_m: Finite = 0.0
@@ -88,7 +101,7 @@ class DhFile(StrictModel):
 class EeFile(StrictModel):
     """The end-effector frame on the link of joint ``parent``."""
 
-    parent: str
+    parent: Str
     xyz_m: Vec3 = (0.0, 0.0, 0.0)
     rpy_rad: Vec3 = (0.0, 0.0, 0.0)
 
@@ -96,7 +109,7 @@ class EeFile(StrictModel):
 class RobotFile(StrictModel):
     """A robot file: a free-floating base and either explicit ``joints`` or ``dh`` rows."""
 
-    name: str = ""
+    name: Str = ""
     kind: Literal["planar", "spatial"]
     base: BaseFile
     joints: list[JointFile] = []

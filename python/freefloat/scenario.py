@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal, Union
 
 import pydantic
 
-from freefloat._toml import Finite, StrictModel, load_model, validate
+from freefloat._toml import Bool, Finite, Float, Int, Str, StrictModel, load_model, validate
 from freefloat.errors import ScenarioError
 
 Point = tuple[Finite, Finite]
@@ -72,27 +72,27 @@ class ProblemModel(StrictModel):
 
     start: Point
     goal: Point
-    goal_tolerance: Annotated[float, pydantic.Field(ge=0)] = 0.5
+    goal_tolerance: Annotated[Float, pydantic.Field(ge=0)] = 0.5
 
 
 class PlannerDefaults(StrictModel):
     """Planner defaults of a scenario; CLI flags and Python keywords override them."""
 
-    name: str = "improved_rrt_star"
-    seed: Annotated[int, pydantic.Field(ge=0)] = 0
+    name: Str = "improved_rrt_star"
+    seed: Annotated[Int, pydantic.Field(ge=0)] = 0
     time_limit_s: Positive | None = 1.0
-    max_iterations: Annotated[int, pydantic.Field(gt=0)] | None = 1_000_000
-    first_solution: bool = False
+    max_iterations: Annotated[Int, pydantic.Field(gt=0)] | None = 1_000_000
+    first_solution: Bool = False
     cost_threshold: Positive | None = None
     #: Per-planner options, e.g. ``[planner.options.rrt_star] step = 1.5``.
-    options: dict[str, dict[str, bool | int | float | str]] = {}
+    options: dict[str, dict[str, Bool | Int | Float | Str]] = {}
 
 
 class Scenario(StrictModel):
     """A scenario file."""
 
-    name: str
-    description: str = ""
+    name: Str
+    description: Str = ""
     bounds: BoundsModel
     problem: ProblemModel
     planner: PlannerDefaults = PlannerDefaults()

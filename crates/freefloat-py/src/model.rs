@@ -2,7 +2,7 @@
 //! every algorithm lives in `freefloat::model` / `freefloat::trajectory::simulation`. The Python
 //! wrapper (`freefloat.robot.Robot`) makes inputs contiguous float64 and documents units/frames.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard};
 
 use freefloat::math::Real;
 use freefloat::model::{self, batch::for_each_row, Data, JointKind, Robot, RobotSpec};
@@ -75,13 +75,51 @@ fn wrench(w: Option<PyReadonlyArray1<'_, Real>>) -> PyResult<Option<[Real; 6]>> 
 }
 
 /// The native robot model: an immutable `Robot` and its workspace.
-#[pyclass(name = "Robot", module = "freefloat._core")]
+// `frozen`: every method takes `&self`, so a Robot shared by threads never raises pyo3's
+// "Already borrowed" (a batch call releases the GIL while it runs). The workspace sits behind a
+// mutex; a call that finds it in use (another thread) works on a fresh workspace instead of
+// waiting, so no thread ever blocks while holding the GIL.
+#[pyclass(name = "Robot", module = "freefloat._core", frozen)]
 pub struct PyRobot {
     robot: Arc<Robot>,
-    data: Data,
+    data: Mutex<Data>,
+}
+
+/// The workspace of one call: the robot's own, or a fresh one when another thread holds it.
+enum Workspace<'a> {
+    Shared(MutexGuard<'a, Data>),
+    Own(Box<Data>),
+}
+
+impl std::ops::Deref for Workspace<'_> {
+    type Target = Data;
+    fn deref(&self) -> &Data {
+        match self {
+            Workspace::Shared(g) => g,
+            Workspace::Own(d) => d,
+        }
+    }
+}
+
+impl std::ops::DerefMut for Workspace<'_> {
+    fn deref_mut(&mut self) -> &mut Data {
+        match self {
+            Workspace::Shared(g) => &mut *g,
+            Workspace::Own(d) => &mut *d,
+        }
+    }
 }
 
 impl PyRobot {
+    fn workspace(&self) -> Workspace<'_> {
+        match ws.try_lock() {
+            Ok(guard) => Workspace::Shared(guard),
+            // A poisoned lock only means a panic elsewhere; the workspace is overwritten by
+            // every algorithm, so a fresh one is as good.
+            Err(_) => Workspace::Own(Box::new(Data::new(&self.robot))),
+        }
+    }
+
     /// Runs `f(robot, data, rows_of_inputs, out_row)` on every row of the (N, cols) `inputs` in
     /// parallel with the GIL released; each row writes `width` outputs. Checks the column counts
     /// and that every input has as many rows as the first. Returns (N, outputs row-major).
@@ -163,7 +201,7 @@ impl PyRobot {
         let data = Data::new(&robot);
         Ok(PyRobot {
             robot: Arc::new(robot),
-            data,
+            data: Mutex::new(data),
         })
     }
 
@@ -275,56 +313,60 @@ impl PyRobot {
     }
 
     fn mass_matrix<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
-        core(model::crba(&self.robot, &mut self.data, q.as_slice()?))?;
+        let mut ws = self.workspace();
+        core(model::crba(&self.robot, &mut ws, q.as_slice()?))?;
         let nv = self.robot.nv();
-        arr(py, mat_to_vec(&self.data.h), &[nv, nv])
+        arr(py, mat_to_vec(&ws.h), &[nv, nv])
     }
 
     fn nonlinear_effects<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
         v: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
+        let mut ws = self.workspace();
         core(model::nonlinear_effects(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
             v.as_slice()?,
         ))?;
-        Ok(vec1(py, self.data.nle.as_slice()))
+        Ok(vec1(py, ws.nle.as_slice()))
     }
 
     fn rnea<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
         v: PyReadonlyArray1<'_, Real>,
         a: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
+        let mut ws = self.workspace();
         core(model::rnea(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
             v.as_slice()?,
             a.as_slice()?,
         ))?;
-        Ok(vec1(py, self.data.tau.as_slice()))
+        Ok(vec1(py, ws.tau.as_slice()))
     }
 
     fn momentum<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
         v: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let mut ws = self.workspace();
         let m = core(model::momentum(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
             v.as_slice()?,
         ))?;
@@ -338,88 +380,94 @@ impl PyRobot {
     }
 
     fn kinetic_energy(
-        &mut self,
+        &self,
         q: PyReadonlyArray1<'_, Real>,
         v: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Real> {
+        let mut ws = self.workspace();
         core(model::kinetic_energy(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
             v.as_slice()?,
         ))
     }
 
     fn ee_jacobian<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
+        let mut ws = self.workspace();
         core(model::ee_jacobian(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
         ))?;
-        arr(py, mat_to_vec(&self.data.jac), &[6, self.robot.nv()])
+        arr(py, mat_to_vec(&ws.jac), &[6, self.robot.nv()])
     }
 
     fn ee_jacobian_dot<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
         v: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
+        let mut ws = self.workspace();
         core(model::ee_jacobian_time_derivative(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
             v.as_slice()?,
         ))?;
-        arr(py, mat_to_vec(&self.data.jac_dot), &[6, self.robot.nv()])
+        arr(py, mat_to_vec(&ws.jac_dot), &[6, self.robot.nv()])
     }
 
     fn generalized_jacobian<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
+        let mut ws = self.workspace();
         core(model::generalized_jacobian(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
         ))?;
         arr(
             py,
-            mat_to_vec(&self.data.jstar),
+            mat_to_vec(&ws.jstar),
             &[self.robot.task_dim(), self.robot.n_joints()],
         )
     }
 
     fn generalized_inertia<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
+        let mut ws = self.workspace();
         core(model::generalized_inertia(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
         ))?;
         let n = self.robot.n_joints();
-        arr(py, mat_to_vec(&self.data.hstar), &[n, n])
+        arr(py, mat_to_vec(&ws.hstar), &[n, n])
     }
 
     fn base_reaction_map<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
+        let mut ws = self.workspace();
         core(model::base_reaction_map(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
         ))?;
-        let m: Vec<Real> = mat_to_vec(&self.data.base_map)
+        let m: Vec<Real> = mat_to_vec(&ws.base_map)
             .into_iter()
             .map(|x| -x)
             .collect();
@@ -427,13 +475,14 @@ impl PyRobot {
     }
 
     fn forward_kinematics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let mut ws = self.workspace();
         core(model::forward_kinematics(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
         ))?;
         let nb = self.robot.bodies.len();
@@ -441,14 +490,14 @@ impl PyRobot {
         let mut rot = Vec::with_capacity(nb * 9);
         let mut com = Vec::with_capacity(nb * 3);
         for k in 0..nb {
-            let b = &self.data.body[k];
+            let b = &ws.body[k];
             pos.extend_from_slice(b.pos.as_slice());
             for r in 0..3 {
                 for c in 0..3 {
                     rot.push(b.rot[(r, c)]);
                 }
             }
-            com.extend_from_slice(self.data.com[k].as_slice());
+            com.extend_from_slice(ws.com[k].as_slice());
         }
         let d = PyDict::new(py);
         d.set_item(
@@ -462,58 +511,60 @@ impl PyRobot {
         d.set_item("body_positions", arr(py, pos, &[nb, 3])?)?;
         d.set_item("body_rotations", arr(py, rot, &[nb, 3, 3])?)?;
         d.set_item("link_coms", arr(py, com, &[nb, 3])?)?;
-        d.set_item("ee_position", vec1(py, self.data.ee.pos.as_slice()))?;
-        let e = &self.data.ee.rot;
+        d.set_item("ee_position", vec1(py, ws.ee.pos.as_slice()))?;
+        let e = &ws.ee.rot;
         d.set_item(
             "ee_rotation",
             arr(py, (0..9).map(|i| e[(i / 3, i % 3)]).collect(), &[3, 3])?,
         )?;
-        d.set_item("com", vec1(py, self.data.com_system.as_slice()))?;
+        d.set_item("com", vec1(py, ws.com_system.as_slice()))?;
         Ok(d)
     }
 
     #[pyo3(signature = (q, v, tau, ee_wrench=None))]
     fn forward_dynamics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
         v: PyReadonlyArray1<'_, Real>,
         tau: PyReadonlyArray1<'_, Real>,
         ee_wrench: Option<PyReadonlyArray1<'_, Real>>,
     ) -> PyResult<Arr<'py>> {
+        let mut ws = self.workspace();
         let w = wrench(ee_wrench)?;
         core(model::forward_dynamics(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
             v.as_slice()?,
             tau.as_slice()?,
             w.as_ref(),
         ))?;
-        Ok(vec1(py, self.data.a.as_slice()))
+        Ok(vec1(py, ws.a.as_slice()))
     }
 
     #[pyo3(signature = (q, v, a_joints, ee_wrench=None))]
     fn inverse_dynamics<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         q: PyReadonlyArray1<'_, Real>,
         v: PyReadonlyArray1<'_, Real>,
         a_joints: PyReadonlyArray1<'_, Real>,
         ee_wrench: Option<PyReadonlyArray1<'_, Real>>,
     ) -> PyResult<(Arr<'py>, Arr<'py>)> {
+        let mut ws = self.workspace();
         let w = wrench(ee_wrench)?;
         core(model::inverse_dynamics(
             &self.robot,
-            &mut self.data,
+            &mut ws,
             q.as_slice()?,
             v.as_slice()?,
             a_joints.as_slice()?,
             w.as_ref(),
         ))?;
         Ok((
-            vec1(py, self.data.tau_joints.as_slice()),
-            vec1(py, self.data.a.as_slice()),
+            vec1(py, ws.tau_joints.as_slice()),
+            vec1(py, ws.a.as_slice()),
         ))
     }
 

@@ -247,6 +247,19 @@ pub fn ensure_finite(field: &str, values: &[Real]) -> Result<()> {
     }
 }
 
+/// Checks that every entry of `values` has a magnitude of at most `limit`; the error names the
+/// field, the index, the value and the bound (`what` says why the bound exists).
+pub fn ensure_magnitude(field: &str, values: &[Real], limit: Real, what: &str) -> Result<()> {
+    match values.iter().position(|v| v.abs() > limit) {
+        None => Ok(()),
+        Some(index) => Err(Error::invalid(
+            format!("{field}[{index}]"),
+            values[index],
+            format!("a magnitude of at most {limit:e} ({what})"),
+        )),
+    }
+}
+
 /// Checks that a slice has the expected length.
 pub fn ensure_len(field: &str, expected: usize, got: usize) -> Result<()> {
     if expected == got {

@@ -2,7 +2,7 @@
 
 use super::bounds::Bounds;
 use super::convert::{from_parry, to_parry};
-use super::obstacle::{compile, Compiled, Obstacle};
+use super::obstacle::{compile, compile_guard, Compiled, Obstacle};
 use crate::error::Result;
 use crate::math::{Point2, Real};
 use parry2d_f64::math::Pose;
@@ -15,8 +15,15 @@ use parry2d_f64::shape::Segment;
 pub struct World {
     bounds: Bounds,
     obstacles: Vec<Obstacle>,
+    /// The exact shapes, for distances (clearance).
     compiled: Vec<Compiled>,
+    /// The shapes grown by `tolerance`, for the closed collision tests.
+    guards: Vec<Compiled>,
+    tolerance: Real,
 }
+
+/// The contact tolerance relative to the size of the world (see [`World::tolerance`]).
+pub const CONTACT_TOLERANCE_REL: Real = 1e-10;
 
 impl std::fmt::Debug for World {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -36,11 +43,34 @@ impl World {
             .enumerate()
             .map(|(i, o)| compile(i, o))
             .collect::<Result<Vec<_>>>()?;
+        let b = &bounds;
+        let scale = [b.min.x, b.min.y, b.max.x, b.max.y]
+            .iter()
+            .fold(0.0, |m: Real, v| m.max(v.abs()));
+        let (w, h) = b.extents();
+        let tolerance = CONTACT_TOLERANCE_REL * scale.max(w).max(h);
+        let guards = obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| compile_guard(i, o, tolerance))
+            .collect::<Result<Vec<_>>>()?;
         Ok(World {
             bounds,
             obstacles,
             compiled,
+            guards,
+            tolerance,
         })
+    }
+
+    /// The contact tolerance (m): a point or segment closer than this to an obstacle is in
+    /// collision (exactly: it meets the obstacle grown by the tolerance, see docs/decisions.md
+    /// "Closed obstacles: one contact tolerance"). It is `1e-10 ×` the largest of the bounds'
+    /// extents and coordinates, far above the rounding of coordinates (~1e-16 of them), so a
+    /// point on a boundary is in collision whatever its coordinates; the planners, the validity
+    /// checks and [`crate::planning::shortest_path`] all use it.
+    pub fn tolerance(&self) -> Real {
+        self.tolerance
     }
 
     /// The bounds (m).
@@ -53,10 +83,11 @@ impl World {
         &self.obstacles
     }
 
-    /// Index of the first obstacle that contains `p` (closed: the boundary counts), if any.
+    /// Index of the first obstacle that contains `p` (closed: the boundary and everything within
+    /// [`World::tolerance`] counts), if any.
     pub fn obstacle_containing(&self, p: &Point2) -> Option<usize> {
         let v = to_parry(p);
-        self.compiled.iter().position(|c| {
+        self.guards.iter().position(|c| {
             p.x >= c.aabb_min.x
                 && p.x <= c.aabb_max.x
                 && p.y >= c.aabb_min.y
@@ -80,13 +111,14 @@ impl World {
         self.first_obstacle_hit(a, b).is_none()
     }
 
-    /// Index of the first obstacle the closed segment `a b` touches, if any.
+    /// Index of the first obstacle the closed segment `a b` touches (comes within
+    /// [`World::tolerance`] of), if any.
     pub fn first_obstacle_hit(&self, a: &Point2, b: &Point2) -> Option<usize> {
         let (lo_x, hi_x) = if a.x < b.x { (a.x, b.x) } else { (b.x, a.x) };
         let (lo_y, hi_y) = if a.y < b.y { (a.y, b.y) } else { (b.y, a.y) };
         let segment = Segment::new(to_parry(a), to_parry(b));
         let identity = Pose::identity();
-        self.compiled.iter().position(|c| {
+        self.guards.iter().position(|c| {
             // Broad phase: boxes that do not overlap cannot touch (closed comparisons).
             if hi_x < c.aabb_min.x
                 || lo_x > c.aabb_max.x

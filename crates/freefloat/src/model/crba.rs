@@ -1,7 +1,7 @@
 //! Composite rigid body algorithm: the joint-space mass matrix H(q) with its base block H_b,
 //! coupling block H_bm and manipulator block H_m (paper eqs. 5–6).
 //!
-//! With every inertia taken about the inertial origin, the composite inertia of a subtree is the
+//! With every inertia taken about the one reference point `data.origin`, the composite inertia of a subtree is the
 //! plain sum of its bodies' inertias. Column j of H is then `S_iᵀ (I^c_j S_j)` for every
 //! coordinate i on the path from the base to joint j (all other entries are zero).
 

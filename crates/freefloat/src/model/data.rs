@@ -16,10 +16,22 @@ pub struct Data {
     pub com: Vec<Vector3>,
     /// Inertia of every body about its centre of mass, inertial axes, kg m².
     pub inertia_c: Vec<Matrix3>,
-    /// Spatial inertia of every body about the inertial origin.
+    /// Spatial inertia of every body about the reference point `origin` (inertial axes).
     pub inertia_o: Vec<Inertia>,
-    /// Motion subspace of every velocity coordinate (base first, then joints), at O, inertial axes.
+    /// Motion subspace of every velocity coordinate (base first, then joints), at `origin`,
+    /// inertial axes.
     pub s: Vec<Motion>,
+    /// The reference point of every spatial quantity (`s`, `inertia_o`, `composite`, `vel`,
+    /// `acc`, `force`): the base frame origin at the last kinematics, inertial frame, m. Computing
+    /// about the base instead of the inertial origin keeps the dynamics independent of where the
+    /// robot is (no `m c × c` terms of 1e16 cancelling at base positions of 1e8 m).
+    pub origin: Vector3,
+    /// `com` minus `origin`, computed along the chain from the base (not by subtraction), m.
+    pub com_local: Vec<Vector3>,
+    /// `ee.pos` minus `origin`, computed along the chain from the base, m.
+    pub ee_local: Vector3,
+    /// `com_system` minus `origin`, m.
+    pub com_system_local: Vector3,
     /// End-effector frame in the inertial frame.
     pub ee: Placement,
     /// System centre of mass, inertial frame, m.
@@ -73,6 +85,10 @@ impl Data {
             inertia_c: vec![Matrix3::zeros(); nb],
             inertia_o: vec![Inertia::default(); nb],
             s: vec![Motion::zero(); nv],
+            origin: Vector3::zeros(),
+            com_local: vec![Vector3::zeros(); nb],
+            ee_local: Vector3::zeros(),
+            com_system_local: Vector3::zeros(),
             ee: Placement::identity(),
             com_system: Vector3::zeros(),
             composite: vec![Inertia::default(); nb],

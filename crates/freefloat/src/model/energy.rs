@@ -22,7 +22,7 @@ pub(crate) fn kinetic_energy_after_velocities(robot: &Robot, data: &Data) -> Rea
     let mut t = 0.0;
     for (k, b) in robot.bodies.iter().enumerate() {
         let vel = &data.vel[k];
-        let v_c = vel.point_velocity(&data.com[k]);
+        let v_c = vel.point_velocity(&data.com_local[k]);
         t += 0.5 * b.mass * v_c.norm_squared() + 0.5 * vel.ang.dot(&(data.inertia_c[k] * vel.ang));
     }
     t

@@ -18,7 +18,8 @@ pub fn ee_jacobian(robot: &Robot, data: &mut Data, q: &[Real]) -> Result<()> {
     Ok(())
 }
 
-/// Writes one column from the motion subspace `s` (at O): point velocity at the EE and ω.
+/// Writes one column from the motion subspace `s` (at `data.origin`): point velocity at the EE
+/// (`p_ee` relative to `data.origin`) and ω.
 fn set_column(data: &mut Data, col: usize, s: &Motion, p_ee: &Vector3) {
     let lin = s.point_velocity(p_ee);
     for r in 0..3 {
@@ -30,7 +31,7 @@ fn set_column(data: &mut Data, col: usize, s: &Motion, p_ee: &Vector3) {
 /// EE Jacobian on the current kinematics.
 pub(crate) fn ee_jacobian_after_kinematics(robot: &Robot, data: &mut Data) {
     let nvb = robot.nv_base();
-    let p_ee = data.ee.pos;
+    let p_ee = data.ee_local;
     data.jac.fill(0.0);
     for i in 0..nvb {
         let s = data.s[i];
@@ -56,7 +57,7 @@ pub fn ee_jacobian_time_derivative(
     ee_jacobian_after_kinematics(robot, data);
     velocities_unchecked(robot, data, v);
     let nvb = robot.nv_base();
-    let p_ee = data.ee.pos;
+    let p_ee = data.ee_local;
     let p_ee_dot = data.vel[robot.ee_body].point_velocity(&p_ee);
     data.jac_dot.fill(0.0);
     // Base columns: translations are constant; rotation axes (inertial) are constant but pass

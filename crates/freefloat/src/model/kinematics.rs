@@ -51,15 +51,19 @@ pub fn forward_kinematics(robot: &Robot, data: &mut Data, q: &[Real]) -> Result<
 pub(crate) fn forward_kinematics_unchecked(robot: &Robot, data: &mut Data, q: &[Real]) {
     let nqb = robot.nq_base();
     let nvb = robot.nv_base();
-    data.body[0] = match robot.base_kind {
-        BaseKind::Planar => Placement {
-            rot: rot_z(q[2]),
-            pos: Vector3::new(q[0], q[1], 0.0),
-        },
-        BaseKind::Spatial => Placement {
-            rot: quaternion_to_matrix(q[3], q[4], q[5], q[6]),
-            pos: Vector3::new(q[0], q[1], q[2]),
-        },
+    // The chain is computed in an inertial frame whose origin is at the base (`data.origin`);
+    // world positions are that plus `origin`, added once at the end (see `Data::origin`).
+    let (rot0, origin) = match robot.base_kind {
+        BaseKind::Planar => (rot_z(q[2]), Vector3::new(q[0], q[1], 0.0)),
+        BaseKind::Spatial => (
+            quaternion_to_matrix(q[3], q[4], q[5], q[6]),
+            Vector3::new(q[0], q[1], q[2]),
+        ),
+    };
+    data.origin = origin;
+    data.body[0] = Placement {
+        rot: rot0,
+        pos: Vector3::zeros(),
     };
     for k in 1..robot.bodies.len() {
         let b = &robot.bodies[k];
@@ -96,14 +100,16 @@ pub(crate) fn forward_kinematics_unchecked(robot: &Robot, data: &mut Data, q: &[
         let pl = &data.body[k];
         let c = pl.pos + pl.rot * b.com;
         let i_c = pl.rot * b.inertia * pl.rot.transpose();
-        data.com[k] = c;
+        data.com_local[k] = c;
+        data.com[k] = c + origin;
         data.inertia_c[k] = i_c;
         data.inertia_o[k] = Inertia::from_com(b.mass, &c, &i_c);
         total.add_assign(&data.inertia_o[k]);
     }
-    data.com_system = total.com();
+    data.com_system_local = total.com();
+    data.com_system = data.com_system_local + origin;
     // Base coordinates: translations of the base centre of mass along the inertial axes, then
-    // rotations about inertial axes through the base centre of mass c0.
+    // rotations about inertial axes through the base centre of mass c0 (the reference point).
     let c0 = data.body[0].pos;
     let e = [Vector3::x(), Vector3::y(), Vector3::z()];
     match robot.base_kind {
@@ -135,9 +141,14 @@ pub(crate) fn forward_kinematics_unchecked(robot: &Robot, data: &mut Data, q: &[
         }
     }
     data.ee = data.body[robot.ee_body].compose(&robot.ee_placement);
+    data.ee_local = data.ee.pos;
+    data.ee.pos += origin;
+    for body in &mut data.body {
+        body.pos += origin;
+    }
 }
 
-/// Base twist (at O, inertial axes) of the base velocity `v[..nv_base]`, and the rate of change of
+/// Base twist (at `data.origin`, inertial axes) of the base velocity `v[..nv_base]`, and the rate of change of
 /// the base motion subspace applied to it, `Ṡ_b v_b = [0; ċ0 × ω0]` (the rotation axes move with
 /// the base centre of mass). Needs kinematics.
 pub(crate) fn base_twist(robot: &Robot, data: &Data, v: &[Real]) -> (Motion, Motion) {

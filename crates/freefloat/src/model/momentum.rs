@@ -21,7 +21,7 @@ pub struct Momentum {
     pub com_velocity: Vector3,
 }
 
-/// Sums `I_k V_k` over every body (each body's momentum, at the inertial origin).
+/// Sums `I_k V_k` over every body (each body's momentum about the base, then moved to O and the CoM).
 pub fn momentum(robot: &Robot, data: &mut Data, q: &[Real], v: &[Real]) -> Result<Momentum> {
     robot.check_data(data)?;
     robot.check_q("q", q)?;
@@ -39,11 +39,12 @@ pub(crate) fn momentum_after_velocities(robot: &Robot, data: &Data) -> Momentum 
         linear += h.lin;
         angular += h.ang;
     }
+    // `angular` is about the reference point `data.origin`; move it to O and to the CoM.
     let com = data.com_system;
     Momentum {
         linear,
-        angular_origin: angular,
-        angular_com: angular - com.cross(&linear),
+        angular_origin: angular + data.origin.cross(&linear),
+        angular_com: angular - data.com_system_local.cross(&linear),
         com,
         com_velocity: linear / robot.total_mass,
     }

@@ -1,5 +1,5 @@
 //! Recursive Newton–Euler: generalized forces `τ = H(q) a + C(q, v) v` for given (q, v, a), in the
-//! inertial frame at the inertial origin. With `a = 0` it gives the nonlinear effects C(q, v) v
+//! inertial frame at the base reference point `data.origin`. With `a = 0` it gives the nonlinear effects C(q, v) v
 //! (there is no gravity in orbit for a free-floating system).
 
 use super::data::Data;

@@ -7,6 +7,17 @@ use super::spec::{EeSpec, JointSpec, RobotSpec, ShapeSpec};
 use crate::error::{ensure_finite, Error, Result};
 use crate::math::{Matrix3, Real, Vector3};
 
+
+/// Largest base position accepted in `q` (m): 1e12 m is 7 AU, far beyond any orbit about the
+/// Earth; the dynamics are computed about the base, so the result does not depend on it.
+pub const MAX_POSITION_M: Real = 1e12;
+/// Largest angle (rad) or prismatic offset (m) accepted in `q`: at 1e6 the spacing of doubles is
+/// 1.2e-10, so angles still carry ten digits after the decimal point.
+pub const MAX_COORDINATE: Real = 1e6;
+/// Largest rate, acceleration, torque or force accepted: squares (kinetic energy, C(q, v) v)
+/// stay far from overflow for any mass the robot files allow.
+pub const MAX_RATE: Real = 1e12;
+
 /// How the base moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BaseKind {
@@ -134,7 +145,8 @@ impl Robot {
 
         let base = &spec.base;
         check_mass("base", "base.mass_kg", base.mass_kg)?;
-        let base_inertia = check_inertia("base", "base.inertia_kg_m2", &base.inertia_kg_m2)?;
+        let base_inertia =
+            check_inertia("base", "base.inertia_kg_m2", &base.inertia_kg_m2, base.mass_kg)?;
         let mut bodies = vec![Body {
             name: "base".to_string(),
             parent: usize::MAX,
@@ -225,7 +237,10 @@ impl Robot {
                 &j.name,
                 &format!("{p}.link.inertia_kg_m2"),
                 &link.inertia_kg_m2,
+                link.mass_kg,
             )?;
+            check_offset(&format!("{p}.xyz_m"), &j.xyz_m)?;
+            check_offset(&format!("{p}.link.com_m"), &link.com_m)?;
             let dof = if kind == JointKind::Fixed {
                 None
             } else {
@@ -292,6 +307,24 @@ impl Robot {
                 s.push(d);
             }
             support.push(s);
+        }
+        check_offset("ee.xyz_m", &ee.xyz_m)?;
+        let heaviest = bodies.iter().map(|b| b.mass).fold(0.0, Real::max);
+        for (i, b) in bodies.iter().enumerate() {
+            if b.mass * MAX_MASS_RATIO < heaviest {
+                let field = if i == 0 {
+                    "base.mass_kg".to_string()
+                } else {
+                    format!("{}.link.mass_kg", prefix(i - 1))
+                };
+                return Err(Error::invalid(
+                    field,
+                    b.mass,
+                    format!(
+                        "at least 1/{MAX_MASS_RATIO:e} of the heaviest body ({heaviest} kg): a larger spread leaves the mass matrix without a significant digit"
+                    ),
+                ));
+            }
         }
         let total_mass = bodies.iter().map(|b| b.mass).sum();
         Ok(Robot {
@@ -363,6 +396,22 @@ impl Robot {
     pub fn check_q(&self, field: &str, q: &[Real]) -> Result<()> {
         crate::error::ensure_len(field, self.nq(), q.len())?;
         ensure_finite(field, q)?;
+        // Finite but huge values give meaningless results (an angle of 1e16 rad has no digit
+        // left after the decimal point; products overflow): bounds in docs/decisions.md.
+        let n_pos = if self.base_kind == BaseKind::Spatial { 3 } else { 2 };
+        crate::error::ensure_magnitude(field, &q[..n_pos], MAX_POSITION_M, "base position, m")?;
+        for (i, &x) in q.iter().enumerate().skip(n_pos) {
+            if self.base_kind == BaseKind::Spatial && (3..7).contains(&i) {
+                continue; // quaternion, checked below
+            }
+            if x.abs() > MAX_COORDINATE {
+                return Err(Error::invalid(
+                    format!("{field}[{i}]"),
+                    x,
+                    format!("an angle (rad) or joint offset (m) of magnitude at most {MAX_COORDINATE:e}"),
+                ));
+            }
+        }
         if self.base_kind == BaseKind::Spatial {
             let n = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
             if (n - 1.0).abs() > 1e-6 {
@@ -379,13 +428,15 @@ impl Robot {
     /// Checks a velocity-sized vector (`v`, `a`, `tau` ...): length `nv` and finite.
     pub fn check_v(&self, field: &str, v: &[Real]) -> Result<()> {
         crate::error::ensure_len(field, self.nv(), v.len())?;
-        ensure_finite(field, v)
+        ensure_finite(field, v)?;
+        crate::error::ensure_magnitude(field, v, MAX_RATE, "rates, accelerations and forces")
     }
 
     /// Checks a joint-sized vector (`a_joints`, `tau`): length `n_joints` and finite.
     pub fn check_joint_vector(&self, field: &str, x: &[Real]) -> Result<()> {
         crate::error::ensure_len(field, self.n_joints(), x.len())?;
-        ensure_finite(field, x)
+        ensure_finite(field, x)?;
+        crate::error::ensure_magnitude(field, x, MAX_RATE, "rates, accelerations and forces")
     }
 
     /// Checks an optional end-effector wrench `[f; n]` (N, N m, inertial): finite, and for a planar
@@ -394,6 +445,7 @@ impl Robot {
     pub fn check_ee_wrench(&self, w: Option<&[Real; 6]>) -> Result<()> {
         let Some(w) = w else { return Ok(()) };
         ensure_finite("ee_wrench", w)?;
+        crate::error::ensure_magnitude("ee_wrench", w, MAX_RATE, "forces N and moments N m")?;
         if self.base_kind == BaseKind::Planar {
             for (index, name) in [(2, "f_z"), (3, "n_x"), (4, "n_y")] {
                 if w[index] != 0.0 {
@@ -472,7 +524,27 @@ impl Robot {
     }
 }
 
+/// Smallest and largest body mass accepted (kg); why in docs/decisions.md ("Physical bounds of
+/// robot files").
+pub const MASS_RANGE_KG: [Real; 2] = [1e-6, 1e9];
+/// Largest ratio of the heaviest to the lightest body: beyond it H loses every digit.
+pub const MAX_MASS_RATIO: Real = 1e9;
+/// Largest offset (joint placement, centre of mass, end effector, shape centre), m.
+pub const MAX_OFFSET_M: Real = 1e4;
+/// Allowed radius of gyration `sqrt(I / m)` of every principal moment, m.
+pub const GYRATION_RANGE_M: [Real; 2] = [1e-6, 1e4];
+
 fn check_mass(link: &str, field: &str, m: Real) -> Result<()> {
+    if m.is_finite() && m > 0.0 && !(MASS_RANGE_KG[0]..=MASS_RANGE_KG[1]).contains(&m) {
+        return Err(Error::invalid(
+            field,
+            m,
+            format!(
+                "a mass (of `{link}`) from {:e} to {:e} kg",
+                MASS_RANGE_KG[0], MASS_RANGE_KG[1]
+            ),
+        ));
+    }
     if m.is_finite() && m > 0.0 {
         Ok(())
     } else {
@@ -486,7 +558,7 @@ fn check_mass(link: &str, field: &str, m: Real) -> Result<()> {
 
 /// Symmetric (to 1e-9 relative), positive definite, principal moments obeying the triangle
 /// inequality (to 1e-9 relative: a slender rod or a flat plate sits exactly on the boundary).
-fn check_inertia(link: &str, field: &str, rows: &[[Real; 3]; 3]) -> Result<Matrix3> {
+fn check_inertia(link: &str, field: &str, rows: &[[Real; 3]; 3], mass: Real) -> Result<Matrix3> {
     let flat: Vec<Real> = rows.iter().flatten().copied().collect();
     let fail = |reason: String| Error::InvalidInertia {
         link: link.to_string(),
@@ -514,6 +586,16 @@ fn check_inertia(link: &str, field: &str, rows: &[[Real; 3]; 3]) -> Result<Matri
             "not positive definite (principal moments {p:?})"
         )));
     }
+    let (lo, hi) = (
+        mass * GYRATION_RANGE_M[0].powi(2),
+        mass * GYRATION_RANGE_M[1].powi(2),
+    );
+    if p[0] < lo || p[2] > hi {
+        return Err(fail(format!(
+            "principal moments {p:?} give radii of gyration sqrt(I/m) outside {:e} to {:e} m for a mass of {mass} kg (allowed moments {lo:e} to {hi:e} kg m^2)",
+            GYRATION_RANGE_M[0], GYRATION_RANGE_M[1]
+        )));
+    }
     if p[0] + p[1] < p[2] * (1.0 - 1e-9) {
         return Err(fail(format!(
             "principal moments {p:?} violate the triangle inequality ({} + {} < {})",
@@ -523,9 +605,15 @@ fn check_inertia(link: &str, field: &str, rows: &[[Real; 3]; 3]) -> Result<Matri
     Ok(sym)
 }
 
+/// Finite offsets of at most [`MAX_OFFSET_M`] per coordinate.
+fn check_offset(field: &str, xyz: &[Real; 3]) -> Result<()> {
+    ensure_finite(field, xyz)?;
+    crate::error::ensure_magnitude(field, xyz, MAX_OFFSET_M, "an offset in m")
+}
+
 fn shape(spec: Option<&ShapeSpec>, field: &str) -> Result<Option<Shape>> {
     let Some(s) = spec else { return Ok(None) };
-    ensure_finite(&format!("{field}.xyz_m"), &s.xyz_m)?;
+    check_offset(&format!("{field}.xyz_m"), &s.xyz_m)?;
     let center = Vector3::new(s.xyz_m[0], s.xyz_m[1], s.xyz_m[2]);
     let positive = |name: &str, v: Option<Real>| -> Result<Real> {
         match v {

@@ -9,7 +9,7 @@
 //!
 //! The infimum over collision-free paths is attained only by paths grazing obstacle vertices,
 //! which closed obstacles forbid. The graph is therefore built on every obstacle grown by a tiny
-//! `δ = 1e-9 × (largest bounds extent)`: the returned path keeps a clearance of at least δ (it
+//! `δ = max(1e-9 × largest bounds extent, 10 × World::tolerance)`: the returned path keeps a clearance of at least δ (it
 //! passes the exact closed test), and its length exceeds the infimum by O(δ) per bend. Growing
 //! also closes zero-width gaps (obstacles touching each other or the bounds), which an
 //! open-interior visibility test would wrongly let a path squeeze through. Every planner's path
@@ -117,7 +117,9 @@ pub fn shortest_path(
     }
     let b = world.bounds();
     let (w, h) = b.extents();
-    let delta = 1e-9 * w.max(h);
+    // Ten contact tolerances: the grown polygons contain the obstacles grown by the tolerance
+    // (which is what the validity checks test), with room to spare for rounding.
+    let delta = (1e-9 * w.max(h)).max(10.0 * world.tolerance());
     // Tolerance of the visibility test: far below δ, above rounding of coordinates ~1e2.
     let eps = 1e-4 * delta;
     // Shortest paths bend only at obstacle vertices (reflex corners of the free space); where an
