@@ -22,7 +22,7 @@ from typer.testing import CliRunner
 import freefloat as ff
 from freefloat.cli import app
 
-settings.register_profile("bounded", max_examples=60, derandomize=True, database=None, deadline=None,
+settings.register_profile("bounded", max_examples=80, derandomize=True, database=None, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("long", max_examples=int(os.environ.get("FREEFLOAT_FUZZ_EXAMPLES", "3000")), derandomize=False,
                           database=None, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -167,7 +167,7 @@ def worlds(draw: st.DrawFn) -> tuple[ff.World, list[object]]:
         elif kind == "circle":
             shapes.append(ff.Circle(center=(x, y), radius=w))
         elif kind == "rotated_rect":
-            shapes.append(ff.RotatedRect(center=(x, y), half_extents=(w, h), angle=draw(st.floats(-4, 4))))
+            shapes.append(ff.RotatedRect(center=(x, y), half_extents=(w, h), angle_rad=draw(st.floats(-4, 4))))
         else:
             shapes.append(ff.Polygon(vertices=[(x, y), (x + w, y), (x + w / 2, y + h)]))
     return ff.World(((0, 0), (100, 100)), shapes), shapes
@@ -183,7 +183,7 @@ def _boundary_point(shape: object, t: float) -> tuple[float, float]:
         a = 2 * math.pi * t
         return shape.center[0] + shape.radius * math.cos(a), shape.center[1] + shape.radius * math.sin(a)
     if isinstance(shape, ff.RotatedRect):
-        (cx, cy), (hx, hy), ang = shape.center, shape.half_extents, shape.angle
+        (cx, cy), (hx, hy), ang = shape.center, shape.half_extents, shape.angle_rad
         side, u = divmod(4 * t, 1.0)
         lx, ly = [(-hx + 2 * u * hx, -hy), (hx, -hy + 2 * u * hy), (hx - 2 * u * hx, hy), (-hx, hy - 2 * u * hy)][int(side) % 4]
         c, s = math.cos(ang), math.sin(ang)
@@ -232,7 +232,8 @@ def test_fuzz_cli_output_paths(tmp_path_factory: pytest.TempPathFactory, option:
     res = CliRunner().invoke(app, args)
     assert res.exit_code in (0, 1, 2), res.output
     assert "Traceback" not in res.output and (res.exception is None or isinstance(res.exception, SystemExit))
-    assert (tmp / "f").read_text() == "keep\n"
+    if not (option in ("--json", "--plot") and target == "{file}"):  # a named file is replaced
+        assert (tmp / "f").read_text() == "keep\n"
     if res.exit_code == 2:
         assert res.output.count("error:") == 1
     if not force:

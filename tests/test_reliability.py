@@ -233,7 +233,7 @@ def test_start_on_a_corner_is_invalid_and_shortest_path_is_exact() -> None:
 
 @pytest.mark.parametrize("shape", [
     ff.Circle(center=(50.3, 50.7), radius=10.123),
-    ff.RotatedRect(center=(50.3, 50.7), half_extents=(10.1, 5.3), angle=0.3),
+    ff.RotatedRect(center=(50.3, 50.7), half_extents=(10.1, 5.3), angle_rad=0.3),
     ff.Polygon(vertices=[(40.1, 40.3), (60.7, 41.9), (52.3, 61.1)]),
 ])
 def test_every_shape_is_closed(shape: object) -> None:
@@ -247,7 +247,7 @@ def _boundary_points(shape: object) -> list[tuple[float, float]]:
         (cx, cy), r = shape.center, shape.radius
         return [(cx + r * math.cos(a), cy + r * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 97)]
     if isinstance(shape, ff.RotatedRect):
-        (cx, cy), (hx, hy), a = shape.center, shape.half_extents, shape.angle
+        (cx, cy), (hx, hy), a = shape.center, shape.half_extents, shape.angle_rad
         c, s = math.cos(a), math.sin(a)
         out = []
         for t in np.linspace(-1, 1, 41):
@@ -300,8 +300,8 @@ def test_capture_whole_arm_checking_off_is_an_error(tmp_path: Path) -> None:
     (("mass_kg = 200.0", "mass_kg = 1.8e19"), "base.mass_kg"),
     (("mass_kg = 200.0", 'mass_kg = "200"'), "base.mass_kg"),
     (("[[0.0048, 0.0, 0.0], [0.0, 0.16906666666666667, 0.0], [0.0, 0.0, 0.16906666666666667]]",
-      "[[1e-300, 0.0, 0.0], [0.0, 1e-300, 0.0], [0.0, 0.0, 1e-300]]"), "joints[0].link.inertia_kg_m2"),
-    (("com_m = [0.25, 0.0, 0.0]", "com_m = [2.5e9, 0.0, 0.0]"), "joints[0].link.com_m"),
+      "[[1e-300, 0.0, 0.0], [0.0, 1e-300, 0.0], [0.0, 0.0, 1e-300]]"), "dh.rows[0].link.inertia_kg_m2"),
+    (("com_m = [0.25, 0.0, 0.0]", "com_m = [2.5e9, 0.0, 0.0]"), "dh.rows[0].link.com_m"),
 ])
 def test_absurd_robot_values_are_rejected_at_load(tmp_path: Path, edit: tuple[str, str], key: str) -> None:
     text = PAPER_ROBOT.read_text()
@@ -433,3 +433,11 @@ def test_robot_shared_across_threads() -> None:
         t.join()
     assert errors == []
     assert all(np.array_equal(r, expected) for r in results)
+
+
+def test_shapes_built_from_python_raise_freefloat_errors() -> None:
+    with pytest.raises(ff.ScenarioError) as err:
+        ff.Rect(min=(1.0, 1.0), max=("2", 3.0))
+    assert err.value.key_path == "max[0]" and "Rect" in str(err.value)
+    with pytest.raises(ff.ScenarioError, match="unknown key"):
+        ff.Circle(center=(1.0, 1.0), radius=1.0, min=(0.0, 0.0))

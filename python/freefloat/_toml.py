@@ -42,7 +42,19 @@ Str = Annotated[str, pydantic.Strict()]
 Finite = Annotated[float, pydantic.Strict(), pydantic.AfterValidator(_finite)]
 
 
-class StrictModel(pydantic.BaseModel):
+class _ModelMeta(type(pydantic.BaseModel)):  # type: ignore[misc]
+    """Built from Python (``ff.Rect(min=..., max=...)``), a bad value is a freefloat error naming
+    the class and the key, like a bad value in a file. Only direct calls go through here;
+    pydantic's own validation of nested models does not (a custom ``__init__`` would)."""
+
+    def __call__(cls, *args: Any, **kwargs: Any) -> Any:
+        try:
+            return super().__call__(*args, **kwargs)
+        except pydantic.ValidationError as err:
+            raise _scenario_error(cls, kwargs, err, cls.__name__) from None
+
+
+class StrictModel(pydantic.BaseModel, metaclass=_ModelMeta):
     """Base of every file model: unknown keys are errors; fields use the strict scalars above
     (:data:`Float`, :data:`Int`, :data:`Bool`, :data:`Str`, :data:`Finite`), so values are not
     coerced from strings."""
@@ -76,16 +88,21 @@ def validate(model: type[M], data: dict[str, Any], file: str) -> M:
     try:
         return model.model_validate(data)
     except pydantic.ValidationError as err:
-        # A misspelled key shows up twice (extra key + missing field): report the spelling first.
-        errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
-        first = errors[0]
-        # pydantic appends the union member / tag name to the location; drop non-key parts.
-        loc = tuple(p for p in first["loc"] if isinstance(p, int) or p in _keys_along(data, first["loc"]))
-        problem = first["msg"]
-        if first["type"] == "extra_forbidden":
-            allowed = ", ".join(sorted(_fields_at(model, loc[:-1])))
-            problem = f"unknown key; allowed keys here: {allowed}"
-        raise ScenarioError(file, key_path(loc), _value_at(data, loc), problem) from None
+        raise _scenario_error(model, data, err, file) from None
+
+
+def _scenario_error(model: type[pydantic.BaseModel], data: Any, err: pydantic.ValidationError, file: str) -> ScenarioError:
+    """The first problem of ``err`` as a :class:`ScenarioError` naming ``file``, the key path and the value."""
+    # A misspelled key shows up twice (extra key + missing field): report the spelling first.
+    errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
+    first = errors[0]
+    # pydantic appends the union member / tag name to the location; drop non-key parts.
+    loc = tuple(p for p in first["loc"] if isinstance(p, int) or p in _keys_along(data, first["loc"]))
+    problem = first["msg"]
+    if first["type"] == "extra_forbidden":
+        allowed = ", ".join(sorted(_fields_at(model, loc[:-1])))
+        problem = f"unknown key; allowed keys here: {allowed}"
+    return ScenarioError(file, key_path(loc), _value_at(data, loc), problem)
 
 
 def _fields_at(model: type[pydantic.BaseModel], loc: tuple[int | str, ...]) -> list[str]:

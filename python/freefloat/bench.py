@@ -124,7 +124,9 @@ def run_benchmark(
         for seed in range(runs):
             res = plan_scenario(scenario, planner=name, seed=seed, time_limit_s=time_limit_s, max_iterations=None, first_solution=False, cost_threshold=None, **options)
             if res.status == "exact" and not world.is_path_valid(res.path):
-                raise AssertionError(f"{p} seed {seed}: returned path fails the exact check")
+                from freefloat.errors import PlannerBugError
+
+                raise PlannerBugError(f"{p} seed {seed}: returned path fails the exact check; a freefloat bug, please report")
             rows.append(run_row(res, shortest, p, time_limit_s))
             traces.setdefault(p, []).append(res.best_cost_trace)
             if progress:

@@ -112,7 +112,7 @@ impl std::ops::DerefMut for Workspace<'_> {
 
 impl PyRobot {
     fn workspace(&self) -> Workspace<'_> {
-        match ws.try_lock() {
+        match self.data.try_lock() {
             Ok(guard) => Workspace::Shared(guard),
             // A poisoned lock only means a panic elsewhere; the workspace is overwritten by
             // every algorithm, so a fresh one is as good.

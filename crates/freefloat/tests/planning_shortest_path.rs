@@ -231,15 +231,16 @@ fn unreachable_goal_and_invalid_points() {
 
 #[test]
 fn start_or_goal_closer_than_delta_to_a_square() {
-    // Square [4, 6]², start 1e-10 m right of its right face (δ = 1e-9 × 30 = 3e-8 m here, so
-    // the start lies inside the grown square), goal (3, 5) left of it. Around the top (or
+    // Square [4, 6]², start 1e-9 m right of its right face (δ = 1e-9 × 30 = 3e-8 m here, so
+    // the start lies inside the grown square; the contact tolerance is 1e-11 × 30 = 3e-10 m,
+    // so the start is valid), goal (3, 5) left of it. Around the top (or
     // bottom) by hand: up 1 m to the corner (6, 6), across 2 m to (4, 6), then to (3, 5) in
     // √2 m: 3 + √2 = 4.414213562...
     let w = world(vec![Obstacle::Rect {
         min: p(4.0, 4.0),
         max: p(6.0, 6.0),
     }]);
-    let near = p(6.0 + 1e-10, 5.0);
+    let near = p(6.0 + 1e-9, 5.0);
     let far = p(3.0, 5.0);
     for (a, b) in [(near, far), (far, near)] {
         let sp = shortest_path(&w, a, b, ShortestPathOptions::default())

@@ -23,7 +23,7 @@ pub struct World {
 }
 
 /// The contact tolerance relative to the size of the world (see [`World::tolerance`]).
-pub const CONTACT_TOLERANCE_REL: Real = 1e-10;
+pub const CONTACT_TOLERANCE_REL: Real = 1e-11;
 
 impl std::fmt::Debug for World {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -65,7 +65,7 @@ impl World {
 
     /// The contact tolerance (m): a point or segment closer than this to an obstacle is in
     /// collision (exactly: it meets the obstacle grown by the tolerance, see docs/decisions.md
-    /// "Closed obstacles: one contact tolerance"). It is `1e-10 ×` the largest of the bounds'
+    /// "Closed obstacles: one contact tolerance"). It is `1e-11 ×` the largest of the bounds'
     /// extents and coordinates, far above the rounding of coordinates (~1e-16 of them), so a
     /// point on a boundary is in collision whatever its coordinates; the planners, the validity
     /// checks and [`crate::planning::shortest_path`] all use it.
