@@ -441,3 +441,30 @@ def test_shapes_built_from_python_raise_freefloat_errors() -> None:
     assert err.value.key_path == "max[0]" and "Rect" in str(err.value)
     with pytest.raises(ff.ScenarioError, match="unknown key"):
         ff.Circle(center=(1.0, 1.0), radius=1.0, min=(0.0, 0.0))
+
+
+def test_capture_shifted_by_7e6_m_plans_like_at_the_origin() -> None:
+    # The same capture 7e6 m away (an Earth-centred frame): every position shifted. The tree's
+    # samples round differently out there (spacing of doubles 9e-10 m), so the plan may differ
+    # in detail, but it must still be exact, within the grasp tolerance.
+    sc = ff.load_capture_scenario(CAPTURE)
+    dx = 7e6
+    f = sc.file
+    shifted_obstacles = []
+    for o in f.obstacles:
+        d = o.model_dump()
+        if d["kind"] == "circle":
+            d["center"] = (d["center"][0] + dx, d["center"][1])
+        elif d["kind"] == "rect":
+            d["min"], d["max"] = (d["min"][0] + dx, d["min"][1]), (d["max"][0] + dx, d["max"][1])
+        shifted_obstacles.append(d)
+    res = ff.plan_capture(
+        CAPTURE,
+        planner={"time_limit_s": None},
+        start={"base_xy_m": [f.start.base_xy_m[0] + dx, f.start.base_xy_m[1]]},
+        grasp={"point_m": [f.grasp.point_m[0] + dx, f.grasp.point_m[1]]},
+        bounds={"min_m": [f.bounds.min_m[0] + dx, f.bounds.min_m[1]], "max_m": [f.bounds.max_m[0] + dx, f.bounds.max_m[1]]},
+        obstacles=shifted_obstacles,
+    )
+    assert res.status == "exact", res.message
+    assert res.summary["goal_error_m"] <= f.grasp.tolerance_m
