@@ -48,14 +48,19 @@ def check_file_path(path: Path | str | None, option: str) -> Path | None:
         raise OutputPathError(option, text, f"under a system folder (/proc, /sys, /dev); allowed: {allowed}")
     if path.is_dir():
         raise OutputPathError(option, text, f"is a folder; allowed: {allowed}")
+    _check_parents(path, option, allowed)
+    return path
+
+
+def _check_parents(path: Path, option: str, allowed: str) -> None:
+    """The nearest existing ancestor of ``path`` must be a writable folder (the rest is created)."""
     for parent in path.parents:
         if parent.exists():
             if not parent.is_dir():
-                raise OutputPathError(option, text, f"`{parent}` is a file, not a folder; allowed: {allowed}")
+                raise OutputPathError(option, str(path), f"`{parent}` is a file, not a folder; allowed: {allowed}")
             if not os.access(parent, os.W_OK | os.X_OK):
-                raise OutputPathError(option, text, f"`{parent}` is not writable; allowed: {allowed}")
-            break
-    return path
+                raise OutputPathError(option, str(path), f"`{parent}` is not writable; allowed: {allowed}")
+            return
 
 
 def check_dir_path(path: Path | str, option: str, command: str, force: bool) -> Path:
@@ -69,13 +74,12 @@ def check_dir_path(path: Path | str, option: str, command: str, force: bool) -> 
         raise OutputPathError(option, text, "under a system folder (/proc, /sys, /dev); allowed: a folder path")
     if path.exists() and not path.is_dir():
         raise OutputPathError(option, text, "is an existing file; allowed: a folder path")
-    for parent in path.parents:
-        if parent.exists():
-            if not parent.is_dir():
-                raise OutputPathError(option, text, f"`{parent}` is a file, not a folder; allowed: a folder path")
-            if not os.access(parent, os.W_OK | os.X_OK):
-                raise OutputPathError(option, text, f"`{parent}` is not writable; allowed: a folder path")
-            break
+    # `--out ''` arrives as `.`; the current folder (or one above it) can be neither replaced
+    # whole nor renamed into place.
+    cwd = Path.cwd().resolve()
+    if path.resolve(strict=False) in (cwd, *cwd.parents):
+        raise OutputPathError(option, text, "is the current folder or one above it; allowed: a folder path below it")
+    _check_parents(path, option, "a folder path")
     if path.is_dir() and any(path.iterdir()) and not force and previous_command(path) != command:
         what = previous_command(path)
         found = f"the output of `freefloat {what}`" if what else "a non-empty folder that is not a freefloat output"
@@ -113,9 +117,15 @@ def _move_into_place(tmp: Path, path: Path, command: str) -> None:
     if not any(path.iterdir()) or previous_command(path) == command:
         # Replace whole: rename the old folder aside first so the swap is two renames.
         old = Path(tempfile.mkdtemp(prefix=f".{path.name}.old-", dir=path.parent))
-        os.rename(path, old / "previous")
-        os.rename(tmp, path)
-        shutil.rmtree(old, ignore_errors=True)
+        try:
+            os.rename(path, old / "previous")
+            os.rename(tmp, path)
+        except OSError:
+            if (old / "previous").exists() and not path.exists():
+                os.rename(old / "previous", path)  # put the previous output back
+            raise
+        finally:
+            shutil.rmtree(old, ignore_errors=True)
         return
     # --force into someone else's folder: add our files, replacing those of the same name.
     for item in tmp.iterdir():
