@@ -229,7 +229,9 @@ def test_fuzz_cli_output_paths(tmp_path_factory: pytest.TempPathFactory, option:
     (tmp / "u" / "notes.txt").write_text("keep\n")
     path = target.format(file=tmp / "f", dir=tmp / "d", used=tmp / "u")
     args = ["plan", str(SCENARIOS_2D[0]), "--max-iterations", "100", option, path] + (["--force"] if force else [])
+    here = sorted(os.listdir("."))
     res = CliRunner().invoke(app, args)
+    assert sorted(os.listdir(".")) == here  # nothing written into the current folder
     assert res.exit_code in (0, 1, 2), res.output
     assert "Traceback" not in res.output and (res.exception is None or isinstance(res.exception, SystemExit))
     if not (option in ("--json", "--plot") and target == "{file}"):  # a named file is replaced

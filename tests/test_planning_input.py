@@ -99,9 +99,11 @@ def test_start_equal_to_goal_has_length_plus_zero() -> None:
 
 
 def test_shortest_path_from_a_start_next_to_an_obstacle() -> None:
-    # Start 1e-10 m right of the square [4, 6]²; goal (3, 5): over a corner, 1 + 2 + √2 m.
+    # Start 1e-9 m right of the square [4, 6]² (outside the contact tolerance 1e-11 × 10 m,
+    # inside the shortest path's growth δ = 1e-8 m); goal (3, 5): over a corner, 1 + 2 + √2 m.
     world = ff.World(bounds=((0, 0), (10, 10)), obstacles=[ff.Rect(min=(4, 4), max=(6, 6))])
-    sp = ff.shortest_path(world, (6 + 1e-10, 5), (3, 5))
+    assert not world.is_point_valid((6 + 1e-10, 5))  # within the contact tolerance
+    sp = ff.shortest_path(world, (6 + 1e-9, 5), (3, 5))
     assert sp is not None
     assert sp.length == pytest.approx(3 + math.sqrt(2), abs=1e-6)
     assert world.is_path_valid(sp.path)
