@@ -468,3 +468,13 @@ def test_capture_shifted_by_7e6_m_plans_like_at_the_origin() -> None:
     )
     assert res.status == "exact", res.message
     assert res.summary["goal_error_m"] <= f.grasp.tolerance_m
+
+
+def test_shortest_path_along_a_rotated_rect_passes_the_exact_check() -> None:
+    # Found by the long fuzz run: the shortest path runs δ = 1e-7 m outside a rotated
+    # rectangle's 10 m edge; parry's GJK segment test called that a contact. The closed
+    # separating-axis test of geometry/outline.rs does not.
+    world = ff.World(((0, 0), (100, 100)), [ff.RotatedRect(center=(6.0, 5.0), half_extents=(5.0, 2.0), angle_rad=4.0)])
+    sp = ff.shortest_path(world, (1, 1), (99, 99))
+    assert sp is not None
+    assert world.is_path_valid(sp.path)

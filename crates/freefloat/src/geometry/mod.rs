@@ -8,6 +8,7 @@
 mod bounds;
 mod convert;
 mod obstacle;
+mod outline;
 mod polygon;
 mod world;
 

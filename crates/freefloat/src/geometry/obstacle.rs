@@ -1,6 +1,7 @@
 //! Obstacle shapes as the user describes them, and their validated, compiled form.
 
 use super::convert::pose;
+use super::outline::Outline;
 use super::polygon::ConvexPolygon2;
 use crate::error::{ensure_finite, Error, Result};
 use crate::math::{Point2, Real, Vector2};
@@ -275,44 +276,48 @@ fn aabb(points: &[Point2]) -> (Point2, Point2) {
     (lo, hi)
 }
 
-/// The obstacle grown by `eps` (m) for the closed containment and segment tests of [`crate::geometry::World`]:
+/// The obstacle grown by `eps` (m) for the closed collision tests of [`crate::geometry::World`]:
 /// a disc of radius `r + eps`, a rectangle with half extents `h + eps`, a polygon with every edge
 /// moved out by `eps` (mitred vertices). The grown shape contains every point within `eps` of the
 /// obstacle, so rounding (about 1e-16 of the coordinates, far below `eps`) can no longer make
-/// a boundary point look free. `obstacle` must already be validated by [`compile`].
-pub(crate) fn compile_guard(index: usize, obstacle: &Obstacle, eps: Real) -> Result<Compiled> {
-    let grown = match obstacle {
-        Obstacle::Circle { center, radius } => Obstacle::Circle {
+/// a boundary point look free. `obstacle` must already be validated by [`compile`]. Returns the
+/// outline of the grown obstacle, in the world frame.
+pub(crate) fn guard_outline(index: usize, obstacle: &Obstacle, eps: Real) -> Result<Outline> {
+    let invalid = || {
+        Error::invalid(
+            format!("obstacles[{index}]"),
+            obstacle.describe(),
+            "a shape of positive area",
+        )
+    };
+    Ok(match obstacle {
+        Obstacle::Circle { center, radius } => Outline::Disc {
             center: *center,
             radius: radius + eps,
         },
-        Obstacle::Rect { min, max } => Obstacle::Rect {
-            min: Point2::new(min.x - eps, min.y - eps),
-            max: Point2::new(max.x + eps, max.y + eps),
-        },
+        Obstacle::Rect { min, max } => Outline::Convex(vec![
+            Point2::new(min.x - eps, min.y - eps),
+            Point2::new(max.x + eps, min.y - eps),
+            Point2::new(max.x + eps, max.y + eps),
+            Point2::new(min.x - eps, max.y + eps),
+        ]),
         Obstacle::RotatedRect {
             center,
             half_extents,
             angle,
-        } => Obstacle::RotatedRect {
-            center: *center,
-            half_extents: Vector2::new(half_extents.x + eps, half_extents.y + eps),
-            angle: *angle,
-        },
+        } => {
+            let grown = Obstacle::RotatedRect {
+                center: *center,
+                half_extents: Vector2::new(half_extents.x + eps, half_extents.y + eps),
+                angle: *angle,
+            };
+            Outline::Convex(grown.to_polygon(0).ok_or_else(invalid)?.vertices().to_vec())
+        }
         Obstacle::Polygon { vertices } => {
             let poly = ConvexPolygon2::new(vertices.clone())
                 .and_then(|p| p.grown(eps))
-                .ok_or_else(|| {
-                    Error::invalid(
-                        format!("obstacles[{index}].vertices"),
-                        format!("{} vertices", vertices.len()),
-                        "a strictly convex polygon of positive area",
-                    )
-                })?;
-            Obstacle::Polygon {
-                vertices: poly.vertices().to_vec(),
-            }
+                .ok_or_else(invalid)?;
+            Outline::Convex(poly.vertices().to_vec())
         }
-    };
-    compile(index, &grown)
+    })
 }

@@ -2,7 +2,8 @@
 
 use super::bounds::Bounds;
 use super::convert::{from_parry, to_parry};
-use super::obstacle::{compile, compile_guard, Compiled, Obstacle};
+use super::obstacle::{compile, guard_outline, Compiled, Obstacle};
+use super::outline::Outline;
 use crate::error::Result;
 use crate::math::{Point2, Real};
 use parry2d_f64::math::Pose;
@@ -17,8 +18,10 @@ pub struct World {
     obstacles: Vec<Obstacle>,
     /// The exact shapes, for distances (clearance).
     compiled: Vec<Compiled>,
-    /// The shapes grown by `tolerance`, for the closed collision tests.
-    guards: Vec<Compiled>,
+    /// The outlines grown by `tolerance`, for the closed collision tests.
+    guards: Vec<Outline>,
+    /// Bounding boxes of `guards` (m), to skip far-away obstacles.
+    guard_boxes: Vec<(Point2, Point2)>,
     tolerance: Real,
 }
 
@@ -52,13 +55,21 @@ impl World {
         let guards = obstacles
             .iter()
             .enumerate()
-            .map(|(i, o)| compile_guard(i, o, tolerance))
+            .map(|(i, o)| guard_outline(i, o, tolerance))
             .collect::<Result<Vec<_>>>()?;
+        let guard_boxes = compiled
+            .iter()
+            .map(|c| {
+                let e = crate::math::Vector2::new(2.0 * tolerance, 2.0 * tolerance);
+                (c.aabb_min - e, c.aabb_max + e)
+            })
+            .collect();
         Ok(World {
             bounds,
             obstacles,
             compiled,
             guards,
+            guard_boxes,
             tolerance,
         })
     }
@@ -86,14 +97,7 @@ impl World {
     /// Index of the first obstacle that contains `p` (closed: the boundary and everything within
     /// [`World::tolerance`] counts), if any.
     pub fn obstacle_containing(&self, p: &Point2) -> Option<usize> {
-        let v = to_parry(p);
-        self.guards.iter().position(|c| {
-            p.x >= c.aabb_min.x
-                && p.x <= c.aabb_max.x
-                && p.y >= c.aabb_min.y
-                && p.y <= c.aabb_max.y
-                && c.shape.as_shape().contains_point(&c.pose, v)
-        })
+        self.first_obstacle_hit(p, p)
     }
 
     /// True when `p` is inside the bounds and outside every obstacle.
@@ -116,22 +120,14 @@ impl World {
     pub fn first_obstacle_hit(&self, a: &Point2, b: &Point2) -> Option<usize> {
         let (lo_x, hi_x) = if a.x < b.x { (a.x, b.x) } else { (b.x, a.x) };
         let (lo_y, hi_y) = if a.y < b.y { (a.y, b.y) } else { (b.y, a.y) };
-        let segment = Segment::new(to_parry(a), to_parry(b));
-        let identity = Pose::identity();
-        self.guards.iter().position(|c| {
-            // Broad phase: boxes that do not overlap cannot touch (closed comparisons).
-            if hi_x < c.aabb_min.x
-                || lo_x > c.aabb_max.x
-                || hi_y < c.aabb_min.y
-                || lo_y > c.aabb_max.y
-            {
-                return false;
-            }
-            // parry supports every pair used here (ball/cuboid/convex polygon vs segment); an
-            // unsupported pair would be a programming error, counted as a collision to stay safe.
-            query::intersection_test(&c.pose, c.shape.as_shape(), &identity, &segment)
-                .map_or(true, |r| r.intersecting)
-        })
+        self.guards
+            .iter()
+            .zip(&self.guard_boxes)
+            .position(|(g, (lo, hi))| {
+                // Broad phase: boxes that do not overlap cannot touch (closed comparisons).
+                !(hi_x < lo.x || lo_x > hi.x || hi_y < lo.y || lo_y > hi.y)
+                    && g.touches_segment(a, b)
+            })
     }
 
     /// Signed distance (m) from `p` to the nearest obstacle: positive outside, negative inside
