@@ -399,11 +399,7 @@ impl PyRobot {
         q: PyReadonlyArray1<'_, Real>,
     ) -> PyResult<Arr<'py>> {
         let mut ws = self.workspace();
-        core(model::ee_jacobian(
-            &self.robot,
-            &mut ws,
-            q.as_slice()?,
-        ))?;
+        core(model::ee_jacobian(&self.robot, &mut ws, q.as_slice()?))?;
         arr(py, mat_to_vec(&ws.jac), &[6, self.robot.nv()])
     }
 
@@ -467,10 +463,7 @@ impl PyRobot {
             &mut ws,
             q.as_slice()?,
         ))?;
-        let m: Vec<Real> = mat_to_vec(&ws.base_map)
-            .into_iter()
-            .map(|x| -x)
-            .collect();
+        let m: Vec<Real> = mat_to_vec(&ws.base_map).into_iter().map(|x| -x).collect();
         arr(py, m, &[self.robot.nv_base(), self.robot.n_joints()])
     }
 

@@ -7,7 +7,6 @@ use super::spec::{EeSpec, JointSpec, RobotSpec, ShapeSpec};
 use crate::error::{ensure_finite, Error, Result};
 use crate::math::{Matrix3, Real, Vector3};
 
-
 /// Largest base position accepted in `q` (m): 1e12 m is 7 AU, far beyond any orbit about the
 /// Earth; the dynamics are computed about the base, so the result does not depend on it.
 pub const MAX_POSITION_M: Real = 1e12;
@@ -145,8 +144,12 @@ impl Robot {
 
         let base = &spec.base;
         check_mass("base", "base.mass_kg", base.mass_kg)?;
-        let base_inertia =
-            check_inertia("base", "base.inertia_kg_m2", &base.inertia_kg_m2, base.mass_kg)?;
+        let base_inertia = check_inertia(
+            "base",
+            "base.inertia_kg_m2",
+            &base.inertia_kg_m2,
+            base.mass_kg,
+        )?;
         let mut bodies = vec![Body {
             name: "base".to_string(),
             parent: usize::MAX,
@@ -398,7 +401,11 @@ impl Robot {
         ensure_finite(field, q)?;
         // Finite but huge values give meaningless results (an angle of 1e16 rad has no digit
         // left after the decimal point; products overflow): bounds in docs/decisions.md.
-        let n_pos = if self.base_kind == BaseKind::Spatial { 3 } else { 2 };
+        let n_pos = if self.base_kind == BaseKind::Spatial {
+            3
+        } else {
+            2
+        };
         crate::error::ensure_magnitude(field, &q[..n_pos], MAX_POSITION_M, "base position, m")?;
         for (i, &x) in q.iter().enumerate().skip(n_pos) {
             if self.base_kind == BaseKind::Spatial && (3..7).contains(&i) {

@@ -372,7 +372,7 @@ fn project(
     crba_after_kinematics(robot, data);
     base_map_after_crba(robot, data)?; // factors H_b into data.hb_factor
                                        // Generalized base momentum wanted: p_b = S_bᵀ h_target, h_target = [L; P] at data.origin.
-    // The motion subspace is at the base reference point `data.origin`: move L_O there.
+                                       // The motion subspace is at the base reference point `data.origin`: move L_O there.
     let target = crate::model::spatial::Force {
         ang: *l_target - data.origin.cross(p_target),
         lin: *p_target,
