@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import csv
-import json
 import time
 from pathlib import Path
 from typing import Any
@@ -92,9 +91,8 @@ def simulate(
         fail(err)
     final = out
     with staged_dir(final, "simulate", force) as out:
-        _write_simulation(out, path, robot, result, integrator, dt_s, duration_s)
+        summary = _write_simulation(out, path, robot, result, integrator, dt_s, duration_s)
     out = final
-    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     d = summary["drift"]
     typer.echo(f"{summary['samples']} samples -> {out / 'trajectory.csv'}")
     typer.echo(f"drift: linear momentum {d['linear_momentum']:.3e} kg m/s, angular momentum "
@@ -102,7 +100,9 @@ def simulate(
                f"({d['energy_relative']:.3e} relative), CoM {d['com']:.3e} m")
 
 
-def _write_simulation(out: Path, path: Path, robot: Robot, result: Any, integrator: str, dt_s: float, duration_s: float) -> None:
+def _write_simulation(out: Path, path: Path, robot: Robot, result: Any, integrator: str, dt_s: float, duration_s: float) -> dict[str, Any]:
+    """Writes trajectory.csv and summary.json into ``out``; returns the summary (with NaN where
+    the file has null)."""
     header = (["t_s"] + _q_names(robot) + _v_names(robot) + ["ee_x_m", "ee_y_m", "ee_z_m", "com_x_m", "com_y_m", "com_z_m",
               "px", "py", "pz", "lx", "ly", "lz", "energy_j", "work_j"])
     with (out / "trajectory.csv").open("w", newline="") as f:
@@ -123,6 +123,7 @@ def _write_simulation(out: Path, path: Path, robot: Robot, result: Any, integrat
                   "energy": "J (|E - E0 - W|)", "com": "m (from uniform motion)"},
     }
     (out / "summary.json").write_text(strict_json(summary))
+    return summary
 
 
 def _torque_table(path: Path) -> np.ndarray:
