@@ -35,6 +35,8 @@ from freefloat.errors import (
     UnknownParentError,
     UnknownPlannerError,
 )
+from freefloat.figure_style import FigureOptions
+from freefloat.figure_style import options as figure_options
 from freefloat.planning import (
     PLANNERS,
     PlanResult,
@@ -48,6 +50,7 @@ from freefloat.planning import (
 )
 from freefloat.robot import Drift, Kinematics, Momentum, ReducedKinematicsResult, Robot, SimulationResult
 from freefloat.scenario import Circle, Polygon, Rect, RotatedRect, Scenario, load_scenario
+from freefloat.worlds import FAMILIES, FamilyParam, GeneratedWorld, family_params, generate_world
 
 __all__ = [
     "__version__",
@@ -86,6 +89,9 @@ __all__ = [
     # comparison of variants and the report (issue 5)
     "Comparison",
     "compare",
+    # figures (issue 15)
+    "FigureOptions",
+    "figure_options",
     # planning (issue 2)
     "Circle",
     "PLANNERS",
@@ -102,4 +108,10 @@ __all__ = [
     "plan_scenario",
     "shortest_path",
     "shortest_to_goal_region",
+    # generated worlds (issue 16)
+    "FAMILIES",
+    "FamilyParam",
+    "GeneratedWorld",
+    "family_params",
+    "generate_world",
 ]

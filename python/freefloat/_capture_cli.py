@@ -5,7 +5,6 @@ of scenario. Exit codes: 0 exact, 1 another planner status, 2 bad input."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -20,16 +19,13 @@ from freefloat.json_output import strict_json
 def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | None, time_limit: float | None,
         max_iterations: int | None, json_out: Path | None, figures: bool, gif: bool, whole_arm_checking: bool | None = None,
         force: bool = False) -> None:
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
-
+    from freefloat._progress import Progress
     from freefloat.capture import LAYERS, load_capture_scenario, plan_capture
 
     # Output paths are checked before the (long) planning, not after.
     json_out = check_file_path(json_out, "--json")
     if out is not None:
         check_dir_path(out, "--out", "plan", force)
-    console = Console(file=sys.stderr)
     planner_over: dict[str, Any] = {}
     if planner is not None:
         planner_over["name"] = planner
@@ -39,7 +35,8 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
         planner_over["max_iterations"] = max_iterations
     try:
         sc = load_capture_scenario(scenario)
-        with console.status(f"planning {sc.name} (tree, layers, tracking, time law, dynamics, simulation)"):
+        with Progress(f"planning {sc.name}") as bar:
+            bar.step("tree, layers, tracking, time law, dynamics, simulation")
             result = plan_capture(sc, seed=seed, whole_arm_checking=whole_arm_checking, **({"planner": planner_over} if planner_over else {}))
     except InvalidInputError as err:
         typer.echo(f"error: {err}", err=True)
@@ -50,19 +47,17 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
 
         solved_figures = 7 + (2 if result.solved and optimized(result) else 0)
         n_files = 2 + ((solved_figures if result.solved else 4) if figures and len(result.tree.nodes) else 0) + (1 if gif and result.solved else 0)
-        with Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                      console=console, transient=True) as bar:
-            task = bar.add_task("writing", total=n_files)
+        with Progress("writing", total=n_files) as bar:
             first = [True]
 
             def tick(label: str) -> None:
                 if not first[0]:
-                    bar.advance(task)
+                    bar.advance()
                 first[0] = False
-                bar.update(task, description=f"writing {label}")
+                bar.step(label)
 
             written = result.write(out, figures=figures, gif=gif, progress=tick, force=force)
-            bar.advance(task)
+            bar.advance(bar.label)
     if json_out is not None:
         write_text_atomic(json_out, strict_json(result.to_dict()))
         written.append(json_out)

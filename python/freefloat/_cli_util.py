@@ -14,8 +14,9 @@ from collections.abc import Callable
 from typing import Any, NoReturn, TypeVar
 
 import typer
+import typer.core
 
-from freefloat.errors import FreefloatError, InvalidInputError
+from freefloat.errors import FreefloatError, InvalidInputError, PeerError
 
 #: Exit code of bad input.
 EXIT_INPUT = 2
@@ -30,7 +31,8 @@ F = TypeVar("F", bound=Callable[..., Any])
 def fail(err: Exception) -> NoReturn:
     """Prints ``error: <err>`` as one line on stderr and exits with status 2 (bad input), or 3 for
     a freefloat error that is not about the input (never a traceback)."""
-    code = EXIT_INTERNAL if isinstance(err, FreefloatError) and not isinstance(err, InvalidInputError) else EXIT_INPUT
+    # A peer program (``--ompl-peer``) missing or failing is the user's setup, not a freefloat bug.
+    code = EXIT_INPUT if isinstance(err, (InvalidInputError, PeerError)) or not isinstance(err, FreefloatError) else EXIT_INTERNAL
     message = " ".join(str(err).split("\n")) or type(err).__name__
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(code=code)
@@ -67,3 +69,36 @@ def guarded(command: F) -> F:
             raise typer.Exit(code=EXIT_INTERNAL) from None
 
     return wrapper  # type: ignore[return-value]
+
+
+def hide_flag_metavars() -> None:
+    """No ``<bool>`` beside on/off flags in ``--help`` (``--help`` itself included): typer's rich
+    help prints the type of every option, also of flags that take no value. Patched in one place,
+    on the class typer renders options with; a typer without that method is left alone."""
+    option = getattr(typer.core, "TyperOption", None)
+    show = getattr(option, "display_type_rich", None)
+    if show is None or getattr(show, "_freefloat_flags", False):
+        return
+
+    def display_type_rich(self: Any, ctx: Any) -> Any:
+        return None if getattr(self, "is_flag", False) else show(self, ctx)
+
+    display_type_rich._freefloat_flags = True  # type: ignore[attr-defined]
+    option.display_type_rich = display_type_rich
+
+
+def figure_options(formats: list[str] | None, dpi: int | None, titles: bool) -> Any:
+    """The :class:`freefloat.FigureOptions` of the ``--format``, ``--dpi`` and ``--titles``
+    options; bad values exit with status 2 and a line naming the option."""
+    from freefloat.figure_style import DEFAULT_DPI, FigureOptions, parse_formats
+
+    try:
+        return FigureOptions(formats=parse_formats(formats), dpi=DEFAULT_DPI if dpi is None else dpi, titles=titles)
+    except FreefloatError as err:
+        fail(ValueError(str(err).replace("`format`", "`--format`").replace("`dpi`", "`--dpi`")))
+
+
+#: Help texts of the figure options shared by the commands that draw.
+FORMAT_HELP = "Figure formats: png, svg, pdf (repeat or comma-separate; default png). Captions go to <figure>.txt."
+DPI_HELP = "Resolution of raster figures, 50-1200 dots per inch (default 150)."
+TITLES_HELP = "Short titles in the figures (--no-titles: none; the captions are in the .txt files)."

@@ -91,3 +91,8 @@ class OutputPathError(InvalidInputError):
         self.path = path
         self.problem = problem
         super().__init__(f"`{option}` {path!r}: {problem}")
+
+
+class PeerError(FreefloatError):
+    """A benchmark peer (the OMPL program of ``--peers ompl``) is missing or failed; the message
+    says what is missing and how to build it."""

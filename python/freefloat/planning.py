@@ -10,12 +10,13 @@ path, and the result object. Units: metres, seconds, radians; world frame.
 from __future__ import annotations
 
 import dataclasses
+import functools
+import math
 from typing import Any, Sequence
 
 import numpy as np
 
-from freefloat import _args
-from freefloat import _core
+from freefloat import _args, _core, _repr
 from freefloat.scenario import Circle, Obstacle, Polygon, Rect, RotatedRect, Scenario
 
 #: The planner names, as accepted by :func:`plan` and ``freefloat plan --planner``.
@@ -25,6 +26,16 @@ PLANNERS: tuple[str, ...] = tuple(_core.planner_names())
 
 def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
     """``value`` as a finite ``(x, y)`` pair of floats; the error names the argument."""
+    # Fast path for the common (x, y) tuple or list of Python numbers: numpy's conversion cost
+    # more than a fast plan's whole Python overhead budget (issue 16).
+    if type(value) in (tuple, list) and len(value) == 2 and all(type(v) in (float, int) for v in value):
+        try:
+            x, y = float(value[0]), float(value[1])
+        except OverflowError:  # an int beyond f64: the general path below says so
+            pass
+        else:
+            if math.isfinite(x) and math.isfinite(y):
+                return x, y
     from freefloat.errors import DimensionMismatchError, InvalidParameterError, NonFiniteError
 
     try:
@@ -128,6 +139,9 @@ class Tree:
     tree_ids: np.ndarray
     costs: np.ndarray
 
+    def __repr__(self) -> str:
+        return f"Tree({len(self.points)} states, {int(np.sum(self.parents >= 0))} edges)"
+
     def edges(self) -> np.ndarray:
         """Edges as an (m, 2, 2) array of segments, for plotting."""
         child = np.flatnonzero(self.parents >= 0)
@@ -141,7 +155,9 @@ class PlanResult:
     ``status`` is one of ``exact``, ``approximate``, ``timeout``, ``invalid_start``,
     ``invalid_goal``; ``path`` is an (n, 2) array (m), empty unless exact or approximate;
     ``stats`` holds the run statistics (OMPL names, see docs/plan-json.md);
-    ``best_cost_trace`` is an (m, 3) array of (time s, iteration, length m).
+    ``best_cost_trace`` is an (m, 3) array of (time s, iteration, length m);
+    ``tree`` (the planner's graph) is converted into arrays on first access only, so a call
+    that does not look at it does not pay for it.
     """
 
     planner: str
@@ -152,13 +168,31 @@ class PlanResult:
     simplified_path: np.ndarray
     stats: dict[str, Any]
     best_cost_trace: np.ndarray
-    tree: Tree
     options: dict[str, Any]
+    #: A :class:`Tree`, or the native handle it is fetched from on first access.
+    tree_source: Any = dataclasses.field(repr=False, compare=False, default=None)
+
+    @functools.cached_property
+    def tree(self) -> Tree:
+        """The planner's final graph (fetched from the core on first access)."""
+        src = self.tree_source
+        if isinstance(src, Tree):
+            return src
+        if src is None:
+            empty = np.zeros(0)
+            return Tree(points=np.zeros((0, 2)), parents=empty.astype(np.int64), tree_ids=empty.astype(np.uint8), costs=empty)
+        t = src.arrays()
+        return Tree(points=t["points"], parents=t["parents"], tree_ids=t["tree_ids"], costs=t["costs"])
 
     @property
     def solved(self) -> bool:
         """True for an exact solution."""
         return self.status == "exact"
+
+    def __repr__(self) -> str:
+        length = f", length {self.length:.3f} m" if self.length is not None else ""
+        return (f"PlanResult({self.planner!r}, seed={self.seed}, status={self.status!r}{length}, {len(self.path)} path states, "
+                f"{self.tree!r}, {self.stats.get('iterations')} iterations)")
 
     @property
     def length(self) -> float | None:
@@ -226,7 +260,6 @@ def plan(
         _args.boolean("first_solution", first_solution),
         None if cost_threshold is None else _args.real("cost_threshold", cost_threshold, finite=False),
     )
-    t = raw["tree"]
     return PlanResult(
         planner=raw["planner"],
         status=raw["status"],
@@ -236,8 +269,8 @@ def plan(
         simplified_path=raw["simplified_path"],
         stats=raw["stats"],
         best_cost_trace=raw["best_cost_trace"],
-        tree=Tree(points=t["points"], parents=t["parents"], tree_ids=t["tree_ids"], costs=t["costs"]),
         options=dict(options),
+        tree_source=raw["tree"],
     )
 
 
@@ -268,6 +301,8 @@ def plan_scenario(scenario: Scenario, planner: str | None = None, seed: int | No
 class ShortestPath:
     """The exact shortest path: ``path`` (n, 2) m and ``length`` m (an infimum: the path
     grazes obstacle vertices)."""
+
+    __repr__ = _repr.compact
 
     path: np.ndarray
     length: float
