@@ -373,7 +373,8 @@ def test_a_previous_output_is_replaced_whole(tmp_path: Path) -> None:
     res = runner.invoke(app, ["plan", PAPER_2D, "--max-iterations", "200", "--out", str(d)])
     assert res.exit_code in (0, 1), res.output
     assert not (d / "fig_stale.png").exists()
-    assert sorted(p.name for p in d.iterdir()) == sorted([MARKER, "plan.json", "plan.png"])
+    # plan.txt: the caption of plan.png (figures write their captions beside them).
+    assert sorted(p.name for p in d.iterdir()) == sorted([MARKER, "plan.json", "plan.png", "plan.txt"])
     # The output of another command is not a previous output of this one.
     line = one_error_line(runner.invoke(app, ["simulate", str(PAPER_ROBOT), "--duration-s", "0.01", "--out", str(d)]))
     assert "freefloat plan" in line
