@@ -479,3 +479,53 @@ def test_shortest_path_along_a_rotated_rect_passes_the_exact_check() -> None:
     sp = ff.shortest_path(world, (1, 1), (99, 99))
     assert sp is not None
     assert world.is_path_valid(sp.path)
+
+
+# ---- The commands merged from main (generate, bench planners, campaign) follow the same rules ----
+
+
+def test_generate_checks_its_out_file_before_generating(tmp_path: Path) -> None:
+    res = runner.invoke(app, ["generate", "slalom", "--out", str(tmp_path)])
+    assert res.exit_code == 2 and "is a folder" in res.output, res.output
+    res = runner.invoke(app, ["generate", "slalom", "--out", "/proc/freefloat.toml"])
+    assert res.exit_code == 2 and "/proc" in res.output, res.output
+    target = tmp_path / "w.toml"
+    target.write_text("mine")
+    res = runner.invoke(app, ["generate", "slalom", "--out", str(target)])
+    assert res.exit_code == 2 and "--force" in res.output and target.read_text() == "mine"
+    res = runner.invoke(app, ["generate", "slalom", "--out", str(target), "--force"])
+    assert res.exit_code == 0, res.output
+    assert ff.load_scenario(target).obstacles, "the overwritten file is the whole generated scenario"
+    assert [p.name for p in tmp_path.iterdir()] == ["w.toml"], "no temporary file left behind"
+
+
+def test_bench_planners_refuses_a_foreign_folder_and_stages_its_output(tmp_path: Path) -> None:
+    foreign = tmp_path / "notes"
+    foreign.mkdir()
+    (foreign / "mine.txt").write_text("keep")
+    args = ["bench", "planners", PAPER_2D, "--runs", "1", "--planners", "rrt_connect", "--time-limit", "0.05", "--no-figures"]
+    res = runner.invoke(app, [*args, "--out", str(foreign)])
+    assert res.exit_code == 2 and "not a freefloat output" in res.output and "--force" in res.output, res.output
+    assert [p.name for p in foreign.iterdir()] == ["mine.txt"]
+    out = tmp_path / "b"
+    res = runner.invoke(app, [*args, "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    assert json.loads((out / MARKER).read_text())["command"] == "bench planners"
+    summary = json.loads((out / "summary.json").read_text())  # strict JSON: json.loads of NaN would pass, so check the text
+    assert "NaN" not in (out / "summary.json").read_text() and summary["runs"] == 1
+    assert not [p for p in tmp_path.iterdir() if ".incomplete-" in p.name]
+    res = runner.invoke(app, [*args, "--out", str(foreign), "--force"])
+    assert res.exit_code == 0 and (foreign / "mine.txt").read_text() == "keep" and (foreign / "runs.csv").exists()
+
+
+def test_campaign_refuses_a_foreign_folder_before_any_run(tmp_path: Path) -> None:
+    spec = tmp_path / "c.toml"
+    spec.write_text(f'name = "c"\nseeds = {{ start = 0, count = 1 }}\n[[worlds]]\nscenario = "{PAPER_2D}"\n[[planners]]\nname = "rrt"\n')
+    foreign = tmp_path / "notes"
+    foreign.mkdir()
+    (foreign / "mine.txt").write_text("keep")
+    res = runner.invoke(app, ["campaign", str(spec), "--out", str(foreign), "--workers", "1"])
+    assert res.exit_code == 2 and "not a freefloat output" in res.output and "--force" in res.output, res.output
+    assert [p.name for p in foreign.iterdir()] == ["mine.txt"]
+    res = runner.invoke(app, ["campaign", str(spec), "--out", "/proc/c", "--workers", "1"])
+    assert res.exit_code == 2 and "/proc" in res.output, res.output
