@@ -126,6 +126,8 @@ def test_report_content(report: tuple[ff.Comparison, Path]) -> None:
         assert m.label.replace("&", "&amp;") in text, m.key
     assert text.count(">exact<") >= 2 and f"<td>seed</td><td class=\"text\">{c.seed}</td>" in text
     assert "freefloat compare" in text and "--variants unoptimized,resolved-rate --candidate resolved-rate" in text
+    # The command names the output folder, not the temporary one the output was staged in.
+    assert f"--out {page.parent}" in text and ".incomplete-" not in text
     # The animation: before (the baseline) and after (the candidate) side by side.
     assert "variant unoptimized (unoptimized) and resolved-rate (resolved rate), side by side" in text
     # The first screen: the scenario picture, then the verdict over the judged variants.
