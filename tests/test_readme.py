@@ -57,6 +57,19 @@ def test_readme_python_block_runs(index: int, monkeypatch: pytest.MonkeyPatch) -
 @pytest.mark.parametrize("command", commands())
 def test_readme_command_runs(command: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
-    args = [str(tmp_path / a) if a.startswith("out/") else a for a in shlex.split(command)[1:]]
-    res = CliRunner().invoke(app, ["--quiet", *args])
-    assert res.exit_code == 0, f"{command}\n{res.output}"
+    # A line may chain commands with `&&` and end with a `# comment`, as in a shell. Every
+    # output (`out/...`, and any other `--out` path, also where a later command reads it) goes
+    # under the temporary folder, never into the checkout.
+    words = shlex.split(command, comments=True)
+    outs = {words[i + 1] for i, w in enumerate(words[:-1]) if w == "--out"}
+    words = [str(tmp_path / w) if w.startswith("out/") or w in outs else w for w in words]
+    chain: list[list[str]] = [[]]
+    for w in words:
+        if w == "&&":
+            chain.append([])
+        else:
+            chain[-1].append(w)
+    for part in chain:
+        assert part[:1] == ["freefloat"], f"{command}: every chained command is a freefloat command"
+        res = CliRunner().invoke(app, ["--quiet", *part[1:]])
+        assert res.exit_code == 0, f"{command}\n{res.output}"
