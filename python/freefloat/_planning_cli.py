@@ -3,15 +3,16 @@ Registered on the app in :mod:`freefloat.cli`."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import List, Optional
 
 import typer
 
-from freefloat._cli_util import DPI_HELP, FORMAT_HELP, TITLES_HELP, fail, figure_options
+from freefloat._cli_util import DPI_HELP, FORMAT_HELP, TITLES_HELP, fail, figure_options, guarded
+from freefloat._outputs import check_dir_path, check_file_path, staged_dir, write_text_atomic
 from freefloat._progress import Progress
 from freefloat.errors import FreefloatError
+from freefloat.json_output import strict_json
 from freefloat.planning import PLANNERS
 
 
@@ -29,6 +30,7 @@ def plan_command(
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Capture scenarios: write the animated GIF into --out."),
     whole_arm: Optional[bool] = typer.Option(None, "--whole-arm-checking/--no-whole-arm-checking",
                                               help="Capture scenarios: check every body (default: the scenario's) or only the end effector (Fig. 23b)."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out folder that is not a previous `plan` output (docs/errors.md)."),
     formats: Optional[List[str]] = typer.Option(None, "--format", metavar="png|svg|pdf", help=FORMAT_HELP),
     dpi: Optional[int] = typer.Option(None, "--dpi", help=DPI_HELP),
     titles: bool = typer.Option(True, "--titles/--no-titles", help=TITLES_HELP),
@@ -48,9 +50,14 @@ def plan_command(
             fail(ValueError("`--first-solution` and `--plot` are for 2D scenarios; a capture scenario writes its figures with `--out`"))
         with style_options(fig_opts):
             _capture_cli.run(scenario, out=out, seed=seed, planner=planner, time_limit=time_limit, max_iterations=max_iterations,
-                             json_out=json_out, figures=figures, gif=gif, whole_arm_checking=whole_arm)
+                             json_out=json_out, figures=figures, gif=gif, whole_arm_checking=whole_arm, force=force)
         return
 
+    # Output paths are checked before planning; --out is staged and moved into place whole.
+    json_out = check_file_path(json_out, "--json")
+    plot = check_file_path(plot, "--plot")
+    if out is not None:
+        check_dir_path(out, "--out", "plan", force)
     try:
         sc = load_scenario(scenario)
         overrides = {}
@@ -68,21 +75,24 @@ def plan_command(
         region = shortest_to_goal_region(world, sc.problem.start, sc.problem.goal, sc.problem.goal_tolerance)
     except FreefloatError as err:  # bad input, or a PlannerBugError: one line, never a traceback
         fail(err)
-    if out is not None:
-        json_out = json_out or out / "plan.json"
-        plot = plot or out / "plan.png"
-    if json_out is not None:
-        json_out.parent.mkdir(parents=True, exist_ok=True)
-        data = result.to_dict()
-        data["scenario"] = sc.name
-        data["shortest_length"] = sp.length if sp else None
-        data["shortest_length_to_goal_region"] = region
-        json_out.write_text(json.dumps(data, indent=2))
-    if plot is not None:
-        from freefloat import plotting
+    data = result.to_dict()
+    data["scenario"] = sc.name
+    data["shortest_length"] = sp.length if sp else None
+    data["shortest_length_to_goal_region"] = region
 
-        with style_options(fig_opts):
-            plotting.plot_plan(plot, world, result, sc.problem.start, sc.problem.goal, sp.path if sp else None)
+    def write(json_path: Path | None, plot_path: Path | None) -> None:
+        if json_path is not None:
+            write_text_atomic(json_path, strict_json(data))
+        if plot_path is not None:
+            from freefloat import plotting
+
+            with style_options(fig_opts):
+                plotting.plot_plan(plot_path, world, result, sc.problem.start, sc.problem.goal, sp.path if sp else None)
+
+    if out is not None:
+        with staged_dir(out, "plan", force) as tmp:
+            write(None if json_out else tmp / "plan.json", None if plot else tmp / "plan.png")
+    write(json_out, plot)
     s = result.stats
     if result.status in ("invalid_start", "invalid_goal"):
         typer.echo(f"{result.planner}: {result.status}: {result.message}")
@@ -109,6 +119,7 @@ def bench_planners(
     max_iterations: Optional[int] = typer.Option(None, "--max-iterations", help="Also run every planner with this iteration limit (no time limit), next to the time-limited runs."),
     ompl_peer: Optional[Path] = typer.Option(None, "--ompl-peer", help="The OMPL peer program (default: $FREEFLOAT_OMPL_PEER, else benches/ompl_peer/build/ompl_peer)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write the box plots, trees and best-cost figures."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out folder that is not a previous `bench planners` output (docs/errors.md)."),
 ) -> None:
     """Benchmark the planners on one scenario: CSV, summary, OMPL benchmark log, Planner Arena
     database (benchmark.db), box plots, tree plots, best cost."""
@@ -143,6 +154,7 @@ def bench_planners(
             find_binary(ompl_peer)  # a missing peer is reported before any run
     except FreefloatError as err:
         fail(err)
+    check_dir_path(out, "--out", "bench planners", force)  # before the runs
     from freefloat.ompl_peer import labels as peer_labels
 
     all_labels = names + (peer_labels() if peer_names else [])
@@ -153,8 +165,10 @@ def bench_planners(
             bar.advance(f"{planner_name} seed {seed}")
 
         try:
-            summary = run_benchmark(sc, runs, names, time_limit, out, progress=tick, figures=figures, peers=peer_names,
-                                    max_iterations=max_iterations, peer_binary=ompl_peer)
+            # Staged: the folder appears whole when every run and figure is written.
+            with staged_dir(out, "bench planners", force) as tmp:
+                summary = run_benchmark(sc, runs, names, time_limit, tmp, progress=tick, figures=figures, peers=peer_names,
+                                        max_iterations=max_iterations, peer_binary=ompl_peer)
         except FreefloatError as err:  # e.g. a PlannerBugError in one run
             bar.close(failed=True)
             fail(err)
@@ -207,6 +221,9 @@ def generate_command(
     from freefloat.worlds import generate_world
 
     params = dict(_param(p) for p in (param or []))
+    out = check_file_path(out, "--out")  # before any work (docs/errors.md, "Outputs")
+    if out is not None and out.exists() and not force:
+        fail(ValueError(f"`--out` {out} exists; pass --force to overwrite it"))
     try:
         g = generate_world(family, seed, **params)
     except FreefloatError as err:
@@ -214,17 +231,13 @@ def generate_command(
     if out is None:
         typer.echo(g.toml, nl=False)
         return
-    if out.exists() and (out.is_dir() or not force):
-        fail(ValueError(f"`--out` {out} exists; " + ("it is a directory" if out.is_dir() else "pass --force to overwrite it")))
-    try:
-        g.write(out)
-    except OSError as err:
-        fail(ValueError(f"cannot write `--out` {out}: {err.strerror}"))
+    # Whole or not at all: the old file, or the whole new one (an OSError is one line, by `guarded`).
+    write_text_atomic(out, g.toml)
     typer.echo(f"wrote {out} ({g.family}, seed {g.seed}, {len(g.scenario.obstacles)} obstacles)")
 
 
 def register(app: typer.Typer, bench_app: typer.Typer) -> None:
     """Adds ``plan`` and ``generate`` to ``app`` and ``planners`` to the ``bench`` sub-app."""
-    app.command("plan")(plan_command)
-    app.command("generate")(generate_command)
-    bench_app.command("planners")(bench_planners)
+    app.command("plan")(guarded(plan_command))
+    app.command("generate")(guarded(generate_command))
+    bench_app.command("planners")(guarded(bench_planners))

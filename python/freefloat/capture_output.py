@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import csv
-import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -13,6 +12,7 @@ import numpy as np
 
 from freefloat import figure_style
 from freefloat.figure_style import FigureOptions
+from freefloat.json_output import strict_json
 
 if TYPE_CHECKING:
     from freefloat.capture import CaptureResult
@@ -64,7 +64,7 @@ def write_csv(result: CaptureResult, path: Path) -> Path:
 def write_summary(result: CaptureResult, path: Path, files: list[str]) -> Path:
     data = result.summary_dict()
     data["files"] = files
-    path.write_text(json.dumps(data, indent=2, allow_nan=False))
+    path.write_text(strict_json(data))
     return path
 
 
