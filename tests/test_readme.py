@@ -72,4 +72,21 @@ def test_readme_command_runs(command: str, tmp_path: Path, monkeypatch: pytest.M
     for part in chain:
         assert part[:1] == ["freefloat"], f"{command}: every chained command is a freefloat command"
         res = CliRunner().invoke(app, ["--quiet", *part[1:]])
+        if "--peers" in part and not _ompl_peer_built():
+            # `make test` does not build the OMPL peer (`make ompl-peer`, as the README says
+            # before this line; benchmarks never run in CI): without it the same line must give
+            # the documented one-line error (exit 2) that names the build step.
+            assert res.exit_code == 2 and "make ompl-peer" in res.output, f"{command}\n{res.output}"
+            continue
         assert res.exit_code == 0, f"{command}\n{res.output}"
+
+
+def _ompl_peer_built() -> bool:
+    from freefloat.errors import PeerError
+    from freefloat.ompl_peer import find_binary
+
+    try:
+        find_binary()
+    except PeerError:
+        return False
+    return True
