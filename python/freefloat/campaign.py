@@ -131,7 +131,9 @@ def _client(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
     n = workers or os.cpu_count() or 1
     # One single-threaded process per worker: runs do not share a GIL, and a run's planner
     # clock is not disturbed by a second thread of its own process.
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+    # The dashboard on a free loopback port: the default (8787, also for None) collides with any
+    # other cluster on the machine, and Dask's "port in use" warning then fails the start.
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0")
     return Client(cluster), cluster
 
 
