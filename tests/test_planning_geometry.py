@@ -44,3 +44,10 @@ def test_clearance_sign_matches_point_validity(x: float, y: float) -> None:
         assert WORLD.is_point_valid((x, y))
     if c < -1e-9:
         assert not WORLD.is_point_valid((x, y))
+
+
+def test_clearance_at_a_disc_centre_is_minus_its_radius() -> None:
+    # Found by the property above: the projection onto a disc is undefined at its centre, and the
+    # NaN it gave was dropped by `min`, so the centre of a 2 m disc reported +6.34 m clearance.
+    assert WORLD.clearance((5.0, 5.0)) == -2.0
+    assert not WORLD.is_point_valid((5.0, 5.0))

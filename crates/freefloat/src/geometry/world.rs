@@ -137,8 +137,17 @@ impl World {
         let v = to_parry(p);
         let mut best = Real::INFINITY;
         for c in &self.compiled {
-            let proj = c.shape.as_shape().project_point(&c.pose, v, false);
-            let d = (from_parry(proj.point) - p).norm();
+            let shape = c.shape.as_shape();
+            let mut proj = shape.project_point(&c.pose, v, false);
+            let mut d = (from_parry(proj.point) - p).norm();
+            if !d.is_finite() {
+                // parry's projection is undefined at a disc's centre (it normalizes a zero
+                // vector: NaN, which `min` would silently drop). The depth there is the limit
+                // of nearby points' depths: project a point 1e-9 m away, measure from p.
+                let q = Point2::new(p.x + 1e-9, p.y);
+                proj = shape.project_point(&c.pose, to_parry(&q), false);
+                d = (from_parry(proj.point) - p).norm();
+            }
             let signed = if proj.is_inside { -d } else { d };
             best = best.min(signed);
         }
