@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -35,18 +36,67 @@ def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
     return rows[0], np.array(rows[1:], dtype=float)
 
 
-def replay(sc: ff.CaptureScenario, data: np.ndarray) -> tuple[ff.SimulationResult, float]:
+def csv_torque(t_rows: np.ndarray, tau_rows: np.ndarray, t: float) -> np.ndarray:
+    """The written torque at time ``t`` as docs/capture-outputs.md defines it: between rows 2k and
+    2k + 2 the quadratic through rows 2k, 2k + 1, 2k + 2 (written here from that definition)."""
+    n = len(t_rows)
+    i = int(np.clip(np.searchsorted(t_rows, t, side="right") - 1, 0, n - 2))
+    j = min(i - i % 2, n - 3)
+    t0, t1, t2 = t_rows[j:j + 3]
+    w0 = (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2))
+    w1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2))
+    w2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1))
+    return w0 * tau_rows[j] + w1 * tau_rows[j + 1] + w2 * tau_rows[j + 2]
+
+
+@dataclasses.dataclass
+class Replay:
+    """An open-loop replay: times, configurations ``[x0, y0, θ0, q..]`` and velocities per row."""
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+
+
+def replay(sc: ff.CaptureScenario, data: np.ndarray, sub: int | None = None) -> tuple[Replay, float]:
     """Forward simulation of the full dynamics from the CSV's first state under the CSV's torques
-    alone (no feedback; linear between samples, evaluated at the middle of each integration step)."""
+    alone (no feedback), with an integrator of this test suite: classic RK4 written here, ``sub``
+    steps per row interval (default: steps of at most 5 ms), the accelerations from Pinocchio's ABA (not freefloat's dynamics),
+    the torque interpolated as the docs say (:func:`csv_torque`). Returns the state at every row."""
+    import pinocchio as pin
+
+    from freefloat.pinocchio_model import build
+
+    pr = build(sc.robot.spec)
+    model, pdata = pr.model, pr.data
+    n = sc.robot.n_joints
     t = data[:, 0]
-    q0 = np.concatenate([data[0, 1:4], data[0, 7:10]])
-    v0 = np.concatenate([data[0, 4:7], data[0, 10:13]])
-    tau = data[:, 16:19]
-    sub = 4
-    dt = float(t[1] - t[0]) / sub
-    steps = int(round(t[-1] / dt))
-    mid = (np.arange(steps) + 0.5) * dt
-    table = np.column_stack([np.interp(mid, t, tau[:, j]) for j in range(tau.shape[1])])
-    sim = sc.robot.simulate(q0, v0, table, dt_s=dt, duration_s=steps * dt, integrator="rk4", record_every=sub)
-    return sim, dt
+    if sub is None:
+        sub = max(1, int(np.ceil((t[1] - t[0]) / 0.005 - 1e-9)))
+    tau = data[:, 7 + 3 * n:7 + 4 * n]  # columns of docs/capture-outputs.md
+    q = np.concatenate([data[0, 1:4], data[0, 7:7 + n]])
+    v = np.concatenate([data[0, 4:7], data[0, 7 + n:7 + 2 * n]])
+
+    def acc(tt: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
+        full = np.zeros(model.nv)
+        full[3:] = csv_torque(t, tau, tt)
+        return np.array(pin.aba(model, pdata, qq, vv, full))
+
+    qs, vs = [q.copy()], [v.copy()]
+    for k in range(len(t) - 1):
+        h = (t[k + 1] - t[k]) / sub
+        for m in range(sub):
+            t0 = t[k] + m * h
+            a1 = acc(t0, q, v)
+            q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
+            a2 = acc(t0 + 0.5 * h, q2, v2)
+            q3, v3 = q + 0.5 * h * v2, v + 0.5 * h * a2
+            a3 = acc(t0 + 0.5 * h, q3, v3)
+            q4, v4 = q + h * v3, v + h * a3
+            a4 = acc(t0 + h, q4, v4)
+            q = q + h / 6 * (v + 2 * v2 + 2 * v3 + v4)
+            v = v + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+        qs.append(q.copy())
+        vs.append(v.copy())
+    return Replay(t=t.copy(), q=np.array(qs), v=np.array(vs)), float(t[1] - t[0]) / sub
 

@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 import freefloat as ff
 from freefloat.cli import app
 
-from capture_helpers import BASE, read_csv, replay
+from capture_helpers import BASE, Replay, read_csv, replay
 from capture_helpers import write_scenario as _write
 
 ROOT = Path(__file__).parent.parent
@@ -89,7 +89,7 @@ def _min_capsule_disc_clearance(sc: ff.CaptureScenario, qs: np.ndarray) -> float
     return best
 
 
-def _replay(name: str, data: np.ndarray) -> tuple[ff.CaptureScenario, ff.SimulationResult, float]:
+def _replay(name: str, data: np.ndarray) -> tuple[ff.CaptureScenario, Replay, float]:
     """Forward simulation of the full dynamics from the CSV's first state under the CSV's
     torques (:func:`capture_helpers.replay`)."""
     sc = ff.load_capture_scenario(ROOT / "scenarios" / name)
@@ -124,9 +124,14 @@ def test_replayed_csv_is_collision_free_and_reaches_the_grasp_point(planned: dic
     joints_info = [b for b in sc.robot.bodies() if b["kind"] == "revolute"]
     assert np.all(np.abs(sim.v[:, 3:]) <= [b["velocity_limit"] for b in joints_info])
     assert np.all(np.abs(data[:, 16:19]) <= [b["torque_limit"] for b in joints_info])
-    # The final end effector within 1 mm of the grasp point, inertial frame.
+    # The final end effector within 1 mm of the grasp point, inertial frame (issue 12: every plan's
+    # open-loop replay), and the core's open-loop simulation is this replay: its goal error
+    # agrees with ours to 10 µm (our RK4 at half the core's step, Pinocchio's dynamics).
     ee_final = sc.robot.forward_kinematics(sim.q[-1]).ee_position[:2]
-    assert np.linalg.norm(ee_final - sc.grasp_point) <= 1e-3
+    replay_error = float(np.linalg.norm(ee_final - sc.grasp_point))
+    assert replay_error <= 1e-3
+    summary = json.loads((planned[name] / "summary.json").read_text())
+    assert abs(summary["sim_goal_error_m"] - replay_error) <= 1e-5, (summary["sim_goal_error_m"], replay_error)
     # The base was free: it moved and turned, and the system CoM stayed where it was (zero momentum).
     dx = np.linalg.norm(sim.q[-1, :2] - sim.q[0, :2])
     dtheta = abs(sim.q[-1, 2] - sim.q[0, 2])

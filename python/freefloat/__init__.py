@@ -16,6 +16,7 @@ from freefloat.capture import (
     load_capture_scenario,
     plan_capture,
 )
+from freefloat.capture_generator import GeneratedProblem, generate_capture_problems
 from freefloat.compare import Comparison, compare
 from freefloat.errors import (
     DimensionMismatchError,

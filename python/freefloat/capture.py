@@ -270,8 +270,14 @@ class TrajectoryCheck:
     """(N, n_bodies) distance of each body to its nearest obstacle, m."""
     body_names: list[str]
     collisions: list[dict[str, Any]]
-    """``{"sample", "body", "obstacle", "distance_m"}`` for each sample closer than d_safe."""
+    """``{"sample", "body", "obstacle", "distance_m"}`` for each body closer than d_safe, once per
+    sample (``distance_m`` signed: negative = penetration depth)."""
     joint_limits_ok: bool
+
+    @property
+    def n_violations(self) -> int:
+        """The number of violations (:func:`violation_count`): samples closer than d_safe."""
+        return violation_count(self.collisions)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -408,6 +414,7 @@ class CaptureResult:
         out.update(self.summary)
         out["n_samples"] = int(len(self.trajectory.t))
         out["n_collisions"] = len(self.collisions)
+        out["n_violations"] = violation_count(self.collisions)
         return _plain(out)
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
@@ -430,6 +437,14 @@ def _largest(x: Any) -> float:
     """The largest absolute value of a drift report (a number or per-sample values); NaN if none."""
     a = np.abs(np.asarray(x if x is not None else [], dtype=np.float64))
     return float(a.max()) if a.size else float("nan")
+
+
+def violation_count(collisions: list[dict[str, Any]]) -> int:
+    """The one count of violations every report uses (message, ``summary.n_violations``,
+    :attr:`TrajectoryCheck.n_violations`, Fig. 23b; docs/capture-outputs.md): the number of output
+    samples with at least one collision entry (an entry found between two samples carries the
+    sample before it)."""
+    return len({int(c["sample"]) for c in collisions})
 
 
 def file_names(text: Any) -> Any:

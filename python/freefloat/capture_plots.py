@@ -474,8 +474,13 @@ def plot_ablation(result: CaptureResult, path: Path) -> Path:
         bodies = sorted({c["body"] for c in result.collisions})
         obstacles = sorted({str(c["obstacle"]) for c in result.collisions})
         obstacles = sorted({o.split(" (")[0] for o in obstacles})
-        title = (f"without whole-arm checking: {len(by_sample)} of {len(result.trajectory.q)} samples closer than d_safe\n"
-                 f"({', '.join(bodies)} into {', '.join(obstacles)}; closest {worst['distance_m'] * 1e3:.0f} mm, 0 = touching/through)")
+        from freefloat.capture import violation_count
+
+        n_viol = violation_count(result.collisions)
+        depth = (f"deepest penetration {-worst['distance_m'] * 1e3:.0f} mm" if worst["distance_m"] < 0
+                 else f"closest {worst['distance_m'] * 1e3:.0f} mm")
+        title = (f"without whole-arm checking: {n_viol} violating samples of {len(result.trajectory.q)} (closer than d_safe)\n"
+                 f"({', '.join(bodies)} into {', '.join(obstacles)}; {depth})")
     else:
         title = "without whole-arm checking: no collision"
     ax.set_title(f"{result.scenario_name}: {title}", fontsize=9)

@@ -40,6 +40,7 @@ app.add_typer(bench_app, name="bench")
 
 # ---- each capability registers its commands (kept in its own module) ----
 
+from freefloat._capture_bench_cli import register as _register_capture_bench  # noqa: E402
 from freefloat._compare_cli import register as _register_compare_commands  # noqa: E402
 from freefloat._planning_cli import register as _register_planning_commands  # noqa: E402
 from freefloat._robot_cli import register as _register_robot_commands  # noqa: E402
@@ -47,3 +48,4 @@ from freefloat._robot_cli import register as _register_robot_commands  # noqa: E
 _register_planning_commands(app, bench_app)  # plan, bench planners
 _register_robot_commands(app, bench_app)  # robot info, simulate, bench dynamics
 _register_compare_commands(app)  # compare (variants of a capture, report.html)
+_register_capture_bench(bench_app)  # bench capture (generated capture problems)

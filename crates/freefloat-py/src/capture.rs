@@ -291,11 +291,44 @@ fn check_trajectory<'py>(
     Ok(d)
 }
 
+/// `goal_reachability(spec_json, point, threshold_m) -> dict`: grid orientations with a clear,
+/// non-singular configuration at the start attitude, at the predicted attitude and at any
+/// attitude (capture/reachability.rs).
+#[pyfunction]
+fn goal_reachability<'py>(
+    py: Python<'py>,
+    spec_json: &str,
+    point: (f64, f64),
+    threshold_m: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let text = spec_json.to_string();
+    let reach = py
+        .allow_threads(|| {
+            no_panic("goal_reachability", || {
+                let (problem, options) = capture::parse_spec(&text)?;
+                let p = freefloat::math::Point2::new(point.0, point.1);
+                capture::goal_reachability(&problem, &options, p, threshold_m)
+            })
+        })
+        .map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("orientation_samples", reach.orientation_samples)?;
+    d.set_item("at_start", reach.at_start)?;
+    d.set_item("at_predicted", reach.at_predicted)?;
+    d.set_item("at_any", reach.at_any)?;
+    d.set_item("ee_clearance_m", reach.ee_clearance_m)?;
+    d.set_item("in_annulus", reach.in_annulus)?;
+    d.set_item("example_predicted", reach.example_predicted)?;
+    d.set_item("example_any", reach.example_any)?;
+    Ok(d)
+}
+
 /// Registers the capture bindings on the native module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_capture, m)?)?;
     m.add_function(wrap_pyfunction!(kinematic_maps, m)?)?;
     m.add_function(wrap_pyfunction!(energy_map, m)?)?;
     m.add_function(wrap_pyfunction!(check_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(goal_reachability, m)?)?;
     Ok(())
 }

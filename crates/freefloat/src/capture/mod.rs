@@ -12,6 +12,7 @@ mod optimize;
 mod options;
 mod plan;
 mod problem;
+mod reachability;
 mod result;
 mod spec;
 mod summary;
@@ -26,5 +27,7 @@ pub use options::{
 };
 pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
+pub use reachability::{goal_reachability, GoalReach, ATTITUDE_SCAN};
+pub(crate) use reachability::at_predicted_attitude as reachability_at_predicted;
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};
 pub use spec::parse_spec;

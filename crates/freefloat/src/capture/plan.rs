@@ -166,6 +166,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
     // The margin doubles after a final-check violation only (a planner or tracking failure
     // retries with the next seed and the same margin).
     let mut margin = options.checker.margin_m;
+    let mut tree_failures: u32 = 0;
     for attempt in 0..options.checker.max_attempts {
         if attempt > 0
             && last
@@ -200,9 +201,15 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         let checker = ArmChecker::new(layer, settings)?;
         let query = Problem::new(start_pose.ee, g.point, g.tolerance_m)?;
         let t_plan = Instant::now();
+        // Adaptive budget: a retry after a tree without a path doubles the iteration budget
+        // (a hard problem gets a larger tree; the time limit still bounds each attempt).
+        let mut termination = options.termination;
+        if let Some(n) = termination.max_iterations.filter(|_| tree_failures > 0) {
+            termination.max_iterations = Some(n.saturating_mul(1 << tree_failures.min(6)));
+        }
         let solution = options
             .planner
-            .solve(&query, &checker, &options.termination, seed)?;
+            .solve(&query, &checker, &termination, seed)?;
         let plan_time = t_plan.elapsed().as_secs_f64();
         let (cl, kin) = checker.layer_times();
         timings.clearance += cl;
@@ -236,7 +243,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             }
             Status::InvalidGoal => {
                 plan.status = CaptureStatus::NoSolution;
-                plan.message = format!("grasp point: {}", solution.message.unwrap_or_default());
+                plan.message = format!(
+                    "grasp point: {}; {}",
+                    solution.message.unwrap_or_default(),
+                    goal_explanation(problem, options, d_safe)
+                );
                 return finish(plan, timings);
             }
             Status::Approximate | Status::Timeout => {
@@ -251,26 +262,27 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 };
                 plan.message = format!(
                     "the planner did not reach the grasp point in {} iterations ({:.3} s, \
-                     attempt {})",
+                     attempt {}): closest tree node {:.4} m from it, {} nodes; pruned {}",
                     solution.stats.iterations,
                     plan_time,
-                    attempt + 1
+                    attempt + 1,
+                    closest_approach(&plan.tree.nodes, &g.point),
+                    plan.tree.nodes.len(),
+                    pruned_counts(&plan.pruned)
                 );
                 plan.ee_path = solution.path.clone();
                 if timed_out {
                     return finish(plan, timings);
                 }
-                // Another seed grows another tree: retry while attempts are left.
+                // Another seed grows another (larger) tree: retry while attempts are left.
+                tree_failures += 1;
                 last = Some(plan);
                 continue;
             }
         }
         let path = solution.simplified_path.clone();
         plan.ee_path_kinematic = path.clone();
-        let phis: Vec<Real> = path
-            .iter()
-            .map(|p| checker.node(p).map(|c| c.phi).unwrap_or(start_pose.phi))
-            .collect();
+        let phis = checker.path_orientations(&path, start_pose.phi);
         let optimizing = options.optimization.policy != OptimizationPolicy::None;
         // Without the dynamic layers the corners are rounded only when asked for; with them,
         // rounding is one of the greedy stages (optimize.rs).
@@ -435,7 +447,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
 
         // Simulation of the full dynamics.
         let t_sim = Instant::now();
-        let sim = simulate_plan(&reference, &options.simulation)?;
+        let sim = simulate_plan(&reference, &plan.trajectory, &options.simulation)?;
         let sim_check = check_configurations(arm, &layer.obstacles, &sim.q, d_safe);
         plan.simulation_min_clearance = sim_check.min_clearance;
         let ns = sim.t.len();
@@ -462,10 +474,10 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         plan.status = CaptureStatus::InCollision;
         plan.message =
             format!(
-            "the final trajectory violates {}: {} violation(s){}, first: `{}` at {:.4} m from {} \
+            "the final trajectory violates {}: {} violating sample(s){}, first: `{}` at {:.4} m from {} \
              (sample {}){note}",
             if limits_ok { "clearance.d_safe_m" } else { "the joint limits or clearance.d_safe_m" },
-            plan.collisions.len(),
+            crate::trajectory::metrics::violation_count(&plan.collisions),
             if options.whole_arm_checking {
                 format!(" after {} attempt(s)", attempt + 1)
             } else {
@@ -535,6 +547,47 @@ pub(crate) fn round_path_corners(
     };
     let phis = rounded.iter().map(orientation).collect();
     (rounded, phis)
+}
+
+/// Distance (m) of the tree node nearest to the grasp point (`inf` without nodes).
+fn closest_approach(nodes: &[Point2], grasp: &Point2) -> Real {
+    nodes
+        .iter()
+        .map(|p| (p - grasp).norm())
+        .fold(Real::INFINITY, Real::min)
+}
+
+/// `reason: count` of the pruned points, in a fixed order.
+fn pruned_counts(pruned: &[(Point2, crate::layers::PruneReason)]) -> String {
+    use crate::layers::PruneReason as R;
+    let parts: Vec<String> = [R::KeepOut, R::Clearance, R::LowFlexibility, R::NoIk, R::Singular]
+        .iter()
+        .map(|r| {
+            let n = pruned.iter().filter(|(_, x)| x == r).count();
+            format!("{} {n}", r.as_str())
+        })
+        .collect();
+    parts.join(", ")
+}
+
+/// Why the kinematic layer rejected the grasp point, in the terms of issue 12: how many grid
+/// orientations are clear (bodies ≥ d_safe, non-singular) at the predicted attitude and at any
+/// base attitude; `no_ik` only when none is clear at any attitude.
+fn goal_explanation(problem: &CaptureProblem, options: &CaptureOptions, d_safe: Real) -> String {
+    match super::reachability::goal_reachability(problem, options, problem.grasp.point, d_safe) {
+        Ok(r) if r.at_any == 0 => format!(
+            "no_ik: no orientation of the {} on the grid has a configuration inside the joint \
+             limits with every body {d_safe} m clear at any base attitude",
+            r.orientation_samples
+        ),
+        Ok(r) => format!(
+            "with every body {d_safe} m clear, {} of {} grid orientations have a configuration \
+             at the attitude the base is predicted to reach and {} at some base attitude, but \
+             none passes the checker's rule (d_safe + margin + delta at the predicted attitude)",
+            r.at_predicted, r.orientation_samples, r.at_any
+        ),
+        Err(e) => format!("reachability not evaluated: {e}"),
+    }
 }
 
 fn arm_velocity_limit(robot: &crate::model::Robot, k: usize) -> Real {

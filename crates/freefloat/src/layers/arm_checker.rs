@@ -128,6 +128,11 @@ pub struct ArmChecker<'l> {
     shoulder: Point2,
     cache: Mutex<HashMap<(u64, u64), Result<Candidate, PruneReason>>>,
     pruned: Mutex<Vec<(Point2, PruneReason)>>,
+    /// Every feasible configuration at the grasp point (computed on first use, see
+    /// [`ArmChecker::goal_configurations`]).
+    goal_configs: Mutex<Option<Vec<Candidate>>>,
+    /// The grasp configuration each edge `a → grasp` was accepted with, by `a`.
+    goal_choice: Mutex<HashMap<(u64, u64), Candidate>>,
     /// Nanoseconds spent in the clearance layer (end-effector distances, whole-arm motion tests).
     clearance_ns: AtomicU64,
     /// Nanoseconds spent in the kinematic layer (IK, flexibility, manipulability).
@@ -168,6 +173,8 @@ impl<'l> ArmChecker<'l> {
             ee_world,
             cache: Mutex::new(HashMap::new()),
             pruned: Mutex::new(Vec::new()),
+            goal_configs: Mutex::new(None),
+            goal_choice: Mutex::new(HashMap::new()),
             clearance_ns: AtomicU64::new(0),
             kinematic_ns: AtomicU64::new(0),
         })
@@ -293,7 +300,10 @@ impl<'l> ArmChecker<'l> {
         let n = layer.options.orientation_samples;
         let need = (layer.options.min_flexibility * n as Real).ceil() as usize;
         let threshold = s.whole_arm.then(|| self.body_threshold());
+        // The grasp point is where the motion must end, not a node the tree may avoid: the
+        // flexibility pruning (a preference for roomy regions) does not apply to it.
         if need > 0
+            && !self.in_goal(p)
             && layer.flexibility(p, s.theta_pred, threshold, &s.q_start, need) * (n as Real)
                 < need as Real - 0.5
         {
@@ -301,6 +311,24 @@ impl<'l> ArmChecker<'l> {
         }
         // Predicted attitude at p: the start attitude plus the attitude change of a straight
         // joint motion from the start to the configuration found (fixed point, a few passes).
+        if self.in_goal(p) {
+            // The grasp point: the canonical search, else any feasible grasp configuration
+            // (each at its own predicted attitude, start branch first).
+            let canonical = self.canonical(p);
+            if canonical.is_ok() {
+                return canonical;
+            }
+            let mut all = self.goal_configurations(p);
+            all.sort_by_key(|c| c.branch != s.branch);
+            return all.first().copied().ok_or(canonical.unwrap_err());
+        }
+        self.canonical(p)
+    }
+
+    /// The canonical configuration at `p` at its predicted attitude (module documentation).
+    fn canonical(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        let s = &self.s;
+        let layer = self.layer;
         let mut theta = s.theta_pred;
         let mut cand = self.search(p, theta)?;
         for _ in 0..if s.predict_attitude { 4 } else { 0 } {
@@ -461,8 +489,36 @@ impl<'l> ArmChecker<'l> {
         if !ee_ok {
             return false;
         }
+        if self.edge_ok(&ca, &cb, a, b) {
+            if self.in_goal(b) && *a != *b {
+                self.record_goal_choice(a, cb);
+            }
+            return true;
+        }
+        if !self.in_goal(b) || *a == *b {
+            return false;
+        }
+        // Goal-region connection: the edge may end in any feasible configuration at the grasp
+        // point, nearest orientation to `a`'s first (the canonical one was tried above).
+        let mut alternatives = self.goal_configurations(b);
+        alternatives.retain(|c| c.branch == ca.branch && (c.q != cb.q || c.phi != cb.phi));
+        alternatives.sort_by(|x, y| {
+            wrap(x.phi - ca.phi)
+                .abs()
+                .total_cmp(&wrap(y.phi - ca.phi).abs())
+        });
+        for c in alternatives {
+            if self.edge_ok(&ca, &c, a, b) {
+                self.record_goal_choice(a, c);
+                return true;
+            }
+        }
+        false
+    }
+
+    fn edge_ok(&self, ca: &Candidate, cb: &Candidate, a: &Point2, b: &Point2) -> bool {
         let t1 = Instant::now();
-        let confs = self.edge_configurations(&ca, &cb, a, b);
+        let confs = self.edge_configurations(ca, cb, a, b);
         add_ns(&self.kinematic_ns, t1);
         let Some(confs) = confs else {
             return false;
@@ -471,6 +527,75 @@ impl<'l> ArmChecker<'l> {
         let ok = self.edge_clear(&confs);
         add_ns(&self.clearance_ns, t2);
         ok
+    }
+
+    fn record_goal_choice(&self, a: &Point2, c: Candidate) {
+        self.goal_choice
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert((a.x.to_bits(), a.y.to_bits()), c);
+    }
+
+    /// Every feasible, non-singular configuration at the grasp point `g` (grid orientations ×
+    /// both branches, each at its own predicted attitude, approach range respected), computed
+    /// once.
+    pub fn goal_configurations(&self, g: &Point2) -> Vec<Candidate> {
+        let mut slot = self.goal_configs.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(v) = slot.as_ref() {
+            return v.clone();
+        }
+        let s = &self.s;
+        let layer = self.layer;
+        let t0 = Instant::now();
+        let mut out = Vec::new();
+        for i in 0..layer.options.orientation_samples {
+            let phi = layer.orientation(i);
+            if !self.approach_ok(g, phi) {
+                continue;
+            }
+            for br in [s.branch, -s.branch] {
+                let c = if s.predict_attitude {
+                    crate::capture::reachability_at_predicted(
+                        layer,
+                        g,
+                        phi,
+                        br,
+                        s.theta_pred,
+                        &s.q_start,
+                    )
+                } else {
+                    layer.configuration(g, phi, br, s.theta_pred, &s.q_start)
+                };
+                if let Some(c) = c.filter(|c| {
+                    self.config_clear(c)
+                        && layer.candidate_manipulability(c)
+                            >= layer.options.manipulability_threshold
+                }) {
+                    out.push(c);
+                }
+            }
+        }
+        add_ns(&self.kinematic_ns, t0);
+        *slot = Some(out.clone());
+        out
+    }
+
+    /// The orientation of each vertex of a path of the tree (rad): the canonical one, except at
+    /// a final grasp vertex, which takes the configuration its incoming edge was accepted with.
+    pub fn path_orientations(&self, path: &[Point2], fallback: Real) -> Vec<Real> {
+        let choice = self.goal_choice.lock().unwrap_or_else(|e| e.into_inner());
+        path.iter()
+            .enumerate()
+            .map(|(i, p)| {
+                if i > 0 && i + 1 == path.len() && self.in_goal(p) {
+                    let prev = path[i - 1];
+                    if let Some(c) = choice.get(&(prev.x.to_bits(), prev.y.to_bits())) {
+                        return c.phi;
+                    }
+                }
+                self.node(p).map(|c| c.phi).unwrap_or(fallback)
+            })
+            .collect()
     }
 
     fn edge_clear(&self, confs: &[Candidate]) -> bool {

@@ -1,7 +1,8 @@
 //! Exact distances between every body of the arm (the base's box, every link's capsule or box)
 //! and every obstacle, with obstacles fixed in the inertial frame (debris, target) or in the base
 //! frame (the servicer's own solar arrays). Distances come from parry2d's exact shape-shape
-//! queries; a body touching or penetrating an obstacle has distance 0.
+//! queries and are signed: a body penetrating an obstacle has minus the penetration depth (the
+//! contact query's signed distance), touching is 0.
 //!
 //! Self-collision (issue: links folding into the robot's own base) is checked as
 //! [`N_SELF`] extra *self columns* after the obstacles, so every consumer of
@@ -56,7 +57,7 @@ pub struct BodyDistance {
     /// Column index: obstacle in [`ArmObstacles::names`] order (inertial first, then
     /// base-frame), then the [`N_SELF`] self columns (see [`ArmObstacles::column_name`]).
     pub obstacle: usize,
-    /// Distance (m), 0 when touching or penetrating.
+    /// Signed distance (m): negative = penetration depth.
     pub distance: Real,
 }
 
@@ -96,10 +97,24 @@ impl Placed {
     }
 }
 
-/// Exact distance (m) of two placed shapes, 0 when touching or penetrating (an unsupported pair
-/// would be a bug and counts as touching to stay safe).
+/// Exact signed distance (m) of two placed shapes: the distance when apart, minus the
+/// penetration depth when they overlap (an unsupported pair would be a bug and counts as
+/// touching to stay safe).
 fn shape_distance(a: (&dyn Shape, &Pose), b: (&dyn Shape, &Pose)) -> Real {
-    query::distance(a.1, a.0, b.1, b.0).map_or(0.0, |d| d.distance.max(0.0))
+    signed_distance(a.1, a.0, b.1, b.0)
+}
+
+/// [`shape_distance`] of shapes at poses `p1`, `p2`: parry's distance is 0 for overlapping
+/// shapes, so an overlap asks the contact query for the (negative) penetration depth.
+pub(crate) fn signed_distance(p1: &Pose, s1: &dyn Shape, p2: &Pose, s2: &dyn Shape) -> Real {
+    match query::distance(p1, s1, p2, s2) {
+        Ok(d) if d.distance > 0.0 => d.distance,
+        Ok(_) => query::contact(p1, s1, p2, s2, 0.0)
+            .ok()
+            .flatten()
+            .map_or(0.0, |c| c.dist.min(0.0)),
+        Err(_) => 0.0,
+    }
 }
 
 /// A lower bound (m) of the distance between two sets from their axis-aligned bounding boxes
@@ -222,8 +237,7 @@ impl ArmObstacles {
         let op = self.obstacle_pose(j, &pose.base, pose.theta0);
         // Every pair used here (capsule/cuboid vs ball/cuboid/convex polygon) is supported by
         // parry; an unsupported pair would be a bug and counts as touching to stay safe.
-        query::distance(p, shape, &op, self.compiled[j].shape.as_shape())
-            .map_or(0.0, |d| d.distance.max(0.0))
+        signed_distance(p, shape, &op, self.compiled[j].shape.as_shape())
     }
 
     /// The distal end cap of link 1 (see the module documentation), in the inertial frame.
@@ -389,8 +403,7 @@ impl ArmObstacles {
         (0..self.compiled.len())
             .map(|j| {
                 let op = self.obstacle_pose(j, base, theta0);
-                query::distance(&at, &ball, &op, self.compiled[j].shape.as_shape())
-                    .map_or(0.0, |d| d.distance.max(0.0))
+                signed_distance(&at, &ball, &op, self.compiled[j].shape.as_shape())
             })
             .fold(Real::INFINITY, Real::min)
     }

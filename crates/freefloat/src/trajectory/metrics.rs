@@ -26,8 +26,18 @@ pub struct Collision {
     /// Obstacle name (`obstacles_inertial[1] (circle ...)`), or `self:base` / `self:j1` for a
     /// self-collision.
     pub obstacle: String,
-    /// Distance (m) found (0 when touching or penetrating).
+    /// Signed distance (m) found: negative = penetration depth.
     pub distance_m: Real,
+}
+
+/// The number of violations of a trajectory, the one count every report uses (message,
+/// `summary.n_violations`, `check_trajectory`, Fig. 23b): the output samples with at least one
+/// entry in `collisions`, a violation between two samples counting for the sample before it.
+pub fn violation_count(collisions: &[Collision]) -> usize {
+    let mut samples: Vec<usize> = collisions.iter().map(|c| c.sample).collect();
+    samples.sort_unstable();
+    samples.dedup();
+    samples.len()
 }
 
 /// Result of [`check_configurations`].

@@ -8,4 +8,5 @@ pub mod metrics;
 pub mod plan_simulation;
 pub mod simulation;
 pub mod time_law;
+pub mod torque_profile;
 pub mod tracking;

@@ -6,11 +6,13 @@
 //! follows from the fixed centre of mass, and the base velocity from the zero-momentum map
 //! `v_b = −H_b⁻¹ H_bm q̇`. Torques come from free-floating inverse dynamics (the base acceleration
 //! is the one a free base takes). [`simulate_plan`] integrates the full dynamics `H a + C v =
-//! [0; τ]` from rest with the feed-forward torques of the reference at every RK4 stage plus an
-//! optional joint PD on the reference.
+//! [0; τ]` from rest under the written torques (the rows of the sampled trajectory, interpolated
+//! as [`super::torque_profile`] says: open loop, what a replay of trajectory.csv executes), plus
+//! a joint PD on the reference only when `kp` or `kd` is set.
 
 use super::interpolation::CubicSpline;
 use super::simulation::{simulate, Integrator, SimulationOptions};
+use super::torque_profile::TorqueProfile;
 use super::time_law::TimeLaw;
 use crate::error::{Error, Result};
 use crate::layers::kinematic::full_q;
@@ -33,16 +35,14 @@ pub struct PlanSimulationOptions {
 }
 
 impl Default for PlanSimulationOptions {
-    /// 10 ms RK4 step, 50 ms output samples, feed-forward plus a light joint PD
-    /// (kp = 50 N m/rad, kd = 10 N m s/rad) that removes the integration drift of the open loop
-    /// (with a trapezoidal law the feed-forward alone ends about 1 mm off: its acceleration jumps
-    /// inside RK4 steps).
+    /// 10 ms RK4 step, output rows at most 10 ms apart, pure feed-forward (kp = kd = 0): the
+    /// simulation is the open-loop replay of the written torques (issue 12; docs/decisions.md).
     fn default() -> Self {
         PlanSimulationOptions {
             dt_s: 0.01,
-            sample_dt_s: 0.05,
-            kp: 50.0,
-            kd: 10.0,
+            sample_dt_s: 0.01,
+            kp: 0.0,
+            kd: 0.0,
         }
     }
 }
@@ -206,7 +206,7 @@ pub fn sample_trajectory(reference: &Reference<'_>, sample_dt: Real) -> Result<T
     let robot = &reference.layer.robot;
     let mut data = Data::new(robot);
     let mut out = Trajectory::default();
-    for t in sample_times(reference.law.duration, sample_dt) {
+    for t in super::torque_profile::uniform_sample_times(reference.law.duration, sample_dt) {
         let st = reference.state(&mut data, t)?;
         inverse_dynamics(robot, &mut data, &st.q, &st.v, &st.a_joints, None)?;
         out.t.push(t);
@@ -239,9 +239,14 @@ pub struct PlanSimulation {
     pub linear_momentum_drift: Real,
 }
 
-/// Simulates the full dynamics from rest at the start of `reference`.
+/// Simulates the full dynamics from rest at the start of `reference` under the torques of
+/// `traj` (its rows from [`sample_trajectory`], interpolated by [`TorqueProfile`]), plus the
+/// joint PD on the reference when `options.kp` or `options.kd` is positive. RK4 steps of two row
+/// intervals / k, k = ceil(2 Δ / dt_s): every step lies inside one quadratic piece of the
+/// profile and the run ends at the duration exactly; with dt_s ≥ 2 Δ the stages are the rows.
 pub fn simulate_plan(
     reference: &Reference<'_>,
+    traj: &Trajectory,
     options: &PlanSimulationOptions,
 ) -> Result<PlanSimulation> {
     options.validate()?;
@@ -251,34 +256,40 @@ pub fn simulate_plan(
     let start = reference.state(&mut data, 0.0)?;
     let mut failure: Option<Error> = None;
     let (kp, kd) = (options.kp, options.kd);
+    let feedback = kp > 0.0 || kd > 0.0;
+    let profile = TorqueProfile::new(&traj.t, &traj.tau, N_JOINTS);
     let mut law = |_k: usize, t: Real, q: &[Real], v: &[Real], tau: &mut [Real]| {
-        let st = match reference.state(&mut data, t) {
-            Ok(s) => s,
-            Err(e) => {
-                failure.get_or_insert(e);
-                tau.fill(0.0);
-                return;
-            }
-        };
-        if let Err(e) = inverse_dynamics(robot, &mut data, &st.q, &st.v, &st.a_joints, None) {
-            failure.get_or_insert(e);
-            tau.fill(0.0);
+        profile.eval(t, tau);
+        if !feedback {
             return;
         }
-        for j in 0..N_JOINTS {
-            tau[j] =
-                data.tau_joints[j] + kp * (st.q[3 + j] - q[3 + j]) + kd * (st.v[3 + j] - v[3 + j]);
+        match reference.state(&mut data, t) {
+            Ok(st) => {
+                for j in 0..N_JOINTS {
+                    tau[j] += kp * (st.q[3 + j] - q[3 + j]) + kd * (st.v[3 + j] - v[3 + j]);
+                }
+            }
+            Err(e) => {
+                failure.get_or_insert(e);
+            }
         }
     };
-    let record_every = ((options.sample_dt_s / options.dt_s).round() as usize).max(1);
+    let duration = reference.law.duration;
+    let rows = traj.t.len();
+    let pair = if rows >= 3 { 2.0 * duration / (rows - 1) as Real } else { duration };
+    // At most 1e9 steps (simulate checks it); a zero duration is one step of nothing.
+    let k = ((pair / options.dt_s) - 1e-9).ceil().max(1.0);
+    let pairs = ((rows.max(2) - 1) as Real / 2.0).ceil().max(1.0);
+    let dt = if duration > 0.0 { duration / (pairs * k) } else { options.dt_s };
+    let record_every = ((options.sample_dt_s / dt).round() as usize).max(1);
     let sim = simulate(
         robot,
         &start.q,
         &vec![0.0; nv],
         &mut law,
         &SimulationOptions {
-            dt_s: options.dt_s,
-            duration_s: reference.law.duration,
+            dt_s: dt,
+            duration_s: duration,
             integrator: Integrator::Rk4,
             record_every,
         },
