@@ -36,6 +36,10 @@ Array = npt.NDArray[np.float64]
 #: Statuses of :func:`plan_capture`; only ``exact`` carries a trajectory that reaches the grasp point.
 STATUSES = ("exact", "unreachable_goal", "invalid_start", "no_solution", "timeout", "tracking_failed", "in_collision")
 
+#: The pipeline stage that stopped a plan of each status (``None``: it was not stopped).
+STOPPING_STAGE = {"exact": None, "unreachable_goal": "checks", "invalid_start": "checks", "no_solution": "tree", "timeout": "tree",
+                  "tracking_failed": "tracking", "in_collision": "final_check"}
+
 #: The layers timed in ``CaptureResult.timings_s`` (s), in pipeline order, then ``total``.
 LAYERS = ("tree", "clearance", "kinematic", "energy", "torque", "tracking", "time_law", "dynamics", "simulation")
 
@@ -415,6 +419,11 @@ class CaptureResult:
         out["n_samples"] = int(len(self.trajectory.t))
         out["n_collisions"] = len(self.collisions)
         out["n_violations"] = violation_count(self.collisions)
+        out["stopping_stage"] = STOPPING_STAGE.get(self.status)
+        nodes = self.tree.nodes
+        out["closest_approach_m"] = (float(np.min(np.linalg.norm(nodes - self.scenario.grasp_point, axis=1)))
+                                     if len(nodes) else None)
+        out["pruned_by_reason"] = {r: self.pruned.reason.count(r) for r in sorted(set(self.pruned.reason))}
         return _plain(out)
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from freefloat.capture import LAYERS, CaptureResult, plan_capture
+from freefloat.capture import LAYERS, STOPPING_STAGE, CaptureResult, plan_capture
 from freefloat.capture_generator import DEFAULT_ROBOT, GeneratedProblem, generate_capture_problems
 from freefloat.compare import VARIANTS, parse_variants
 
@@ -61,13 +61,11 @@ def _num(x: Any) -> float:
 def stopping_stage(result: CaptureResult) -> tuple[str, str]:
     """(stage, reason) that stopped a plan that is not exact: the status's stage, and the
     bracketed prune reason of the message or its first clause."""
-    status = result.status
-    stage = {"unreachable_goal": "checks", "invalid_start": "checks", "no_solution": "tree", "timeout": "tree",
-             "tracking_failed": "tracking", "in_collision": "final_check"}.get(status, "")
+    stage = STOPPING_STAGE.get(result.status) or ""
     msg = result.message or ""
-    stage = str(result.summary.get("stopping_stage") or stage)
     m = re.search(r"\[([a-z_]+)\]", msg)
-    reason = m.group(1) if m else (msg.split(":")[0].split(";")[0].strip()[:60] if msg else status)
+    # Numbers (iterations, seconds, attempts) differ between problems; the words group them.
+    reason = m.group(1) if m else (re.sub(r"-?\d[\d.e-]*", "N", msg.split(":")[0].split(";")[0]).strip()[:80] if msg else result.status)
     return stage, reason
 
 

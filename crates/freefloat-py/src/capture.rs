@@ -316,6 +316,7 @@ fn goal_reachability<'py>(
     d.set_item("at_start", reach.at_start)?;
     d.set_item("at_predicted", reach.at_predicted)?;
     d.set_item("at_any", reach.at_any)?;
+    d.set_item("at_predicted_start_branch", reach.at_predicted_start_branch)?;
     d.set_item("ee_clearance_m", reach.ee_clearance_m)?;
     d.set_item("in_annulus", reach.in_annulus)?;
     d.set_item("example_predicted", reach.example_predicted)?;

@@ -35,6 +35,8 @@ pub struct GoalReach {
     pub at_predicted: usize,
     /// Orientations feasible at some scanned attitude.
     pub at_any: usize,
+    /// `at_predicted` on the start's elbow branch only (the branch the planner keeps).
+    pub at_predicted_start_branch: usize,
     /// The end effector's own distance to the nearest obstacle (m) at the start attitude.
     pub ee_clearance_m: Real,
     /// Inside the reach annulus around the fixed system centre of mass.
@@ -100,15 +102,18 @@ pub fn goal_reachability(
         at_start: 0,
         at_predicted: 0,
         at_any: 0,
+        at_predicted_start_branch: 0,
         ee_clearance_m: layer.obstacles.point_distance(&point, &base, theta_s),
         in_annulus: r >= r_min && r <= r_max,
         example_predicted: None,
         example_any: None,
     };
     let full = |c: &Candidate| crate::layers::kinematic::full_q(&c.pose, &c.q);
+    let start_branch = layer.arm.branch_of(&q_s);
     for i in 0..n {
         let phi = layer.orientation(i);
         let (mut start, mut predicted, mut any) = (false, false, false);
+        let mut on_start_branch = false;
         for br in [1.0, -1.0] {
             start |= layer
                 .configuration(&point, phi, br, theta_s, &q_s)
@@ -117,6 +122,7 @@ pub fn goal_reachability(
                 .filter(|c| feasible(layer, c, threshold_m))
             {
                 predicted = true;
+                on_start_branch |= br == start_branch;
                 out.example_predicted.get_or_insert_with(|| full(&c));
             }
             for k in 0..ATTITUDE_SCAN {
@@ -135,6 +141,7 @@ pub fn goal_reachability(
         }
         out.at_start += start as usize;
         out.at_predicted += predicted as usize;
+        out.at_predicted_start_branch += on_start_branch as usize;
         out.at_any += (any || predicted || start) as usize;
     }
     Ok(out)

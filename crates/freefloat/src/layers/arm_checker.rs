@@ -133,6 +133,8 @@ pub struct ArmChecker<'l> {
     goal_configs: Mutex<Option<Vec<Candidate>>>,
     /// The grasp configuration each edge `a → grasp` was accepted with, by `a`.
     goal_choice: Mutex<HashMap<(u64, u64), Candidate>>,
+    /// Points whose configuration an accepted edge has fixed (their `cache` entry is it).
+    fixed: Mutex<std::collections::HashSet<(u64, u64)>>,
     /// Nanoseconds spent in the clearance layer (end-effector distances, whole-arm motion tests).
     clearance_ns: AtomicU64,
     /// Nanoseconds spent in the kinematic layer (IK, flexibility, manipulability).
@@ -144,6 +146,10 @@ fn add_ns(counter: &AtomicU64, since: Instant) {
 }
 
 const MAX_PRUNED: usize = 50_000;
+
+/// Grid orientation steps either side of an edge's start orientation tried at its end when the
+/// end's canonical configuration does not connect ([`ArmChecker`]'s `connect`).
+pub const ALTERNATIVE_STEPS: usize = 2;
 
 /// Largest joint change (rad) between consecutive IK configurations of an edge motion.
 pub const MAX_JOINT_STEP: Real = 0.5;
@@ -175,6 +181,7 @@ impl<'l> ArmChecker<'l> {
             pruned: Mutex::new(Vec::new()),
             goal_configs: Mutex::new(None),
             goal_choice: Mutex::new(HashMap::new()),
+            fixed: Mutex::new(std::collections::HashSet::new()),
             clearance_ns: AtomicU64::new(0),
             kinematic_ns: AtomicU64::new(0),
         })
@@ -489,13 +496,16 @@ impl<'l> ArmChecker<'l> {
         if !ee_ok {
             return false;
         }
+        if !self.in_goal(b) {
+            return self.connect(a, &ca, b, cb);
+        }
         if self.edge_ok(&ca, &cb, a, b) {
-            if self.in_goal(b) && *a != *b {
+            if *a != *b {
                 self.record_goal_choice(a, cb);
             }
             return true;
         }
-        if !self.in_goal(b) || *a == *b {
+        if *a == *b {
             return false;
         }
         // Goal-region connection: the edge may end in any feasible configuration at the grasp
@@ -514,6 +524,95 @@ impl<'l> ArmChecker<'l> {
             }
         }
         false
+    }
+
+    /// An edge `a → b` to a point that is not the grasp: with `b`'s canonical configuration,
+    /// else (when `b`'s configuration is not fixed yet) with the orientation at `b` nearest to
+    /// `a`'s among [`ALTERNATIVE_STEPS`] grid steps either side, same branch, at its predicted
+    /// attitude. An accepted edge fixes the configurations of both ends (later edges use them),
+    /// so the tree's postures follow its edges instead of one rule per point.
+    fn connect(&self, a: &Point2, ca: &Candidate, b: &Point2, cb: Candidate) -> bool {
+        let kb = (b.x.to_bits(), b.y.to_bits());
+        let b_fixed = *b == self.s.start
+            || self
+                .fixed
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .contains(&kb);
+        if self.edge_ok(ca, &cb, a, b) {
+            self.fix(a, *ca);
+            self.fix(b, cb);
+            return true;
+        }
+        if b_fixed || *a == *b {
+            return false;
+        }
+        let t0 = Instant::now();
+        let alternatives = self.alternatives(b, ca, &cb);
+        add_ns(&self.kinematic_ns, t0);
+        for c in alternatives {
+            if self.edge_ok(ca, &c, a, b) {
+                self.fix(a, *ca);
+                self.fix(b, c);
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Fixes the configuration of `p` (not the start or the grasp, which have their own rule).
+    fn fix(&self, p: &Point2, c: Candidate) {
+        if *p == self.s.start || self.in_goal(p) {
+            return;
+        }
+        let key = (p.x.to_bits(), p.y.to_bits());
+        let mut fixed = self.fixed.lock().unwrap_or_else(|e| e.into_inner());
+        if fixed.insert(key) {
+            self.cache
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .insert(key, Ok(c));
+        }
+    }
+
+    /// Feasible, non-singular configurations at `b` on `ca`'s branch with the grid orientations
+    /// nearest to `ca`'s (at most [`ALTERNATIVE_STEPS`] steps away, nearest first), other than
+    /// `cb`; each at its predicted attitude (one fixed-point pass from `cb`'s).
+    fn alternatives(&self, b: &Point2, ca: &Candidate, cb: &Candidate) -> Vec<Candidate> {
+        let s = &self.s;
+        let layer = self.layer;
+        let n = layer.options.orientation_samples;
+        let step = std::f64::consts::TAU / n as Real;
+        let base = (ca.phi / step).round();
+        let mut out = Vec::new();
+        for j in 0..=2 * ALTERNATIVE_STEPS {
+            let offset = if j % 2 == 1 {
+                (j / 2 + 1) as Real
+            } else {
+                -((j / 2) as Real)
+            };
+            let phi = wrap((base + offset) * step);
+            if (wrap(phi - cb.phi)).abs() < 1e-9 && ca.branch == cb.branch {
+                continue;
+            }
+            let Some(c0) = layer.configuration(b, phi, ca.branch, cb.pose.theta0, &ca.q) else {
+                continue;
+            };
+            let theta = if s.predict_attitude {
+                s.theta_pred + layer.attitude_change(&s.q_start, &c0.q)
+            } else {
+                s.theta_pred
+            };
+            let Some(c) = layer.configuration(b, phi, ca.branch, theta, &ca.q) else {
+                continue;
+            };
+            if self.config_clear(&c)
+                && layer.candidate_manipulability(&c) >= layer.options.manipulability_threshold
+            {
+                out.push(c);
+            }
+        }
+        out
     }
 
     fn edge_ok(&self, ca: &Candidate, cb: &Candidate, a: &Point2, b: &Point2) -> bool {

@@ -11,7 +11,7 @@
 //! a joint PD on the reference only when `kp` or `kd` is set.
 
 use super::interpolation::CubicSpline;
-use super::simulation::{simulate, Integrator, SimulationOptions};
+use super::simulation::{simulate_grid, Integrator};
 use super::torque_profile::TorqueProfile;
 use super::time_law::TimeLaw;
 use crate::error::{Error, Result};
@@ -201,12 +201,37 @@ pub fn sample_times(duration: Real, dt: Real) -> Vec<Real> {
     t
 }
 
+/// Most output rows of a trajectory (bounded before allocating: `duration / sample_dt_s`).
+pub const MAX_ROWS: Real = 2.0e6;
+
 /// The reference at the output sample rate, with torques from free-floating inverse dynamics.
 pub fn sample_trajectory(reference: &Reference<'_>, sample_dt: Real) -> Result<Trajectory> {
     let robot = &reference.layer.robot;
     let mut data = Data::new(robot);
     let mut out = Trajectory::default();
-    for t in super::torque_profile::uniform_sample_times(reference.law.duration, sample_dt) {
+    let rows = reference.law.duration / sample_dt;
+    if !(rows <= MAX_ROWS) {
+        return Err(Error::invalid(
+            "simulation.sample_dt_s",
+            sample_dt,
+            format!(
+                "a period giving at most {MAX_ROWS} rows over the {:.3} s motion",
+                reference.law.duration
+            ),
+        ));
+    }
+    let law = &reference.law;
+    // Where τ(t) is not smooth: the waypoint passages (the natural spline's q''' jumps) and the
+    // switching times of a trapezoidal law (s̈ jumps).
+    let mut knots: Vec<Real> = reference.s[1..reference.s.len().saturating_sub(1)]
+        .iter()
+        .map(|&s| law.time_at(s))
+        .collect();
+    if law.kind == super::time_law::TimeLawKind::Trapezoidal {
+        let ta = super::time_law::TRAPEZOID_ACCEL_FRACTION * law.duration;
+        knots.extend([ta, law.duration - ta]);
+    }
+    for t in super::torque_profile::knot_sample_times(&knots, law.duration, sample_dt) {
         let st = reference.state(&mut data, t)?;
         inverse_dynamics(robot, &mut data, &st.q, &st.v, &st.a_joints, None)?;
         out.t.push(t);
@@ -241,9 +266,8 @@ pub struct PlanSimulation {
 
 /// Simulates the full dynamics from rest at the start of `reference` under the torques of
 /// `traj` (its rows from [`sample_trajectory`], interpolated by [`TorqueProfile`]), plus the
-/// joint PD on the reference when `options.kp` or `options.kd` is positive. RK4 steps of two row
-/// intervals / k, k = ceil(2 Δ / dt_s): every step lies inside one quadratic piece of the
-/// profile and the run ends at the duration exactly; with dt_s ≥ 2 Δ the stages are the rows.
+/// joint PD on the reference when `options.kp` or `options.kd` is positive. RK4 steps of at most
+/// `dt_s` inside each row interval; the state is recorded at every row.
 pub fn simulate_plan(
     reference: &Reference<'_>,
     traj: &Trajectory,
@@ -274,25 +298,28 @@ pub fn simulate_plan(
             }
         }
     };
-    let duration = reference.law.duration;
-    let rows = traj.t.len();
-    let pair = if rows >= 3 { 2.0 * duration / (rows - 1) as Real } else { duration };
-    // At most 1e9 steps (simulate checks it); a zero duration is one step of nothing.
-    let k = ((pair / options.dt_s) - 1e-9).ceil().max(1.0);
-    let pairs = ((rows.max(2) - 1) as Real / 2.0).ceil().max(1.0);
-    let dt = if duration > 0.0 { duration / (pairs * k) } else { options.dt_s };
-    let record_every = ((options.sample_dt_s / dt).round() as usize).max(1);
-    let sim = simulate(
+    // RK4 steps of at most dt_s inside each row interval (`sub` per interval): every step stays
+    // inside one quadratic piece of the profile and the run ends at the duration exactly.
+    let rows = &traj.t;
+    let intervals = rows.len().saturating_sub(1);
+    let widest = rows.windows(2).map(|w| w[1] - w[0]).fold(0.0, Real::max);
+    let sub = ((widest / options.dt_s - 1e-9).ceil().max(1.0)) as usize;
+    let time = |k: usize| -> Real {
+        let (i, j) = (k / sub, k % sub);
+        if i >= intervals {
+            return rows[intervals];
+        }
+        rows[i] + (rows[i + 1] - rows[i]) * j as Real / sub as Real
+    };
+    let sim = simulate_grid(
         robot,
         &start.q,
         &vec![0.0; nv],
         &mut law,
-        &SimulationOptions {
-            dt_s: dt,
-            duration_s: duration,
-            integrator: Integrator::Rk4,
-            record_every,
-        },
+        intervals * sub,
+        &time,
+        Integrator::Rk4,
+        sub,
     )?;
     if let Some(e) = failure {
         return Err(e);

@@ -238,11 +238,40 @@ pub fn simulate(
     torque: &mut TorqueLaw<'_>,
     options: &SimulationOptions,
 ) -> Result<SimulationResult> {
+    let steps = check_options(options)?;
+    let dt = options.dt_s;
+    simulate_grid(
+        robot,
+        q0,
+        v0,
+        torque,
+        steps,
+        &|k| k as Real * dt,
+        options.integrator,
+        options.record_every,
+    )
+}
+
+/// [`simulate`] on a given time grid: `steps` RK4 steps from `time(k)` to `time(k + 1)`
+/// (`time(0) = 0`, increasing), recording every `record_every` steps and the last. The capture
+/// pipeline steps on the rows of its trajectory (trajectory/torque_profile.rs).
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_grid(
+    robot: &Robot,
+    q0: &[Real],
+    v0: &[Real],
+    torque: &mut TorqueLaw<'_>,
+    steps: usize,
+    time: &dyn Fn(usize) -> Real,
+    integrator: Integrator,
+    record_every: usize,
+) -> Result<SimulationResult> {
     robot.check_q("q0", q0)?;
     robot.check_v("v0", v0)?;
-    let steps = check_options(options)?;
+    if record_every == 0 {
+        return Err(Error::invalid("record_every", 0, ">= 1"));
+    }
     let (nq, nv, n) = (robot.nq(), robot.nv(), robot.n_joints());
-    let dt = options.dt_s;
     let mut data = Data::new(robot);
     let mut w = Rk4Work {
         qdot: [vec![0.0; nq], vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]],
@@ -263,7 +292,8 @@ pub fn simulate(
     record_state(&mut result, &q, &v);
     rec.observe(robot, &data, 0.0, work, Some(&mut result));
     for step in 0..steps {
-        let t = step as Real * dt;
+        let t = time(step);
+        let dt = time(step + 1) - t;
         let mut power = [0.0; 4];
         for stage in 0..4 {
             let (h, t_stage) = match stage {
@@ -309,7 +339,7 @@ pub fn simulate(
         }
         work += dt / 6.0 * (power[0] + 2.0 * power[1] + 2.0 * power[2] + power[3]);
         normalize_quaternion(robot, &mut q);
-        if options.integrator == Integrator::Rk4Projected {
+        if integrator == Integrator::Rk4Projected {
             project(
                 robot,
                 &mut data,
@@ -322,7 +352,7 @@ pub fn simulate(
         }
         forward_kinematics_unchecked(robot, &mut data, &q);
         velocities_unchecked(robot, &mut data, &v);
-        let record = (step + 1) % options.record_every == 0 || step + 1 == steps;
+        let record = (step + 1) % record_every == 0 || step + 1 == steps;
         if record {
             record_state(&mut result, &q, &v);
         }

@@ -1,35 +1,53 @@
-//! The joint torques as executed and as written (docs/capture-outputs.md): the output rows are
-//! uniformly spaced, `M` intervals with `M` even, and between rows `2k` and `2k + 2` the torque
-//! is the quadratic through rows `2k`, `2k + 1`, `2k + 2`. An RK4 step of two row intervals sees
-//! exactly the rows at its stages (start, midpoint twice, end), so the simulation of the profile
-//! is the simulation with the inverse-dynamics torques at every RK4 stage, and anyone replaying
-//! `trajectory.csv` with any accurate integrator of this profile gets the same motion.
+//! The joint torques as executed and as written (docs/capture-outputs.md): between rows `2k` and
+//! `2k + 2` of the output the torque is the quadratic through rows `2k`, `2k + 1`, `2k + 2`, and
+//! the rows are placed ([`knot_sample_times`]) so that every pair spans a stretch where the
+//! planned torque is smooth. The simulation integrates this profile (open loop), so anyone
+//! replaying `trajectory.csv` with an accurate integrator of the same profile gets the same
+//! motion; a pair's quadratic misses the smooth planned torque by O(Δ³) with alternating sign,
+//! which leaves almost no net impulse (a linear interpolation's O(Δ²) bias, and any
+//! interpolation across a kink of τ(t), integrate open loop into a drift).
 
 use crate::math::Real;
 
-/// Uniform sample times over `[0, duration]`: the fewest even number `M ≥ 2` of intervals with
-/// `duration / M ≤ dt` (one row for a zero duration).
-pub fn uniform_sample_times(duration: Real, dt: Real) -> Vec<Real> {
+/// Sample times over `[0, duration]` with every time of `knots` (in `(0, duration)`, any order)
+/// a row that starts a pair: each segment between consecutive knots gets the fewest even number
+/// (≥ 2) of uniform intervals of at most `dt`. The knots are where the torque is not smooth (the
+/// joint spline's third derivative jumps where the end effector passes a waypoint; a trapezoidal
+/// law's acceleration jumps), so each quadratic piece of the profile spans a smooth stretch.
+/// Knots closer than 1e-9 of the duration to another knot or an end are merged into it.
+pub fn knot_sample_times(knots: &[Real], duration: Real, dt: Real) -> Vec<Real> {
     if duration <= 0.0 {
         return vec![0.0];
     }
-    // Bounded by the options' validation (dt ≥ 1e-? s and a finite duration); 1e-9 absorbs the
-    // rounding of an exact multiple.
-    let mut m = ((duration / dt) - 1e-9).ceil().max(1.0) as usize;
-    m += m % 2;
-    (0..=m)
-        .map(|i| {
-            if i == m {
-                duration
+    let eps = 1e-9 * duration;
+    let mut k: Vec<Real> = knots
+        .iter()
+        .copied()
+        .filter(|&x| x > eps && x < duration - eps)
+        .collect();
+    k.sort_by(Real::total_cmp);
+    k.dedup_by(|b, a| *b - *a <= eps);
+    let mut bounds = vec![0.0];
+    bounds.extend(k);
+    bounds.push(duration);
+    let mut out = vec![0.0];
+    for w in bounds.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let mut m = (((b - a) / dt) - 1e-9).ceil().max(1.0) as usize;
+        m += m % 2;
+        for i in 1..=m {
+            out.push(if i == m {
+                b
             } else {
-                duration * i as Real / m as Real
-            }
-        })
-        .collect()
+                a + (b - a) * i as Real / m as Real
+            });
+        }
+    }
+    out
 }
 
-/// The torque profile of rows `tau` (rows of `n`) at times `t` (uniform, as
-/// [`uniform_sample_times`]).
+/// The torque profile of rows `tau` (rows of `n`) at increasing times `t` (as
+/// [`knot_sample_times`] places them).
 pub struct TorqueProfile<'a> {
     t: &'a [Real],
     tau: &'a [Real],
@@ -85,18 +103,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn rows_are_uniform_with_an_even_count_of_intervals() {
-        let t = uniform_sample_times(1.0, 0.3);
-        assert_eq!(t.len(), 5); // ceil(3.33) = 4 intervals
-        assert!((t[1] - 0.25).abs() < 1e-15 && t[4] == 1.0);
-        let t = uniform_sample_times(0.9, 0.3);
-        assert_eq!(t.len(), 5); // 3 intervals, made even
-        assert_eq!(uniform_sample_times(0.0, 0.1), vec![0.0]);
+    fn knots_start_pairs() {
+        let t = knot_sample_times(&[0.35, 0.1, 0.35 + 1e-12], 1.0, 0.1);
+        // Segments [0, 0.1], [0.1, 0.35], [0.35, 1]: 2, 4 and 8 intervals.
+        assert_eq!(t.len(), 1 + 2 + 4 + 8);
+        assert_eq!(t[2], 0.1);
+        assert_eq!(t[6], 0.35);
+        assert_eq!(*t.last().unwrap(), 1.0);
+        assert!(t.windows(2).all(|w| w[1] > w[0] && w[1] - w[0] <= 0.1 + 1e-12));
     }
 
     #[test]
     fn the_profile_passes_through_the_rows_and_is_exact_for_quadratics() {
-        let t = uniform_sample_times(2.0, 0.25);
+        let t = knot_sample_times(&[0.3], 2.0, 0.25);
         let f = |x: Real| 3.0 - 2.0 * x + 0.7 * x * x;
         let tau: Vec<Real> = t.iter().map(|&x| f(x)).collect();
         let p = TorqueProfile::new(&t, &tau, 1);

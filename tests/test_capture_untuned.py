@@ -1,0 +1,31 @@
+"""Issue 12: grasp points nobody tuned for plan `exact` on paper_capture (the shipped scenario
+with only the grasp point moved: free points where the kinematic maps report 22–44 % feasible
+orientations, which gave `no_solution` for seeds 0–2 before), and the exact plans pass the
+checks of the result: goal within tolerance, every sample at least d_safe from every obstacle
+(the core's exact distances), open-loop execution within 1 mm."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import freefloat as ff
+
+from capture_helpers import ROOT
+
+PAPER = ROOT / "scenarios" / "paper_capture.toml"
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("point", [(1.5, 0.5), (1.6, 0.0), (1.2, 0.6)])
+def test_moved_grasp_points_plan_exact(point: tuple[float, float], seed: int) -> None:
+    sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": list(point)})
+    result = ff.plan_capture(sc, seed=seed)
+    assert result.status == "exact", result.message
+    s = result.summary
+    assert s["goal_error_m"] <= 1e-3
+    check = sc.check_trajectory(result.trajectory.q)
+    assert check.collisions == [] and check.joint_limits_ok
+    assert check.min_clearance.min() >= sc.file.clearance.d_safe_m
+    assert np.linalg.norm(result.trajectory.ee[-1] - np.array(point)) <= 1e-3
+    assert s["sim_goal_error_m"] <= 1e-3
