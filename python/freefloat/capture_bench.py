@@ -36,7 +36,7 @@ DEFAULT_VARIANTS = ("unoptimized",)
 
 COLUMNS = (["problem", "variant", "status", "checks_ok", "attempts", "iterations"] + [f"time_{k}_s" for k in (*LAYERS, "total")]
            + ["goal_error_m", "open_loop_goal_error_m", "min_clearance_m", "n_violations", "peak_tau_nm", "tau_squared_integral_n2m2s",
-              "peak_base_omega_rad_s", "path_length_m", "duration_s", "stage", "reason", "message", "file"])
+              "peak_base_omega_rad_s", "path_length_m", "duration_s", "stage", "reason", "message", "grasp_orientations_start_branch", "file"])
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
@@ -92,7 +92,8 @@ def row(problem: GeneratedProblem, variant: str, result: CaptureResult) -> dict[
     s = result.summary
     out: dict[str, Any] = {"problem": problem.name, "variant": variant, "status": result.status,
                            "attempts": s.get("attempts"), "iterations": s.get("iterations"),
-                           "file": str(problem.path) if problem.path else ""}
+                           "file": str(problem.path) if problem.path else "",
+                           "grasp_orientations_start_branch": problem.reach.get("at_predicted_start_branch")}
     for k in (*LAYERS, "total"):
         out[f"time_{k}_s"] = result.timings_s.get(k)
     if result.solved:
@@ -132,6 +133,10 @@ def summarize(rows: list[dict[str, Any]], variants: Sequence[str]) -> dict[str, 
             "exact_rate": len(exact) / len(rs) if rs else math.nan,
             "exact_rate_wilson95": [lo, hi],
             "exact_passing_checks": sum(1 for r in exact if r["checks_ok"]),
+            # The planner keeps the start's elbow branch (docs/decisions.md): the rate among the
+            # problems whose grasp has a clear configuration on it, for the record.
+            "problems_reachable_on_start_branch": len(same := [r for r in rs if (r["grasp_orientations_start_branch"] or 0) > 0]),
+            "exact_on_start_branch_reachable": sum(1 for r in same if r["status"] == "exact"),
             "exact_failing_checks": [r["problem"] for r in exact if not r["checks_ok"]],
             "time_s": {k: _percentiles([_num(r[f"time_{k}_s"]) for r in rs]) for k in (*LAYERS, "total")},
             "open_loop_goal_error_m": _percentiles([_num(r["open_loop_goal_error_m"]) for r in exact]),

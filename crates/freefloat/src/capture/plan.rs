@@ -271,6 +271,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                     pruned_counts(&plan.pruned)
                 );
                 plan.ee_path = solution.path.clone();
+                plan.message += &branch_note(problem, options, checker.body_threshold());
                 if timed_out {
                     return finish(plan, timings);
                 }
@@ -587,6 +588,28 @@ fn goal_explanation(problem: &CaptureProblem, options: &CaptureOptions, d_safe: 
             r.at_predicted, r.orientation_samples, r.at_any
         ),
         Err(e) => format!("reachability not evaluated: {e}"),
+    }
+}
+
+/// What the grasp point's reachability says about a tree that did not reach it: empty when it
+/// has a configuration the checker accepts on the start's elbow branch (the tree could have
+/// connected), else why not.
+fn branch_note(problem: &CaptureProblem, options: &CaptureOptions, threshold: Real) -> String {
+    match super::reachability::goal_reachability(problem, options, problem.grasp.point, threshold)
+    {
+        Ok(r) if r.at_predicted > 0 && r.at_predicted_start_branch == 0 => format!(
+            "; every configuration of the grasp point that keeps every body {threshold} m clear \
+             at its predicted attitude ({} of {} orientations) is on the other elbow branch than \
+             the start's, and the planner keeps the start's branch [other_branch]",
+            r.at_predicted, r.orientation_samples
+        ),
+        Ok(r) if r.at_predicted == 0 && r.at_any > 0 => format!(
+            "; no configuration of the grasp point keeps every body {threshold} m clear at its \
+             predicted attitude, {} of {} orientations do at other base attitudes \
+             [attitude_prediction]",
+            r.at_any, r.orientation_samples
+        ),
+        _ => String::new(),
     }
 }
 
