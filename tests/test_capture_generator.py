@@ -98,7 +98,8 @@ def test_bench_capture_writes_rows_and_a_summary(tmp_path: Path) -> None:
     out = tmp_path / "bench"
     res = CliRunner().invoke(app, ["bench", "capture", "--problems", "2", "--seed", "0", "--out", str(out)])
     assert res.exit_code == 0, res.output
-    rows = list(csv.DictReader(open(out / "results.csv", newline="")))
+    with open(out / "results.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
     assert [r["problem"] for r in rows] == [f"gen-paper_3link-s0-{i:04d}" for i in range(2)]
     for r in rows:
         assert r["variant"] == "unoptimized" and r["status"] in ff.capture.STATUSES
@@ -110,6 +111,6 @@ def test_bench_capture_writes_rows_and_a_summary(tmp_path: Path) -> None:
     assert s["problems"] == 2 and s["exact"] == sum(r["status"] == "exact" for r in rows)
     lo, hi = s["exact_rate_wilson95"]
     assert 0.0 <= lo <= s["exact_rate"] <= hi <= 1.0
-    assert "median" in s["time_s"]["total"] and "bench capture" in res.output or "exact" in res.output
+    assert "median" in s["time_s"]["total"] and "unoptimized:" in res.output
     bad = CliRunner().invoke(app, ["bench", "capture", "--problems", "0", "--out", str(out)])
     assert bad.exit_code == 2 and "`n`" in bad.output
