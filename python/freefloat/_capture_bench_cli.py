@@ -18,6 +18,8 @@ def bench_capture(
     variants: str = typer.Option("unoptimized", "--variants", help="Comma-separated variants of `freefloat compare` "
                                  "(unoptimized, resolved-rate, multi-layer, multi-layer-dp)."),
     out: Path = typer.Option(Path("out/bench/capture"), "--out", help="Output folder: problems/, results.csv, summary.json."),
+    time_limit: float = typer.Option(None, "--time-limit", help="Planner wall-clock limit per attempt, s (default: the "
+                                     "scenario's, 5 s); a larger one separates a loaded machine's timeouts from failures."),
 ) -> None:
     """Plan generated capture problems with default options and check every result exactly."""
     from rich.console import Console
@@ -37,7 +39,7 @@ def bench_capture(
                 def tick(done: int, total: int, label: str) -> None:
                     bar.update(task, completed=done, total=total, description=label)
 
-                summary = capture_bench.run(problems, seed, out, robot_path, variants, progress=tick)
+                summary = capture_bench.run(problems, seed, out, robot_path, variants, progress=tick, time_limit_s=time_limit)
         else:
             step = [0]
 
@@ -46,7 +48,7 @@ def bench_capture(
                     typer.echo(f"[bench capture] {done}/{total} {label}", err=True)
                     step[0] = done + max(1, total // 10)
 
-            summary = capture_bench.run(problems, seed, out, robot_path, variants, progress=line)
+            summary = capture_bench.run(problems, seed, out, robot_path, variants, progress=line, time_limit_s=time_limit)
     except InvalidInputError as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2) from None

@@ -149,7 +149,7 @@ def summarize(rows: list[dict[str, Any]], variants: Sequence[str]) -> dict[str, 
 
 
 def run(n: int, seed: int, out_dir: Path, robot: str | Path = DEFAULT_ROBOT, variants: str | Sequence[str] = DEFAULT_VARIANTS,
-        progress: Callable[[int, int, str], None] | None = None) -> dict[str, Any]:
+        progress: Callable[[int, int, str], None] | None = None, time_limit_s: float | None = None) -> dict[str, Any]:
     """Generates ``n`` problems into ``out_dir/problems``, plans each with each variant,
     writes ``out_dir/results.csv`` and ``out_dir/summary.json``; returns the summary.
     ``progress(done, total, label)`` is called before each plan."""
@@ -166,12 +166,17 @@ def run(n: int, seed: int, out_dir: Path, robot: str | Path = DEFAULT_ROBOT, var
             for j, v in enumerate(names):
                 if progress:
                     progress(i * len(names) + j, total, f"{p.name} {v}")
-                result = plan_capture(p.scenario, **VARIANTS[v].overrides)
+                overrides = dict(VARIANTS[v].overrides)
+                if time_limit_s is not None:
+                    # Only when asked (a loaded machine): the planner's wall-clock limit per attempt.
+                    overrides["planner"] = {**overrides.get("planner", {}), "time_limit_s": time_limit_s}
+                result = plan_capture(p.scenario, **overrides)
                 r = row(p, v, result)
                 rows.append(r)
                 w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in COLUMNS})
                 fh.flush()
-    summary = {"command": f"freefloat bench capture --problems {n} --seed {seed} --robot {robot} --variants {','.join(names)}",
+    limit = f" --time-limit {time_limit_s}" if time_limit_s is not None else ""
+    summary = {"command": f"freefloat bench capture --problems {n} --seed {seed} --robot {robot} --variants {','.join(names)}{limit}",
                "robot": str(robot), "seed": seed, "variants": list(names), "open_loop_bound_m": OPEN_LOOP_BOUND_M,
                "results": summarize(rows, names)}
     (out_dir / "summary.json").write_text(json.dumps(_finite(summary), indent=2) + "\n", encoding="utf-8")
