@@ -87,6 +87,8 @@ __all__ = [
     # comparison of variants and the report (issue 5)
     "Comparison",
     "compare",
+    "GeneratedProblem",
+    "generate_capture_problems",
     # planning (issue 2)
     "Circle",
     "PLANNERS",
