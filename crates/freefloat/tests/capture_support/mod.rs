@@ -52,11 +52,13 @@ pub fn paper_capture() -> Value {
 }
 
 /// Exact distance (m) from a capsule (segment `a b`, radius r) to a disc (centre c, radius R),
-/// by hand: point-segment distance minus both radii, floored at 0.
+/// by hand: point-segment distance minus both radii (negative = penetration depth).
 pub fn capsule_disc(a: [f64; 2], b: [f64; 2], r: f64, c: [f64; 2], rr: f64) -> f64 {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let len2 = dx * dx + dy * dy;
     let t = (((c[0] - a[0]) * dx + (c[1] - a[1]) * dy) / len2).clamp(0.0, 1.0);
     let (px, py) = (a[0] + t * dx - c[0], a[1] + t * dy - c[1]);
-    ((px * px + py * py).sqrt() - r - rr).max(0.0)
+    // Signed: a capsule and a disc are a segment and a point grown by their radii, so the
+    // distance minus both radii is also minus the penetration depth when they overlap.
+    (px * px + py * py).sqrt() - r - rr
 }
