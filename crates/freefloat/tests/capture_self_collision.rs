@@ -54,8 +54,12 @@ fn link_1_folded_into_the_base_is_a_self_collision() {
         hits(&c),
         vec![pair("j1", "self:base"), pair("j2", "self:base")]
     );
-    assert_eq!(c.collisions[0].distance_m, 0.0);
-    assert_eq!(c.collisions[1].distance_m, 0.0);
+    // Signed distances: link 1's end cap (a ball of radius r at (0.146, 0.354)) is inside the
+    // box, 0.5 − 0.5 sin 135° from its top face: penetration depth that plus r. Link 2 starts
+    // inside the box: negative.
+    let depth = 0.5 - 0.5 * (0.75 * PI).sin() + R;
+    assert!((c.collisions[0].distance_m + depth).abs() < 1e-9, "{:?}", c.collisions);
+    assert!(c.collisions[1].distance_m < 0.0);
     let expect_j3 = 0.5 * (0.75 * PI).sin() + L * (0.75 * PI).sin() - 0.5 - R;
     assert!(
         (c.body_clearance[3] - expect_j3).abs() < 1e-9,
@@ -100,7 +104,10 @@ fn link_3_crossing_link_1_is_a_self_collision() {
     // link 1 at x = 0.646. Link 3 is 0.646 − 0.5 − r = 0.116 m from the base, link 2 as much.
     let c = check([0.0, 0.75 * PI, 0.75 * PI]);
     assert_eq!(hits(&c), vec![pair("j3", "self:j1")]);
-    assert_eq!(c.collisions[0].distance_m, 0.0);
+    // Crossing capsules: link 3's lower end is L − L sin 135° below link 1's axis, so the
+    // smallest separating move is that plus both radii (signed: minus the penetration depth).
+    let depth = L - L * (0.75 * PI).sin() + 2.0 * R;
+    assert!((c.collisions[0].distance_m + depth).abs() < 1e-9, "{:?}", c.collisions);
     let gap = 0.5 + L + L * (0.75 * PI).cos() - 0.5 - R;
     assert!(
         (c.body_clearance[2] - gap).abs() < 1e-9,
