@@ -36,6 +36,8 @@ from freefloat.errors import (
     UnknownParentError,
     UnknownPlannerError,
 )
+from freefloat.figure_style import FigureOptions
+from freefloat.figure_style import options as figure_options
 from freefloat.planning import (
     PLANNERS,
     PlanResult,
@@ -49,6 +51,7 @@ from freefloat.planning import (
 )
 from freefloat.robot import Drift, Kinematics, Momentum, ReducedKinematicsResult, Robot, SimulationResult
 from freefloat.scenario import Circle, Polygon, Rect, RotatedRect, Scenario, load_scenario
+from freefloat.worlds import FAMILIES, FamilyParam, GeneratedWorld, family_params, generate_world
 
 __all__ = [
     "__version__",
@@ -89,6 +92,9 @@ __all__ = [
     "compare",
     "GeneratedProblem",
     "generate_capture_problems",
+    # figures (issue 15)
+    "FigureOptions",
+    "figure_options",
     # planning (issue 2)
     "Circle",
     "PLANNERS",
@@ -105,4 +111,10 @@ __all__ = [
     "plan_scenario",
     "shortest_path",
     "shortest_to_goal_region",
+    # generated worlds (issue 16)
+    "FAMILIES",
+    "FamilyParam",
+    "GeneratedWorld",
+    "family_params",
+    "generate_world",
 ]
