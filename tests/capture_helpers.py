@@ -36,6 +36,30 @@ def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
     return rows[0], np.array(rows[1:], dtype=float)
 
 
+class Columns:
+    """Column ranges of a ``trajectory.csv`` for an arm of ``n`` joints, written out from the
+    issue's layout: t, base pose (3), base velocity (3), q, dq, ddq, tau (n each), ee (2),
+    min_clearance."""
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.base_q = slice(1, 4)
+        self.base_v = slice(4, 7)
+        self.q = slice(7, 7 + n)
+        self.dq = slice(7 + n, 7 + 2 * n)
+        self.ddq = slice(7 + 2 * n, 7 + 3 * n)
+        self.tau = slice(7 + 3 * n, 7 + 4 * n)
+        self.ee = slice(7 + 4 * n, 9 + 4 * n)
+        self.width = 10 + 4 * n
+
+    def names(self) -> list[str]:
+        """The header, by hand from the issue."""
+        j = range(1, self.n + 1)
+        return (["t", "base_x", "base_y", "base_theta", "base_vx", "base_vy", "base_omega"]
+                + [f"q{k}" for k in j] + [f"dq{k}" for k in j] + [f"ddq{k}" for k in j]
+                + [f"tau{k}" for k in j] + ["ee_x", "ee_y", "min_clearance"])
+
+
 def csv_torque(t_rows: np.ndarray, tau_rows: np.ndarray, t: float) -> np.ndarray:
     """The written torque at time ``t`` as docs/capture-outputs.md defines it: between rows 2k and
     2k + 2 the quadratic through rows 2k, 2k + 1, 2k + 2 (written here from that definition)."""
@@ -73,9 +97,10 @@ def replay(sc: ff.CaptureScenario, data: np.ndarray, sub: int | None = None) -> 
     t = data[:, 0]
     if sub is None:
         sub = max(1, int(np.ceil((t[1] - t[0]) / 0.005 - 1e-9)))
-    tau = data[:, 7 + 3 * n:7 + 4 * n]  # columns of docs/capture-outputs.md
-    q = np.concatenate([data[0, 1:4], data[0, 7:7 + n]])
-    v = np.concatenate([data[0, 4:7], data[0, 7 + n:7 + 2 * n]])
+    c = Columns(n)
+    tau = data[:, c.tau]  # columns of docs/capture-outputs.md
+    q = np.concatenate([data[0, c.base_q], data[0, c.q]])
+    v = np.concatenate([data[0, c.base_v], data[0, c.dq]])
 
     def acc(tt: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
         full = np.zeros(model.nv)

@@ -5,15 +5,16 @@
 mod capture_support;
 
 use capture_support::{paper_capture, Q_START};
-use freefloat::capture::{parse_spec, plan_capture, CapturePlan, CaptureStatus};
+use freefloat::capture::{plan_capture, read_capture, CapturePlan, CaptureStatus};
 use freefloat::geometry::{Bounds, Obstacle};
 use freefloat::layers::arm_checker::ArmCheckerSettings;
 use freefloat::layers::energy::{min_energy_rate, system_energy, PathFrame};
 use freefloat::layers::energy_layer::{energy_layer, EnergyInput, EnergyOptions};
 use freefloat::layers::path_energy::{model_vertices, PathModel, VertexStates};
 use freefloat::layers::planar_arm::wrap;
+use freefloat::layers::tracking::{track, Tracked, TrackingOptions};
 use freefloat::layers::{
-    ArmChecker, ArmObstacles, ClearanceOptions, KinematicLayer, KinematicOptions, PlanarArm,
+    ArmChecker, ArmObstacles, ClearanceOptions, Joints, KinematicLayer, KinematicOptions, PlanarArm,
 };
 use freefloat::math::{Point2, Real, Vector2, Vector3};
 use freefloat::model::{generalized_jacobian, kinetic_energy, Data, Robot, RobotSpec};
@@ -22,7 +23,6 @@ use freefloat::trajectory::plan_simulation::{
     sample_trajectory, zero_momentum_velocity, Reference,
 };
 use freefloat::trajectory::time_law::{TimeLaw, TimeLawOptions};
-use freefloat::trajectory::tracking::{track, Tracked, TrackingOptions};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
@@ -102,7 +102,7 @@ fn minimum_energy_rate_produces_the_velocity_and_beats_every_other_rate_that_doe
 }
 
 fn run(spec: &Value) -> CapturePlan {
-    let (problem, options) = parse_spec(&spec.to_string()).expect("valid spec");
+    let (problem, options) = read_capture(&spec.to_string()).expect("valid spec");
     plan_capture(&problem, &options).expect("no input error")
 }
 
@@ -152,7 +152,7 @@ fn paper_checker(layer: &KinematicLayer) -> ArmChecker<'_> {
             ee_step_m: 0.02,
             whole_arm: true,
             start: start.ee,
-            q_start: Q_START,
+            q_start: Joints::from_slice(&Q_START),
             phi_start: start.phi,
             branch: arm.branch_of(&Q_START),
             grasp: Point2::new(1.75, 0.2),
@@ -307,15 +307,16 @@ fn the_path_rate_and_energy_equal_finite_differences_of_the_ik_along_the_path() 
             continue;
         }
         const H: Real = 1e-5;
-        let at = |sign: Real| -> Option<[Real; 3]> {
+        let mut scratch = layer.data();
+        let mut at = |sign: Real| -> Option<Joints> {
             let p = pose.ee + dir * (sign * H);
             let phi = pose.phi + sign * H * turn;
             let mut theta = theta0;
-            let mut q = q0;
+            let mut q = Joints::from_slice(&q0);
             for _ in 0..20 {
                 q = arm.ik(&p, phi, branch, theta, &layer.com)?;
                 q = arm.within_limits(&q, &q0).unwrap_or(q);
-                theta = theta0 + layer.attitude_change(&q0, &q);
+                theta = theta0 + layer.attitude_change(&mut scratch, &q0, &q);
             }
             Some(q)
         };
@@ -350,7 +351,7 @@ fn the_modelled_energy_of_a_tracked_path_is_its_executed_kinetic_energy_integral
     let (tracked, states) = tracked_start(&checker, &path);
     let law_options = TimeLawOptions::default();
     let reference = Reference {
-        layer: &layer,
+        arm: &layer,
         spline: tracked.spline.clone(),
         s: tracked.s.clone(),
         theta0: tracked.theta0.clone(),
@@ -452,7 +453,7 @@ fn bad_optimization_values_name_the_key_path() {
     ] {
         let mut spec = paper_capture();
         spec["optimization"] = json!({ key: value });
-        let err = parse_spec(&spec.to_string()).unwrap_err().to_string();
+        let err = read_capture(&spec.to_string()).unwrap_err().to_string();
         assert!(err.contains(field), "{key}: {err}");
     }
 }

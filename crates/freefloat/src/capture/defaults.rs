@@ -1,13 +1,13 @@
-//! The defaults of the capture specification as a spec object (the keys `parse_spec` accepts,
+//! The defaults of the capture specification as a spec object (the keys `read_capture` accepts,
 //! each at the value a missing key takes), so that the documentation can be tested against the
 //! code instead of repeating numbers that drift (docs/capture-pipeline.md, options table).
 
 use super::options::{CaptureOptions, OptimizationPolicy, DYNAMIC_CORNER_RADIUS_M};
 use crate::trajectory::time_law::{TimeLawKind, TimeLawTiming};
-use crate::trajectory::tracking::{ResolvedRateTask, TrackingMethod};
+use crate::layers::tracking::{ResolvedRateTask, TrackingMethod};
 use serde_json::{json, Value};
 
-/// The default of `grasp.tolerance_m` (m), also used by `parse_spec`.
+/// The default of `grasp.tolerance_m` (m), also used by `read_capture`.
 pub const GRASP_TOLERANCE_M: f64 = 1e-3;
 
 /// Every optional key of the spec at its default. `tracking.corner_radius_m` depends on the

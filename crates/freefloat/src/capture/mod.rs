@@ -8,6 +8,7 @@
 //! handling of the base drift.
 
 mod defaults;
+mod input;
 mod maps;
 mod optimize;
 mod options;
@@ -15,7 +16,6 @@ mod plan;
 mod problem;
 mod reachability;
 mod result;
-mod spec;
 mod summary;
 mod timed;
 
@@ -32,4 +32,4 @@ pub use problem::{CaptureProblem, Grasp};
 pub use reachability::{goal_reachability, GoalReach, ATTITUDE_SCAN};
 pub(crate) use reachability::at_predicted_attitude as reachability_at_predicted;
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};
-pub use spec::parse_spec;
+pub use input::{read_capture, CaptureInput};

@@ -15,9 +15,9 @@ use super::options::CaptureOptions;
 use super::plan::prepare;
 use super::problem::CaptureProblem;
 use crate::error::Result;
-use crate::layers::planar_arm::N_JOINTS;
 use crate::layers::{Candidate, KinematicLayer};
 use crate::math::{Point2, Real};
+use crate::model::Data;
 use std::f64::consts::TAU;
 
 /// Attitudes scanned (over 2π) for "clear at some attitude".
@@ -47,25 +47,26 @@ pub struct GoalReach {
     pub example_any: Option<Vec<Real>>,
 }
 
-fn feasible(layer: &KinematicLayer, c: &Candidate, threshold: Real) -> bool {
+fn feasible(layer: &KinematicLayer, data: &mut Data, c: &Candidate, threshold: Real) -> bool {
     layer.is_clear(&c.pose, threshold)
-        && layer.candidate_manipulability(c) >= layer.options.manipulability_threshold
+        && layer.candidate_manipulability(data, c) >= layer.options.manipulability_threshold
 }
 
 /// The configuration at `p`, orientation φ and `branch` at its predicted attitude (fixed point
 /// of θ = θ_start + Δθ(straight joint motion from the start), at most 6 passes), or `None`.
 pub(crate) fn at_predicted_attitude(
     layer: &KinematicLayer,
+    data: &mut Data,
     p: &Point2,
     phi: Real,
     branch: Real,
     theta_start: Real,
-    q_start: &[Real; N_JOINTS],
+    q_start: &[Real],
 ) -> Option<Candidate> {
     let mut theta = theta_start;
     let mut c = layer.configuration(p, phi, branch, theta, q_start)?;
     for _ in 0..6 {
-        let next = theta_start + layer.attitude_change(q_start, &c.q);
+        let next = theta_start + layer.attitude_change(data, q_start, &c.q);
         if (next - theta).abs() < 1e-5 {
             break;
         }
@@ -108,6 +109,7 @@ pub fn goal_reachability(
         example_predicted: None,
         example_any: None,
     };
+    let mut data = layer.data();
     let full = |c: &Candidate| crate::layers::kinematic::full_q(&c.pose, &c.q);
     let start_branch = layer.arm.branch_of(&q_s);
     for i in 0..n {
@@ -116,10 +118,10 @@ pub fn goal_reachability(
         let mut on_start_branch = false;
         for br in [1.0, -1.0] {
             start |= layer
-                .configuration(&point, phi, br, theta_s, &q_s)
-                .is_some_and(|c| feasible(layer, &c, threshold_m));
-            if let Some(c) = at_predicted_attitude(layer, &point, phi, br, theta_s, &q_s)
-                .filter(|c| feasible(layer, c, threshold_m))
+                .configuration_clear(&point, phi, br, theta_s, &q_s, Some(threshold_m))
+                .is_some_and(|c| feasible(layer, &mut data, &c, threshold_m));
+            if let Some(c) = at_predicted_attitude(layer, &mut data, &point, phi, br, theta_s, &q_s)
+                .filter(|c| feasible(layer, &mut data, c, threshold_m))
             {
                 predicted = true;
                 on_start_branch |= br == start_branch;
@@ -131,8 +133,8 @@ pub fn goal_reachability(
                 }
                 let theta = theta_s + TAU * k as Real / ATTITUDE_SCAN as Real;
                 if let Some(c) = layer
-                    .configuration(&point, phi, br, theta, &q_s)
-                    .filter(|c| feasible(layer, c, threshold_m))
+                    .configuration_clear(&point, phi, br, theta, &q_s, Some(threshold_m))
+                    .filter(|c| feasible(layer, &mut data, c, threshold_m))
                 {
                     any = true;
                     out.example_any.get_or_insert_with(|| full(&c));
