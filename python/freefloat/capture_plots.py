@@ -401,7 +401,7 @@ def plot_path(result: CaptureResult, path: Path) -> Path:
 
 def optimized(result: CaptureResult) -> bool:
     """True when the dynamic layers ran on this plan (policy greedy or dp)."""
-    return bool(np.isfinite(result.summary.get("objective_before_layers", np.nan)))
+    return bool(result.stages)
 
 
 @styled
@@ -460,13 +460,14 @@ def plot_dynamic_path(result: CaptureResult, path: Path) -> Path:
     _start_goal(ax, result)
     _frame(ax, result, [before, after, result.trajectory.ee], paths_only=True)
     s = result.summary
-    kept = [name for key, name in (("corner_rounding_kept", "corners"), ("energy_layer_kept", "energy"), ("torque_layer_kept", "torque")) if s.get(key)]
+    kept = [r["name"].removesuffix("_layer").replace("corner_rounding", "corners") for r in result.stages if r["kept"]]
+    before = result.stages[0]["objective_before"] if result.stages else float("nan")
     legend_below(ax)
     title(ax, "Path after the dynamic layers")
     return save(fig, path, f"Fig. 17. {result.scenario_name}: the end-effector path of the tree and kinematic layers (blue), "
                            f"after the dynamic layers (orange, planned) and executed (red); inertial frame, m. Stages kept: "
                            f"{', '.join(kept) or 'none'}; executed objective J = ∫(w_E T + w_τ‖τ‖²) dt "
-                           f"{s['objective_before_layers']:.4g} → {s['executed_objective']:.4g}.")
+                           f"{before:.4g} → {s['executed_objective']:.4g}.")
 
 
 # ---- Figs. 23a/b: snapshots ----

@@ -1,4 +1,4 @@
-//! The defaults of the capture specification as a spec object (the keys `read_capture` accepts,
+//! The defaults of the capture file as a JSON object (the keys `input::CaptureInput` reads,
 //! each at the value a missing key takes), so that the documentation can be tested against the
 //! code instead of repeating numbers that drift (docs/capture-pipeline.md, options table).
 
@@ -31,6 +31,7 @@ pub fn default_spec() -> Value {
             "name": o.planner.name(),
             "max_iterations": o.termination.max_iterations,
             "time_limit_s": o.termination.time_limit_s,
+            "seed": o.seed,
         },
         "time_law": {
             "kind": match o.time_law.kind { TimeLawKind::MinJerk => "min_jerk", TimeLawKind::Trapezoidal => "trapezoidal" },
@@ -70,7 +71,7 @@ pub fn default_spec() -> Value {
             "weight_torque": o.optimization.torque.weight_torque,
         },
         "whole_arm_checking": o.whole_arm_checking,
-        "seed": o.seed,
+        "time_limit_s": o.time_limit_s,
     })
 }
 
@@ -83,7 +84,7 @@ mod tests {
         let d = default_spec();
         for (key, v) in d.as_object().expect("an object") {
             assert!(
-                v.is_object() || key == "whole_arm_checking" || key == "seed",
+                v.is_object() || key == "whole_arm_checking" || key == "time_limit_s",
                 "{key}"
             );
         }

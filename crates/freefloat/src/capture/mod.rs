@@ -7,15 +7,18 @@
 //! See docs/capture-pipeline.md for the pipeline, the options and their defaults, and the
 //! handling of the base drift.
 
+mod candidate;
+mod context;
 mod defaults;
 mod input;
 mod maps;
-mod optimize;
 mod options;
 mod plan;
 mod problem;
 mod reachability;
+mod refine;
 mod result;
+mod stages;
 mod summary;
 mod timed;
 
@@ -31,5 +34,6 @@ pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
 pub use reachability::{goal_reachability, GoalReach, ATTITUDE_SCAN};
 pub(crate) use reachability::at_predicted_attitude as reachability_at_predicted;
+pub use refine::{StageReport, MIN_RELATIVE_GAIN};
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};
 pub use input::{read_capture, CaptureInput};

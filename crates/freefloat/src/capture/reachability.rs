@@ -12,7 +12,7 @@
 //! attitude is reachable in principle when nothing blocks the way).
 
 use super::options::CaptureOptions;
-use super::plan::prepare;
+use super::context::prepare;
 use super::problem::CaptureProblem;
 use crate::error::Result;
 use crate::layers::{Candidate, KinematicLayer};
