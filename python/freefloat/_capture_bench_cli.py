@@ -19,7 +19,7 @@ def bench_capture(
                                  "(unoptimized, resolved-rate, multi-layer, multi-layer-dp)."),
     out: Path = typer.Option(Path("out/bench/capture"), "--out", help="Output folder: problems/, results.csv, summary.json."),
     time_limit: float = typer.Option(None, "--time-limit", help="Planner wall-clock limit per attempt, s (default: the "
-                                     "scenario's, 5 s); a larger one separates a loaded machine's timeouts from failures."),
+                                     "scenario's, none: the tree is bounded by its iteration budget only)."),
 ) -> None:
     """Plan generated capture problems with default options and check every result exactly."""
     from rich.console import Console
