@@ -41,7 +41,8 @@ STATUSES = ("exact", "unreachable_goal", "invalid_start", "no_solution", "timeou
 
 #: The pipeline stage that stopped a plan of each status (``None``: it was not stopped).
 STOPPING_STAGE = {"exact": None, "unreachable_goal": "checks", "invalid_start": "checks", "no_solution": "tree", "timeout": "tree",
-                  "tracking_failed": "tracking", "in_collision": "final_check"}
+                  "tracking_failed": "tracking", "in_collision": "final_check", "limits_violated": "final_check",
+                  "tolerance_not_reached": "final_check", "already_at_goal": None}
 
 #: The layers timed in ``CaptureResult.timings_s`` (s), in pipeline order, then ``total``.
 LAYERS = ("tree", "clearance", "kinematic", "energy", "torque", "tracking", "time_law", "dynamics", "simulation")
