@@ -125,7 +125,8 @@ class CheckerFile(StrictModel):
 
 
 class SimulationFile(StrictModel):
-    """Forward simulation of the full dynamics with the feed-forward torques (+ optional joint PD)."""
+    """Forward simulation of the full dynamics under the written torques, open loop by default
+    (``kp`` = ``kd`` = 0, the core's defaults); a joint PD on the reference only when set."""
 
     dt_s: Finite | None = None
     sample_dt_s: Finite | None = None
