@@ -51,7 +51,7 @@ def _values(text: str) -> list[Any]:
 
 
 #: The headings (any level) whose tables give capture defaults, per doc.
-SECTIONS = {"capture-pipeline.md": "options (json keys", "scenario-format.md": "capture"}
+SECTIONS = {"capture-pipeline.md": "options (file keys", "scenario-format.md": "capture"}
 
 
 def documented_defaults(doc: str) -> list[tuple[str, str, Any]]:
