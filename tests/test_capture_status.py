@@ -31,11 +31,16 @@ def test_a_trajectory_that_breaks_the_rate_limits_is_not_exact() -> None:
     assert "rad/s" in res.message and "limit" in res.message
 
 
-def test_a_duration_shorter_than_one_sample_does_not_reach_the_grasp() -> None:
-    # Issue 11: duration_s = 1e-9 was `exact` with one sample, the arm still at the start.
+def test_a_duration_shorter_than_one_sample_is_not_exact() -> None:
+    # Issue 11: duration_s = 1e-9 was `exact` with one sample, the arm still at the start. Since
+    # issue 12 the output rows always end at the duration (the knot-aligned rows of the torque
+    # profile), so the rows reach the grasp, but only by moving the joints ~1 rad in 1e-9 s:
+    # rates of ~1e9 rad/s against the robot file's 1 rad/s, i.e. limits_violated, never exact.
     res = ff.plan_capture(PAPER, time_law={"duration_s": 1e-9})
-    assert res.status == "tolerance_not_reached", res.message
-    assert res.summary["goal_error_m"] > 0.5 and "m from the grasp point" in res.message
+    assert res.status == "limits_violated", res.message
+    rate, _ = _limits(res)
+    assert max(np.array(res.summary["peak_joint_rate_rad_s"]) / rate) > 1e6
+    assert "rad/s" in res.message and "limit" in res.message
 
 
 def test_every_exact_plan_holds_the_tolerance_and_the_limits() -> None:
