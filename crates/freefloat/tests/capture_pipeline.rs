@@ -330,10 +330,18 @@ fn kinematic_maps_and_trajectory_check_agree_with_the_plan() {
     moved[0] += 1.3 - 0.5 * (ch[1].x + ch[2].x);
     moved[1] += -0.3 - 0.5 * (ch[1].y + ch[2].y);
     let check = check_trajectory(&problem, &options, &moved[..6]).unwrap();
-    assert!(check
-        .collisions
-        .iter()
-        .any(|c| c.body == "j2" && c.distance_m == 0.0));
+    // Distances are signed (issue 12): the link's axis passes through the disc's centre, so the
+    // overlap is the disc radius plus the capsule radius, reported as minus that depth.
+    let r0 = spec["obstacles"][0]["radius"].as_f64().unwrap();
+    let depth = r0 + RADIUS;
+    assert!(
+        check
+            .collisions
+            .iter()
+            .any(|c| c.body == "j2" && (c.distance_m + depth).abs() < 1e-9),
+        "{:?} (expected j2 at -{depth} m)",
+        check.collisions
+    );
     assert_eq!(clearance(&world(&spec), &moved[..6]), -RADIUS);
 }
 
