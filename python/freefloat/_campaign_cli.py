@@ -10,7 +10,7 @@ from typing import Callable, Optional
 
 import typer
 
-from freefloat._cli_util import fail
+from freefloat._cli_util import fail, guarded
 from freefloat.errors import FreefloatError
 
 #: Without a terminal, a progress line at most this often (s), and at the end.
@@ -30,11 +30,29 @@ def _line_progress() -> Callable[[int, int, int], None]:
     return report
 
 
+def _claim_out(out: Path, force: bool) -> None:
+    """The output-path rules of docs/errors.md for a folder that is filled run by run (so it is
+    not staged and moved: a rerun resumes it). Checked before any run; the marker is written at
+    once, so a rerun of an interrupted campaign finds its own folder. A folder holding a store
+    written before markers existed is a previous campaign too."""
+    import json
+
+    from freefloat import _outputs
+    from freefloat.campaign import STORE_NAME
+
+    ours = (out / STORE_NAME).is_file() and not (out / _outputs.MARKER).exists()
+    _outputs.check_dir_path(out, "--out", "campaign", force or ours)
+    out.mkdir(parents=True, exist_ok=True)
+    if _outputs.previous_command(out) != "campaign":
+        _outputs.write_text_atomic(out / _outputs.MARKER, json.dumps({"command": "campaign"}) + "\n")
+
+
 def campaign_command(
     spec: Path = typer.Argument(..., help="Campaign file (docs/campaigns.md)."),
     out: Path = typer.Option(..., "--out", help="Output directory: results.sqlite (the store, resumed by a rerun) and summary.csv."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler (default: a LocalCluster on this machine)."),
     workers: Optional[int] = typer.Option(None, "--workers", min=1, max=1024, help="LocalCluster worker processes (default: the number of CPUs)."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out folder that is not a previous `campaign` output (docs/errors.md)."),
 ) -> None:
     """Run a campaign: every world × planner × option set × seed of SPEC on Dask, each finished
     run stored at once, so rerunning the same command after an interruption runs only the rest."""
@@ -46,6 +64,7 @@ def campaign_command(
 
     if scheduler is not None and workers is not None:
         fail(ValueError("`--workers` sizes the LocalCluster; with `--scheduler` the cluster's own workers run the campaign"))
+    _claim_out(out, force)
     console = Console(file=sys.stderr)
     try:
         if sys.stderr.isatty():
@@ -86,4 +105,4 @@ def campaign_command(
 
 def register(app: typer.Typer) -> None:
     """Adds ``campaign`` to ``app``."""
-    app.command("campaign")(campaign_command)
+    app.command("campaign")(guarded(campaign_command))

@@ -10,7 +10,8 @@ from typing import List, Optional
 
 import typer
 
-from freefloat._cli_util import DPI_HELP, FORMAT_HELP, TITLES_HELP, fail, figure_options
+from freefloat._cli_util import DPI_HELP, FORMAT_HELP, TITLES_HELP, fail, figure_options, guarded
+from freefloat._outputs import check_dir_path
 from freefloat.errors import FreefloatError
 
 
@@ -24,6 +25,7 @@ def compare_command(
     candidate: str = typer.Option("multi-layer", "--candidate", metavar="VARIANT", help="The variant judged against the baseline, metric by metric (improved / unchanged / NOT improved)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write Figs. 19-22 and the metric bar chart."),
     gif: bool = typer.Option(True, "--gif/--no-gif", help="Write the animation embedded in the report."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out folder that is not a previous `compare` output (docs/errors.md)."),
     formats: Optional[List[str]] = typer.Option(None, "--format", metavar="png|svg|pdf", help=FORMAT_HELP + " The report shows the PNG (or SVG)."),
     dpi: Optional[int] = typer.Option(None, "--dpi", help=DPI_HELP),
     titles: bool = typer.Option(True, "--titles/--no-titles", help=TITLES_HELP),
@@ -48,6 +50,7 @@ def compare_command(
     except FreefloatError as err:
         fail(err)
     out = out if out is not None else Path("out") / "compare" / sc.name
+    check_dir_path(out, "--out", "compare", force)  # before the (long) planning
     with Progress("compare", total=len(names)) as bar:
         started = [False]
 
@@ -66,7 +69,7 @@ def compare_command(
     labels = comparison.output_steps(figures=figures, gif=gif)
     with Progress("writing", total=len(labels)) as bar, style_options(fig_opts):
         started[0] = False
-        written = comparison.write(out, figures=figures, gif=gif, progress=tick)
+        written = comparison.write(out, figures=figures, gif=gif, progress=tick, force=force)
         bar.advance(bar.label)
     console = Console(width=max(120, Console().width))
     console.print(Markdown(comparison.to_markdown()))
@@ -97,4 +100,4 @@ def compare_command(
 
 def register(app: typer.Typer) -> None:
     """Adds ``compare`` to ``app``."""
-    app.command("compare")(compare_command)
+    app.command("compare")(guarded(compare_command))

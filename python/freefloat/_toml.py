@@ -26,12 +26,38 @@ def _finite(v: float) -> float:
     return v
 
 
+# Strict scalars: a string is never turned into a number or a boolean ("14", "yes", "off" are
+# errors), a boolean is not a number, a number is not a boolean; an integer is a valid float.
+# Containers stay lax so that TOML arrays (lists) fill tuple fields.
+#: A float (or integer) field.
+Float = Annotated[float, pydantic.Strict()]
+#: An integer field (not a bool, not a float, not a string).
+Int = Annotated[int, pydantic.Strict()]
+#: A boolean field (``true``/``false`` only).
+Bool = Annotated[bool, pydantic.Strict()]
+#: A string field (not a number).
+Str = Annotated[str, pydantic.Strict()]
+
 #: A float field that rejects NaN and ±inf (TOML spells them ``nan`` and ``inf``).
-Finite = Annotated[float, pydantic.AfterValidator(_finite)]
+Finite = Annotated[float, pydantic.Strict(), pydantic.AfterValidator(_finite)]
 
 
-class StrictModel(pydantic.BaseModel):
-    """Base of every file model: unknown keys are errors, values are not coerced from strings."""
+class _ModelMeta(type(pydantic.BaseModel)):  # type: ignore[misc]
+    """Built from Python (``ff.Rect(min=..., max=...)``), a bad value is a freefloat error naming
+    the class and the key, like a bad value in a file. Only direct calls go through here;
+    pydantic's own validation of nested models does not (a custom ``__init__`` would)."""
+
+    def __call__(cls, *args: Any, **kwargs: Any) -> Any:
+        try:
+            return super().__call__(*args, **kwargs)
+        except pydantic.ValidationError as err:
+            raise _scenario_error(cls, kwargs, err, cls.__name__) from None
+
+
+class StrictModel(pydantic.BaseModel, metaclass=_ModelMeta):
+    """Base of every file model: unknown keys are errors; fields use the strict scalars above
+    (:data:`Float`, :data:`Int`, :data:`Bool`, :data:`Str`, :data:`Finite`), so values are not
+    coerced from strings."""
 
     model_config = pydantic.ConfigDict(extra="forbid", strict=False, frozen=True)
 
@@ -62,16 +88,21 @@ def validate(model: type[M], data: dict[str, Any], file: str) -> M:
     try:
         return model.model_validate(data)
     except pydantic.ValidationError as err:
-        # A misspelled key shows up twice (extra key + missing field): report the spelling first.
-        errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
-        first = errors[0]
-        # pydantic appends the union member / tag name to the location; drop non-key parts.
-        loc = tuple(p for p in first["loc"] if isinstance(p, int) or p in _keys_along(data, first["loc"]))
-        problem = first["msg"]
-        if first["type"] == "extra_forbidden":
-            allowed = ", ".join(sorted(_fields_at(model, loc[:-1])))
-            problem = f"unknown key; allowed keys here: {allowed}"
-        raise ScenarioError(file, key_path(loc), _value_at(data, loc), problem) from None
+        raise _scenario_error(model, data, err, file) from None
+
+
+def _scenario_error(model: type[pydantic.BaseModel], data: Any, err: pydantic.ValidationError, file: str) -> ScenarioError:
+    """The first problem of ``err`` as a :class:`ScenarioError` naming ``file``, the key path and the value."""
+    # A misspelled key shows up twice (extra key + missing field): report the spelling first.
+    errors = sorted(err.errors(), key=lambda e: e["type"] != "extra_forbidden")
+    first = errors[0]
+    # pydantic appends the union member / tag name to the location; drop non-key parts.
+    loc = tuple(p for p in first["loc"] if isinstance(p, int) or p in _keys_along(data, first["loc"]))
+    problem = first["msg"]
+    if first["type"] == "extra_forbidden":
+        allowed = ", ".join(sorted(_fields_at(model, loc[:-1])))
+        problem = f"unknown key; allowed keys here: {allowed}"
+    return ScenarioError(file, key_path(loc), _value_at(data, loc), problem)
 
 
 def _fields_at(model: type[pydantic.BaseModel], loc: tuple[int | str, ...]) -> list[str]:
@@ -125,6 +156,9 @@ def load_model(model: type[M], path: str | Path) -> M:
         text = path.read_text(encoding="utf-8")
     except OSError as err:
         raise ScenarioError(str(path), "<file>", str(path), f"cannot be read: {err.strerror}") from None
+    except UnicodeDecodeError as err:
+        raise ScenarioError(str(path), "<file>", str(path),
+                            f"is not UTF-8 text (byte {err.object[err.start]:#04x} at offset {err.start}); TOML files are UTF-8") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:

@@ -13,13 +13,13 @@ Planner Arena opens (:mod:`freefloat.planner_arena`).
 from __future__ import annotations
 
 import csv
-import json
 import time
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from freefloat.json_output import strict_json
 from freefloat.planning import PLANNERS, PlanResult, plan_scenario, shortest_path, shortest_to_goal_region
 from freefloat.scenario import Scenario
 
@@ -167,7 +167,9 @@ def run_benchmark(
                     name, options = specs[label]
                     res = plan_scenario(scenario, planner=name, seed=seed, time_limit_s=t_limit, max_iterations=n_limit, first_solution=False, cost_threshold=None, **options)
                     if res.status == "exact" and not world.is_path_valid(res.path):
-                        raise AssertionError(f"{label} seed {seed}: returned path fails the exact check")
+                        from freefloat.errors import PlannerBugError
+
+                        raise PlannerBugError(f"{label} seed {seed}: returned path fails the exact check; a freefloat bug, please report")
                     row, trace = run_row(res, shortest, label, t_limit), res.best_cost_trace
                 else:
                     peer = label[len(ompl_peer.LABEL_PREFIX):]
@@ -199,7 +201,7 @@ def run_benchmark(
     }
     if max_iterations is not None:
         summary["planners_iteration_limited"] = summarize([r for r in rows if r["limit"] == "iterations"], labels)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "summary.json").write_text(strict_json(summary))
     experiments = _arena_experiments(scenario, runs, labels, specs, limits, rows, traces, wall, shortest, step, ompl_version)
     for exp, (kind, _, _) in zip(experiments, limits):
         planner_arena.write_log(out / f"ompl_benchmark_{kind}.log", exp)

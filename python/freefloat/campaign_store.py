@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from freefloat.campaign_spec import Run
+from freefloat.json_output import strict_json
 
 #: Result columns besides the run's description (SI units; ``None`` when not applicable).
 RESULT_COLUMNS = (
@@ -68,7 +69,7 @@ class Store:
             f"{', '.join(n for n, _ in RESULT_COLUMNS)}, details, session, worker) "
             f"VALUES ({', '.join('?' * (11 + len(RESULT_COLUMNS)))})",
             [run.key, run.model_dump_json(), run.world, run.world_kind, run.planner, run.label,
-             json.dumps(run.options, sort_keys=True), run.seed, *values, json.dumps(result.get("details")), session, worker],
+             json.dumps(run.options, sort_keys=True), run.seed, *values, strict_json(result.get("details"), indent=None).rstrip("\n"), session, worker],
         )
         self._con.commit()
         return cur.rowcount == 1

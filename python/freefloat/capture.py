@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from freefloat import _core, _repr
+from freefloat import _args, _core, _repr
 from freefloat._toml import load_model, validate
 from freefloat.capture_scenario import CaptureScenarioFile
 from freefloat.errors import DimensionMismatchError, InvalidInputError, ScenarioError
@@ -132,7 +132,7 @@ class CaptureScenario:
         if seed is not None:
             spec.setdefault("planner", {})["seed"] = _seed(seed)
         if whole_arm_checking is not None:
-            spec["whole_arm_checking"] = bool(whole_arm_checking)
+            spec["whole_arm_checking"] = _args.boolean("whole_arm_checking", whole_arm_checking)
         return spec
 
     def spec_json(self, **kwargs: Any) -> str:
@@ -171,7 +171,7 @@ class CaptureScenario:
             from freefloat.errors import InvalidParameterError
 
             raise InvalidParameterError(f"invalid value for `direction_rad`: {direction_rad!r}; allowed: a finite angle (rad)")
-        raw = _core.energy_map(self.spec_json(), xa, ya, float(direction_rad))
+        raw = _core.energy_map(self.spec_json(), xa, ya, _args.real("direction_rad", direction_rad, finite=False))
         return EnergyMap(xs=xa, ys=ya, direction_rad=float(direction_rad), energy=np.asarray(raw["energy"]),
                          orientation_rad=np.asarray(raw["orientation_rad"]))
 
@@ -500,16 +500,22 @@ class CaptureResult:
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
               progress: Callable[[str], None] | None = None, figure_options: Any = None,
-              ablation: CaptureResult | None = None) -> list[Path]:
+              ablation: CaptureResult | None = None, *, force: bool = False) -> list[Path]:
         """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
         into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file;
         ``figure_options`` (a :class:`freefloat.FigureOptions`) sets formats, dpi and titles.
         Fig. 23b is written only with ``ablation``, which the caller plans
-        (:func:`freefloat.capture_output.plan_ablation`): writers only write."""
-        from freefloat import capture_output
+        (:func:`freefloat.capture_output.plan_ablation`): writers only write.
+        The files are written into a temporary folder and moved into place when complete; a
+        previous plan output in ``out_dir`` is replaced whole, any other non-empty folder needs
+        ``force=True`` (:mod:`freefloat._outputs`, docs/errors.md)."""
+        from freefloat import _outputs, capture_output
 
-        return capture_output.write_all(self, Path(out_dir), figures=figures, gif=gif, progress=progress,
-                                        figure_options=figure_options, ablation=ablation)
+        final = Path(out_dir)
+        with _outputs.staged_dir(final, "plan", force) as tmp:
+            written = capture_output.write_all(self, tmp, figures=figures, gif=gif, progress=progress,
+                                               figure_options=figure_options, ablation=ablation)
+        return [final / p.relative_to(tmp) for p in written]
 
 
 def _arr(x: Any, shape_tail: tuple[int, ...] = ()) -> Array:

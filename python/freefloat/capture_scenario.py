@@ -20,7 +20,7 @@ from typing import Annotated, Any, Literal
 
 import pydantic
 
-from freefloat._toml import StrictModel
+from freefloat._toml import Bool, Float, Int, Str, StrictModel
 from freefloat.robot_file import RobotFile
 from freefloat.scenario import Obstacle
 
@@ -31,7 +31,7 @@ def _finite(v: float) -> float:
     return v
 
 
-Finite = Annotated[float, pydantic.AfterValidator(_finite)]
+Finite = Annotated[Float, pydantic.AfterValidator(_finite)]
 Point = tuple[Finite, Finite]
 
 
@@ -70,7 +70,7 @@ class ClearanceFile(StrictModel):
 class KinematicFile(StrictModel):
     """Kinematic layer: orientation grid, flexibility pruning and singularity threshold."""
 
-    orientation_samples: int | None = None
+    orientation_samples: Int | None = None
     min_flexibility: Finite | None = None
     manipulability_threshold: Finite | None = None
     flexibility_saturation: Finite | None = None
@@ -79,13 +79,13 @@ class KinematicFile(StrictModel):
 class PlannerFile(StrictModel):
     """Tree-expanding layer: the planner (default the improved RRT*) and its limits."""
 
-    name: str | None = None
-    seed: int = 0
-    max_iterations: int | None = None
+    name: Str | None = None
+    seed: Int = 0
+    max_iterations: Int | None = None
     time_limit_s: Finite | None = None
     #: Options of the chosen planner (docs/scenario-format.md, planner options), e.g. ``step = 0.1``;
     #: absent: the core's defaults for capture (docs/capture-pipeline.md).
-    options: dict[str, bool | int | float | str] = {}
+    options: dict[str, Bool | Int | Float | Str] = {}
 
 
 class TimeLawFile(StrictModel):
@@ -103,7 +103,7 @@ class TrackingFile(StrictModel):
     method: Literal["momentum", "resolved_rate"] | None = None
     tolerance_m: Finite | None = None
     waypoint_spacing_m: Finite | None = None
-    max_iterations: int | None = None
+    max_iterations: Int | None = None
     corner_radius_m: Finite | None = None
     resolved_rate_task: Literal["pose", "position"] | None = None
     """Resolved rate only: track the EE pose (position and planned orientation, the whole J*) or
@@ -118,7 +118,7 @@ class CheckerFile(StrictModel):
     margin_m: Finite | None = None
     delta_m: Finite | None = None
     ee_step_m: Finite | None = None
-    max_attempts: int | None = None
+    max_attempts: Int | None = None
     #: Base attitude predicted for a node while planning: after a straight joint motion from the
     #: start (``straight_line``) or the start attitude (``start``, for comparison).
     attitude_prediction: Literal["straight_line", "start"] | None = None
@@ -143,15 +143,15 @@ class OptimizationFile(StrictModel):
     #: Energy layer: sampling disc radius (m), samples per iteration, pickup probability p,
     #: iterations per vertex, relative convergence tolerance.
     radius_m: Finite | None = None
-    samples: int | None = None
+    samples: Int | None = None
     pickup_probability: Finite | None = None
-    max_iterations: int | None = None
+    max_iterations: Int | None = None
     tolerance: Finite | None = None
     #: Torque layer: orientation lattice step h (rad), window M steps on each side, largest
     #: change R steps per waypoint, weights w_E (1/J) and w_τ (1/(N² m² s)).
     orientation_step_rad: Finite | None = None
-    orientation_steps: int | None = None
-    orientation_rate_steps: int | None = None
+    orientation_steps: Int | None = None
+    orientation_rate_steps: Int | None = None
     weight_energy: Finite | None = None
     weight_torque: Finite | None = None
 
@@ -159,10 +159,10 @@ class OptimizationFile(StrictModel):
 class CaptureScenarioFile(StrictModel):
     """A capture scenario file."""
 
-    name: str
-    description: str = ""
+    name: Str
+    description: Str = ""
     #: A robot file path (relative to the scenario file) or an inline robot table.
-    robot: str | RobotFile
+    robot: Str | RobotFile
     start: StartFile
     grasp: GraspFile
     bounds: BoundsFile | None = None
@@ -178,7 +178,7 @@ class CaptureScenarioFile(StrictModel):
     checker: CheckerFile = CheckerFile()
     optimization: OptimizationFile = OptimizationFile()
     #: false: only the end effector is checked against obstacles (the Fig. 23b ablation).
-    whole_arm_checking: bool = True
+    whole_arm_checking: Bool = True
     #: Wall-time limit of the whole capture (s); absent: none (each stage has its own bounds).
     time_limit_s: Finite | None = None
 

@@ -47,8 +47,9 @@ def _stages_section(c: Comparison) -> str:
 
 
 def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: bool, variant_figures: bool,
-              progress: Callable[[str], None] | None) -> list[Path]:
-    from freefloat import capture_animation, compare_plots, compare_report
+              progress: Callable[[str], None] | None, final_dir: Path | None = None) -> list[Path]:
+    """``final_dir``: where the staged ``out`` is moved when complete (the report names it)."""
+    from freefloat import capture_animation, capture_output, compare_plots, compare_report
 
     labels = iter(steps(c, figures=figures, gif=gif, report=report))
 
@@ -63,7 +64,8 @@ def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: boo
         if run.result is None:
             continue
         step()
-        written += run.result.write(out / name, figures=variant_figures, gif=False)
+        # Unstaged: the whole compare output is staged by Comparison.write.
+        written += capture_output.write_all(run.result, out / name, figures=variant_figures, gif=False)
     step()
     for name, text in zip(TABLES, (c.to_markdown() + _stages_section(c), c.to_csv(), c.to_json())):
         (out / name).write_text(text, encoding="utf-8")
@@ -85,5 +87,5 @@ def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: boo
     if report:
         step()
         written.append(compare_report.write_report(c, out / REPORT, figures=figure_paths, gif=gif_path,
-                                                   command=c.command(out, figures=figures, gif=gif)))
+                                                   command=c.command(final_dir or out, figures=figures, gif=gif)))
     return written
