@@ -16,6 +16,7 @@ from freefloat.capture import (
     load_capture_scenario,
     plan_capture,
 )
+from freefloat.capture_generator import GeneratedProblem, generate_capture_problems
 from freefloat.compare import Comparison, compare
 from freefloat.errors import (
     DimensionMismatchError,
@@ -89,6 +90,8 @@ __all__ = [
     # comparison of variants and the report (issue 5)
     "Comparison",
     "compare",
+    "GeneratedProblem",
+    "generate_capture_problems",
     # figures (issue 15)
     "FigureOptions",
     "figure_options",

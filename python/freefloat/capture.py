@@ -39,6 +39,11 @@ Array = npt.NDArray[np.float64]
 STATUSES = ("exact", "unreachable_goal", "invalid_start", "no_solution", "timeout", "tracking_failed", "in_collision",
             "limits_violated", "tolerance_not_reached", "already_at_goal")
 
+#: The pipeline stage that stopped a plan of each status (``None``: it was not stopped).
+STOPPING_STAGE = {"exact": None, "unreachable_goal": "checks", "invalid_start": "checks", "no_solution": "tree", "timeout": "tree",
+                  "tracking_failed": "tracking", "in_collision": "final_check", "limits_violated": "final_check",
+                  "tolerance_not_reached": "final_check", "already_at_goal": None}
+
 #: The layers timed in ``CaptureResult.timings_s`` (s), in pipeline order, then ``total``.
 LAYERS = ("tree", "clearance", "kinematic", "energy", "torque", "tracking", "time_law", "dynamics", "simulation")
 
@@ -327,8 +332,14 @@ class TrajectoryCheck:
     """(N, n_bodies) distance of each body to its nearest obstacle, m."""
     body_names: list[str]
     collisions: list[dict[str, Any]]
-    """``{"sample", "body", "obstacle", "distance_m"}`` for each sample closer than d_safe."""
+    """``{"sample", "body", "obstacle", "distance_m"}`` for each body closer than d_safe, once per
+    sample (``distance_m`` signed: negative = penetration depth)."""
     joint_limits_ok: bool
+
+    @property
+    def n_violations(self) -> int:
+        """The number of violations (:func:`violation_count`): samples closer than d_safe."""
+        return violation_count(self.collisions)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -479,6 +490,12 @@ class CaptureResult:
         out["stages"] = [dict(r) for r in self.stages]
         out["n_samples"] = int(len(self.trajectory.t))
         out["n_collisions"] = len(self.collisions)
+        out["n_violations"] = violation_count(self.collisions)
+        out["stopping_stage"] = STOPPING_STAGE.get(self.status)
+        nodes = self.tree.nodes
+        out["closest_approach_m"] = (float(np.min(np.linalg.norm(nodes - self.scenario.grasp_point, axis=1)))
+                                     if len(nodes) else None)
+        out["pruned_by_reason"] = {r: self.pruned.reason.count(r) for r in sorted(set(self.pruned.reason))}
         return _plain(out)
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
@@ -512,6 +529,14 @@ def _largest(x: Any) -> float:
     """The largest absolute value of a drift report (a number or per-sample values); NaN if none."""
     a = np.abs(np.asarray(x if x is not None else [], dtype=np.float64))
     return float(a.max()) if a.size else float("nan")
+
+
+def violation_count(collisions: list[dict[str, Any]]) -> int:
+    """The one count of violations every report uses (message, ``summary.n_violations``,
+    :attr:`TrajectoryCheck.n_violations`, Fig. 23b; docs/capture-outputs.md): the number of output
+    samples with at least one collision entry (an entry found between two samples carries the
+    sample before it)."""
+    return len({int(c["sample"]) for c in collisions})
 
 
 def file_names(text: Any) -> Any:

@@ -536,9 +536,13 @@ def plot_ablation(result: CaptureResult, path: Path) -> Path:
         bodies = sorted({c["body"] for c in result.collisions})
         obstacles = sorted({str(c["obstacle"]) for c in result.collisions})
         obstacles = sorted({o.split(" (")[0] for o in obstacles})
-        what = (f"{len(by_sample)} of {len(result.trajectory.q)} samples bring a link closer than d_safe to an obstacle "
-                f"({', '.join(bodies)} into {', '.join(obstacles)}; closest {worst['distance_m'] * 1e3:.0f} mm, 0 = touching or "
-                "through); the offending links are red")
+        from freefloat.capture import violation_count
+
+        n_viol = violation_count(result.collisions)
+        depth = (f"deepest penetration {-worst['distance_m'] * 1e3:.0f} mm" if worst["distance_m"] < 0
+                 else f"closest {worst['distance_m'] * 1e3:.0f} mm")
+        what = (f"{n_viol} of {len(result.trajectory.q)} samples bring a link closer than d_safe to an obstacle "
+                f"({', '.join(bodies)} into {', '.join(obstacles)}; {depth}); the offending links are red")
     else:
         what = "no link comes closer than d_safe to an obstacle"
     legend_below(ax)

@@ -9,7 +9,7 @@
 //! - [`model`]: the free-floating robot model (kinematics, Jacobians, dynamics);
 //! - [`layers`]: the multi-layer optimizer of the capture arm (clearance, kinematic, tracking,
 //!   energy, torque) and the exact whole-arm check of a trajectory;
-//! - [`trajectory`]: time law, splines, the reference motion and simulation (no capture).
+//! - [`trajectory`]: time law, splines, the reference motion and simulation (no capture);
 //! - [`worlds`]: seeded generators of 2D planning problems (slaloms, bug traps, ...).
 //!
 //! Units are SI (metres, radians, seconds, kilograms) and every vector names its frame.

@@ -7,7 +7,7 @@ use crate::trajectory::time_law::{TimeLawKind, TimeLawTiming};
 use crate::layers::tracking::{ResolvedRateTask, TrackingMethod};
 use serde_json::{json, Value};
 
-/// The default of `grasp.tolerance_m` (m).
+/// The default of `grasp.tolerance_m` (m), also used by `read_capture`.
 pub const GRASP_TOLERANCE_M: f64 = 1e-3;
 
 /// Every optional key of the spec at its default. `tracking.corner_radius_m` depends on the

@@ -15,6 +15,7 @@ mod maps;
 mod options;
 mod plan;
 mod problem;
+mod reachability;
 mod refine;
 mod result;
 mod stages;
@@ -31,6 +32,8 @@ pub use options::{
 };
 pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
+pub use reachability::{goal_reachability, GoalReach, ATTITUDE_SCAN};
+pub(crate) use reachability::at_predicted_attitude as reachability_at_predicted;
 pub use refine::{StageReport, MIN_RELATIVE_GAIN};
 pub use result::{CapturePlan, CaptureStatus, CaptureSummary, Timings, TreeOutput};
 pub use input::{read_capture, CaptureInput};

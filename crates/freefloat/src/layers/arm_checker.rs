@@ -131,6 +131,13 @@ pub struct ArmChecker<'l> {
     shoulder: Point2,
     cache: Mutex<HashMap<(u64, u64), Result<Candidate, PruneReason>>>,
     pruned: Mutex<Vec<(Point2, PruneReason)>>,
+    /// Every feasible configuration at the grasp point (computed on first use, see
+    /// [`ArmChecker::goal_configurations`]).
+    goal_configs: Mutex<Option<Vec<Candidate>>>,
+    /// The grasp configuration each edge `a → grasp` was accepted with, by `a`.
+    goal_choice: Mutex<HashMap<(u64, u64), Candidate>>,
+    /// Points whose configuration an accepted edge has fixed (their `cache` entry is it).
+    fixed: Mutex<std::collections::HashSet<(u64, u64)>>,
     /// Nanoseconds spent in the clearance layer (end-effector distances, whole-arm motion tests).
     clearance_ns: AtomicU64,
     /// Nanoseconds spent in the kinematic layer (IK, flexibility, manipulability).
@@ -142,6 +149,10 @@ fn add_ns(counter: &AtomicU64, since: Instant) {
 }
 
 const MAX_PRUNED: usize = 50_000;
+
+/// Grid orientation steps either side of an edge's start orientation tried at its end when the
+/// end's canonical configuration does not connect ([`ArmChecker`]'s `connect`).
+pub const ALTERNATIVE_STEPS: usize = 2;
 
 /// Largest joint change (rad) between consecutive IK configurations of an edge motion.
 pub const MAX_JOINT_STEP: Real = 0.5;
@@ -171,6 +182,9 @@ impl<'l> ArmChecker<'l> {
             ee_world,
             cache: Mutex::new(HashMap::new()),
             pruned: Mutex::new(Vec::new()),
+            goal_configs: Mutex::new(None),
+            goal_choice: Mutex::new(HashMap::new()),
+            fixed: Mutex::new(std::collections::HashSet::new()),
             clearance_ns: AtomicU64::new(0),
             kinematic_ns: AtomicU64::new(0),
         })
@@ -206,6 +220,12 @@ impl<'l> ArmChecker<'l> {
     /// `d_safe + margin + δ`.
     pub fn body_threshold(&self) -> Real {
         self.s.clearance.d_safe_m + self.s.margin_m + self.s.delta_m
+    }
+
+    /// True when the configuration keeps every body [`Self::body_threshold`] from obstacles
+    /// (always, with `whole_arm = false`).
+    fn config_clear(&self, c: &Candidate) -> bool {
+        !self.s.whole_arm || self.layer.is_clear(&c.pose, self.body_threshold())
     }
 
     fn in_goal(&self, p: &Point2) -> bool {
@@ -292,7 +312,10 @@ impl<'l> ArmChecker<'l> {
         let n = layer.options.orientation_samples;
         let need = (layer.options.min_flexibility * n as Real).ceil() as usize;
         let threshold = s.whole_arm.then(|| self.body_threshold());
+        // The grasp point is where the motion must end, not a node the tree may avoid: the
+        // flexibility pruning (a preference for roomy regions) does not apply to it.
         if need > 0
+            && !self.in_goal(p)
             && layer.flexibility(p, s.theta_pred, threshold, &s.q_start, need) * (n as Real)
                 < need as Real - 0.5
         {
@@ -300,6 +323,24 @@ impl<'l> ArmChecker<'l> {
         }
         // Predicted attitude at p: the start attitude plus the attitude change of a straight
         // joint motion from the start to the configuration found (fixed point, a few passes).
+        if self.in_goal(p) {
+            // The grasp point: the canonical search, else any feasible grasp configuration
+            // (each at its own predicted attitude, start branch first).
+            let canonical = self.canonical(p);
+            if canonical.is_ok() {
+                return canonical;
+            }
+            let mut all = self.goal_configurations(p);
+            all.sort_by_key(|c| c.branch != s.branch);
+            return all.first().copied().ok_or(canonical.unwrap_err());
+        }
+        self.canonical(p)
+    }
+
+    /// The canonical configuration at `p` at its predicted attitude (module documentation).
+    fn canonical(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        let s = &self.s;
+        let layer = self.layer;
         let mut data = layer.data();
         let mut theta = s.theta_pred;
         let mut cand = self.search(&mut data, p, theta)?;
@@ -475,8 +516,130 @@ impl<'l> ArmChecker<'l> {
         if !ee_ok {
             return false;
         }
+        if !self.in_goal(b) {
+            return self.connect(a, &ca, b, cb);
+        }
+        if self.edge_ok(&ca, &cb, a, b) {
+            if *a != *b {
+                self.record_goal_choice(a, cb);
+            }
+            return true;
+        }
+        if *a == *b {
+            return false;
+        }
+        // Goal-region connection: the edge may end in any feasible configuration at the grasp
+        // point, nearest orientation to `a`'s first (the canonical one was tried above).
+        let mut alternatives = self.goal_configurations(b);
+        alternatives.retain(|c| c.branch == ca.branch && (c.q != cb.q || c.phi != cb.phi));
+        alternatives.sort_by(|x, y| {
+            wrap(x.phi - ca.phi)
+                .abs()
+                .total_cmp(&wrap(y.phi - ca.phi).abs())
+        });
+        for c in alternatives {
+            if self.edge_ok(&ca, &c, a, b) {
+                self.record_goal_choice(a, c);
+                return true;
+            }
+        }
+        false
+    }
+
+    /// An edge `a → b` to a point that is not the grasp: with `b`'s canonical configuration,
+    /// else (when `b`'s configuration is not fixed yet) with the orientation at `b` nearest to
+    /// `a`'s among [`ALTERNATIVE_STEPS`] grid steps either side, same branch, at its predicted
+    /// attitude. An accepted edge fixes the configurations of both ends (later edges use them),
+    /// so the tree's postures follow its edges instead of one rule per point.
+    fn connect(&self, a: &Point2, ca: &Candidate, b: &Point2, cb: Candidate) -> bool {
+        let kb = (b.x.to_bits(), b.y.to_bits());
+        let b_fixed = *b == self.s.start
+            || self
+                .fixed
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .contains(&kb);
+        if self.edge_ok(ca, &cb, a, b) {
+            self.fix(a, *ca);
+            self.fix(b, cb);
+            return true;
+        }
+        if b_fixed || *a == *b {
+            return false;
+        }
+        let t0 = Instant::now();
+        let alternatives = self.alternatives(b, ca, &cb);
+        add_ns(&self.kinematic_ns, t0);
+        for c in alternatives {
+            if self.edge_ok(ca, &c, a, b) {
+                self.fix(a, *ca);
+                self.fix(b, c);
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Fixes the configuration of `p` (not the start or the grasp, which have their own rule).
+    fn fix(&self, p: &Point2, c: Candidate) {
+        if *p == self.s.start || self.in_goal(p) {
+            return;
+        }
+        let key = (p.x.to_bits(), p.y.to_bits());
+        let mut fixed = self.fixed.lock().unwrap_or_else(|e| e.into_inner());
+        if fixed.insert(key) {
+            self.cache
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .insert(key, Ok(c));
+        }
+    }
+
+    /// Feasible, non-singular configurations at `b` on `ca`'s branch with the grid orientations
+    /// nearest to `ca`'s (at most [`ALTERNATIVE_STEPS`] steps away, nearest first), other than
+    /// `cb`; each at its predicted attitude (one fixed-point pass from `cb`'s).
+    fn alternatives(&self, b: &Point2, ca: &Candidate, cb: &Candidate) -> Vec<Candidate> {
+        let s = &self.s;
+        let layer = self.layer;
+        let n = layer.options.orientation_samples;
+        let step = std::f64::consts::TAU / n as Real;
+        let base = (ca.phi / step).round();
+        let mut data = layer.data();
+        let mut out = Vec::new();
+        for j in 0..=2 * ALTERNATIVE_STEPS {
+            let offset = if j % 2 == 1 {
+                (j / 2 + 1) as Real
+            } else {
+                -((j / 2) as Real)
+            };
+            let phi = wrap((base + offset) * step);
+            if (wrap(phi - cb.phi)).abs() < 1e-9 && ca.branch == cb.branch {
+                continue;
+            }
+            let Some(c0) = layer.configuration(b, phi, ca.branch, cb.pose.theta0, &ca.q) else {
+                continue;
+            };
+            let theta = if s.predict_attitude {
+                s.theta_pred + layer.attitude_change(&mut data, &s.q_start, &c0.q)
+            } else {
+                s.theta_pred
+            };
+            let Some(c) = layer.configuration(b, phi, ca.branch, theta, &ca.q) else {
+                continue;
+            };
+            if self.config_clear(&c)
+                && layer.candidate_manipulability(&mut data, &c)
+                    >= layer.options.manipulability_threshold
+            {
+                out.push(c);
+            }
+        }
+        out
+    }
+
+    fn edge_ok(&self, ca: &Candidate, cb: &Candidate, a: &Point2, b: &Point2) -> bool {
         let t1 = Instant::now();
-        let confs = self.edge_configurations(&ca, &cb, a, b);
+        let confs = self.edge_configurations(ca, cb, a, b);
         add_ns(&self.kinematic_ns, t1);
         let Some(confs) = confs else {
             return false;
@@ -485,6 +648,77 @@ impl<'l> ArmChecker<'l> {
         let ok = self.edge_clear(&confs);
         add_ns(&self.clearance_ns, t2);
         ok
+    }
+
+    fn record_goal_choice(&self, a: &Point2, c: Candidate) {
+        self.goal_choice
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert((a.x.to_bits(), a.y.to_bits()), c);
+    }
+
+    /// Every feasible, non-singular configuration at the grasp point `g` (grid orientations ×
+    /// both branches, each at its own predicted attitude, approach range respected), computed
+    /// once.
+    pub fn goal_configurations(&self, g: &Point2) -> Vec<Candidate> {
+        let mut slot = self.goal_configs.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(v) = slot.as_ref() {
+            return v.clone();
+        }
+        let s = &self.s;
+        let layer = self.layer;
+        let t0 = Instant::now();
+        let mut data = layer.data();
+        let mut out = Vec::new();
+        for i in 0..layer.options.orientation_samples {
+            let phi = layer.orientation(i);
+            if !self.approach_ok(g, phi) {
+                continue;
+            }
+            for br in [s.branch, -s.branch] {
+                let c = if s.predict_attitude {
+                    crate::capture::reachability_at_predicted(
+                        layer,
+                        &mut data,
+                        g,
+                        phi,
+                        br,
+                        s.theta_pred,
+                        &s.q_start,
+                    )
+                } else {
+                    layer.configuration(g, phi, br, s.theta_pred, &s.q_start)
+                };
+                if let Some(c) = c.filter(|c| {
+                    self.config_clear(c)
+                        && layer.candidate_manipulability(&mut data, c)
+                            >= layer.options.manipulability_threshold
+                }) {
+                    out.push(c);
+                }
+            }
+        }
+        add_ns(&self.kinematic_ns, t0);
+        *slot = Some(out.clone());
+        out
+    }
+
+    /// The orientation of each vertex of a path of the tree (rad): the canonical one, except at
+    /// a final grasp vertex, which takes the configuration its incoming edge was accepted with.
+    pub fn path_orientations(&self, path: &[Point2], fallback: Real) -> Vec<Real> {
+        let choice = self.goal_choice.lock().unwrap_or_else(|e| e.into_inner());
+        path.iter()
+            .enumerate()
+            .map(|(i, p)| {
+                if i > 0 && i + 1 == path.len() && self.in_goal(p) {
+                    let prev = path[i - 1];
+                    if let Some(c) = choice.get(&(prev.x.to_bits(), prev.y.to_bits())) {
+                        return c.phi;
+                    }
+                }
+                self.node(p).map(|c| c.phi).unwrap_or(fallback)
+            })
+            .collect()
     }
 
     fn edge_clear(&self, confs: &[Candidate]) -> bool {

@@ -9,3 +9,4 @@ pub mod interpolation;
 pub mod plan_simulation;
 pub mod simulation;
 pub mod time_law;
+pub mod torque_profile;

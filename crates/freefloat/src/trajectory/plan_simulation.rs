@@ -6,11 +6,13 @@
 //! follows from the fixed centre of mass, and the base velocity from the zero-momentum map
 //! `v_b = −H_b⁻¹ H_bm q̇`. Torques come from free-floating inverse dynamics (the base acceleration
 //! is the one a free base takes). [`simulate_plan`] integrates the full dynamics `H a + C v =
-//! [0; τ]` from rest with the feed-forward torques of the reference at every RK4 stage plus an
-//! optional joint PD on the reference.
+//! [0; τ]` from rest under the written torques (the rows of the sampled trajectory, interpolated
+//! as [`super::torque_profile`] says: open loop, what a replay of trajectory.csv executes), plus
+//! a joint PD on the reference only when `kp` or `kd` is set.
 
 use super::interpolation::CubicSpline;
-use super::simulation::{simulate, Integrator, SimulationOptions};
+use super::simulation::{simulate_grid, Integrator};
+use super::torque_profile::TorqueProfile;
 use super::time_law::TimeLaw;
 use crate::error::{Error, Result};
 use crate::math::{Point2, Real};
@@ -31,16 +33,14 @@ pub struct PlanSimulationOptions {
 }
 
 impl Default for PlanSimulationOptions {
-    /// 10 ms RK4 step, 50 ms output samples, feed-forward plus a light joint PD
-    /// (kp = 50 N m/rad, kd = 10 N m s/rad) that removes the integration drift of the open loop
-    /// (with a trapezoidal law the feed-forward alone ends about 1 mm off: its acceleration jumps
-    /// inside RK4 steps).
+    /// 10 ms RK4 step, output rows at most 10 ms apart, pure feed-forward (kp = kd = 0): the
+    /// simulation is the open-loop replay of the written torques (issue 12; docs/decisions.md).
     fn default() -> Self {
         PlanSimulationOptions {
             dt_s: 0.01,
-            sample_dt_s: 0.05,
-            kp: 50.0,
-            kd: 10.0,
+            sample_dt_s: 0.01,
+            kp: 0.0,
+            kd: 0.0,
         }
     }
 }
@@ -209,12 +209,37 @@ pub fn sample_times(duration: Real, dt: Real) -> Vec<Real> {
     t
 }
 
+/// Most output rows of a trajectory (bounded before allocating: `duration / sample_dt_s`).
+pub const MAX_ROWS: Real = 2.0e6;
+
 /// The reference at the output sample rate, with torques from free-floating inverse dynamics.
 pub fn sample_trajectory(reference: &Reference<'_>, sample_dt: Real) -> Result<Trajectory> {
     let robot = reference.arm.robot();
     let mut data = Data::new(robot);
     let mut out = Trajectory::default();
-    for t in sample_times(reference.law.duration, sample_dt) {
+    let rows = reference.law.duration / sample_dt;
+    if !(rows <= MAX_ROWS) {
+        return Err(Error::invalid(
+            "simulation.sample_dt_s",
+            sample_dt,
+            format!(
+                "a period giving at most {MAX_ROWS} rows over the {:.3} s motion",
+                reference.law.duration
+            ),
+        ));
+    }
+    let law = &reference.law;
+    // Where τ(t) is not smooth: the waypoint passages (the natural spline's q''' jumps) and the
+    // switching times of a trapezoidal law (s̈ jumps).
+    let mut knots: Vec<Real> = reference.s[1..reference.s.len().saturating_sub(1)]
+        .iter()
+        .map(|&s| law.time_at(s))
+        .collect();
+    if law.kind == super::time_law::TimeLawKind::Trapezoidal {
+        let ta = super::time_law::TRAPEZOID_ACCEL_FRACTION * law.duration;
+        knots.extend([ta, law.duration - ta]);
+    }
+    for t in super::torque_profile::knot_sample_times(&knots, law.duration, sample_dt) {
         let st = reference.state(&mut data, t)?;
         inverse_dynamics(robot, &mut data, &st.q, &st.v, &st.a_joints, None)?;
         out.t.push(t);
@@ -247,9 +272,13 @@ pub struct PlanSimulation {
     pub linear_momentum_drift: Real,
 }
 
-/// Simulates the full dynamics from rest at the start of `reference`.
+/// Simulates the full dynamics from rest at the start of `reference` under the torques of
+/// `traj` (its rows from [`sample_trajectory`], interpolated by [`TorqueProfile`]), plus the
+/// joint PD on the reference when `options.kp` or `options.kd` is positive. RK4 steps of at most
+/// `dt_s` inside each row interval; the state is recorded at every row.
 pub fn simulate_plan(
     reference: &Reference<'_>,
+    traj: &Trajectory,
     options: &PlanSimulationOptions,
 ) -> Result<PlanSimulation> {
     options.validate()?;
@@ -259,37 +288,46 @@ pub fn simulate_plan(
     let start = reference.state(&mut data, 0.0)?;
     let mut failure: Option<Error> = None;
     let (kp, kd) = (options.kp, options.kd);
+    let feedback = kp > 0.0 || kd > 0.0;
+    let profile = TorqueProfile::new(&traj.t, &traj.tau, robot.n_joints());
     let mut law = |_k: usize, t: Real, q: &[Real], v: &[Real], tau: &mut [Real]| {
-        let st = match reference.state(&mut data, t) {
-            Ok(s) => s,
-            Err(e) => {
-                failure.get_or_insert(e);
-                tau.fill(0.0);
-                return;
-            }
-        };
-        if let Err(e) = inverse_dynamics(robot, &mut data, &st.q, &st.v, &st.a_joints, None) {
-            failure.get_or_insert(e);
-            tau.fill(0.0);
+        profile.eval(t, tau);
+        if !feedback {
             return;
         }
-        for j in 0..tau.len() {
-            tau[j] =
-                data.tau_joints[j] + kp * (st.q[3 + j] - q[3 + j]) + kd * (st.v[3 + j] - v[3 + j]);
+        match reference.state(&mut data, t) {
+            Ok(st) => {
+                for j in 0..tau.len() {
+                    tau[j] += kp * (st.q[3 + j] - q[3 + j]) + kd * (st.v[3 + j] - v[3 + j]);
+                }
+            }
+            Err(e) => {
+                failure.get_or_insert(e);
+            }
         }
     };
-    let record_every = ((options.sample_dt_s / options.dt_s).round() as usize).max(1);
-    let sim = simulate(
+    // RK4 steps of at most dt_s inside each row interval (`sub` per interval): every step stays
+    // inside one quadratic piece of the profile and the run ends at the duration exactly.
+    let rows = &traj.t;
+    let intervals = rows.len().saturating_sub(1);
+    let widest = rows.windows(2).map(|w| w[1] - w[0]).fold(0.0, Real::max);
+    let sub = ((widest / options.dt_s - 1e-9).ceil().max(1.0)) as usize;
+    let time = |k: usize| -> Real {
+        let (i, j) = (k / sub, k % sub);
+        if i >= intervals {
+            return rows[intervals];
+        }
+        rows[i] + (rows[i + 1] - rows[i]) * j as Real / sub as Real
+    };
+    let sim = simulate_grid(
         robot,
         &start.q,
         &vec![0.0; nv],
         &mut law,
-        &SimulationOptions {
-            dt_s: options.dt_s,
-            duration_s: reference.law.duration,
-            integrator: Integrator::Rk4,
-            record_every,
-        },
+        intervals * sub,
+        &time,
+        Integrator::Rk4,
+        sub,
     )?;
     if let Some(e) = failure {
         return Err(e);
