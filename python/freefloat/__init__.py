@@ -17,6 +17,7 @@ from freefloat.capture import (
     plan_capture,
 )
 from freefloat.capture_generator import GeneratedProblem, generate_capture_problems
+from freefloat.capture_stages import CaptureProblem, StageOutput
 from freefloat.compare import Comparison, compare
 from freefloat.errors import (
     DimensionMismatchError,
@@ -80,6 +81,7 @@ __all__ = [
     "Robot",
     "SimulationResult",
     # capture planning (issue 4)
+    "CaptureProblem",
     "CaptureResult",
     "CaptureScenario",
     "EnergyMap",
@@ -87,6 +89,7 @@ __all__ = [
     "TrajectoryCheck",
     "load_capture_scenario",
     "plan_capture",
+    "StageOutput",
     # comparison of variants and the report (issue 5)
     "Comparison",
     "compare",

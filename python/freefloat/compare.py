@@ -7,8 +7,10 @@ multi-layer optimizer, and the metrics that show what the optimization changed.
 >>> print(c.to_markdown())  # doctest: +SKIP
 >>> c.write("out/compare/paper_capture")  # tables, figures, report.html  # doctest: +SKIP
 
-Each variant is one call of :func:`freefloat.plan_capture` with the overrides of
-:data:`VARIANTS`; the metrics are :mod:`freefloat.compare_metrics`.
+Each variant is planned with the overrides of :data:`VARIANTS`, exactly as
+:func:`freefloat.plan_capture` would plan it; the variants differ only after the tree, so each
+attempt's tree is grown once and every variant branches from it
+(:func:`freefloat.capture_stages.plan_variants`). The metrics are :mod:`freefloat.compare_metrics`.
 """
 
 from __future__ import annotations
@@ -18,13 +20,13 @@ import dataclasses
 import io
 import math
 import shlex
-import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 from freefloat.json_output import strict_json
-from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
+from freefloat.capture import CaptureResult, CaptureScenario, load_capture_scenario
+from freefloat.capture_stages import plan_variants
 from freefloat.compare_metrics import (
     NOISE_BAND_PCT,
     SUMMARY_OBJECTIVES,
@@ -109,12 +111,6 @@ def parse_variants(names: str | Sequence[str]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(items))
 
 
-def _run(sc: CaptureScenario, v: Variant, seed: int | None) -> VariantRun:
-    t0 = time.perf_counter()
-    result = plan_capture(sc, seed=seed, **v.overrides)
-    return VariantRun(v, result.status, result.message, result, variant_metrics(result), time.perf_counter() - t0)
-
-
 def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
             baseline: str = BASELINE, candidate: str = CANDIDATE, noise_band_pct: float = NOISE_BAND_PCT,
             progress: Callable[[str], None] | None = None) -> Comparison:
@@ -123,6 +119,8 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
     (a bad scenario, an unknown variant name) raises :class:`~freefloat.InvalidInputError`.
     ``candidate`` is judged against ``baseline`` metric by metric, a change within
     ``noise_band_pct`` % counting as unchanged; ``progress(label)`` is called before each plan.
+    Each attempt's tree is grown once and shared by the variants, so a variant's ``wall_time_s``
+    is the time of its own stages (the first variant's includes the trees).
     The machine and its load are recorded with the timings (:func:`freefloat.machine.machine_info`)."""
     from freefloat.machine import machine_info
 
@@ -133,11 +131,13 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
         if value not in VARIANTS:
             raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(ALL)}")
     sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
+    # One tree per attempt for every variant (they differ only after it); each plan is the one
+    # plan_capture gives that variant alone.
+    planned = plan_variants(sc, [VARIANTS[n].overrides for n in names], seed=seed, progress=progress,
+                            labels=[f"planning {n}" for n in names])
     runs: dict[str, VariantRun] = {}
-    for name in names:
-        if progress is not None:
-            progress(f"planning {name}")
-        runs[name] = _run(sc, VARIANTS[name], seed)
+    for name, (result, wall) in zip(names, planned):
+        runs[name] = VariantRun(VARIANTS[name], result.status, result.message, result, variant_metrics(result), wall)
     used_seed = next((r.result.seed for r in runs.values() if r.result is not None), seed if seed is not None else sc.file.planner.seed)
     return Comparison(sc, used_seed, runs, baseline, candidate, seed_given=seed is not None, noise_band_pct=float(noise_band_pct),
                       machine=machine_info())

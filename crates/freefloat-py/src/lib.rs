@@ -4,6 +4,7 @@
 use pyo3::prelude::*;
 
 mod capture;
+mod capture_stages;
 mod error;
 mod model;
 mod planning;
@@ -16,6 +17,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     model::register(m)?;
     planning::register(m)?;
     capture::register(m)?;
+    capture_stages::register(m)?;
     worlds::register(m)?;
     Ok(())
 }

@@ -3,70 +3,38 @@
 
 use crate::error::to_py;
 use freefloat::geometry::{Bounds, Obstacle, World};
-use freefloat::math::{Point2, Vector2};
+use freefloat::math::Point2;
 use freefloat::planning::{
     self, OptionValue, PlannerConfig, Problem, Solution, Termination, TreeSnapshot,
 };
 use freefloat::Error;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 
 fn point(field: &str, xy: (f64, f64)) -> PyResult<Point2> {
     freefloat::error::ensure_finite(field, &[xy.0, xy.1]).map_err(to_py)?;
     Ok(Point2::new(xy.0, xy.1))
 }
 
-fn get<'py, T: FromPyObject<'py>>(d: &Bound<'py, PyDict>, index: usize, key: &str) -> PyResult<T> {
-    let field = format!("obstacles[{index}].{key}");
-    let value = d
-        .get_item(key)?
-        .ok_or_else(|| to_py(Error::invalid(&field, "<missing>", "a value")))?;
-    value.extract::<T>().map_err(|_| {
+/// The obstacles of a world, read by the core's serde format of the scenario files' obstacle
+/// tables (`kind` = circle, rect, rotated_rect, polygon; docs/scenario-format.md), as the capture
+/// file is: an error names the key path (`obstacles[1].radius`), the value and what is allowed.
+fn read_obstacles(list: &Bound<'_, PyAny>) -> PyResult<Vec<Obstacle>> {
+    let mut de = pythonize::Depythonizer::from_object(list);
+    serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
         to_py(Error::invalid(
-            &field,
-            value.to_string(),
-            "see docs/scenario-format.md for the type",
+            if path == "." {
+                "obstacles".to_string()
+            } else {
+                format!("obstacles{path}")
+            },
+            e.inner().to_string(),
+            "a list of obstacle tables: kind = circle (center, radius), rect (min, max), \
+             rotated_rect (center, half_extents, angle_rad) or polygon (vertices); see \
+             docs/scenario-format.md",
         ))
-    })
-}
-
-fn obstacle(index: usize, d: &Bound<'_, PyDict>) -> PyResult<Obstacle> {
-    let kind: String = get(d, index, "kind")?;
-    let pt = |key: &str| -> PyResult<Point2> {
-        let xy: (f64, f64) = get(d, index, key)?;
-        Ok(Point2::new(xy.0, xy.1))
-    };
-    Ok(match kind.as_str() {
-        "circle" => Obstacle::Circle {
-            center: pt("center")?,
-            radius: get(d, index, "radius")?,
-        },
-        "rect" => Obstacle::Rect {
-            min: pt("min")?,
-            max: pt("max")?,
-        },
-        "rotated_rect" => {
-            let h: (f64, f64) = get(d, index, "half_extents")?;
-            Obstacle::RotatedRect {
-                center: pt("center")?,
-                half_extents: Vector2::new(h.0, h.1),
-                angle: get(d, index, "angle_rad")?,
-            }
-        }
-        "polygon" => {
-            let v: Vec<(f64, f64)> = get(d, index, "vertices")?;
-            Obstacle::Polygon {
-                vertices: v.into_iter().map(|(x, y)| Point2::new(x, y)).collect(),
-            }
-        }
-        other => {
-            return Err(to_py(Error::invalid(
-                format!("obstacles[{index}].kind"),
-                other,
-                "one of circle, rect, rotated_rect, polygon",
-            )))
-        }
     })
 }
 
@@ -84,24 +52,14 @@ impl PyWorld {
     fn new(
         bounds_min: (f64, f64),
         bounds_max: (f64, f64),
-        obstacles: &Bound<'_, PyList>,
+        obstacles: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
         let bounds = Bounds::new(
             point("bounds.min", bounds_min)?,
             point("bounds.max", bounds_max)?,
         )
         .map_err(to_py)?;
-        let mut obs = Vec::with_capacity(obstacles.len());
-        for (i, item) in obstacles.iter().enumerate() {
-            let d = item.downcast::<PyDict>().map_err(|_| {
-                to_py(Error::invalid(
-                    format!("obstacles[{i}]"),
-                    item.to_string(),
-                    "a table/dict",
-                ))
-            })?;
-            obs.push(obstacle(i, d)?);
-        }
+        let obs = read_obstacles(obstacles)?;
         Ok(PyWorld {
             inner: World::new(bounds, obs).map_err(to_py)?,
         })

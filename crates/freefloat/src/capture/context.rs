@@ -9,7 +9,6 @@ use crate::geometry::Bounds;
 use crate::layers::planar_arm::ArmPose;
 use crate::layers::{Joints, KinematicLayer, PlanarArm};
 use crate::math::{Point2, Real};
-use std::time::Instant;
 
 /// Everything built once per problem.
 pub(crate) struct Prepared {
@@ -19,23 +18,24 @@ pub(crate) struct Prepared {
     pub bounds: Bounds,
 }
 
-/// A run: its options, what is built once, the start pose and branch, and when
-/// the run started (for the overall `time_limit_s`).
-pub(crate) struct Context<'a> {
-    pub options: &'a CaptureOptions,
-    pub prep: Prepared,
+/// A validated capture problem with what is built once: the kinematic layer, the start pose and
+/// elbow branch. Owned, so a Python object can keep it while its stages run one by one.
+pub struct Context {
+    pub(crate) problem: CaptureProblem,
+    /// The options the context was validated with (the tree stage's; variants branched from it
+    /// may differ after the tree, [`super::CaptureRun::branch`]).
+    pub(crate) options: CaptureOptions,
+    pub(crate) prep: Prepared,
     /// The start configuration's pose (end effector, orientation, bodies).
-    pub start_pose: ArmPose,
+    pub(crate) start_pose: ArmPose,
     /// Elbow branch of the start configuration.
-    pub branch: Real,
-    pub started: Instant,
+    pub(crate) branch: Real,
 }
 
-impl<'a> Context<'a> {
-    /// Validates and builds everything once.
-    pub fn new(problem: &'a CaptureProblem, options: &'a CaptureOptions) -> Result<Self> {
-        let started = Instant::now();
-        let prep = prepare(problem, options)?;
+impl Context {
+    /// Validates the problem and the options and builds everything once.
+    pub fn new(problem: CaptureProblem, options: CaptureOptions) -> Result<Self> {
+        let prep = prepare(&problem, &options)?;
         let arm = &prep.layer.arm;
         let start_pose = arm.pose(
             Point2::new(problem.q0[0], problem.q0[1]),
@@ -44,18 +44,27 @@ impl<'a> Context<'a> {
         );
         let branch = arm.branch_of(&prep.q_start);
         Ok(Context {
+            problem,
             options,
             prep,
             start_pose,
             branch,
-            started,
         })
     }
 
-    /// Seconds past the overall `time_limit_s`, if any (the run must stop with `timeout`).
-    pub fn over_time(&self) -> Option<Real> {
-        let t = self.started.elapsed().as_secs_f64();
-        self.options.time_limit_s.filter(|&limit| t > limit).map(|_| t)
+    /// The problem.
+    pub fn problem(&self) -> &CaptureProblem {
+        &self.problem
+    }
+
+    /// The options it was validated with.
+    pub fn options(&self) -> &CaptureOptions {
+        &self.options
+    }
+
+    /// The kinematic layer (arm, obstacles, system centre of mass).
+    pub fn layer(&self) -> &KinematicLayer {
+        &self.prep.layer
     }
 }
 
@@ -89,4 +98,3 @@ pub(crate) fn prepare(problem: &CaptureProblem, options: &CaptureOptions) -> Res
         bounds,
     })
 }
-

@@ -7,12 +7,14 @@
 //! See docs/capture-pipeline.md for the pipeline, the options and their defaults, and the
 //! handling of the base drift.
 
+mod attempt;
 mod candidate;
 mod context;
 mod defaults;
 mod input;
 mod maps;
 mod options;
+mod outcome;
 mod plan;
 mod problem;
 mod reachability;
@@ -21,6 +23,7 @@ mod result;
 mod stages;
 mod summary;
 mod timed;
+mod view;
 
 pub use defaults::default_spec;
 pub use maps::{
@@ -30,7 +33,12 @@ pub use options::{
     CaptureOptions, CheckerOptions, OptimizationOptions, OptimizationPolicy,
     DYNAMIC_CORNER_RADIUS_M,
 };
-pub use plan::plan_capture;
+pub use attempt::{dynamic_stages, Stage};
+pub use context::Context;
+pub use outcome::{Outcome, Stop};
+pub use plan::{plan_capture, plan_variants, CaptureRun};
+pub use stages::tree_growth::TreeCache;
+pub use view::StageView;
 pub use problem::{CaptureProblem, Grasp};
 pub use reachability::{goal_reachability, GoalReach, ATTITUDE_SCAN};
 pub(crate) use reachability::at_predicted_attitude as reachability_at_predicted;

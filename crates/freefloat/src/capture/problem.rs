@@ -22,7 +22,7 @@ pub struct Grasp {
 }
 
 /// A capture problem. The base starts at rest with zero momentum.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CaptureProblem {
     /// The robot (planar, three revolute joints).
     pub robot: Robot,

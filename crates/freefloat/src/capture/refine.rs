@@ -13,25 +13,7 @@ use crate::math::Real;
 use std::time::Instant;
 
 pub use super::candidate::MIN_RELATIVE_GAIN;
-
-/// What one stage of the pipeline did: the one record summaries, the compare table and the
-/// report read.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct StageReport {
-    /// `corner_rounding`, `energy_layer`, `torque_layer`.
-    pub name: String,
-    /// Executed objective of the plan the stage started from.
-    pub objective_before: Real,
-    /// Executed objective of the stage's plan: its kept proposal's, or its first proposal's
-    /// when none was kept (NaN when it proposed nothing trackable).
-    pub objective_after: Real,
-    /// The stage's plan replaced the current one.
-    pub kept: bool,
-    /// What it did, in words ("arcs of 0.1 m", "3 vertex move(s)", "2 round(s) kept").
-    pub detail: String,
-    /// Wall time of the stage (s), re-tracking and scoring included.
-    pub time_s: Real,
-}
+pub use super::result::StageReport;
 
 /// Everything the dynamic stages need besides the plan.
 pub(crate) struct StageInputs<'a, 'l> {

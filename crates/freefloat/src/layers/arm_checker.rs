@@ -144,6 +144,32 @@ pub struct ArmChecker<'l> {
     kinematic_ns: AtomicU64,
 }
 
+/// A copy with the same caches, fixed configurations and goal choices: a capture run branched
+/// from a grown tree (the capture pipeline's `TreeCache`) continues exactly as the run that grew
+/// it would.
+impl Clone for ArmChecker<'_> {
+    fn clone(&self) -> Self {
+        fn copy<T: Clone>(m: &Mutex<T>) -> Mutex<T> {
+            Mutex::new(m.lock().unwrap_or_else(|e| e.into_inner()).clone())
+        }
+        ArmChecker {
+            layer: self.layer,
+            s: self.s.clone(),
+            keep_out: self.keep_out.clone(),
+            ee_world: self.ee_world.clone(),
+            gains: self.gains,
+            shoulder: self.shoulder,
+            cache: copy(&self.cache),
+            pruned: copy(&self.pruned),
+            goal_configs: copy(&self.goal_configs),
+            goal_choice: copy(&self.goal_choice),
+            fixed: copy(&self.fixed),
+            clearance_ns: AtomicU64::new(self.clearance_ns.load(Ordering::Relaxed)),
+            kinematic_ns: AtomicU64::new(self.kinematic_ns.load(Ordering::Relaxed)),
+        }
+    }
+}
+
 fn add_ns(counter: &AtomicU64, since: Instant) {
     counter.fetch_add(since.elapsed().as_nanos() as u64, Ordering::Relaxed);
 }
