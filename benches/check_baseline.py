@@ -15,7 +15,7 @@ import sys
 import time
 
 import freefloat as ff
-from freefloat.compare import VARIANTS
+from freefloat.compare.run import VARIANTS
 
 KEYS = ("executed_objective", "goal_error_m", "sim_goal_error_m")
 

@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 
 import freefloat as ff
-from freefloat import capture_animation, capture_plots as cp
+from freefloat.capture import animation as capture_animation
+from freefloat.capture import plots as cp
 from freefloat.machine import describe, machine_info
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 import freefloat as ff
-from freefloat.bench import cost_at
+from freefloat.planning.bench import cost_at
 
 PLANNERS: dict[str, tuple[str, dict[str, Any]]] = {
     "improved_rrt_star": ("improved_rrt_star", {}),

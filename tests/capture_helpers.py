@@ -89,7 +89,7 @@ def replay(sc: ff.CaptureScenario, data: np.ndarray, sub: int | None = None) -> 
     the torque interpolated as the docs say (:func:`csv_torque`). Returns the state at every row."""
     import pinocchio as pin
 
-    from freefloat.pinocchio_model import build
+    from freefloat.robot.pinocchio_model import build
 
     pr = build(sc.robot.spec)
     model, pdata = pr.model, pr.data

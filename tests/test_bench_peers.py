@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from freefloat import ompl_peer
-from freefloat.bench import run_benchmark
+from freefloat.planning import ompl_peer
+from freefloat.planning.bench import run_benchmark
 from freefloat.cli import app
 from freefloat.errors import PeerError
-from freefloat.scenario import load_scenario
+from freefloat.planning.scenario import load_scenario
 
 ROOT = Path(__file__).parent.parent
 SAMPLE = Path(__file__).parent / "data" / "ompl_peer_rrtconnect_paper_2d.json"

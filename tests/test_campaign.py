@@ -16,10 +16,10 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from freefloat.campaign_spec import load_campaign
+from freefloat.campaign.spec import load_campaign
 from freefloat.cli import app
-from freefloat.planning import plan_scenario
-from freefloat.scenario import load_scenario
+from freefloat.planning.planner import plan_scenario
+from freefloat.planning.scenario import load_scenario
 
 ROOT = Path(__file__).parent.parent
 CLI = [sys.executable, "-m", "freefloat"]
@@ -142,7 +142,7 @@ def test_bad_campaign_files_give_one_line_errors(tmp_path: Path, body: str, need
 
 
 def test_generated_worlds_are_written_and_run(tmp_path: Path) -> None:
-    worlds = pytest.importorskip("freefloat.worlds", reason="the world generators (freefloat.worlds) come with branch `planners`")
+    worlds = pytest.importorskip("freefloat.planning.worlds", reason="the world generators (freefloat.planning.worlds) come with branch `planners`")
     spec = _spec(tmp_path, """
 name = "generated"
 seeds = [0, 1]

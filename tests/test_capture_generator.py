@@ -14,8 +14,8 @@ import pytest
 from typer.testing import CliRunner
 
 import freefloat as ff
-from freefloat.capture_bench import wilson_interval
-from freefloat.capture_generator import D_SAFE_M, DELTA_M, MARGIN_M
+from freefloat.compare.capture_bench import wilson_interval
+from freefloat.capture.generator import D_SAFE_M, DELTA_M, MARGIN_M
 from freefloat.cli import app
 
 from capture_helpers import ROOT

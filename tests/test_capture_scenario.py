@@ -123,7 +123,7 @@ def test_shipped_capture_scenarios_load() -> None:
 
 
 def test_2d_scenarios_are_not_capture_scenarios() -> None:
-    from freefloat.capture import is_capture_scenario
+    from freefloat.capture.planner import is_capture_scenario
 
     assert is_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
     assert not is_capture_scenario(ROOT / "scenarios" / "paper_2d.toml")

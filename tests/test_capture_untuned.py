@@ -49,6 +49,6 @@ def test_grasp_points_only_reachable_on_the_other_branch_say_so(point: tuple[flo
 def test_every_status_has_a_stopping_stage() -> None:
     """The bench's failure table names the stopping stage of every status the core can return
     (the pipeline merge added limits_violated, tolerance_not_reached and already_at_goal)."""
-    from freefloat.capture import STATUSES, STOPPING_STAGE
+    from freefloat.capture.planner import STATUSES, STOPPING_STAGE
 
     assert set(STOPPING_STAGE) == set(STATUSES)

@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 import freefloat as ff
-import freefloat.bench  # noqa: F401  imported before any monkeypatch of freefloat.planning
+import freefloat.planning.bench  # noqa: F401  imported before any monkeypatch of freefloat.planning.planner
 from freefloat.cli import app
 from freefloat.errors import PlannerBugError
 
@@ -59,12 +59,12 @@ def test_plan_and_bench_report_a_planner_bug_in_one_line(tmp_path: Path, monkeyp
     def bug(*args: object, **kwargs: object) -> None:
         raise PlannerBugError("internal error in planner `rrt`: boom; please report this")
 
-    monkeypatch.setattr("freefloat.planning.plan_scenario", bug)
+    monkeypatch.setattr("freefloat.planning.planner.plan_scenario", bug)
     res = runner.invoke(app, ["plan", PAPER])
     assert res.exit_code == 3, res.output  # an internal error, not bad input (docs/errors.md)
     assert res.output.strip() == "error: internal error in planner `rrt`: boom; please report this"
     assert not isinstance(res.exception, PlannerBugError)
-    monkeypatch.setattr("freefloat.bench.run_benchmark", bug)
+    monkeypatch.setattr("freefloat.planning.bench.run_benchmark", bug)
     res = runner.invoke(app, ["bench", "planners", PAPER, "--runs", "1", "--out", str(tmp_path / "b")])
     assert res.exit_code == 3, res.output
     assert "error: internal error in planner `rrt`: boom" in res.output

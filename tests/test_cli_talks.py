@@ -18,7 +18,7 @@ from typer.testing import CliRunner
 import freefloat as ff
 from freefloat import _progress
 from freefloat.cli import app
-from freefloat.compare import ALL
+from freefloat.compare.run import ALL
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER_2D = str(ROOT / "scenarios" / "paper_2d.toml")

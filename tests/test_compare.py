@@ -16,8 +16,8 @@ from typer.testing import CliRunner
 
 import freefloat as ff
 from freefloat.cli import app
-from freefloat.compare import VARIANTS
-from freefloat.compare_metrics import Metric, change, variant_metrics
+from freefloat.compare.run import VARIANTS
+from freefloat.compare.metrics import Metric, change, variant_metrics
 
 from capture_helpers import BASE, write_scenario
 

@@ -96,7 +96,7 @@ def test_report_renders_with_every_image(report: tuple[ff.Comparison, Path], tmp
     rendered = _Images()
     rendered.feed(dom)
     assert rendered.imgs == source.imgs
-    from freefloat.compare_report import SECTIONS
+    from freefloat.compare.report import SECTIONS
 
     for anchor, heading in SECTIONS:
         assert f'<h2 id="{anchor}">' in dom and f"{heading}</h2>" in html.unescape(dom), heading

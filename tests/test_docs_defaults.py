@@ -12,7 +12,7 @@ from typing import Any
 
 import pytest
 
-from freefloat.capture import capture_defaults
+from freefloat.capture.defaults import capture_defaults
 
 ROOT = Path(__file__).resolve().parent.parent
 NUMBER = r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:e[-+]?\d+)?"

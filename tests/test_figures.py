@@ -13,8 +13,11 @@ import numpy as np
 import pytest
 
 import freefloat as ff
-from freefloat import capture_plots, compare_plots, figure_style, plotting
-from freefloat.capture import CaptureTree
+from freefloat import figure_style
+from freefloat.capture import plots as capture_plots
+from freefloat.compare import plots as compare_plots
+from freefloat.planning import plots as plotting
+from freefloat.capture.planner import CaptureTree
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "scenarios" / "paper_capture.toml"

@@ -19,10 +19,10 @@ import pytest
 
 import freefloat as ff
 from freefloat._toml import load_model
-from freefloat.compare import VARIANTS
+from freefloat.compare.run import VARIANTS
 from freefloat.errors import ScenarioError
-from freefloat.pinocchio_model import build
-from freefloat.robot_file import RobotFile
+from freefloat.robot.pinocchio_model import build
+from freefloat.robot.file import RobotFile
 
 from capture_helpers import BASE, read_csv, replay, write_scenario
 

@@ -1,7 +1,7 @@
 """freefloat's model against Pinocchio (the oracle), on 100 random states per robot.
 
 Both models are built from one description (the robot file, parsed by pydantic); the Pinocchio
-side is built by ``freefloat.pinocchio_model`` without freefloat's core. Every expected number comes from
+side is built by ``freefloat.robot.pinocchio_model`` without freefloat's core. Every expected number comes from
 Pinocchio, converted to freefloat's coordinates by the explicit maps documented there and in
 docs/conventions.md. Tolerance: 1e-9 relative (norm-wise, per quantity).
 """
@@ -16,8 +16,8 @@ import pytest
 
 from freefloat import Robot
 from freefloat._toml import load_model, validate
-from freefloat.robot_file import RobotFile
-from freefloat.pinocchio_model import PinRobot, build
+from freefloat.robot.file import RobotFile
+from freefloat.robot.pinocchio_model import PinRobot, build
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
 STATES = 100

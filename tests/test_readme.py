@@ -83,7 +83,7 @@ def test_readme_command_runs(command: str, tmp_path: Path, monkeypatch: pytest.M
 
 def _ompl_peer_built() -> bool:
     from freefloat.errors import PeerError
-    from freefloat.ompl_peer import find_binary
+    from freefloat.planning.ompl_peer import find_binary
 
     try:
         find_binary()

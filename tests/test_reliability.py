@@ -381,7 +381,7 @@ def test_a_previous_output_is_replaced_whole(tmp_path: Path) -> None:
 
 
 def test_interrupted_compare_leaves_no_complete_looking_output(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    from freefloat import compare_report
+    from freefloat.compare import report as compare_report
 
     def interrupted(*args: object, **kwargs: object) -> None:
         raise KeyboardInterrupt

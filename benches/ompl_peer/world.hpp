@@ -42,7 +42,7 @@ struct World {
     bool segment_valid(const Vec2 &a, const Vec2 &b) const;
 };
 
-// Reads the peer's world file (written by freefloat.ompl_peer.world_text): one record a line,
+// Reads the peer's world file (written by freefloat.planning.ompl_peer.world_text): one record a line,
 //   bounds MINX MINY MAXX MAXY | start X Y | goal X Y TOLERANCE | circle CX CY R |
 //   rect MINX MINY MAXX MAXY | rotated_rect CX CY HX HY ANGLE | polygon N X1 Y1 ... XN YN
 // Throws std::runtime_error naming the line on anything else.

@@ -16,7 +16,7 @@ from freefloat.capture import (
     load_capture_scenario,
     plan_capture,
 )
-from freefloat.capture_generator import GeneratedProblem, generate_capture_problems
+from freefloat.capture import GeneratedProblem, generate_capture_problems
 from freefloat.compare import Comparison, compare
 from freefloat.errors import (
     DimensionMismatchError,
@@ -50,8 +50,8 @@ from freefloat.planning import (
     shortest_to_goal_region,
 )
 from freefloat.robot import Drift, Kinematics, Momentum, ReducedKinematicsResult, Robot, SimulationResult
-from freefloat.scenario import Circle, Polygon, Rect, RotatedRect, Scenario, load_scenario
-from freefloat.worlds import FAMILIES, FamilyParam, GeneratedWorld, family_params, generate_world
+from freefloat.planning import Circle, Polygon, Rect, RotatedRect, Scenario, load_scenario
+from freefloat.planning import FAMILIES, FamilyParam, GeneratedWorld, family_params, generate_world
 
 __all__ = [
     "__version__",

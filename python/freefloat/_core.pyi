@@ -10,7 +10,7 @@ import numpy.typing as npt
 _F = npt.NDArray[np.float64]
 
 class Robot:
-    """Native robot model (see freefloat.robot.Robot for the documented API)."""
+    """Native robot model (see freefloat.Robot for the documented API)."""
 
     @staticmethod
     def from_json(text: str) -> Robot: ...

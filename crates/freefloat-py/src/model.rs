@@ -1,6 +1,6 @@
 //! Bindings of the robot model (`freefloat._core.Robot`): numpy in, numpy out. Conversions only;
 //! every algorithm lives in `freefloat::model` / `freefloat::trajectory::simulation`. The Python
-//! wrapper (`freefloat.robot.Robot`) makes inputs contiguous float64 and documents units/frames.
+//! wrapper (`freefloat.Robot`) makes inputs contiguous float64 and documents units/frames.
 
 use std::sync::{Arc, Mutex, MutexGuard};
 

@@ -1,0 +1,199 @@
+"""Capture scenario files (docs/scenario-format.md, "Capture scenarios") as pydantic models.
+
+A capture scenario names a robot (a robot file path relative to the scenario file, or an inline
+``[robot]`` table), the start configuration (base at rest), the grasp point on the debris,
+obstacles fixed in the inertial frame (``[[obstacles]]``: debris appendages, the target body) and
+in the base frame (``[[base_obstacles]]``: the servicer's own solar arrays), end-effector keep-out
+zones, and the options of each layer. Absent options take the defaults of the Rust core
+(docs/capture-pipeline.md). Units are SI; every key with a unit carries it as a suffix.
+
+:meth:`CaptureScenarioFile.document` is the file as the core reads it (the binding contract in
+docs/capture-pipeline.md): the same keys, the robot as a spec object. These models check syntax
+(keys, types, finite numbers); every range check is the core's ``validate()``, run when the
+scenario is loaded, so a value is judged in one place however it arrives.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+import pydantic
+
+from freefloat._toml import Bool, Float, Int, Str, StrictModel
+from freefloat.robot.file import RobotFile
+from freefloat.planning.scenario import Obstacle
+
+
+def _finite(v: float) -> float:
+    if not math.isfinite(v):
+        raise ValueError("must be a finite number")
+    return v
+
+
+Finite = Annotated[Float, pydantic.AfterValidator(_finite)]
+Point = tuple[Finite, Finite]
+
+
+class StartFile(StrictModel):
+    """Start configuration; the base starts at rest (zero momentum)."""
+
+    base_xy_m: Point = (0.0, 0.0)
+    base_theta_rad: Finite = 0.0
+    joints_rad: list[Finite]
+
+
+class GraspFile(StrictModel):
+    """The grasp point on the debris (inertial frame) and an optional range of approach
+    orientations of the end effector (inertial frame, rad, ``[min, max]``)."""
+
+    point_m: Point
+    tolerance_m: Finite | None = None
+    approach_rad: tuple[Finite, Finite] | None = None
+
+
+class BoundsFile(StrictModel):
+    """The region the end-effector path is sampled in (inertial frame, m)."""
+
+    min_m: Point
+    max_m: Point
+
+
+class ClearanceFile(StrictModel):
+    """Obstacle-clearance layer: F = k / exp(log_a(dis / d_safe)) (paper eq. 12)."""
+
+    d_safe_m: Finite | None = None
+    k: Finite | None = None
+    a: Finite | None = None
+
+
+class KinematicFile(StrictModel):
+    """Kinematic layer: orientation grid, flexibility pruning and singularity threshold."""
+
+    orientation_samples: Int | None = None
+    min_flexibility: Finite | None = None
+    manipulability_threshold: Finite | None = None
+    flexibility_saturation: Finite | None = None
+
+
+class PlannerFile(StrictModel):
+    """Tree-expanding layer: the planner (default the improved RRT*) and its limits."""
+
+    name: Str | None = None
+    seed: Int = 0
+    max_iterations: Int | None = None
+    time_limit_s: Finite | None = None
+    #: Options of the chosen planner (docs/scenario-format.md, planner options), e.g. ``step = 0.1``;
+    #: absent: the core's defaults for capture (docs/capture-pipeline.md).
+    options: dict[str, Bool | Int | Float | Str] = {}
+
+
+class TimeLawFile(StrictModel):
+    """Time law along the end-effector arc length, at rest at both ends; give ``duration_s`` or
+    ``max_ee_speed_m_s`` (not both)."""
+
+    kind: Literal["min_jerk", "trapezoidal"] | None = None
+    duration_s: Finite | None = None
+    max_ee_speed_m_s: Finite | None = None
+
+
+class TrackingFile(StrictModel):
+    """Free-floating tracking of the inertial-frame waypoints."""
+
+    method: Literal["momentum", "resolved_rate"] | None = None
+    tolerance_m: Finite | None = None
+    waypoint_spacing_m: Finite | None = None
+    max_iterations: Int | None = None
+    corner_radius_m: Finite | None = None
+    resolved_rate_task: Literal["pose", "position"] | None = None
+    """Resolved rate only: track the EE pose (position and planned orientation, the whole J*) or
+    the position only (minimum-norm joint motion)."""
+
+
+class CheckerFile(StrictModel):
+    """Whole-arm checker between tree nodes (docs/capture-pipeline.md): extra margin against the
+    base-attitude prediction error, body displacement between checked configurations, IK step
+    along an edge, and how many attempts (doubled margin, next seed) before ``in_collision``."""
+
+    margin_m: Finite | None = None
+    delta_m: Finite | None = None
+    ee_step_m: Finite | None = None
+    max_attempts: Int | None = None
+    #: Base attitude predicted for a node while planning: after a straight joint motion from the
+    #: start (``straight_line``) or the start attitude (``start``, for comparison).
+    attitude_prediction: Literal["straight_line", "start"] | None = None
+
+
+class SimulationFile(StrictModel):
+    """Forward simulation of the full dynamics under the written torques, open loop by default
+    (``kp`` = ``kd`` = 0, the core's defaults); a joint PD on the reference only when set."""
+
+    dt_s: Finite | None = None
+    sample_dt_s: Finite | None = None
+    kp: Finite | None = None
+    kd: Finite | None = None
+
+
+class OptimizationFile(StrictModel):
+    """The dynamic layers (docs/capture-pipeline.md, "Multi-layer optimization"): ``policy``
+    ``none`` (default: first feasible configuration per node), ``greedy`` (energy layer + torque
+    layer with the paper's greedy policy) or ``dp`` (the same layers, exact DP selection)."""
+
+    policy: Literal["none", "greedy", "dp"] | None = None
+    #: Energy layer: sampling disc radius (m), samples per iteration, pickup probability p,
+    #: iterations per vertex, relative convergence tolerance.
+    radius_m: Finite | None = None
+    samples: Int | None = None
+    pickup_probability: Finite | None = None
+    max_iterations: Int | None = None
+    tolerance: Finite | None = None
+    #: Torque layer: orientation lattice step h (rad), window M steps on each side, largest
+    #: change R steps per waypoint, weights w_E (1/J) and w_τ (1/(N² m² s)).
+    orientation_step_rad: Finite | None = None
+    orientation_steps: Int | None = None
+    orientation_rate_steps: Int | None = None
+    weight_energy: Finite | None = None
+    weight_torque: Finite | None = None
+
+
+class CaptureScenarioFile(StrictModel):
+    """A capture scenario file."""
+
+    name: Str
+    description: Str = ""
+    #: A robot file path (relative to the scenario file) or an inline robot table.
+    robot: Str | RobotFile
+    start: StartFile
+    grasp: GraspFile
+    bounds: BoundsFile | None = None
+    obstacles: list[Obstacle] = []
+    base_obstacles: list[Obstacle] = []
+    keep_out: list[Obstacle] = []
+    clearance: ClearanceFile = ClearanceFile()
+    kinematic: KinematicFile = KinematicFile()
+    planner: PlannerFile = PlannerFile()
+    time_law: TimeLawFile = TimeLawFile()
+    tracking: TrackingFile = TrackingFile()
+    simulation: SimulationFile = SimulationFile()
+    checker: CheckerFile = CheckerFile()
+    optimization: OptimizationFile = OptimizationFile()
+    #: false: only the end effector is checked against obstacles (the Fig. 23b ablation).
+    whole_arm_checking: Bool = True
+    #: Wall-time limit of the whole capture (s); absent: none (each stage has its own bounds).
+    time_limit_s: Finite | None = None
+
+    def q0(self) -> list[float]:
+        """``[x0, y0, θ0, q1..qn]`` of the start."""
+        return [*self.start.base_xy_m, self.start.base_theta_rad, *self.start.joints_rad]
+
+    def document(self, robot_spec: dict[str, Any]) -> dict[str, Any]:
+        """The file as the core reads it (``_core.CaptureProblem``): the same keys and sections,
+        absent options left out (the core's defaults apply), the robot as a spec object."""
+        doc = self.model_dump(mode="json", exclude_none=True)
+        doc["robot"] = robot_spec
+        return doc
+
+
+def is_capture_document(data: dict[str, Any]) -> bool:
+    """True when a parsed scenario document is a capture scenario (it has a robot)."""
+    return "robot" in data

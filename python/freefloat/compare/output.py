@@ -1,0 +1,87 @@
+"""Files of ``freefloat compare`` (docs/compare.md): the metrics tables, each variant's usual
+capture outputs in ``DIR/<variant>/``, the comparison figures, the animation and report.html."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from freefloat import figure_style
+
+if TYPE_CHECKING:
+    from freefloat.compare.run import Comparison
+
+TABLES = ("metrics.md", "metrics.csv", "metrics.json")
+REPORT = "report.html"
+#: The before/after animation: the baseline and the candidate side by side (frame k at the same
+#: fraction of each motion's duration).
+GIF = "before_after.gif"
+
+
+def steps(c: Comparison, *, figures: bool, gif: bool, report: bool) -> list[str]:
+    """What :func:`write_all` writes, one label per step, in order."""
+    from freefloat.compare.plots import PLOTS, animated
+
+    out = [f"{n}/ trajectory.csv, summary.json" for n, r in c.runs.items() if r.result is not None]
+    out.append("metrics tables")
+    if figures and any(r.solved for r in c.runs.values()):
+        out += list(PLOTS)
+    if gif and animated(c):
+        out.append(GIF)
+    if report:
+        out.append(REPORT)
+    return out
+
+
+def _stages_section(c: Comparison) -> str:
+    md = c.stages_markdown()
+    return f"\n## What the dynamic layers did\n\n{md}" if md else ""
+
+
+def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: bool, variant_figures: bool,
+              progress: Callable[[str], None] | None, final_dir: Path | None = None) -> list[Path]:
+    """``final_dir``: where the staged ``out`` is moved when complete (the report names it)."""
+    from freefloat.capture import animation as capture_animation
+    from freefloat.capture import output as capture_output
+    from freefloat.compare import plots as compare_plots
+    from freefloat.compare import report as compare_report
+
+    labels = iter(steps(c, figures=figures, gif=gif, report=report))
+
+    def step() -> None:
+        label = next(labels)
+        if progress is not None:
+            progress(label)
+
+    out.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    for name, run in c.runs.items():
+        if run.result is None:
+            continue
+        step()
+        # Unstaged: the whole compare output is staged by Comparison.write.
+        written += capture_output.write_all(run.result, out / name, figures=variant_figures, gif=False)
+    step()
+    for name, text in zip(TABLES, (c.to_markdown() + _stages_section(c), c.to_csv(), c.to_json())):
+        (out / name).write_text(text, encoding="utf-8")
+        written.append(out / name)
+    figure_paths: list[Path] = []
+    if figures and any(r.solved for r in c.runs.values()):
+        for name, plot in compare_plots.PLOTS.items():
+            step()
+            if (written_path := plot(c, out / name)) is not None:  # Figs. 16–17 need an optimized variant
+                figure_paths.append(written_path)
+    written += [f for p in figure_paths for f in figure_style.written_files(p)]
+    gif_path = None
+    anim = compare_plots.animated(c)
+    if gif and anim:
+        step()
+        before_after = [(f"{'before' if r.variant.name == c.baseline else 'after'}: {r.variant.label}", r.result) for r in anim]
+        gif_path = capture_animation.write_gif(before_after, out / GIF)
+        written.append(gif_path)
+    if report:
+        step()
+        written.append(compare_report.write_report(c, out / REPORT, figures=figure_paths, gif=gif_path,
+                                                   command=c.command(final_dir or out, figures=figures, gif=gif)))
+    return written

@@ -1,0 +1,410 @@
+"""Variants of one capture plan side by side (issue 5, docs/compare.md): the same scenario, goal,
+seed and time law planned without optimization, with the resolved-rate baseline and with the
+multi-layer optimizer, and the metrics that show what the optimization changed.
+
+>>> import freefloat as ff
+>>> c = ff.compare("scenarios/paper_capture.toml")  # doctest: +SKIP
+>>> print(c.to_markdown())  # doctest: +SKIP
+>>> c.write("out/compare/paper_capture")  # tables, figures, report.html  # doctest: +SKIP
+
+Each variant is one call of :func:`freefloat.plan_capture` with the overrides of
+:data:`VARIANTS`; the metrics are :mod:`freefloat.compare.metrics`.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+import math
+import shlex
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from freefloat.json_output import strict_json
+from freefloat.capture.planner import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
+from freefloat.compare.metrics import (
+    NOISE_BAND_PCT,
+    SUMMARY_OBJECTIVES,
+    Change,
+    Metric,
+    StageDecision,
+    change,
+    metric_specs,
+    stage_decisions,
+    variant_metrics,
+)
+from freefloat.errors import InvalidParameterError
+
+
+@dataclasses.dataclass(frozen=True)
+class Variant:
+    """One way of planning the same capture."""
+
+    name: str
+    label: str
+    description: str
+    overrides: dict[str, Any]
+    """Keyword overrides of :func:`freefloat.plan_capture` (scenario sections)."""
+    color: str
+    """matplotlib colour of its curves."""
+    color_name: str
+    """The colour in words, for figure titles."""
+    linestyle: str = "-"
+
+
+def _variants() -> dict[str, Variant]:
+    # `unoptimized` asks for policy "none" explicitly, so a change of the core's default policy
+    # cannot silently turn the baseline into an optimized run.
+    none = {"optimization": {"policy": "none"}}
+    table = [
+        Variant("unoptimized", "unoptimized", "tree, clearance and kinematic layers; first feasible configuration at each node",
+                none, "tab:blue", "blue"),
+        Variant("resolved-rate", "resolved rate", "tracking by the pseudo-inverse of the generalized Jacobian (EE position and planned orientation)",
+                {**none, "tracking": {"method": "resolved_rate"}}, "0.55", "grey dashed", "--"),
+        Variant("multi-layer", "multi-layer (greedy)", "all layers, energy and torque layers greedy",
+                {"optimization": {"policy": "greedy"}}, "tab:red", "red"),
+        Variant("multi-layer-dp", "multi-layer (DP)", "all layers, energy and torque layers by dynamic programming",
+                {"optimization": {"policy": "dp"}}, "tab:orange", "orange dashed", "--"),
+    ]
+    return {v.name: v for v in table}
+
+
+#: The variants by name, in table order.
+VARIANTS: dict[str, Variant] = _variants()
+ALL: tuple[str, ...] = tuple(VARIANTS)
+BASELINE = "unoptimized"
+CANDIDATE = "multi-layer"
+
+
+@dataclasses.dataclass(frozen=True)
+class VariantRun:
+    """One variant's plan and metrics; ``status`` and ``message`` are the plan's."""
+
+    variant: Variant
+    status: str
+    message: str | None
+    result: CaptureResult | None
+    metrics: dict[str, float]
+    wall_time_s: float
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "exact"
+
+
+def parse_variants(names: str | Sequence[str]) -> tuple[str, ...]:
+    """Variant names from a comma-separated string or a sequence; unknown names are an
+    :class:`~freefloat.InvalidParameterError` naming the value and the allowed names."""
+    items = [n.strip() for n in names.split(",")] if isinstance(names, str) else [str(n).strip() for n in names]
+    items = [n for n in items if n]
+    if not items:
+        raise InvalidParameterError(f"invalid value for `variants`: {names!r}; allowed: one or more of {', '.join(ALL)}")
+    unknown = [n for n in items if n not in VARIANTS]
+    if unknown:
+        raise InvalidParameterError(f"invalid value for `variants`: unknown variant(s) {', '.join(map(repr, unknown))}; "
+                                    f"allowed: {', '.join(ALL)}")
+    return tuple(dict.fromkeys(items))
+
+
+def _run(sc: CaptureScenario, v: Variant, seed: int | None) -> VariantRun:
+    t0 = time.perf_counter()
+    result = plan_capture(sc, seed=seed, **v.overrides)
+    return VariantRun(v, result.status, result.message, result, variant_metrics(result), time.perf_counter() - t0)
+
+
+def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
+            baseline: str = BASELINE, candidate: str = CANDIDATE, noise_band_pct: float = NOISE_BAND_PCT,
+            progress: Callable[[str], None] | None = None) -> Comparison:
+    """Plans every variant on the same scenario and seed (default: the scenario's) and computes
+    their metrics. A variant whose plan fails keeps its status and NaN motion metrics; bad input
+    (a bad scenario, an unknown variant name) raises :class:`~freefloat.InvalidInputError`.
+    ``candidate`` is judged against ``baseline`` metric by metric, a change within
+    ``noise_band_pct`` % counting as unchanged; ``progress(label)`` is called before each plan.
+    The machine and its load are recorded with the timings (:func:`freefloat.machine.machine_info`)."""
+    from freefloat.machine import machine_info
+
+    names = parse_variants(variants)
+    if not (isinstance(noise_band_pct, (int, float)) and 0 <= noise_band_pct < 100):
+        raise InvalidParameterError(f"invalid value for `noise_band_pct`: {noise_band_pct!r}; allowed: a percentage from 0 to below 100")
+    for key, value in (("baseline", baseline), ("candidate", candidate)):
+        if value not in VARIANTS:
+            raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(ALL)}")
+    sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
+    runs: dict[str, VariantRun] = {}
+    for name in names:
+        if progress is not None:
+            progress(f"planning {name}")
+        runs[name] = _run(sc, VARIANTS[name], seed)
+    used_seed = next((r.result.seed for r in runs.values() if r.result is not None), seed if seed is not None else sc.file.planner.seed)
+    return Comparison(sc, used_seed, runs, baseline, candidate, seed_given=seed is not None, noise_band_pct=float(noise_band_pct),
+                      machine=machine_info())
+
+
+def _fmt(x: float) -> str:
+    return "–" if not math.isfinite(x) else f"{x:.4g}"
+
+
+def _fmt_pct(c: Change) -> str:
+    if c.improved is None:
+        return "n/a"
+    pct = "" if not math.isfinite(c.change_pct) else f"{c.change_pct:+.1f} % "
+    return f"{pct}{c.verdict}"
+
+
+@dataclasses.dataclass
+class Comparison:
+    """The variants of one capture, their metrics and the candidate-vs-baseline verdicts."""
+
+    scenario: CaptureScenario
+    seed: int
+    runs: dict[str, VariantRun]
+    baseline: str = BASELINE
+    candidate: str = CANDIDATE
+    seed_given: bool = False
+    noise_band_pct: float = NOISE_BAND_PCT
+    """A change within this many percent is "unchanged" (docs/decisions.md)."""
+    machine: dict[str, Any] = dataclasses.field(default_factory=dict)
+    """The machine the variants were planned (and timed) on, with its load then."""
+
+    # ---- the table ----
+
+    @property
+    def results(self) -> dict[str, CaptureResult | None]:
+        """Each variant's :class:`~freefloat.CaptureResult`."""
+        return {k: r.result for k, r in self.runs.items()}
+
+    @property
+    def metrics(self) -> list[Metric]:
+        """The rows of the table (summary objectives as far as any variant has them); the layer
+        times are :attr:`timing_keys`, in a table of their own."""
+        objectives: dict[str, None] = {}
+        for r in self.runs.values():
+            if r.result is not None:
+                objectives.update(dict.fromkeys(k for k in SUMMARY_OBJECTIVES if k in r.result.summary))
+        return metric_specs(self.scenario.robot.n_joints, [], list(objectives))
+
+    @property
+    def timing_keys(self) -> list[str]:
+        """The keys of ``timings_s`` (layers, ``total``) seen in any variant, in order."""
+        keys: dict[str, None] = {}
+        for r in self.runs.values():
+            if r.result is not None:
+                keys.update(dict.fromkeys(r.result.timings_s))
+        return list(keys)
+
+    def value(self, variant: str, key: str) -> float:
+        return self.runs[variant].metrics.get(key, math.nan)
+
+    def comparable(self) -> str | None:
+        """None when the candidate can be judged against the baseline, else the reason in words."""
+        for role, name in (("baseline", self.baseline), ("candidate", self.candidate)):
+            run = self.runs.get(name)
+            if run is None:
+                return f"the {role} `{name}` was not run (variants: {', '.join(self.runs)})"
+            if not run.solved:
+                why = f": {run.message}" if run.message else ""
+                return f"the {role} `{name}` has status `{run.status}`{why}"
+        return None
+
+    def changes(self, candidate: str | None = None) -> dict[str, Change]:
+        """``candidate`` (default: the comparison's) vs the baseline per metric, changes within
+        the noise band unchanged (empty when they cannot be compared)."""
+        name = self.candidate if candidate is None else candidate
+        if candidate is None and self.comparable() is not None:
+            return {}
+        if not (self._solved(name) and self._solved(self.baseline)):
+            return {}
+        return {m.key: change(m, self.value(self.baseline, m.key), self.value(name, m.key), self.noise_band_pct) for m in self.metrics}
+
+    def _solved(self, name: str) -> bool:
+        return name in self.runs and self.runs[name].solved
+
+    def not_improved(self) -> list[tuple[Metric, Change]]:
+        """The metrics with a direction where the candidate is not better than the baseline by
+        more than the noise band (worse, or unchanged)."""
+        ch = self.changes()
+        return [(m, ch[m.key]) for m in self.metrics if m.key in ch and ch[m.key].improved is False]
+
+    def optimizing(self) -> list[str]:
+        """The variants that ran the dynamic layers (their stages are in :meth:`stages`), in
+        table order; a variant whose plan failed before the layers is not among them."""
+        stages = self.stages()
+        return [n for n in self.runs if n in stages]
+
+    def stages(self) -> dict[str, list[StageDecision]]:
+        """Per optimizing variant with a plan, what each dynamic stage did (in pipeline order)."""
+        out = {}
+        for n, r in self.runs.items():
+            if r.result is not None and (d := stage_decisions(r.result)):
+                out[n] = d
+        return out
+
+    def explanations(self) -> list[str]:
+        """Why metrics did not improve, in words, from what the candidate's stages did (empty
+        when every metric improved or there is no verdict)."""
+        bad = self.not_improved()
+        if not bad:
+            return []
+        stages = self.stages().get(self.candidate, [])
+        out = []
+        kept = [d.label for d in stages if d.kept]
+        rejected = [d for d in stages if not d.kept and math.isfinite(d.objective)]
+        if stages and not kept:
+            same = (f", {self.baseline}'s, and the metrics are equal (equal counts as not improved)"
+                    if self.baseline == BASELINE else "")
+            out.append(f"{self.candidate} kept none of its dynamic stages (none lowered the executed objective "
+                       f"∫(w_E T + w_τ‖τ‖²) dt, or produced no plan), so its plan is the unoptimized plan{same}.")
+        elif kept:
+            out.append(f"{self.candidate} kept: {', '.join(kept)}. The layers lower the executed objective "
+                       "∫(w_E T + w_τ‖τ‖²) dt, and metrics outside it (peaks, base motion, path length, clearance, "
+                       "RMS rates) can get worse in the trade.")
+        reasons = {
+            "energy_layer": "it lowers the modelled kinetic energy ∫T dt of the path, and the torques of the corners "
+                            "and turn-rate jumps its moves make are not in its model",
+            "corner_rounding": "the arcs did not lower the cost of this path's corners",
+            "torque_layer": "its finite-difference model at the base attitude predicted from the tracking disagreed with "
+                            "the executed spline at every orientation window tried",
+        }
+        for d in rejected:
+            out.append(f"The {d.label}'s plan was not kept: executed objective {_fmt(d.objective)} against "
+                       f"{_fmt(d.objective_before)} before it; {reasons[d.stage]}.")
+        bad_keys = {m.key for m, _ in bad}
+        if "tau_sq_integral_n2m2s" in bad_keys and "executed_objective" not in bad_keys and kept:
+            out.append("∫‖τ‖² dt alone can rise while the objective falls when the kinetic-energy term gains more.")
+        for d in stages:
+            if not d.kept and not math.isfinite(d.objective):
+                out.append(f"The {d.label} produced no plan to judge ({d.detail}).")
+        return out
+
+    def stages_markdown(self) -> str:
+        """One table per optimizing variant: each dynamic stage, its executed objective, kept or not."""
+        parts = []
+        for n, ds in self.stages().items():
+            lines = [f"**{n}**: executed objective ∫(w_E T + w_τ‖τ‖²) dt per dynamic stage (kept only when lower)", "",
+                     "| stage | objective before | objective of its plan | decision | detail |", "|---|---|---|---|---|"]
+            lines += [f"| {d.label} | {_fmt(d.objective_before)} | {_fmt(d.objective)} | {d.verdict} | {d.detail} |" for d in ds]
+            parts.append("\n".join(lines) + "\n")
+        return "\n".join(parts)
+
+    @property
+    def change_header(self) -> str:
+        return f"{self.candidate} vs {self.baseline}"
+
+    def to_markdown(self) -> str:
+        """The table: one row per metric, one column per variant, then the verdict column."""
+        names = list(self.runs)
+        ch = self.changes()
+        head = ["metric", "unit", *names, self.change_header]
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines.append("| status | – | " + " | ".join(self.runs[n].status for n in names) + " | – |")
+        for m in self.metrics:
+            verdict = _fmt_pct(ch[m.key]) if m.key in ch else "n/a"
+            cells = [m.label, m.unit, *(_fmt(self.value(n, m.key)) for n in names), verdict]
+            lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+        return "\n".join(lines) + "\n"
+
+    def to_csv(self) -> str:
+        """One row per metric: key, label, unit, direction, each variant's value (``repr``, NaN
+        empty), the change in % and the verdict. Statuses are in metrics.json / metrics.md."""
+        names = list(self.runs)
+        ch = self.changes()
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(["metric", "label", "unit", "direction", *names, "change_pct", "verdict"])
+        for m in self.metrics:
+            c = ch.get(m.key)
+            w.writerow([m.key, m.label, m.unit, m.direction or "", *(_csv_num(self.value(n, m.key)) for n in names),
+                        _csv_num(c.change_pct) if c else "", c.verdict if c else "n/a"])
+        return buf.getvalue()
+
+    def to_dict(self) -> dict[str, Any]:
+        """The content of metrics.json (NaN → null)."""
+        ch = self.changes()
+        return {
+            "scenario": self.scenario.name,
+            "source": self.scenario.source,
+            "seed": self.seed,
+            "baseline": self.baseline,
+            "candidate": self.candidate,
+            "noise_band_pct": self.noise_band_pct,
+            "machine": self.machine,
+            "comparable": self.comparable() is None,
+            "not_comparable_reason": self.comparable(),
+            "metrics": [{"key": m.key, "label": m.label, "unit": m.unit, "direction": m.direction} for m in self.metrics],
+            "variants": {
+                n: {"label": r.variant.label, "status": r.status, "message": r.message, "overrides": r.variant.overrides,
+                    "wall_time_s": r.wall_time_s, "metrics": {m.key: _json_num(self.value(n, m.key)) for m in self.metrics},
+                    "timings_s": dict(r.result.timings_s) if r.result is not None else {}}
+                for n, r in self.runs.items()
+            },
+            "changes": {k: {"baseline": _json_num(c.baseline), "candidate": _json_num(c.candidate),
+                            "change_pct": _json_num(c.change_pct), "improved": c.improved, "unchanged": c.unchanged,
+                            "verdict": c.verdict}
+                        for k, c in ch.items()},
+            "not_improved": [m.key for m, _ in self.not_improved()],
+            "explanations": self.explanations(),
+            "stages": {n: [{"stage": d.stage, "objective_before": _json_num(d.objective_before), "objective": _json_num(d.objective),
+                            "kept": d.kept, "decision": d.verdict, "detail": d.detail} for d in ds]
+                       for n, ds in self.stages().items()},
+        }
+
+    def to_json(self) -> str:
+        return strict_json(self.to_dict())
+
+    def command(self, out_dir: str | Path, *, figures: bool = True, gif: bool = True) -> str:
+        """The shell command that regenerates ``out_dir``."""
+        parts = ["freefloat", "compare", self.scenario.source, "--out", str(out_dir)]
+        if self.seed_given:
+            parts += ["--seed", str(self.seed)]
+        if tuple(self.runs) != ALL:
+            parts += ["--variants", ",".join(self.runs)]
+        if self.baseline != BASELINE:
+            parts += ["--baseline", self.baseline]
+        if self.candidate != CANDIDATE:
+            parts += ["--candidate", self.candidate]
+        if not figures:
+            parts.append("--no-figures")
+        if not gif:
+            parts.append("--no-gif")
+        return shlex.join(parts)
+
+    # ---- files ----
+
+    def output_steps(self, *, figures: bool = True, gif: bool = True, report: bool = True) -> list[str]:
+        """Labels of the steps of :meth:`write`, in order (for progress bars)."""
+        from freefloat.compare import output as compare_output
+
+        return compare_output.steps(self, figures=figures, gif=gif, report=report)
+
+    def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True, report: bool = True, *,
+              variant_figures: bool = False, progress: Callable[[str], None] | None = None,
+              force: bool = False) -> list[Path]:
+        """Writes metrics.md/.csv/.json, each variant's trajectory.csv and summary.json in
+        ``out_dir/<variant>/`` (and its capture figures with ``variant_figures``), the comparison
+        figures, the animation and ``report.html``; returns the paths written. Everything is
+        written into a temporary folder and moved into place when complete (an interrupted
+        compare leaves no complete-looking output); a previous compare output in ``out_dir`` is
+        replaced whole, any other non-empty folder needs ``force=True`` (docs/errors.md)."""
+        from freefloat import _outputs
+        from freefloat.compare import output as compare_output
+
+        final = Path(out_dir)
+        with _outputs.staged_dir(final, "compare", force) as tmp:
+            written = compare_output.write_all(self, tmp, figures=figures, gif=gif, report=report,
+                                               variant_figures=variant_figures, progress=progress, final_dir=final)
+        return [final / p.relative_to(tmp) for p in written]
+
+    def __repr__(self) -> str:
+        runs = ", ".join(f"{n}: {r.status}" for n, r in self.runs.items())
+        return f"Comparison({self.scenario.name!r}, seed={self.seed}, {runs})"
+
+
+def _csv_num(x: float) -> str:
+    return repr(float(x)) if math.isfinite(x) else ""
+
+
+def _json_num(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
