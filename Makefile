@@ -38,9 +38,11 @@ demo: build
 chromium:
 	command -v chromium >/dev/null || ($(SUDO) apt-get update && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends chromium)
 
+# pytest on every core (pytest-xdist), a test file per worker so that a file's module-scoped
+# plans are made once; CI has 2 cores and a 15-minute budget for the whole of `make test`.
 test: build-test chromium
 	cargo test --release --workspace --exclude freefloat-py
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist loadfile
 
 # build-test: the dynamics benchmark times Pinocchio (the `pin` test extra) beside freefloat.
 bench: build-test ompl-peer

@@ -46,7 +46,7 @@ from freefloat.errors import InvalidParameterError
 from freefloat.robot.model import Robot
 
 #: The shipped 3-joint paper robot, the default robot of the generator.
-DEFAULT_ROBOT = Path(__file__).resolve().parents[2] / "robots" / "paper_3link.toml"
+DEFAULT_ROBOT = Path(__file__).resolve().parents[3] / "robots" / "paper_3link.toml"
 
 #: Most problems one call makes (each is a file; the bench plans every one).
 MAX_PROBLEMS = 100_000

@@ -18,7 +18,7 @@ from freefloat.json_output import strict_json
 from freefloat.robot.model import Robot
 
 #: The shipped robot files of a source checkout (``make`` installs freefloat editable from it).
-ROBOTS_DIR = Path(__file__).resolve().parent.parent.parent / "robots"
+ROBOTS_DIR = Path(__file__).resolve().parents[3] / "robots"
 
 
 def _floats(name: str, text: str | None) -> np.ndarray | None:

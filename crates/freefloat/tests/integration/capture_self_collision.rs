@@ -5,7 +5,7 @@
 
 #![allow(clippy::unwrap_used)]
 
-mod capture_support;
+use crate::capture_support;
 
 use freefloat::layers::trajectory_check::check_configurations;
 use freefloat::layers::{ArmObstacles, PlanarArm};

@@ -2,9 +2,9 @@
 //! conservative motion test.
 #![allow(clippy::unwrap_used)]
 
-mod capture_support;
+use crate::capture_support;
 
-use capture_support::capsule_disc;
+use crate::capture_support::capsule_disc;
 use freefloat::geometry::Obstacle;
 use freefloat::layers::{ArmObstacles, PlanarArm};
 use freefloat::math::{Point2, Real};

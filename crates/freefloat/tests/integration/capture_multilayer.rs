@@ -2,9 +2,9 @@
 //! the energy layer's guarantees, and the optimization policies in the pipeline.
 #![allow(clippy::unwrap_used)]
 
-mod capture_support;
+use crate::capture_support;
 
-use capture_support::{paper_capture, Q_START};
+use crate::capture_support::{paper_capture, Q_START};
 use freefloat::capture::{plan_capture, read_capture, CapturePlan, CaptureStatus};
 use freefloat::geometry::{Bounds, Obstacle};
 use freefloat::layers::arm_checker::ArmCheckerSettings;

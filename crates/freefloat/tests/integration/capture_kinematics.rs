@@ -1,7 +1,7 @@
 //! The kinematic layer, time laws and tracking against hand calculations and the model.
 #![allow(clippy::unwrap_used)]
 
-mod capture_support;
+use crate::capture_support;
 
 use freefloat::layers::tracking::{track, TrackingMethod, TrackingOptions};
 use freefloat::layers::{ArmObstacles, KinematicLayer, KinematicOptions, PlanarArm};

@@ -3,9 +3,9 @@
 
 #![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: a failed unwrap is a failed test
 
-mod common;
+use crate::common;
 
-use common::*;
+use crate::common::*;
 use freefloat::model::{self, Data, Robot};
 use freefloat::trajectory::simulation::{
     reduced_kinematics, simulate, Integrator, SimulationOptions,

@@ -3,9 +3,9 @@
 //! the geometry API), the whole-arm ablation collides (Fig. 23b), and the bad-input statuses.
 #![allow(clippy::unwrap_used)]
 
-mod capture_support;
+use crate::capture_support;
 
-use capture_support::{paper_capture, Q_START};
+use crate::capture_support::{paper_capture, Q_START};
 use freefloat::capture::{read_capture, plan_capture, CapturePlan, CaptureStatus};
 use freefloat::geometry::{Bounds, Obstacle, World};
 use freefloat::math::Point2;
