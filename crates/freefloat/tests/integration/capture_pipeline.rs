@@ -3,8 +3,6 @@
 //! the geometry API), the whole-arm ablation collides (Fig. 23b), and the bad-input statuses.
 #![allow(clippy::unwrap_used)]
 
-use crate::capture_support;
-
 use crate::capture_support::{paper_capture, Q_START};
 use freefloat::capture::{read_capture, plan_capture, CapturePlan, CaptureStatus};
 use freefloat::geometry::{Bounds, Obstacle, World};

@@ -2,8 +2,6 @@
 
 #![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: a failed unwrap is a failed test
 
-use crate::common;
-
 use crate::common::*;
 use freefloat::model::{self, Data, Robot, RobotSpec};
 use freefloat::trajectory::simulation::{simulate, SimulationOptions};

@@ -3,8 +3,6 @@
 
 #![allow(clippy::unwrap_used, clippy::needless_range_loop)] // tests: a failed unwrap is a failed test
 
-use crate::common;
-
 use crate::common::*;
 use freefloat::model::{self, Data, Robot};
 use freefloat::trajectory::simulation::{
