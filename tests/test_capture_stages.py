@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import freefloat as ff
-from freefloat.capture_stages import plan_variants
+from freefloat.capture.stages import plan_variants
 from freefloat.compare import VARIANTS
 
 ROOT = Path(__file__).resolve().parent.parent
