@@ -1,7 +1,7 @@
 """Capture time per stage and `freefloat compare` before/after growing the tree once (issue 10;
 docs/benchmarks.md, "Capture as stages"). Prints markdown tables with the load.
 
-    .venv/bin/python benches/capture_stage_times.py stages RUNS SCENARIO [SCENARIO ...]
+    .venv/bin/python benches/capture_stage_times.py stages RUNS POLICY SCENARIO [SCENARIO ...]
     .venv/bin/python benches/capture_stage_times.py compare RUNS SCENARIO
 
 ``stages``: runs each scenario stage by stage (``ff.CaptureProblem``: grow, track, time, each
@@ -80,7 +80,6 @@ def compare(runs: int, name: str) -> None:
 if __name__ == "__main__":
     kind, n = sys.argv[1], int(sys.argv[2])
     if kind == "stages":
-        for policy in ("none", "greedy"):
-            stages(n, sys.argv[3:], policy)
+        stages(n, sys.argv[4:], sys.argv[3])
     else:
         compare(n, sys.argv[3])
