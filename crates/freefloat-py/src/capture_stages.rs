@@ -29,6 +29,18 @@ self_cell::self_cell!(
     }
 );
 
+/// The context of the capture file `spec_json` (read, validated, built once; GIL released).
+fn context(py: Python<'_>, what: &str, spec_json: &str) -> PyResult<Context> {
+    let text = spec_json.to_string();
+    py.allow_threads(|| {
+        no_panic(what, || {
+            let (problem, options) = read_capture(&text)?;
+            Context::new(problem, options)
+        })
+    })
+    .map_err(to_py)
+}
+
 /// `CaptureProblem(spec_json)`: the capture file as JSON, validated and built once.
 #[pyclass(module = "freefloat._core")]
 pub struct CaptureProblem {
@@ -71,15 +83,7 @@ impl CaptureProblem {
 impl CaptureProblem {
     #[new]
     fn new(py: Python<'_>, spec_json: &str) -> PyResult<Self> {
-        let text = spec_json.to_string();
-        let ctx = py
-            .allow_threads(|| {
-                no_panic("CaptureProblem", || {
-                    let (problem, options) = read_capture(&text)?;
-                    Context::new(problem, options)
-                })
-            })
-            .map_err(to_py)?;
+        let ctx = context(py, "CaptureProblem", spec_json)?;
         Ok(CaptureProblem {
             session: Session::new(ctx, |ctx| CaptureRun::new(ctx)),
         })
@@ -135,15 +139,7 @@ pub struct CaptureVariants {
 impl CaptureVariants {
     #[new]
     fn new(py: Python<'_>, spec_json: &str) -> PyResult<Self> {
-        let text = spec_json.to_string();
-        let ctx = py
-            .allow_threads(|| {
-                no_panic("CaptureVariants", || {
-                    let (problem, options) = read_capture(&text)?;
-                    Context::new(problem, options)
-                })
-            })
-            .map_err(to_py)?;
+        let ctx = context(py, "CaptureVariants", spec_json)?;
         Ok(CaptureVariants {
             branches: Branches::new(ctx, |_| TreeCache::default()),
         })
