@@ -7,6 +7,13 @@ use std::path::Path;
 /// `capture/` module names a source file refers to (`super::x`, `crate::capture::x`, and
 /// `stages::x` for the stage files).
 fn references(text: &str, in_stages: bool) -> BTreeSet<String> {
+    // Comments name modules in doc links without importing them.
+    let code: String = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let text = code.as_str();
     let mut out = BTreeSet::new();
     let ident = |s: &str| -> String {
         s.chars()
@@ -122,10 +129,11 @@ fn the_stage_files_do_not_import_the_pipeline() {
 fn the_reference_finder_sees_a_cycle() {
     // The test's own parser: a known cycle must be found, a chain must not.
     let mut g = BTreeMap::new();
-    g.insert("a".to_string(), references("use super::b::X;", false));
+    g.insert("a".to_string(), references("use super::b::X;\n/// [`super::e`]", false));
     g.insert("b".to_string(), references("crate::capture::stages::c::f()", false));
     g.insert("stages::c".to_string(), references("use super::d; use crate::capture::a;", true));
     g.insert("stages::d".to_string(), BTreeSet::new());
+    assert!(!g["a"].contains("e"), "a doc link is not an import");
     let c = cycle(&g, "a", &mut Vec::new(), &mut BTreeSet::new()).expect("a cycle");
     assert_eq!(c, ["a", "b", "stages::c", "a"]);
     g.get_mut("stages::c").map(|r| r.remove("a"));
