@@ -1,7 +1,8 @@
 """Capture planning: a free-floating arm reaching a grasp point (paper §4, Fig. 6).
 
 Mirrors ``crates/freefloat/src/capture``. Modules: ``scenario`` (capture scenario files),
-``planner`` (plan_capture and its result types), ``output`` (trajectory.csv, summary.json,
+``planner`` (plan_capture and its result types), ``stages`` (the pipeline stage by stage:
+CaptureProblem, plan_variants), ``output`` (trajectory.csv, summary.json,
 figures), ``plots`` and ``animation`` (figures and the GIF), ``generator`` (seeded capture
 problems nobody tuned).
 """
@@ -31,9 +32,13 @@ from freefloat.capture.planner import (
     plan_ablation,
     plan_capture,
 )
+from freefloat.capture.stages import CaptureProblem, StageOutput, plan_variants
 from freefloat.capture.violations import violation_count
 
 __all__ = [
+    "CaptureProblem",
+    "StageOutput",
+    "plan_variants",
     "GeneratedProblem",
     "generate_capture_problems",
     "LAYERS",
