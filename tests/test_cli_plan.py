@@ -95,7 +95,8 @@ def test_bench_ablation_variants(tmp_path: Path) -> None:
     assert res.exit_code == 0, res.output
     with open(out / "runs.csv") as f:
         labels = [r["planner"] for r in csv.DictReader(f)]
-    assert labels == ["rrt_connect", "improved_rrt_star-no_goal_sampling", "improved_rrt_star-no_fast_growing", "improved_rrt_star-no_steer_library"]
+    strategies = ["goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten"]
+    assert labels == ["rrt_connect"] + [f"improved_rrt_star-no_{k}" for k in strategies] + ["improved_rrt_star-paper"]
 
 
 def test_bench_planners_on_a_walled_off_goal_reports_without_a_traceback(tmp_path: Path) -> None:

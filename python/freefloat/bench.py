@@ -23,12 +23,15 @@ from freefloat.json_output import strict_json
 from freefloat.planning import PLANNERS, PlanResult, plan_scenario, shortest_path, shortest_to_goal_region
 from freefloat.scenario import Scenario
 
-#: Ablation variants of the improved RRT*: each of the paper's strategies (a)–(c) switched off,
-#: so the benchmark shows what each contributes (`freefloat bench planners --ablation`).
+#: The improved RRT*'s strategies: the paper's (a)–(c) and our (e)–(j) (docs/decisions.md).
+STRATEGIES = ("goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten")
+
+#: Ablation variants of the improved RRT*: each strategy switched off in turn (the others at
+#: the defaults), and the paper's planner ((e)–(j) off), so the benchmark shows what each
+#: contributes (`freefloat bench planners --ablation`).
 VARIANTS: dict[str, tuple[str, dict[str, bool]]] = {
-    "improved_rrt_star-no_goal_sampling": ("improved_rrt_star", {"goal_sampling": False}),
-    "improved_rrt_star-no_fast_growing": ("improved_rrt_star", {"fast_growing": False}),
-    "improved_rrt_star-no_steer_library": ("improved_rrt_star", {"steer_library": False}),
+    **{f"improved_rrt_star-no_{key}": ("improved_rrt_star", {key: False}) for key in STRATEGIES},
+    "improved_rrt_star-paper": ("improved_rrt_star", {key: False for key in STRATEGIES[3:]}),
 }
 
 #: Planners that keep improving until the time limit.

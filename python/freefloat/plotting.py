@@ -29,6 +29,7 @@ PLANNER_LABELS = {
     "improved_rrt_star-no_goal_sampling": "improved RRT*, no goal sampling",
     "improved_rrt_star-no_fast_growing": "improved RRT*, no fast growing",
     "improved_rrt_star-no_steer_library": "improved RRT*, no steer library",
+    "improved_rrt_star-paper": "improved RRT*, the paper's",
 }
 
 

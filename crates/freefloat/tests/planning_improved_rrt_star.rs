@@ -1,8 +1,11 @@
-//! The improved RRT*'s growth rules traced by hand on tiny worlds (Def. 1–2 of the paper).
+//! The improved RRT*'s growth rules traced by hand on tiny worlds (Def. 1–2 of the paper), and
+//! its lengths against the exact shortest path (visibility graph).
 
 use freefloat::geometry::{Bounds, Obstacle, World};
 use freefloat::math::Point2;
-use freefloat::planning::{OptionValue, PlannerConfig, Problem, Status, Termination};
+use freefloat::planning::{
+    shortest_path, OptionValue, PlannerConfig, Problem, ShortestPathOptions, Status, Termination,
+};
 
 fn p(x: f64, y: f64) -> Point2 {
     Point2::new(x, y)
@@ -10,6 +13,19 @@ fn p(x: f64, y: f64) -> Point2 {
 
 fn planner(options: &[(&str, OptionValue)]) -> PlannerConfig {
     let mut c = PlannerConfig::from_name("improved_rrt_star").expect("known");
+    for (k, v) in options {
+        c.set_option(k, v).expect("valid option");
+    }
+    c
+}
+
+/// The single-tree planner (two-tree phase and tightening off), whose growth the hand traces
+/// follow.
+fn single_tree(options: &[(&str, OptionValue)]) -> PlannerConfig {
+    let mut c = planner(&[
+        ("bidirectional", OptionValue::Bool(false)),
+        ("tighten", OptionValue::Bool(false)),
+    ]);
     for (k, v) in options {
         c.set_option(k, v).expect("valid option");
     }
@@ -30,7 +46,7 @@ fn fast_growing_takes_three_steps_at_a_time_towards_the_goal() {
     // nodes are 2, 4, 6 m out and the farthest (6 m) is free each time: 60 / 6 = 10 edges.
     let problem = Problem::new(p(10.0, 50.0), p(70.0, 50.0), 0.0).expect("problem");
     let t = Termination::iterations(1000).until_first_solution();
-    let s = planner(&[("epsilon", OptionValue::Number(0.0))])
+    let s = single_tree(&[("epsilon", OptionValue::Number(0.0))])
         .solve(&problem, &world(vec![]), &t, 1)
         .expect("ok");
     assert_eq!(s.status, Status::Exact);
@@ -43,7 +59,7 @@ fn fast_growing_takes_three_steps_at_a_time_towards_the_goal() {
         );
     }
     // Without the fast-growing strategy: one 2 m step per iteration, 30 edges.
-    let off = planner(&[
+    let off = single_tree(&[
         ("epsilon", OptionValue::Number(0.0)),
         ("fast_growing", OptionValue::Bool(false)),
     ]);
@@ -63,7 +79,7 @@ fn detailed_mode_uses_the_small_step_next_to_an_obstacle() {
         max: p(21.0, 60.0),
     }]);
     let problem = Problem::new(p(10.0, 50.0), p(90.0, 50.0), 0.5).expect("problem");
-    let s = planner(&[("epsilon", OptionValue::Number(0.0))])
+    let s = single_tree(&[("epsilon", OptionValue::Number(0.0))])
         .solve(&problem, &w, &Termination::iterations(3), 1)
         .expect("ok");
     let pts = &s.tree.points;
@@ -77,7 +93,7 @@ fn detailed_mode_uses_the_small_step_next_to_an_obstacle() {
     }
     // The branch is then pruned at the wall; the steer function finds a way around and the run
     // succeeds with an exactly valid path.
-    let s = planner(&[])
+    let s = single_tree(&[])
         .solve(
             &problem,
             &w,
@@ -117,7 +133,7 @@ fn every_strategy_on_generated_worlds_gives_exact_checked_deterministic_paths() 
 fn informed_sampling_and_pruning_shorten_the_path_within_the_same_iterations() {
     // An open world with one disc between start and goal: with (f) and (g) the path after
     // 4000 iterations is no longer than without them, on every seed, and pruning keeps the
-    // tree smaller. The optimum wraps the disc: 2 tangents + arc, computed from geometry.
+    // tree smaller (single tree, no tightening: (f) and (g) alone). The optimum wraps the disc: 2 tangents + arc, computed from geometry.
     let w = world(vec![Obstacle::Circle {
         center: p(50.0, 50.0),
         radius: 10.0,
@@ -128,8 +144,8 @@ fn informed_sampling_and_pruning_shorten_the_path_within_the_same_iterations() {
     let t = Termination::iterations(4000);
     let (mut on_total, mut off_total) = (0.0, 0.0);
     for seed in 0..6 {
-        let on = planner(&[]).solve(&problem, &w, &t, seed).expect("ok");
-        let off = planner(&[
+        let on = single_tree(&[]).solve(&problem, &w, &t, seed).expect("ok");
+        let off = single_tree(&[
             ("informed", OptionValue::Bool(false)),
             ("prune", OptionValue::Bool(false)),
         ])
@@ -151,4 +167,44 @@ fn informed_sampling_and_pruning_shorten_the_path_within_the_same_iterations() {
         on_total < off_total,
         "excess with (f), (g): {on_total}, without: {off_total}"
     );
+}
+
+#[test]
+fn the_default_planner_reaches_the_exact_optimum_on_a_wall_and_a_disc() {
+    // A wall x ∈ [30, 34], y ∈ [10, 75] and a disc r 8 at (62, 45) between (10, 40) and
+    // (90, 50), goal disc 0.5 m. The optimum into the goal disc is the visibility-graph
+    // shortest path to the goal minus 0.5 m (the disc is free). On every seed the first
+    // solution (two-tree phase, tightened) is within 2 % of it and the path after 1500
+    // iterations within 0.5 %; never below it.
+    let w = world(vec![
+        Obstacle::Rect {
+            min: p(30.0, 10.0),
+            max: p(34.0, 75.0),
+        },
+        Obstacle::Circle {
+            center: p(62.0, 45.0),
+            radius: 8.0,
+        },
+    ]);
+    let (s, g) = (p(10.0, 40.0), p(90.0, 50.0));
+    let optimum = shortest_path(&w, s, g, ShortestPathOptions::default())
+        .expect("query")
+        .expect("reachable")
+        .length
+        - 0.5;
+    let problem = Problem::new(s, g, 0.5).expect("problem");
+    for seed in 0..4 {
+        let r = planner(&[])
+            .solve(&problem, &w, &Termination::iterations(1500), seed)
+            .expect("ok");
+        assert_eq!(r.status, Status::Exact);
+        let first = r.stats.first_solution_length.expect("first") / optimum;
+        let last = r.stats.solution_length.expect("solved") / optimum;
+        // The 128-gon of the exact path lies 3e-4 outside the disc: a path may undercut it.
+        assert!(last >= 1.0 - 4e-4, "seed {seed}: below the optimum, {last}");
+        assert!(first < 1.02, "seed {seed}: first {first}");
+        assert!(last < 1.005, "seed {seed}: after 1500 iterations {last}");
+        assert!(r.path.windows(2).all(|q| w.is_segment_valid(&q[0], &q[1])));
+        assert!(problem.in_goal(r.path.last().expect("path")));
+    }
 }

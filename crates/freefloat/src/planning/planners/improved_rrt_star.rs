@@ -31,12 +31,22 @@
 //! (g) pruning: each time the best cost drops by 1 %, the subtrees wholly outside that
 //!     ellipse are removed, so neighbour queries and rewiring work on useful states only;
 //! (h) adaptive σ: within one steer session σ doubles after each failed direction (up to
-//!     π/2), so a wide obstacle empties the library in a few iterations.
+//!     π/2), so a wide obstacle empties the library in a few iterations;
+//! (i) a two-tree first phase (`bidirectional`, `connect_phase.rs`): RRT-Connect with (a) and
+//!     (b) finds the first path; the RRT* tree then starts from that path (its states seed the
+//!     tree) and refines it with (b)–(d) and (f)–(h);
+//! (j) tightening (`tighten`, `tighten.rs`): each new best path is pulled taut within its
+//!     homotopy class (densify, shortcut, slide vertices onto corners), cut where it enters the
+//!     goal disc, and seeded into the tree, so the first solution is reported already
+//!     tightened and rewiring works from the tight path.
 
 use super::common::{check_probability, check_step, check_step_named, growth_of, sample, Closest};
+use super::connect_phase::{connect, ConnectSettings};
 use super::direction_library::DirectionLibrary;
 use super::informed::InformedSet;
 use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer, MAX_REWIRE_FACTOR};
+use super::tighten::{densify, end_at_goal_disc, Taut};
+use crate::planning::path::path_length;
 use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::math::{Point2, Real, Vector2};
@@ -77,12 +87,16 @@ pub struct ImprovedRrtStarOptions {
     pub prune: bool,
     /// (h) σ doubled after each failed direction of a steer session.
     pub adaptive_sigma: bool,
+    /// (i) two-tree (connect) first phase whose path seeds the RRT* tree.
+    pub bidirectional: bool,
+    /// (j) tightening of each new best path before it is reported and seeded.
+    pub tighten: bool,
 }
 
 impl Default for ImprovedRrtStarOptions {
     /// Step 2 m (exploring nodes 2, 4, 6 m), ε = 0.5, detailed step 0.25 × step, N = 72
     /// directions (5° apart), σ = 0.2 rad (≈ 11°), k-nearest with factor 1.1; all of (a)–(c)
-    /// and (e)–(h) on.
+    /// and (e)–(j) on.
     fn default() -> Self {
         ImprovedRrtStarOptions {
             step: 2.0,
@@ -99,6 +113,8 @@ impl Default for ImprovedRrtStarOptions {
             informed: true,
             prune: true,
             adaptive_sigma: true,
+            bidirectional: true,
+            tighten: true,
         }
     }
 }
@@ -120,6 +136,8 @@ impl ImprovedRrtStarOptions {
         "informed",
         "prune",
         "adaptive_sigma",
+        "bidirectional",
+        "tighten",
     ];
 
     /// Sets one option by key.
@@ -143,18 +161,22 @@ impl ImprovedRrtStarOptions {
             "informed" => self.informed = value.as_bool(key)?,
             "prune" => self.prune = value.as_bool(key)?,
             "adaptive_sigma" => self.adaptive_sigma = value.as_bool(key)?,
+            "bidirectional" => self.bidirectional = value.as_bool(key)?,
+            "tighten" => self.tighten = value.as_bool(key)?,
             _ => return Err(unknown("improved_rrt_star", key, Self::KEYS)),
         }
         Ok(())
     }
 
-    /// The paper's planner: (a)–(d) as the defaults, (e)–(h) off.
+    /// The paper's planner: (a)–(d) as the defaults, (e)–(j) off.
     pub fn paper() -> Self {
         ImprovedRrtStarOptions {
             adaptive_goal_bias: false,
             informed: false,
             prune: false,
             adaptive_sigma: false,
+            bidirectional: false,
+            tighten: false,
             ..Default::default()
         }
     }
@@ -169,6 +191,17 @@ const MIN_GOAL_PROBABILITY: Real = 0.05;
 /// Relative drop of the best cost that triggers a pruning pass (each pass is linear in the
 /// tree size, so it runs once per 1 % gained, not at every improvement).
 const PRUNE_GAIN: Real = 0.01;
+
+/// Motion checks the tightening of the first path may make before the first solution is
+/// reported, at least: on top of as many checks as the two-tree phase made (so the report comes
+/// at most about twice as late as the raw path would have). The remaining passes run one per
+/// iteration of the RRT* phase, each improvement reported.
+const FIRST_TIGHTEN_CHECKS: u64 = 64;
+
+/// Relative margin by which the tree's best path must beat the best tightened path before it
+/// is tightened in turn (j): a tightened path is locally shortest, so a tree path that beats it
+/// by more than rounding has found a shorter way.
+const TIGHTEN_GAIN: Real = 1e-3;
 
 /// The improved RRT*.
 #[derive(Debug, Clone)]
@@ -246,6 +279,75 @@ impl Grower<'_> {
             }
         }
         None
+    }
+
+    /// Seeds the tree with `path` (from the start, every segment valid): its points, densified
+    /// to the step, become a chain of states from the root; a point that already is a state is
+    /// reused (and re-parented onto the chain when that is cheaper). Each new edge is checked
+    /// (a densified point is only within rounding of its segment); seeding stops at a failure.
+    fn seed(&mut self, ctx: &mut RunContext<'_>, path: &[Point2]) {
+        let goal = ctx.problem.goal;
+        let mut prev = 0u32;
+        for p in densify(path, self.o.step).into_iter().skip(1) {
+            let from = self.tree.point(prev);
+            let cost = self.tree.cost(prev) + (p - from).norm();
+            let existing = self
+                .tree
+                .nn
+                .nearest(&p)
+                .filter(|&(_, d)| d == 0.0)
+                .map(|(n, _)| n);
+            if let Some(q) = existing {
+                // A cheaper parent cannot be a descendant of q (its cost would exceed q's).
+                if q != 0 && cost < self.tree.cost(q) - 1e-12 {
+                    if !ctx.is_motion_valid(&from, &p) {
+                        return;
+                    }
+                    self.tree.reparent(q, prev);
+                }
+                prev = q;
+                continue;
+            }
+            if !ctx.is_motion_valid(&from, &p) {
+                return;
+            }
+            let id = self.tree.add(p, prev);
+            self.detailed.push(false);
+            self.closest.offer(id, &p, &goal);
+            if ctx.problem.in_goal(&p) {
+                self.goals.push(id);
+            }
+            prev = id;
+        }
+    }
+
+    /// Starts tightening `path` (j), aimed at the goal's centre: the path's last state is
+    /// anywhere in the goal disc, and the path is cut where it enters the disc when published.
+    fn taut(ctx: &mut RunContext<'_>, path: &[Point2]) -> Taut {
+        let goal = ctx.problem.goal;
+        let mut p = path.to_vec();
+        if let Some(&last) = p.last() {
+            if last != goal && ctx.is_motion_valid(&last, &goal) {
+                p.push(goal);
+            }
+        }
+        Taut::new(p)
+    }
+
+    /// Passes of `taut` until it is done or `budget` more motion checks have been made.
+    fn tighten_for(&self, ctx: &mut RunContext<'_>, taut: &mut Taut, budget: u64) {
+        let until = ctx.motion_checks() + budget;
+        while !taut.done() && ctx.motion_checks() < until {
+            taut.pass(ctx, self.o.step);
+        }
+    }
+
+    /// The path of `taut` cut at the goal disc, and its length (m).
+    fn publish(ctx: &mut RunContext<'_>, taut: &Taut) -> (Vec<Point2>, Real) {
+        let (goal, tol) = (ctx.problem.goal, ctx.problem.goal_tolerance);
+        let p = end_at_goal_disc(ctx, taut.path(), &goal, tol);
+        let len = path_length(&p);
+        (p, len)
     }
 
     fn add(
@@ -357,17 +459,55 @@ impl Planner for ImprovedRrtStar {
             session: None,
             library: DirectionLibrary::new(o.directions),
         };
-        if ctx.problem.in_goal(&start) {
-            g.goals.push(0);
-            ctx.report_solution(0.0);
-        }
-        // (e): a goal sample when `uniform() > threshold`; the paper's threshold is ε.
-        let mut threshold = o.epsilon;
         // (f), (g): the informed set of the best solution, and when it was last pruned.
         let tol = ctx.problem.goal_tolerance;
         let mut informed: Option<InformedSet> = None;
         let mut pruned_at = Real::INFINITY;
         let (mut order, mut keep) = (Vec::new(), Vec::new());
+        // (j): the best tightened path and its length (m), and the tree cost last tightened.
+        let mut best_path: Option<(Vec<Point2>, Real)> = None;
+        let mut tightened_at = Real::INFINITY;
+        // (j): the path being tightened, one pass per iteration until it is done.
+        let mut taut: Option<Taut> = None;
+        // Nearest-neighbour queries of the connect phase's trees.
+        let mut connect_queries = 0;
+        if ctx.problem.in_goal(&start) {
+            g.goals.push(0);
+            ctx.report_solution(0.0);
+        } else if o.bidirectional {
+            let settings = ConnectSettings {
+                step: o.step,
+                fast_growing: o.fast_growing,
+                goal_sampling: o.goal_sampling,
+                adaptive_goal_bias: o.adaptive_goal_bias,
+                epsilon: o.epsilon,
+            };
+            let out = connect(ctx, &settings);
+            connect_queries = out.trees.iter().map(|t| t.nn.queries).sum::<u64>();
+            let Some(raw) = out.path else {
+                let approximate = Some(out.trees[0].path_to(out.closest.node));
+                return growth_of(&[&out.trees[0], &out.trees[1]], None, approximate);
+            };
+            let (path, cost) = if o.tighten {
+                let mut t = Grower::taut(ctx, &raw);
+                let budget = ctx.motion_checks().max(FIRST_TIGHTEN_CHECKS);
+                g.tighten_for(ctx, &mut t, budget);
+                let published = Grower::publish(ctx, &t);
+                taut = Some(t);
+                published
+            } else {
+                let cost = path_length(&raw);
+                (raw, cost)
+            };
+            ctx.report_solution(cost);
+            g.seed(ctx, &path);
+            best_path = Some((path, cost));
+            if o.informed || o.prune {
+                informed = Some(InformedSet::new(start, goal, tol, cost));
+            }
+        }
+        // (e): a goal sample when `uniform() > threshold`; the paper's threshold is ε.
+        let mut threshold = o.epsilon;
         while ctx.next_iteration() {
             let closest_before = g.closest.distance;
             let mut goal_directed = false;
@@ -428,8 +568,34 @@ impl Planner for ImprovedRrtStar {
                     threshold = threshold.max(o.epsilon);
                 }
             }
-            if let Some(best) = g.goals.best(&g.tree) {
+            let tree_best = g.goals.best(&g.tree);
+            if let Some(best) = tree_best {
                 let cost = g.tree.cost(best);
+                let known = best_path.as_ref().map_or(Real::INFINITY, |b| b.1);
+                if o.tighten && cost < known.min(tightened_at) * (1.0 - TIGHTEN_GAIN) {
+                    tightened_at = cost;
+                    taut = Some(Grower::taut(ctx, &g.tree.path_to(best)));
+                }
+            }
+            // (j): one tightening pass per iteration; the converged path seeds the tree.
+            if let Some(t) = taut.as_mut() {
+                if t.pass(ctx, o.step) {
+                    let (p, c) = Grower::publish(ctx, t);
+                    if best_path.as_ref().is_none_or(|b| c < b.1) {
+                        best_path = Some((p, c));
+                    }
+                }
+                if t.done() {
+                    taut = None;
+                    if let Some((p, _)) = &best_path {
+                        g.seed(ctx, p);
+                    }
+                }
+            }
+            let known = best_path.as_ref().map_or(Real::INFINITY, |b| b.1);
+            let tree_cost = g.goals.best(&g.tree).map_or(Real::INFINITY, |b| g.tree.cost(b));
+            let cost = tree_cost.min(known);
+            if cost.is_finite() {
                 ctx.report_solution(cost);
                 if o.informed || o.prune {
                     informed = Some(InformedSet::new(start, goal, tol, cost));
@@ -444,8 +610,13 @@ impl Planner for ImprovedRrtStar {
         }
         let tree = &g.tree;
         let best = g.goals.best(tree);
-        let exact = best.map(|b| tree.path_to(b));
+        let exact = match (best_path, best) {
+            (Some((p, c)), b) if b.is_none_or(|b| c <= tree.cost(b)) => Some(p),
+            (_, b) => b.map(|b| tree.path_to(b)),
+        };
         let approximate = exact.is_none().then(|| tree.path_to(g.closest.node));
-        growth_of(&[tree], exact, approximate)
+        let mut growth = growth_of(&[tree], exact, approximate);
+        growth.nn_queries += connect_queries;
+        growth
     }
 }

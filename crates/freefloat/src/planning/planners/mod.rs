@@ -1,6 +1,7 @@
 //! The planners, one algorithm per file, plus the pieces several of them share.
 
 mod common;
+mod connect_phase;
 mod direction_library;
 mod improved_rrt_star;
 mod informed;
@@ -9,6 +10,7 @@ mod rewire;
 mod rrt;
 mod rrt_connect;
 mod rrt_star;
+mod tighten;
 
 pub use improved_rrt_star::{ImprovedRrtStar, ImprovedRrtStarOptions};
 pub use lazy_rrt::{LazyRrt, LazyRrtOptions};
