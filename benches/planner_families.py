@@ -22,7 +22,7 @@ from freefloat.bench import cost_at
 
 PLANNERS: dict[str, tuple[str, dict[str, Any]]] = {
     "improved_rrt_star": ("improved_rrt_star", {}),
-    "paper improved_rrt_star": ("improved_rrt_star", {"adaptive_goal_bias": False, "informed": False, "prune": False, "adaptive_sigma": False, "bidirectional": False, "tighten": False}),
+    "paper improved_rrt_star": ("improved_rrt_star", {"adaptive_goal_bias": False, "informed": False, "prune": False, "adaptive_sigma": False, "bidirectional": False, "tighten": False, "restarts": False}),
     "rrt_star": ("rrt_star", {}),
     "rrt_connect": ("rrt_connect", {}),
 }
@@ -30,7 +30,7 @@ PLANNERS: dict[str, tuple[str, dict[str, Any]]] = {
 #: Each strategy of the improved RRT* switched off in turn (the rest at the defaults).
 ABLATION: dict[str, tuple[str, dict[str, Any]]] = {
     f"improved −{key}": ("improved_rrt_star", {key: False})
-    for key in ("goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten")
+    for key in ("goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten", "restarts")
 }
 
 #: Time limit per run (s); `--limit S` overrides it. The length "at 0.25 s" is read from the

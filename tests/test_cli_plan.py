@@ -95,7 +95,7 @@ def test_bench_ablation_variants(tmp_path: Path) -> None:
     assert res.exit_code == 0, res.output
     with open(out / "runs.csv") as f:
         labels = [r["planner"] for r in csv.DictReader(f)]
-    strategies = ["goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten"]
+    strategies = ["goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten", "restarts"]
     assert labels == ["rrt_connect"] + [f"improved_rrt_star-no_{k}" for k in strategies] + ["improved_rrt_star-paper"]
 
 

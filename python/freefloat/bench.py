@@ -24,7 +24,7 @@ from freefloat.planning import PLANNERS, PlanResult, plan_scenario, shortest_pat
 from freefloat.scenario import Scenario
 
 #: The improved RRT*'s strategies: the paper's (a)–(c) and our (e)–(j) (docs/decisions.md).
-STRATEGIES = ("goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten")
+STRATEGIES = ("goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten", "restarts")
 
 #: Ablation variants of the improved RRT*: each strategy switched off in turn (the others at
 #: the defaults), and the paper's planner ((e)–(j) off), so the benchmark shows what each

@@ -13,6 +13,7 @@
 //! simply hands the turn to the other tree.
 
 use super::common::Closest;
+use super::informed::InformedSet;
 use crate::math::{Point2, Real};
 use crate::planning::context::RunContext;
 use crate::planning::tree::Tree;
@@ -27,6 +28,10 @@ pub(crate) struct ConnectSettings {
     pub(crate) goal_sampling: bool,
     pub(crate) adaptive_goal_bias: bool,
     pub(crate) epsilon: Real,
+    /// Iterations the phase may use at most (a restart's budget; `u64::MAX` for the first).
+    pub(crate) max_iterations: u64,
+    /// Uniform samples come from this informed set instead of the whole bounds (restarts).
+    pub(crate) informed: Option<InformedSet>,
 }
 
 /// What the phase leaves: the path if the trees met, and the trees (for the approximate answer
@@ -98,11 +103,15 @@ pub(crate) fn connect(ctx: &mut RunContext<'_>, s: &ConnectSettings) -> ConnectO
     let mut gap = (start - goal).norm();
     let mut a = 0usize;
     let mut path = None;
-    while ctx.next_iteration() {
+    let mut used = 0u64;
+    while used < s.max_iterations && ctx.next_iteration() {
+        used += 1;
         let b = 1 - a;
         let goal_directed = s.goal_sampling && ctx.uniform() > threshold;
         let target = if goal_directed {
             trees[b].point(0)
+        } else if let Some(set) = &s.informed {
+            set.sample(ctx)
         } else {
             ctx.sample_uniform()
         };

@@ -38,7 +38,11 @@
 //! (j) tightening (`tighten`, `tighten.rs`): each new best path is pulled taut within its
 //!     homotopy class (densify, shortcut, slide vertices onto corners), cut where it enters the
 //!     goal disc, and seeded into the tree, so the first solution is reported already
-//!     tightened and rewiring works from the tight path.
+//!     tightened and rewiring works from the tight path;
+//! (k) restarts (`restarts`): once the best path is tight, every 50 iterations the two-tree
+//!     phase runs again with its uniform samples drawn from the informed ellipse, for at most
+//!     twice the first phase's iterations; its path, tightened, replaces the best when it is
+//!     shorter (another homotopy class). Needs (i).
 
 use super::common::{check_probability, check_step, check_step_named, growth_of, sample, Closest};
 use super::connect_phase::{connect, ConnectSettings};
@@ -91,6 +95,8 @@ pub struct ImprovedRrtStarOptions {
     pub bidirectional: bool,
     /// (j) tightening of each new best path before it is reported and seeded.
     pub tighten: bool,
+    /// (k) restarts of the two-tree phase in the informed set after the first solution.
+    pub restarts: bool,
 }
 
 impl Default for ImprovedRrtStarOptions {
@@ -115,6 +121,7 @@ impl Default for ImprovedRrtStarOptions {
             adaptive_sigma: true,
             bidirectional: true,
             tighten: true,
+            restarts: true,
         }
     }
 }
@@ -138,6 +145,7 @@ impl ImprovedRrtStarOptions {
         "adaptive_sigma",
         "bidirectional",
         "tighten",
+        "restarts",
     ];
 
     /// Sets one option by key.
@@ -163,6 +171,7 @@ impl ImprovedRrtStarOptions {
             "adaptive_sigma" => self.adaptive_sigma = value.as_bool(key)?,
             "bidirectional" => self.bidirectional = value.as_bool(key)?,
             "tighten" => self.tighten = value.as_bool(key)?,
+            "restarts" => self.restarts = value.as_bool(key)?,
             _ => return Err(unknown("improved_rrt_star", key, Self::KEYS)),
         }
         Ok(())
@@ -177,6 +186,7 @@ impl ImprovedRrtStarOptions {
             adaptive_sigma: false,
             bidirectional: false,
             tighten: false,
+            restarts: false,
             ..Default::default()
         }
     }
@@ -197,6 +207,28 @@ const PRUNE_GAIN: Real = 0.01;
 /// at most about twice as late as the raw path would have). The remaining passes run one per
 /// iteration of the RRT* phase, each improvement reported.
 const FIRST_TIGHTEN_CHECKS: u64 = 64;
+
+/// (k): iterations of the RRT* phase between two restarts of the two-tree phase.
+const RESTART_EVERY: u64 = 50;
+/// (k): iterations a restart may use at least.
+const MIN_RESTART_ITERATIONS: u64 = 200;
+
+/// The two-tree phase's settings from the options.
+fn connect_settings(
+    o: &ImprovedRrtStarOptions,
+    max_iterations: u64,
+    informed: Option<InformedSet>,
+) -> ConnectSettings {
+    ConnectSettings {
+        step: o.step,
+        fast_growing: o.fast_growing,
+        goal_sampling: o.goal_sampling,
+        adaptive_goal_bias: o.adaptive_goal_bias,
+        epsilon: o.epsilon,
+        max_iterations,
+        informed,
+    }
+}
 
 /// Relative margin by which the tree's best path must beat the best tightened path before it
 /// is tightened in turn (j): a tightened path is locally shortest, so a tree path that beats it
@@ -471,18 +503,16 @@ impl Planner for ImprovedRrtStar {
         let mut taut: Option<Taut> = None;
         // Nearest-neighbour queries of the connect phase's trees.
         let mut connect_queries = 0;
+        // (k): iterations of the first two-tree phase (a restart's budget is twice that), and
+        // the iteration of the last restart.
+        let mut first_connect_iterations = 0;
+        let mut last_restart = 0;
         if ctx.problem.in_goal(&start) {
             g.goals.push(0);
             ctx.report_solution(0.0);
         } else if o.bidirectional {
-            let settings = ConnectSettings {
-                step: o.step,
-                fast_growing: o.fast_growing,
-                goal_sampling: o.goal_sampling,
-                adaptive_goal_bias: o.adaptive_goal_bias,
-                epsilon: o.epsilon,
-            };
-            let out = connect(ctx, &settings);
+            let out = connect(ctx, &connect_settings(o, u64::MAX, None));
+            first_connect_iterations = ctx.iterations;
             connect_queries = out.trees.iter().map(|t| t.nn.queries).sum::<u64>();
             let Some(raw) = out.path else {
                 let approximate = Some(out.trees[0].path_to(out.closest.node));
@@ -490,7 +520,7 @@ impl Planner for ImprovedRrtStar {
             };
             let (path, cost) = if o.tighten {
                 let mut t = Grower::taut(ctx, &raw);
-                let budget = ctx.motion_checks().max(FIRST_TIGHTEN_CHECKS);
+                let budget = 2 * ctx.motion_checks() + FIRST_TIGHTEN_CHECKS;
                 g.tighten_for(ctx, &mut t, budget);
                 let published = Grower::publish(ctx, &t);
                 taut = Some(t);
@@ -577,6 +607,28 @@ impl Planner for ImprovedRrtStar {
                     taut = Some(Grower::taut(ctx, &g.tree.path_to(best)));
                 }
             }
+            // (k): a restart of the two-tree phase in the informed set, every RESTART_EVERY
+            // iterations once the current path is tight: another homotopy class, tightened, may
+            // be shorter.
+            if o.restarts
+                && taut.is_none()
+                && first_connect_iterations > 0
+                && ctx.iterations >= last_restart + RESTART_EVERY
+            {
+                let budget = (2 * first_connect_iterations).max(MIN_RESTART_ITERATIONS);
+                let out = connect(ctx, &connect_settings(o, budget, informed));
+                connect_queries += out.trees.iter().map(|t| t.nn.queries).sum::<u64>();
+                last_restart = ctx.iterations;
+                if let Some(raw) = out.path {
+                    let mut t = Grower::taut(ctx, &raw);
+                    g.tighten_for(ctx, &mut t, u64::MAX / 2);
+                    let (p, c) = Grower::publish(ctx, &t);
+                    if best_path.as_ref().is_none_or(|b| c < b.1) {
+                        g.seed(ctx, &p);
+                        best_path = Some((p, c));
+                    }
+                }
+            }
             // (j): one tightening pass per iteration; the converged path seeds the tree.
             if let Some(t) = taut.as_mut() {
                 if t.pass(ctx, o.step) {
@@ -611,7 +663,9 @@ impl Planner for ImprovedRrtStar {
         let tree = &g.tree;
         let best = g.goals.best(tree);
         let exact = match (best_path, best) {
-            (Some((p, c)), b) if b.is_none_or(|b| c <= tree.cost(b)) => Some(p),
+            // The tree's chain through the same path may come out shorter by rounding: the
+            // tightened path (fewer vertices) wins such ties.
+            (Some((p, c)), b) if b.is_none_or(|b| c <= tree.cost(b) * (1.0 + 1e-9)) => Some(p),
             (_, b) => b.map(|b| tree.path_to(b)),
         };
         let approximate = exact.is_none().then(|| tree.path_to(g.closest.node));

@@ -4,7 +4,11 @@
 //! One pass: (1) densify, so every segment is at most `spacing` long; (2) forward shortcut: from
 //! each kept vertex, the farthest later vertex reached by a run of valid straight motions;
 //! (3) slide: each interior vertex moves towards the chord of its neighbours as far as both of
-//! its motions stay valid (bisection), which pulls vertices onto obstacle corners. Passes repeat
+//! its motions stay valid (bisection), which pulls vertices onto obstacle corners; (4) random
+//! shortcuts between two points anywhere on the path (Geraerts & Overmars' partial shortcuts,
+//! drawn from the run's seeded generator), which remove the bulges that (2) and (3) leave: a
+//! greedy shortcut stops at the first blocked point, and sliding a chain of free vertices
+//! relaxes it only diffusively. Passes repeat
 //! until a pass gains less than [`MIN_GAIN`] or [`MAX_PASSES`] have run; [`Taut`] runs them one
 //! at a time so a planner can spread them over its iterations. Every segment of the
 //! result has passed the exact motion test itself (a piece of a valid segment is re-checked: a
@@ -15,9 +19,9 @@ use crate::planning::context::RunContext;
 use crate::planning::path::path_length;
 
 /// Relative length gain below which passes stop.
-pub(crate) const MIN_GAIN: Real = 1e-4;
+pub(crate) const MIN_GAIN: Real = 1e-5;
 /// Passes at most.
-pub(crate) const MAX_PASSES: usize = 12;
+pub(crate) const MAX_PASSES: usize = 40;
 /// Bisection steps of the slide per vertex: the last accepted move is within 2⁻⁶ of the
 /// longest valid one along the way to the chord.
 const SLIDE_STEPS: usize = 6;
@@ -71,19 +75,91 @@ fn forward_shortcut(ctx: &mut RunContext<'_>, pts: &[Point2]) -> Option<Vec<Poin
 }
 
 /// Moves each interior vertex towards the midpoint of its neighbours' chord as far as both of
-/// its motions stay valid (Gauss–Seidel: each vertex sees its neighbours' new positions).
+/// its motions stay valid, found by bisection to 2⁻⁶ of the way (Gauss–Seidel: each vertex sees
+/// its neighbours' new positions).
 fn slide(ctx: &mut RunContext<'_>, pts: &mut [Point2]) {
     for k in 1..pts.len().saturating_sub(1) {
         let (a, v, c) = (pts[k - 1], pts[k], pts[k + 1]);
         let target = Point2::from((a.coords + c.coords) / 2.0);
-        let mut t = 1.0;
+        let mut ok = |q: &Point2| ctx.is_motion_valid(&a, q) && ctx.is_motion_valid(q, &c);
+        if target != v && ok(&target) {
+            pts[k] = target;
+            continue;
+        }
+        // v (t = 0) is valid, the target (t = 1) is not.
+        let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..SLIDE_STEPS {
-            let q = v + (target - v) * t;
-            if q != v && ctx.is_motion_valid(&a, &q) && ctx.is_motion_valid(&q, &c) {
-                pts[k] = q;
-                break;
+            let mid = (lo + hi) / 2.0;
+            if ok(&(v + (target - v) * mid)) {
+                lo = mid;
+            } else {
+                hi = mid;
             }
-            t /= 2.0;
+        }
+        let q = v + (target - v) * lo;
+        if lo > 0.0 && q != v {
+            pts[k] = q;
+        }
+    }
+}
+
+/// Random shortcuts per pass: this many per vertex, plus [`SHORTCUTS_MIN`].
+const SHORTCUTS_PER_VERTEX: usize = 2;
+const SHORTCUTS_MIN: usize = 8;
+
+/// The point at arc length `s` (m) along `pts`, and the index of the segment it lies on.
+fn point_at(pts: &[Point2], s: Real) -> (usize, Point2) {
+    let mut acc = 0.0;
+    for k in 0..pts.len() - 1 {
+        let l = (pts[k + 1] - pts[k]).norm();
+        if acc + l >= s && l > 0.0 {
+            return (k, pts[k] + (pts[k + 1] - pts[k]) * ((s - acc) / l).clamp(0.0, 1.0));
+        }
+        acc += l;
+    }
+    (pts.len() - 2, pts[pts.len() - 1])
+}
+
+/// Tries `tries` shortcuts between two uniform points of the path: when the straight motion
+/// between them is valid (and the two pieces that join them to the path's vertices pass their
+/// own check), the part in between is replaced by it.
+fn random_shortcuts(ctx: &mut RunContext<'_>, pts: &mut Vec<Point2>, tries: usize) {
+    for _ in 0..tries {
+        if pts.len() < 3 {
+            return;
+        }
+        let total = path_length(pts);
+        let (mut s1, mut s2) = (ctx.uniform() * total, ctx.uniform() * total);
+        if s1 > s2 {
+            std::mem::swap(&mut s1, &mut s2);
+        }
+        let (i, p) = point_at(pts, s1);
+        let (j, q) = point_at(pts, s2);
+        if j <= i {
+            continue; // same segment: nothing to cut
+        }
+        if !ctx.is_motion_valid(&p, &q) {
+            continue;
+        }
+        // The pieces from vertex i to p and from q to vertex j + 1 lie on valid segments up to
+        // rounding: checked too, so every segment of the result has passed its own test.
+        if !(ctx.is_motion_valid(&pts[i], &p) && ctx.is_motion_valid(&q, &pts[j + 1])) {
+            continue;
+        }
+        let mut next = Vec::with_capacity(pts.len());
+        next.extend_from_slice(&pts[..=i]);
+        for x in [p, q] {
+            if next.last() != Some(&x) {
+                next.push(x);
+            }
+        }
+        for &x in &pts[j + 1..] {
+            if next.last() != Some(&x) {
+                next.push(x);
+            }
+        }
+        if path_length(&next) < total {
+            *pts = next;
         }
     }
 }
@@ -130,6 +206,8 @@ impl Taut {
             return false;
         };
         slide(ctx, &mut next);
+        let tries = SHORTCUTS_MIN + SHORTCUTS_PER_VERTEX * next.len();
+        random_shortcuts(ctx, &mut next, tries);
         let l = path_length(&next);
         if l >= self.len {
             self.done = true;
