@@ -39,10 +39,11 @@
 //!     homotopy class (densify, shortcut, slide vertices onto corners), cut where it enters the
 //!     goal disc, and seeded into the tree, so the first solution is reported already
 //!     tightened and rewiring works from the tight path;
-//! (k) restarts (`restarts`): once the best path is tight, every 50 iterations the two-tree
-//!     phase runs again with its uniform samples drawn from the informed ellipse, for at most
-//!     twice the first phase's iterations; its path, tightened, replaces the best when it is
-//!     shorter (another homotopy class). Needs (i).
+//! (k) restarts (`restarts`): once the best path is tight, the two-tree phase runs again with
+//!     its uniform samples drawn from the informed ellipse, for at most as many iterations as
+//!     the first phase (≥ 200), whenever the RRT* phase has had 50 iterations more than all
+//!     restarts together; its path, tightened, replaces the best when it is shorter (another
+//!     homotopy class). Needs (i).
 
 use super::common::{check_probability, check_step, check_step_named, growth_of, sample, Closest};
 use super::connect_phase::{connect, ConnectSettings};
@@ -208,7 +209,8 @@ const PRUNE_GAIN: Real = 0.01;
 /// iteration of the RRT* phase, each improvement reported.
 const FIRST_TIGHTEN_CHECKS: u64 = 64;
 
-/// (k): iterations of the RRT* phase between two restarts of the two-tree phase.
+/// (k): a restart runs when the RRT* phase has had this many iterations more than all restarts
+/// together (restarts get at most half of the iterations after the first solution).
 const RESTART_EVERY: u64 = 50;
 /// (k): iterations a restart may use at least.
 const MIN_RESTART_ITERATIONS: u64 = 200;
@@ -503,10 +505,10 @@ impl Planner for ImprovedRrtStar {
         let mut taut: Option<Taut> = None;
         // Nearest-neighbour queries of the connect phase's trees.
         let mut connect_queries = 0;
-        // (k): iterations of the first two-tree phase (a restart's budget is twice that), and
-        // the iteration of the last restart.
+        // (k): iterations of the first two-tree phase (a restart's budget), and the iterations
+        // all restarts used so far.
         let mut first_connect_iterations = 0;
-        let mut last_restart = 0;
+        let mut restart_iterations = 0;
         if ctx.problem.in_goal(&start) {
             g.goals.push(0);
             ctx.report_solution(0.0);
@@ -520,7 +522,7 @@ impl Planner for ImprovedRrtStar {
             };
             let (path, cost) = if o.tighten {
                 let mut t = Grower::taut(ctx, &raw);
-                let budget = 2 * ctx.motion_checks() + FIRST_TIGHTEN_CHECKS;
+                let budget = ctx.motion_checks() + FIRST_TIGHTEN_CHECKS;
                 g.tighten_for(ctx, &mut t, budget);
                 let published = Grower::publish(ctx, &t);
                 taut = Some(t);
@@ -610,15 +612,17 @@ impl Planner for ImprovedRrtStar {
             // (k): a restart of the two-tree phase in the informed set, every RESTART_EVERY
             // iterations once the current path is tight: another homotopy class, tightened, may
             // be shorter.
+            let rrt_star_iterations = ctx.iterations - first_connect_iterations - restart_iterations;
             if o.restarts
                 && taut.is_none()
                 && first_connect_iterations > 0
-                && ctx.iterations >= last_restart + RESTART_EVERY
+                && rrt_star_iterations >= restart_iterations + RESTART_EVERY
             {
-                let budget = (2 * first_connect_iterations).max(MIN_RESTART_ITERATIONS);
+                let budget = first_connect_iterations.max(MIN_RESTART_ITERATIONS);
+                let before = ctx.iterations;
                 let out = connect(ctx, &connect_settings(o, budget, informed));
                 connect_queries += out.trees.iter().map(|t| t.nn.queries).sum::<u64>();
-                last_restart = ctx.iterations;
+                restart_iterations += ctx.iterations - before;
                 if let Some(raw) = out.path {
                     let mut t = Grower::taut(ctx, &raw);
                     g.tighten_for(ctx, &mut t, u64::MAX / 2);

@@ -76,14 +76,22 @@ fn forward_shortcut(ctx: &mut RunContext<'_>, pts: &[Point2]) -> Option<Vec<Poin
 
 /// Moves each interior vertex towards the midpoint of its neighbours' chord as far as both of
 /// its motions stay valid, found by bisection to 2⁻⁶ of the way (Gauss–Seidel: each vertex sees
-/// its neighbours' new positions).
-fn slide(ctx: &mut RunContext<'_>, pts: &mut [Point2]) {
-    for k in 1..pts.len().saturating_sub(1) {
-        let (a, v, c) = (pts[k - 1], pts[k], pts[k + 1]);
+/// its neighbours' new positions). A vertex that cannot move at all (it sits on the line through
+/// an obstacle corner and its neighbour) has its corner cut instead: it is replaced by the two
+/// points at the same fraction `t` of the way to each neighbour, the largest `t ≤ 1/2` found by
+/// bisection whose cut is valid.
+fn slide(ctx: &mut RunContext<'_>, pts: &mut Vec<Point2>) {
+    if pts.len() < 3 {
+        return;
+    }
+    let mut out = Vec::with_capacity(pts.len() + 8);
+    out.push(pts[0]);
+    for k in 1..pts.len() - 1 {
+        let (a, v, c) = (*out.last().unwrap_or(&pts[0]), pts[k], pts[k + 1]);
         let target = Point2::from((a.coords + c.coords) / 2.0);
         let mut ok = |q: &Point2| ctx.is_motion_valid(&a, q) && ctx.is_motion_valid(q, &c);
         if target != v && ok(&target) {
-            pts[k] = target;
+            out.push(target);
             continue;
         }
         // v (t = 0) is valid, the target (t = 1) is not.
@@ -98,14 +106,44 @@ fn slide(ctx: &mut RunContext<'_>, pts: &mut [Point2]) {
         }
         let q = v + (target - v) * lo;
         if lo > 0.0 && q != v {
-            pts[k] = q;
+            out.push(q);
+            continue;
+        }
+        // The corner cut: a → p and q → c lie on the old segments (checked for rounding).
+        let cut = |ctx: &mut RunContext<'_>, t: Real| {
+            let (p, q) = (v + (a - v) * t, v + (c - v) * t);
+            (p != v && q != v
+                && ctx.is_motion_valid(&p, &q)
+                && ctx.is_motion_valid(&a, &p)
+                && ctx.is_motion_valid(&q, &c))
+            .then_some((p, q))
+        };
+        let mut t = 0.5;
+        let mut found = None;
+        for _ in 0..SLIDE_STEPS {
+            if let Some(pq) = cut(ctx, t) {
+                found = Some(pq);
+                break;
+            }
+            t /= 2.0;
+        }
+        match found {
+            Some((p, q)) => {
+                out.push(p);
+                out.push(q);
+            }
+            None => out.push(v),
         }
     }
+    out.push(pts[pts.len() - 1]);
+    *pts = out;
 }
 
 /// Random shortcuts per pass: this many per vertex, plus [`SHORTCUTS_MIN`].
 const SHORTCUTS_PER_VERTEX: usize = 2;
 const SHORTCUTS_MIN: usize = 8;
+/// Length of the local shortcuts' window, in densification steps.
+const LOCAL_WINDOW_STEPS: Real = 8.0;
 
 /// The point at arc length `s` (m) along `pts`, and the index of the segment it lies on.
 fn point_at(pts: &[Point2], s: Real) -> (usize, Point2) {
@@ -120,19 +158,24 @@ fn point_at(pts: &[Point2], s: Real) -> (usize, Point2) {
     (pts.len() - 2, pts[pts.len() - 1])
 }
 
-/// Tries `tries` shortcuts between two uniform points of the path: when the straight motion
+/// Tries `tries` shortcuts between two random points of the path: when the straight motion
 /// between them is valid (and the two pieces that join them to the path's vertices pass their
-/// own check), the part in between is replaced by it.
-fn random_shortcuts(ctx: &mut RunContext<'_>, pts: &mut Vec<Point2>, tries: usize) {
-    for _ in 0..tries {
+/// own check), the part in between is replaced by it. Every other pair is local (the second
+/// point at most `window` m after the first): on a long path two uniform points are mostly
+/// separated by obstacles, while the slack left near a corner is removed by a short cut.
+fn random_shortcuts(ctx: &mut RunContext<'_>, pts: &mut Vec<Point2>, tries: usize, window: Real) {
+    for k in 0..tries {
         if pts.len() < 3 {
             return;
         }
         let total = path_length(pts);
-        let (mut s1, mut s2) = (ctx.uniform() * total, ctx.uniform() * total);
-        if s1 > s2 {
-            std::mem::swap(&mut s1, &mut s2);
-        }
+        let s1 = ctx.uniform() * total;
+        let s2 = if k % 2 == 0 {
+            ctx.uniform() * total
+        } else {
+            (s1 + ctx.uniform() * window).min(total)
+        };
+        let (s1, s2) = if s1 <= s2 { (s1, s2) } else { (s2, s1) };
         let (i, p) = point_at(pts, s1);
         let (j, q) = point_at(pts, s2);
         if j <= i {
@@ -207,7 +250,7 @@ impl Taut {
         };
         slide(ctx, &mut next);
         let tries = SHORTCUTS_MIN + SHORTCUTS_PER_VERTEX * next.len();
-        random_shortcuts(ctx, &mut next, tries);
+        random_shortcuts(ctx, &mut next, tries, LOCAL_WINDOW_STEPS * spacing);
         let l = path_length(&next);
         if l >= self.len {
             self.done = true;
