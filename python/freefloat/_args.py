@@ -24,6 +24,12 @@ def _type_error(name: str, value: Any, allowed: str) -> OptionTypeError:
 
 def real(name: str, value: Any, *, finite: bool = True) -> float:
     """``value`` as a float: a Python or numpy real number (not a bool, not a string)."""
+    # Fast path for a plain float: the ABC checks below cost microseconds, a sizeable part of
+    # a fast plan's call (issue 16, docs/benchmarks.md "Python call overhead").
+    if type(value) is float:
+        if finite and not math.isfinite(value):
+            raise InvalidParameterError(f"invalid value for `{name}`: {value}; allowed: a finite number")
+        return value
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise _type_error(name, value, "a number")
     x = float(value)
@@ -34,6 +40,8 @@ def real(name: str, value: Any, *, finite: bool = True) -> float:
 
 def integer(name: str, value: Any, minimum: int, maximum: int) -> int:
     """``value`` as an int in ``[minimum, maximum]``: a Python or numpy integer (not a bool)."""
+    if type(value) is int and minimum <= value <= maximum:  # fast path (see `real`)
+        return value
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         raise _type_error(name, value, f"an integer from {minimum} to {maximum}")
     n = int(value)

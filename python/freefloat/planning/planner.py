@@ -56,9 +56,9 @@ def _count(name: str, value: Any, minimum: int, maximum: int = 2**64 - 1) -> int
 
 
 def _planner_name(value: Any) -> str:
-    from freefloat.errors import OptionTypeError
-
     if not isinstance(value, str):
+        from freefloat.errors import OptionTypeError
+
         raise OptionTypeError(f"invalid type for `planner`: {value!r}; allowed: one of {', '.join(PLANNERS)}")
     return value
 
