@@ -111,7 +111,7 @@ def bench_planners(
     planners: Optional[List[str]] = typer.Option(None, "--planners", metavar="NAMES", help=f"Planners to run (repeat or comma-separate; default all): {', '.join(PLANNERS)}."),
     time_limit: float = typer.Option(1.0, "--time-limit", help="Time limit per run (s); anytime planners use all of it."),
     out: Path = typer.Option(Path("out/bench/planners"), "--out", help="Output directory."),
-    ablation: bool = typer.Option(False, "--ablation", help="Add the improved RRT* with each of its strategies ((a)-(c), (e)-(j)) switched off in turn, and the paper's planner."),
+    ablation: bool = typer.Option(False, "--ablation", help="Add the improved RRT* with each of its strategies ((a)-(c), (e)-(k)) switched off in turn, and the paper's planner."),
     formats: Optional[List[str]] = typer.Option(None, "--format", metavar="png|svg|pdf", help=FORMAT_HELP),
     dpi: Optional[int] = typer.Option(None, "--dpi", help=DPI_HELP),
     titles: bool = typer.Option(True, "--titles/--no-titles", help=TITLES_HELP),

@@ -23,11 +23,11 @@ from freefloat.json_output import strict_json
 from freefloat.planning.planner import PLANNERS, PlanResult, plan_scenario, shortest_path, shortest_to_goal_region
 from freefloat.planning.scenario import Scenario
 
-#: The improved RRT*'s strategies: the paper's (a)–(c) and our (e)–(j) (docs/decisions.md).
+#: The improved RRT*'s strategies: the paper's (a)–(c) and our (e)–(k) (docs/decisions.md).
 STRATEGIES = ("goal_sampling", "fast_growing", "steer_library", "adaptive_goal_bias", "informed", "prune", "adaptive_sigma", "bidirectional", "tighten", "restarts")
 
 #: Ablation variants of the improved RRT*: each strategy switched off in turn (the others at
-#: the defaults), and the paper's planner ((e)–(j) off), so the benchmark shows what each
+#: the defaults), and the paper's planner ((e)–(k) off), so the benchmark shows what each
 #: contributes (`freefloat bench planners --ablation`).
 VARIANTS: dict[str, tuple[str, dict[str, bool]]] = {
     **{f"improved_rrt_star-no_{key}": ("improved_rrt_star", {key: False}) for key in STRATEGIES},

@@ -103,7 +103,7 @@ pub struct ImprovedRrtStarOptions {
 impl Default for ImprovedRrtStarOptions {
     /// Step 2 m (exploring nodes 2, 4, 6 m), ε = 0.5, detailed step 0.25 × step, N = 72
     /// directions (5° apart), σ = 0.2 rad (≈ 11°), k-nearest with factor 1.1; all of (a)–(c)
-    /// and (e)–(j) on.
+    /// and (e)–(k) on.
     fn default() -> Self {
         ImprovedRrtStarOptions {
             step: 2.0,
@@ -178,7 +178,7 @@ impl ImprovedRrtStarOptions {
         Ok(())
     }
 
-    /// The paper's planner: (a)–(d) as the defaults, (e)–(j) off.
+    /// The paper's planner: (a)–(d) as the defaults, (e)–(k) off.
     pub fn paper() -> Self {
         ImprovedRrtStarOptions {
             adaptive_goal_bias: false,
