@@ -91,7 +91,7 @@ def test_bench_planners_small(tmp_path: Path) -> None:
 
 def test_bench_ablation_variants(tmp_path: Path) -> None:
     out = tmp_path / "abl"
-    res = runner.invoke(app, ["bench", "planners", PAPER, "--runs", "1", "--planners", "rrt_connect", "--ablation", "--time-limit", "0.02", "--out", str(out)])
+    res = runner.invoke(app, ["bench", "planners", PAPER, "--runs", "1", "--planners", "rrt_connect", "--ablation", "--time-limit", "0.02", "--no-figures", "--out", str(out)])
     assert res.exit_code == 0, res.output
     with open(out / "runs.csv") as f:
         labels = [r["planner"] for r in csv.DictReader(f)]
