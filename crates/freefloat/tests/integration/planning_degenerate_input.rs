@@ -152,8 +152,9 @@ fn no_planner_adds_a_state_equal_to_its_parent() {
     for planner in planners {
         let mut ctx = RunContext::new(problem, &world, Termination::iterations(500), 3);
         let growth = planner.grow(&mut ctx);
-        // Only the roots: one tree, or two for RRT-Connect.
-        let roots = if planner.name() == "rrt_connect" {
+        // Only the roots: one tree, or two for RRT-Connect and for the improved RRT*, whose
+        // default two-tree phase never connected.
+        let roots = if matches!(planner.name(), "rrt_connect" | "improved_rrt_star") {
             2
         } else {
             1

@@ -174,8 +174,8 @@ fn the_default_planner_reaches_the_exact_optimum_on_a_wall_and_a_disc() {
     // A wall x ∈ [30, 34], y ∈ [10, 75] and a disc r 8 at (62, 45) between (10, 40) and
     // (90, 50), goal disc 0.5 m. The optimum into the goal disc is the visibility-graph
     // shortest path to the goal minus 0.5 m (the disc is free). On every seed the first
-    // solution (two-tree phase, tightened) is within 2 % of it and the path after 1500
-    // iterations within 0.5 %; never below it.
+    // solution (two-tree phase, tightened) is within issue 16's 6 % of it and the path after
+    // 1500 iterations within 0.5 %; never below it.
     let w = world(vec![
         Obstacle::Rect {
             min: p(30.0, 10.0),
@@ -202,7 +202,7 @@ fn the_default_planner_reaches_the_exact_optimum_on_a_wall_and_a_disc() {
         let last = r.stats.solution_length.expect("solved") / optimum;
         // The 128-gon of the exact path lies 3e-4 outside the disc: a path may undercut it.
         assert!(last >= 1.0 - 4e-4, "seed {seed}: below the optimum, {last}");
-        assert!(first < 1.02, "seed {seed}: first {first}");
+        assert!(first <= 1.06, "seed {seed}: first {first}");
         assert!(last < 1.005, "seed {seed}: after 1500 iterations {last}");
         assert!(r.path.windows(2).all(|q| w.is_segment_valid(&q[0], &q[1])));
         assert!(problem.in_goal(r.path.last().expect("path")));
