@@ -14,7 +14,7 @@ use super::stages::torque_layer::TorqueLayer;
 use super::timed::{peak, Timed};
 use crate::error::Result;
 use crate::layers::arm_checker::ArmCheckerSettings;
-use crate::layers::tracking::{track, Tracked};
+use crate::layers::tracking::{charts_like, track_vertices, Tracked};
 use crate::layers::trajectory_check::{check_between, check_configurations};
 use crate::layers::{ArmChecker, KinematicLayer};
 use crate::math::{Point2, Real};
@@ -234,6 +234,8 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         let path = solution.simplified_path.clone();
         plan.ee_path_kinematic = path.clone();
         let phis = checker.path_orientations(&path, start_pose.phi);
+        // Where the tree switched elbow branch, tracking switches there too (elbow chart).
+        let (planned, charts) = (path.clone(), checker.path_charts(&path));
         let optimizing = options.optimization.policy != OptimizationPolicy::None;
         // Without the dynamic layers the corners are rounded only when asked for; with them,
         // rounding is one of the greedy stages (optimize.rs).
@@ -247,11 +249,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
 
         // Tracking (bodies keep d_safe + δ at every waypoint with whole-arm checking).
         let track_path = |path: &[Point2], phis: &[Real]| {
-            track(
+            track_vertices(
                 layer,
                 path,
                 phis,
-                branch,
+                &charts_like(path, &planned, &charts),
                 &prep.q_start,
                 prep.theta_start,
                 options
@@ -304,6 +306,11 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             // Another seed gives another path: retry while attempts are left.
             last = Some(plan);
             continue;
+        }
+        if let Some((peaks, duration)) =
+            super::timed::duration_rates_over_limits(layer, &tracked, options)?
+        {
+            return finish(rates_over_limits(plan, layer, &tracked, path, peaks, duration), timings);
         }
         let mut best = score(layer, path, phis, tracked, options, &mut timings)?;
         if optimizing {
@@ -421,12 +428,41 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
 
         // Simulation of the full dynamics.
         let t_sim = Instant::now();
-        let sim = simulate_plan(&reference, &plan.trajectory, &options.simulation)?;
+        // The options were validated with the problem, so an error here is the run breaking
+        // down numerically (a feedback gain RK4 cannot integrate at simulation.dt_s): a status.
+        let sim = match simulate_plan(&reference, &plan.trajectory, &options.simulation) {
+            Ok(sim) if !sim.t.is_empty() => sim,
+            Ok(_) => crate::trajectory::plan_simulation::PlanSimulation::default(),
+            Err(e) if plan.collisions.is_empty() && limits_ok => {
+                timings.simulation += t_sim.elapsed().as_secs_f64();
+                plan.summary.sim_goal_error_m = Real::NAN;
+                plan.status = CaptureStatus::ToleranceNotReached;
+                plan.message = format!(
+                    "the forward simulation of the planned torques broke down ({e}) with \
+                     simulation.kp = {} N m/rad, simulation.kd = {} N m s/rad and \
+                     simulation.dt_s = {} s: RK4 at that step cannot integrate the feedback \
+                     (lower the gains or the step); the trajectory itself ends {:.3e} m from the \
+                     grasp point (attempt {})",
+                    options.simulation.kp,
+                    options.simulation.kd,
+                    options.simulation.dt_s,
+                    plan.summary.goal_error_m,
+                    attempt + 1
+                );
+                return finish(plan, timings);
+            }
+            // A trajectory that already violates the limits or the clearance: that is its
+            // status (below), without a simulation.
+            Err(_) => crate::trajectory::plan_simulation::PlanSimulation::default(),
+        };
         let sim_check = check_configurations(arm, &layer.obstacles, &sim.q, d_safe);
         plan.simulation_min_clearance = sim_check.min_clearance;
         let ns = sim.t.len();
-        let sim_ee = Point2::new(sim.ee[2 * (ns - 1)], sim.ee[2 * (ns - 1) + 1]);
-        plan.summary.sim_goal_error_m = (sim_ee - g.point).norm();
+        plan.summary.sim_goal_error_m = if ns == 0 {
+            Real::NAN
+        } else {
+            (Point2::new(sim.ee[2 * (ns - 1)], sim.ee[2 * (ns - 1) + 1]) - g.point).norm()
+        };
         plan.summary.max_sim_ee_error_m = sim.ee_error.iter().copied().fold(0.0, Real::max);
         plan.summary.angular_momentum_drift = sim.angular_momentum_drift;
         plan.summary.linear_momentum_drift = sim.linear_momentum_drift;
@@ -549,6 +585,38 @@ fn final_verdict(
     None
 }
 
+/// The `limits_violated` outcome of a tracked path whose given duration makes the joint rates
+/// exceed their limits (found before the dynamics, [`super::timed::duration_rates_over_limits`]).
+fn rates_over_limits(
+    mut plan: CapturePlan,
+    layer: &KinematicLayer,
+    tracked: &Tracked,
+    path: Vec<Point2>,
+    peaks: Vec<Real>,
+    duration: Real,
+) -> CapturePlan {
+    let robot = &layer.robot;
+    let over: Vec<String> = peaks
+        .iter()
+        .enumerate()
+        .filter(|(k, p)| !(**p <= arm_velocity_limit(robot, *k) * (1.0 + 1e-9)))
+        .map(|(k, p)| format!("joint {} {:.4e} rad/s (limit {})", k + 1, p, arm_velocity_limit(robot, k)))
+        .collect();
+    plan.summary.path_length_m = crate::planning::path_length(&path);
+    plan.ee_path = path;
+    record_waypoints(&mut plan, layer, tracked);
+    plan.summary.peak_joint_rate_rad_s = peaks;
+    plan.summary.duration_s = duration;
+    plan.summary.joint_rate_limits_ok = false;
+    plan.status = CaptureStatus::LimitsViolated;
+    plan.message = format!(
+        "the trajectory breaks the limits: {} with time_law.duration_s = {duration:.3e} s \
+         (the duration is not stretched when given; the dynamics were not evaluated)",
+        over.join(", ")
+    );
+    plan
+}
+
 /// Distance (m) of the tree node nearest to the grasp point (`inf` without nodes).
 fn closest_approach(nodes: &[Point2], grasp: &Point2) -> Real {
     nodes
@@ -599,7 +667,7 @@ fn branch_note(problem: &CaptureProblem, options: &CaptureOptions, threshold: Re
         Ok(r) if r.at_predicted > 0 && r.at_predicted_start_branch == 0 => format!(
             "; every configuration of the grasp point that keeps every body {threshold} m clear \
              at its predicted attitude ({} of {} orientations) is on the other elbow branch than \
-             the start's, and the planner keeps the start's branch [other_branch]",
+             the start's, and no edge of the tree that switches branch reached one [other_branch]",
             r.at_predicted, r.orientation_samples
         ),
         Ok(r) if r.at_predicted == 0 && r.at_any > 0 => format!(
