@@ -16,13 +16,8 @@ from capture_helpers import ROOT
 PAPER = ROOT / "scenarios" / "paper_capture.toml"
 
 
-OTHER_BRANCH = pytest.mark.xfail(strict=True, reason=(
-    "issue 12 not done: every clear grasp configuration at the predicted attitude is on the other "
-    "elbow branch than the start's, and the planner keeps the start's branch (docs/decisions.md)"))
-
-
 @pytest.mark.parametrize("seed", [0, 1, 2])
-@pytest.mark.parametrize("point", [(1.5, 0.5), pytest.param((1.6, 0.0), marks=OTHER_BRANCH), pytest.param((1.2, 0.6), marks=OTHER_BRANCH)])
+@pytest.mark.parametrize("point", [(1.5, 0.5), (1.6, 0.0), (1.2, 0.6)])
 def test_moved_grasp_points_plan_exact(point: tuple[float, float], seed: int) -> None:
     sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": list(point)})
     result = ff.plan_capture(sc, seed=seed)

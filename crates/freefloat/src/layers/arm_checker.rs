@@ -16,7 +16,7 @@
 //! spaced at most `ee_step` along the straight segment, with the orientation interpolated
 //! linearly from the canonical `φ_a` to `φ_b` and the (common) elbow branch kept; between those
 //! IK configurations the joints move linearly (the base follows the fixed centre of mass). The
-//! edge is valid iff both ends are valid with the same branch, the segment stays in the bounds,
+//! edge is valid iff both ends are valid, the segment stays in the bounds,
 //! out of keep-out zones and `d_safe` from inertial obstacles (exact segment distance), every IK
 //! configuration respects the joint limits with continuous joint angles, and every checked
 //! configuration is at least `d_safe + margin + δ` from every obstacle, where the checked
@@ -24,7 +24,9 @@
 //! consecutive ones ([`PlanarArm::motion_gains`](super::PlanarArm::motion_gains): `Σ_i g_i |Δq_i| ≤ δ`). Since the distance to an
 //! obstacle changes by at most the displacement of the body, every configuration of the motion
 //! is then at least `d_safe + margin` away: the test is conservative and exact for the motion it
-//! defines, not sampled.
+//! defines, not sampled. An edge whose ends are on different elbow branches (3 joints) moves the
+//! elbow angle γ linearly through the stretch instead of the orientation
+//! ([`super::elbow_chart`]; `switch_configurations`), checked the same way.
 //!
 //! **Base attitude.** Angular momentum conservation is not integrable, so the attitude at a node
 //! depends on the path. Each node gets a predicted attitude: the start attitude plus the change

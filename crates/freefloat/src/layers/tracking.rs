@@ -515,28 +515,40 @@ pub fn track_vertices(
     let solve =
         |j: usize, phi_j: Real, theta: Real, reference: &[Real]| -> Option<(Real, Joints)> {
             let branch = branches[j];
-            if let WaypointChart::Elbow(gamma, side) = charts[j] {
-                // The planned γ, else the nearest that is reachable and clear at this attitude
-                // (0.02 rad steps up to ±0.4 rad: the switch moves a little along the segment).
-                for m in 0..=40 {
+            let approach_ok = |phi_c: Real| {
+                j + 1 < k
+                    || final_orientations.is_none_or(|[lo, hi]| {
+                        lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
+                    })
+            };
+            // The elbow chart around γ (0.02 rad steps up to ±0.4 rad), same wrist side: the
+            // first configuration that is reachable, clear and continuous.
+            let elbow_near = |gamma: Real, side: Real| -> Option<(Real, Joints)> {
+                (0..=40).find_map(|m| {
                     let off = if m % 2 == 1 { (m / 2 + 1) as Real } else { -((m / 2) as Real) };
-                    let Some(c) = layer.configuration_elbow(
+                    let c = layer.configuration_elbow(
                         &targets[j],
                         gamma + 0.02 * off,
                         side,
                         theta,
                         reference,
-                    ) else {
-                        continue;
-                    };
+                    )?;
                     let clear = clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t));
                     let continuous =
                         (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
-                    if clear && continuous {
-                        return Some((c.phi, c.q));
-                    }
-                }
-                return None;
+                    (clear && continuous && approach_ok(c.phi)).then_some((c.phi, c.q))
+                })
+            };
+            // Last resort where the chart of the waypoint has nothing: the arm's shape kept from
+            // the previous waypoint (its elbow coordinates), so the joint path stays continuous.
+            let from_reference = || {
+                let (g, side) = super::elbow_chart::elbow_of(&layer.arm, reference)?;
+                elbow_near(g, side)
+            };
+            if let WaypointChart::Elbow(gamma, side) = charts[j] {
+                // The planned γ, else the nearest that is reachable and clear at this attitude
+                // (the switch moves a little along the segment).
+                return elbow_near(gamma, side).or_else(from_reference);
             }
             let step = 2.5_f64.to_radians();
             for m in 0..=offsets {
@@ -557,16 +569,12 @@ pub fn track_vertices(
                         (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
                     let phi_c = if offsets == 0 { c.phi } else { phi_j + off };
                     // The last waypoint keeps the allowed approach orientations.
-                    let approach_ok = j + 1 < k
-                        || final_orientations.is_none_or(|[lo, hi]| {
-                            lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
-                        });
-                    if continuous && approach_ok {
+                    if continuous && approach_ok(phi_c) {
                         return Some((phi_c, c.q));
                     }
                 }
             }
-            None
+            from_reference()
         };
     let mut joints = vec![Joints::from_slice(q_start); k];
     match options.method {
