@@ -586,7 +586,6 @@ pub fn track_vertices(
             let mut carry = 0.0;
             for j in 1..k {
                 let Some((f, q)) = solve(j, phi[j] + carry, theta_guess[j], &joints[j - 1]) else {
-                    if std::env::var_os("FF_DEBUG_TRACK").is_some() { eprintln!("DEBUG init fail j={j}/{k} chart={:?} br={} phi={} th={} sw={:?}", charts[j], branches[j], phi[j]+carry, theta_guess[j], switch); }
                     return Ok(None);
                 };
                 // An elbow-chart waypoint's orientation is an output, not a shift to carry.
@@ -631,7 +630,6 @@ pub fn track_vertices(
                     theta_used[j] += lambda * (theta[j] - theta_used[j]);
                     let reference = joints[j - 1];
                     let Some((f, q)) = solve(j, phi[j], theta_used[j], &reference) else {
-                        if std::env::var_os("FF_DEBUG_TRACK").is_some() { eprintln!("DEBUG iter {iterations} fail j={j}/{k} chart={:?} br={} phi={} th={}", charts[j], branches[j], phi[j], theta_used[j]); }
                         return Ok(None);
                     };
                     phi[j] = f;
