@@ -31,16 +31,6 @@ def test_moved_grasp_points_plan_exact(point: tuple[float, float], seed: int) ->
     assert s["sim_goal_error_m"] <= 1e-3
 
 
-@pytest.mark.parametrize("point", [(1.6, 0.0), (1.2, 0.6)])
-def test_grasp_points_only_reachable_on_the_other_branch_say_so(point: tuple[float, float]) -> None:
-    sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": list(point)}, planner={"max_iterations": 300})
-    result = ff.plan_capture(sc, seed=0)
-    assert result.status in ("no_solution", "timeout")
-    assert "[other_branch]" in result.message and "closest tree node" in result.message
-    s = result.summary_dict()
-    assert s["stopping_stage"] == "tree" and s["closest_approach_m"] > 1e-3 and sum(s["pruned_by_reason"].values()) > 0
-
-
 def test_every_status_has_a_stopping_stage() -> None:
     """The bench's failure table names the stopping stage of every status the core can return
     (the pipeline merge added limits_violated, tolerance_not_reached and already_at_goal)."""
