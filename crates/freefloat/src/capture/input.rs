@@ -36,11 +36,12 @@ pub struct StartSection {
 }
 
 /// `[grasp]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GraspSection {
-    /// Grasp point (m, inertial).
-    pub point_m: [Real; 2],
+    /// Grasp point (m, inertial); required without a `[target]`, which otherwise carries it.
+    #[serde(default)]
+    pub point_m: Option<[Real; 2]>,
     /// Largest final distance from the grasp point (m); absent: 1 mm.
     #[serde(default)]
     pub tolerance_m: Option<Real>,
@@ -206,8 +207,12 @@ pub struct CaptureInput {
     pub robot: RobotSpec,
     /// `[start]`.
     pub start: StartSection,
-    /// `[grasp]`.
+    /// `[grasp]` (optional with a `[target]`, which carries the grasp point).
+    #[serde(default)]
     pub grasp: GraspSection,
+    /// `[target]`: the moving target body (issue 14); absent: the grasp point is fixed.
+    #[serde(default)]
+    pub target: Option<super::target::TargetSection>,
     /// `[bounds]`; absent: a square around the system centre of mass.
     #[serde(default)]
     pub bounds: Option<BoundsSection>,
@@ -284,6 +289,11 @@ impl CaptureInput {
         let s = &self.start;
         let mut q0 = vec![s.base_xy_m[0], s.base_xy_m[1], s.base_theta_rad];
         q0.extend(&s.joints_rad);
+        let target = match self.target {
+            Some(t) => Some(t.into_target()?),
+            None => None,
+        };
+        let (point, approach_rad) = super::target::grasp_of(&self.grasp, target.as_ref(), &options)?;
         let problem = CaptureProblem {
             robot,
             bounds,
@@ -292,10 +302,11 @@ impl CaptureInput {
             keep_out: self.keep_out,
             q0,
             grasp: Grasp {
-                point: pt(self.grasp.point_m),
+                point,
                 tolerance_m: self.grasp.tolerance_m.unwrap_or(super::defaults::GRASP_TOLERANCE_M),
-                approach_rad: self.grasp.approach_rad,
+                approach_rad,
             },
+            target,
         };
         problem.validate(&options)?;
         options.validate(problem.bounds.as_ref())?;

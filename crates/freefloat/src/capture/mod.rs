@@ -12,6 +12,8 @@ mod context;
 mod defaults;
 mod input;
 mod maps;
+mod moving_check;
+mod moving_plan;
 mod options;
 mod plan;
 mod problem;
@@ -20,6 +22,7 @@ mod refine;
 mod result;
 mod stages;
 mod summary;
+mod target;
 mod timed;
 
 pub use defaults::default_spec;
@@ -32,6 +35,8 @@ pub use options::{
 };
 pub use plan::plan_capture;
 pub use problem::{CaptureProblem, Grasp};
+pub use target::{Target, TargetSection, TargetState, TargetTrace};
+pub use moving_check::{check_moving_between, check_moving_samples, MovingCheck};
 pub use reachability::{goal_reachability, GoalReach, ATTITUDE_SCAN};
 pub(crate) use reachability::at_predicted_attitude as reachability_at_predicted;
 pub use refine::{StageReport, MIN_RELATIVE_GAIN};

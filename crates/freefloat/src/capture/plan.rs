@@ -11,7 +11,7 @@ use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
 use super::stages::corner_rounding::{round_path_corners, CornerRounding};
 use super::stages::energy_layer::EnergyLayer;
 use super::stages::torque_layer::TorqueLayer;
-use super::timed::{peak, Timed};
+use super::timed::Timed;
 use crate::error::Result;
 use crate::layers::arm_checker::ArmCheckerSettings;
 use crate::layers::tracking::{track, Tracked};
@@ -23,7 +23,7 @@ use crate::trajectory::plan_simulation::simulate_plan;
 use std::time::Instant;
 
 /// The waypoints of `tracked` and what they say about the tracking, into `plan`.
-fn record_waypoints(plan: &mut CapturePlan, layer: &KinematicLayer, tracked: &Tracked) {
+pub(crate) fn record_waypoints(plan: &mut CapturePlan, layer: &KinematicLayer, tracked: &Tracked) {
     plan.waypoints_q.clear();
     for j in 0..tracked.s.len() {
         plan.waypoints_q.extend(tracked.q_full(layer, j));
@@ -44,18 +44,25 @@ fn record_waypoints(plan: &mut CapturePlan, layer: &KinematicLayer, tracked: &Tr
 
 /// Plans a capture motion. `Err` only for bad input; outcomes are the plan's status.
 pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Result<CapturePlan> {
+    if let Some(target) = problem.target.as_ref().filter(|t| !t.is_static()) {
+        return super::moving_plan::plan_moving_capture(problem, options, target);
+    }
     let t_total = Instant::now();
     let ctx = Context::new(problem, options)?;
     let prep = &ctx.prep;
     let layer = &prep.layer;
     let arm = &layer.arm;
     let robot = &layer.robot;
-    let (nq, nv) = (robot.nq(), robot.nv());
     let d_safe = options.clearance.d_safe_m;
     let mut timings = Timings::default();
     let finish = |mut plan: CapturePlan, mut timings: Timings| {
         timings.total = t_total.elapsed().as_secs_f64();
         plan.timings = timings;
+        // A static target's trace (constant) for the outputs.
+        plan.target = problem
+            .target
+            .as_ref()
+            .map(|t| super::target::TargetTrace::at_times(t, &plan.trajectory.t));
         Ok(plan)
     };
 
@@ -378,40 +385,16 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             options.checker.delta_m,
         );
         timings.time_law += t_law.elapsed().as_secs_f64();
-        let n_samples = traj.t.len();
-        let last_q = &traj.q[(n_samples - 1) * nq..];
-        let final_ee = Point2::new(
-            traj.ee[2 * (n_samples - 1)],
-            traj.ee[2 * (n_samples - 1) + 1],
+        super::summary::trajectory_summary(
+            &mut plan.summary,
+            &traj,
+            robot,
+            &problem.q0,
+            g.point,
+            &check.min_clearance,
+            &options.clearance,
         );
-        let s = &mut plan.summary;
-        s.goal_error_m = (final_ee - g.point).norm();
-        s.min_clearance_m = check
-            .min_clearance
-            .iter()
-            .copied()
-            .fold(Real::INFINITY, Real::min);
-        s.peak_repulsion_n = options.clearance.repulsion(s.min_clearance_m);
-        let n_joints = arm.n_joints();
-        s.peak_joint_rate_rad_s = (0..n_joints).map(|k| peak(&traj.v, nv, 3 + k)).collect();
-        s.peak_tau_nm = (0..n_joints)
-            .map(|k| peak(&traj.tau, n_joints, k))
-            .collect();
-        s.peak_base_omega_rad_s = peak(&traj.v, nv, 2);
-        s.peak_base_speed_m_s = traj
-            .v
-            .chunks_exact(nv)
-            .map(|r| (r[0] * r[0] + r[1] * r[1]).sqrt())
-            .fold(0.0, Real::max);
-        s.base_attitude_change_rad = last_q[2] - problem.q0[2];
-        s.base_displacement_m =
-            ((last_q[0] - problem.q0[0]).powi(2) + (last_q[1] - problem.q0[1]).powi(2)).sqrt();
-        s.duration_s = law.duration;
-        s.joint_rate_limits_ok = (0..n_joints)
-            .all(|k| s.peak_joint_rate_rad_s[k] <= arm_velocity_limit(robot, k) * (1.0 + 1e-9));
-        s.torque_limits_ok = (0..n_joints)
-            .all(|k| s.peak_tau_nm[k] <= robot.joint_body(k).torque_limit * (1.0 + 1e-9));
-        super::summary::motion_metrics(s, &traj, nv);
+        plan.summary.duration_s = law.duration;
         plan.trajectory_min_clearance = check.min_clearance.clone();
         let mut collisions = check.collisions;
         collisions.extend(between);
@@ -497,7 +480,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
 /// Why a clear trajectory inside the position limits is still not `exact` (`None`: it is):
 /// it ends outside the tolerance, breaks a rate or torque limit, or the forward simulation
 /// ends outside the tolerance.
-fn final_verdict(
+pub(crate) fn final_verdict(
     plan: &CapturePlan,
     robot: &crate::model::Robot,
     tolerance: Real,

@@ -37,8 +37,11 @@ pub struct CaptureProblem {
     pub keep_out: Vec<Obstacle>,
     /// Start configuration `[x0, y0, θ0, q1, q2, q3]` (m, rad).
     pub q0: Vec<Real>,
-    /// The grasp.
+    /// The grasp (with a target: its grasp point at t = 0, the moving pipeline re-poses it).
     pub grasp: Grasp,
+    /// The target body carrying the grasp point (issue 14); `None`: the grasp point is fixed and
+    /// every obstacle is in `obstacles_inertial` / `obstacles_base`.
+    pub target: Option<super::target::Target>,
 }
 
 impl CaptureProblem {
@@ -81,7 +84,13 @@ impl CaptureProblem {
     /// The obstacles of both frames, compiled; errors name `obstacles[i]` / `base_obstacles[i]`
     /// as the file does.
     pub(crate) fn arm_obstacles(&self) -> Result<ArmObstacles> {
-        ArmObstacles::new(self.obstacles_inertial.clone(), self.obstacles_base.clone()).map_err(
+        // A static target's obstacles are fixed in the inertial frame like the others (its
+        // moving counterpart is checked at the time each body is there, capture/moving_check.rs).
+        let mut inertial = self.obstacles_inertial.clone();
+        if let Some(t) = self.target.as_ref().filter(|t| t.is_static()) {
+            inertial.extend(t.obstacles_at(0.0));
+        }
+        ArmObstacles::new(inertial, self.obstacles_base.clone()).map_err(
             |e| {
                 e.map_field(|f| {
                     f.replacen("obstacles_inertial", "obstacles", 1)

@@ -159,6 +159,24 @@ pub struct CaptureSummary {
     pub executed_objective: Real,
     /// Radius of the corner arcs tried or applied (m; 0 = none).
     pub corner_radius_m: Real,
+    /// Moving target (issue 14; NaN / empty otherwise): the capture time (s).
+    pub capture_time_s: Real,
+    /// End effector minus grasp point at capture (m, inertial, `[x, y]`).
+    pub capture_relative_position_m: Vec<Real>,
+    /// End-effector velocity minus grasp-point velocity at capture (m/s, inertial, `[x, y]`).
+    pub capture_relative_velocity_m_s: Vec<Real>,
+    /// |capture_relative_velocity_m_s| (m/s).
+    pub capture_relative_speed_m_s: Real,
+    /// The same for the forward simulation of the torques (m/s).
+    pub sim_capture_relative_speed_m_s: Real,
+    /// Speed of the grasp point at capture (m/s).
+    pub grasp_speed_m_s: Real,
+    /// End-effector orientation at capture minus the grasp direction (rad, wrapped).
+    pub capture_approach_error_rad: Real,
+    /// Smallest body distance to the target's (moving) obstacles over the samples (m).
+    pub min_clearance_moving_m: Real,
+    /// The motion rests until this time, then moves until the capture (s).
+    pub motion_start_s: Real,
 }
 
 impl Default for CaptureSummary {
@@ -198,6 +216,15 @@ impl Default for CaptureSummary {
             energy_layer_moves: 0,
             executed_objective: nan,
             corner_radius_m: 0.0,
+            capture_time_s: nan,
+            capture_relative_position_m: Vec::new(),
+            capture_relative_velocity_m_s: Vec::new(),
+            capture_relative_speed_m_s: nan,
+            sim_capture_relative_speed_m_s: nan,
+            grasp_speed_m_s: nan,
+            capture_approach_error_rad: nan,
+            min_clearance_moving_m: nan,
+            motion_start_s: nan,
         }
     }
 }
@@ -238,6 +265,8 @@ pub struct CapturePlan {
     pub summary: CaptureSummary,
     /// What each dynamic stage did, in order (empty for policy `none`).
     pub stages: Vec<super::refine::StageReport>,
+    /// The target at each trajectory row (`None` without a `[target]`).
+    pub target: Option<super::target::TargetTrace>,
 }
 
 impl CapturePlan {
@@ -260,6 +289,7 @@ impl CapturePlan {
             collisions: Vec::new(),
             summary: CaptureSummary::default(),
             stages: Vec::new(),
+            target: None,
         }
     }
 }

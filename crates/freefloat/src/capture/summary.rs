@@ -83,3 +83,46 @@ mod tests {
         assert!((s.rms_joint_acc_rad_s2[0] - (4.0 / 3.0 as Real).sqrt()).abs() < 1e-5);
     }
 }
+
+/// The summary numbers of a sampled trajectory ending at `grasp` (m): goal error, clearance
+/// (`min_clearance` per sample), peaks, limits, base motion from `q0`, motion metrics.
+pub(crate) fn trajectory_summary(
+    s: &mut CaptureSummary,
+    traj: &Trajectory,
+    robot: &crate::model::Robot,
+    q0: &[Real],
+    grasp: crate::math::Point2,
+    min_clearance: &[Real],
+    clearance: &crate::layers::ClearanceOptions,
+) {
+    use super::timed::peak;
+    let (nq, nv) = (robot.nq(), robot.nv());
+    let n_samples = traj.t.len();
+    let last_q = &traj.q[(n_samples - 1) * nq..];
+    let final_ee = crate::math::Point2::new(
+        traj.ee[2 * (n_samples - 1)],
+        traj.ee[2 * (n_samples - 1) + 1],
+    );
+    s.goal_error_m = (final_ee - grasp).norm();
+    s.min_clearance_m = min_clearance.iter().copied().fold(Real::INFINITY, Real::min);
+    s.peak_repulsion_n = clearance.repulsion(s.min_clearance_m);
+    let n_joints = robot.n_joints();
+    s.peak_joint_rate_rad_s = (0..n_joints).map(|k| peak(&traj.v, nv, 3 + k)).collect();
+    s.peak_tau_nm = (0..n_joints)
+        .map(|k| peak(&traj.tau, n_joints, k))
+        .collect();
+    s.peak_base_omega_rad_s = peak(&traj.v, nv, 2);
+    s.peak_base_speed_m_s = traj
+        .v
+        .chunks_exact(nv)
+        .map(|r| (r[0] * r[0] + r[1] * r[1]).sqrt())
+        .fold(0.0, Real::max);
+    s.base_attitude_change_rad = last_q[2] - q0[2];
+    s.base_displacement_m = ((last_q[0] - q0[0]).powi(2) + (last_q[1] - q0[1]).powi(2)).sqrt();
+    s.joint_rate_limits_ok = (0..n_joints).all(|k| {
+        s.peak_joint_rate_rad_s[k] <= robot.joint_body(k).velocity_limit * (1.0 + 1e-9)
+    });
+    s.torque_limits_ok = (0..n_joints)
+        .all(|k| s.peak_tau_nm[k] <= robot.joint_body(k).torque_limit * (1.0 + 1e-9));
+    motion_metrics(s, traj, nv);
+}

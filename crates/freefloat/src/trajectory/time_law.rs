@@ -8,6 +8,13 @@
 //!
 //! The duration is given, or follows from a maximum end-effector speed: `T = 1.875 L / v_max`
 //! (minimum jerk), `T = L / ((1 − f) v_max)` (trapezoidal).
+//!
+//! A moving grasp point (issue 14) needs the end effector to arrive *moving*: the minimum-jerk
+//! law then takes an end speed `v_e = ṡ(T)` (still `s̈ = 0` at both ends) and may start after a
+//! rest phase (`start`, s): over `u = (t − start) / D`, `D = T − start`,
+//! `s = L P(u) + v_e D Q(u)` with `P = 10u³ − 15u⁴ + 6u⁵` and `Q = −4u³ + 7u⁴ − 3u⁵` (the quintic
+//! with `Q(0) = Q'(0) = Q''(0) = Q(1) = Q''(1) = 0`, `Q'(1) = 1`). It is monotone iff
+//! `λ = v_e D / L ≤ 2.5` ([`MAX_END_SPEED_RATIO`]).
 
 use crate::error::{Error, Result};
 use crate::math::Real;
@@ -72,6 +79,11 @@ impl TimeLawOptions {
     }
 }
 
+/// Largest `v_e D / L` of a monotone minimum-jerk law with end speed `v_e` (see the module
+/// documentation: `ṡ ∝ u² (30 (1 − u)² + λ (−12 + 28u − 15u²))`, non-negative on [0, 1] iff
+/// `λ ≤ 2.5`).
+pub const MAX_END_SPEED_RATIO: Real = 2.5;
+
 /// A time law for a path of length `L`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeLaw {
@@ -79,8 +91,13 @@ pub struct TimeLaw {
     pub kind: TimeLawKind,
     /// Path length L (m).
     pub length: Real,
-    /// Duration T (s).
+    /// Duration T (s): the time the law ends at (the capture time for a moving target).
     pub duration: Real,
+    /// Path speed at the end `ṡ(T)` (m/s); 0 = at rest (every law but a moving target's).
+    pub end_speed: Real,
+    /// Rest until this time (s), then move over `[start, T]`; 0 for every law but a moving
+    /// target's.
+    pub start: Real,
 }
 
 impl TimeLaw {
@@ -109,6 +126,36 @@ impl TimeLaw {
             kind: options.kind,
             length,
             duration,
+            end_speed: 0.0,
+            start: 0.0,
+        })
+    }
+
+    /// A minimum-jerk law over `[start, end]` (s) ending at path speed `end_speed` (m/s) with
+    /// `s̈ = 0` (a matched-velocity capture); `Err` unless `0 ≤ start < end`, `end_speed ≥ 0` and
+    /// the law is monotone (`end_speed (end − start) ≤ 2.5 length`).
+    pub fn moving_end(length: Real, start: Real, end: Real, end_speed: Real) -> Result<TimeLaw> {
+        let d = end - start;
+        if !(length > 0.0 && length.is_finite() && start >= 0.0 && d > 0.0 && end.is_finite()) {
+            return Err(Error::invalid(
+                "moving-end time law",
+                format!("length {length} m over [{start}, {end}] s"),
+                "a finite length > 0 m and 0 <= start < end (s)",
+            ));
+        }
+        if !(end_speed >= 0.0 && end_speed * d <= MAX_END_SPEED_RATIO * length * (1.0 + 1e-12)) {
+            return Err(Error::invalid(
+                "moving-end time law",
+                format!("end speed {end_speed} m/s over {d} s for {length} m"),
+                "an end speed >= 0 with end speed × duration <= 2.5 × length (monotone s(t))",
+            ));
+        }
+        Ok(TimeLaw {
+            kind: TimeLawKind::MinJerk,
+            length,
+            duration: end,
+            end_speed,
+            start,
         })
     }
 
@@ -138,14 +185,29 @@ impl TimeLaw {
         0.5 * (lo + hi)
     }
 
-    /// `(s, ṡ, s̈)` at time `t` (s), clamped to `[0, T]` (at rest before and after).
+    /// `(s, ṡ, s̈)` at time `t` (s), clamped to `[0, T]` (at rest before and after; a law with
+    /// an end speed keeps `ṡ(T)` from `T` on).
     pub fn eval(&self, t: Real) -> (Real, Real, Real) {
         let (l, tt) = (self.length, self.duration);
         if tt <= 0.0 || t >= tt {
-            return (l, 0.0, 0.0);
+            return (l, self.end_speed, 0.0);
         }
-        if t <= 0.0 {
+        if t <= self.start {
             return (0.0, 0.0, 0.0);
+        }
+        if self.end_speed != 0.0 || self.start != 0.0 {
+            // Minimum jerk with an end speed (module documentation).
+            let d = tt - self.start;
+            let u = (t - self.start) / d;
+            let (u2, u3) = (u * u, u * u * u);
+            let ve = self.end_speed;
+            let p = (10.0 * u3 - 15.0 * u3 * u + 6.0 * u3 * u2, 30.0 * u2 - 60.0 * u3 + 30.0 * u2 * u2, 60.0 * u - 180.0 * u2 + 120.0 * u3);
+            let q = (-4.0 * u3 + 7.0 * u3 * u - 3.0 * u3 * u2, -12.0 * u2 + 28.0 * u3 - 15.0 * u2 * u2, -24.0 * u + 84.0 * u2 - 60.0 * u3);
+            return (
+                l * p.0 + ve * d * q.0,
+                l / d * p.1 + ve * q.1,
+                l / (d * d) * p.2 + ve / d * q.2,
+            );
         }
         match self.kind {
             TimeLawKind::MinJerk => {

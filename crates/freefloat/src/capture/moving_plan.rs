@@ -1,0 +1,574 @@
+//! Capture of a moving target (issue 14): plan to a time-parameterized goal.
+//!
+//! 1. **Capture times.** The candidate times of `target.capture_window_s` are screened: the grasp
+//!    point at `T` must lie in the reach annulus, move no faster than
+//!    `time_law.max_ee_speed_m_s`, have its end effector and its pre-grasp point `d_safe` clear of
+//!    every obstacle (the target's placed at `T`), and have a clear, non-singular configuration
+//!    with the end-effector orientation within `approach_tolerance_rad` of the grasp direction
+//!    (the whole-arm checker's goal rule, with the target frozen at `T`).
+//! 2. **Path.** For the earliest screened `T` the motion can reach, the tree (unchanged, with the
+//!    whole-arm checker) plans the end-effector path to the *pre-grasp* point
+//!    `p_pre = g(T) − approach_length v̂_g(T)` in the world where the target's obstacles stand
+//!    where they are at `T`; the path then ends with the straight segment `p_pre → g(T)` along the
+//!    grasp point's velocity, so the end effector can arrive moving with it.
+//! 3. **Time law with a moving end.** Minimum jerk from rest to `ṡ(T) = v_e`, `s̈(T) = 0`
+//!    ([`TimeLaw::moving_end`]), after a rest phase when the motion is shorter than `T`; `v_e` is
+//!    chosen on the executed joint spline (`v_e = u·v_g / |u|²`, `u = d ee / ds` at the end) so
+//!    the end-effector velocity at `T` is the grasp point's up to the tangent's direction error.
+//!    If `T` is too early for the path at the allowed speed, the next screened time that fits is
+//!    tried (the goal moved, so the path is planned again).
+//! 4. **Checks.** Fixed obstacles as always (exact at the samples, conservative between them);
+//!    the target's obstacles at the time of each sample and conservatively between samples
+//!    ([`super::moving_check`]). `exact` also needs the end effector within `grasp.tolerance_m`
+//!    and its velocity within `target.velocity_tolerance_m_s` of the grasp point's at `T`, in the
+//!    trajectory and in the forward simulation of the written torques.
+//!
+//! Why not a space-time tree: docs/decisions.md ("Capture of a moving target").
+
+use super::context::Context;
+use super::moving_check::{check_moving_between, check_moving_samples};
+use super::options::CaptureOptions;
+use super::plan::{final_verdict, record_waypoints};
+use super::problem::CaptureProblem;
+use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
+use super::target::{Target, TargetTrace};
+use super::timed::{check_counts, peak};
+use crate::error::Result;
+use crate::layers::arm_checker::ArmCheckerSettings;
+use crate::layers::tracking::{track, Tracked};
+use crate::layers::trajectory_check::{check_between, check_configurations};
+use crate::layers::{ArmChecker, ArmObstacles, KinematicLayer};
+use crate::math::{Point2, Real, Vector2};
+use crate::model::{ee_jacobian, Data};
+use crate::planning::{Problem, Status};
+use crate::trajectory::plan_simulation::{sample_trajectory, simulate_plan, Reference, Trajectory};
+use crate::trajectory::time_law::{TimeLaw, TimeLawTiming, MAX_END_SPEED_RATIO};
+use std::time::Instant;
+
+/// Re-planning rounds allowed on top of `checker.max_attempts` when a capture time turns out
+/// too early for the planned path (each moves to a later time).
+pub const RETIME_ROUNDS: usize = 6;
+
+/// The goal of one capture time.
+struct Goal {
+    t: Real,
+    grasp: Point2,
+    velocity: Vector2,
+    pre: Point2,
+    approach: [Real; 2],
+}
+
+fn goal_at(target: &Target, t: Real) -> Goal {
+    let st = target.state_at(t);
+    let speed = st.grasp_velocity.norm();
+    let pre = if speed > 0.0 {
+        st.grasp - st.grasp_velocity * (target.approach_length / speed)
+    } else {
+        st.grasp
+    };
+    Goal {
+        t,
+        grasp: st.grasp,
+        velocity: st.grasp_velocity,
+        pre,
+        approach: target.approach_at(t),
+    }
+}
+
+/// The kinematic layer of the world with the target's obstacles where they are at `t`.
+fn frozen_layer(problem: &CaptureProblem, options: &CaptureOptions, com: Point2, target: &Target, t: Real) -> Result<KinematicLayer> {
+    let mut inertial = problem.obstacles_inertial.clone();
+    inertial.extend(target.obstacles_at(t));
+    let obstacles = ArmObstacles::new(inertial, problem.obstacles_base.clone())?;
+    KinematicLayer::new(problem.robot.clone(), obstacles, options.kinematic, com)
+}
+
+fn checker_settings(ctx: &Context<'_>, problem: &CaptureProblem, margin: Real, goal: &Goal) -> ArmCheckerSettings {
+    let options = ctx.options;
+    ArmCheckerSettings {
+        bounds: ctx.prep.bounds,
+        keep_out: problem.keep_out.clone(),
+        clearance: options.clearance,
+        theta_pred: ctx.prep.theta_start,
+        predict_attitude: options.checker.predict_attitude,
+        margin_m: if options.whole_arm_checking { margin } else { 0.0 },
+        delta_m: options.checker.delta_m,
+        ee_step_m: options.checker.ee_step_m,
+        whole_arm: options.whole_arm_checking,
+        start: ctx.start_pose.ee,
+        q_start: ctx.prep.q_start,
+        phi_start: ctx.start_pose.phi,
+        branch: ctx.branch,
+        grasp: goal.pre,
+        grasp_tolerance_m: problem.grasp.tolerance_m,
+        approach_rad: Some(goal.approach),
+    }
+}
+
+/// Why screened capture times were rejected, for the message when none is left.
+#[derive(Default)]
+struct Screen {
+    ok: Vec<Real>,
+    out_of_reach: usize,
+    too_fast: usize,
+    ee_blocked: usize,
+    no_configuration: usize,
+}
+
+fn screen(ctx: &Context<'_>, problem: &CaptureProblem, target: &Target) -> Result<Screen> {
+    let options = ctx.options;
+    let layer = &ctx.prep.layer;
+    let (r_min, r_max) = layer.arm.reach_annulus();
+    let v_max = max_speed(options);
+    let d_safe = options.clearance.d_safe_m;
+    let mut out = Screen::default();
+    for t in target.capture_times() {
+        let goal = goal_at(target, t);
+        let r = (goal.grasp - layer.com).norm();
+        if r > r_max || r < r_min || (goal.pre - layer.com).norm() > r_max {
+            out.out_of_reach += 1;
+            continue;
+        }
+        if goal.velocity.norm() > v_max {
+            out.too_fast += 1;
+            continue;
+        }
+        let frozen = frozen_layer(problem, options, layer.com, target, t)?;
+        let base = layer.arm.base_for(&layer.com, ctx.prep.theta_start, &ctx.prep.q_start);
+        let ee_clear = |p: &Point2| frozen.obstacles.point_distance(p, &base, ctx.prep.theta_start) >= d_safe;
+        if !(ee_clear(&goal.grasp) && ee_clear(&goal.pre)) {
+            out.ee_blocked += 1;
+            continue;
+        }
+        // The whole-arm checker's goal rule at the grasp point and at the pre-grasp point (the
+        // tree's goal), with the approach orientations.
+        let mut at_grasp = goal_at(target, t);
+        at_grasp.pre = at_grasp.grasp;
+        let clear = |g: &Goal| -> Result<bool> {
+            let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, options.checker.margin_m, g))?;
+            // On the start's elbow branch: the tree's motions keep it.
+            Ok(checker.goal_configurations(&g.pre).iter().any(|c| c.branch == ctx.branch))
+        };
+        if !(clear(&at_grasp)? && clear(&goal)?) {
+            out.no_configuration += 1;
+            continue;
+        }
+        out.ok.push(t);
+    }
+    Ok(out)
+}
+
+fn max_speed(options: &CaptureOptions) -> Real {
+    match options.time_law.timing {
+        TimeLawTiming::MaxEeSpeed(v) => v,
+        // Rejected while reading (target.rs `grasp_of`); the default speed keeps this total.
+        TimeLawTiming::Duration(_) => 0.1,
+    }
+}
+
+/// Peak path speed of the moving-end law over `d` s for `length` m ending at `ve` m/s.
+fn law_peak_speed(length: Real, d: Real, ve: Real) -> Real {
+    (0..=400)
+        .map(|i| {
+            let u = i as Real / 400.0;
+            let (u2, u3) = (u * u, u * u * u);
+            length / d * (30.0 * u2 - 60.0 * u3 + 30.0 * u2 * u2) + ve * (-12.0 * u2 + 28.0 * u3 - 15.0 * u2 * u2)
+        })
+        .fold(0.0, Real::max)
+}
+
+/// The motion's duration for a path of `length` m ending at `ve` m/s: the rest-to-rest law's
+/// duration at `v_max` (`1.875 L / v_max`), lengthened until its peak speed is at most `v_max`,
+/// and never so long that s(t) would not be monotone. `None`: no such duration (`ve > v_max`).
+fn motion_duration(length: Real, ve: Real, v_max: Real) -> Option<Real> {
+    if ve > v_max {
+        return None;
+    }
+    let longest = if ve > 0.0 { MAX_END_SPEED_RATIO * length / ve * 0.999 } else { Real::INFINITY };
+    let mut d = 1.875 * length / v_max;
+    while law_peak_speed(length, d, ve) > v_max {
+        d *= 1.02;
+        if d > longest {
+            return None;
+        }
+    }
+    (d <= longest).then_some(d)
+}
+
+/// d ee / ds at the end of `reference` (m/m, inertial): a one-sided difference over 1e-6 m on
+/// the executed joint spline with its base placement.
+fn end_tangent(reference: &Reference<'_>) -> Vector2 {
+    let l = reference.law.length;
+    let h = 1e-6 * l.max(1e-3);
+    let ee = |s: Real| {
+        let (q, _) = reference.config_at(s);
+        reference.arm.placement(reference.theta_at(s), &q).1
+    };
+    (ee(l) - ee(l - h)) / h
+}
+
+/// End-effector velocity (m/s, inertial) of the state `q`, `v` (the model's EE Jacobian).
+fn ee_velocity(robot: &crate::model::Robot, data: &mut Data, q: &[Real], v: &[Real]) -> Result<Vector2> {
+    ee_jacobian(robot, data, q)?;
+    let row = |r: usize| (0..v.len()).map(|k| data.jac[(r, k)] * v[k]).sum::<Real>();
+    Ok(Vector2::new(row(0), row(1)))
+}
+
+/// The timed trajectory for `tracked` captured at `goal.t`: the moving-end law over
+/// `[T − D, T]`, `D` = [`motion_duration`] stretched by `stretch`. `Err(Some(t))`: the capture
+/// needs a time of at least `t`; `Err(None)`: no law ends at the grasp speed (faster than
+/// `v_max`).
+fn time_moving<'l>(
+    layer: &'l KinematicLayer,
+    tracked: &Tracked,
+    goal: &Goal,
+    options: &CaptureOptions,
+    stretch: Real,
+) -> Result<std::result::Result<(Reference<'l>, Trajectory, Real), Option<Real>>> {
+    let length = *tracked.s.last().unwrap_or(&0.0);
+    let v_max = max_speed(options);
+    let mut reference = Reference {
+        arm: layer,
+        spline: tracked.spline.clone(),
+        s: tracked.s.clone(),
+        theta0: tracked.theta0.clone(),
+        dtheta0_ds: tracked.dtheta0_ds.clone(),
+        law: TimeLaw::moving_end(length, 0.0, goal.t.max(1e-9), 0.0)?,
+    };
+    // End speed on the executed spline (module documentation, step 3).
+    let u = end_tangent(&reference);
+    let ve = if goal.velocity.norm() > 0.0 { (u.dot(&goal.velocity) / u.norm_squared()).max(0.0) } else { 0.0 };
+    let Some(d) = motion_duration(length, ve, v_max) else {
+        return Ok(Err(None));
+    };
+    let d = d * stretch;
+    if ve > 0.0 && ve * d > MAX_END_SPEED_RATIO * length * 0.999 {
+        return Ok(Err(None));
+    }
+    if d > goal.t {
+        return Ok(Err(Some(d)));
+    }
+    check_counts(goal.t, options)?;
+    reference.law = TimeLaw::moving_end(length, goal.t - d, goal.t, ve)?;
+    let traj = sample_trajectory(&reference, options.simulation.sample_dt_s)?;
+    Ok(Ok((reference, traj, ve)))
+}
+
+/// Plans the capture of the moving `target` (module documentation). `Err` only for bad input.
+pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOptions, target: &Target) -> Result<CapturePlan> {
+    let t_total = Instant::now();
+    let ctx = Context::new(problem, options)?;
+    let prep = &ctx.prep;
+    let layer = &prep.layer;
+    let arm = &layer.arm;
+    let robot = &layer.robot;
+    let d_safe = options.clearance.d_safe_m;
+    let delta = options.checker.delta_m;
+    let mut timings = Timings::default();
+    let finish = |mut plan: CapturePlan, mut timings: Timings| {
+        timings.total = t_total.elapsed().as_secs_f64();
+        plan.timings = timings;
+        plan.target = Some(TargetTrace::at_times(target, &plan.trajectory.t));
+        Ok(plan)
+    };
+    let outcome = |status, msg: String| CapturePlan::outcome(status, msg);
+
+    // Start: every body d_safe from the fixed obstacles and from the target as it is at t = 0.
+    let start_pose = &ctx.start_pose;
+    let at0 = target.arm_obstacles_at(0.0)?;
+    for (obstacles, moving) in [(&layer.obstacles, false), (&at0, true)] {
+        if let Some(c) = obstacles.closest(arm, start_pose).filter(|c| c.distance < d_safe && (!moving || c.obstacle < obstacles.len())) {
+            let name = obstacles.column_name(arm, c.obstacle);
+            let name = if moving { name.replacen("obstacles_inertial", "target.obstacles", 1) } else { name };
+            let msg = format!(
+                "start configuration: `{}` is {:.4} m from {} at t = 0 (clearance.d_safe_m = {} m)",
+                arm.names[c.body], c.distance, name, d_safe
+            );
+            return finish(outcome(CaptureStatus::InvalidStart, msg), timings);
+        }
+    }
+
+    let t_screen = Instant::now();
+    let sc = screen(&ctx, problem, target)?;
+    timings.kinematic += t_screen.elapsed().as_secs_f64();
+    let [lo, hi] = target.window;
+    let n_times = target.capture_times().len();
+    if sc.ok.is_empty() {
+        let msg = format!(
+            "the grasp point is never in the reachable, clear workspace over \
+             target.capture_window_s = [{lo}, {hi}] s ({n_times} times every {} s): {} outside \
+             the reach annulus, {} moving faster than time_law.max_ee_speed_m_s = {} m/s, {} with \
+             the end effector or its pre-grasp point closer than d_safe to an obstacle, {} \
+             without a clear configuration within target.approach_tolerance_rad of the grasp \
+             direction",
+            target.step, sc.out_of_reach, sc.too_fast, max_speed(options), sc.ee_blocked, sc.no_configuration
+        );
+        let status = if sc.too_fast > 0 && sc.out_of_reach + sc.ee_blocked + sc.no_configuration == 0 {
+            CaptureStatus::LimitsViolated
+        } else {
+            CaptureStatus::UnreachableGoal
+        };
+        return finish(outcome(status, msg), timings);
+    }
+    let v_max = max_speed(options);
+    // Earliest time the end effector could get there at the allowed speed (straight line).
+    let mut idx = sc
+        .ok
+        .iter()
+        .position(|&t| 1.875 * (goal_at(target, t).grasp - start_pose.ee).norm() / v_max <= t)
+        .unwrap_or(sc.ok.len());
+    let mut margin = options.checker.margin_m;
+    let mut last: Option<CapturePlan> = None;
+    let mut attempt = 0usize;
+    let mut rounds = 0usize;
+    let mut stretch = 1.0;
+    let mut tree_failures: u32 = 0;
+    while attempt < options.checker.max_attempts && rounds <= RETIME_ROUNDS {
+        let Some(&t_cap) = sc.ok.get(idx) else { break };
+        if let Some(t) = ctx.over_time() {
+            let mut plan = last.take().unwrap_or_else(|| outcome(CaptureStatus::Timeout, String::new()));
+            plan.status = CaptureStatus::Timeout;
+            plan.message = format!("the capture ran {t:.3} s, past time_limit_s = {} s", options.time_limit_s.unwrap_or(Real::INFINITY));
+            return finish(plan, timings);
+        }
+        let goal = goal_at(target, t_cap);
+        let frozen = frozen_layer(problem, options, layer.com, target, t_cap)?;
+        let checker = ArmChecker::new(&frozen, checker_settings(&ctx, problem, margin, &goal))?;
+        let seed = options.seed.wrapping_add(attempt as u64);
+        let query = Problem::new(start_pose.ee, goal.pre, problem.grasp.tolerance_m)?;
+        let t_plan = Instant::now();
+        // A retry after a tree without a path doubles the iteration budget (as plan.rs does).
+        let mut termination = options.termination;
+        if let Some(n) = termination.max_iterations.filter(|_| tree_failures > 0) {
+            termination.max_iterations = Some(n.saturating_mul(1 << tree_failures.min(6)));
+        }
+        let solution = options.planner.solve(&query, &checker, &termination, seed)?;
+        let plan_time = t_plan.elapsed().as_secs_f64();
+        let (cl, kin) = checker.layer_times();
+        timings.clearance += cl;
+        timings.kinematic += kin;
+        timings.tree += (plan_time - cl - kin).max(0.0);
+        let mut plan = outcome(CaptureStatus::NoSolution, String::new());
+        let snap = &solution.tree;
+        plan.tree = TreeOutput {
+            nodes: snap.points.clone(),
+            parents: snap.parents.iter().map(|p| p.map_or(-1, |v| v as i64)).collect(),
+            iteration: (0..snap.points.len() as i64).collect(),
+        };
+        plan.pruned = checker.pruned();
+        plan.summary.iterations = solution.stats.iterations;
+        plan.summary.attempts = attempt + 1;
+        plan.summary.margin_m = margin;
+        plan.summary.capture_time_s = t_cap;
+        if solution.status == Status::InvalidGoal {
+            // The pre-grasp point passed the screen at the start attitude's prediction but not
+            // the tree's own test: the next capture time.
+            plan.message = format!(
+                "capture at t = {t_cap} s: the pre-grasp point ({:.4}, {:.4}): {}",
+                goal.pre.x, goal.pre.y, solution.message.clone().unwrap_or_default()
+            );
+            idx += 1;
+            rounds += 1;
+            last = Some(plan);
+            continue;
+        }
+        if solution.status != Status::Exact {
+            plan.message = format!(
+                "capture at t = {t_cap} s: the planner did not reach the pre-grasp point ({:.4}, {:.4}) ({:?}, {} iterations, attempt {})",
+                goal.pre.x, goal.pre.y, solution.status, solution.stats.iterations, attempt + 1
+            );
+            attempt += 1;
+            tree_failures += 1;
+            last = Some(plan);
+            continue;
+        }
+        let mut path = solution.simplified_path.clone();
+        let mut phis = checker.path_orientations(&path, start_pose.phi);
+        if let Some(p) = path.last_mut() {
+            *p = goal.pre;
+        }
+        if goal.pre != goal.grasp {
+            path.push(goal.grasp);
+            phis.push(*phis.last().unwrap_or(&start_pose.phi));
+        }
+        plan.ee_path_kinematic = path.clone();
+        plan.ee_path = path.clone();
+        plan.summary.path_length_m = crate::planning::path_length(&path);
+        let t_track = Instant::now();
+        let tracked = track(
+            &frozen,
+            &path,
+            &phis,
+            ctx.branch,
+            &prep.q_start,
+            prep.theta_start,
+            options.whole_arm_checking.then_some(d_safe + delta),
+            Some(goal.approach),
+            &options.tracking,
+        )?;
+        timings.tracking += t_track.elapsed().as_secs_f64();
+        let Some(tracked) = tracked.filter(|t| t.converged) else {
+            plan.status = CaptureStatus::TrackingFailed;
+            plan.message = format!("capture at t = {t_cap} s: tracking found no configuration within tracking.tolerance_m at a waypoint (attempt {})", attempt + 1);
+            attempt += 1;
+            last = Some(plan);
+            continue;
+        };
+        record_waypoints(&mut plan, &frozen, &tracked);
+        let t_law = Instant::now();
+        let timed = time_moving(layer, &tracked, &goal, options, stretch)?;
+        timings.time_law += t_law.elapsed().as_secs_f64();
+        let (reference, traj, ve) = match timed {
+            Ok(x) => x,
+            Err(Some(needed)) => {
+                // Too early for this path: the first screened time it fits (the goal moves
+                // with it, so the path is planned again).
+                rounds += 1;
+                idx = sc.ok.iter().position(|&t| t >= needed).unwrap_or(sc.ok.len());
+                plan.message = format!("capture at t = {t_cap} s: the path of {:.3} m needs {needed:.2} s at time_law.max_ee_speed_m_s", plan.summary.path_length_m);
+                last = Some(plan);
+                continue;
+            }
+            Err(None) => {
+                idx += 1;
+                rounds += 1;
+                plan.status = CaptureStatus::LimitsViolated;
+                plan.message = format!(
+                    "capture at t = {t_cap} s: no minimum-jerk motion of the {:.3} m path ends at the grasp point's speed {:.4} m/s within time_law.max_ee_speed_m_s = {v_max} m/s",
+                    plan.summary.path_length_m, goal.velocity.norm()
+                );
+                last = Some(plan);
+                continue;
+            }
+        };
+        // Joint rate limits: at capture the rates are what following the grasp point takes (no
+        // timing changes them); elsewhere a slower motion (a later capture) lowers them.
+        let nv = robot.nv();
+        let n = robot.n_joints();
+        let rows = traj.t.len();
+        let end_rate = |k: usize| traj.v[(rows - 1) * nv + 3 + k].abs() / robot.joint_body(k).velocity_limit;
+        let end_ratio = (0..n).map(end_rate).fold(0.0, Real::max);
+        if end_ratio > 1.0 {
+            let k = (0..n).max_by(|a, b| end_rate(*a).total_cmp(&end_rate(*b))).unwrap_or(0);
+            plan.status = CaptureStatus::LimitsViolated;
+            plan.message = format!(
+                "a matched-velocity capture is not possible within the joint rate limits: following the grasp point at {:.4} m/s at t = {t_cap} s needs joint {} at {:.4} rad/s (limit {} rad/s); the target spins or drifts too fast for this arm",
+                goal.velocity.norm(), k + 1, traj.v[(rows - 1) * nv + 3 + k].abs(), robot.joint_body(k).velocity_limit
+            );
+            plan.trajectory = traj;
+            return finish(plan, timings);
+        }
+        let ratio = (0..n).map(|k| peak(&traj.v, nv, 3 + k) / robot.joint_body(k).velocity_limit).fold(0.0, Real::max);
+        if ratio > 1.0 {
+            stretch *= ratio * 1.05;
+            rounds += 1;
+            plan.message = format!("capture at t = {t_cap} s: the motion breaks a joint rate limit by {ratio:.3}; slower motion next");
+            last = Some(plan);
+            continue;
+        }
+
+        // Exact checks: fixed obstacles, then the target's at the time of each sample.
+        let t_check = Instant::now();
+        let fixed = check_configurations(arm, &layer.obstacles, &traj.q, d_safe);
+        let (between, between_limits) = check_between(layer, &reference, &layer.obstacles, &traj.s, d_safe, delta);
+        let moving = check_moving_samples(arm, target, &traj.t, &traj.q, d_safe)?;
+        let moving_between = check_moving_between(layer, &reference, target, &traj.t, d_safe, delta)?;
+        timings.time_law += t_check.elapsed().as_secs_f64();
+        let per_sample: Vec<Real> = fixed.min_clearance.iter().zip(&moving.min_clearance).map(|(a, b)| a.min(*b)).collect();
+        super::summary::trajectory_summary(&mut plan.summary, &traj, robot, &problem.q0, goal.grasp, &per_sample, &options.clearance);
+        let s = &mut plan.summary;
+        s.duration_s = reference.law.duration;
+        s.motion_start_s = reference.law.start;
+        s.min_clearance_moving_m = moving.min_clearance.iter().copied().fold(Real::INFINITY, Real::min);
+        let mut data = Data::new(robot);
+        let nq = robot.nq();
+        let last_q = &traj.q[(rows - 1) * nq..];
+        let v_ee = ee_velocity(robot, &mut data, last_q, &traj.v[(rows - 1) * nv..])?;
+        let ee = Point2::new(traj.ee[2 * (rows - 1)], traj.ee[2 * (rows - 1) + 1]);
+        let rel_v = v_ee - goal.velocity;
+        s.capture_relative_position_m = vec![ee.x - goal.grasp.x, ee.y - goal.grasp.y];
+        s.capture_relative_velocity_m_s = vec![rel_v.x, rel_v.y];
+        s.capture_relative_speed_m_s = rel_v.norm();
+        s.grasp_speed_m_s = goal.velocity.norm();
+        let phi = arm.pose(Point2::new(last_q[0], last_q[1]), last_q[2], &last_q[3..]).phi;
+        let dir = target.state_at(t_cap).grasp_direction;
+        s.capture_approach_error_rad = (phi - dir + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        super::summary::motion_metrics(s, &traj, nv);
+        plan.trajectory_min_clearance = per_sample;
+        let mut collisions = fixed.collisions;
+        collisions.extend(between);
+        collisions.extend(moving.collisions);
+        collisions.extend(moving_between);
+        let limits_ok = fixed.joint_limits_ok && between_limits;
+        plan.collisions = collisions;
+        plan.trajectory = traj;
+
+        let t_sim = Instant::now();
+        let sim = simulate_plan(&reference, &plan.trajectory, &options.simulation)?;
+        let sim_fixed = check_configurations(arm, &layer.obstacles, &sim.q, d_safe);
+        let sim_moving = check_moving_samples(arm, target, &sim.t, &sim.q, d_safe)?;
+        plan.simulation_min_clearance = sim_fixed.min_clearance.iter().zip(&sim_moving.min_clearance).map(|(a, b)| a.min(*b)).collect();
+        let ns = sim.t.len();
+        let sim_ee = Point2::new(sim.ee[2 * (ns - 1)], sim.ee[2 * (ns - 1) + 1]);
+        let sim_v = ee_velocity(robot, &mut data, &sim.q[(ns - 1) * nq..], &sim.v[(ns - 1) * nv..])?;
+        plan.summary.sim_goal_error_m = (sim_ee - goal.grasp).norm();
+        plan.summary.sim_capture_relative_speed_m_s = (sim_v - goal.velocity).norm();
+        plan.summary.max_sim_ee_error_m = sim.ee_error.iter().copied().fold(0.0, Real::max);
+        plan.summary.angular_momentum_drift = sim.angular_momentum_drift;
+        plan.summary.linear_momentum_drift = sim.linear_momentum_drift;
+        plan.simulation = sim;
+        timings.simulation += t_sim.elapsed().as_secs_f64();
+
+        if !(plan.collisions.is_empty() && limits_ok) {
+            let c = &plan.collisions.first();
+            plan.status = CaptureStatus::InCollision;
+            plan.message = format!(
+                "capture at t = {t_cap} s: the trajectory violates clearance.d_safe_m or the joint limits: {} violating sample(s), first `{}` at {:.4} m from {} (sample {}, attempt {})",
+                crate::layers::trajectory_check::violation_count(&plan.collisions),
+                c.map_or("-", |c| c.body.as_str()),
+                c.map_or(0.0, |c| c.distance_m),
+                c.map_or("-", |c| c.obstacle.as_str()),
+                c.map_or(0, |c| c.sample),
+                attempt + 1
+            );
+            // Another tree (next seed), more margin and the next capture time: the target's
+            // obstacles stood still at the capture time while the tree grew.
+            margin *= 2.0;
+            attempt += 1;
+            idx += 1;
+            last = Some(plan);
+            continue;
+        }
+        if let Some((status, why)) = final_verdict(&plan, robot, problem.grasp.tolerance_m) {
+            plan.status = status;
+            plan.message = format!("capture at t = {t_cap} s: {why}");
+            return finish(plan, timings);
+        }
+        let s = &plan.summary;
+        let tol_v = target.velocity_tolerance;
+        if !(s.capture_relative_speed_m_s <= tol_v && s.sim_capture_relative_speed_m_s <= tol_v) {
+            plan.status = CaptureStatus::ToleranceNotReached;
+            plan.message = format!(
+                "capture at t = {t_cap} s: the end effector moves {:.3e} m/s (simulation {:.3e} m/s) relative to the grasp point; target.velocity_tolerance_m_s = {tol_v} m/s",
+                s.capture_relative_speed_m_s, s.sim_capture_relative_speed_m_s
+            );
+            return finish(plan, timings);
+        }
+        plan.status = CaptureStatus::Exact;
+        plan.message = format!(
+            "captured the moving grasp point at t = {t_cap} s (motion from t = {:.2} s) within {:.2e} m and {:.2e} m/s; every body at least {d_safe} m from every fixed and moving obstacle (attempt {}, margin {margin} m, end speed {ve:.4} m/s)",
+            s.motion_start_s, s.goal_error_m, s.capture_relative_speed_m_s, attempt + 1
+        );
+        return finish(plan, timings);
+    }
+    let plan = last.unwrap_or_else(|| {
+        outcome(
+            CaptureStatus::UnreachableGoal,
+            format!(
+                "no screened capture time in target.capture_window_s = [{lo}, {hi}] s leaves the end effector time to get there at time_law.max_ee_speed_m_s = {v_max} m/s ({} of {n_times} times screened clear)",
+                sc.ok.len()
+            ),
+        )
+    });
+    finish(plan, timings)
+}
