@@ -20,6 +20,8 @@ def bench_capture(
     out: Path = typer.Option(Path("out/bench/capture"), "--out", help="Output folder: problems/, results.csv, summary.json."),
     time_limit: float = typer.Option(None, "--time-limit", help="Planner wall-clock limit per attempt, s (default: the "
                                      "scenario's, none: the tree is bounded by its iteration budget only)."),
+    moving: float = typer.Option(None, "--moving", help="Moving-target problems (issue 14) spinning up to this rate, deg/s "
+                                 "(e.g. 5); absent: the fixed-grasp problems."),
 ) -> None:
     """Plan generated capture problems with default options and check every result exactly."""
     from rich.console import Console
@@ -39,7 +41,8 @@ def bench_capture(
                 def tick(done: int, total: int, label: str) -> None:
                     bar.update(task, completed=done, total=total, description=label)
 
-                summary = capture_bench.run(problems, seed, out, robot_path, variants, progress=tick, time_limit_s=time_limit)
+                summary = capture_bench.run(problems, seed, out, robot_path, variants, progress=tick, time_limit_s=time_limit,
+                                             moving_max_spin_deg_s=moving)
         else:
             step = [0]
 
@@ -48,7 +51,8 @@ def bench_capture(
                     typer.echo(f"[bench capture] {done}/{total} {label}", err=True)
                     step[0] = done + max(1, total // 10)
 
-            summary = capture_bench.run(problems, seed, out, robot_path, variants, progress=line, time_limit_s=time_limit)
+            summary = capture_bench.run(problems, seed, out, robot_path, variants, progress=line, time_limit_s=time_limit,
+                                         moving_max_spin_deg_s=moving)
     except InvalidInputError as err:
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2) from None

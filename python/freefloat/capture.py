@@ -122,7 +122,9 @@ class CaptureScenario:
 
     @property
     def grasp_point(self) -> Array:
-        """Grasp point, inertial frame (m)."""
+        """Grasp point, inertial frame (m); with a ``[target]``, where it is at t = 0."""
+        if self.file.target is not None:
+            return np.asarray(self.file.target.grasp_at(0.0)[0], dtype=float)
         return np.array(self.file.grasp.point_m, dtype=float)
 
     def spec(self, *, seed: int | None = None, whole_arm_checking: bool | None = None) -> dict[str, Any]:
@@ -434,6 +436,20 @@ class SimulationTrace:
 
 
 @dataclasses.dataclass(frozen=True)
+class TargetTrace:
+    """The target at each trajectory row (scenarios with a ``[target]``)."""
+
+    __repr__ = _repr.compact
+
+    pose: Array
+    """(N, 3) centre x, y (m, inertial) and attitude θ (rad)."""
+    grasp: Array
+    """(N, 2) grasp point, inertial, m."""
+    grasp_velocity: Array
+    """(N, 2) grasp point velocity, inertial, m/s."""
+
+
+@dataclasses.dataclass(frozen=True)
 class CaptureResult:
     """The result of :func:`plan_capture`. ``status`` is one of :data:`STATUSES`; arrays are
     empty when the pipeline stopped before producing them."""
@@ -459,6 +475,16 @@ class CaptureResult:
     """The dynamic stages' reports in order (``name``, ``objective_before``, ``objective_after``,
     ``kept``, ``detail``, ``time_s``); empty for policy ``none``."""
     scenario: CaptureScenario = dataclasses.field(repr=False, compare=False)
+    target: TargetTrace | None = None
+    """The target at each trajectory row; ``None`` without a ``[target]``."""
+
+    @property
+    def capture_grasp_point(self) -> Array:
+        """Where the grasp point is at the end of the trajectory (the capture), inertial, m; the
+        fixed grasp point without a moving target or without a trajectory."""
+        if self.target is not None and len(self.target.grasp):
+            return self.target.grasp[-1]
+        return self.scenario.grasp_point
 
     @property
     def solved(self) -> bool:
@@ -493,7 +519,7 @@ class CaptureResult:
         out["n_violations"] = violation_count(self.collisions)
         out["stopping_stage"] = STOPPING_STAGE.get(self.status)
         nodes = self.tree.nodes
-        out["closest_approach_m"] = (float(np.min(np.linalg.norm(nodes - self.scenario.grasp_point, axis=1)))
+        out["closest_approach_m"] = (float(np.min(np.linalg.norm(nodes - self.capture_grasp_point, axis=1)))
                                      if len(nodes) else None)
         out["pruned_by_reason"] = {r: self.pruned.reason.count(r) for r in sorted(set(self.pruned.reason))}
         return _plain(out)
@@ -589,6 +615,9 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
         summary=dict(raw.get("summary") or {}),
         stages=[dict(r) for r in raw.get("stages") or []],
         scenario=scenario,
+        target=None if raw.get("target") is None else TargetTrace(
+            pose=_rows(raw["target"].get("pose"), 3), grasp=_rows(raw["target"].get("grasp"), 2),
+            grasp_velocity=_rows(raw["target"].get("grasp_velocity"), 2)),
     )
 
 

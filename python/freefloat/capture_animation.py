@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from freefloat import figure_style as fs
-from freefloat.capture_plots import BASE_OBSTACLE, _frame, _start_goal, body_outlines, draw_obstacles, draw_robot, obstacle_outline
+from freefloat.capture_plots import BASE_OBSTACLE, TARGET_OBSTACLE, _frame, _start_goal, body_outlines, draw_obstacles, draw_robot, obstacle_outline
 
 if TYPE_CHECKING:
     from freefloat.capture import CaptureResult
@@ -37,7 +37,7 @@ class _Panel:
         self.q, self.ee, self.t, self.idx = tr.q, tr.ee, tr.t, idx
         self.outlines = body_outlines(sc.robot, tr.q[idx])
         _frame(ax, result, [tr.ee])
-        draw_obstacles(ax, sc, tr.q[0], base=False)
+        draw_obstacles(ax, sc, tr.q[0], base=False, target=result.target is None)
         _start_goal(ax, result)
         ax.set_title(label)
         self.moving: list[tuple[Any, Any]] = []
@@ -46,6 +46,14 @@ class _Panel:
             style = {**BASE_OBSTACLE, "animated": True}
             patch = Circle(geo[0], geo[1], **style) if kind == "circle" else Polygon(geo, closed=True, **style)
             self.moving.append((o, ax.add_patch(patch)))
+        # The target's obstacles turn and drift with it (issue 14): placed at its pose of each frame.
+        self.target_pose = result.target.pose if result.target is not None and len(result.target.pose) else None
+        self.turning: list[tuple[Any, Any]] = []
+        for o in sc.file.target.obstacles if sc.file.target is not None and self.target_pose is not None else []:
+            kind, geo = obstacle_outline(o, self.target_pose[0])
+            style = {**TARGET_OBSTACLE, "animated": True}
+            patch = Circle(geo[0], geo[1], **style) if kind == "circle" else Polygon(geo, closed=True, **style)
+            self.turning.append((o, ax.add_patch(patch)))
         self.bodies = draw_robot(ax, self.outlines[0])
         (self.base_trace,) = ax.plot([], [], color=fs.BASE_TRACE, linewidth=1.2, zorder=6, animated=True)
         (self.ee_trace,) = ax.plot([], [], color=fs.PATH, linewidth=1.0, zorder=6, animated=True)
@@ -55,7 +63,7 @@ class _Panel:
         self.ax = ax
 
     def artists(self) -> list[Any]:
-        return [p for _, p in self.moving] + self.bodies + [self.base_trace, self.ee_trace, self.clock]
+        return [p for _, p in self.moving] + [p for _, p in self.turning] + self.bodies + [self.base_trace, self.ee_trace, self.clock]
 
     def place(self, k: int) -> None:
         """Moves the artists to frame ``k``; a run shorter than another holds its last pose."""
@@ -63,6 +71,12 @@ class _Panel:
         i = int(self.idx[k])
         for o, patch in self.moving:
             kind, geo = obstacle_outline(o, self.q[i])
+            if kind == "circle":
+                patch.set_center(geo[0])
+            else:
+                patch.set_xy(geo)
+        for o, patch in self.turning:
+            kind, geo = obstacle_outline(o, self.target_pose[i])
             if kind == "circle":
                 patch.set_center(geo[0])
             else:

@@ -80,11 +80,21 @@ def check_exact(result: CaptureResult) -> tuple[bool, float, int]:
     d_safe = sc.spec()["clearance"].get("d_safe_m", 0.05)
     tol = sc.spec()["grasp"].get("tolerance_m", 1e-3)
     violations = len({c["sample"] for c in check.collisions})
-    goal = float(np.linalg.norm(traj.ee[-1] - sc.grasp_point))
+    # A moving target (issue 14): the grasp point where it is at the capture, the end-effector
+    # velocity relative to it (the core's EE Jacobian) and the clearance to the target's
+    # obstacles at each row's time (the core's moving check, in trajectory.min_clearance).
+    goal = float(np.linalg.norm(traj.ee[-1] - result.capture_grasp_point))
+    clearance = float(np.min(check.min_clearance))
+    moving_ok = True
+    if result.target is not None and sc.file.target is not None and sc.file.target.moving:
+        clearance = min(clearance, float(np.min(traj.min_clearance)))
+        tol_v = sc.file.target.velocity_tolerance_m_s or 1e-3
+        moving_ok = (_num(result.summary.get("capture_relative_speed_m_s")) <= tol_v
+                     and _num(result.summary.get("sim_capture_relative_speed_m_s")) <= tol_v)
     open_loop = _num(result.summary.get("sim_goal_error_m"))
-    ok = (violations == 0 and check.joint_limits_ok and float(np.min(check.min_clearance)) >= d_safe and goal <= tol
-          and open_loop <= OPEN_LOOP_BOUND_M)
-    return ok, float(np.min(check.min_clearance)), violations
+    ok = (violations == 0 and check.joint_limits_ok and clearance >= d_safe and goal <= tol
+          and open_loop <= OPEN_LOOP_BOUND_M and moving_ok)
+    return ok, clearance, violations
 
 
 def row(problem: GeneratedProblem, variant: str, result: CaptureResult) -> dict[str, Any]:
@@ -149,14 +159,22 @@ def summarize(rows: list[dict[str, Any]], variants: Sequence[str]) -> dict[str, 
 
 
 def run(n: int, seed: int, out_dir: Path, robot: str | Path = DEFAULT_ROBOT, variants: str | Sequence[str] = DEFAULT_VARIANTS,
-        progress: Callable[[int, int, str], None] | None = None, time_limit_s: float | None = None) -> dict[str, Any]:
+        progress: Callable[[int, int, str], None] | None = None, time_limit_s: float | None = None,
+        moving_max_spin_deg_s: float | None = None) -> dict[str, Any]:
     """Generates ``n`` problems into ``out_dir/problems``, plans each with each variant,
     writes ``out_dir/results.csv`` and ``out_dir/summary.json``; returns the summary.
-    ``progress(done, total, label)`` is called before each plan."""
+    ``progress(done, total, label)`` is called before each plan. With ``moving_max_spin_deg_s``
+    the problems have a moving target spinning up to that rate
+    (:mod:`freefloat.moving_target_generator`)."""
     names = parse_variants(variants)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    problems = generate_capture_problems(n, seed, robot, out_dir / "problems")
+    if moving_max_spin_deg_s is not None:
+        from freefloat.moving_target_generator import generate_moving_capture_problems
+
+        problems = generate_moving_capture_problems(n, seed, robot, out_dir / "problems", max_spin_rad_s=math.radians(moving_max_spin_deg_s))
+    else:
+        problems = generate_capture_problems(n, seed, robot, out_dir / "problems")
     rows: list[dict[str, Any]] = []
     total = len(problems) * len(names)
     with open(out_dir / "results.csv", "w", newline="", encoding="utf-8") as fh:
@@ -176,6 +194,7 @@ def run(n: int, seed: int, out_dir: Path, robot: str | Path = DEFAULT_ROBOT, var
                 w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in COLUMNS})
                 fh.flush()
     limit = f" --time-limit {time_limit_s}" if time_limit_s is not None else ""
+    limit += f" --moving {moving_max_spin_deg_s}" if moving_max_spin_deg_s is not None else ""
     summary = {"command": f"freefloat bench capture --problems {n} --seed {seed} --robot {robot} --variants {','.join(names)}{limit}",
                "robot": str(robot), "seed": seed, "variants": list(names), "open_loop_bound_m": OPEN_LOOP_BOUND_M,
                "results": summarize(rows, names)}

@@ -35,27 +35,36 @@ GIF = "capture.gif"
 _FIGURE_STEMS = {Path(n).stem for n in FIGURES}
 
 
-def csv_columns(n_joints: int) -> list[str]:
-    """The columns of ``trajectory.csv`` for an arm of ``n_joints`` joints."""
+#: Columns ``trajectory.csv`` gains for a scenario with a ``[target]`` (issue 14).
+TARGET_COLUMNS = ["target_x", "target_y", "target_theta", "grasp_x", "grasp_y", "grasp_vx", "grasp_vy"]
+
+
+def csv_columns(n_joints: int, target: bool = False) -> list[str]:
+    """The columns of ``trajectory.csv`` for an arm of ``n_joints`` joints (with the target's
+    pose and the grasp point's position and velocity when the scenario has a ``[target]``)."""
     j = range(1, n_joints + 1)
     return (["t", "base_x", "base_y", "base_theta", "base_vx", "base_vy", "base_omega"]
             + [f"q{i}" for i in j] + [f"dq{i}" for i in j] + [f"ddq{i}" for i in j] + [f"tau{i}" for i in j]
-            + ["ee_x", "ee_y", "min_clearance"])
+            + ["ee_x", "ee_y", "min_clearance"] + (TARGET_COLUMNS if target else []))
 
 
 def trajectory_table(result: CaptureResult) -> np.ndarray:
-    """The rows of ``trajectory.csv`` (N, 7 + 4 n + 3), SI."""
+    """The rows of ``trajectory.csv`` (N, 7 + 4 n + 3 [+ 7 with a target]), SI."""
     tr = result.trajectory
     n = result.scenario.robot.n_joints
+    extra = len(TARGET_COLUMNS) if result.target is not None else 0
     if len(tr.t) == 0:
-        return np.zeros((0, 10 + 4 * n))
-    return np.column_stack([tr.t, tr.q[:, :3], tr.v[:, :3], tr.q[:, 3:], tr.v[:, 3:], tr.a[:, 3:], tr.tau, tr.ee[:, :2], tr.min_clearance])
+        return np.zeros((0, 10 + 4 * n + extra))
+    cols = [tr.t, tr.q[:, :3], tr.v[:, :3], tr.q[:, 3:], tr.v[:, 3:], tr.a[:, 3:], tr.tau, tr.ee[:, :2], tr.min_clearance]
+    if result.target is not None:
+        cols += [result.target.pose, result.target.grasp, result.target.grasp_velocity]
+    return np.column_stack(cols)
 
 
 def write_csv(result: CaptureResult, path: Path) -> Path:
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(csv_columns(result.scenario.robot.n_joints))
+        w.writerow(csv_columns(result.scenario.robot.n_joints, result.target is not None))
         for row in trajectory_table(result):
             w.writerow([repr(float(x)) for x in row])
     return path

@@ -64,9 +64,24 @@ def obstacle_outline(o: Any, base_q: np.ndarray | None = None) -> tuple[str, Any
     return ("circle", (center, radius)) if verts is None else ("polygon", verts)
 
 
+#: The target's own obstacles (issue 14), drawn at the target's pose of the moment.
+TARGET_OBSTACLE = {"facecolor": "tab:gray", "edgecolor": "0.15", "linewidth": 0.6, "alpha": 0.8, "zorder": 2, "hatch": "//"}
+
+
+def capture_pose(result: CaptureResult) -> np.ndarray | None:
+    """The target's pose ``[x, y, θ]`` at the capture (last trajectory row), or at t = 0 without a
+    trajectory; ``None`` without a target."""
+    if result.target is not None and len(result.target.pose):
+        return result.target.pose[-1]
+    t = result.scenario.file.target
+    return None if t is None else t.pose_at(0.0)[0]
+
+
 def draw_obstacles(ax: Axes, scenario: CaptureScenario, base_q: np.ndarray, *, label: bool = True, keep_out: bool = True,
-                   base: bool = True) -> None:
-    """Inertial obstacles (grey, numbered), base-frame obstacles at ``base_q`` (olive) and keep-out zones (red dashed)."""
+                   base: bool = True, target: bool = True, target_pose: np.ndarray | None = None,
+                   target_style: dict[str, Any] | None = None) -> None:
+    """Inertial obstacles (grey, numbered), base-frame obstacles at ``base_q`` (olive), keep-out zones (red dashed)
+    and the target's obstacles at ``target_pose`` ``[x, y, θ]`` (hatched; default: where the target is at t = 0)."""
     from matplotlib.patches import Circle, Polygon
 
     def add(o: Any, style: dict[str, Any], q: np.ndarray | None, text: str | None) -> None:
@@ -89,6 +104,10 @@ def draw_obstacles(ax: Axes, scenario: CaptureScenario, base_q: np.ndarray, *, l
     if keep_out:
         for o in f.keep_out:
             add(o, KEEP_OUT, None, None)
+    if f.target is not None and target:
+        pose = f.target.pose_at(0.0)[0] if target_pose is None else np.asarray(target_pose, dtype=float)
+        for o in f.target.obstacles:
+            add(o, target_style or TARGET_OBSTACLE, pose, None)
 
 
 def body_outlines(robot: Robot, qs: np.ndarray) -> list[list[tuple[str, Any]]]:
@@ -139,7 +158,8 @@ def _frame(ax: Axes, result: CaptureResult, extra: Sequence[np.ndarray] = (), *,
     """Equal axes covering the sampling bounds, the robot at start and the extra points
     (``paths_only``: only the extra points and the grasp point, for a close-up of the paths)."""
     sc = result.scenario
-    pts = [sc.grasp_point[None, :]] if paths_only else [sc.grasp_point[None, :], sc.q0[None, :2]]
+    grasp = result.capture_grasp_point[None, :]
+    pts = [grasp] if paths_only else [grasp, sc.q0[None, :2]]
     f = sc.file
     if paths_only:
         pass
@@ -175,7 +195,9 @@ def _start_goal(ax: Axes, result: CaptureResult) -> None:
     sc = result.scenario
     ee0 = sc.robot.ee_position_batch(sc.q0[None, :])[0, :2]
     ax.plot(*ee0, "o", color="tab:orange", zorder=7, label="EE start")
-    ax.plot(*sc.grasp_point, "*", color="tab:purple", markersize=12, zorder=7, label="grasp point")
+    moving = sc.file.target is not None and sc.file.target.moving
+    ax.plot(*result.capture_grasp_point, "*", color="tab:purple", markersize=12, zorder=7,
+            label="grasp point at capture" if moving else "grasp point")
 
 
 # ---- Fig. 11: tree expansion ----
@@ -210,7 +232,7 @@ def plot_tree_expansion(result: CaptureResult, path: Path) -> Path:
     marks = [max(1, int(round(last * f))) for f in (0.1, 0.25, 0.5, 1.0)]
     fig, axes = plt.subplots(2, 2, figsize=(fs.FULL_WIDTH, fs.FULL_WIDTH), sharex=True, sharey=True)
     for ax, it, tag in zip(axes.flat, marks, "abcd"):
-        draw_obstacles(ax, result.scenario, result.scenario.q0)
+        draw_obstacles(ax, result.scenario, result.scenario.q0, target_pose=capture_pose(result))
         ax.add_collection(LineCollection(snapshot_edges(tree, it), colors=fs.TREE, linewidths=0.4, alpha=0.7, zorder=3))
         if tag == "d" and len(result.ee_path):
             ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], color=fs.PATH, linewidth=2, zorder=5, label="EE path")
@@ -259,7 +281,7 @@ def plot_flexibility(result: CaptureResult, maps: KinematicMaps, path: Path) -> 
     fig, ax = plt.subplots(figsize=(fs.COLUMN_WIDTH * 1.5, fs.COLUMN_WIDTH * 1.3))
     im = ax.imshow(maps.flexibility, origin="lower", extent=_extent(maps), cmap="inferno", vmin=0, vmax=1, zorder=1, interpolation="nearest")
     fig.colorbar(im, ax=ax, label="flexibility (fraction of feasible orientations, –)")
-    draw_obstacles(ax, result.scenario, result.scenario.q0)
+    draw_obstacles(ax, result.scenario, result.scenario.q0, target_pose=capture_pose(result))
     draw_robot(ax, body_outlines(result.scenario.robot, result.scenario.q0)[0], color="tab:cyan")
     _start_goal(ax, result)
     ax.set_xlim(*_extent(maps)[:2])
@@ -286,8 +308,8 @@ def plot_manipulability(result: CaptureResult, maps: KinematicMaps, path: Path, 
         best = np.where(np.all(np.isnan(maps.manipulability), axis=2), np.nan, np.nanmax(np.where(np.isnan(maps.manipulability), -np.inf, maps.manipulability), axis=2))
     im = ax.imshow(best, origin="lower", extent=_extent(maps), cmap="viridis", zorder=1, interpolation="nearest")
     fig.colorbar(im, ax=ax, label="best manipulability (m²)")
-    draw_obstacles(ax, sc, sc.q0)
-    path_pts = result.ee_path if len(result.ee_path) else np.vstack([sc.robot.ee_position_batch(sc.q0[None, :])[0, :2], sc.grasp_point])
+    draw_obstacles(ax, sc, sc.q0, target_pose=capture_pose(result))
+    path_pts = result.ee_path if len(result.ee_path) else np.vstack([sc.robot.ee_position_batch(sc.q0[None, :])[0, :2], result.capture_grasp_point])
     ax.plot(path_pts[:, 0], path_pts[:, 1], color="tab:red", linewidth=1.5, zorder=5)
     pts = _along(path_pts, n_points)
     ax.plot(pts[:, 0], pts[:, 1], "o", color="white", markeredgecolor="k", zorder=6)
@@ -354,7 +376,7 @@ def plot_pruned(result: CaptureResult, path: Path) -> Path:
 
     plt = _plt()
     fig, ax = plt.subplots(figsize=SQUARE)
-    draw_obstacles(ax, result.scenario, result.scenario.q0)
+    draw_obstacles(ax, result.scenario, result.scenario.q0, target_pose=capture_pose(result))
     ax.add_collection(LineCollection(result.tree.edges(), colors="tab:blue", linewidths=0.3, alpha=0.5, zorder=3))
     ax.plot(result.tree.nodes[:, 0], result.tree.nodes[:, 1], ".", color="tab:blue", markersize=2, zorder=3, label=f"kept ({len(result.tree.nodes)})")
     colors = {"keep_out": "tab:red", "low_flexibility": "magenta", "clearance": "tab:orange", "no_ik": "0.3", "singular": "tab:cyan"}
@@ -380,7 +402,7 @@ def plot_path(result: CaptureResult, path: Path) -> Path:
 
     plt = _plt()
     fig, ax = plt.subplots(figsize=SQUARE)
-    draw_obstacles(ax, result.scenario, result.scenario.q0)
+    draw_obstacles(ax, result.scenario, result.scenario.q0, target_pose=capture_pose(result))
     ax.add_collection(LineCollection(result.tree.edges(), colors="0.7", linewidths=0.3, zorder=3))
     ax.plot(result.ee_path[:, 0], result.ee_path[:, 1], "o-", color="tab:green", markersize=3, linewidth=1.2, zorder=5, label="planned EE path (tree-expanding layer)")
     ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color="tab:red", linewidth=1.0, zorder=6, label="timed trajectory")
@@ -415,7 +437,7 @@ def plot_energy_map(result: CaptureResult, path: Path, n: int = 60) -> Path:
     grid = default_maps(sc, n=2)  # the same extent as the kinematic maps
     xs = np.linspace(grid.xs[0], grid.xs[-1], n)
     ys = np.linspace(grid.ys[0], grid.ys[-1], n)
-    start, goal = result.ee_path_kinematic[0], sc.grasp_point
+    start, goal = result.ee_path_kinematic[0], result.capture_grasp_point
     direction = float(np.arctan2(goal[1] - start[1], goal[0] - start[0]))
     emap = sc.energy_map(xs, ys, direction)
     extent = [xs[0], xs[-1], ys[0], ys[-1]]
@@ -426,7 +448,7 @@ def plot_energy_map(result: CaptureResult, path: Path, n: int = 60) -> Path:
     vmax = float(np.percentile(finite, 95)) if finite.size else None
     im = ax.imshow(emap.energy, origin="lower", extent=extent, cmap="magma_r", vmax=vmax, zorder=1, interpolation="nearest")
     fig.colorbar(im, ax=ax, label="T_min per unit EE speed (J/(m/s)²)", extend="max")
-    draw_obstacles(ax, sc, sc.q0)
+    draw_obstacles(ax, sc, sc.q0, target_pose=capture_pose(result))
     ax.plot(result.ee_path_kinematic[:, 0], result.ee_path_kinematic[:, 1], "o--", color=fs.BEFORE, markersize=3, linewidth=1.0, zorder=5, label="before the dynamic layers")
     ax.plot(result.trajectory.ee[:, 0], result.trajectory.ee[:, 1], color=fs.AFTER, linewidth=1.2, zorder=6, label="after (executed)")
     _start_goal(ax, result)
@@ -452,7 +474,7 @@ def plot_dynamic_path(result: CaptureResult, path: Path) -> Path:
     plt = _plt()
     sc = result.scenario
     fig, ax = plt.subplots(figsize=SQUARE)
-    draw_obstacles(ax, sc, sc.q0)
+    draw_obstacles(ax, sc, sc.q0, target_pose=capture_pose(result))
     before, after = result.ee_path_kinematic, result.ee_path
     ax.plot(before[:, 0], before[:, 1], "o--", color=fs.BEFORE, markersize=4, linewidth=1.0, zorder=5, label="tree + kinematic layers")
     ax.plot(after[:, 0], after[:, 1], color="tab:orange", linewidth=2.0, alpha=0.7, zorder=5, label="after the dynamic layers (planned)")
@@ -482,7 +504,19 @@ def _draw_snapshots(ax: Axes, result: CaptureResult, collisions_by_sample: dict[
     q = result.trajectory.q
     idx = _snapshot_indices(len(q))
     outlines = body_outlines(sc.robot, q[idx])
-    draw_obstacles(ax, sc, q[-1])
+    draw_obstacles(ax, sc, q[-1], target_pose=capture_pose(result))
+    if result.target is not None and sc.file.target is not None and sc.file.target.moving:
+        # The target at each snapshot's instant, light to dark like the arm, and the grasp
+        # point's track.
+        for j, i in enumerate(idx[:-1]):
+            style = {**TARGET_OBSTACLE, "alpha": 0.12 + 0.4 * j / max(1, len(idx) - 1), "hatch": None}
+            pose = result.target.pose[int(i)]
+            for o in sc.file.target.obstacles:
+                kind, geo = obstacle_outline(o, pose)
+                from matplotlib.patches import Circle, Polygon
+                ax.add_patch(Circle(geo[0], geo[1], **style) if kind == "circle" else Polygon(geo, closed=True, **style))
+        ax.plot(result.target.grasp[:, 0], result.target.grasp[:, 1], ":", color="tab:purple", linewidth=1.0, zorder=6,
+                label="grasp point track")
     for j, (i, outline) in enumerate(zip(idx, outlines)):
         alpha = 0.25 + 0.75 * j / max(1, len(idx) - 1)
         hl = collisions_by_sample.get(int(i)) if collisions_by_sample else None

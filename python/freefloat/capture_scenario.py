@@ -47,9 +47,50 @@ class GraspFile(StrictModel):
     """The grasp point on the debris (inertial frame) and an optional range of approach
     orientations of the end effector (inertial frame, rad, ``[min, max]``)."""
 
-    point_m: Point
+    #: Required without a ``[target]`` (which carries the grasp point), absent with one.
+    point_m: Point | None = None
     tolerance_m: Finite | None = None
     approach_rad: tuple[Finite, Finite] | None = None
+
+
+class TargetFile(StrictModel):
+    """The target body (issue 14): pose of its centre at t = 0 and constant velocity and spin
+    (inertial), the grasp point, the grasp direction and the obstacles fixed to it (body frame).
+    Spin 0 and velocity 0 is a static target: the fixed-grasp capture."""
+
+    center_m: Point
+    angle_rad: Finite = 0.0
+    velocity_m_s: Point = (0.0, 0.0)
+    spin_rad_s: Finite = 0.0
+    grasp_point_m: Point
+    grasp_direction_rad: Finite
+    approach_tolerance_rad: Finite | None = None
+    capture_window_s: tuple[Finite, Finite] | None = None
+    capture_step_s: Finite | None = None
+    approach_length_m: Finite | None = None
+    velocity_tolerance_m_s: Finite | None = None
+    obstacles: list[Obstacle] = []
+
+    @property
+    def moving(self) -> bool:
+        return self.spin_rad_s != 0.0 or tuple(self.velocity_m_s) != (0.0, 0.0)
+
+    def pose_at(self, t: Any) -> Any:
+        """``(N, 3)`` rows ``[x, y, θ]`` of the centre and attitude at times ``t`` (s)."""
+        import numpy as np
+
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return np.column_stack([self.center_m[0] + self.velocity_m_s[0] * t, self.center_m[1] + self.velocity_m_s[1] * t,
+                                self.angle_rad + self.spin_rad_s * t])
+
+    def grasp_at(self, t: Any) -> Any:
+        """``(N, 2)`` grasp point (inertial) at times ``t`` (s)."""
+        import numpy as np
+
+        p = self.pose_at(t)
+        c, s = np.cos(p[:, 2]), np.sin(p[:, 2])
+        gx, gy = self.grasp_point_m
+        return np.column_stack([p[:, 0] + c * gx - s * gy, p[:, 1] + s * gx + c * gy])
 
 
 class BoundsFile(StrictModel):
@@ -164,7 +205,9 @@ class CaptureScenarioFile(StrictModel):
     #: A robot file path (relative to the scenario file) or an inline robot table.
     robot: Str | RobotFile
     start: StartFile
-    grasp: GraspFile
+    grasp: GraspFile = GraspFile()
+    #: The moving target carrying the grasp point (issue 14); absent: the grasp point is fixed.
+    target: TargetFile | None = None
     bounds: BoundsFile | None = None
     obstacles: list[Obstacle] = []
     base_obstacles: list[Obstacle] = []

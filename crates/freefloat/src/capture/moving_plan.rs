@@ -105,57 +105,98 @@ fn checker_settings(ctx: &Context<'_>, problem: &CaptureProblem, margin: Real, g
     }
 }
 
-/// Why screened capture times were rejected, for the message when none is left.
-#[derive(Default)]
-struct Screen {
-    ok: Vec<Real>,
-    out_of_reach: usize,
-    too_fast: usize,
-    ee_blocked: usize,
-    no_configuration: usize,
+/// What the screen says of one candidate capture time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Verdict {
+    Ok,
+    OutOfReach,
+    TooFast,
+    EeBlocked,
+    NoConfiguration,
 }
 
-fn screen(ctx: &Context<'_>, problem: &CaptureProblem, target: &Target) -> Result<Screen> {
-    let options = ctx.options;
-    let layer = &ctx.prep.layer;
-    let (r_min, r_max) = layer.arm.reach_annulus();
-    let v_max = max_speed(options);
-    let d_safe = options.clearance.d_safe_m;
-    let mut out = Screen::default();
-    for t in target.capture_times() {
+/// The screen of the candidate capture times (module documentation, step 1), evaluated lazily
+/// in time order and cached: a plan usually needs only the first few clear times after its
+/// earliest possible one, a failure message all of them.
+struct Screener<'a, 'c> {
+    ctx: &'a Context<'c>,
+    problem: &'a CaptureProblem,
+    target: &'a Target,
+    times: Vec<Real>,
+    verdicts: Vec<Option<Verdict>>,
+}
+
+impl<'a, 'c> Screener<'a, 'c> {
+    fn new(ctx: &'a Context<'c>, problem: &'a CaptureProblem, target: &'a Target) -> Self {
+        let times = target.capture_times();
+        let verdicts = vec![None; times.len()];
+        Screener { ctx, problem, target, times, verdicts }
+    }
+
+    fn verdict(&mut self, i: usize) -> Result<Verdict> {
+        if let Some(v) = self.verdicts[i] {
+            return Ok(v);
+        }
+        let v = self.evaluate(self.times[i])?;
+        self.verdicts[i] = Some(v);
+        Ok(v)
+    }
+
+    fn evaluate(&self, t: Real) -> Result<Verdict> {
+        let (ctx, problem, target) = (self.ctx, self.problem, self.target);
+        let options = ctx.options;
+        let layer = &ctx.prep.layer;
+        let (r_min, r_max) = layer.arm.reach_annulus();
         let goal = goal_at(target, t);
         let r = (goal.grasp - layer.com).norm();
         if r > r_max || r < r_min || (goal.pre - layer.com).norm() > r_max {
-            out.out_of_reach += 1;
-            continue;
+            return Ok(Verdict::OutOfReach);
         }
-        if goal.velocity.norm() > v_max {
-            out.too_fast += 1;
-            continue;
+        if goal.velocity.norm() > max_speed(options) {
+            return Ok(Verdict::TooFast);
         }
         let frozen = frozen_layer(problem, options, layer.com, target, t)?;
         let base = layer.arm.base_for(&layer.com, ctx.prep.theta_start, &ctx.prep.q_start);
+        let d_safe = options.clearance.d_safe_m;
         let ee_clear = |p: &Point2| frozen.obstacles.point_distance(p, &base, ctx.prep.theta_start) >= d_safe;
         if !(ee_clear(&goal.grasp) && ee_clear(&goal.pre)) {
-            out.ee_blocked += 1;
-            continue;
+            return Ok(Verdict::EeBlocked);
         }
         // The whole-arm checker's goal rule at the grasp point and at the pre-grasp point (the
-        // tree's goal), with the approach orientations.
+        // tree's goal), with the approach orientations, on the start's elbow branch (the tree's
+        // motions keep it).
         let mut at_grasp = goal_at(target, t);
         at_grasp.pre = at_grasp.grasp;
         let clear = |g: &Goal| -> Result<bool> {
             let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, options.checker.margin_m, g))?;
-            // On the start's elbow branch: the tree's motions keep it.
             Ok(checker.goal_configurations(&g.pre).iter().any(|c| c.branch == ctx.branch))
         };
-        if !(clear(&at_grasp)? && clear(&goal)?) {
-            out.no_configuration += 1;
-            continue;
-        }
-        out.ok.push(t);
+        Ok(if clear(&at_grasp)? && clear(&goal)? { Verdict::Ok } else { Verdict::NoConfiguration })
     }
-    Ok(out)
+
+    /// The first clear time `≥ from` that also satisfies `admissible` (checked before the
+    /// screen, cheap), if any.
+    fn next_ok(&mut self, from: Real, admissible: &dyn Fn(Real) -> bool) -> Result<Option<Real>> {
+        for i in 0..self.times.len() {
+            let t = self.times[i];
+            if t < from || !admissible(t) {
+                continue;
+            }
+            if self.verdict(i)? == Verdict::Ok {
+                return Ok(Some(t));
+            }
+        }
+        Ok(None)
+    }
+
+    /// Counts of every verdict over the whole window (screens what is left).
+    fn counts(&mut self) -> Result<[usize; 5]> {
+        let mut c = [0usize; 5];
+        for i in 0..self.times.len() {
+            c[self.verdict(i)? as usize] += 1;
+        }
+        Ok(c)
+    }
 }
 
 fn max_speed(options: &CaptureOptions) -> Real {
@@ -288,35 +329,47 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         }
     }
 
-    let t_screen = Instant::now();
-    let sc = screen(&ctx, problem, target)?;
-    timings.kinematic += t_screen.elapsed().as_secs_f64();
     let [lo, hi] = target.window;
-    let n_times = target.capture_times().len();
-    if sc.ok.is_empty() {
-        let msg = format!(
-            "the grasp point is never in the reachable, clear workspace over \
-             target.capture_window_s = [{lo}, {hi}] s ({n_times} times every {} s): {} outside \
-             the reach annulus, {} moving faster than time_law.max_ee_speed_m_s = {} m/s, {} with \
-             the end effector or its pre-grasp point closer than d_safe to an obstacle, {} \
-             without a clear configuration within target.approach_tolerance_rad of the grasp \
-             direction",
-            target.step, sc.out_of_reach, sc.too_fast, max_speed(options), sc.ee_blocked, sc.no_configuration
-        );
-        let status = if sc.too_fast > 0 && sc.out_of_reach + sc.ee_blocked + sc.no_configuration == 0 {
-            CaptureStatus::LimitsViolated
-        } else {
-            CaptureStatus::UnreachableGoal
-        };
-        return finish(outcome(status, msg), timings);
-    }
     let v_max = max_speed(options);
-    // Earliest time the end effector could get there at the allowed speed (straight line).
-    let mut idx = sc
-        .ok
-        .iter()
-        .position(|&t| 1.875 * (goal_at(target, t).grasp - start_pose.ee).norm() / v_max <= t)
-        .unwrap_or(sc.ok.len());
+    let mut screener = Screener::new(&ctx, problem, target);
+    let n_times = screener.times.len();
+    // Earliest time the end effector could get there at the allowed speed (the rest-to-rest
+    // duration of the straight line): a first guess, corrected once the path is known.
+    let straight = |t: Real| 1.875 * (goal_at(target, t).grasp - start_pose.ee).norm() / v_max <= t;
+    let t_screen = Instant::now();
+    let first = screener.next_ok(0.0, &straight)?;
+    timings.kinematic += t_screen.elapsed().as_secs_f64();
+    if first.is_none() {
+        let t_screen = Instant::now();
+        let [ok, out_of_reach, too_fast, ee_blocked, no_configuration] = screener.counts()?;
+        timings.kinematic += t_screen.elapsed().as_secs_f64();
+        if ok == 0 {
+            let msg = format!(
+                "the grasp point is never in the reachable, clear workspace over \
+                 target.capture_window_s = [{lo}, {hi}] s ({n_times} times every {} s): {out_of_reach} \
+                 outside the reach annulus, {too_fast} moving faster than \
+                 time_law.max_ee_speed_m_s = {v_max} m/s, {ee_blocked} with the end effector or \
+                 its pre-grasp point closer than d_safe to an obstacle, {no_configuration} without a \
+                 clear configuration within target.approach_tolerance_rad of the grasp direction",
+                target.step
+            );
+            // Too fast wherever it is in reach: the spin (or drift) is the reason.
+            let status = if too_fast > 0 && ee_blocked + no_configuration == 0 {
+                CaptureStatus::LimitsViolated
+            } else {
+                CaptureStatus::UnreachableGoal
+            };
+            return finish(outcome(status, msg), timings);
+        }
+        let msg = format!(
+            "the grasp point is in the reachable, clear workspace at {ok} of {n_times} times of \
+             target.capture_window_s = [{lo}, {hi}] s, but at none of them after the \
+             {:.1} s the end effector needs to get there at time_law.max_ee_speed_m_s = {v_max} m/s",
+            1.875 * (target.state_at(hi).grasp - start_pose.ee).norm() / v_max
+        );
+        return finish(outcome(CaptureStatus::UnreachableGoal, msg), timings);
+    }
+    let mut next = first;
     let mut margin = options.checker.margin_m;
     let mut last: Option<CapturePlan> = None;
     let mut attempt = 0usize;
@@ -324,7 +377,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
     let mut stretch = 1.0;
     let mut tree_failures: u32 = 0;
     while attempt < options.checker.max_attempts && rounds <= RETIME_ROUNDS {
-        let Some(&t_cap) = sc.ok.get(idx) else { break };
+        let Some(t_cap) = next else { break };
         if let Some(t) = ctx.over_time() {
             let mut plan = last.take().unwrap_or_else(|| outcome(CaptureStatus::Timeout, String::new()));
             plan.status = CaptureStatus::Timeout;
@@ -367,7 +420,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 "capture at t = {t_cap} s: the pre-grasp point ({:.4}, {:.4}): {}",
                 goal.pre.x, goal.pre.y, solution.message.clone().unwrap_or_default()
             );
-            idx += 1;
+            next = screener.next_ok(t_cap + 1e-9, &straight)?;
             rounds += 1;
             last = Some(plan);
             continue;
@@ -424,13 +477,13 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 // Too early for this path: the first screened time it fits (the goal moves
                 // with it, so the path is planned again).
                 rounds += 1;
-                idx = sc.ok.iter().position(|&t| t >= needed).unwrap_or(sc.ok.len());
+                next = screener.next_ok(needed, &straight)?;
                 plan.message = format!("capture at t = {t_cap} s: the path of {:.3} m needs {needed:.2} s at time_law.max_ee_speed_m_s", plan.summary.path_length_m);
                 last = Some(plan);
                 continue;
             }
             Err(None) => {
-                idx += 1;
+                next = screener.next_ok(t_cap + 1e-9, &straight)?;
                 rounds += 1;
                 plan.status = CaptureStatus::LimitsViolated;
                 plan.message = format!(
@@ -535,7 +588,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             // obstacles stood still at the capture time while the tree grew.
             margin *= 2.0;
             attempt += 1;
-            idx += 1;
+            next = screener.next_ok(t_cap + 1e-9, &straight)?;
             last = Some(plan);
             continue;
         }
@@ -565,8 +618,9 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         outcome(
             CaptureStatus::UnreachableGoal,
             format!(
-                "no screened capture time in target.capture_window_s = [{lo}, {hi}] s leaves the end effector time to get there at time_law.max_ee_speed_m_s = {v_max} m/s ({} of {n_times} times screened clear)",
-                sc.ok.len()
+                "no clear capture time in target.capture_window_s = [{lo}, {hi}] s was left to try \
+                 ({n_times} times every {} s)",
+                target.step
             ),
         )
     });

@@ -392,6 +392,14 @@ pub(crate) fn grasp_of(
                  matched-velocity capture ends moving)",
             ));
         }
+        if options.optimization.policy != super::options::OptimizationPolicy::None {
+            return Err(Error::invalid(
+                "optimization.policy",
+                format!("{:?}", options.optimization.policy).to_lowercase(),
+                "none with a moving target (the dynamic stages move the path's vertices, and the \
+                 final segment along the grasp point's velocity must stay; not built yet)",
+            ));
+        }
         if let TimeLawTiming::Duration(d) = options.time_law.timing {
             return Err(Error::invalid(
                 "time_law.duration_s",
