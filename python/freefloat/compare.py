@@ -109,6 +109,20 @@ def parse_variants(names: str | Sequence[str]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(items))
 
 
+def moving_target(sc: CaptureScenario) -> bool:
+    """True when the scenario's grasp point moves (a ``[target]`` with spin or velocity)."""
+    return sc.file.target is not None and sc.file.target.moving
+
+
+def supported_variants(sc: CaptureScenario, names: Sequence[str]) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(the variants of ``names`` that can plan ``sc``, the ones skipped): a moving target
+    (issue 14) has no dynamic stages yet, so the multi-layer variants are skipped for it."""
+    if not moving_target(sc):
+        return tuple(names), ()
+    ok = tuple(n for n in names if VARIANTS[n].overrides.get("optimization", {}).get("policy", "none") == "none")
+    return ok, tuple(n for n in names if n not in ok)
+
+
 def _run(sc: CaptureScenario, v: Variant, seed: int | None) -> VariantRun:
     t0 = time.perf_counter()
     result = plan_capture(sc, seed=seed, **v.overrides)
@@ -133,6 +147,14 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
         if value not in VARIANTS:
             raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(ALL)}")
     sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
+    names, skipped = supported_variants(sc, names)
+    if not names:
+        raise InvalidParameterError(f"invalid value for `variants`: {', '.join(skipped)}; allowed on a moving target: unoptimized, "
+                                    "resolved-rate (the dynamic stages are not built for a moving grasp point)")
+    if candidate in skipped or candidate not in names:
+        candidate = next((n for n in names if n != baseline), baseline)
+    if baseline not in names:
+        baseline = names[0]
     runs: dict[str, VariantRun] = {}
     for name in names:
         if progress is not None:

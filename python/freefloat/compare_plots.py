@@ -126,7 +126,9 @@ def plot_scenario(c: Comparison, path: Path) -> Path:
     plt = _plt()
     sc = c.scenario
     fig, ax = plt.subplots(figsize=(fs.COLUMN_WIDTH * 1.6, fs.COLUMN_WIDTH * 1.6))
-    capture_plots.draw_obstacles(ax, sc, sc.q0)
+    solved = next((r.result for r in c.runs.values() if r.result is not None and r.solved), None)
+    # A moving target at its pose at the capture of the first solved variant (issue 14).
+    capture_plots.draw_obstacles(ax, sc, sc.q0, target_pose=None if solved is None else capture_plots.capture_pose(solved))
     capture_plots.draw_robot(ax, capture_plots.body_outlines(sc.robot, sc.q0)[0], color="0.35")
     drawn = _drawn(c)
     for r in drawn:

@@ -122,7 +122,20 @@ def _scenario(c: Comparison) -> str:
         ("grasp point", f"({sc.grasp_point[0]:g}, {sc.grasp_point[1]:g}) m, inertial"),
         ("seed", str(c.seed)),
     ]
-    groups = (("obstacles (inertial)", f.obstacles), ("obstacles (base frame)", f.base_obstacles), ("keep-out zones", f.keep_out))
+    groups = [("obstacles (inertial)", f.obstacles), ("obstacles (base frame)", f.base_obstacles), ("keep-out zones", f.keep_out)]
+    if f.target is not None:
+        t = f.target
+        items[5] = ("grasp point", f"({t.grasp_point_m[0]:g}, {t.grasp_point_m[1]:g}) m on the target (body frame), "
+                                   f"({sc.grasp_point[0]:.4g}, {sc.grasp_point[1]:.4g}) m inertial at t = 0")
+        items.append(("target", f"centre ({t.center_m[0]:g}, {t.center_m[1]:g}) m and attitude {t.angle_rad:g} rad at t = 0, "
+                                f"velocity ({t.velocity_m_s[0]:g}, {t.velocity_m_s[1]:g}) m/s, spin {t.spin_rad_s:g} rad/s "
+                                f"({math.degrees(t.spin_rad_s):.3g}°/s), grasp direction {t.grasp_direction_rad:g} rad (body frame)"))
+        captures = [f"{name}: t = {r.result.summary.get('capture_time_s', float('nan')):.2f} s, relative speed "
+                    f"{1e3 * r.result.summary.get('capture_relative_speed_m_s', float('nan')):.3f} mm/s"
+                    for name, r in c.runs.items() if r.result is not None and r.solved]
+        if captures:
+            items.append(("capture", "; ".join(captures)))
+        groups.append(("obstacles (target body frame, turning with it)", t.obstacles))
     for label, obs in groups:
         items.append((label, "; ".join(f"{i + 1}: {_obstacle(o)}" for i, o in enumerate(obs)) or "none"))
     return _table(["", ""], [[(escape(k), ""), (escape(v), "text")] for k, v in items])
