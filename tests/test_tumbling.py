@@ -75,7 +75,8 @@ def test_trajectory_csv_and_summary_carry_the_target(planned: ff.CaptureResult, 
 
 def test_snapshots_and_gif_show_the_turning_target(planned: ff.CaptureResult, tmp_path: Path) -> None:
     fig = capture_plots.plot_snapshots(planned, tmp_path / "fig23a_snapshots.png")
-    assert fig.is_file() and "grasp point" in (tmp_path / "fig23a_snapshots.txt").read_text()
+    caption = (tmp_path / "fig23a_snapshots.txt").read_text()
+    assert fig.is_file() and "The target" in caption and "relative speed" in caption, caption
     gif = capture_animation.write_gif([("whole arm", planned)], tmp_path / "capture.gif", frames=4)
     from PIL import Image
 

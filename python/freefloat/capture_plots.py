@@ -540,7 +540,19 @@ def plot_snapshots(result: CaptureResult, path: Path) -> Path:
                            "instants (light to dark in time) planned with whole-arm checking, the drifting base CoM (brown) and "
                            f"the end effector (green); inertial frame, m. The base moved "
                            f"{s.get('base_displacement_m', float('nan')) * 1e3:.1f} mm and turned "
-                           f"{np.degrees(s.get('base_attitude_change_rad', float('nan'))):.2f}°.")
+                           f"{np.degrees(s.get('base_attitude_change_rad', float('nan'))):.2f}°." + _target_caption(result))
+
+
+def _target_caption(result: CaptureResult) -> str:
+    """The caption's sentence on a moving target (issue 14), empty without one."""
+    tg = result.scenario.file.target
+    if result.target is None or tg is None or not tg.moving or not len(result.target.pose):
+        return ""
+    turn = np.degrees(result.target.pose[-1, 2] - result.target.pose[0, 2])
+    s = result.summary
+    return (f" The target (hatched at the capture, light to dark at the snapshots' instants) turned {turn:.1f}° by the capture at "
+            f"t = {s.get('capture_time_s', float('nan')):.2f} s; dotted: the grasp point's track, met at "
+            f"{1e3 * s.get('capture_relative_speed_m_s', float('nan')):.3f} mm/s relative speed.")
 
 
 @styled

@@ -49,6 +49,10 @@ use std::time::Instant;
 /// too early for the planned path (each moves to a later time).
 pub const RETIME_ROUNDS: usize = 6;
 
+/// How much later the next capture time is after a tree that did not reach the pre-grasp
+/// point (s): a goal and a target pose different enough to matter.
+pub const RETRY_TIME_STEP_S: Real = 2.0;
+
 /// The goal of one capture time.
 struct Goal {
     t: Real,
@@ -425,7 +429,22 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             last = Some(plan);
             continue;
         }
+        if solution.status == Status::InvalidStart {
+            // The start end effector is not clear of the target frozen at T (it passes there
+            // earlier or later): another capture time, not another seed.
+            plan.message = format!(
+                "capture at t = {t_cap} s: the start end-effector point is not clear of the target as it stands at that time: {}",
+                solution.message.clone().unwrap_or_default()
+            );
+            next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?;
+            rounds += 1;
+            last = Some(plan);
+            continue;
+        }
         if solution.status != Status::Exact {
+            // A larger tree with the next seed, to a goal RETRY_TIME_STEP_S later (another
+            // pre-grasp point and target pose).
+            next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?.or(Some(t_cap));
             plan.message = format!(
                 "capture at t = {t_cap} s: the planner did not reach the pre-grasp point ({:.4}, {:.4}) ({:?}, {} iterations, attempt {})",
                 goal.pre.x, goal.pre.y, solution.status, solution.stats.iterations, attempt + 1
