@@ -7,6 +7,7 @@
 //! See docs/capture-pipeline.md for the pipeline, the options and their defaults, and the
 //! handling of the base drift.
 
+mod attempt;
 mod candidate;
 mod context;
 mod defaults;
@@ -15,6 +16,7 @@ mod maps;
 mod moving_check;
 mod moving_plan;
 mod options;
+mod outcome;
 mod plan;
 mod problem;
 mod reachability;
@@ -24,6 +26,7 @@ mod stages;
 mod summary;
 mod target;
 mod timed;
+mod view;
 
 pub use defaults::default_spec;
 pub use maps::{
@@ -33,7 +36,12 @@ pub use options::{
     CaptureOptions, CheckerOptions, OptimizationOptions, OptimizationPolicy,
     DYNAMIC_CORNER_RADIUS_M,
 };
-pub use plan::plan_capture;
+pub use attempt::{dynamic_stages, Stage};
+pub use context::Context;
+pub use outcome::{Outcome, Stop};
+pub use plan::{check_staged, plan_capture, plan_variants, CaptureRun};
+pub use stages::tree_growth::TreeCache;
+pub use view::StageView;
 pub use problem::{CaptureProblem, Grasp};
 pub use target::{Target, TargetSection, TargetState, TargetTrace};
 pub use moving_check::{check_moving_between, check_moving_samples, MovingCheck};

@@ -28,7 +28,8 @@
 use super::context::Context;
 use super::moving_check::{check_moving_between, check_moving_samples};
 use super::options::CaptureOptions;
-use super::plan::{final_verdict, record_waypoints};
+use super::stages::final_check::verdict as final_verdict;
+use super::stages::tracking::record_waypoints;
 use super::problem::CaptureProblem;
 use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
 use super::target::{Target, TargetTrace};
@@ -87,8 +88,8 @@ fn frozen_layer(problem: &CaptureProblem, options: &CaptureOptions, com: Point2,
     KinematicLayer::new(problem.robot.clone(), obstacles, options.kinematic, com)
 }
 
-fn checker_settings(ctx: &Context<'_>, problem: &CaptureProblem, margin: Real, goal: &Goal) -> ArmCheckerSettings {
-    let options = ctx.options;
+fn checker_settings(ctx: &Context, problem: &CaptureProblem, margin: Real, goal: &Goal) -> ArmCheckerSettings {
+    let options = &ctx.options;
     ArmCheckerSettings {
         bounds: ctx.prep.bounds,
         keep_out: problem.keep_out.clone(),
@@ -122,16 +123,16 @@ enum Verdict {
 /// The screen of the candidate capture times (module documentation, step 1), evaluated lazily
 /// in time order and cached: a plan usually needs only the first few clear times after its
 /// earliest possible one, a failure message all of them.
-struct Screener<'a, 'c> {
-    ctx: &'a Context<'c>,
+struct Screener<'a> {
+    ctx: &'a Context,
     problem: &'a CaptureProblem,
     target: &'a Target,
     times: Vec<Real>,
     verdicts: Vec<Option<Verdict>>,
 }
 
-impl<'a, 'c> Screener<'a, 'c> {
-    fn new(ctx: &'a Context<'c>, problem: &'a CaptureProblem, target: &'a Target) -> Self {
+impl<'a> Screener<'a> {
+    fn new(ctx: &'a Context, problem: &'a CaptureProblem, target: &'a Target) -> Self {
         let times = target.capture_times();
         let verdicts = vec![None; times.len()];
         Screener { ctx, problem, target, times, verdicts }
@@ -148,7 +149,7 @@ impl<'a, 'c> Screener<'a, 'c> {
 
     fn evaluate(&self, t: Real) -> Result<Verdict> {
         let (ctx, problem, target) = (self.ctx, self.problem, self.target);
-        let options = ctx.options;
+        let options = &ctx.options;
         let layer = &ctx.prep.layer;
         let (r_min, r_max) = layer.arm.reach_annulus();
         let goal = goal_at(target, t);
@@ -302,7 +303,12 @@ fn time_moving<'l>(
 /// Plans the capture of the moving `target` (module documentation). `Err` only for bad input.
 pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOptions, target: &Target) -> Result<CapturePlan> {
     let t_total = Instant::now();
-    let ctx = Context::new(problem, options)?;
+    let ctx = Context::new(problem.clone(), options.clone())?;
+    // The overall wall-time limit (`time_limit_s`): past it, no further attempt starts.
+    let over_time = || {
+        let t = t_total.elapsed().as_secs_f64();
+        options.time_limit_s.filter(|&limit| t > limit).map(|_| t)
+    };
     let prep = &ctx.prep;
     let layer = &prep.layer;
     let arm = &layer.arm;
@@ -382,7 +388,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
     let mut tree_failures: u32 = 0;
     while attempt < options.checker.max_attempts && rounds <= RETIME_ROUNDS {
         let Some(t_cap) = next else { break };
-        if let Some(t) = ctx.over_time() {
+        if let Some(t) = over_time() {
             let mut plan = last.take().unwrap_or_else(|| outcome(CaptureStatus::Timeout, String::new()));
             plan.status = CaptureStatus::Timeout;
             plan.message = format!("the capture ran {t:.3} s, past time_limit_s = {} s", options.time_limit_s.unwrap_or(Real::INFINITY));
@@ -576,7 +582,14 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         plan.trajectory = traj;
 
         let t_sim = Instant::now();
-        let sim = simulate_plan(&reference, &plan.trajectory, &options.simulation)?;
+        let sim = match simulate_plan(&reference, &plan.trajectory, &options.simulation) {
+            Ok(sim) => sim,
+            Err(e) => {
+                plan.status = CaptureStatus::ToleranceNotReached;
+                plan.message = format!("capture at t = {t_cap} s: the forward simulation of the planned torques broke down ({e}); lower simulation.dt_s");
+                return finish(plan, timings);
+            }
+        };
         let sim_fixed = check_configurations(arm, &layer.obstacles, &sim.q, d_safe);
         let sim_moving = check_moving_samples(arm, target, &sim.t, &sim.q, d_safe)?;
         plan.simulation_min_clearance = sim_fixed.min_clearance.iter().zip(&sim_moving.min_clearance).map(|(a, b)| a.min(*b)).collect();
@@ -617,6 +630,14 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             return finish(plan, timings);
         }
         let s = &plan.summary;
+        if !(s.sim_goal_error_m <= problem.grasp.tolerance_m) {
+            plan.status = CaptureStatus::ToleranceNotReached;
+            plan.message = format!(
+                "capture at t = {t_cap} s: the forward simulation of the planned torques ends {:.3e} m from the grasp point (the trajectory {:.3e} m); grasp.tolerance_m = {} m",
+                s.sim_goal_error_m, s.goal_error_m, problem.grasp.tolerance_m
+            );
+            return finish(plan, timings);
+        }
         let tol_v = target.velocity_tolerance;
         if !(s.capture_relative_speed_m_s <= tol_v && s.sim_capture_relative_speed_m_s <= tol_v) {
             plan.status = CaptureStatus::ToleranceNotReached;
