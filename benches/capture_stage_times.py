@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 import freefloat as ff
-from freefloat.capture_stages import plan_variants
+from freefloat.capture.stages import plan_variants
 from freefloat.compare import VARIANTS
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -18,8 +18,9 @@ import numpy as np
 import pytest
 
 import freefloat as ff
-from freefloat import capture_animation, capture_plots
-from freefloat.capture_output import TARGET_COLUMNS, write_csv, write_summary
+from freefloat.capture import animation as capture_animation
+from freefloat.capture import plots as capture_plots
+from freefloat.capture.output import TARGET_COLUMNS, write_csv, write_summary
 from freefloat.errors import FreefloatError
 
 ROOT = Path(__file__).resolve().parents[1]

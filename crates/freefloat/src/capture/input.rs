@@ -293,7 +293,12 @@ impl CaptureInput {
             Some(t) => Some(t.into_target()?),
             None => None,
         };
-        let (point, approach_rad) = super::target::grasp_of(&self.grasp, target.as_ref(), &options)?;
+        let (point, approach_rad) = super::target::grasp_of(
+            self.grasp.point_m,
+            self.grasp.approach_rad,
+            target.as_ref(),
+            &options,
+        )?;
         let problem = CaptureProblem {
             robot,
             bounds,

@@ -353,29 +353,30 @@ impl TargetTrace {
 /// The grasp point and approach orientations of the problem (at t = 0 for a target), and the
 /// rules that tie `[grasp]`, `[target]` and `[time_law]` together.
 pub(crate) fn grasp_of(
-    grasp: &super::input::GraspSection,
+    point_m: Option<[Real; 2]>,
+    approach_rad: Option<[Real; 2]>,
     target: Option<&Target>,
     options: &super::options::CaptureOptions,
 ) -> Result<(Point2, Option<[Real; 2]>)> {
     use crate::trajectory::time_law::{TimeLawKind, TimeLawTiming};
     let Some(target) = target else {
-        let Some(p) = grasp.point_m else {
+        let Some(p) = point_m else {
             return Err(Error::invalid(
                 "grasp.point_m",
                 "absent",
                 "a grasp point [x, y] (m, inertial), or a [target] carrying one",
             ));
         };
-        return Ok((Point2::new(p[0], p[1]), grasp.approach_rad));
+        return Ok((Point2::new(p[0], p[1]), approach_rad));
     };
-    if let Some(p) = grasp.point_m {
+    if let Some(p) = point_m {
         return Err(Error::invalid(
             "grasp.point_m",
             format!("[{}, {}]", p[0], p[1]),
             "absent with a [target]: the grasp point is target.grasp_point_m (body frame)",
         ));
     }
-    if let Some([lo, hi]) = grasp.approach_rad {
+    if let Some([lo, hi]) = approach_rad {
         return Err(Error::invalid(
             "grasp.approach_rad",
             format!("[{lo}, {hi}]"),
