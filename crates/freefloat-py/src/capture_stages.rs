@@ -35,6 +35,7 @@ fn context(py: Python<'_>, what: &str, spec_json: &str) -> PyResult<Context> {
     py.allow_threads(|| {
         no_panic(what, || {
             let (problem, options) = read_capture(&text)?;
+            freefloat::capture::check_staged(&problem)?;
             Context::new(problem, options)
         })
     })

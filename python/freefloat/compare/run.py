@@ -20,12 +20,13 @@ import dataclasses
 import io
 import math
 import shlex
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 from freefloat.json_output import strict_json
-from freefloat.capture.planner import CaptureResult, CaptureScenario, load_capture_scenario
+from freefloat.capture.planner import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
 from freefloat.capture.stages import plan_variants
 from freefloat.compare.metrics import (
     NOISE_BAND_PCT,
@@ -111,6 +112,20 @@ def parse_variants(names: str | Sequence[str]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(items))
 
 
+def moving_target(sc: CaptureScenario) -> bool:
+    """True when the scenario's grasp point moves (a ``[target]`` with spin or velocity)."""
+    return sc.file.target is not None and sc.file.target.moving
+
+
+def supported_variants(sc: CaptureScenario, names: Sequence[str]) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(the variants of ``names`` that can plan ``sc``, the ones skipped): a moving target
+    (issue 14) has no dynamic stages yet, so the multi-layer variants are skipped for it."""
+    if not moving_target(sc):
+        return tuple(names), ()
+    ok = tuple(n for n in names if VARIANTS[n].overrides.get("optimization", {}).get("policy", "none") == "none")
+    return ok, tuple(n for n in names if n not in ok)
+
+
 def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
             baseline: str = BASELINE, candidate: str = CANDIDATE, noise_band_pct: float = NOISE_BAND_PCT,
             progress: Callable[[str], None] | None = None) -> Comparison:
@@ -131,10 +146,28 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
         if value not in VARIANTS:
             raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(ALL)}")
     sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
+    names, skipped = supported_variants(sc, names)
+    if not names:
+        raise InvalidParameterError(f"invalid value for `variants`: {', '.join(skipped)}; allowed on a moving target: unoptimized, "
+                                    "resolved-rate (the dynamic stages are not built for a moving grasp point)")
+    if candidate in skipped or candidate not in names:
+        candidate = next((n for n in names if n != baseline), baseline)
+    if baseline not in names:
+        baseline = names[0]
     # One tree per attempt for every variant (they differ only after it); each plan is the one
     # plan_capture gives that variant alone.
-    planned = plan_variants(sc, [VARIANTS[n].overrides for n in names], seed=seed, progress=progress,
-                            labels=[f"planning {n}" for n in names])
+    if moving_target(sc):
+        # A moving target's pipeline grows its own trees (one per capture time tried): each
+        # variant is planned on its own.
+        planned = []
+        for n in names:
+            if progress is not None:
+                progress(f"planning {n}")
+            t0 = time.perf_counter()
+            planned.append((plan_capture(sc, seed=seed, **VARIANTS[n].overrides), time.perf_counter() - t0))
+    else:
+        planned = plan_variants(sc, [VARIANTS[n].overrides for n in names], seed=seed, progress=progress,
+                                labels=[f"planning {n}" for n in names])
     runs: dict[str, VariantRun] = {}
     for name, (result, wall) in zip(names, planned):
         runs[name] = VariantRun(VARIANTS[name], result.status, result.message, result, variant_metrics(result), wall)

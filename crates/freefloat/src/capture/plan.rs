@@ -17,9 +17,36 @@ use std::time::Instant;
 
 /// Plans a capture motion. `Err` only for bad input; outcomes are the plan's status.
 pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Result<CapturePlan> {
+    if let Some(target) = problem.target.as_ref().filter(|t| !t.is_static()) {
+        return super::moving_plan::plan_moving_capture(problem, options, target);
+    }
     let ctx = Context::new(problem.clone(), options.clone())?;
     let plan = CaptureRun::new(&ctx).finish();
+    plan.map(|p| with_static_target(problem, p))
+}
+
+/// A static target's trace (constant) for the outputs (issue 14).
+fn with_static_target(problem: &CaptureProblem, mut plan: CapturePlan) -> CapturePlan {
+    plan.target = problem
+        .target
+        .as_ref()
+        .map(|t| super::target::TargetTrace::at_times(t, &plan.trajectory.t));
     plan
+}
+
+/// `Err` for a problem the stage-by-stage runs ([`CaptureRun`], the Python `CaptureProblem`
+/// and `CaptureVariants`) cannot plan: a moving target has its own pipeline
+/// (`moving_plan.rs`), reached through [`plan_capture`] only.
+pub fn check_staged(problem: &CaptureProblem) -> Result<()> {
+    if problem.target.as_ref().is_some_and(|t| !t.is_static()) {
+        return Err(Error::invalid(
+            "target",
+            "a moving target",
+            "a fixed grasp point or a static target in the stage-by-stage API; plan a moving \
+             target with plan_capture (its pipeline is capture/moving_plan.rs)",
+        ));
+    }
+    Ok(())
 }
 
 /// Plans `problem` once per option set, growing each attempt's tree once for all of them: the
@@ -29,11 +56,15 @@ pub fn plan_variants(problem: &CaptureProblem, variants: &[CaptureOptions]) -> R
     let Some(first) = variants.first() else {
         return Ok(Vec::new());
     };
+    if problem.target.as_ref().is_some_and(|t| !t.is_static()) {
+        // A moving target's pipeline grows its own trees (one per capture time tried).
+        return variants.iter().map(|o| plan_capture(problem, o)).collect();
+    }
     let ctx = Context::new(problem.clone(), first.clone())?;
     let trees = TreeCache::default();
     let plans = variants
         .iter()
-        .map(|o| CaptureRun::branch(&ctx, o.clone())?.finish_with(&trees))
+        .map(|o| CaptureRun::branch(&ctx, o.clone())?.finish_with(&trees).map(|p| with_static_target(problem, p)))
         .collect();
     plans
 }

@@ -13,6 +13,7 @@ mod capture_layering;
 mod capture_multilayer;
 mod capture_pipeline;
 mod capture_self_collision;
+mod capture_tumbling;
 mod geometry_queries;
 mod model_consistency;
 mod model_input;

@@ -129,7 +129,7 @@ pub(crate) fn final_check(
 
 /// Why a clear trajectory inside the position limits is still not `exact` (`None`: it is, up to
 /// the simulation): it ends outside the tolerance or breaks a rate or torque limit.
-fn verdict(plan: &CapturePlan, robot: &Robot, tolerance: Real) -> Option<(CaptureStatus, String)> {
+pub(crate) fn verdict(plan: &CapturePlan, robot: &Robot, tolerance: Real) -> Option<(CaptureStatus, String)> {
     let s = &plan.summary;
     if !(s.goal_error_m <= tolerance) {
         return Some((
