@@ -19,8 +19,12 @@ def compare_command(
     scenario: Path = typer.Argument(..., help="Capture scenario TOML file (docs/scenario-format.md)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Output directory (default: out/compare/<scenario name>)."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Random seed for every variant (default: the scenario's)."),
-    variants: Optional[str] = typer.Option(None, "--variants", metavar="NAMES", help="Comma-separated variants (default: all): "
-                                           "unoptimized, resolved-rate, multi-layer, multi-layer-dp."),
+    variants: Optional[str] = typer.Option(None, "--variants", metavar="NAMES", help="Comma-separated variants (default: "
+                                           "unoptimized, resolved-rate, multi-layer, multi-layer-dp); any of those and paper, "
+                                           "rounding-only, paper-hook, paper-hook-eq12, paper-tree, rounding-energy (docs/compare.md)."),
+    ablation: bool = typer.Option(False, "--ablation", help="Also run the stage-by-stage ladders (each rung adds one layer to the "
+                                  "one before: unoptimized → paper-hook → paper-hook-eq12 → paper-tree → paper, and unoptimized → "
+                                  "rounding-only → rounding-energy → multi-layer) and attribute each change rung by rung."),
     baseline: str = typer.Option("unoptimized", "--baseline", metavar="VARIANT", help="The variant the candidate is judged against (one of --variants)."),
     candidate: str = typer.Option("multi-layer", "--candidate", metavar="VARIANT", help="The variant judged against the baseline, metric by metric (improved / unchanged / NOT improved)."),
     figures: bool = typer.Option(True, "--figures/--no-figures", help="Write Figs. 19-22 and the metric bar chart."),
@@ -37,7 +41,7 @@ def compare_command(
 
     from freefloat._progress import Progress
     from freefloat.capture import is_capture_scenario, load_capture_scenario
-    from freefloat.compare import ALL, compare, parse_variants
+    from freefloat.compare import ALL, ablation_variants, compare, parse_variants
     from freefloat.figure_style import options as style_options
 
     fig_opts = figure_options(formats, dpi, titles)
@@ -51,7 +55,7 @@ def compare_command(
         fail(err)
     out = out if out is not None else Path("out") / "compare" / sc.name
     check_dir_path(out, "--out", "compare", force)  # before the (long) planning
-    with Progress("compare", total=len(names)) as bar:
+    with Progress("compare", total=len(ablation_variants(names) if ablation else names)) as bar:
         started = [False]
 
         def tick(label: str) -> None:
@@ -61,7 +65,8 @@ def compare_command(
             bar.step(label)
 
         try:
-            comparison = compare(sc, variants=names, seed=seed, baseline=baseline, candidate=candidate, progress=tick)
+            comparison = compare(sc, variants=names, seed=seed, baseline=baseline, candidate=candidate, progress=tick,
+                                 ablation=ablation)
         except FreefloatError as err:
             bar.close(failed=True)
             fail(err)

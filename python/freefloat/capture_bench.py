@@ -145,7 +145,39 @@ def summarize(rows: list[dict[str, Any]], variants: Sequence[str]) -> dict[str, 
             "failures": dict(failures.most_common()),
             "failed_problems": {r["problem"]: f"{r['status']}: {r['message']}" for r in rs if r["status"] != "exact"},
         }
+        if v != BASELINE and BASELINE in variants:
+            out[v]["against_unoptimized"] = lowers_all(rows, v)
     return out
+
+
+#: The variant the others are judged against, and the three metrics of issue 13.
+BASELINE = "unoptimized"
+JUDGED = ("peak_tau_nm", "tau_squared_integral_n2m2s", "peak_base_omega_rad_s")
+
+
+def lowers_all(rows: list[dict[str, Any]], variant: str) -> dict[str, Any]:
+    """On the problems where both ``variant`` and the baseline are exact and pass the checks:
+    how often ``variant`` lowers each of :data:`JUDGED` and all three at once, and the misses."""
+    base = {r["problem"]: r for r in rows if r["variant"] == BASELINE and r["status"] == "exact" and r["checks_ok"]}
+    mine = {r["problem"]: r for r in rows if r["variant"] == variant}
+    both = [p for p in base if p in mine and mine[p]["status"] == "exact" and mine[p]["checks_ok"]]
+    lower = {k: [p for p in both if _num(mine[p][k]) < _num(base[p][k])] for k in JUDGED}
+    all_three = [p for p in both if all(p in lower[k] for k in JUDGED)]
+    return {
+        "problems_both_exact": len(both),
+        "baseline_exact_but_variant_not": sorted(p for p in base if p not in both),
+        "lowers": {k: len(v) for k, v in lower.items()},
+        "lowers_all_three": len(all_three),
+        "lowers_all_three_rate": len(all_three) / len(both) if both else math.nan,
+        "misses": {p: [k for k in JUDGED if p not in lower[k]] for p in both if p not in all_three},
+        "change_pct_median": {k: _median([100 * (_num(mine[p][k]) - _num(base[p][k])) / _num(base[p][k]) for p in both
+                                          if _num(base[p][k]) != 0]) for k in JUDGED},
+    }
+
+
+def _median(x: list[float]) -> float:
+    v = [a for a in x if math.isfinite(a)]
+    return float(np.median(v)) if v else math.nan
 
 
 def run(n: int, seed: int, out_dir: Path, robot: str | Path = DEFAULT_ROBOT, variants: str | Sequence[str] = DEFAULT_VARIANTS,

@@ -65,6 +65,8 @@ class ClearanceFile(StrictModel):
     d_safe_m: Finite | None = None
     k: Finite | None = None
     a: Finite | None = None
+    #: Weight w of eq. 12 in the tree's edge cost ∫ (1 + w F / k) ds (0: path length only).
+    repulsion_weight: Finite | None = None
 
 
 class KinematicFile(StrictModel):
@@ -74,6 +76,9 @@ class KinematicFile(StrictModel):
     min_flexibility: Finite | None = None
     manipulability_threshold: Finite | None = None
     flexibility_saturation: Finite | None = None
+    #: Manipulability as a preference: the best feasible orientation within this angle (rad) of
+    #: the reference (0: the feasible one nearest to it).
+    manipulability_window_rad: Finite | None = None
 
 
 class PlannerFile(StrictModel):
@@ -134,6 +139,24 @@ class SimulationFile(StrictModel):
     kd: Finite | None = None
 
 
+class TreeEnergyFile(StrictModel):
+    """The paper's energy layer as a hook of tree growth (§4.1, Fig. 9): Sample ``samples``
+    backup nodes in the disc of ``radius_m`` around each new node, Replace each by eq. 14's
+    offset down the energy gradient, Pickup the lowest-energy one with probability ``p`` (else a
+    random one), Replace the new node; ``iterations`` rounds at most."""
+
+    enabled: Bool | None = None
+    radius_m: Finite | None = None
+    samples: Int | None = None
+    p: Finite | None = None
+    iterations: Int | None = None
+    tolerance: Finite | None = None
+    gradient_step_m: Finite | None = None
+
+
+StageName = Literal["corner_rounding", "energy_layer", "torque_layer", "greedy_policy"]
+
+
 class OptimizationFile(StrictModel):
     """The dynamic layers (docs/capture-pipeline.md, "Multi-layer optimization"): ``policy``
     ``none`` (default: first feasible configuration per node), ``greedy`` (energy layer + torque
@@ -154,6 +177,15 @@ class OptimizationFile(StrictModel):
     orientation_rate_steps: Int | None = None
     weight_energy: Finite | None = None
     weight_torque: Finite | None = None
+    #: The dynamic stages that run (in pipeline order); absent: corner_rounding, energy_layer,
+    #: torque_layer. ``greedy_policy`` is the paper's eqs. 15–16 as written.
+    stages: list[StageName] | None = None
+    #: Keep a stage's plan only when it lowers the executed objective (false: the paper's order).
+    keep_if_better: Bool | None = None
+    tree_energy: TreeEnergyFile | None = None
+    #: The greedy policy stage: eq. 15's relative band before eq. 16 chooses, and its lookahead.
+    greedy_energy_band: Finite | None = None
+    greedy_lookahead: Bool | None = None
 
 
 class CaptureScenarioFile(StrictModel):

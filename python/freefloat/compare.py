@@ -36,6 +36,7 @@ from freefloat.compare_metrics import (
     stage_decisions,
     variant_metrics,
 )
+from freefloat.compare_attribution import attribution_dict
 from freefloat.errors import InvalidParameterError
 
 
@@ -53,6 +54,29 @@ class Variant:
     color_name: str
     """The colour in words, for figure titles."""
     linestyle: str = "-"
+    optimizing: bool = True
+    """It runs an optimization (dynamic stages or tree-growth hooks): the verdict judges it."""
+
+
+#: The paper's tree-side layers in the `paper` variant (docs/decisions.md, "The paper's
+#: multi-layer optimization"): eq. 12 as a tree cost term of this weight, and manipulability as a
+#: preference within this window of the reference orientation.
+PAPER_REPULSION_WEIGHT = 0.5
+PAPER_MANIPULABILITY_WINDOW_RAD = 0.35
+
+
+def _paper_overrides(*, hook: bool = True, repulsion: bool = True, manipulability: bool = True,
+                     greedy: bool = True) -> dict[str, Any]:
+    """The `paper` variant's overrides, or a rung of its ablation ladder with the later layers off."""
+    out: dict[str, Any] = {"tracking": {"corner_radius_m": 0.0}}
+    out["optimization"] = ({"policy": "greedy", "stages": ["greedy_policy"], "keep_if_better": False} if greedy
+                           else {"policy": "none"})
+    out["optimization"]["tree_energy"] = {"enabled": hook}
+    if repulsion:
+        out["clearance"] = {"repulsion_weight": PAPER_REPULSION_WEIGHT}
+    if manipulability:
+        out["kinematic"] = {"manipulability_window_rad": PAPER_MANIPULABILITY_WINDOW_RAD}
+    return out
 
 
 def _variants() -> dict[str, Variant]:
@@ -61,20 +85,48 @@ def _variants() -> dict[str, Variant]:
     none = {"optimization": {"policy": "none"}}
     table = [
         Variant("unoptimized", "unoptimized", "tree, clearance and kinematic layers; first feasible configuration at each node",
-                none, "tab:blue", "blue"),
+                none, "tab:blue", "blue", optimizing=False),
         Variant("resolved-rate", "resolved rate", "tracking by the pseudo-inverse of the generalized Jacobian (EE position and planned orientation)",
-                {**none, "tracking": {"method": "resolved_rate"}}, "0.55", "grey dashed", "--"),
-        Variant("multi-layer", "multi-layer (greedy)", "all layers, energy and torque layers greedy",
+                {**none, "tracking": {"method": "resolved_rate"}}, "0.55", "grey dashed", "--", optimizing=False),
+        Variant("multi-layer", "multi-layer (greedy)", "corner rounding, post-hoc energy layer, torque layer (greedy), each kept only when it lowers J",
                 {"optimization": {"policy": "greedy"}}, "tab:red", "red"),
-        Variant("multi-layer-dp", "multi-layer (DP)", "all layers, energy and torque layers by dynamic programming",
+        Variant("multi-layer-dp", "multi-layer (DP)", "corner rounding, post-hoc energy layer, torque layer (DP), each kept only when it lowers J",
                 {"optimization": {"policy": "dp"}}, "tab:orange", "orange dashed", "--"),
+        Variant("paper", "paper's layers", "the paper's layers in the paper's places: energy hook in tree growth, eq. 12 in the tree cost, "
+                "manipulability preference, greedy policy of eqs. 15-16; no corner rounding, no keep-if-better gate",
+                _paper_overrides(), "tab:green", "green"),
+        Variant("rounding-only", "corner rounding only", "the 0.1 m corner arcs alone (kept only when they lower J)",
+                {"optimization": {"policy": "greedy", "stages": ["corner_rounding"]}}, "tab:purple", "purple dotted", ":"),
+        # The rungs of the --ablation ladders (each adds one layer to the rung before).
+        Variant("paper-hook", "paper: energy hook", "the paper's energy layer as a tree-growth hook only",
+                _paper_overrides(repulsion=False, manipulability=False, greedy=False), "tab:olive", "olive dotted", ":"),
+        Variant("paper-hook-eq12", "paper: + eq. 12 cost", "energy hook and eq. 12 as a tree cost term",
+                _paper_overrides(manipulability=False, greedy=False), "tab:cyan", "cyan dotted", ":"),
+        Variant("paper-tree", "paper: + manipulability", "energy hook, eq. 12 cost, manipulability preference (the paper's tree side)",
+                _paper_overrides(greedy=False), "tab:brown", "brown dotted", ":"),
+        Variant("rounding-energy", "rounding + energy layer", "corner rounding and the post-hoc energy layer",
+                {"optimization": {"policy": "greedy", "stages": ["corner_rounding", "energy_layer"]}}, "tab:pink", "pink dotted", ":"),
     ]
     return {v.name: v for v in table}
 
 
 #: The variants by name, in table order.
 VARIANTS: dict[str, Variant] = _variants()
-ALL: tuple[str, ...] = tuple(VARIANTS)
+#: The default set of ``freefloat compare`` (kept at the four of issue 5: every extra variant is
+#: another plan in every default compare; the others are asked for with ``--variants``).
+ALL: tuple[str, ...] = ("unoptimized", "resolved-rate", "multi-layer", "multi-layer-dp")
+#: The variants that separate the contributions (issue 13): ``--variants`` with these.
+SEPARATING: tuple[str, ...] = ("unoptimized", "paper", "rounding-only", "multi-layer", "multi-layer-dp")
+#: The stage-by-stage ladders of ``--ablation``: each rung adds one layer to the one before.
+LADDERS: dict[str, tuple[str, ...]] = {
+    "paper": ("unoptimized", "paper-hook", "paper-hook-eq12", "paper-tree", "paper"),
+    "multi-layer": ("unoptimized", "rounding-only", "rounding-energy", "multi-layer"),
+}
+
+
+def ablation_variants(names: Sequence[str] = ()) -> tuple[str, ...]:
+    """``names`` followed by every rung of the ablation ladders not among them."""
+    return tuple(dict.fromkeys([*names, *(n for ladder in LADDERS.values() for n in ladder)]))
 BASELINE = "unoptimized"
 CANDIDATE = "multi-layer"
 
@@ -101,11 +153,11 @@ def parse_variants(names: str | Sequence[str]) -> tuple[str, ...]:
     items = [n.strip() for n in names.split(",")] if isinstance(names, str) else [str(n).strip() for n in names]
     items = [n for n in items if n]
     if not items:
-        raise InvalidParameterError(f"invalid value for `variants`: {names!r}; allowed: one or more of {', '.join(ALL)}")
+        raise InvalidParameterError(f"invalid value for `variants`: {names!r}; allowed: one or more of {', '.join(VARIANTS)}")
     unknown = [n for n in items if n not in VARIANTS]
     if unknown:
         raise InvalidParameterError(f"invalid value for `variants`: unknown variant(s) {', '.join(map(repr, unknown))}; "
-                                    f"allowed: {', '.join(ALL)}")
+                                    f"allowed: {', '.join(VARIANTS)}")
     return tuple(dict.fromkeys(items))
 
 
@@ -117,7 +169,7 @@ def _run(sc: CaptureScenario, v: Variant, seed: int | None) -> VariantRun:
 
 def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
             baseline: str = BASELINE, candidate: str = CANDIDATE, noise_band_pct: float = NOISE_BAND_PCT,
-            progress: Callable[[str], None] | None = None) -> Comparison:
+            progress: Callable[[str], None] | None = None, ablation: bool = False) -> Comparison:
     """Plans every variant on the same scenario and seed (default: the scenario's) and computes
     their metrics. A variant whose plan fails keeps its status and NaN motion metrics; bad input
     (a bad scenario, an unknown variant name) raises :class:`~freefloat.InvalidInputError`.
@@ -127,11 +179,13 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
     from freefloat.machine import machine_info
 
     names = parse_variants(variants)
+    if ablation:
+        names = ablation_variants(names)
     if not (isinstance(noise_band_pct, (int, float)) and 0 <= noise_band_pct < 100):
         raise InvalidParameterError(f"invalid value for `noise_band_pct`: {noise_band_pct!r}; allowed: a percentage from 0 to below 100")
     for key, value in (("baseline", baseline), ("candidate", candidate)):
         if value not in VARIANTS:
-            raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(ALL)}")
+            raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(VARIANTS)}")
     sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
     runs: dict[str, VariantRun] = {}
     for name in names:
@@ -140,7 +194,7 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
         runs[name] = _run(sc, VARIANTS[name], seed)
     used_seed = next((r.result.seed for r in runs.values() if r.result is not None), seed if seed is not None else sc.file.planner.seed)
     return Comparison(sc, used_seed, runs, baseline, candidate, seed_given=seed is not None, noise_band_pct=float(noise_band_pct),
-                      machine=machine_info())
+                      machine=machine_info(), ablation=ablation)
 
 
 def _fmt(x: float) -> str:
@@ -168,6 +222,8 @@ class Comparison:
     """A change within this many percent is "unchanged" (docs/decisions.md)."""
     machine: dict[str, Any] = dataclasses.field(default_factory=dict)
     """The machine the variants were planned (and timed) on, with its load then."""
+    ablation: bool = False
+    """The run included the ablation ladders' rungs (``--ablation``)."""
 
     # ---- the table ----
 
@@ -229,16 +285,16 @@ class Comparison:
         return [(m, ch[m.key]) for m in self.metrics if m.key in ch and ch[m.key].improved is False]
 
     def optimizing(self) -> list[str]:
-        """The variants that ran the dynamic layers (their stages are in :meth:`stages`), in
-        table order; a variant whose plan failed before the layers is not among them."""
-        stages = self.stages()
-        return [n for n in self.runs if n in stages]
+        """The variants that optimize (dynamic stages or the paper's tree-growth hooks), in table
+        order, the baseline excluded."""
+        return [n for n, r in self.runs.items() if r.variant.optimizing and n != self.baseline]
 
     def stages(self) -> dict[str, list[StageDecision]]:
         """Per optimizing variant with a plan, what each dynamic stage did (in pipeline order)."""
         out = {}
         for n, r in self.runs.items():
-            if r.result is not None and (d := stage_decisions(r.result)):
+            gated = bool(r.variant.overrides.get("optimization", {}).get("keep_if_better", True))
+            if r.result is not None and (d := stage_decisions(r.result, gated)):
                 out[n] = d
         return out
 
@@ -261,16 +317,8 @@ class Comparison:
             out.append(f"{self.candidate} kept: {', '.join(kept)}. The layers lower the executed objective "
                        "∫(w_E T + w_τ‖τ‖²) dt, and metrics outside it (peaks, base motion, path length, clearance, "
                        "RMS rates) can get worse in the trade.")
-        reasons = {
-            "energy_layer": "it lowers the modelled kinetic energy ∫T dt of the path, and the torques of the corners "
-                            "and turn-rate jumps its moves make are not in its model",
-            "corner_rounding": "the arcs did not lower the cost of this path's corners",
-            "torque_layer": "its finite-difference model at the base attitude predicted from the tracking disagreed with "
-                            "the executed spline at every orientation window tried",
-        }
         for d in rejected:
-            out.append(f"The {d.label}'s plan was not kept: executed objective {_fmt(d.objective)} against "
-                       f"{_fmt(d.objective_before)} before it; {reasons[d.stage]}.")
+            out.append(f"The {d.label}'s plan was not kept: {d.reason}.")
         bad_keys = {m.key for m, _ in bad}
         if "tau_sq_integral_n2m2s" in bad_keys and "executed_objective" not in bad_keys and kept:
             out.append("∫‖τ‖² dt alone can rise while the objective falls when the kinetic-energy term gains more.")
@@ -283,9 +331,14 @@ class Comparison:
         """One table per optimizing variant: each dynamic stage, its executed objective, kept or not."""
         parts = []
         for n, ds in self.stages().items():
-            lines = [f"**{n}**: executed objective ∫(w_E T + w_τ‖τ‖²) dt per dynamic stage (kept only when lower)", "",
-                     "| stage | objective before | objective of its plan | decision | detail |", "|---|---|---|---|---|"]
-            lines += [f"| {d.label} | {_fmt(d.objective_before)} | {_fmt(d.objective)} | {d.verdict} | {d.detail} |" for d in ds]
+            gate = self.runs[n].variant.overrides.get("optimization", {}).get("keep_if_better", True)
+            rule = "kept only when lower" if gate else "no keep-if-better gate: every trackable plan is kept"
+            lines = [f"**{n}**: executed objective ∫(w_E T + w_τ‖τ‖²) dt per dynamic stage ({rule}); the stage's own "
+                     "model's objective of its start and of its choice", "",
+                     "| stage | objective before | objective of its plan | own model: before → choice | decision | why | detail |",
+                     "|---|---|---|---|---|---|---|"]
+            lines += [f"| {d.label} | {_fmt(d.objective_before)} | {_fmt(d.objective)} | {_fmt(d.model_before)} → "
+                      f"{_fmt(d.model_after)} | {d.verdict} | {d.reason} | {d.detail} |" for d in ds]
             parts.append("\n".join(lines) + "\n")
         return "\n".join(parts)
 
@@ -347,8 +400,10 @@ class Comparison:
             "not_improved": [m.key for m, _ in self.not_improved()],
             "explanations": self.explanations(),
             "stages": {n: [{"stage": d.stage, "objective_before": _json_num(d.objective_before), "objective": _json_num(d.objective),
-                            "kept": d.kept, "decision": d.verdict, "detail": d.detail} for d in ds]
+                            "model_before": _json_num(d.model_before), "model_after": _json_num(d.model_after),
+                            "kept": d.kept, "decision": d.verdict, "reason": d.reason, "detail": d.detail} for d in ds]
                        for n, ds in self.stages().items()},
+            "attribution": attribution_dict(self),
         }
 
     def to_json(self) -> str:
@@ -361,6 +416,8 @@ class Comparison:
             parts += ["--seed", str(self.seed)]
         if tuple(self.runs) != ALL:
             parts += ["--variants", ",".join(self.runs)]
+        elif self.ablation:
+            parts.append("--ablation")
         if self.baseline != BASELINE:
             parts += ["--baseline", self.baseline]
         if self.candidate != CANDIDATE:

@@ -115,11 +115,17 @@ STAGES = (
     ("corner_rounding", "corner rounding"),
     ("energy_layer", "energy layer"),
     ("torque_layer", "torque layer"),
+    ("greedy_policy", "greedy policy (eqs. 15-16)"),
 )
+
+
+def _rel(a: float, b: float) -> str:
+    return f"{100.0 * (b - a) / abs(a):+.1f} %" if a != 0 and math.isfinite(a) and math.isfinite(b) else "n/a"
+
 
 @dataclasses.dataclass(frozen=True)
 class StageDecision:
-    """What one dynamic stage of an optimizing variant did (the core's summary)."""
+    """What one dynamic stage of an optimizing variant did (the core's stage report)."""
 
     stage: str
     label: str
@@ -130,25 +136,57 @@ class StageDecision:
     kept: bool
     detail: str
     """Moves, rounds: what the stage changed, in words."""
+    model_before: float = math.nan
+    """The stage's own model's objective of the plan it started from (NaN: no model)."""
+    model_after: float = math.nan
+    """Its own model's objective of its (first) choice."""
+    gated: bool = True
+    """The keep-if-better gate applied (false: the paper's order, every plan kept)."""
 
     @property
     def verdict(self) -> str:
         if self.kept:
+            if not self.gated and math.isfinite(self.objective) and self.objective > self.objective_before:
+                return "kept (no gate; raised the objective)"
             return "kept"
         if not math.isfinite(self.objective):
             return "no candidate"
         return "not kept (raised the objective)" if self.objective > self.objective_before else "not kept (no gain)"
 
+    @property
+    def reason(self) -> str:
+        """Why the stage's plan was (not) kept, from its numbers: its own model's objective
+        against the executed one."""
+        executed = f"executed objective {self.objective_before:.4g} → {self.objective:.4g} ({_rel(self.objective_before, self.objective)})"
+        has_model = math.isfinite(self.model_before) and math.isfinite(self.model_after)
+        model = (f"its own model {self.model_before:.4g} → {self.model_after:.4g} ({_rel(self.model_before, self.model_after)})"
+                 if has_model else "")
+        if not math.isfinite(self.objective):
+            if has_model and self.model_after >= self.model_before:
+                return f"no candidate: {model}, its choice was no better than no change on its own model"
+            return f"no candidate ({self.detail})"
+        if self.kept and self.objective <= self.objective_before:
+            return executed + (f"; {model}" if model else "")
+        if self.kept:
+            return f"kept without a gate although it raised the {executed}" + (f"; {model}" if model else "")
+        if not has_model:
+            return f"{executed}; the stage has no model of its own (it changes the path geometry only)"
+        if self.model_after >= self.model_before:
+            return f"{model}: its choice was already worse than no change on its own model (a myopic choice); {executed}"
+        return (f"{model} predicted a gain, but the {executed}: its model and the executed spline disagree by "
+                f"{100.0 * ((self.objective / self.objective_before) - (self.model_after / self.model_before)):.1f} points")
 
-def stage_decisions(result: CaptureResult) -> list[StageDecision]:
+
+def stage_decisions(result: CaptureResult, gated: bool = True) -> list[StageDecision]:
     """The dynamic stages of one plan in order (the core's stage reports, ``result.stages``),
-    empty for policy ``none`` or without a plan. Each stage's plan is kept only when it lowers
-    the executed objective (docs/decisions.md)."""
+    empty for policy ``none`` or without a plan. With the gate each stage's plan is kept only
+    when it lowers the executed objective (docs/decisions.md)."""
     if not result.solved:
         return []
     labels = dict(STAGES)
     return [StageDecision(r["name"], labels.get(r["name"], r["name"].replace("_", " ")), _number(r["objective_before"]),
-                          _number(r["objective_after"]), bool(r["kept"]), str(r["detail"])) for r in result.stages]
+                          _number(r["objective_after"]), bool(r["kept"]), str(r["detail"]),
+                          _number(r.get("model_before")), _number(r.get("model_after")), gated) for r in result.stages]
 
 
 def _number(x: Any) -> float:

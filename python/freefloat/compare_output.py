@@ -42,8 +42,12 @@ def steps(c: Comparison, *, figures: bool, gif: bool, report: bool) -> list[str]
 
 
 def _stages_section(c: Comparison) -> str:
+    from freefloat import compare_attribution
+
     md = c.stages_markdown()
-    return f"\n## What the dynamic layers did\n\n{md}" if md else ""
+    out = f"\n## What the dynamic layers did\n\n{md}" if md else ""
+    att = compare_attribution.markdown(c)
+    return out + (f"\n## Which stage produced how much of the change\n\n{att}" if att else "")
 
 
 def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: bool, variant_figures: bool,

@@ -31,6 +31,7 @@ FIGURES = {
     "fig21_joint_torques.png": "Fig. 21",
     "fig22_base_velocity.png": "Fig. 22",
     "metrics_bars.png": "—",
+    "attribution.png": "— (issue 13: each stage's share of the change)",
     "fig16_energy_map.png": "Fig. 16",
     "fig17_dynamic_path.png": "Fig. 17",
 }
@@ -179,6 +180,55 @@ def plot_metric_bars(c: Comparison, path: Path) -> Path:
     return save(fig, path, f"The main metrics of each variant, {c.scenario.name} (seed {c.seed}); n/a (no solved plan): {failed}.")
 
 
+@styled
+def plot_attribution(c: Comparison, path: Path) -> Path | None:
+    """Each optimizing variant's change per metric as stacked bars, one segment per part (the
+    tree side, each dynamic stage, and the ablation ladders' rungs), in % of the baseline's
+    value; a black mark is the total. None (nothing written) without an optimizing variant."""
+    from freefloat import compare_attribution as ca
+
+    bars = [(n, a) for n, a in ca.attributions(c).items()] + [(f"ladder→{n}", a) for n, a in ca.ladders(c).items()]
+    if not bars:
+        return None
+    plt = _plt()
+    names = list(dict.fromkeys(p.name for _, a in bars for p in a.parts))
+    cmap = plt.get_cmap("tab20")
+    colours = {n: cmap(i % 20) for i, n in enumerate(names)}
+    fig, axes = plt.subplots(1, len(ca.METRICS), figsize=(fs.FULL_WIDTH * 1.8, 4.2), squeeze=False)
+    x = np.arange(len(bars))
+    for ax, (key, _, label, _) in zip(axes[0], ca.METRICS):
+        for i, (_, a) in enumerate(bars):
+            base = a.baseline[key]
+            if not (math.isfinite(base) and base != 0):
+                ax.text(x[i], 0, "n/a", ha="center", fontsize=7)
+                continue
+            up = down = 0.0
+            for p in a.parts:
+                v = 100.0 * p.deltas[key] / abs(base)
+                if not math.isfinite(v) or v == 0:
+                    continue
+                bottom = up if v > 0 else down
+                ax.bar(x[i], v, bottom=bottom, color=colours[p.name], edgecolor="white", linewidth=0.5,
+                       hatch="" if p.kept else "//")
+                if v > 0:
+                    up += v
+                else:
+                    down += v
+            ax.plot(x[i], 100.0 * a.total(key) / abs(base), marker="D", color="black", markersize=4, zorder=5)
+        ax.axhline(0, color="0.3", linewidth=0.8)
+        ax.set_xticks(x, [n for n, _ in bars], rotation=30, fontsize=7, ha="right")
+        ax.set_title(label, fontsize=9)
+        ax.set_ylabel(f"change, % of {c.baseline}")
+        ax.grid(axis="y", alpha=0.3)
+    handles = [plt.Rectangle((0, 0), 1, 1, color=colours[n]) for n in names]
+    fig.legend(handles, names, loc="lower center", ncol=min(len(names), 4), fontsize=7, frameon=False)
+    fig.subplots_adjust(bottom=0.38, wspace=0.45)
+    title(fig, "Which stage produced how much of each change")
+    return save(fig, path, f"Each optimizing variant's change against {c.baseline} per metric, {c.scenario.name} (seed {c.seed}), "
+                           "stacked by the part that made it (tree side = tree, its hooks and tracking; then each dynamic stage; "
+                           "hatched: a stage whose plan was not kept, so zero; ladders: one segment per rung); black mark: the total.")
+
+
 #: File name → function, in the order they are written.
 def _optimized_run(c: Comparison) -> VariantRun | None:
     """The candidate if the dynamic layers ran on its solved plan, else the first variant where
@@ -206,6 +256,7 @@ PLOTS = {
     "fig21_joint_torques.png": plot_joint_torques,
     "fig22_base_velocity.png": plot_base_velocity,
     "metrics_bars.png": plot_metric_bars,
+    "attribution.png": plot_attribution,
     "fig16_energy_map.png": _of_optimized_run(capture_plots.plot_energy_map),
     "fig17_dynamic_path.png": _of_optimized_run(capture_plots.plot_dynamic_path),
 }

@@ -58,6 +58,7 @@ SECTIONS = (
     ("metrics", "Metrics"),
     ("not-improved", "Metrics that did not improve"),
     ("stages", "What the dynamic layers did"),
+    ("attribution", "Which stage produced how much of the change"),
     ("figures", "Figures"),
     ("animation", "Animation"),
     ("timings", "Time per layer"),
@@ -220,7 +221,8 @@ def stage_records(c: Comparison) -> dict[str, list[dict[str, Any]]]:
         timings = c.runs[variant].result.timings_s
         layer_time = {"energy_layer": "energy", "torque_layer": "torque"}
         out[variant] = [{"name": d.label, "objective_before": d.objective_before, "objective_after": d.objective, "kept": d.kept,
-                         "detail": d.detail, "time_s": timings.get(layer_time.get(d.stage, d.stage), math.nan)} for d in decisions]
+                         "detail": d.detail, "time_s": timings.get(layer_time.get(d.stage, d.stage), math.nan),
+                         "decision": d.verdict, "reason": d.reason} for d in decisions]
     return out
 
 
@@ -241,10 +243,26 @@ def stages_section(records: dict[str, list[dict[str, Any]]]) -> str:
              "(docs/decisions.md).</p>"]
     for variant, rows in records.items():
         cells = [[(escape(r["name"]), ""), (escape(_fmt(r["objective_before"])), ""), (escape(_fmt(r["objective_after"])), ""),
-                  (escape(_decision(r)), "improved" if r["kept"] else "not-improved"), (escape(r["detail"]), "text"),
+                  (escape(r.get("decision", _decision(r))), "improved" if r["kept"] else "not-improved"),
+                  (escape(r.get("reason", "")), "text"), (escape(r["detail"]), "text"),
                   (escape(_fmt(r["time_s"] * 1e3)), "")] for r in rows]
-        parts.append(f"<h3>{escape(variant)}</h3>" + _table(["stage", "J before", "J of its plan", "decision", "detail", "time (ms)"], cells))
+        parts.append(f"<h3>{escape(variant)}</h3>" + _table(["stage", "J before", "J of its plan", "decision", "why (from its numbers)", "detail",
+                                                              "time (ms)"], cells))
     return "".join(parts)
+
+
+def _attribution(c: Comparison, figures: list[Path]) -> str:
+    """The attribution tables (markdown rendered as preformatted text) and the stacked bars."""
+    from freefloat import compare_attribution
+
+    md = compare_attribution.markdown(c)
+    if not md:
+        return "<p>No optimizing variant with a plan against a solved baseline.</p>"
+    fig = next((p for p in figures if p.stem == "attribution"), None)
+    return ("<p>Each optimizing variant's change against the baseline per metric, split into the tree side (tree, its hooks, "
+            "tracking: everything before the first dynamic stage) and each dynamic stage (the change of the kept plan across "
+            "it); with <code>--ablation</code> the ladders split it rung by rung. Shares are % of the total change.</p>"
+            f"<pre>{escape(md)}</pre>" + (_figure(fig) if fig is not None else ""))
 
 
 def _timings(c: Comparison) -> str:
@@ -321,11 +339,12 @@ def _animation(c: Comparison, gif: Path | None) -> str:
 def write_report(c: Comparison, path: Path, *, figures: list[Path], gif: Path | None, command: str) -> Path:
     """Writes the page; ``figures`` (first file of each, its caption beside it) and ``gif`` are
     the images to inline, the scenario picture first on the page, the others in order."""
-    others = [p for p in figures if p.stem != SCENARIO_FIGURE]
+    others = [p for p in figures if p.stem not in (SCENARIO_FIGURE, "attribution")]
     figs = "".join(_figure(p) for p in others) or "<p>Figures were not written (<code>--no-figures</code> or no solved variant).</p>"
     title = f"freefloat compare: {c.scenario.name}"
     sections = {
         "claims": _claims(c), "metrics": _metrics(c), "not-improved": _not_improved(c), "stages": stages_section(stage_records(c)),
+        "attribution": _attribution(c, figures),
         "figures": figs, "animation": _animation(c, gif), "timings": _timings(c), "scenario": _scenario(c),
         "variants": _variants(c), "regenerate": f"<pre>{escape(command)}</pre><p>Tables: metrics.md, metrics.csv, metrics.json; "
                                                  "each variant's trajectory.csv and summary.json in its own folder (docs/compare.md).</p>",

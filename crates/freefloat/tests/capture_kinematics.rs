@@ -37,6 +37,7 @@ fn layer(robot: Robot, samples: usize, com: Point2) -> KinematicLayer {
             min_flexibility: 0.0,
             manipulability_threshold: 0.0,
             flexibility_saturation: 0.0,
+            manipulability_window_rad: 0.0,
         },
         com,
     )

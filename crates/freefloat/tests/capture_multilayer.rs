@@ -158,6 +158,7 @@ fn paper_checker(layer: &KinematicLayer) -> ArmChecker<'_> {
             grasp: Point2::new(1.75, 0.2),
             grasp_tolerance_m: 0.001,
             approach_rad: None,
+            tree_energy: freefloat::layers::tree_energy::TreeEnergyOptions::default(),
         },
     )
     .unwrap()

@@ -20,12 +20,13 @@ pub fn default_spec() -> Value {
     };
     json!({
         "grasp": {"tolerance_m": GRASP_TOLERANCE_M},
-        "clearance": {"d_safe_m": o.clearance.d_safe_m, "k": o.clearance.k, "a": o.clearance.a},
+        "clearance": {"d_safe_m": o.clearance.d_safe_m, "k": o.clearance.k, "a": o.clearance.a, "repulsion_weight": o.clearance.repulsion_weight},
         "kinematic": {
             "orientation_samples": o.kinematic.orientation_samples,
             "min_flexibility": o.kinematic.min_flexibility,
             "manipulability_threshold": o.kinematic.manipulability_threshold,
             "flexibility_saturation": o.kinematic.flexibility_saturation,
+            "manipulability_window_rad": o.kinematic.manipulability_window_rad,
         },
         "planner": {
             "name": o.planner.name(),
@@ -69,6 +70,10 @@ pub fn default_spec() -> Value {
             "orientation_rate_steps": o.optimization.torque.orientation_rate_steps,
             "weight_energy": o.optimization.torque.weight_energy,
             "weight_torque": o.optimization.torque.weight_torque,
+            "keep_if_better": o.optimization.keep_if_better,
+            "greedy_energy_band": o.optimization.greedy_energy_band,
+            "greedy_lookahead": o.optimization.greedy_lookahead,
+            "tree_energy": o.optimization.tree_energy,
         },
         "whole_arm_checking": o.whole_arm_checking,
         "time_limit_s": o.time_limit_s,

@@ -5,7 +5,10 @@
 //! place whichever way it arrives (file, Python, Rust). The robot is a robot spec object (the
 //! Python package resolves a robot file path into one before calling the core).
 
-use super::options::{CaptureOptions, CheckerOptions, OptimizationOptions, OptimizationPolicy};
+use super::options::{
+    CaptureOptions, CheckerOptions, OptimizationOptions, OptimizationPolicy, StageKind, StageSet,
+};
+use crate::layers::tree_energy::TreeEnergyOptions;
 use super::problem::{CaptureProblem, Grasp};
 use crate::error::{Error, Result};
 use crate::geometry::{Bounds, Obstacle};
@@ -158,6 +161,17 @@ pub struct OptimizationSection {
     pub weight_energy: Real,
     /// Weight of the squared torques (1/(N² m² s)).
     pub weight_torque: Real,
+    /// The dynamic stages (any of corner_rounding, energy_layer, torque_layer, greedy_policy;
+    /// they run in that order); absent: the first three.
+    pub stages: Option<Vec<StageKind>>,
+    /// Keep a stage's plan only when it lowers the executed objective.
+    pub keep_if_better: bool,
+    /// The paper's energy layer as a tree-growth hook.
+    pub tree_energy: TreeEnergyOptions,
+    /// Eq. 15's band of the greedy policy stage (relative).
+    pub greedy_energy_band: Real,
+    /// The greedy policy stage's brake-and-hold lookahead.
+    pub greedy_lookahead: bool,
 }
 
 impl Default for OptimizationSection {
@@ -175,6 +189,11 @@ impl Default for OptimizationSection {
             orientation_rate_steps: t.orientation_rate_steps,
             weight_energy: t.weight_energy,
             weight_torque: t.weight_torque,
+            stages: None,
+            keep_if_better: true,
+            tree_energy: TreeEnergyOptions::default(),
+            greedy_energy_band: super::options::GREEDY_ENERGY_BAND,
+            greedy_lookahead: true,
         }
     }
 }
@@ -370,6 +389,11 @@ impl CaptureInput {
                 weight_energy: m.weight_energy,
                 weight_torque: m.weight_torque,
             },
+            stages: m.stages.as_deref().map(StageSet::of),
+            keep_if_better: m.keep_if_better,
+            tree_energy: m.tree_energy,
+            greedy_energy_band: m.greedy_energy_band,
+            greedy_lookahead: m.greedy_lookahead,
         };
         o.whole_arm_checking = self.whole_arm_checking;
         o.time_limit_s = self.time_limit_s;

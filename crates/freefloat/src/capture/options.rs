@@ -5,6 +5,7 @@ use crate::geometry::Bounds;
 use crate::layers::energy_layer::EnergyOptions;
 use crate::layers::torque::TorqueOptions;
 use crate::layers::tracking::TrackingOptions;
+use crate::layers::tree_energy::TreeEnergyOptions;
 use crate::layers::{ClearanceOptions, KinematicOptions};
 use crate::math::Real;
 use crate::planning::planners::ImprovedRrtStarOptions;
@@ -76,6 +77,49 @@ impl OptimizationPolicy {
 /// (docs/decisions.md, "Multi-layer optimization").
 pub const DYNAMIC_CORNER_RADIUS_M: Real = 0.1;
 
+/// A dynamic stage of the pipeline (`optimization.stages`), in pipeline order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StageKind {
+    /// Corner arcs of the end-effector path.
+    CornerRounding,
+    /// The post-hoc energy layer on the path's vertices.
+    EnergyLayer,
+    /// The torque layer in trust-region rounds (greedy or DP by the policy).
+    TorqueLayer,
+    /// The paper's greedy policy of eqs. 15–16 as written, one pass.
+    GreedyPolicy,
+}
+
+impl StageKind {
+    /// Every stage, in pipeline order.
+    pub const ALL: [StageKind; 4] = [
+        StageKind::CornerRounding,
+        StageKind::EnergyLayer,
+        StageKind::TorqueLayer,
+        StageKind::GreedyPolicy,
+    ];
+}
+
+/// Which dynamic stages run (they run in [`StageKind::ALL`]'s order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StageSet(u8);
+
+impl StageSet {
+    /// The set of `kinds`.
+    pub fn of(kinds: &[StageKind]) -> Self {
+        StageSet(kinds.iter().fold(0, |m, k| m | 1 << (*k as u8)))
+    }
+    /// True when `kind` runs.
+    pub fn contains(&self, kind: StageKind) -> bool {
+        self.0 & (1 << (kind as u8)) != 0
+    }
+    /// The stages that run, in pipeline order.
+    pub fn kinds(&self) -> Vec<StageKind> {
+        StageKind::ALL.into_iter().filter(|k| self.contains(*k)).collect()
+    }
+}
+
 /// Options of the dynamic layers (spec section `optimization`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OptimizationOptions {
@@ -85,16 +129,69 @@ pub struct OptimizationOptions {
     pub energy: EnergyOptions,
     /// Torque layer.
     pub torque: TorqueOptions,
+    /// The dynamic stages when the policy is not `none` (`None`: corner rounding, energy layer,
+    /// torque layer).
+    pub stages: Option<StageSet>,
+    /// Keep a stage's plan only when it lowers the executed objective (false: the paper's
+    /// order, every stage's plan replaces the current one when it is trackable).
+    pub keep_if_better: bool,
+    /// The paper's energy layer as a hook of tree growth.
+    pub tree_energy: TreeEnergyOptions,
+    /// Eq. 15's band (relative) of the greedy policy stage before eq. 16 chooses.
+    pub greedy_energy_band: Real,
+    /// The greedy policy stage scores each step with its brake-and-hold continuation.
+    pub greedy_lookahead: bool,
 }
 
+/// Default of `optimization.greedy_energy_band`: within 5 % of the lowest energy step the
+/// torque decides (docs/decisions.md).
+pub const GREEDY_ENERGY_BAND: Real = 0.05;
+
 impl Default for OptimizationOptions {
-    /// Policy `none`; each layer's defaults.
+    /// Policy `none`; each layer's defaults; the three post-hoc stages with the keep-if-better
+    /// gate; no tree hook; greedy policy band 5 % with lookahead.
     fn default() -> Self {
         OptimizationOptions {
             policy: OptimizationPolicy::None,
             energy: EnergyOptions::default(),
             torque: TorqueOptions::default(),
+            stages: None,
+            keep_if_better: true,
+            tree_energy: TreeEnergyOptions::default(),
+            greedy_energy_band: GREEDY_ENERGY_BAND,
+            greedy_lookahead: true,
         }
+    }
+}
+
+impl OptimizationOptions {
+    /// The stages that run, in pipeline order (none for policy `none`).
+    pub fn stage_kinds(&self) -> Vec<StageKind> {
+        if self.policy == OptimizationPolicy::None {
+            return Vec::new();
+        }
+        self.stages
+            .unwrap_or(StageSet::of(&[
+                StageKind::CornerRounding,
+                StageKind::EnergyLayer,
+                StageKind::TorqueLayer,
+            ]))
+            .kinds()
+    }
+
+    /// Checks the options of the paper's stages; errors name the key.
+    fn validate_paper(&self) -> Result<()> {
+        if self.tree_energy.enabled {
+            self.tree_energy.validate()?;
+        }
+        if !(self.greedy_energy_band.is_finite() && self.greedy_energy_band >= 0.0) {
+            return Err(Error::invalid(
+                "optimization.greedy_energy_band",
+                self.greedy_energy_band,
+                "a finite fraction >= 0",
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -181,6 +278,7 @@ impl CaptureOptions {
         self.simulation.validate()?;
         self.optimization.energy.validate()?;
         self.optimization.torque.validate()?;
+        self.optimization.validate_paper()?;
         self.termination
             .validate()
             .map_err(|e| e.map_field(|f| format!("planner.{f}")))?;

@@ -4,12 +4,13 @@
 
 use super::candidate::{score, Candidate};
 use super::context::Context;
-use super::options::{CaptureOptions, OptimizationPolicy};
+use super::options::{CaptureOptions, OptimizationPolicy, StageKind};
 use super::problem::CaptureProblem;
 use super::refine::{run_stage, Refine, StageInputs};
 use super::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
 use super::stages::corner_rounding::{round_path_corners, CornerRounding};
 use super::stages::energy_layer::EnergyLayer;
+use super::stages::greedy_policy::GreedyPolicy;
 use super::stages::torque_layer::TorqueLayer;
 use super::timed::{peak, Timed};
 use crate::error::Result;
@@ -147,6 +148,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
             grasp: g.point,
             grasp_tolerance_m: g.tolerance_m,
             approach_rad: g.approach_rad,
+            tree_energy: options.optimization.tree_energy,
         };
         let checker = ArmChecker::new(layer, settings)?;
         let query = Problem::new(start_pose.ee, g.point, g.tolerance_m)?;
@@ -235,6 +237,7 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
         plan.ee_path_kinematic = path.clone();
         let phis = checker.path_orientations(&path, start_pose.phi);
         let optimizing = options.optimization.policy != OptimizationPolicy::None;
+        let kinds = options.optimization.stage_kinds();
         // Without the dynamic layers the corners are rounded only when asked for; with them,
         // rounding is one of the greedy stages (optimize.rs).
         let (path, phis) = if optimizing {
@@ -330,14 +333,26 @@ pub fn plan_capture(problem: &CaptureProblem, options: &CaptureOptions) -> Resul
                 .tracking
                 .corner_radius_m
                 .unwrap_or(super::DYNAMIC_CORNER_RADIUS_M);
-            plan.summary.corner_radius_m = radius;
+            plan.summary.corner_radius_m = if kinds.contains(&StageKind::CornerRounding) {
+                radius
+            } else {
+                0.0
+            };
             // Corner rounding first: the energy layer's moves make new corners, and its plan is
             // judged with them rounded the same way when rounding helped.
-            let mut stages: Vec<Box<dyn Refine<'_>>> = vec![
-                Box::new(CornerRounding { radius }),
-                Box::new(EnergyLayer::new(&best, radius)),
-                Box::new(TorqueLayer::new(options.optimization.torque.orientation_steps)),
-            ];
+            let mut stages: Vec<Box<dyn Refine<'_>>> = kinds
+                .iter()
+                .map(|k| -> Box<dyn Refine<'_>> {
+                    match k {
+                        StageKind::CornerRounding => Box::new(CornerRounding { radius }),
+                        StageKind::EnergyLayer => Box::new(EnergyLayer::new(&best, radius)),
+                        StageKind::TorqueLayer => Box::new(TorqueLayer::new(
+                            options.optimization.torque.orientation_steps,
+                        )),
+                        StageKind::GreedyPolicy => Box::<GreedyPolicy>::default(),
+                    }
+                })
+                .collect();
             for stage in stages.iter_mut() {
                 run_stage(
                     stage.as_mut(),

@@ -2,7 +2,11 @@
 //! small interface: each proposes a plan from the current one; a proposal is kept only when it
 //! lowers the executed objective by more than [`MIN_RELATIVE_GAIN`] (docs/decisions.md,
 //! "Multi-layer optimization"): a layer optimizes its own model of the motion, which can
-//! disagree with the joint spline the robot executes. Each stage leaves a [`StageReport`].
+//! disagree with the joint spline the robot executes. With `optimization.keep_if_better =
+//! false` (the paper's order, no gate) every trackable proposal replaces the current plan. Each
+//! stage leaves a [`StageReport`] with the executed metrics before and after it and its own
+//! model's objective, so a report can say why a stage was rejected and what share of a change it
+//! made.
 
 use super::candidate::{keep_better, Candidate, TrackFn};
 use super::options::CaptureOptions;
@@ -31,6 +35,56 @@ pub struct StageReport {
     pub detail: String,
     /// Wall time of the stage (s), re-tracking and scoring included.
     pub time_s: Real,
+    /// The stage's own model's objective of the plan it started from (NaN: the stage has no
+    /// model, e.g. corner rounding).
+    pub model_before: Real,
+    /// Its own model's objective of its (first) proposal (NaN: no model or no proposal).
+    pub model_after: Real,
+    /// Executed metrics of the plan before the stage.
+    pub metrics_before: StageMetrics,
+    /// Executed metrics of the plan after it (equal to `metrics_before` when nothing was kept).
+    pub metrics_after: StageMetrics,
+    /// Executed metrics of its first proposal (NaN when it proposed nothing trackable).
+    pub metrics_proposed: StageMetrics,
+}
+
+/// The executed metrics a stage changes, from a candidate's sampled trajectory (the same
+/// numbers the final summary reports for the plan that is kept).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StageMetrics {
+    /// Executed objective `∫ (w_E T + w_τ ‖τ‖²) dt`.
+    pub objective: Real,
+    /// Largest |τ| over the joints (N m).
+    pub peak_tau_nm: Real,
+    /// `∫ ‖τ‖² dt` (N² m² s).
+    pub torque_squared_integral_n2m2s: Real,
+    /// Largest |ω0| of the base (rad/s).
+    pub peak_base_omega_rad_s: Real,
+}
+
+impl StageMetrics {
+    /// Every metric NaN (no plan).
+    pub const NAN: StageMetrics = StageMetrics {
+        objective: Real::NAN,
+        peak_tau_nm: Real::NAN,
+        torque_squared_integral_n2m2s: Real::NAN,
+        peak_base_omega_rad_s: Real::NAN,
+    };
+
+    /// The metrics of `c`.
+    pub(crate) fn of(c: &Candidate<'_>) -> StageMetrics {
+        let traj = &c.timed.traj;
+        let n = if traj.t.is_empty() { 0 } else { traj.tau.len() / traj.t.len() };
+        let nv = if traj.t.is_empty() { 0 } else { traj.v.len() / traj.t.len() };
+        StageMetrics {
+            objective: c.objective,
+            peak_tau_nm: traj.tau.iter().fold(0.0, |m: Real, x| m.max(x.abs())),
+            torque_squared_integral_n2m2s: super::summary::trapezoid(&traj.t, |i| {
+                traj.tau[i * n..(i + 1) * n].iter().map(|x| x * x).sum()
+            }),
+            peak_base_omega_rad_s: if nv > 2 { super::timed::peak(&traj.v, nv, 2) } else { Real::NAN },
+        }
+    }
 }
 
 /// Everything the dynamic stages need besides the plan.
@@ -68,6 +122,11 @@ pub(crate) trait Refine<'l> {
     }
     /// What the stage did, for its report.
     fn detail(&self) -> String;
+    /// Its own model's objective of the plan it started from and of its first proposal (NaN
+    /// without a model).
+    fn model(&self) -> (Real, Real) {
+        (Real::NAN, Real::NAN)
+    }
 }
 
 /// Runs `stage` on `best` (replaced by each kept proposal) and reports it.
@@ -81,10 +140,28 @@ pub(crate) fn run_stage<'l>(
 ) -> Result<()> {
     let t = Instant::now();
     let before = best.objective;
+    let metrics_before = StageMetrics::of(best);
+    let mut metrics_proposed = StageMetrics::NAN;
+    let gate = inp.options.optimization.keep_if_better;
     let (mut after, mut kept_any, mut first) = (Real::NAN, false, true);
     loop {
         let next = stage.propose(inp, best, reports, summary, timings)?;
-        let (objective, kept) = keep_better(best, next);
+        if first {
+            metrics_proposed = next.as_ref().map_or(StageMetrics::NAN, StageMetrics::of);
+        }
+        let (objective, kept) = if gate {
+            keep_better(best, next)
+        } else {
+            // The paper's order: no gate, a trackable proposal is the plan from now on.
+            match next {
+                Some(next) => {
+                    let o = next.objective;
+                    *best = next;
+                    (o, true)
+                }
+                None => (Real::NAN, false),
+            }
+        };
         if first || kept {
             after = objective;
         }
@@ -94,6 +171,7 @@ pub(crate) fn run_stage<'l>(
             break;
         }
     }
+    let (model_before, model_after) = stage.model();
     reports.push(StageReport {
         name: stage.name().into(),
         objective_before: before,
@@ -101,6 +179,11 @@ pub(crate) fn run_stage<'l>(
         kept: kept_any,
         detail: stage.detail(),
         time_s: t.elapsed().as_secs_f64(),
+        model_before,
+        model_after,
+        metrics_before,
+        metrics_after: StageMetrics::of(best),
+        metrics_proposed,
     });
     Ok(())
 }

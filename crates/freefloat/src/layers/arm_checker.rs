@@ -45,6 +45,7 @@ use super::clearance::ClearanceOptions;
 use super::joint_vec::{ArmVec, Joints};
 use super::kinematic::{Candidate, KinematicLayer};
 use super::planar_arm::wrap;
+use super::tree_energy::{energy_hook, TreeEnergyOptions};
 use crate::geometry::{Bounds, Obstacle, World};
 use crate::math::{Point2, Real};
 use crate::model::Data;
@@ -119,6 +120,8 @@ pub struct ArmCheckerSettings {
     pub grasp_tolerance_m: Real,
     /// Allowed end-effector orientations at the grasp (rad), `None` = any.
     pub approach_rad: Option<[Real; 2]>,
+    /// The paper's energy layer as a tree-growth hook ([`super::tree_energy`]).
+    pub tree_energy: TreeEnergyOptions,
 }
 
 /// The whole-arm checker (see the module documentation).
@@ -209,6 +212,23 @@ impl<'l> ArmChecker<'l> {
     /// The settings.
     pub fn settings(&self) -> &ArmCheckerSettings {
         &self.s
+    }
+
+    /// Kinetic energy per unit end-effector speed squared (kg) of the motion from `a` (its node
+    /// configuration `ca`) into `x` at `x`'s canonical configuration: `½ q'ᵀ H* q'` for the
+    /// joint rate that moves the end effector along `a → x` while turning from `ca`'s
+    /// orientation to `x`'s (eq. 13 at zero momentum). `None` where `x` has no configuration or
+    /// `J*` is singular.
+    fn edge_energy(&self, data: &mut Data, a: &Point2, ca: &Candidate, x: &Point2) -> Option<Real> {
+        let d = x - a;
+        let length = d.norm();
+        if length <= 0.0 {
+            return None;
+        }
+        let cx = self.canonical(x).ok()?;
+        let q = super::kinematic::full_q(&cx.pose, &cx.q);
+        let frame = super::energy::PathFrame::at(&self.layer.robot, data, &q).ok()??;
+        Some(frame.energy(&(d / length), wrap(cx.phi - ca.phi) / length))
     }
 
     /// The kinematic layer the checker works on.
@@ -364,6 +384,10 @@ impl<'l> ArmChecker<'l> {
         let threshold = s.whole_arm.then(|| self.body_threshold());
         let step = std::f64::consts::TAU / n as Real;
         let mut saw_config = false;
+        // Manipulability as a preference: the best feasible orientation within the window of
+        // the reference (the grid is searched nearest first, so the window is a prefix).
+        let window = layer.options.manipulability_window_rad;
+        let mut preferred: Option<(Real, Candidate)> = None;
         for j in 0..n {
             let offset = if j % 2 == 1 {
                 (j / 2 + 1) as Real
@@ -371,6 +395,11 @@ impl<'l> ArmChecker<'l> {
                 -((j / 2) as Real)
             };
             let phi = wrap(phi_ref + offset * step);
+            if window > 0.0 && (offset * step).abs() > window + 1e-12 {
+                if let Some((_, c)) = preferred {
+                    return Ok(c);
+                }
+            }
             if !self.approach_ok(p, phi) {
                 continue;
             }
@@ -380,12 +409,19 @@ impl<'l> ArmChecker<'l> {
                     continue;
                 };
                 saw_config = true;
-                if layer.candidate_manipulability(data, &c)
-                    >= layer.options.manipulability_threshold
-                {
-                    return Ok(c);
+                let m = layer.candidate_manipulability(data, &c);
+                if m >= layer.options.manipulability_threshold {
+                    if window <= 0.0 || (offset * step).abs() > window + 1e-12 {
+                        return Ok(c);
+                    }
+                    if preferred.is_none_or(|(best, _)| m > best) {
+                        preferred = Some((m, c));
+                    }
                 }
             }
+        }
+        if let Some((_, c)) = preferred {
+            return Ok(c);
         }
         Err(if saw_config {
             PruneReason::Singular
@@ -779,5 +815,51 @@ impl StateValidityChecker for ArmChecker<'_> {
     }
     fn sample_weight(&self, p: &Point2) -> Real {
         self.flexibility_weight(p)
+    }
+    /// `∫ (1 + w F(dis) / k) ds` over the motion (Simpson on its ends and middle), `dis` the
+    /// end effector's distance to the nearest obstacle at the start attitude, `F` eq. 12.
+    fn edge_cost(&self, a: &Point2, b: &Point2) -> Real {
+        let length = (b - a).norm();
+        let c = &self.s.clearance;
+        if c.repulsion_weight <= 0.0 {
+            return length;
+        }
+        let t0 = Instant::now();
+        let base = self
+            .layer
+            .arm
+            .base_for(&self.layer.com, self.s.theta_pred, &self.s.q_start);
+        let f = |p: Point2| {
+            let dis = self.layer.obstacles.point_distance(&p, &base, self.s.theta_pred);
+            // Inside d_safe the state is rejected anyway; cap the force there (F(d_safe) = k).
+            c.repulsion(dis.max(c.d_safe_m)) / c.k
+        };
+        let mid = Point2::from((a.coords + b.coords) * 0.5);
+        let mean = (f(*a) + 4.0 * f(mid) + f(*b)) / 6.0;
+        add_ns(&self.clearance_ns, t0);
+        length * (1.0 + c.repulsion_weight * mean)
+    }
+    fn has_edge_cost(&self) -> bool {
+        self.s.clearance.repulsion_weight > 0.0
+    }
+    fn refine_new_state(
+        &self,
+        parent: &Point2,
+        p: Point2,
+        uniform: &mut dyn FnMut() -> Real,
+    ) -> Point2 {
+        let o = &self.s.tree_energy;
+        if !o.enabled {
+            return p;
+        }
+        let Ok(ca) = self.node(parent) else {
+            return p;
+        };
+        let t0 = Instant::now();
+        let mut data = self.layer.data();
+        let mut energy = |x: &Point2| self.edge_energy(&mut data, parent, &ca, x);
+        let (q, _) = energy_hook(p, &mut energy, o, uniform);
+        add_ns(&self.kinematic_ns, t0);
+        q
     }
 }

@@ -18,6 +18,10 @@ pub struct ClearanceOptions {
     pub k: Real,
     /// Logarithm base `a` of eq. 12, > 1 (larger `a` = slower decay with distance).
     pub a: Real,
+    /// Weight `w` (≥ 0) of eq. 12 in the tree's edge cost, `∫ (1 + w F(dis) / k) ds` along the
+    /// end-effector path (m): 0 = path length only (the hard `d_safe` rejection alone); `w = 1`
+    /// makes a metre at `d_safe` cost two metres of free-space detour.
+    pub repulsion_weight: Real,
 }
 
 impl Default for ClearanceOptions {
@@ -27,6 +31,7 @@ impl Default for ClearanceOptions {
             d_safe_m: 0.05,
             k: 1.0,
             a: std::f64::consts::E,
+            repulsion_weight: 0.0,
         }
     }
 }
@@ -43,6 +48,13 @@ impl ClearanceOptions {
         }
         if !(self.k.is_finite() && self.k > 0.0) {
             return Err(Error::invalid("clearance.k", self.k, "a finite gain > 0"));
+        }
+        if !(self.repulsion_weight.is_finite() && self.repulsion_weight >= 0.0) {
+            return Err(Error::invalid(
+                "clearance.repulsion_weight",
+                self.repulsion_weight,
+                "a finite weight >= 0 (0 = path length only)",
+            ));
         }
         if !(self.a.is_finite() && self.a > 1.0) {
             return Err(Error::invalid(
@@ -79,6 +91,7 @@ mod tests {
             d_safe_m: 0.1,
             k: 2.0,
             a: 2.0,
+            repulsion_weight: 0.0,
         };
         // dis = d_safe: log_a(1) = 0, F = k.
         assert!((o.repulsion(0.1) - 2.0).abs() < 1e-12);

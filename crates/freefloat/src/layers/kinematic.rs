@@ -45,6 +45,10 @@ pub struct KinematicOptions {
     /// is below this fraction is kept with probability `f / flexibility_saturation`, at or above
     /// it always.
     pub flexibility_saturation: Real,
+    /// Manipulability as a preference (rad, ≥ 0; 0 = off): a node takes, among the feasible
+    /// grid orientations within this angle of its reference orientation, the one of largest
+    /// manipulability, instead of the feasible one nearest to the reference.
+    pub manipulability_window_rad: Real,
 }
 
 impl Default for KinematicOptions {
@@ -57,6 +61,7 @@ impl Default for KinematicOptions {
             min_flexibility: 0.05,
             manipulability_threshold: 0.01,
             flexibility_saturation: 0.25,
+            manipulability_window_rad: 0.0,
         }
     }
 }
@@ -85,6 +90,15 @@ impl KinematicOptions {
                 "kinematic.flexibility_saturation",
                 self.flexibility_saturation,
                 "a fraction in [0, 1] (0 = uniform sampling)",
+            ));
+        }
+        if !(self.manipulability_window_rad.is_finite()
+            && (0.0..=std::f64::consts::PI).contains(&self.manipulability_window_rad))
+        {
+            return Err(Error::invalid(
+                "kinematic.manipulability_window_rad",
+                self.manipulability_window_rad,
+                "an angle in [0, pi] rad (0 = off)",
             ));
         }
         if !(self.manipulability_threshold.is_finite() && self.manipulability_threshold >= 0.0) {

@@ -27,6 +27,7 @@ pub mod planar_arm;
 pub mod torque;
 pub mod torque_select;
 pub mod tracking;
+pub mod tree_energy;
 pub mod trajectory_check;
 
 pub use arm_checker::{ArmChecker, PruneReason};

@@ -135,6 +135,25 @@ pub struct TorqueLayerOutput {
     pub greedy_objective: Real,
     /// Candidates per waypoint.
     pub sizes: Vec<usize>,
+    /// Objective of the unchanged profile (offset 0 everywhere) on the same lattice (+∞ when
+    /// it is not feasible there).
+    pub unchanged_objective: Real,
+}
+
+/// How [`torque_layer_with`] chooses on the lattice.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Selection {
+    /// The greedy policy of [`super::torque_select::Lattice::greedy`] (one scalar stage cost).
+    Greedy,
+    /// The exact DP.
+    Dp,
+    /// The paper's greedy as written ([`super::torque_select::Lattice::paper_greedy`]).
+    Paper {
+        /// Eq. 15's band (relative) before eq. 16 chooses.
+        energy_band: Real,
+        /// Score each step with its brake-and-hold continuation.
+        lookahead: bool,
+    },
 }
 
 struct Cand {
@@ -227,6 +246,17 @@ pub fn torque_layer(
     options: &TorqueOptions,
     exact: bool,
 ) -> Result<TorqueLayerOutput> {
+    let selection = if exact { Selection::Dp } else { Selection::Greedy };
+    torque_layer_with(layer, w, options, selection)
+}
+
+/// [`torque_layer`] with any [`Selection`].
+pub fn torque_layer_with(
+    layer: &KinematicLayer,
+    w: &TorqueWaypoints<'_>,
+    options: &TorqueOptions,
+    selection: Selection,
+) -> Result<TorqueLayerOutput> {
     options.validate()?;
     let k = w.targets.len();
     if k < 2
@@ -290,7 +320,15 @@ pub fn torque_layer(
     }
     let g = lattice.greedy();
     let greedy_objective = g.as_ref().map_or(Real::NAN, |c| lattice.objective(c));
-    let choice = if exact { lattice.dp() } else { g };
+    let unchanged = lattice.objective(&lattice.unchanged());
+    let choice = match selection {
+        Selection::Dp => lattice.dp(),
+        Selection::Greedy => g,
+        Selection::Paper {
+            energy_band,
+            lookahead,
+        } => lattice.paper_greedy(energy_band, lookahead).map(|c| c.0),
+    };
     let Some(choice) = choice else {
         // No smooth lattice sequence is feasible: keep the tracked orientations.
         return Ok(TorqueLayerOutput {
@@ -298,6 +336,7 @@ pub fn torque_layer(
             objective: Real::NAN,
             greedy_objective,
             sizes,
+            unchanged_objective: unchanged,
         });
     };
     let objective = lattice.objective(&choice);
@@ -310,5 +349,6 @@ pub fn torque_layer(
         objective,
         greedy_objective,
         sizes,
+        unchanged_objective: unchanged,
     })
 }

@@ -208,6 +208,101 @@ impl Lattice {
         self.get(k - 1, last).map(|_| choice)
     }
 
+    /// The unchanged profile: offset 0 at every waypoint (the input orientations).
+    pub fn unchanged(&self) -> Vec<i64> {
+        vec![0; self.len()]
+    }
+
+    /// `(Σ e_i, Σ f_i)` for waypoints `j..` when the sequence continues from waypoint `j` at
+    /// index `n`, arrived at with step `r`, by braking (the step moves one lattice step towards 0
+    /// per waypoint) and then holding the offset: the base policy of the paper greedy's
+    /// lookahead. `(+∞, +∞)` when that continuation leaves the feasible sets.
+    fn brake_and_hold(&self, j: usize, n: i64, r: i64) -> (Real, Real) {
+        let k = self.len();
+        let (mut n, mut r, mut e, mut f) = (n, r, 0.0, 0.0);
+        for i in j..k {
+            let r_out = if i + 1 == k { r } else { r - r.signum() };
+            let Some((ei, fi)) = self.get(i, (n, r, r_out)) else {
+                return (Real::INFINITY, Real::INFINITY);
+            };
+            e += ei;
+            f += fi;
+            n += r_out;
+            r = r_out;
+        }
+        (e, f)
+    }
+
+    /// The paper's greedy policy as written (eqs. 15–16, Fig. 10), waypoint by waypoint from the
+    /// start with the earlier choices fixed: among the next steps `r_{j+1} ∈ {r_j, r_j − 1,
+    /// r_j + 1}` (the acceleration; ties in that order) from which the last waypoint can still be
+    /// reached, eq. 15 first keeps the steps whose energy `e_j` (the energy step `T_j − T_{j−1}`,
+    /// `T_{j−1}` being fixed) is within `energy_band` (relative) of the lowest, then eq. 16 takes
+    /// the one of least torque `f_j`. With `lookahead`, each step is scored with the cost of
+    /// continuing from it by braking to the unchanged offset rate and holding
+    /// ([`Self::brake_and_hold`]) added to its `e_j` and `f_j` (the paper's "iterate until
+    /// converged" read as a rollout: docs/decisions.md). Last, the paper's convergence rule: a
+    /// pass whose sequence does not lower the objective below the unchanged profile's leaves the
+    /// profile unchanged. Returns the choice and whether it is the unchanged profile because of
+    /// that rule; `None` when no feasible sequence exists.
+    pub fn paper_greedy(&self, energy_band: Real, lookahead: bool) -> Option<(Vec<i64>, bool)> {
+        let choice = self.greedy_pass(energy_band, lookahead)?;
+        let unchanged = self.unchanged();
+        let base = self.objective(&unchanged);
+        if base.is_finite() && !(self.objective(&choice) < base) {
+            return Some((unchanged, true));
+        }
+        Some((choice, false))
+    }
+
+    /// One pass of [`Self::paper_greedy`] without its convergence rule.
+    fn greedy_pass(&self, energy_band: Real, lookahead: bool) -> Option<Vec<i64>> {
+        let k = self.len();
+        let alive = self.alive();
+        let mut choice = vec![*self.nodes.first()?.first()?; k];
+        let mut r_in = 0;
+        for j in 0..k.saturating_sub(1) {
+            let n = choice[j];
+            let mut scored: Vec<(i64, Real, Real)> = Vec::with_capacity(3);
+            for r_out in [r_in, r_in - 1, r_in + 1] {
+                let ok = self.slot(j, n, r_in, r_out).is_some_and(|i| alive[j][i]);
+                if !ok {
+                    continue;
+                }
+                choice[j + 1] = n + r_out;
+                let Some((e, f)) = self.get(j, self.triple(j, &choice)) else {
+                    continue;
+                };
+                scored.push((r_out, e, f));
+            }
+            if lookahead {
+                let with: Vec<(i64, Real, Real)> = scored
+                    .iter()
+                    .map(|&(r, e, f)| {
+                        let (ce, cf) = self.brake_and_hold(j + 1, n + r, r);
+                        (r, e + ce, f + cf)
+                    })
+                    .collect();
+                // Only when some continuation is feasible; else the plain step costs decide.
+                if with.iter().any(|c| c.1.is_finite()) {
+                    scored = with.into_iter().filter(|c| c.1.is_finite()).collect();
+                }
+            }
+            let e_min = scored.iter().map(|c| c.1).fold(Real::INFINITY, Real::min);
+            let limit = e_min + energy_band * e_min.abs();
+            let (r_out, _, _) = scored
+                .iter()
+                .filter(|c| c.1 <= limit)
+                .copied()
+                .reduce(|a, b| if b.2 < a.2 { b } else { a })?;
+            choice[j + 1] = n + r_out;
+            r_in = r_out;
+        }
+        let last = self.triple(k - 1, &choice);
+        self.get(k - 1, last)?;
+        Some(choice)
+    }
+
     /// The exact minimum of the objective (see the module documentation), `None` when no
     /// feasible sequence exists.
     pub fn dp(&self) -> Option<Vec<i64>> {
@@ -294,6 +389,80 @@ mod tests {
             }
         }
         l
+    }
+
+    /// Like [`random`], with offset 0 feasible at every waypoint (the unchanged profile).
+    fn random_with_unchanged(rng: &mut ChaCha8Rng, k: usize, rate_max: usize) -> Lattice {
+        let mut nodes = vec![vec![0]];
+        for _ in 1..k {
+            let lo = rng.random_range(-4..=0);
+            let mut set: Vec<i64> = (lo..lo + 6)
+                .filter(|&n| n == 0 || rng.random::<Real>() < 0.7)
+                .collect();
+            set.sort_unstable();
+            nodes.push(set);
+        }
+        let mut l = Lattice::new(rate_max, nodes);
+        for j in 0..k {
+            for t in l.triples(j) {
+                let (e, f) = (rng.random::<Real>() * 3.0, rng.random::<Real>());
+                l.set(j, t, e, f);
+            }
+        }
+        l
+    }
+
+    #[test]
+    fn paper_greedy_never_raises_its_objective_over_the_unchanged_profile() {
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        let (mut moved, mut fell_back) = (0, 0);
+        for case in 0..300 {
+            let k = 3 + case % 9;
+            let l = random_with_unchanged(&mut rng, k, 1 + case % 3);
+            let base = l.objective(&l.unchanged());
+            assert!(base.is_finite(), "offset 0 everywhere is feasible by construction");
+            for (band, lookahead) in [(0.0, false), (0.05, false), (0.05, true), (1e9, true)] {
+                let (choice, back) = l.paper_greedy(band, lookahead).unwrap();
+                let obj = l.objective(&choice);
+                assert!(obj <= base, "case {case}: {obj} > unchanged {base}");
+                // The DP is the lower bound of every choice.
+                let dp = l.objective(&l.dp().unwrap());
+                assert!(dp <= obj + 1e-12);
+                if back {
+                    fell_back += 1;
+                    assert_eq!(choice, l.unchanged());
+                } else {
+                    moved += 1;
+                }
+            }
+        }
+        // Random costs: the policy moves in some cases and falls back in others (both paths run).
+        assert!(moved > 0 && fell_back > 0, "moved {moved}, fell back {fell_back}");
+    }
+
+    #[test]
+    fn lookahead_brakes_instead_of_accelerating_into_later_costs() {
+        // Waypoint 1's step +1 is cheap now, but every later waypoint off offset 0 costs 10:
+        // the myopic policy takes it, the lookahead (brake and hold) does not.
+        let k = 6;
+        let nodes: Vec<Vec<i64>> = (0..k).map(|j| if j == 0 { vec![0] } else { (-3..=3).collect() }).collect();
+        let mut l = Lattice::new(2, nodes);
+        for j in 0..k {
+            for t in l.triples(j) {
+                let (n, _, r_out) = t;
+                let discount = if j == 0 && r_out == 1 { 0.9 } else { 0.0 };
+                l.set(j, t, 0.0, if n == 0 { 1.0 } else { 10.0 } - discount);
+            }
+        }
+        let myopic = l.greedy_pass(1e9, false).unwrap();
+        assert_eq!(myopic[1], 1, "the myopic pass takes the cheap first step");
+        // 0.1 now, then 10 at each of the 5 later waypoints; the unchanged profile costs 6.
+        assert!((l.objective(&myopic) - 50.1).abs() < 1e-9);
+        let ahead = l.greedy_pass(1e9, true).unwrap();
+        assert_eq!(ahead, l.unchanged());
+        assert!((l.objective(&ahead) - 6.0).abs() < 1e-9);
+        // The convergence rule turns the myopic pass into no change.
+        assert_eq!(l.paper_greedy(1e9, false).unwrap(), (l.unchanged(), true));
     }
 
     /// Every sequence of lattice indices with the start fixed, by enumeration.

@@ -95,6 +95,30 @@ impl<'a> RunContext<'a> {
         self.checker.is_motion_valid(a, b)
     }
 
+    /// The checker's cost of the motion `a → b` (m; its length unless the checker weighs it).
+    #[inline]
+    pub fn edge_cost(&self, a: &Point2, b: &Point2) -> Real {
+        self.checker.edge_cost(a, b)
+    }
+
+    /// The checker's tree-growth hook on a new state `p` grown from `parent`: the state it
+    /// proposes when the motion from `parent` to it is valid and `p` is not in the goal region
+    /// (a state that reached the goal stays), else `p`.
+    pub fn refine_new_state(&mut self, parent: &Point2, p: Point2) -> Point2 {
+        if self.problem.in_goal(&p) {
+            return p;
+        }
+        let rng = &mut self.rng;
+        let q = self
+            .checker
+            .refine_new_state(parent, p, &mut || rng.random::<Real>());
+        if q != p && self.is_motion_valid(parent, &q) {
+            q
+        } else {
+            p
+        }
+    }
+
     /// The checker's free-space measure (m²).
     pub fn free_area(&self) -> Real {
         self.checker.free_area()

@@ -57,7 +57,9 @@ pub fn validate_path(
 /// Greedy shortcutting: from each kept state, jump to the farthest later state that is reachable
 /// by a valid straight motion. Deterministic, never longer than the input (triangle inequality),
 /// and every new segment passes the exact motion test. Returns the path and the number of
-/// motion checks made.
+/// motion checks made. With a checker whose edge costs are not lengths
+/// ([`StateValidityChecker::has_edge_cost`]) a jump is taken only when it costs no more than the
+/// states it skips, so a detour the cost prefers (eq. 12's clearance) is kept.
 pub fn shortcut(checker: &dyn StateValidityChecker, path: &[Point2]) -> (Vec<Point2>, u64) {
     let mut checks = 0;
     if path.len() <= 2 {
@@ -68,9 +70,17 @@ pub fn shortcut(checker: &dyn StateValidityChecker, path: &[Point2]) -> (Vec<Poi
     while i + 1 < path.len() {
         let mut j = path.len() - 1;
         while j > i + 1 {
-            checks += 1;
-            if checker.is_motion_valid(&path[i], &path[j]) {
-                break;
+            let cheaper = !checker.has_edge_cost() || {
+                let along: Real = (i..j)
+                    .map(|k| checker.edge_cost(&path[k], &path[k + 1]))
+                    .sum();
+                checker.edge_cost(&path[i], &path[j]) <= along * (1.0 + 1e-12)
+            };
+            if cheaper {
+                checks += 1;
+                if checker.is_motion_valid(&path[i], &path[j]) {
+                    break;
+                }
             }
             j -= 1;
         }

@@ -108,14 +108,25 @@ impl Tree {
         self.parent[child as usize] = NO_PARENT;
     }
 
+    /// Adds `p` as a child of `parent` over an edge of cost `edge` (m).
+    pub fn add_with_cost(&mut self, p: Point2, parent: u32, edge: Real) -> u32 {
+        let cost = self.cost[parent as usize] + edge;
+        self.push(p, parent, cost, true)
+    }
+
     /// Makes `new_parent` the parent of `node` and updates the cost of `node` and of all its
     /// descendants by the same difference. The caller guarantees `new_parent` is not a
     /// descendant of `node` (in RRT* rewiring it cannot be: its cost is lower).
     pub fn reparent(&mut self, node: u32, new_parent: u32) {
+        let edge = (self.points[node as usize] - self.points[new_parent as usize]).norm();
+        self.reparent_with_cost(node, new_parent, edge);
+    }
+
+    /// [`reparent`](Self::reparent) over an edge of cost `edge` (m).
+    pub fn reparent_with_cost(&mut self, node: u32, new_parent: u32, edge: Real) {
         self.unlink(node);
         self.link(node, new_parent);
-        let new_cost = self.cost[new_parent as usize]
-            + (self.points[node as usize] - self.points[new_parent as usize]).norm();
+        let new_cost = self.cost[new_parent as usize] + edge;
         let delta = new_cost - self.cost[node as usize];
         self.cost[node as usize] = new_cost;
         self.edge_checked[node as usize] = true;

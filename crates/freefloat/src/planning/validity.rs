@@ -29,6 +29,28 @@ pub trait StateValidityChecker: Sync {
     fn sample_weight(&self, _p: &Point2) -> Real {
         1.0
     }
+    /// Cost of the straight motion `a → b` in the tree (m). The default is its length; the
+    /// whole-arm checker adds the paper's eq. 12 repulsion when `clearance.repulsion_weight > 0`.
+    fn edge_cost(&self, a: &Point2, b: &Point2) -> Real {
+        (b - a).norm()
+    }
+    /// True when [`edge_cost`](Self::edge_cost) is not the length (path shortcutting then keeps a
+    /// detour that is cheaper than the straight line).
+    fn has_edge_cost(&self) -> bool {
+        false
+    }
+    /// A tree-growth hook (the paper's energy layer, §4.1, Fig. 9): may replace a new state `p`
+    /// grown from `parent` by a nearby one; `uniform` draws from the run's generator. The default
+    /// keeps `p` and draws nothing, so planners without the hook are unchanged. The planner
+    /// checks the motion to the returned state and keeps `p` when it is not valid.
+    fn refine_new_state(
+        &self,
+        _parent: &Point2,
+        p: Point2,
+        _uniform: &mut dyn FnMut() -> Real,
+    ) -> Point2 {
+        p
+    }
 }
 
 impl StateValidityChecker for World {

@@ -3,3 +3,4 @@
 pub(crate) mod corner_rounding;
 pub(crate) mod energy_layer;
 pub(crate) mod torque_layer;
+pub(crate) mod greedy_policy;

@@ -9,7 +9,9 @@ use crate::capture::options::OptimizationPolicy;
 use crate::capture::refine::{Refine, StageInputs, StageReport};
 use crate::capture::result::{CaptureSummary, Timings};
 use crate::error::Result;
-use crate::layers::torque::{torque_layer, TorqueLayerOutput, TorqueOptions, TorqueWaypoints};
+use crate::layers::torque::{
+    torque_layer_with, Selection, TorqueLayerOutput, TorqueOptions, TorqueWaypoints,
+};
 use crate::math::{Point2, Real};
 use crate::trajectory::time_law::{TimeLaw, TimeLawOptions};
 use crate::layers::tracking::Tracked;
@@ -23,6 +25,8 @@ pub(crate) struct TorqueLayer {
     window: usize,
     rounds: usize,
     kept_rounds: usize,
+    /// The first round's (unchanged, chosen) lattice objectives.
+    model: Option<(Real, Real)>,
 }
 
 impl TorqueLayer {
@@ -32,6 +36,7 @@ impl TorqueLayer {
             window: orientation_steps,
             rounds: 0,
             kept_rounds: 0,
+            model: None,
         }
     }
 }
@@ -49,7 +54,18 @@ impl<'l> Refine<'l> for TorqueLayer {
         summary: &mut CaptureSummary,
         timings: &mut Timings,
     ) -> Result<Option<Candidate<'l>>> {
-        torque_round(inp, current, self.window, summary, timings)
+        let selection = if inp.options.optimization.policy == OptimizationPolicy::Dp {
+            Selection::Dp
+        } else {
+            Selection::Greedy
+        };
+        let (cand, model) = torque_round(inp, current, self.window, selection, summary, timings)?;
+        self.model.get_or_insert(model);
+        Ok(cand)
+    }
+
+    fn model(&self) -> (Real, Real) {
+        self.model.unwrap_or((Real::NAN, Real::NAN))
     }
 
     fn again(&mut self, kept: bool) -> bool {
@@ -70,25 +86,32 @@ impl<'l> Refine<'l> for TorqueLayer {
 }
 
 /// One round of the torque layer on the tracking of `best`: its orientations tracked and scored
-/// (`None` when it found no sequence or they could not be tracked).
-fn torque_round<'l>(
+/// (`None` when it found no sequence or they could not be tracked), with the lattice objectives
+/// of the unchanged profile and of the choice (its own model).
+pub(crate) fn torque_round<'l>(
     inp: &StageInputs<'_, 'l>,
     best: &Candidate<'l>,
     window: usize,
+    selection: Selection,
     summary: &mut CaptureSummary,
     timings: &mut Timings,
-) -> Result<Option<Candidate<'l>>> {
+) -> Result<(Option<Candidate<'l>>, (Real, Real))> {
     let t = Instant::now();
-    let chosen = torque_stage(inp, &best.tracked, window)?;
+    let chosen = torque_stage(inp, &best.tracked, window, selection)?;
+    let model = (chosen.unchanged_objective, chosen.objective);
     timings.torque += t.elapsed().as_secs_f64();
-    if summary.torque_objective.is_nan() {
+    if summary.torque_objective.is_nan() && !matches!(selection, Selection::Paper { .. }) {
         summary.torque_objective = chosen.objective;
         if inp.options.optimization.policy == OptimizationPolicy::Dp {
             summary.greedy_objective = chosen.greedy_objective;
         }
     }
     if !chosen.objective.is_finite() {
-        return Ok(None);
+        return Ok((None, model));
+    }
+    // The paper greedy's convergence rule left the profile unchanged: nothing to propose.
+    if matches!(selection, Selection::Paper { .. }) && chosen.phis == best.tracked.phi {
+        return Ok((None, model));
     }
     let (path, phis) = with_waypoint_orientations(
         &best.path,
@@ -98,7 +121,7 @@ fn torque_round<'l>(
     );
     // The candidate's path is the merged one, so its vertex orientations are what it tracked
     // (same geometry as the path before; the waypoints are vertices of it now).
-    candidate(inp.layer, inp.track, path, phis, inp.options, timings)
+    Ok((candidate(inp.layer, inp.track, path, phis, inp.options, timings)?, model))
 }
 
 /// `path` with its waypoints (arc lengths `s`, points `targets`, which lie on it) inserted as
@@ -146,6 +169,7 @@ fn torque_stage(
     inp: &StageInputs<'_, '_>,
     tracked: &Tracked,
     window: usize,
+    selection: Selection,
 ) -> Result<TorqueLayerOutput> {
     let time_law: &TimeLawOptions = &inp.options.time_law;
     let length = *tracked.s.last().unwrap_or(&0.0);
@@ -166,12 +190,7 @@ fn torque_stage(
         orientation_steps: window,
         ..opt.torque
     };
-    torque_layer(
-        inp.layer,
-        &w,
-        &options,
-        opt.policy == OptimizationPolicy::Dp,
-    )
+    torque_layer_with(inp.layer, &w, &options, selection)
 }
 
 #[cfg(test)]

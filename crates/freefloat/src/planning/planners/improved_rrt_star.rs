@@ -255,6 +255,8 @@ impl Grower<'_> {
         parent: u32,
         detailed: bool,
     ) -> Option<u32> {
+        // The checker's tree-growth hook (the paper's energy layer; identity by default).
+        let q = ctx.refine_new_state(&self.tree.point(parent), q);
         let id = self.rewirer.insert(&mut self.tree, ctx, q, parent)?;
         self.rewirer.rewire(&mut self.tree, ctx, id);
         self.detailed.push(detailed);

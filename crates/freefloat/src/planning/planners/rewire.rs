@@ -118,9 +118,10 @@ impl Rewirer {
             return None;
         }
         self.candidates.clear();
-        let near_cost = tree.cost(near) + (p - tree.point(near)).norm();
+        // Edge costs are the checker's (the length unless it weighs clearance, eq. 12).
+        let near_cost = tree.cost(near) + ctx.edge_cost(&tree.point(near), &p);
         for &nb in &self.neighbors {
-            let c = tree.cost(nb) + (p - tree.point(nb)).norm();
+            let c = tree.cost(nb) + ctx.edge_cost(&tree.point(nb), &p);
             if c < near_cost {
                 self.candidates.push((c, nb));
             }
@@ -137,7 +138,8 @@ impl Rewirer {
                 break;
             }
         }
-        Some(tree.add(p, parent))
+        let edge = ctx.edge_cost(&tree.point(parent), &p);
+        Some(tree.add_with_cost(p, parent, edge))
     }
 
     /// Re-parents every neighbour (gathered by the last [`insert`](Self::insert)) whose cost
@@ -151,10 +153,11 @@ impl Rewirer {
                 continue;
             }
             let q = tree.point(nb);
-            let c = tree.cost(node) + (q - p).norm();
+            let edge = ctx.edge_cost(&p, &q);
+            let c = tree.cost(node) + edge;
             // The margin keeps floating-point ties from flipping parents back and forth.
             if c < tree.cost(nb) - 1e-12 && ctx.is_motion_valid(&p, &q) {
-                tree.reparent(nb, node);
+                tree.reparent_with_cost(nb, node, edge);
             }
         }
     }
