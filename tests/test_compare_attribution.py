@@ -16,19 +16,44 @@ from freefloat import compare_attribution as ca
 from freefloat.cli import app
 from freefloat.compare_metrics import StageDecision
 
-from test_compare import two_solved_scenario
-
 runner = CliRunner()
 NAMES = ("unoptimized", "paper", "rounding-only")
+ROOT = Path(__file__).parent.parent
+
+#: paper_capture with only the debris body and a 300-iteration tree: every variant of NAMES
+#: plans it exactly in about 2.5 s of CPU together.
+SMALL = f"""
+name = "debris_small"
+robot = "{ROOT / 'robots' / 'paper_3link.toml'}"
+[start]
+joints_rad = [-0.713, -0.3968, 1.0597]
+[grasp]
+point_m = [1.75, 0.2]
+tolerance_m = 0.001
+[bounds]
+min_m = [0.4, -1.2]
+max_m = [2.3, 1.0]
+[[obstacles]]
+kind = "rect"
+min = [1.88, 0.05]
+max = [2.2, 0.45]
+[planner]
+seed = 2
+max_iterations = 300
+[tracking]
+tolerance_m = 0.001
+"""
 
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
-    """`freefloat compare --variants unoptimized,paper,rounding-only` on the debris-only scenario,
+    """`freefloat compare --variants unoptimized,paper,rounding-only` on a debris-only scenario,
     without figures (the attribution figure is drawn on its own below)."""
     tmp = tmp_path_factory.mktemp("attribution")
     out = tmp / "out"
-    r = runner.invoke(app, ["compare", str(two_solved_scenario(tmp)), "--variants", ",".join(NAMES), "--no-figures", "--no-gif",
+    scenario = tmp / "debris_small.toml"
+    scenario.write_text(SMALL)
+    r = runner.invoke(app, ["compare", str(scenario), "--variants", ",".join(NAMES), "--no-figures", "--no-gif",
                             "--candidate", "paper", "--out", str(out)])
     assert r.exit_code == 0, r.output
     return out, json.loads((out / "metrics.json").read_text())

@@ -215,17 +215,23 @@ impl<'l> ArmChecker<'l> {
     }
 
     /// Kinetic energy per unit end-effector speed squared (kg) of the motion from `a` (its node
-    /// configuration `ca`) into `x` at `x`'s canonical configuration: `½ q'ᵀ H* q'` for the
-    /// joint rate that moves the end effector along `a → x` while turning from `ca`'s
-    /// orientation to `x`'s (eq. 13 at zero momentum). `None` where `x` has no configuration or
-    /// `J*` is singular.
+    /// configuration `ca`) into `x`: `½ q'ᵀ H* q'` for the joint rate that moves the end
+    /// effector along `a → x` while turning from `ca`'s orientation to `x`'s (eq. 13 at zero
+    /// momentum). `x`'s configuration keeps `a`'s offset from the reference orientation, its
+    /// branch and its base attitude (the energy field around one new node, Fig. 9: one IK per
+    /// evaluation instead of the canonical search, which made the hook cost 10× the tree;
+    /// clearance is the planner's motion check of the node picked). `None` where `x` has no
+    /// configuration inside the joint limits or `J*` is singular.
     fn edge_energy(&self, data: &mut Data, a: &Point2, ca: &Candidate, x: &Point2) -> Option<Real> {
         let d = x - a;
         let length = d.norm();
         if length <= 0.0 {
             return None;
         }
-        let cx = self.canonical(x).ok()?;
+        let phi = ca.phi + self.reference_orientation(x) - self.reference_orientation(a);
+        let cx = self
+            .layer
+            .configuration(x, phi, ca.branch, ca.pose.theta0, &ca.q)?;
         let q = super::kinematic::full_q(&cx.pose, &cx.q);
         let frame = super::energy::PathFrame::at(&self.layer.robot, data, &q).ok()??;
         Some(frame.energy(&(d / length), wrap(cx.phi - ca.phi) / length))
