@@ -16,13 +16,13 @@ from freefloat import compare_attribution as ca
 from freefloat.cli import app
 from freefloat.compare_metrics import StageDecision
 
+from test_compare import TWO_SOLVED
+
 runner = CliRunner()
 NAMES = ("unoptimized", "paper", "rounding-only")
-ROOT = Path(__file__).parent.parent
-
-#: paper_capture with only the debris body and a 300-iteration tree: every variant of NAMES
-#: plans it exactly in about 2.5 s of CPU together.
-SMALL = f"""
+#: test_compare's debris-only scenario with a 300-iteration tree: every variant of NAMES plans
+#: it exactly in about 2.5 s of CPU together.
+SMALL = TWO_SOLVED.replace("max_iterations = 1500", "max_iterations = 300").replace('"debris_only"', '"debris_small"')
 name = "debris_small"
 robot = "{ROOT / 'robots' / 'paper_3link.toml'}"
 [start]
