@@ -13,9 +13,9 @@ import sys
 
 import numpy as np
 
-from freefloat.capture import plan_capture
-from freefloat.capture_generator import generate_capture_problems
-from freefloat.compare import VARIANTS
+from freefloat.capture.planner import plan_capture
+from freefloat.capture.generator import generate_capture_problems
+from freefloat.compare.run import VARIANTS
 
 
 def corner_times(result) -> np.ndarray:

@@ -15,10 +15,10 @@ import sys
 import time
 from pathlib import Path
 
-from freefloat.capture import plan_capture
-from freefloat.capture_bench import JUDGED, check_exact, lowers_all, row
-from freefloat.capture_generator import generate_capture_problems
-from freefloat.compare import VARIANTS, _paper_overrides
+from freefloat.capture.planner import plan_capture
+from freefloat.compare.capture_bench import JUDGED, check_exact, lowers_all, row
+from freefloat.capture.generator import generate_capture_problems
+from freefloat.compare.run import VARIANTS, _paper_overrides
 
 #: Name → plan_capture overrides.
 SETTINGS = {

@@ -12,9 +12,9 @@ import pytest
 from typer.testing import CliRunner
 
 import freefloat as ff
-from freefloat import compare_attribution as ca
+from freefloat.compare import attribution as ca
 from freefloat.cli import app
-from freefloat.compare_metrics import StageDecision
+from freefloat.compare.metrics import StageDecision
 
 from test_compare import TWO_SOLVED
 
@@ -23,26 +23,6 @@ NAMES = ("unoptimized", "paper", "rounding-only")
 #: test_compare's debris-only scenario with a 300-iteration tree: every variant of NAMES plans
 #: it exactly in about 2.5 s of CPU together.
 SMALL = TWO_SOLVED.replace("max_iterations = 1500", "max_iterations = 300").replace('"debris_only"', '"debris_small"')
-name = "debris_small"
-robot = "{ROOT / 'robots' / 'paper_3link.toml'}"
-[start]
-joints_rad = [-0.713, -0.3968, 1.0597]
-[grasp]
-point_m = [1.75, 0.2]
-tolerance_m = 0.001
-[bounds]
-min_m = [0.4, -1.2]
-max_m = [2.3, 1.0]
-[[obstacles]]
-kind = "rect"
-min = [1.88, 0.05]
-max = [2.2, 0.45]
-[planner]
-seed = 2
-max_iterations = 300
-[tracking]
-tolerance_m = 0.001
-"""
 
 
 @pytest.fixture(scope="module")
