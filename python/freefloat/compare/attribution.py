@@ -137,12 +137,12 @@ def _num(x: float) -> str:
 
 
 def _share(x: float) -> str:
-    return "–" if not math.isfinite(x) else f"{x:+.0f} %"
+    return "–" if not math.isfinite(x) else f"{x + 0.0:+.0f} %"  # + 0.0: no "-0 %"
 
 
 def table_markdown(a: Attribution, title: str) -> str:
     """One table: rows are the parts, columns each metric's change and share of the total."""
-    head = ["part", *(f"{label} ({unit}): change, share" for _, _, label, unit in METRICS)]
+    head = ["part", *(f"{label.replace('|', chr(92) + '|')} ({unit}): change, share" for _, _, label, unit in METRICS)]
     lines = [f"**{title}**", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     keys = [k for k, _, _, _ in METRICS]
     for p in a.parts:
@@ -152,7 +152,7 @@ def table_markdown(a: Attribution, title: str) -> str:
     if any(abs(rest.deltas[k]) > 1e-9 * max(1.0, abs(a.baseline[k])) for k in keys if math.isfinite(rest.deltas[k])):
         lines.append("| " + " | ".join([rest.name, *(f"{_num(rest.deltas[k])}, {_share(a.share(rest, k))}" for k in keys)]) + " |")
     lines.append("| " + " | ".join(["**total**", *(f"{_num(a.baseline[k])} → {_num(a.final[k])} ({_num(a.total(k))})" for k in keys)]) + " |")
-    return "\n".join(lines).replace("|", "|") + "\n"
+    return "\n".join(lines) + "\n"
 
 
 def markdown(c: Comparison) -> str:
