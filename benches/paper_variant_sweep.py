@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 from freefloat.capture.planner import plan_capture
-from freefloat.compare.capture_bench import JUDGED, check_exact, lowers_all, row
+from freefloat.compare.capture_bench import JUDGED, lowers_all, row
 from freefloat.capture.generator import generate_capture_problems
 from freefloat.compare.run import VARIANTS, _paper_overrides
 
