@@ -194,7 +194,7 @@ def plot_attribution(c: Comparison, path: Path) -> Path | None:
     names = list(dict.fromkeys(p.name for _, a in bars for p in a.parts))
     cmap = plt.get_cmap("tab20")
     colours = {n: cmap(i % 20) for i, n in enumerate(names)}
-    fig, axes = plt.subplots(1, len(ca.METRICS), figsize=(fs.FULL_WIDTH * 1.8, 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(ca.METRICS), figsize=(fs.FULL_WIDTH * 1.8, 5.4), squeeze=False)
     x = np.arange(len(bars))
     for ax, (key, _, label, _) in zip(axes[0], ca.METRICS):
         for i, (_, a) in enumerate(bars):
@@ -221,8 +221,9 @@ def plot_attribution(c: Comparison, path: Path) -> Path | None:
         ax.set_ylabel(f"change, % of {c.baseline}")
         ax.grid(axis="y", alpha=0.3)
     handles = [plt.Rectangle((0, 0), 1, 1, color=colours[n]) for n in names]
-    fig.legend(handles, names, loc="lower center", ncol=min(len(names), 4), fontsize=7, frameon=False)
-    fig.subplots_adjust(bottom=0.38, wspace=0.45)
+    fig.legend(handles, names, loc="lower center", bbox_to_anchor=(0.5, 0.0), ncol=min(len(names), 4), fontsize=7, frameon=False)
+    # Room for the rotated variant names above the legend.
+    fig.subplots_adjust(bottom=0.26 + 0.035 * math.ceil(len(names) / 4), wspace=0.45)
     title(fig, "Which stage produced how much of each change")
     return save(fig, path, f"Each optimizing variant's change against {c.baseline} per metric, {c.scenario.name} (seed {c.seed}), "
                            "stacked by the part that made it (tree side = tree, its hooks and tracking; then each dynamic stage; "
