@@ -221,9 +221,8 @@ def plot_attribution(c: Comparison, path: Path) -> Path | None:
         ax.set_ylabel(f"change, % of {c.baseline}")
         ax.grid(axis="y", alpha=0.3)
     handles = [plt.Rectangle((0, 0), 1, 1, color=colours[n]) for n in names]
-    fig.legend(handles, names, loc="lower center", bbox_to_anchor=(0.5, 0.0), ncol=min(len(names), 4), fontsize=7, frameon=False)
-    # Room for the rotated variant names above the legend.
-    fig.subplots_adjust(bottom=0.26 + 0.035 * math.ceil(len(names) / 4), wspace=0.45)
+    # "outside": the figure's layout engine makes room for it below the rotated variant names.
+    fig.legend(handles, names, loc="outside lower center", ncol=min(len(names), 4), fontsize=7, frameon=False)
     title(fig, "Which stage produced how much of each change")
     return save(fig, path, f"Each optimizing variant's change against {c.baseline} per metric, {c.scenario.name} (seed {c.seed}), "
                            "stacked by the part that made it (tree side = tree, its hooks and tracking; then each dynamic stage; "
