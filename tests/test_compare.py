@@ -242,7 +242,13 @@ def test_bad_scenario_is_a_scenario_error(tmp_path: Path) -> None:
 
 
 def test_variant_table_is_one_structure() -> None:
-    assert list(VARIANTS) == ["unoptimized", "resolved-rate", "multi-layer", "multi-layer-dp"]
+    from freefloat.compare.run import ALL
+
+    # The default set stays issue 5's four; issue 13's variants and ladder rungs follow them.
+    assert list(ALL) == ["unoptimized", "resolved-rate", "multi-layer", "multi-layer-dp"]
+    assert list(VARIANTS) == [*ALL, "paper", "rounding-only", "paper-hook", "paper-hook-eq12", "paper-tree", "rounding-energy"]
+    assert VARIANTS["paper"].overrides["optimization"]["keep_if_better"] is False
+    assert VARIANTS["rounding-only"].overrides["optimization"]["stages"] == ["corner_rounding"]
     assert VARIANTS["resolved-rate"].overrides["tracking"] == {"method": "resolved_rate"}
     assert VARIANTS["multi-layer"].overrides == {"optimization": {"policy": "greedy"}}
     assert VARIANTS["multi-layer-dp"].overrides == {"optimization": {"policy": "dp"}}
