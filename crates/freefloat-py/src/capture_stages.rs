@@ -125,7 +125,7 @@ impl CaptureProblem {
     #[getter]
     fn dynamic_stages(&self) -> Vec<&'static str> {
         self.session
-            .with_dependent(|_, run| run.dynamic_stages().to_vec())
+            .with_dependent(|_, run| run.dynamic_stages())
     }
 }
 

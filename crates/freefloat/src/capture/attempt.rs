@@ -4,13 +4,14 @@
 
 use super::candidate::Candidate;
 use super::context::Context;
-use super::options::{CaptureOptions, OptimizationPolicy};
+use super::options::{CaptureOptions, StageKind};
 use super::outcome::{Outcome, Stop};
 use super::refine::{run_stage, Refine, StageInputs};
 use super::result::{CapturePlan, CaptureStatus, Timings};
 use super::stages::corner_rounding::CornerRounding;
 use super::stages::energy_layer::EnergyLayer;
 use super::stages::final_check::final_check;
+use super::stages::greedy_policy::GreedyPolicy;
 use super::stages::simulation::simulate;
 use super::stages::time_law::time;
 use super::stages::torque_layer::TorqueLayer;
@@ -47,16 +48,20 @@ impl Stage {
     }
 }
 
-/// The dynamic stages `options` runs, in order (empty for policy `none`).
-pub fn dynamic_stages(options: &CaptureOptions) -> &'static [&'static str] {
-    match options.optimization.policy {
-        OptimizationPolicy::None => &[],
-        // Corner rounding first: the energy layer's moves make new corners, and its plan is
-        // judged with them rounded the same way when rounding helped.
-        OptimizationPolicy::Greedy | OptimizationPolicy::Dp => {
-            &["corner_rounding", "energy_layer", "torque_layer"]
-        }
-    }
+/// The dynamic stages `options` runs, in order (empty for policy `none`; `optimization.stages`
+/// chooses them, corner rounding, energy layer and torque layer by default).
+pub fn dynamic_stages(options: &CaptureOptions) -> Vec<&'static str> {
+    options
+        .optimization
+        .stage_kinds()
+        .iter()
+        .map(|k| match k {
+            StageKind::CornerRounding => "corner_rounding",
+            StageKind::EnergyLayer => "energy_layer",
+            StageKind::TorqueLayer => "torque_layer",
+            StageKind::GreedyPolicy => "greedy_policy",
+        })
+        .collect()
 }
 
 /// One attempt's state: what its stages produced so far.
@@ -175,7 +180,11 @@ impl<'c> Attempt<'c> {
                 if let Some(best) = &self.best {
                     self.refiners = refiners(options, best);
                     if !self.refiners.is_empty() {
-                        self.plan.summary.corner_radius_m = corner_radius(options);
+                        self.plan.summary.corner_radius_m = if options.optimization.stage_kinds().contains(&StageKind::CornerRounding) {
+                            corner_radius(options)
+                        } else {
+                            0.0
+                        };
                     }
                 }
             }
@@ -188,7 +197,7 @@ impl<'c> Attempt<'c> {
                             "a dynamic stage left to run: optimization.policy = {} runs {} \
                              ({} ran)",
                             options.optimization.policy.as_str(),
-                            match dynamic_stages(options) {
+                            match dynamic_stages(options).as_slice() {
                                 [] => "none".to_string(),
                                 names => names.join(", "),
                             },
@@ -274,14 +283,19 @@ fn corner_radius(options: &CaptureOptions) -> Real {
 /// candidate (the energy layer starts from its vertices and tracked states).
 fn refiners<'c>(options: &CaptureOptions, first: &Candidate<'c>) -> Vec<Box<dyn Refine<'c> + Send + Sync>> {
     let radius = corner_radius(options);
-    match options.optimization.policy {
-        OptimizationPolicy::None => Vec::new(),
-        OptimizationPolicy::Greedy | OptimizationPolicy::Dp => vec![
-            Box::new(CornerRounding { radius }),
-            Box::new(EnergyLayer::new(first, radius)),
-            Box::new(TorqueLayer::new(options.optimization.torque.orientation_steps)),
-        ],
-    }
+    options
+        .optimization
+        .stage_kinds()
+        .iter()
+        .map(|k| -> Box<dyn Refine<'c> + Send + Sync> {
+            match k {
+                StageKind::CornerRounding => Box::new(CornerRounding { radius }),
+                StageKind::EnergyLayer => Box::new(EnergyLayer::new(first, radius)),
+                StageKind::TorqueLayer => Box::new(TorqueLayer::new(options.optimization.torque.orientation_steps)),
+                StageKind::GreedyPolicy => Box::<GreedyPolicy>::default(),
+            }
+        })
+        .collect()
 }
 
 fn order_error(stage: Stage) -> Error {

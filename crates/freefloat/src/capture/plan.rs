@@ -100,7 +100,9 @@ impl<'c> CaptureRun<'c> {
         let mut same = options.clone();
         let base = &ctx.options;
         same.tracking = base.tracking;
+        // The paper's energy hook (optimization.tree_energy) shapes the tree: it must agree.
         same.optimization = base.optimization;
+        same.optimization.tree_energy = options.optimization.tree_energy;
         same.time_law = base.time_law;
         same.simulation = base.simulation;
         if same != *base {
@@ -142,7 +144,7 @@ impl<'c> CaptureRun<'c> {
     }
 
     /// The dynamic stages the run's policy runs, in order.
-    pub fn dynamic_stages(&self) -> &'static [&'static str] {
+    pub fn dynamic_stages(&self) -> Vec<&'static str> {
         dynamic_stages(&self.options)
     }
 

@@ -2,7 +2,11 @@
 //! small interface: each proposes a plan from the current one; a proposal is kept only when it
 //! lowers the executed objective by more than [`MIN_RELATIVE_GAIN`] (docs/decisions.md,
 //! "Multi-layer optimization"): a layer optimizes its own model of the motion, which can
-//! disagree with the joint spline the robot executes. Each stage leaves a [`StageReport`].
+//! disagree with the joint spline the robot executes. With `optimization.keep_if_better =
+//! false` (the paper's order, no gate) every trackable proposal replaces the current plan. Each
+//! stage leaves a [`StageReport`] with the executed metrics before and after it and its own
+//! model's objective, so a report can say why a stage was rejected and what share of a change it
+//! made.
 
 use super::candidate::{keep_better, Candidate, TrackFn};
 use super::options::CaptureOptions;
@@ -13,7 +17,32 @@ use crate::math::Real;
 use std::time::Instant;
 
 pub use super::candidate::MIN_RELATIVE_GAIN;
-pub use super::result::StageReport;
+pub use super::result::{StageMetrics, StageReport};
+
+impl StageMetrics {
+    /// Every metric NaN (no plan).
+    pub const NAN: StageMetrics = StageMetrics {
+        objective: Real::NAN,
+        peak_tau_nm: Real::NAN,
+        torque_squared_integral_n2m2s: Real::NAN,
+        peak_base_omega_rad_s: Real::NAN,
+    };
+
+    /// The metrics of `c`.
+    pub(crate) fn of(c: &Candidate<'_>) -> StageMetrics {
+        let traj = &c.timed.traj;
+        let n = if traj.t.is_empty() { 0 } else { traj.tau.len() / traj.t.len() };
+        let nv = if traj.t.is_empty() { 0 } else { traj.v.len() / traj.t.len() };
+        StageMetrics {
+            objective: c.objective,
+            peak_tau_nm: traj.tau.iter().fold(0.0, |m: Real, x| m.max(x.abs())),
+            torque_squared_integral_n2m2s: super::summary::trapezoid(&traj.t, |i| {
+                traj.tau[i * n..(i + 1) * n].iter().map(|x| x * x).sum()
+            }),
+            peak_base_omega_rad_s: if nv > 2 { super::timed::peak(&traj.v, nv, 2) } else { Real::NAN },
+        }
+    }
+}
 
 /// Everything the dynamic stages need besides the plan.
 pub(crate) struct StageInputs<'a, 'l> {
@@ -50,6 +79,11 @@ pub(crate) trait Refine<'l> {
     }
     /// What the stage did, for its report.
     fn detail(&self) -> String;
+    /// Its own model's objective of the plan it started from and of its first proposal (NaN
+    /// without a model).
+    fn model(&self) -> (Real, Real) {
+        (Real::NAN, Real::NAN)
+    }
 }
 
 /// Runs `stage` on `best` (replaced by each kept proposal) and reports it.
@@ -63,10 +97,28 @@ pub(crate) fn run_stage<'l>(
 ) -> Result<()> {
     let t = Instant::now();
     let before = best.objective;
+    let metrics_before = StageMetrics::of(best);
+    let mut metrics_proposed = StageMetrics::NAN;
+    let gate = inp.options.optimization.keep_if_better;
     let (mut after, mut kept_any, mut first) = (Real::NAN, false, true);
     loop {
         let next = stage.propose(inp, best, reports, summary, timings)?;
-        let (objective, kept) = keep_better(best, next);
+        if first {
+            metrics_proposed = next.as_ref().map_or(StageMetrics::NAN, StageMetrics::of);
+        }
+        let (objective, kept) = if gate {
+            keep_better(best, next)
+        } else {
+            // The paper's order: no gate, a trackable proposal is the plan from now on.
+            match next {
+                Some(next) => {
+                    let o = next.objective;
+                    *best = next;
+                    (o, true)
+                }
+                None => (Real::NAN, false),
+            }
+        };
         if first || kept {
             after = objective;
         }
@@ -76,6 +128,7 @@ pub(crate) fn run_stage<'l>(
             break;
         }
     }
+    let (model_before, model_after) = stage.model();
     reports.push(StageReport {
         name: stage.name().into(),
         objective_before: before,
@@ -83,6 +136,11 @@ pub(crate) fn run_stage<'l>(
         kept: kept_any,
         detail: stage.detail(),
         time_s: t.elapsed().as_secs_f64(),
+        model_before,
+        model_after,
+        metrics_before,
+        metrics_after: StageMetrics::of(best),
+        metrics_proposed,
     });
     Ok(())
 }

@@ -311,4 +311,29 @@ pub struct StageReport {
     pub detail: String,
     /// Wall time of the stage (s), re-tracking and scoring included.
     pub time_s: Real,
+    /// The stage's own model's objective of the plan it started from (NaN: the stage has no
+    /// model, e.g. corner rounding).
+    pub model_before: Real,
+    /// Its own model's objective of its (first) proposal (NaN: no model or no proposal).
+    pub model_after: Real,
+    /// Executed metrics of the plan before the stage.
+    pub metrics_before: StageMetrics,
+    /// Executed metrics of the plan after it (equal to `metrics_before` when nothing was kept).
+    pub metrics_after: StageMetrics,
+    /// Executed metrics of its first proposal (NaN when it proposed nothing trackable).
+    pub metrics_proposed: StageMetrics,
+}
+
+/// The executed metrics a stage changes, from a candidate's sampled trajectory (the same
+/// numbers the final summary reports for the plan that is kept).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StageMetrics {
+    /// Executed objective `∫ (w_E T + w_τ ‖τ‖²) dt`.
+    pub objective: Real,
+    /// Largest |τ| over the joints (N m).
+    pub peak_tau_nm: Real,
+    /// `∫ ‖τ‖² dt` (N² m² s).
+    pub torque_squared_integral_n2m2s: Real,
+    /// Largest |ω0| of the base (rad/s).
+    pub peak_base_omega_rad_s: Real,
 }

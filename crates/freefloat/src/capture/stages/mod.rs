@@ -8,5 +8,6 @@ pub(crate) mod time_law;
 pub(crate) mod corner_rounding;
 pub(crate) mod energy_layer;
 pub(crate) mod torque_layer;
+pub(crate) mod greedy_policy;
 pub(crate) mod final_check;
 pub(crate) mod simulation;

@@ -247,6 +247,7 @@ fn checker_settings(ctx: &Context, options: &CaptureOptions, margin: Real) -> Ar
         grasp: g.point,
         grasp_tolerance_m: g.tolerance_m,
         approach_rad: g.approach_rad,
+        tree_energy: options.optimization.tree_energy,
     }
 }
 
