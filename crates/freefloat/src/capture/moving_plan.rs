@@ -107,6 +107,7 @@ fn checker_settings(ctx: &Context, problem: &CaptureProblem, margin: Real, goal:
         grasp: goal.pre,
         grasp_tolerance_m: problem.grasp.tolerance_m,
         approach_rad: Some(goal.approach),
+        tree_energy: options.optimization.tree_energy,
     }
 }
 
