@@ -13,7 +13,7 @@ import pytest
 import freefloat as ff
 
 # The 2D planning scenarios; capture scenarios (they name a robot) are tested in test_capture.py.
-SCENARIOS = sorted(p for p in (Path(__file__).parent.parent / "scenarios").glob("*.toml") if "capture" not in p.stem)
+SCENARIOS = sorted(p for p in (Path(__file__).parent.parent / "scenarios").glob("*.toml") if not ff.capture.is_capture_scenario(p))
 
 
 def test_three_scenarios_are_shipped() -> None:

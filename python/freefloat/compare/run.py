@@ -224,7 +224,7 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
     if not names:
         raise InvalidParameterError(f"invalid value for `variants`: {', '.join(skipped)}; allowed on a moving target: unoptimized, "
                                     "resolved-rate (the dynamic stages are not built for a moving grasp point)")
-    if candidate in skipped or candidate not in names:
+    if candidate in skipped:  # a moving target skips it: compare against what ran instead
         candidate = next((n for n in names if n != baseline), baseline)
     if baseline not in names:
         baseline = names[0]
