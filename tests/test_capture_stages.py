@@ -95,5 +95,8 @@ def test_variants_from_one_tree_are_their_own_plans(stepped: dict) -> None:
 
 
 def test_a_variant_that_changes_the_tree_is_refused() -> None:
+    # The tree is the first variant's; a later one that would grow another tree is refused.
     with pytest.raises(ff.InvalidParameterError, match="variants"):
-        plan_variants(PAPER, [{"planner": {"max_iterations": 10}}])
+        plan_variants(PAPER, [{}, {"planner": {"max_iterations": 10}}])
+    with pytest.raises(ff.InvalidParameterError, match="variants"):
+        plan_variants(PAPER, [{}, {"optimization": {"tree_energy": {"enabled": True}}}])

@@ -161,13 +161,15 @@ class CaptureProblem:
 def plan_variants(scenario_or_path: CaptureScenario | str | Path, overrides: Sequence[Mapping[str, Any]], *,
                   seed: int | None = None, progress: Any = None, labels: Sequence[str] | None = None) -> list[tuple[CaptureResult, float]]:
     """Plans the scenario once per entry of ``overrides`` (keyword overrides of
-    :func:`freefloat.plan_capture` that change ``tracking``, ``optimization``, ``time_law`` or
-    ``simulation`` only), growing each attempt's tree once for all of them. Returns each result
+    :func:`freefloat.plan_capture` that agree on everything the tree reads and differ only in
+    ``tracking``, ``optimization`` (the energy hook ``optimization.tree_energy`` excepted),
+    ``time_law`` or ``simulation``), growing each attempt's tree once for all of them: the tree
+    is the first entry's. Returns each result
     with the wall time of its own call (s; the first variant's includes the trees it grew).
     ``progress(label)`` is called before each plan with ``labels[i]``."""
     import time
 
-    base, base_spec = _spec(scenario_or_path, seed, None, {})
+    base, base_spec = _spec(scenario_or_path, seed, None, dict(overrides[0]) if overrides else {})
     variants = _native(base, _core.CaptureVariants, json.dumps(base_spec))
     out = []
     for i, o in enumerate(overrides):
