@@ -72,6 +72,10 @@ def test_a_tracking_tolerance_above_the_grasp_tolerance_is_an_error() -> None:
     with pytest.raises(ff.ScenarioError) as err:
         ff.plan_capture(ROOT / "scenarios" / "capture_cluttered.toml", tracking={"tolerance_m": 1.0})
     assert err.value.key_path == "grasp.tolerance_m"
+    # The file leaves grasp.tolerance_m out: the message shows the value in force (the
+    # documented default, 1 mm), not None, and names the tracking tolerance that is too large.
+    assert err.value.value == pytest.approx(1e-3)
+    assert "tracking.tolerance_m = 1 m" in str(err.value)
 
 
 def test_a_start_at_the_grasp_point_is_already_at_goal() -> None:

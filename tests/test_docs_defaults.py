@@ -121,3 +121,127 @@ def test_documented_defaults_are_the_codes(doc: str) -> None:
     assert len(checked) >= 25, (len(checked), checked)
     for key in ("planner.max_iterations", "simulation.kp", "simulation.kd", "optimization.weight_energy", "clearance.d_safe_m"):
         assert key in checked, f"{key} is not read from docs/{doc}'s tables"
+
+
+# ---- the 2D planning docs, the robot format and the world families (issue 15, item 5) ----
+
+
+def table_rows(doc: str, heading: str) -> list[dict[str, str]]:
+    """The rows of the first table under the heading containing ``heading``, as
+    ``{column name (lower case): cell}``; continuation rows (empty first cell) keep the
+    previous row's first cells."""
+    rows: list[dict[str, str]] = []
+    header: list[str] = []
+    inside = False
+    previous: list[str] = []
+    for line in (ROOT / "docs" / doc).read_text(encoding="utf-8").splitlines():
+        if line.startswith("#"):
+            if inside and rows:
+                break
+            inside = heading in line
+            continue
+        if not inside or not line.startswith("|") or set(line) <= set("|- "):
+            continue
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if not header:
+            header = [c.lower() for c in cells]
+            continue
+        cells = [c or (previous[i] if i < len(previous) and not any(cells[:i]) else "") for i, c in enumerate(cells)]
+        previous = cells
+        rows.append(dict(zip(header, cells)))
+    assert rows, f"no table under a heading with {heading!r} in docs/{doc}"
+    return rows
+
+
+def _one_value(cell: str) -> Any:
+    """The single default a cell states: "2.0 m" → 2.0, "1 000 000" → 1e6, `"k_nearest"`,
+    true/false, "none" → None, `[0, 0, 1]` → (0, 0, 1)."""
+    text = cell.strip()
+    if text.lower() == "none":
+        return None
+    m = re.fullmatch(r"`\[([^\]]*)\]`", text)
+    if m:
+        return tuple(float(v) for v in m.group(1).split(","))
+    values = _values(re.sub(r"(?<=\d) (?=\d{3}\b)", "", text))
+    assert len(values) == 1, f"not one default in {cell!r}: {values}"
+    return values[0]
+
+
+def _same(documented: Any, actual: Any) -> bool:
+    if isinstance(documented, float) and isinstance(actual, (int, float)) and not isinstance(actual, bool):
+        return math.isclose(float(actual), documented, rel_tol=1e-9)
+    if isinstance(documented, tuple):
+        return tuple(float(v) for v in actual) == documented
+    return actual == documented
+
+
+def test_planner_option_defaults_are_the_cores() -> None:
+    from freefloat import PLANNERS, planner_defaults
+
+    checked, wrong = set(), []
+    for row in table_rows("scenario-format.md", "Planner options"):
+        planners = list(PLANNERS) if row["planner"] == "all tree planners" else re.findall(r"`(\w+)`", row["planner"])
+        assert planners and set(planners) <= set(PLANNERS), row
+        documented = _one_value(row["default"])
+        for name in planners:
+            defaults = planner_defaults(name)
+            assert row["option"].strip("`") in defaults, f"{name} has no option {row['option']}"
+            actual = defaults[row["option"].strip("`")]
+            checked.add((name, row["option"]))
+            if not _same(documented, actual):
+                wrong.append(f"{name}.{row['option']}: the docs say {documented!r}, the core uses {actual!r}")
+    assert not wrong, "docs/scenario-format.md's planner options disagree with the core:\n" + "\n".join(wrong)
+    # every option of every planner is documented
+    every = {(name, f"`{key}`") for name in PLANNERS for key in planner_defaults(name)}
+    assert every <= checked, f"undocumented planner options: {sorted(every - checked)}"
+
+
+def test_2d_scenario_key_defaults_are_the_loaders() -> None:
+    from freefloat.planning.scenario import PlannerDefaults, ProblemModel
+
+    models = {"problem": ProblemModel, "planner": PlannerDefaults}
+    checked = []
+    for row in table_rows("scenario-format.md", "## Keys"):
+        m = re.search(r"default ([^|;]+?)(?:;|$| \(|, (?=[a-z]))", row["type"])
+        key = row["key"].strip("`")
+        if not m or "." not in key or " " in key:
+            continue
+        section, field = key.split(".", 1)
+        actual = models[section].model_fields[field].default
+        documented = _one_value(m.group(1).replace(" s", ""))
+        assert _same(documented, actual), f"{key}: the docs say {documented!r}, the loader uses {actual!r}"
+        checked.append(key)
+    assert {"problem.goal_tolerance", "planner.name", "planner.seed", "planner.time_limit_s",
+            "planner.max_iterations", "planner.first_solution"} <= set(checked), checked
+
+
+def test_robot_joint_defaults_are_the_loaders() -> None:
+    from freefloat.robot.file import JointFile
+
+    rows = [r for r in table_rows("robot-format.md", "`[[joints]]`") if r["default"]]
+    assert len(rows) >= 5, rows
+    for row in rows:
+        key = row["key"].strip("`")
+        actual = JointFile.model_fields[key].default
+        assert _same(_one_value(row["default"]), actual), f"joints.{key}: the docs say {row['default']}, the loader uses {actual!r}"
+
+
+def test_world_family_parameters_are_the_cores() -> None:
+    from freefloat import FAMILIES, family_params
+
+    documented: dict[tuple[str, str], dict[str, str]] = {}
+    family = ""
+    for row in table_rows("world-families.md", "Families and parameters"):
+        family = row["family"].strip("`") or family
+        documented[(family, re.match(r"`(\w+)`", row["parameter"]).group(1))] = row
+    wrong, seen = [], set()
+    for name in FAMILIES:
+        for p in family_params(name):
+            row = documented.get((name, p.key))
+            assert row is not None, f"{name}.{p.key} is not in docs/world-families.md"
+            seen.add((name, p.key))
+            lo, hi = (float(v) for v in re.fullmatch(rf"({NUMBER})\s*[–-]\s*({NUMBER})", row["range"]).groups())
+            if not (_same(_one_value(row["default"]), p.default) and lo == p.min and hi == p.max):
+                wrong.append(f"{name}.{p.key}: docs {row['default']} in {row['range']}, core {p.default} in [{p.min}, {p.max}]")
+    assert not wrong, "docs/world-families.md disagrees with the core:\n" + "\n".join(wrong)
+    assert set(documented) == seen, f"documented parameters the core does not have: {sorted(set(documented) - seen)}"

@@ -47,6 +47,7 @@ from freefloat.planning import (
     World,
     plan,
     plan_scenario,
+    planner_defaults,
     shortest_path,
     shortest_to_goal_region,
 )
@@ -111,6 +112,7 @@ __all__ = [
     "World",
     "load_scenario",
     "plan",
+    "planner_defaults",
     "plan_scenario",
     "shortest_path",
     "shortest_to_goal_region",

@@ -318,6 +318,15 @@ fn planner_option_keys(name: &str) -> PyResult<Vec<&'static str>> {
         .to_vec())
 }
 
+/// A planner's default options as JSON `{key: value}` (the keys of `planner_option_keys`).
+#[pyfunction]
+fn planner_option_defaults(name: &str) -> PyResult<String> {
+    Ok(PlannerConfig::from_name(name)
+        .map_err(to_py)?
+        .options_json()
+        .to_string())
+}
+
 /// Registers the planning bindings on the native module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWorld>()?;
@@ -326,6 +335,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shortest_path, m)?)?;
     m.add_function(wrap_pyfunction!(planner_names, m)?)?;
     m.add_function(wrap_pyfunction!(planner_option_keys, m)?)?;
+    m.add_function(wrap_pyfunction!(planner_option_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(check_planner_options, m)?)?;
     Ok(())
 }

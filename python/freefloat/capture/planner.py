@@ -233,7 +233,14 @@ def _value_at(file: CaptureScenarioFile, key: str, fallback: Any) -> Any:
             node = node[int(part)]
         else:
             return fallback
-    return node
+    # A key the file leaves out is None in the model: the value in force is the core's (its
+    # rendering, a number where it is one).
+    if node is not None:
+        return node
+    try:
+        return float(fallback)
+    except (TypeError, ValueError):
+        return fallback
 
 
 def _seed(value: Any) -> int:

@@ -16,6 +16,7 @@ from freefloat.planning.planner import (
     World,
     plan,
     plan_scenario,
+    planner_defaults,
     shortest_path,
     shortest_to_goal_region,
 )
@@ -30,6 +31,7 @@ __all__ = [
     "World",
     "obstacle_dict",
     "plan",
+    "planner_defaults",
     "plan_scenario",
     "shortest_path",
     "shortest_to_goal_region",

@@ -25,6 +25,16 @@ if TYPE_CHECKING:  # types only: scenario.py builds Worlds, so planner.py must n
 PLANNERS: tuple[str, ...] = tuple(_core.planner_names())
 
 
+def planner_defaults(planner: str) -> dict[str, Any]:
+    """The default options of ``planner`` as ``{key: value}`` (SI units: ``step`` in m,
+    ``sigma_rad`` in rad), read from the core; the keys are the ones :func:`plan` and a
+    scenario's ``planner.options.<planner>`` table take. An unknown name raises
+    ``InvalidParameterError`` listing the planners."""
+    import json
+
+    return dict(json.loads(_core.planner_option_defaults(_planner_name(planner))))
+
+
 def _point(name: str, value: Sequence[float]) -> tuple[float, float]:
     """``value`` as a finite ``(x, y)`` pair of floats; the error names the argument."""
     # Fast path for the common (x, y) tuple or list of Python numbers: numpy's conversion cost

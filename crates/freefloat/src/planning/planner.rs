@@ -249,6 +249,19 @@ impl PlannerConfig {
         }
     }
 
+    /// The options as `{key: value}`, keyed as [`Self::set_option`] takes them (for
+    /// `PlannerConfig::from_name`: the defaults, which the docs' tables are tested against).
+    pub fn options_json(&self) -> serde_json::Value {
+        let value = match self {
+            PlannerConfig::Rrt(o) | PlannerConfig::LazyRrt(o) => serde_json::to_value(o),
+            PlannerConfig::RrtStar(o) => serde_json::to_value(o),
+            PlannerConfig::RrtConnect(o) => serde_json::to_value(o),
+            PlannerConfig::ImprovedRrtStar(o) => serde_json::to_value(o),
+        };
+        // Plain structs of numbers, booleans and unit enums always serialize.
+        value.expect("planner options serialize")
+    }
+
     /// The planner as a trait object.
     pub fn planner(&self) -> Box<dyn Planner + Send + Sync> {
         match self {
@@ -269,5 +282,36 @@ impl PlannerConfig {
         seed: u64,
     ) -> Result<Solution> {
         self.planner().solve(problem, checker, termination, seed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `options_json` is what the docs' defaults are tested against, so its keys must be
+    /// exactly the keys `set_option` takes, and setting each value back must be accepted.
+    #[test]
+    fn options_json_has_every_option_key_and_round_trips() {
+        for name in PLANNER_NAMES {
+            let mut config = PlannerConfig::from_name(name).unwrap();
+            let json = config.options_json();
+            let map = json.as_object().unwrap();
+            let mut keys: Vec<&str> = map.keys().map(String::as_str).collect();
+            let mut expected = config.option_keys().to_vec();
+            keys.sort_unstable();
+            expected.sort_unstable();
+            assert_eq!(keys, expected, "{name}");
+            for (key, value) in map {
+                let option = match value {
+                    serde_json::Value::Bool(b) => OptionValue::Bool(*b),
+                    serde_json::Value::Number(n) => OptionValue::Number(n.as_f64().unwrap()),
+                    serde_json::Value::String(s) => OptionValue::Text(s.clone()),
+                    other => panic!("{name}.{key}: {other}"),
+                };
+                config.set_option(key, &option).unwrap();
+            }
+            assert_eq!(config, PlannerConfig::from_name(name).unwrap(), "{name}");
+        }
     }
 }

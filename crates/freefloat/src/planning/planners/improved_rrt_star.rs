@@ -62,7 +62,7 @@ use crate::planning::tree::Tree;
 use std::f64::consts::PI;
 
 /// Options of [`ImprovedRrtStar`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ImprovedRrtStarOptions {
     /// Base step (m): exploring nodes sit at 1×, 2×, 3× this from the parent.
     pub step: Real,

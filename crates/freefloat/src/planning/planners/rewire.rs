@@ -13,7 +13,8 @@ use crate::planning::options::OptionValue;
 use crate::planning::tree::Tree;
 
 /// How RRT* picks the states it considers as parents and rewires.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Neighborhood {
     /// The k nearest states, k from the γ formula.
     KNearest,

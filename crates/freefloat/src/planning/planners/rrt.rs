@@ -12,7 +12,7 @@ use crate::planning::tree::Tree;
 
 /// Options of the single-tree planners without rewiring, [`Rrt`] and
 /// [`LazyRrt`](super::LazyRrt): the same keys for both.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TreeOptions {
     /// Longest edge (m).
     pub step: Real,

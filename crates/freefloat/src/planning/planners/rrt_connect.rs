@@ -12,7 +12,7 @@ use crate::planning::planner::{Growth, Planner};
 use crate::planning::tree::Tree;
 
 /// Options of [`RrtConnect`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RrtConnectOptions {
     /// Longest edge (m).
     pub step: Real,

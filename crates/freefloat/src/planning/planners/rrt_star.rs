@@ -13,7 +13,7 @@ use crate::planning::planner::{Growth, Planner};
 use crate::planning::tree::Tree;
 
 /// Options of [`RrtStar`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RrtStarOptions {
     /// Longest edge (m).
     pub step: Real,
