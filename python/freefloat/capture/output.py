@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 from collections.abc import Callable
+from concurrent.futures import Future
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -79,18 +80,19 @@ def write_summary(result: CaptureResult, path: Path, files: list[str]) -> Path:
 
 def write_all(result: CaptureResult, out: Path, *, figures: bool = True, gif: bool = True,
               progress: Callable[[str], None] | None = None, figure_options: FigureOptions | None = None,
-              ablation: CaptureResult | None = None) -> list[Path]:
+              ablation: CaptureResult | Future[CaptureResult] | None = None) -> list[Path]:
     """Writes every output of a run into ``out``; figures need a trajectory (status ``exact``),
     the tree and pruned-node figures are written for any status that grew a tree. Figures are
     written with ``figure_options`` (default: the current :func:`freefloat.figure_options`).
     Writers only write: Fig. 23b is drawn when the caller planned the ablation (``ablation``, the
-    same scenario and seed with ``whole_arm_checking=False``, :func:`freefloat.capture.plan_ablation`)."""
+    same scenario and seed with ``whole_arm_checking=False``, :func:`freefloat.capture.plan_ablation`),
+    or a future of it (planned in another thread while the figures before Fig. 23b are drawn)."""
     with figure_style.options(figure_options or figure_style.current()):
         return _write_all(result, out, figures=figures, gif=gif, progress=progress, ablation=ablation)
 
 
 def _write_all(result: CaptureResult, out: Path, *, figures: bool, gif: bool, progress: Callable[[str], None] | None,
-               ablation: CaptureResult | None) -> list[Path]:
+               ablation: CaptureResult | Future[CaptureResult] | None) -> list[Path]:
     from freefloat.capture import animation
     from freefloat.capture import plots as cp
 
@@ -124,7 +126,8 @@ def _write_all(result: CaptureResult, out: Path, *, figures: bool, gif: bool, pr
         written.append(cp.plot_snapshots(result, out / "fig23a_snapshots.png"))
         if ablation is not None:
             step("Fig. 23b plan without whole-arm checking")
-            written.append(cp.plot_ablation(ablation, out / "fig23b_no_whole_arm.png"))
+            planned = ablation.result() if isinstance(ablation, Future) else ablation
+            written.append(cp.plot_ablation(planned, out / "fig23b_no_whole_arm.png"))
     if gif and result.solved:
         step("capture.gif")
         written.append(animation.write_gif([(result.scenario_name, result)], out / GIF))

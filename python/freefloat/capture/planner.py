@@ -20,6 +20,7 @@ import math
 import re
 import tomllib
 from collections.abc import Callable, Mapping
+from concurrent.futures import Future
 from pathlib import Path
 from typing import Any
 
@@ -521,12 +522,13 @@ class CaptureResult:
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
               progress: Callable[[str], None] | None = None, figure_options: Any = None,
-              ablation: CaptureResult | None = None, *, force: bool = False) -> list[Path]:
+              ablation: CaptureResult | Future[CaptureResult] | None = None, *, force: bool = False) -> list[Path]:
         """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
         into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file;
         ``figure_options`` (a :class:`freefloat.FigureOptions`) sets formats, dpi and titles.
         Fig. 23b is written only with ``ablation``, which the caller plans
-        (:func:`plan_ablation`): writers only write.
+        (:func:`plan_ablation`; or its future, planned in another thread meanwhile): writers
+        only write.
         The files are written into a temporary folder and moved into place when complete; a
         previous plan output in ``out_dir`` is replaced whole, any other non-empty folder needs
         ``force=True`` (:mod:`freefloat._outputs`, docs/errors.md)."""

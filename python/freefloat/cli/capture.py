@@ -5,6 +5,7 @@ of scenario. Exit codes: 0 exact, 1 another planner status, 2 bad input."""
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +46,7 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
     if out is not None:
         from freefloat.capture.plots import optimized
 
-        solved_figures = 8 + (2 if result.solved and optimized(result) else 0)  # with the ablation's planning step
+        solved_figures = 7 + (2 if result.solved and optimized(result) else 0)
         n_files = 2 + ((solved_figures if result.solved else 4) if figures and len(result.tree.nodes) else 0) + (1 if gif and result.solved else 0)
         with Progress("writing", total=n_files) as bar:
             first = [True]
@@ -57,12 +58,14 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
                 bar.step(label)
 
             ablation = None
-            if figures and result.solved:
-                from freefloat.capture.planner import plan_ablation
+            with ThreadPoolExecutor(max_workers=1) as pool:
+                if figures and result.solved:
+                    from freefloat.capture.planner import plan_ablation
 
-                tick("planning the Fig. 23b ablation (whole_arm_checking = false)")
-                ablation = plan_ablation(result)
-            written = result.write(out, figures=figures, gif=gif, progress=tick, ablation=ablation, force=force)
+                    # The core plans the Fig. 23b ablation without the GIL, on the other core,
+                    # while the figures before it are drawn.
+                    ablation = pool.submit(plan_ablation, result)
+                written = result.write(out, figures=figures, gif=gif, progress=tick, ablation=ablation, force=force)
             bar.advance(bar.label)
     if json_out is not None:
         write_text_atomic(json_out, strict_json(result.to_dict()))
