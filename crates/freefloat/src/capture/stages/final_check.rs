@@ -9,9 +9,8 @@ use crate::capture::context::Context;
 use crate::capture::options::CaptureOptions;
 use crate::capture::outcome::{Outcome, Stop};
 use crate::capture::result::{CapturePlan, CaptureStatus, Timings};
-use crate::capture::timed::peak;
 use crate::layers::trajectory_check::{check_between, check_configurations, violation_count};
-use crate::math::{Point2, Real};
+use crate::math::Real;
 use crate::model::Robot;
 use std::time::Instant;
 
@@ -29,7 +28,6 @@ pub(crate) fn final_check(
     let problem = &ctx.problem;
     let g = &problem.grasp;
     let d_safe = options.clearance.d_safe_m;
-    let (nq, nv) = (robot.nq(), robot.nv());
     plan.ee_path = best.path.clone();
     plan.summary.path_length_m = crate::planning::path_length(&plan.ee_path);
     plan.summary.executed_objective = best.objective;
@@ -46,40 +44,17 @@ pub(crate) fn final_check(
         options.checker.delta_m,
     );
     timings.time_law += t_law.elapsed().as_secs_f64();
-    let n_samples = traj.t.len();
-    let last_q = &traj.q[(n_samples - 1) * nq..];
-    let final_ee = Point2::new(
-        traj.ee[2 * (n_samples - 1)],
-        traj.ee[2 * (n_samples - 1) + 1],
-    );
     let s = &mut plan.summary;
-    s.goal_error_m = (final_ee - g.point).norm();
-    s.min_clearance_m = check
-        .min_clearance
-        .iter()
-        .copied()
-        .fold(Real::INFINITY, Real::min);
-    s.peak_repulsion_n = options.clearance.repulsion(s.min_clearance_m);
-    let n_joints = arm.n_joints();
-    s.peak_joint_rate_rad_s = (0..n_joints).map(|k| peak(&traj.v, nv, 3 + k)).collect();
-    s.peak_tau_nm = (0..n_joints)
-        .map(|k| peak(&traj.tau, n_joints, k))
-        .collect();
-    s.peak_base_omega_rad_s = peak(&traj.v, nv, 2);
-    s.peak_base_speed_m_s = traj
-        .v
-        .chunks_exact(nv)
-        .map(|r| (r[0] * r[0] + r[1] * r[1]).sqrt())
-        .fold(0.0, Real::max);
-    s.base_attitude_change_rad = last_q[2] - problem.q0[2];
-    s.base_displacement_m =
-        ((last_q[0] - problem.q0[0]).powi(2) + (last_q[1] - problem.q0[1]).powi(2)).sqrt();
+    crate::capture::summary::trajectory_summary(
+        s,
+        traj,
+        robot,
+        &problem.q0,
+        g.point,
+        &check.min_clearance,
+        &options.clearance,
+    );
     s.duration_s = reference.law.duration;
-    s.joint_rate_limits_ok = (0..n_joints)
-        .all(|k| s.peak_joint_rate_rad_s[k] <= velocity_limit(robot, k) * (1.0 + 1e-9));
-    s.torque_limits_ok = (0..n_joints)
-        .all(|k| s.peak_tau_nm[k] <= robot.joint_body(k).torque_limit * (1.0 + 1e-9));
-    crate::capture::summary::motion_metrics(s, traj, nv);
     plan.trajectory_min_clearance = check.min_clearance.clone();
     let mut collisions = check.collisions;
     collisions.extend(between);
@@ -150,7 +125,7 @@ pub(crate) fn verdict(plan: &CapturePlan, robot: &Robot, tolerance: Real) -> Opt
     };
     let mut broken = over(
         &s.peak_joint_rate_rad_s,
-        &|k| velocity_limit(robot, k),
+        &|k| robot.joint_body(k).velocity_limit,
         "rad/s",
     );
     broken.extend(over(
@@ -165,8 +140,4 @@ pub(crate) fn verdict(plan: &CapturePlan, robot: &Robot, tolerance: Real) -> Opt
         ));
     }
     None
-}
-
-fn velocity_limit(robot: &Robot, k: usize) -> Real {
-    robot.joint_body(k).velocity_limit
 }
