@@ -173,7 +173,24 @@ def _centreline_depth(robot: ff.Robot, qs: np.ndarray, centre: np.ndarray, radiu
     return depth
 
 
-def test_plan_without_whole_arm_checking_collides_on_paper_capture() -> None:
+def _one_violation_count(sc: ff.CaptureScenario, res: ff.CaptureResult, tmp_path: Path) -> None:
+    """Issue 15: the plan's violation count is one number in the message, result.summary,
+    summary.json and the Fig. 23b caption; check_trajectory, which sees only the rows, finds a
+    subset of the plan's violations (docs/capture-outputs.md, "Violations")."""
+    from freefloat.capture import plots as cp
+
+    n = res.summary["n_violations"]
+    assert n > 0 and res.summary_dict()["n_violations"] == n
+    assert f"{n} violating sample(s)" in res.message
+    cp.plot_ablation(res, tmp_path / "fig23b.png")
+    assert f": {n} of {len(res.trajectory.t)} samples" in (tmp_path / "fig23b.txt").read_text()
+    check = sc.check_trajectory(res.trajectory.q)
+    at_rows = {(c["sample"], c["body"], c["obstacle"]) for c in check.collisions}
+    assert at_rows <= {(c["sample"], c["body"], c["obstacle"]) for c in res.collisions}
+    assert 0 < check.n_violations <= n
+
+
+def test_plan_without_whole_arm_checking_collides_on_paper_capture(tmp_path: Path) -> None:
     sc = ff.load_capture_scenario(ROOT / "scenarios" / "paper_capture.toml")
     res = ff.plan_capture(sc, whole_arm_checking=False)
     assert len(res.trajectory.q) > 0, res.message
@@ -189,6 +206,7 @@ def test_plan_without_whole_arm_checking_collides_on_paper_capture() -> None:
     # The end effector itself was kept clear (only it was checked).
     ee = res.trajectory.ee
     assert np.min(np.linalg.norm(ee - np.array(disc.center), axis=1)) > disc.radius
+    _one_violation_count(sc, res, tmp_path)
     cli = runner.invoke(app, ["plan", str(ROOT / "scenarios" / "paper_capture.toml"), "--no-whole-arm-checking"])
     assert cli.exit_code == 1 and "in_collision" in cli.output
     # ... while the plan with whole-arm checking stays clear of every obstacle.

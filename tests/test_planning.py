@@ -63,7 +63,7 @@ def world() -> ff.World:
 
 def test_invalid_start_and_goal_are_statuses_that_say_where() -> None:
     r = ff.plan(world(), (5, 5), (9, 9), planner="rrt", seed=0)
-    assert r.status == "invalid_start" and "(5, 5)" in r.message and "obstacle 0" in r.message
+    assert r.status == "invalid_start" and "(5, 5)" in r.message and "obstacle 1" in r.message
     assert r.path.shape == (0, 2)
     r = ff.plan(world(), (1, 1), (11, 9), planner="rrt", seed=0)
     assert r.status == "invalid_goal" and "outside the bounds" in r.message

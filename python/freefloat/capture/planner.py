@@ -336,7 +336,10 @@ class TrajectoryCheck:
 
     @property
     def n_violations(self) -> int:
-        """The number of violations (:func:`violation_count`): samples closer than d_safe."""
+        """The number of violations (:func:`violation_count`) among the rows given: samples
+        closer than d_safe. Only the rows are known here, not the motion between them, so for a
+        plan's own ``trajectory.q`` this is the plan's ``summary["n_violations"]`` less the
+        samples whose only violation the final check found between them and the next sample."""
         return violation_count(self.collisions)
 
 
@@ -581,6 +584,7 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
     pruned = raw.get("pruned") or []
     tj = raw.get("trajectory") or {}
     sm = raw.get("simulation") or {}
+    collisions = [{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw.get("collisions") or []]
     return CaptureResult(
         status=str(raw["status"]),
         message=file_names(raw.get("message")),
@@ -601,8 +605,9 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
                                    ee_error_m=_arr(sm.get("ee_error")), momentum_drift=_largest(sm.get("angular_momentum_drift")),
                                    linear_momentum_drift=_largest(sm.get("linear_momentum_drift")),
                                    min_clearance=_arr(raw.get("simulation_min_clearance"))),
-        collisions=[{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw.get("collisions") or []],
-        summary=dict(raw.get("summary") or {}),
+        collisions=collisions,
+        # The one violation count (docs/capture-outputs.md), also in `result.summary`.
+        summary={**(raw.get("summary") or {}), "n_violations": violation_count(collisions)},
         stages=[dict(r) for r in raw.get("stages") or []],
         scenario=scenario,
         target=None if raw.get("target") is None else TargetTrace(

@@ -8,7 +8,8 @@ from typing import Any
 
 def violation_count(collisions: list[dict[str, Any]]) -> int:
     """The one count of violations every report uses (message, ``summary.n_violations``,
-    :attr:`TrajectoryCheck.n_violations`, Fig. 23b; docs/capture-outputs.md): the number of output
+    Fig. 23b and, over the rows it checks, :attr:`TrajectoryCheck.n_violations`;
+    docs/capture-outputs.md): the number of output
     samples with at least one collision entry (an entry found between two samples carries the
     sample before it)."""
     return len({int(c["sample"]) for c in collisions})

@@ -82,7 +82,8 @@ impl StateValidityChecker for World {
                 "({}, {}) is inside obstacle {} ({}); obstacles are closed, touching counts",
                 p.x,
                 p.y,
-                i,
+                // Numbered from 1, as in the paper, the figures and the capture messages.
+                i + 1,
                 self.obstacles()[i].describe()
             )
         })

@@ -241,7 +241,7 @@ fn invalid_start_and_goal_are_statuses_naming_where() {
     assert_eq!(s.status, Status::InvalidStart);
     let msg = s.message.expect("message");
     assert!(
-        msg.contains("start") && msg.contains("(50, 20)") && msg.contains("obstacle 0"),
+        msg.contains("start") && msg.contains("(50, 20)") && msg.contains("obstacle 1"),
         "{msg}"
     );
     let outside = Problem::new(p(5.0, 5.0), p(101.0, 95.0), 0.5).expect("finite");
