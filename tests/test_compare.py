@@ -277,10 +277,12 @@ def test_cli_end_to_end(tmp_path: Path) -> None:
     assert verdict.exit_code == 0, verdict.output
     data = json.loads((tmp_path / "v" / "metrics.json").read_text())
     assert data["comparable"] and data["candidate"] == "resolved-rate"
-    worse = [k for k in data["not_improved"] if not data["changes"][k]["unchanged"]]
-    same = [k for k in data["not_improved"] if data["changes"][k]["unchanged"]]
+    # The terminal names the metrics by their labels (metrics.json's), not their keys.
+    label = {m["key"]: m["label"] for m in data["metrics"]}
+    worse = [label[k] for k in data["not_improved"] if not data["changes"][k]["unchanged"]]
+    same = [label[k] for k in data["not_improved"] if data["changes"][k]["unchanged"]]
     assert "resolved-rate vs unoptimized: " in verdict.output
-    assert all(k in verdict.output for k in data["not_improved"])
+    assert all(label[k] in verdict.output for k in data["not_improved"])
     if worse:
         assert f"worse {', '.join(worse)}" in verdict.output
     if same:

@@ -87,6 +87,10 @@ def test_rejection_reasons_come_from_the_numbers() -> None:
     assert "disagree" in disagree.reason and "-25.0 %" in disagree.reason and "+52.8 %" in disagree.reason
     no_model = StageDecision("corner_rounding", "corner rounding", 0.875, 1.22, False, "")
     assert "no model of its own" in no_model.reason
+    # The torque layer of multi-layer on paper_capture (measured on main): its lattice model gives
+    # the plan it started from +inf and its choice 3.133, executed 3.47 -> 4.878. It has a model.
+    unscored = StageDecision("torque_layer", "torque layer", 3.47, 4.878, False, "", model_before=math.inf, model_after=3.133)
+    assert "no model of its own" not in unscored.reason and "no finite objective (inf)" in unscored.reason
     ungated = StageDecision("greedy_policy", "greedy", 1.0, 1.2, True, "", 2.0, 1.9, gated=False)
     assert ungated.verdict == "kept (no gate; raised the objective)"
 

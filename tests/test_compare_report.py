@@ -170,7 +170,7 @@ def test_report_with_the_multi_layer_core(tmp_path: Path) -> None:
     section = text[text.index('<h2 id="not-improved">'):text.index('<h2 id="stages">')]
     assert section.count("did not improve:") == len(c.not_improved())
     assert all(html.escape(e) in section for e in c.explanations()) and (not c.not_improved() or c.explanations())
-    stages = text[text.index('<h2 id="stages">'):text.index('<h2 id="figures">')]
+    stages = text[text.index('<h2 id="stages">'):text.index('<h2 id="attribution">')]
     assert "<h3>multi-layer</h3>" in stages and stages.count("<tr>") == 1 + len(c.stages()["multi-layer"])
     assert "No animation: not written (--no-gif)" in text
     claims = text[text.index('<h2 id="claims">'):text.index('<h2 id="metrics">')]
@@ -203,3 +203,20 @@ def test_first_screen_shows_the_scenario_picture(report: tuple[ff.Comparison, Pa
     with Image.open(shot) as im:
         grey = np.all(np.abs(np.asarray(im.convert("RGB"), dtype=int) - 140) <= 6, axis=2).sum()
     assert grey > 500, "no obstacle (grey) on the first screen"
+
+
+def test_a_pdf_only_report_still_shows_every_figure(report: tuple[ff.Comparison, Path], tmp_path: Path) -> None:
+    # Issue 15: with --format pdf the report had no picture at all (browsers do not show PDFs
+    # inline). The comparison's figures are then written as SVG too, and the page embeds those;
+    # the regenerate command keeps the figure options.
+    c, _ = report
+    with ff.figure_options(formats=("pdf",), dpi=200, titles=False):
+        c.write(tmp_path / "pdf", gif=False)
+    out = tmp_path / "pdf"
+    assert (out / "scenario.pdf").read_bytes().startswith(b"%PDF") and (out / "scenario.svg").is_file()
+    page = (out / "report.html").read_text(encoding="utf-8")
+    source = _Images()
+    source.feed(page)
+    assert len(source.imgs) == 6 and all(src.startswith("data:image/svg+xml;base64,") for src in source.imgs)
+    assert "not shown" not in page
+    assert "--format pdf --dpi 200 --no-titles" in page

@@ -245,3 +245,15 @@ def test_world_family_parameters_are_the_cores() -> None:
                 wrong.append(f"{name}.{p.key}: docs {row['default']} in {row['range']}, core {p.default} in [{p.min}, {p.max}]")
     assert not wrong, "docs/world-families.md disagrees with the core:\n" + "\n".join(wrong)
     assert set(documented) == seen, f"documented parameters the core does not have: {sorted(set(documented) - seen)}"
+
+
+def test_compare_option_defaults_are_the_codes() -> None:
+    from freefloat.compare.run import ALL, BASELINE, CANDIDATE
+
+    text = " ".join((ROOT / "docs" / "compare.md").read_text(encoding="utf-8").split())
+    baseline = re.search(r"`--baseline NAME` \(default `([\w-]+)`\)", text)
+    candidate = re.search(r"`--candidate NAME` \(default `([\w-]+)`", text)
+    variants = re.search(r"`--variants a,b` \(default all (\w+)\)", text)
+    assert baseline and candidate and variants, "docs/compare.md no longer states the option defaults"
+    assert (baseline.group(1), candidate.group(1)) == (BASELINE, CANDIDATE)
+    assert {"two": 2, "three": 3, "four": 4, "five": 5}[variants.group(1)] == len(ALL)

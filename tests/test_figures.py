@@ -284,3 +284,75 @@ def test_best_cost_quantiles_only_fall() -> None:
     assert list(q3) == [np.inf, np.inf, 20.0, 20.0]
     for quantile in (q1, med, q3):
         assert all(later <= earlier for earlier, later in zip(quantile, quantile[1:]))
+
+
+# ---- the figures without a test of their own before (issue 15 review) ----
+
+
+def test_fig23b_is_labelled_and_its_caption_has_the_one_violation_count(planned: ff.CaptureResult, tmp_path: Path) -> None:
+    from freefloat.capture.planner import plan_ablation
+
+    ablation = plan_ablation(planned)
+    caught = Caught()
+    with pytest.MonkeyPatch.context() as mp:
+        caught.wrap(mp, capture_plots)
+        capture_plots.plot_ablation(ablation, tmp_path / "fig23b_no_whole_arm.png")
+    fig, caption = caught.figures["fig23b_no_whole_arm"]
+    _assert_labelled(fig, "fig23b")
+    assert caption.startswith("Fig. 23b. paper_capture")
+    assert f"{ablation.summary['n_violations']} of {len(ablation.trajectory.t)} samples" in caption
+
+
+@pytest.mark.parametrize("name", ["fig16_energy_map", "metrics_bars", "attribution"])
+def test_compare_figures_are_labelled_in_words(compare_figures: tuple[ff.Comparison, dict[str, tuple[Any, str]]], name: str) -> None:
+    _, figures = compare_figures
+    fig, caption = figures[name]
+    axes = _data_axes(fig)
+    assert axes and caption
+    if name == "fig16_energy_map":
+        _assert_labelled(fig, name)
+    else:  # bars: every panel says what it measures; the legend and ticks are names, not keys
+        assert all(ax.get_title() and ax.get_ylabel() for ax in axes), name
+        words = _legend_texts(fig) + [t.get_text() for ax in axes for t in ax.get_xticklabels()]
+        assert words and not [w for w in words if re.fullmatch(r"[a-z0-9]+(_[a-z0-9]+)+", w)], words
+    if name == "attribution":
+        assert "energy layer" in _legend_texts(fig)  # multi-layer's kept stage, by its label
+
+
+@pytest.fixture(scope="module")
+def bench_figures(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], dict[str, tuple[Any, str]], float]:
+    """`bench planners` on paper_2d, 3 iteration-limited runs of two planners (a few seconds)."""
+    from freefloat.planning import bench
+
+    sc = ff.load_scenario(ROOT / "scenarios" / "paper_2d.toml")
+    shortest = ff.shortest_to_goal_region(sc.world(), sc.problem.start, sc.problem.goal, sc.problem.goal_tolerance)
+    caught = Caught()
+    with pytest.MonkeyPatch.context() as mp:
+        caught.wrap(mp, plotting)
+        summary = bench.run_benchmark(sc, 3, planners=("rrt_connect", "improved_rrt_star"), time_limit_s=0.05,
+                                      out_dir=tmp_path_factory.mktemp("bench"))
+    return summary, caught.figures, shortest
+
+
+def test_trees_figure_says_when_each_tree_was_taken(bench_figures: tuple[dict[str, Any], dict[str, tuple[Any, str]], float]) -> None:
+    _, figures, _ = bench_figures
+    fig, caption = figures["trees"]
+    _assert_labelled(fig, "trees")
+    titles = [ax.get_title() for ax in _data_axes(fig)]
+    assert len(titles) == 2 and all(re.search(r"\d+ states", t) for t in titles), titles
+    assert "not the benchmark's timed runs" in caption
+
+
+def test_box_plots_and_best_cost_are_labelled(bench_figures: tuple[dict[str, Any], dict[str, tuple[Any, str]], float]) -> None:
+    _, figures, shortest = bench_figures
+    fig, _ = figures["boxplots"]
+    axes = _data_axes(fig)
+    assert len(axes) == 5 and all(ax.get_ylabel() for ax in axes)
+    assert {t.get_text() for t in axes[0].get_xticklabels()} == {"RRT-Connect", "improved RRT*"}
+    fig, _ = figures["best_cost"]
+    ax = _data_axes(fig)[0]
+    assert ax.get_xlabel() == "time (s)" and ax.get_ylabel() == "best path length (m)"
+    # The exact shortest path (computed by the visibility graph, not by the planners) is inside
+    # the y-limits, not on the frame.
+    lo, hi = ax.get_ylim()
+    assert lo < shortest < hi and (shortest - lo) > 0.01 * (hi - lo)

@@ -1,6 +1,6 @@
 """Every command and Python snippet of the README runs as written (so the docs cannot rot): the
-``freefloat ...`` lines of its command blocks through the CLI (output folders moved under a
-temporary directory), and its Python blocks in the repository root."""
+``freefloat ...`` lines of its command blocks through the CLI and its Python blocks, both in a
+temporary folder that links the checkout's shipped files (so nothing is written into the checkout)."""
 
 from __future__ import annotations
 
@@ -46,23 +46,29 @@ def test_the_readme_has_commands_and_snippets() -> None:
     assert len(python_blocks()) >= 4 and len(commands()) >= 8
 
 
+@pytest.fixture
+def checkout_copy(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A working folder that looks like the checkout (its shipped folders and files linked in)
+    but is a temporary one: what a README line writes where it says (`out/...`, or a command's
+    default output folder) lands here, never in the checkout."""
+    for entry in ROOT.iterdir():
+        if entry.name not in {".git", ".venv", "out", "target"}:
+            (tmp_path / entry.name).symlink_to(entry, target_is_directory=entry.is_dir())
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
 @pytest.mark.parametrize("index", range(len(python_blocks())))
-def test_readme_python_block_runs(index: int, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.chdir(ROOT)
+def test_readme_python_block_runs(index: int, checkout_copy: Path) -> None:
     code = python_blocks()[index]
     exec(compile(code, f"README.md (python block {index})", "exec"), {"__name__": "__readme__"})
-    assert os.getcwd() == str(ROOT)
+    assert os.getcwd() == str(checkout_copy)
 
 
 @pytest.mark.parametrize("command", commands())
-def test_readme_command_runs(command: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.chdir(ROOT)
-    # A line may chain commands with `&&` and end with a `# comment`, as in a shell. Every
-    # output (`out/...`, and any other `--out` path, also where a later command reads it) goes
-    # under the temporary folder, never into the checkout.
+def test_readme_command_runs(command: str, checkout_copy: Path) -> None:
+    # A line may chain commands with `&&` and end with a `# comment`, as in a shell.
     words = shlex.split(command, comments=True)
-    outs = {words[i + 1] for i, w in enumerate(words[:-1]) if w == "--out"}
-    words = [str(tmp_path / w) if w.startswith("out/") or w in outs else w for w in words]
     chain: list[list[str]] = [[]]
     for w in words:
         if w == "&&":

@@ -48,7 +48,7 @@ def _claim_out(out: Path, force: bool) -> None:
 
 
 def campaign_command(
-    spec: Path = typer.Argument(..., help="Campaign file (docs/campaigns.md)."),
+    spec: Path = typer.Argument(..., metavar="SPEC", help="Campaign file (docs/campaigns.md)."),
     out: Path = typer.Option(..., "--out", help="Output directory: results.sqlite (the store, resumed by a rerun) and summary.csv."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler (default: a LocalCluster on this machine)."),
     workers: Optional[int] = typer.Option(None, "--workers", min=1, max=1024, help="LocalCluster worker processes (default: the number of CPUs)."),

@@ -16,7 +16,7 @@ from freefloat.errors import FreefloatError
 
 
 def compare_command(
-    scenario: Path = typer.Argument(..., help="Capture scenario TOML file (docs/scenario-format.md)."),
+    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Capture scenario TOML file (docs/scenario-format.md)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Output directory (default: out/compare/<scenario name>)."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Random seed for every variant (default: the scenario's)."),
     variants: Optional[str] = typer.Option(None, "--variants", metavar="NAMES", help="Comma-separated variants (default: "
@@ -95,8 +95,8 @@ def compare_command(
         from freefloat.compare.verdict import verdict_paragraph
 
         bad = comparison.not_improved()
-        worse = [m.key for m, x in bad if x.worse]
-        same = [m.key for m, x in bad if x.unchanged]
+        worse = [m.label for m, x in bad if x.worse]
+        same = [m.label for m, x in bad if x.unchanged]
         typer.echo(verdict_paragraph(comparison))
         typer.echo(f"{comparison.candidate} vs {comparison.baseline}: " + (
             "every metric improved" if not bad else

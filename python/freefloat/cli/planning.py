@@ -17,7 +17,7 @@ from freefloat.planning.planner import PLANNERS
 
 
 def plan_command(
-    scenario: Path = typer.Argument(..., help="Scenario TOML file (docs/scenario-format.md)."),
+    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario TOML file (docs/scenario-format.md)."),
     planner: Optional[str] = typer.Option(None, "--planner", metavar="NAME", help=f"Planner (default: the scenario's): {', '.join(PLANNERS)}."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Random seed (default: the scenario's)."),
     time_limit: Optional[float] = typer.Option(None, "--time-limit", help="Time limit in s (default: the scenario's)."),
@@ -106,7 +106,7 @@ def plan_command(
 
 
 def bench_planners(
-    scenario: Path = typer.Argument(..., help="Scenario TOML file."),
+    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario TOML file."),
     runs: int = typer.Option(100, "--runs", min=1, help="Seeded runs per planner (seeds 0..runs-1)."),
     planners: Optional[List[str]] = typer.Option(None, "--planners", metavar="NAMES", help=f"Planners to run (repeat or comma-separate; default all): {', '.join(PLANNERS)}."),
     time_limit: float = typer.Option(1.0, "--time-limit", help="Time limit per run (s); anytime planners use all of it."),
@@ -210,7 +210,7 @@ def _param(text: str) -> tuple[str, int | float]:
 
 
 def generate_command(
-    family: str = typer.Argument(..., help="World family: slalom, bug_trap, narrow_passage, clutter, open_field."),
+    family: str = typer.Argument(..., metavar="FAMILY", help="World family: slalom, bug_trap, narrow_passage, clutter, open_field."),
     seed: int = typer.Option(0, "--seed", min=0, help="Seed of the generator."),
     param: Optional[List[str]] = typer.Option(None, "--param", help="Family parameter KEY=NUMBER (repeatable; docs/world-families.md)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Scenario file to write (default: print it)."),

@@ -249,14 +249,14 @@ def register(app: typer.Typer, bench_app: typer.Typer) -> None:
 
     @robot_app.command("info")
     @guarded
-    def _info(path: Path = typer.Argument(..., help="Robot TOML file (docs/robot-format.md).")) -> None:
+    def _info(path: Path = typer.Argument(..., metavar="PATH", help="Robot TOML file (docs/robot-format.md).")) -> None:
         """Print the robot's kind, DOF, masses, inertias and limits."""
         robot_info(path)
 
     @app.command("simulate")
     @guarded
     def _simulate(
-        path: Path = typer.Argument(..., help="Robot TOML file."),
+        path: Path = typer.Argument(..., metavar="PATH", help="Robot TOML file."),
         out: Path = typer.Option(Path("out/simulate"), "--out", help="Output directory (trajectory.csv, summary.json)."),
         duration_s: float = typer.Option(10.0, "--duration-s", help="Simulated time, s."),
         dt_s: float = typer.Option(1e-3, "--dt-s", help="Fixed time step, s."),

@@ -16,6 +16,8 @@ import dataclasses
 import math
 from typing import Any
 
+from freefloat.compare.metrics import STAGES
+
 #: A :class:`freefloat.compare.run.Comparison` (not imported: run imports this module).
 Comparison = Any
 
@@ -43,8 +45,14 @@ class Part:
     """One contributor to a variant's change: its change per metric (candidate − before)."""
 
     name: str
+    """A stage's key (``energy_layer``), the tree side or a ladder rung; metrics.json uses it."""
     deltas: dict[str, float]
     kept: bool = True
+
+    @property
+    def label(self) -> str:
+        """The name shown in tables and figures (a stage's label, not its key)."""
+        return dict(STAGES).get(self.name, self.name)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -140,26 +148,44 @@ def _share(x: float) -> str:
     return "–" if not math.isfinite(x) else f"{x + 0.0:+.0f} %"  # + 0.0: no "-0 %"
 
 
-def table_markdown(a: Attribution, title: str) -> str:
-    """One table: rows are the parts, columns each metric's change and share of the total."""
-    head = ["part", *(f"{label.replace('|', chr(92) + '|')} ({unit}): change, share" for _, _, label, unit in METRICS)]
-    lines = [f"**{title}**", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+def table_cells(a: Attribution) -> tuple[list[str], list[list[str]]]:
+    """One table as plain text: the header and, per part, its change and share of the total per
+    metric; then the rest (when the parts do not add up) and the totals."""
+    head = ["part", *(f"{label} ({unit}): change, share" for _, _, label, unit in METRICS)]
     keys = [k for k, _, _, _ in METRICS]
-    for p in a.parts:
-        name = p.name + ("" if p.kept else " (not kept)")
-        lines.append("| " + " | ".join([name, *(f"{_num(p.deltas[k])}, {_share(a.share(p, k))}" for k in keys)]) + " |")
+
+    def row(name: str, p: Part) -> list[str]:
+        return [name, *(f"{_num(p.deltas[k])}, {_share(a.share(p, k))}" for k in keys)]
+
+    rows = [row(p.label + ("" if p.kept else " (not kept)"), p) for p in a.parts]
     rest = Part("rest (sum of parts vs total)", {k: a.rest(k) for k in keys})
     if any(abs(rest.deltas[k]) > 1e-9 * max(1.0, abs(a.baseline[k])) for k in keys if math.isfinite(rest.deltas[k])):
-        lines.append("| " + " | ".join([rest.name, *(f"{_num(rest.deltas[k])}, {_share(a.share(rest, k))}" for k in keys)]) + " |")
-    lines.append("| " + " | ".join(["**total**", *(f"{_num(a.baseline[k])} → {_num(a.final[k])} ({_num(a.total(k))})" for k in keys)]) + " |")
-    return "\n".join(lines) + "\n"
+        rows.append(row(rest.name, rest))
+    rows.append(["total", *(f"{_num(a.baseline[k])} → {_num(a.final[k])} ({_num(a.total(k))})" for k in keys)])
+    return head, rows
+
+
+def tables(c: Comparison) -> list[tuple[str, Attribution]]:
+    """(title, attribution) of every optimizing variant, then of the ablation ladders."""
+    out = [(f"{n} against {c.baseline}: each part's change and share of the total", a) for n, a in attributions(c).items()]
+    out += [(f"ablation ladder to {top} (each rung adds one layer to the one before)", a) for top, a in ladders(c).items()]
+    return out
+
+
+def table_markdown(a: Attribution, title: str) -> str:
+    """One table in Markdown (metrics.md)."""
+    head, rows = table_cells(a)
+    rows[-1][0] = "**total**"
+
+    def line(cells: list[str]) -> str:
+        return "| " + " | ".join(cell.replace("|", "\\|") for cell in cells) + " |"
+
+    return "\n".join([f"**{title}**", "", line(head), "|" + "---|" * len(head), *map(line, rows)]) + "\n"
 
 
 def markdown(c: Comparison) -> str:
     """Every optimizing variant's attribution table and the ladders' (empty without any)."""
-    parts = [table_markdown(a, f"{n} against {c.baseline}: each part's change and share of the total") for n, a in attributions(c).items()]
-    parts += [table_markdown(a, f"ablation ladder to {top} (each rung adds one layer to the one before)") for top, a in ladders(c).items()]
-    return "\n".join(parts)
+    return "\n".join(table_markdown(a, title) for title, a in tables(c))
 
 
 def attribution_dict(c: Comparison) -> dict[str, Any]:

@@ -24,6 +24,11 @@ Direction = Literal["lower", "higher"] | None
 #: Optional summary keys of the core that are passed through as metrics when present
 #: (objective values of the energy and torque layers; lower is better).
 SUMMARY_OBJECTIVES = ("torque_objective", "greedy_objective")
+#: Their row labels, each defined where it is shown (docs/capture-outputs.md, summary.json).
+OBJECTIVE_LABELS = {
+    "torque_objective": "torque-layer model objective Σ_j (w_E T_j + w_τ‖τ_j‖²) Δt_j at the waypoints, its first choice",
+    "greedy_objective": "greedy-policy model objective: the same model, the greedy choice (policy dp only, for comparison)",
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,7 +66,7 @@ def metric_specs(n_joints: int, timing_keys: list[str], objective_keys: list[str
         Metric("sim_goal_error_m", "goal error (simulation)", "m", "lower"),
         Metric("duration_s", "duration", "s", None),
     ]
-    rows += [Metric(k, k.replace("_", " "), "–", "lower") for k in objective_keys]
+    rows += [Metric(k, OBJECTIVE_LABELS.get(k, k.replace("_", " ")), "–", "lower") for k in objective_keys]
     # Layer times are informational: the optimizing layers cost time by design.
     rows += [Metric(f"time_{k}_s", f"time: {k}", "s", None) for k in timing_keys]
     return rows
@@ -169,6 +174,9 @@ class StageDecision:
             return executed + (f"; {model}" if model else "")
         if self.kept:
             return f"kept without a gate although it raised the {executed}" + (f"; {model}" if model else "")
+        if not has_model and math.isfinite(self.model_after):
+            return (f"{executed}; its own model scored its choice {self.model_after:.4g} but gives the plan it started "
+                    f"from no finite objective ({self.model_before:.4g}), so it could not compare the two")
         if not has_model:
             return f"{executed}; the stage has no model of its own (it changes the path geometry only)"
         if self.model_after >= self.model_before:

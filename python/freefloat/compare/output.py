@@ -3,6 +3,7 @@ capture outputs in ``DIR/<variant>/``, the comparison figures, the animation and
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -43,6 +44,15 @@ def _stages_section(c: Comparison) -> str:
     return out + (f"\n## Which stage produced how much of the change\n\n{att}" if att else "")
 
 
+def _report_formats(opts: figure_style.FigureOptions, report: bool) -> figure_style.FigureOptions:
+    """The report shows each figure inline, which a browser can do for PNG and SVG but not PDF:
+    with only PDF asked for, the comparison's figures are written as SVG too (vector, like the
+    PDF), so that the report still leads with the picture."""
+    if not report or {"png", "svg"} & set(opts.formats):
+        return opts
+    return dataclasses.replace(opts, formats=(*opts.formats, "svg"))
+
+
 def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: bool, variant_figures: bool,
               progress: Callable[[str], None] | None, final_dir: Path | None = None) -> list[Path]:
     """``final_dir``: where the staged ``out`` is moved when complete (the report names it)."""
@@ -71,12 +81,13 @@ def write_all(c: Comparison, out: Path, *, figures: bool, gif: bool, report: boo
         (out / name).write_text(text, encoding="utf-8")
         written.append(out / name)
     figure_paths: list[Path] = []
-    if figures and any(r.solved for r in c.runs.values()):
-        for name, plot in compare_plots.PLOTS.items():
-            step()
-            if (written_path := plot(c, out / name)) is not None:  # Figs. 16–17 need an optimized variant
-                figure_paths.append(written_path)
-    written += [f for p in figure_paths for f in figure_style.written_files(p)]
+    with figure_style.options(_report_formats(figure_style.current(), report)):
+        if figures and any(r.solved for r in c.runs.values()):
+            for name, plot in compare_plots.PLOTS.items():
+                step()
+                if (written_path := plot(c, out / name)) is not None:  # Figs. 16–17 need an optimized variant
+                    figure_paths.append(written_path)
+        written += [f for p in figure_paths for f in figure_style.written_files(p)]
     gif_path = None
     anim = compare_plots.animated(c)
     if gif and anim:

@@ -194,6 +194,7 @@ def plot_attribution(c: Comparison, path: Path) -> Path | None:
         return None
     plt = _plt()
     names = list(dict.fromkeys(p.name for _, a in bars for p in a.parts))
+    labels = {p.name: p.label for _, a in bars for p in a.parts}
     cmap = plt.get_cmap("tab20")
     colours = {n: cmap(i % 20) for i, n in enumerate(names)}
     fig, axes = plt.subplots(1, len(ca.METRICS), figsize=(fs.FULL_WIDTH * 1.8, 5.4), squeeze=False)
@@ -224,7 +225,7 @@ def plot_attribution(c: Comparison, path: Path) -> Path | None:
         ax.grid(axis="y", alpha=0.3)
     handles = [plt.Rectangle((0, 0), 1, 1, color=colours[n]) for n in names]
     # "outside": the figure's layout engine makes room for it below the rotated variant names.
-    fig.legend(handles, names, loc="outside lower center", ncol=min(len(names), 4), fontsize=7, frameon=False)
+    fig.legend(handles, [labels[n] for n in names], loc="outside lower center", ncol=min(len(names), 4), fontsize=7, frameon=False)
     title(fig, "Which stage produced how much of each change")
     return save(fig, path, f"Each optimizing variant's change against {c.baseline} per metric, {c.scenario.name} (seed {c.seed}), "
                            "stacked by the part that made it (tree side = tree, its hooks and tracking; then each dynamic stage; "

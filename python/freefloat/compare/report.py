@@ -265,17 +265,21 @@ def stages_section(records: dict[str, list[dict[str, Any]]]) -> str:
 
 
 def _attribution(c: Comparison, figures: list[Path]) -> str:
-    """The attribution tables (markdown rendered as preformatted text) and the stacked bars."""
+    """The attribution tables (HTML, the same cells as metrics.md's) and the stacked bars."""
     from freefloat.compare import attribution as compare_attribution
 
-    md = compare_attribution.markdown(c)
-    if not md:
+    tables = compare_attribution.tables(c)
+    if not tables:
         return "<p>No optimizing variant with a plan against a solved baseline.</p>"
     fig = next((p for p in figures if p.stem == "attribution"), None)
+    html = ""
+    for caption, a in tables:
+        head, rows = compare_attribution.table_cells(a)
+        html += f"<p><b>{escape(caption)}</b></p>" + _table([escape(h) for h in head], [[(escape(x), "") for x in r] for r in rows])
     return ("<p>Each optimizing variant's change against the baseline per metric, split into the tree side (tree, its hooks, "
             "tracking: everything before the first dynamic stage) and each dynamic stage (the change of the kept plan across "
             "it); with <code>--ablation</code> the ladders split it rung by rung. Shares are % of the total change.</p>"
-            f"<pre>{escape(md)}</pre>" + (_figure(fig) if fig is not None else ""))
+            + html + (_figure(fig) if fig is not None else ""))
 
 
 def _timings(c: Comparison) -> str:

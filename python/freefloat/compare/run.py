@@ -26,6 +26,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from freefloat import figure_style
 from freefloat.json_output import strict_json
 from freefloat.capture.planner import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
 from freefloat.capture.stages import plan_variants
@@ -478,6 +479,13 @@ class Comparison:
             parts.append("--no-figures")
         if not gif:
             parts.append("--no-gif")
+        opts = figure_style.current()  # the figure options the output is written with
+        if opts.formats != figure_style.FigureOptions().formats:
+            parts += ["--format", ",".join(opts.formats)]
+        if opts.dpi != figure_style.DEFAULT_DPI:
+            parts += ["--dpi", str(opts.dpi)]
+        if not opts.titles:
+            parts.append("--no-titles")
         return shlex.join(parts)
 
     # ---- files ----

@@ -109,7 +109,8 @@ def plot_trees(path: str | Path, world: "World", results: dict[str, "PlanResult"
     n = len(results)
     cols = min(n, 3)
     rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.5 * rows), squeeze=False)
+    # One world in every panel: shared axes, so the inner panels may leave the labels to the outer.
+    fig, axes = plt.subplots(rows, cols, figsize=(3.3 * cols, 3.5 * rows), squeeze=False, sharex=True, sharey=True)
     for ax, (name, res) in zip(axes.flat, results.items()):
         draw_plan(ax, world, res, start, goal, shortest)
         at = f" {when[name]}" if when and name in when else ""
