@@ -110,6 +110,14 @@ def test_verbose_prints_every_step(tmp_path: Path) -> None:
                               "--out", str(tmp_path / "b")])
     assert res.exit_code == 0, res.output
     assert "bench paper_2d: rrt seed 0 1/2" in res.output and "bench paper_2d: rrt seed 1 2/2" in res.output
+    # After the runs the figures take their time too, and say so (the bar no longer sits at 100 %).
+    assert re.search(r"bench paper_2d: drawing the figures \(box plots, trees, best cost\) \(\d+\.\d\d s\)", res.output), res.output
+    # A capture plan reports its one long step and each file it writes, with their times.
+    res = runner.invoke(app, ["--verbose", "plan", str(ROOT / "scenarios" / "capture_base_fixed.toml"), "--no-gif",
+                              "--no-figures", "--out", str(tmp_path / "p")])
+    assert res.exit_code == 0, res.output
+    assert re.search(r"planning capture_base_fixed: tree, layers, tracking, time law, dynamics, simulation \(\d+\.\d\d s\)", res.output)
+    assert re.search(r"writing: trajectory\.csv \(\d+\.\d\d s\)", res.output), res.output
 
 
 def test_figure_options_on_the_cli(tmp_path: Path) -> None:

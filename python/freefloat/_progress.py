@@ -56,6 +56,7 @@ class Progress:
         self._heartbeat: threading.Thread | None = None
         self._lock = threading.Lock()
         self._printed = False
+        self._open_step = False  # a step() whose verbose line (with its time) is not printed yet
 
     # ---- lifecycle ----
 
@@ -85,6 +86,9 @@ class Progress:
     def close(self, failed: bool = False) -> None:
         """Stops the bar / the heartbeat; off a terminal prints the closing line."""
         self._stop.set()
+        if _verbosity == VERBOSE and self._open_step:
+            self._line(f"{self.what}: {self.label} ({time.perf_counter() - self._last_step:.2f} s)")
+            self._open_step = False
         if self._heartbeat is not None:
             self._heartbeat.join()
             self._heartbeat = None
@@ -101,9 +105,9 @@ class Progress:
     def step(self, label: str) -> None:
         """A new step begins (the previous one, if any, is done)."""
         now = time.perf_counter()
-        if _verbosity == VERBOSE and self.label:
+        if _verbosity == VERBOSE and self._open_step:
             self._line(f"{self.what}: {self.label} ({now - self._last_step:.2f} s)")
-        self.label, self._last_step = label, now
+        self.label, self._last_step, self._open_step = label, now, bool(label)
         if self._bar is not None:
             self._bar.update(self._task, description=f"{self.what}: {label}" if label else self.what)
 

@@ -168,7 +168,7 @@ def bench_planners(
             # Staged: the folder appears whole when every run and figure is written.
             with staged_dir(out, "bench planners", force) as tmp:
                 summary = run_benchmark(sc, runs, names, time_limit, tmp, progress=tick, figures=figures, peers=peer_names,
-                                        max_iterations=max_iterations, peer_binary=ompl_peer)
+                                        max_iterations=max_iterations, peer_binary=ompl_peer, stage=bar.step)
         except FreefloatError as err:  # e.g. a PlannerBugError in one run
             bar.close(failed=True)
             fail(err)

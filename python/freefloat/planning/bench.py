@@ -126,12 +126,14 @@ def run_benchmark(
     peers: Sequence[str] = (),
     max_iterations: int | None = None,
     peer_binary: str | Path | None = None,
+    stage: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
     """Runs ``runs`` seeds of every planner with a time limit (anytime planners use all of it;
     the others stop at their first solution), and with ``max_iterations`` the same again with
     that iteration limit instead. ``peers`` (``"ompl"``) adds OMPL's planners. Writes
     ``runs.csv``, ``summary.json``, ``ompl_benchmark_<limit>.log``, ``benchmark.db`` and the figures
-    into ``out_dir`` and returns the summary. A missing peer raises PeerError before any run."""
+    into ``out_dir`` and returns the summary. A missing peer raises PeerError before any run.
+    ``progress(planner, seed)`` is called after each run, ``stage(label)`` before the figures."""
     from freefloat.planning import ompl_peer
     from freefloat.planning import planner_arena
 
@@ -211,6 +213,8 @@ def run_benchmark(
         planner_arena.write_log(out / f"ompl_benchmark_{kind}.log", exp)
     planner_arena.write_database(out / "benchmark.db", experiments)
     if figures:
+        if stage is not None:  # the runs are all done: say what the remaining seconds are for
+            stage("drawing the figures (box plots, trees, best cost)")
         _figures(scenario, out, rows, labels, specs, {lab: traces[("time", lab)] for lab in labels}, shortest, sp, time_limit_s)
     return summary
 
