@@ -220,3 +220,13 @@ def test_a_pdf_only_report_still_shows_every_figure(report: tuple[ff.Comparison,
     assert len(source.imgs) == 6 and all(src.startswith("data:image/svg+xml;base64,") for src in source.imgs)
     assert "not shown" not in page
     assert "--format pdf --dpi 200 --no-titles" in page
+
+
+def test_timings_name_the_variant_whose_tree_was_shared(report: tuple[ff.Comparison, Path]) -> None:
+    # unoptimized and resolved-rate grow the same tree (only tracking differs): it is grown and
+    # timed once, for unoptimized; the report says so instead of showing resolved-rate 0 ms.
+    c, page = report
+    assert c.tree_grown_by("resolved-rate", "tree") == "unoptimized" and c.tree_grown_by("unoptimized", "tree") is None
+    assert c.tree_grown_by("resolved-rate", "tracking") is None
+    timings = page.read_text(encoding="utf-8").split('<h2 id="timings">')[1].split("<h2")[0]
+    assert timings.count("shared with unoptimized") == 3

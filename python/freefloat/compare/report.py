@@ -291,7 +291,11 @@ def _timings(c: Comparison) -> str:
                "machine the times are longer (docs/benchmarks.md has medians over repeated runs).</p>") if c.machine else ""
     if not names or not keys:
         return machine + "<p>No variant was planned, so no layer was timed.</p>"
-    rows = [[(escape(k), ""), *((escape(_fmt(c.runs[n].result.timings_s.get(k, math.nan) * 1e3)), "") for n in names)] for k in keys]
+    def cell(n: str, k: str) -> str:
+        owner = c.tree_grown_by(n, k)  # its tree was grown (and timed) for another variant
+        return f"shared with {owner}" if owner else _fmt(c.runs[n].result.timings_s.get(k, math.nan) * 1e3)
+
+    rows = [[(escape(k), ""), *((escape(cell(n, k)), "") for n in names)] for k in keys]
     rows.append([("wall time of the variant (plan and metrics)", ""), *((escape(_fmt(c.runs[n].wall_time_s * 1e3)), "") for n in names)])
     return machine + _table(["layer (ms)", *map(escape, names)], rows)
 

@@ -169,6 +169,18 @@ def _tree_key(overrides: dict[str, Any]) -> str:
     return json.dumps(tree, sort_keys=True)
 
 
+#: The timings of the tree phase (the tree and the checks it makes): a variant that shares its
+#: group's tree spends none of them.
+TREE_TIMINGS = ("tree", "clearance", "kinematic")
+
+
+def tree_owners(names: Sequence[str]) -> dict[str, str]:
+    """Per variant, the variant that grew the tree it uses: the first of ``names`` with the same
+    tree options (:func:`_plan_by_tree` plans the groups so)."""
+    first: dict[str, str] = {}
+    return {n: first.setdefault(_tree_key(VARIANTS[n].overrides), n) for n in names}
+
+
 def _plan_by_tree(sc: CaptureScenario, names: Sequence[str], seed: int | None,
                   progress: Callable[[str], None] | None) -> list[tuple[CaptureResult, float]]:
     """Plans the variants in groups that grow the same tree (one tree per attempt and group),
@@ -303,6 +315,12 @@ class Comparison:
             if r.result is not None:
                 keys.update(dict.fromkeys(r.result.timings_s))
         return list(keys)
+
+    def tree_grown_by(self, variant: str, key: str) -> str | None:
+        """For a tree-phase timing (``tree``, ``clearance``, ``kinematic``) of a variant that
+        shared another variant's tree: that variant (this one spent none of it); else None."""
+        owner = tree_owners(list(self.runs))[variant]
+        return owner if key in TREE_TIMINGS and owner != variant else None
 
     def value(self, variant: str, key: str) -> float:
         return self.runs[variant].metrics.get(key, math.nan)
