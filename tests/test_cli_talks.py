@@ -31,7 +31,8 @@ def _help(*args: str) -> str:
     return res.output
 
 
-@pytest.mark.parametrize("command", [(), ("plan",), ("compare",), ("bench", "planners"), ("bench", "dynamics"), ("simulate",), ("robot", "info")])
+@pytest.mark.parametrize("command", [(), ("plan",), ("compare",), ("bench", "planners"), ("bench", "dynamics"), ("bench", "capture"),
+                                     ("simulate",), ("robot", "info"), ("generate",), ("campaign",)])
 def test_no_stray_metavar_on_flags(command: tuple[str, ...]) -> None:
     text = _help(*command)
     assert "<bool>" not in text, text
