@@ -66,8 +66,8 @@ def write_csv(result: CaptureResult, path: Path) -> Path:
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(csv_columns(result.scenario.robot.n_joints, result.target is not None))
-        for row in trajectory_table(result):
-            w.writerow([repr(float(x)) for x in row])
+        # tolist(): Python floats, whose repr is the shortest text that reads back exactly.
+        w.writerows(map(lambda row: map(repr, row), trajectory_table(result).tolist()))
     return path
 
 
