@@ -95,17 +95,18 @@ def test_the_overall_time_limit_is_validated() -> None:
     assert err.value.key_path == "time_limit_s"
 
 
-@pytest.mark.parametrize(("override", "key"), [
-    ({"time_law": {"duration_s": 1e9}}, "time_law.duration_s"),
-    ({"time_law": {"max_ee_speed_m_s": 1e-12}}, "time_law.max_ee_speed_m_s"),
-    ({"simulation": {"dt_s": 1e-7, "sample_dt_s": 1e-7}}, "time_law.max_ee_speed_m_s"),
+@pytest.mark.parametrize(("override", "key", "allowed"), [
+    ({"time_law": {"duration_s": 1e9}}, "time_law.duration_s", "at most 1e6 trajectory samples"),
+    ({"time_law": {"max_ee_speed_m_s": 1e-12}}, "time_law.max_ee_speed_m_s", "at most 1e6 trajectory samples"),
+    # The motion is of a usual length (~30 s): the message names the step the user lowered.
+    ({"simulation": {"dt_s": 1e-7, "sample_dt_s": 1e-7}}, "invalid value for `simulation.sample_dt_s`: 1e-7", "the limit is 1e6"),
 ])
-def test_sample_and_step_counts_are_bounded_before_any_work(override: dict, key: str) -> None:
+def test_sample_and_step_counts_are_bounded_before_any_work(override: dict, key: str, allowed: str) -> None:
     # Issue 11: these aborted the process (TB-sized arrays) or ran for minutes.
     with pytest.raises(ff.InvalidInputError) as err:
         ff.plan_capture(PAPER, **override)
     text = str(err.value)
-    assert key in text and "at most" in text and str(PAPER) in text
+    assert key in text and allowed in text and str(PAPER) in text, text
 
 
 @pytest.mark.parametrize("key", ["ee_step_m", "delta_m"])

@@ -7,7 +7,7 @@ use crate::layers::tracking::Tracked;
 use crate::layers::KinematicLayer;
 use crate::math::Real;
 use crate::model::{kinetic_energy, Data, Robot};
-use crate::trajectory::plan_simulation::{sample_trajectory, Reference, Trajectory};
+use crate::trajectory::plan_simulation::{sample_trajectory, PlanSimulationOptions, Reference, Trajectory};
 use crate::trajectory::time_law::{TimeLaw, TimeLawTiming};
 
 /// The executed trajectory of one tracked path.
@@ -36,20 +36,36 @@ pub(crate) fn check_counts(duration: Real, options: &CaptureOptions) -> Result<(
         TimeLawTiming::MaxEeSpeed(_) => "time_law.max_ee_speed_m_s",
     };
     let sim = &options.simulation;
-    for (count, limit, what, step_key, step) in [
-        (duration / sim.sample_dt_s, MAX_SAMPLES, "trajectory samples", "simulation.sample_dt_s", sim.sample_dt_s),
-        (duration / sim.dt_s, MAX_SIMULATION_STEPS, "simulation steps", "simulation.dt_s", sim.dt_s),
+    let default = PlanSimulationOptions::default();
+    for (count, limit, what, step_key, step, default_step) in [
+        (duration / sim.sample_dt_s, MAX_SAMPLES, "trajectory samples", "simulation.sample_dt_s", sim.sample_dt_s, default.sample_dt_s),
+        (duration / sim.dt_s, MAX_SIMULATION_STEPS, "simulation steps", "simulation.dt_s", sim.dt_s, default.dt_s),
     ] {
-        if !(count <= limit) {
-            return Err(Error::invalid(
+        if count <= limit {
+            continue;
+        }
+        // Name what the user changed: a step below its default (the motion itself is of a
+        // usual length), else the timing that made the motion this long.
+        let shortest = duration / limit;
+        return Err(if step < default_step && duration / default_step <= limit {
+            Error::invalid(
+                step_key,
+                format!("{step:e}"),
+                format!(
+                    "a step of at least {shortest:.3e} s: this motion lasts {duration:.3e} s \
+                     ({timing_key}), which at {step:e} s is {count:.1e} {what}; the limit is {limit:.0e}"
+                ),
+            )
+        } else {
+            Error::invalid(
                 timing_key,
                 format!("a duration of {duration:.3e} s"),
                 format!(
                     "a timing with at most {limit:.0e} {what}: {duration:.3e} s at \
                      {step_key} = {step} s is {count:.1e}; shorten the motion or raise {step_key}"
                 ),
-            ));
-        }
+            )
+        });
     }
     Ok(())
 }
