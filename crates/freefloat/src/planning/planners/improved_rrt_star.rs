@@ -51,12 +51,12 @@ use super::direction_library::DirectionLibrary;
 use super::informed::InformedSet;
 use super::rewire::{check_rewire_factor, GoalNodes, Neighborhood, Rewirer, MAX_REWIRE_FACTOR};
 use super::tighten::{densify, end_at_goal_disc, Taut};
-use crate::planning::path::path_length;
 use crate::error::{Error, Result};
 use crate::geometry::Bounds;
 use crate::math::{Point2, Real, Vector2};
 use crate::planning::context::RunContext;
 use crate::planning::options::{unknown, OptionValue};
+use crate::planning::path::path_length;
 use crate::planning::planner::{Growth, Planner};
 use crate::planning::tree::Tree;
 use std::f64::consts::PI;
@@ -208,6 +208,14 @@ const PRUNE_GAIN: Real = 0.01;
 /// at most about twice as late as the raw path would have). The remaining passes run one per
 /// iteration of the RRT* phase, each improvement reported.
 const FIRST_TIGHTEN_CHECKS: u64 = 64;
+
+/// The first path's tightening stops before its budget once the path is provably within this
+/// fraction of the optimum: its length is at most `1 + PROVABLY_TIGHT` times the straight-line
+/// distance from the start to the goal disc, a lower bound of every path's length. In open
+/// and cluttered worlds, whose optimum is close to the straight line, the shortcut over the
+/// raw path's vertices usually gets there and the passes (several checks per step of length)
+/// are left to the RRT* phase.
+const PROVABLY_TIGHT: Real = 0.01;
 
 /// (k): a restart runs when the RRT* phase has had this many iterations more than all restarts
 /// together (restarts get at most half of the iterations after the first solution).
@@ -376,6 +384,34 @@ impl Grower<'_> {
         }
     }
 
+    /// The first path's tightening before its report (j): nothing when the path is provably
+    /// tight already (see [`PROVABLY_TIGHT`]); else the shortcut over its vertices, then passes
+    /// until it is provably tight, done, or `budget` more motion checks have been made.
+    fn tighten_first(&self, ctx: &mut RunContext<'_>, taut: &mut Taut, budget: u64) {
+        let (start, goal, tol) = (
+            ctx.problem.start,
+            ctx.problem.goal,
+            ctx.problem.goal_tolerance,
+        );
+        let lower = ((goal - start).norm() - tol).max(0.0);
+        // A path that ends at the goal's centre is cut at least `tol` shorter when published
+        // (the part inside the disc is at least as long as its radius).
+        let cut = if taut.path().last() == Some(&goal) {
+            tol
+        } else {
+            0.0
+        };
+        let tight = |t: &Taut| t.length() - cut <= (1.0 + PROVABLY_TIGHT) * lower;
+        if tight(taut) {
+            return;
+        }
+        let until = ctx.motion_checks() + budget;
+        taut.shortcut_vertices(ctx);
+        while !taut.done() && !tight(taut) && ctx.motion_checks() < until {
+            taut.pass(ctx, self.o.step);
+        }
+    }
+
     /// The path of `taut` cut at the goal disc, and its length (m).
     fn publish(ctx: &mut RunContext<'_>, taut: &Taut) -> (Vec<Point2>, Real) {
         let (goal, tol) = (ctx.problem.goal, ctx.problem.goal_tolerance);
@@ -525,7 +561,7 @@ impl Planner for ImprovedRrtStar {
             let (path, cost) = if o.tighten {
                 let mut t = Grower::taut(ctx, &raw);
                 let budget = ctx.motion_checks() + FIRST_TIGHTEN_CHECKS;
-                g.tighten_for(ctx, &mut t, budget);
+                g.tighten_first(ctx, &mut t, budget);
                 let published = Grower::publish(ctx, &t);
                 taut = Some(t);
                 published
@@ -614,7 +650,8 @@ impl Planner for ImprovedRrtStar {
             // (k): a restart of the two-tree phase in the informed set, every RESTART_EVERY
             // iterations once the current path is tight: another homotopy class, tightened, may
             // be shorter.
-            let rrt_star_iterations = ctx.iterations - first_connect_iterations - restart_iterations;
+            let rrt_star_iterations =
+                ctx.iterations - first_connect_iterations - restart_iterations;
             if o.restarts
                 && taut.is_none()
                 && first_connect_iterations > 0
@@ -651,7 +688,10 @@ impl Planner for ImprovedRrtStar {
                 }
             }
             let known = best_path.as_ref().map_or(Real::INFINITY, |b| b.1);
-            let tree_cost = g.goals.best(&g.tree).map_or(Real::INFINITY, |b| g.tree.cost(b));
+            let tree_cost = g
+                .goals
+                .best(&g.tree)
+                .map_or(Real::INFINITY, |b| g.tree.cost(b));
             let cost = tree_cost.min(known);
             if cost.is_finite() {
                 ctx.report_solution(cost);

@@ -112,7 +112,8 @@ fn slide(ctx: &mut RunContext<'_>, pts: &mut Vec<Point2>) {
         // The corner cut: a → p and q → c lie on the old segments (checked for rounding).
         let cut = |ctx: &mut RunContext<'_>, t: Real| {
             let (p, q) = (v + (a - v) * t, v + (c - v) * t);
-            (p != v && q != v
+            (p != v
+                && q != v
                 && ctx.is_motion_valid(&p, &q)
                 && ctx.is_motion_valid(&a, &p)
                 && ctx.is_motion_valid(&q, &c))
@@ -151,7 +152,10 @@ fn point_at(pts: &[Point2], s: Real) -> (usize, Point2) {
     for k in 0..pts.len() - 1 {
         let l = (pts[k + 1] - pts[k]).norm();
         if acc + l >= s && l > 0.0 {
-            return (k, pts[k] + (pts[k + 1] - pts[k]) * ((s - acc) / l).clamp(0.0, 1.0));
+            return (
+                k,
+                pts[k] + (pts[k + 1] - pts[k]) * ((s - acc) / l).clamp(0.0, 1.0),
+            );
         }
         acc += l;
     }
@@ -236,6 +240,28 @@ impl Taut {
     /// The current path.
     pub(crate) fn path(&self) -> &[Point2] {
         &self.path
+    }
+
+    /// Length of the current path (m).
+    pub(crate) fn length(&self) -> Real {
+        self.len
+    }
+
+    /// A cheap first step before the passes: the forward shortcut over the path's own vertices
+    /// (not densified) and one slide. A connect path's vertices are up to 3 steps apart, so
+    /// this makes about as many motion checks as the path has vertices, where a pass on the
+    /// densified path makes several per step of length; the passes afterwards start from its
+    /// result. Does not count as a pass and never ends the tightening.
+    pub(crate) fn shortcut_vertices(&mut self, ctx: &mut RunContext<'_>) {
+        let Some(mut next) = forward_shortcut(ctx, &self.path) else {
+            return;
+        };
+        slide(ctx, &mut next);
+        let l = path_length(&next);
+        if l < self.len {
+            self.path = next;
+            self.len = l;
+        }
     }
 
     /// One pass with densification step `spacing` (m); true when the path got shorter.
