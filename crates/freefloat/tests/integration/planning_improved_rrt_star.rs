@@ -173,40 +173,7 @@ fn informed_sampling_and_pruning_shorten_the_path_within_the_same_iterations() {
 /// the exact optimum of [`wall_and_disc`], never below it, and exactly valid.
 #[test]
 fn the_default_planner_starts_near_the_exact_optimum_on_a_wall_and_a_disc() {
-    wall_and_disc(false);
-}
-
-/// The same runs after 1500 iterations within 0.5 % of the optimum. Known miss (session 5):
-/// seed 0's tightened first path (1.0315 × the optimum) is not shortened at all by the 1500
-/// RRT* iterations after it; the next session finds out why (the seeded path, rewiring around
-/// it, or the budget the restarts take).
-#[test]
-#[ignore = "known miss: seed 0 stays at 1.0315 x the optimum after 1500 iterations (issue 16)"]
-fn the_default_planner_reaches_the_exact_optimum_on_a_wall_and_a_disc() {
-    wall_and_disc(true);
-}
-
-/// A wall x ∈ [30, 34], y ∈ [10, 75] and a disc r 8 at (62, 45) between (10, 40) and
-/// (90, 50), goal disc 0.5 m. The optimum into the goal disc is the visibility-graph shortest
-/// path to the goal minus 0.5 m (the disc is free).
-fn wall_and_disc(converged: bool) {
-    let w = world(vec![
-        Obstacle::Rect {
-            min: p(30.0, 10.0),
-            max: p(34.0, 75.0),
-        },
-        Obstacle::Circle {
-            center: p(62.0, 45.0),
-            radius: 8.0,
-        },
-    ]);
-    let (s, g) = (p(10.0, 40.0), p(90.0, 50.0));
-    let optimum = shortest_path(&w, s, g, ShortestPathOptions::default())
-        .expect("query")
-        .expect("reachable")
-        .length
-        - 0.5;
-    let problem = Problem::new(s, g, 0.5).expect("problem");
+    let (w, problem, optimum) = wall_and_disc();
     for seed in 0..4 {
         let r = planner(&[])
             .solve(&problem, &w, &Termination::iterations(1500), seed)
@@ -217,10 +184,113 @@ fn wall_and_disc(converged: bool) {
         // The 128-gon of the exact path lies 3e-4 outside the disc: a path may undercut it.
         assert!(last >= 1.0 - 4e-4, "seed {seed}: below the optimum, {last}");
         assert!(first <= 1.06, "seed {seed}: first {first}");
-        if converged {
-            assert!(last < 1.005, "seed {seed}: after 1500 iterations {last}");
-        }
         assert!(r.path.windows(2).all(|q| w.is_segment_valid(&q[0], &q[1])));
         assert!(problem.in_goal(r.path.last().expect("path")));
     }
+}
+
+/// Convergence on [`wall_and_disc`], in two parts, because a bound on the global optimum after
+/// a fixed number of iterations is a bet on luck, not a property of the planner. RRT* is
+/// asymptotically optimal (Karaman & Frazzoli 2011): the probability that the best path is
+/// still in a worse homotopy class after n iterations tends to 0 but is positive for every
+/// finite n. Measured (session 6): of seeds 0–199, five (0, 70, 71, 81, 151) start in the class
+/// below the wall (1.031 × the optimum, locally tight); the RRT* phase reaches the optimal
+/// class over the wall at iterations 1217, 2091, 2434, 2524 and 2585 (the tree must fill the
+/// informed ellipse up to the 5 m gap above the wall). The old bound, every seed within 0.5 %
+/// after 1500 iterations, failed on seed 0 for that reason.
+///
+/// (1) After 1500 iterations every seed is within 0.5 % of the shortest path of the homotopy
+/// class it ends in (which side of the wall, which side of the disc), the oracle being the
+/// exact shortest path with the other sides closed off: tightening and rewiring must have
+/// converged inside the class, whatever the class.
+/// (2) After 4000 iterations (1.5 × the latest measured escape) every seed is within 0.5 % of
+/// the global optimum: the planner must leave a worse class at the measured rate.
+#[test]
+fn the_default_planner_converges_in_its_class_and_then_to_the_exact_optimum() {
+    let (w, problem, optimum) = wall_and_disc();
+    let mut worse_class = 0;
+    for seed in 0..4 {
+        let r = planner(&[])
+            .solve(&problem, &w, &Termination::iterations(1500), seed)
+            .expect("ok");
+        let last = r.stats.solution_length.expect("solved");
+        let over_wall = y_where_x(&r.path, 32.0) > 75.0;
+        let over_disc = y_where_x(&r.path, 62.0) > 45.0;
+        let class = class_optimum(&w, &problem, over_wall, over_disc);
+        assert!(
+            last <= class * 1.005 && last >= class * (1.0 - 4e-4),
+            "seed {seed}: {last} m after 1500 iterations, its class ({}, {}) {class} m",
+            if over_wall { "over the wall" } else { "under it" },
+            if over_disc { "over the disc" } else { "under it" },
+        );
+        worse_class += usize::from(class > optimum * 1.005);
+        let r = planner(&[])
+            .solve(&problem, &w, &Termination::iterations(4000), seed)
+            .expect("ok");
+        let last = r.stats.solution_length.expect("solved") / optimum;
+        assert!(
+            (1.0 - 4e-4..1.005).contains(&last),
+            "seed {seed}: after 4000 iterations {last}"
+        );
+        assert!(r.path.windows(2).all(|q| w.is_segment_valid(&q[0], &q[1])));
+    }
+    // Seed 0 is one of the measured worse-class starts: (1) and (2) both test something.
+    assert_eq!(worse_class, 1, "seeds ending 1500 iterations in a worse class");
+}
+
+/// A wall x ∈ [30, 34], y ∈ [10, 75] and a disc r 8 at (62, 45) between (10, 40) and
+/// (90, 50), goal disc 0.5 m; and its optimum into the goal disc: the visibility-graph shortest
+/// path to the goal minus 0.5 m (the disc is free).
+fn wall_and_disc() -> (World, Problem, f64) {
+    let w = world(wall_and_disc_obstacles());
+    let problem = Problem::new(p(10.0, 40.0), p(90.0, 50.0), 0.5).expect("problem");
+    let optimum = shortest_to_goal_disc(&w, &problem);
+    (w, problem, optimum)
+}
+
+fn wall_and_disc_obstacles() -> Vec<Obstacle> {
+    vec![
+        Obstacle::Rect {
+            min: p(30.0, 10.0),
+            max: p(34.0, 75.0),
+        },
+        Obstacle::Circle {
+            center: p(62.0, 45.0),
+            radius: 8.0,
+        },
+    ]
+}
+
+fn shortest_to_goal_disc(w: &World, problem: &Problem) -> f64 {
+    shortest_path(w, problem.start, problem.goal, ShortestPathOptions::default())
+        .expect("query")
+        .expect("reachable")
+        .length
+        - problem.goal_tolerance
+}
+
+/// The shortest path into the goal disc that passes the wall and the disc on the given sides:
+/// the other sides are closed by walls from the obstacle to the bounds.
+fn class_optimum(w: &World, problem: &Problem, over_wall: bool, over_disc: bool) -> f64 {
+    let mut obstacles = wall_and_disc_obstacles();
+    let (wall_lo, wall_hi) = if over_wall { (0.0, 10.0) } else { (75.0, 100.0) };
+    obstacles.push(Obstacle::Rect {
+        min: p(30.0, wall_lo),
+        max: p(34.0, wall_hi),
+    });
+    let (disc_lo, disc_hi) = if over_disc { (0.0, 38.0) } else { (52.0, 100.0) };
+    obstacles.push(Obstacle::Rect {
+        min: p(61.5, disc_lo),
+        max: p(62.5, disc_hi),
+    });
+    let closed = World::new(*w.bounds(), obstacles).expect("world");
+    shortest_to_goal_disc(&closed, problem)
+}
+
+/// The path's y (m) where it first crosses the vertical line at `x`.
+fn y_where_x(path: &[Point2], x: f64) -> f64 {
+    path.windows(2)
+        .find(|s| (s[0].x - x) * (s[1].x - x) <= 0.0 && s[0].x != s[1].x)
+        .map(|s| s[0].y + (s[1].y - s[0].y) * (x - s[0].x) / (s[1].x - s[0].x))
+        .expect("the path crosses the line")
 }
