@@ -1,7 +1,8 @@
-"""`freefloat bench planners --peers ompl` without a live OMPL run (benchmarks never run in CI):
-the message when the peer is missing, the peer's world file, the parsing of its output (a
-recorded sample of a real run), and the Planner Arena outputs (the OMPL benchmark log and the
-database of OMPL's ompl_benchmark_statistics.py) of a small freefloat-only benchmark."""
+"""`freefloat bench planners --peers ompl`: the message when the peer is missing, the peer's world
+file, the parsing of its output (a recorded sample of a real run), the Planner Arena outputs
+(the OMPL benchmark log and the database of OMPL's ompl_benchmark_statistics.py) of a small
+freefloat-only benchmark, and, where the peer is built (`make ompl-peer`; CI does not build it),
+one live run of every OMPL planner beside freefloat's."""
 
 from __future__ import annotations
 
@@ -155,3 +156,33 @@ def test_planner_arena_database_and_log(tmp_path: Path) -> None:
     assert log.count(".") == len(planners)  # each planner's block ends with a lone "."
     assert (tmp_path / "ompl_benchmark_iterations.log").exists()
 
+
+
+PEER = ROOT / ompl_peer.DEFAULT_BINARY
+
+
+@pytest.mark.skipif(not PEER.exists(), reason="the OMPL peer is not built here (`make ompl-peer` installs Debian's libompl-dev); make test does not build it")
+def test_live_peer_runs_every_ompl_planner_beside_freefloats(tmp_path: Path) -> None:
+    # One seed, time- and iteration-limited, on paper_2d: every OMPL planner runs in the peer,
+    # each returned path passed freefloat's exact check (the bench raises otherwise), none is
+    # shorter than the exact optimum, and the Planner Arena database lists every planner.
+    out = tmp_path / "b"
+    res = CliRunner().invoke(app, ["bench", "planners", str(ROOT / "scenarios/paper_2d.toml"), "--planners", "rrt_connect", "--peers", "ompl",
+                                   "--ompl-peer", str(PEER), "--runs", "1", "--time-limit", "0.05", "--max-iterations", "300", "--no-figures", "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["ompl_version"].count(".") == 2
+    with open(out / "runs.csv") as f:
+        rows = list(csv.DictReader(f))
+    labels = ["rrt_connect", *ompl_peer.labels()]
+    assert sorted((r["planner"], r["limit"]) for r in rows) == sorted((p, lim) for p in labels for lim in ("time", "iterations"))
+    exact = [r for r in rows if r["status"] == "exact"]
+    assert {r["planner"] for r in exact} >= {"rrt_connect", "ompl_RRTConnect"}
+    assert all(float(r["solution_length"]) >= summary["shortest_length"] * (1 - 1e-3) for r in exact)
+    assert all(int(r["iterations"]) <= 300 for r in rows if r["limit"] == "iterations")
+    con = sqlite3.connect(out / "benchmark.db")
+    try:
+        assert sorted(r[0] for r in con.execute("SELECT name FROM plannerConfigs")) == sorted(labels)
+        assert con.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 2 * len(labels)
+    finally:
+        con.close()

@@ -142,7 +142,7 @@ def test_bad_campaign_files_give_one_line_errors(tmp_path: Path, body: str, need
 
 
 def test_generated_worlds_are_written_and_run(tmp_path: Path) -> None:
-    worlds = pytest.importorskip("freefloat.planning.worlds", reason="the world generators (freefloat.planning.worlds) come with branch `planners`")
+    from freefloat.planning import worlds
     spec = _spec(tmp_path, """
 name = "generated"
 seeds = [0, 1]

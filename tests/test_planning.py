@@ -134,3 +134,23 @@ def test_shortest_to_goal_region() -> None:
     empty = ff.World(bounds=((-1, -1), (10, 10)))
     # 3-4-5 triangle, minus the 0.5 m tolerance of the goal disc.
     assert ff.shortest_to_goal_region(empty, (0, 0), (3, 4), 0.5) == pytest.approx(4.5, abs=1e-9)
+
+
+def test_plan_fetches_the_tree_on_request_and_counts_every_check() -> None:
+    # Issue 16, item 5. In an empty world every RRT-Connect extension is one nearest-state query
+    # and one motion check that succeeds and adds one state, so both counters equal the states
+    # beyond the two roots; the tree is not converted until it is asked for.
+    empty = ff.World(bounds=((0, 0), (100, 100)))
+    for seed in range(3):
+        r = ff.plan(empty, (10, 50), (70, 50), planner="rrt_connect", seed=seed, time_limit_s=None, max_iterations=100)
+        assert r.solved
+        assert "tree" not in r.__dict__ and not isinstance(r.tree_source, ff.Tree), "the tree is fetched lazily"
+        grown = r.stats["graph_states"] - 2
+        assert grown >= 30  # 60 m between the roots, 2 m steps
+        assert r.stats["motion_validity_checks"] == grown == r.stats["nearest_neighbor_queries"]
+        assert r.tree.points.shape == (r.stats["graph_states"], 2)
+        assert int(np.sum(r.tree.parents < 0)) == 2 and r.tree is r.tree  # two roots; converted once
+    # Every counter of the improved RRT* is counted (none is always zero).
+    r = ff.plan(empty, (10, 50), (70, 50), planner="improved_rrt_star", seed=0, time_limit_s=None, max_iterations=200)
+    assert r.stats["motion_validity_checks"] > r.stats["graph_motions"] > 0
+    assert r.stats["nearest_neighbor_queries"] >= r.stats["iterations"] == 200
