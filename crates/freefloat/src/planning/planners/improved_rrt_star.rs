@@ -38,7 +38,8 @@
 //! (j) tightening (`tighten`, `tighten.rs`): each new best path is pulled taut within its
 //!     homotopy class (densify, shortcut, slide vertices onto corners), cut where it enters the
 //!     goal disc, and seeded into the tree, so the first solution is reported already
-//!     tightened and rewiring works from the tight path;
+//!     tightened (on a budget, and only until it is provably within 1 % of the optimum; the
+//!     rest of its passes follow in the RRT* phase) and rewiring works from the tight path;
 //! (k) restarts (`restarts`): once the best path is tight, the two-tree phase runs again with
 //!     its uniform samples drawn from the informed ellipse, for at most as many iterations as
 //!     the first phase (≥ 200), whenever the RRT* phase has had 50 iterations more than all
@@ -385,8 +386,9 @@ impl Grower<'_> {
     }
 
     /// The first path's tightening before its report (j): nothing when the path is provably
-    /// tight already (see [`PROVABLY_TIGHT`]); else the shortcut over its vertices, then passes
-    /// until it is provably tight, done, or `budget` more motion checks have been made.
+    /// tight already (see [`PROVABLY_TIGHT`]); else the shortcut over its vertices, one slide,
+    /// then passes, each step only while the path is not provably tight, and the passes only
+    /// until it is done or `budget` more motion checks have been made.
     fn tighten_first(&self, ctx: &mut RunContext<'_>, taut: &mut Taut, budget: u64) {
         let (start, goal, tol) = (
             ctx.problem.start,
@@ -405,8 +407,13 @@ impl Grower<'_> {
         if tight(taut) {
             return;
         }
-        let until = ctx.motion_checks() + budget;
         taut.shortcut_vertices(ctx);
+        if !tight(taut) {
+            taut.slide_vertices(ctx);
+        }
+        // The budget is the passes' own: a path the cheap steps leave short of the bound gets
+        // as many passes as before they existed.
+        let until = ctx.motion_checks() + budget;
         while !taut.done() && !tight(taut) && ctx.motion_checks() < until {
             taut.pass(ctx, self.o.step);
         }

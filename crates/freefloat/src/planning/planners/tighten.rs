@@ -248,15 +248,24 @@ impl Taut {
     }
 
     /// A cheap first step before the passes: the forward shortcut over the path's own vertices
-    /// (not densified) and one slide. A connect path's vertices are up to 3 steps apart, so
-    /// this makes about as many motion checks as the path has vertices, where a pass on the
-    /// densified path makes several per step of length; the passes afterwards start from its
-    /// result. Does not count as a pass and never ends the tightening.
+    /// (not densified). A connect path's vertices are up to 3 steps apart, so this makes about
+    /// as many motion checks as the path has vertices, where a pass on the densified path makes
+    /// several per step of length; the passes afterwards start from its result. Does not count
+    /// as a pass and never ends the tightening.
     pub(crate) fn shortcut_vertices(&mut self, ctx: &mut RunContext<'_>) {
-        let Some(mut next) = forward_shortcut(ctx, &self.path) else {
-            return;
-        };
+        if let Some(next) = forward_shortcut(ctx, &self.path) {
+            self.keep_if_shorter(next);
+        }
+    }
+
+    /// One slide of the current vertices (see [`slide`]), not counted as a pass either.
+    pub(crate) fn slide_vertices(&mut self, ctx: &mut RunContext<'_>) {
+        let mut next = self.path.clone();
         slide(ctx, &mut next);
+        self.keep_if_shorter(next);
+    }
+
+    fn keep_if_shorter(&mut self, next: Vec<Point2>) {
         let l = path_length(&next);
         if l < self.len {
             self.path = next;
