@@ -217,11 +217,11 @@ fn the_default_planner_converges_in_its_class_and_then_to_the_exact_optimum() {
         let over_wall = y_where_x(&r.path, 32.0) > 75.0;
         let over_disc = y_where_x(&r.path, 62.0) > 45.0;
         let class = class_optimum(&w, &problem, over_wall, over_disc);
+        let wall = ["under the wall", "over the wall"][usize::from(over_wall)];
+        let disc = ["under the disc", "over the disc"][usize::from(over_disc)];
         assert!(
             last <= class * 1.005 && last >= class * (1.0 - 4e-4),
-            "seed {seed}: {last} m after 1500 iterations, its class ({}, {}) {class} m",
-            if over_wall { "over the wall" } else { "under it" },
-            if over_disc { "over the disc" } else { "under it" },
+            "seed {seed}: {last} m after 1500 iterations, its class ({wall}, {disc}) {class} m"
         );
         worse_class += usize::from(class > optimum * 1.005);
         let r = planner(&[])
@@ -235,7 +235,10 @@ fn the_default_planner_converges_in_its_class_and_then_to_the_exact_optimum() {
         assert!(r.path.windows(2).all(|q| w.is_segment_valid(&q[0], &q[1])));
     }
     // Seed 0 is one of the measured worse-class starts: (1) and (2) both test something.
-    assert_eq!(worse_class, 1, "seeds ending 1500 iterations in a worse class");
+    assert_eq!(
+        worse_class, 1,
+        "seeds ending 1500 iterations in a worse class"
+    );
 }
 
 /// A wall x ∈ [30, 34], y ∈ [10, 75] and a disc r 8 at (62, 45) between (10, 40) and
@@ -262,10 +265,15 @@ fn wall_and_disc_obstacles() -> Vec<Obstacle> {
 }
 
 fn shortest_to_goal_disc(w: &World, problem: &Problem) -> f64 {
-    shortest_path(w, problem.start, problem.goal, ShortestPathOptions::default())
-        .expect("query")
-        .expect("reachable")
-        .length
+    shortest_path(
+        w,
+        problem.start,
+        problem.goal,
+        ShortestPathOptions::default(),
+    )
+    .expect("query")
+    .expect("reachable")
+    .length
         - problem.goal_tolerance
 }
 
@@ -273,12 +281,20 @@ fn shortest_to_goal_disc(w: &World, problem: &Problem) -> f64 {
 /// the other sides are closed by walls from the obstacle to the bounds.
 fn class_optimum(w: &World, problem: &Problem, over_wall: bool, over_disc: bool) -> f64 {
     let mut obstacles = wall_and_disc_obstacles();
-    let (wall_lo, wall_hi) = if over_wall { (0.0, 10.0) } else { (75.0, 100.0) };
+    let (wall_lo, wall_hi) = if over_wall {
+        (0.0, 10.0)
+    } else {
+        (75.0, 100.0)
+    };
     obstacles.push(Obstacle::Rect {
         min: p(30.0, wall_lo),
         max: p(34.0, wall_hi),
     });
-    let (disc_lo, disc_hi) = if over_disc { (0.0, 38.0) } else { (52.0, 100.0) };
+    let (disc_lo, disc_hi) = if over_disc {
+        (0.0, 38.0)
+    } else {
+        (52.0, 100.0)
+    };
     obstacles.push(Obstacle::Rect {
         min: p(61.5, disc_lo),
         max: p(62.5, disc_hi),

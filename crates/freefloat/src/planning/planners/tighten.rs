@@ -379,7 +379,7 @@ mod tests {
             .expect("query")
             .expect("reachable");
         let ratio = path_length(&tight) / exact.length;
-        assert!(ratio < 1.002 && ratio >= 1.0 - 1e-9, "ratio {ratio}");
+        assert!((1.0 - 1e-9..1.002).contains(&ratio), "ratio {ratio}");
         assert_eq!((tight[0], *tight.last().expect("end")), (s, g));
         assert!(tight.windows(2).all(|p| w.is_segment_valid(&p[0], &p[1])));
     }
