@@ -281,24 +281,22 @@ fn shortest_to_goal_disc(w: &World, problem: &Problem) -> f64 {
 /// the other sides are closed by walls from the obstacle to the bounds.
 fn class_optimum(w: &World, problem: &Problem, over_wall: bool, over_disc: bool) -> f64 {
     let mut obstacles = wall_and_disc_obstacles();
-    let (wall_lo, wall_hi) = if over_wall {
-        (0.0, 10.0)
-    } else {
-        (75.0, 100.0)
+    // A block over x ∈ x.0..x.1, y ∈ y.0..y.1: the side of an obstacle the path does not take.
+    let mut close = |x: (f64, f64), y: (f64, f64)| {
+        obstacles.push(Obstacle::Rect {
+            min: p(x.0, y.0),
+            max: p(x.1, y.1),
+        })
     };
-    obstacles.push(Obstacle::Rect {
-        min: p(30.0, wall_lo),
-        max: p(34.0, wall_hi),
-    });
-    let (disc_lo, disc_hi) = if over_disc {
-        (0.0, 38.0)
-    } else {
-        (52.0, 100.0)
-    };
-    obstacles.push(Obstacle::Rect {
-        min: p(61.5, disc_lo),
-        max: p(62.5, disc_hi),
-    });
+    // Closing the way not taken: under the wall, or over it; under the disc, or over it.
+    close(
+        (30.0, 34.0),
+        [(75.0, 100.0), (0.0, 10.0)][usize::from(over_wall)],
+    );
+    close(
+        (61.5, 62.5),
+        [(52.0, 100.0), (0.0, 38.0)][usize::from(over_disc)],
+    );
     let closed = World::new(*w.bounds(), obstacles).expect("world");
     shortest_to_goal_disc(&closed, problem)
 }
