@@ -94,6 +94,12 @@ def test_bad_input_raises_clear_errors() -> None:
         ff.plan(world(), (1, 1), (9, 9), goal_tolerance=-1.0)
     with pytest.raises(ff.InvalidParameterError, match="termination"):
         ff.plan(world(), (1, 1), (9, 9), time_limit_s=None, max_iterations=None)
+    # Something else than a World (e.g. a scenario's `world` method, not called) is named.
+    sc = ff.load_scenario(Path(__file__).parent.parent / "scenarios/paper_2d.toml")
+    with pytest.raises(ff.OptionTypeError, match=r"`world`.*scenario\.world\(\)"):
+        ff.plan(sc.world, (1, 1), (9, 9))
+    with pytest.raises(ff.OptionTypeError, match="`world`"):
+        ff.shortest_to_goal_region("paper_2d", (1, 1), (9, 9), 0.5)
     # Errors caused by bad input are ValueErrors too.
     with pytest.raises(ValueError):
         ff.plan(world(), (1, 1), (9, 9), planner="prm")

@@ -218,6 +218,14 @@ class PlanResult:
         return out
 
 
+def _native(world: Any) -> Any:
+    """The core world of ``world``; anything but a :class:`World` is an error naming the
+    argument (not an AttributeError from deep inside)."""
+    if isinstance(world, World):
+        return world._native
+    raise _args._type_error("world", world, "a freefloat.World (a scenario's is `scenario.world()`)")
+
+
 def plan(
     world: World,
     start: Sequence[float],
@@ -244,7 +252,7 @@ def plan(
     if max_iterations is not None:
         max_iterations = _count("max_iterations", max_iterations, 1)
     raw = _core.plan(
-        world._native,
+        _native(world),
         _point("start", start),
         _point("goal", goal),
         _args.real("goal_tolerance", goal_tolerance, finite=False),
@@ -310,7 +318,7 @@ def shortest_path(world: World, start: Sequence[float], goal: Sequence[float], c
     disc of radius r/cos(π/n) (3.0e-4 bigger for n = 128), so the length is bracketed by the
     true one and the one around those discs. None when the goal is unreachable."""
     segments = _count("circle_segments", circle_segments, 8, 1_000_000)
-    out = _core.shortest_path(world._native, _point("start", start), _point("goal", goal), segments)
+    out = _core.shortest_path(_native(world), _point("start", start), _point("goal", goal), segments)
     if out is None:
         return None
     return ShortestPath(path=out[0], length=out[1])
