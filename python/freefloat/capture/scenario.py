@@ -195,7 +195,7 @@ class TreeEnergyFile(StrictModel):
     gradient_step_m: Finite | None = None
 
 
-StageName = Literal["corner_rounding", "energy_layer", "torque_layer", "greedy_policy"]
+StageName = Literal["corner_rounding", "energy_layer", "torque_layer", "greedy_policy", "greedy_timing"]
 
 
 class OptimizationFile(StrictModel):

@@ -116,6 +116,7 @@ STAGES = (
     ("energy_layer", "energy layer"),
     ("torque_layer", "torque layer"),
     ("greedy_policy", "greedy policy (eqs. 15-16)"),
+    ("greedy_timing", "greedy timing (eqs. 15-16, speed per waypoint)"),
 )
 
 

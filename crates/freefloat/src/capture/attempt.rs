@@ -12,6 +12,7 @@ use super::stages::corner_rounding::CornerRounding;
 use super::stages::energy_layer::EnergyLayer;
 use super::stages::final_check::final_check;
 use super::stages::greedy_policy::GreedyPolicy;
+use super::stages::greedy_timing::GreedyTiming;
 use super::stages::simulation::simulate;
 use super::stages::time_law::time;
 use super::stages::torque_layer::TorqueLayer;
@@ -60,6 +61,7 @@ pub fn dynamic_stages(options: &CaptureOptions) -> Vec<&'static str> {
             StageKind::EnergyLayer => "energy_layer",
             StageKind::TorqueLayer => "torque_layer",
             StageKind::GreedyPolicy => "greedy_policy",
+            StageKind::GreedyTiming => "greedy_timing",
         })
         .collect()
 }
@@ -293,6 +295,7 @@ fn refiners<'c>(options: &CaptureOptions, first: &Candidate<'c>) -> Vec<Box<dyn 
                 StageKind::EnergyLayer => Box::new(EnergyLayer::new(first, radius)),
                 StageKind::TorqueLayer => Box::new(TorqueLayer::new(options.optimization.torque.orientation_steps)),
                 StageKind::GreedyPolicy => Box::<GreedyPolicy>::default(),
+                StageKind::GreedyTiming => Box::<GreedyTiming>::default(),
             }
         })
         .collect()

@@ -162,7 +162,8 @@ pub struct OptimizationSection {
     pub weight_energy: Real,
     /// Weight of the squared torques (1/(N² m² s)).
     pub weight_torque: Real,
-    /// The dynamic stages (any of corner_rounding, energy_layer, torque_layer, greedy_policy;
+    /// The dynamic stages (any of corner_rounding, energy_layer, torque_layer, greedy_policy,
+    /// greedy_timing;
     /// they run in that order); absent: the first three.
     pub stages: Option<Vec<StageKind>>,
     /// Keep a stage's plan only when it lowers the executed objective.

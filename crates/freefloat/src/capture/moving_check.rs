@@ -117,7 +117,7 @@ pub fn check_moving_between(
     if target.obstacles.is_empty() {
         return Ok(collisions);
     }
-    let s_at = |time: Real| reference.law.eval(time).0;
+    let s_at = |time: Real| reference.path_at(time).0;
     let bound = |ta: Real, tb: Real| -> Real {
         let (sa, sb) = (s_at(ta), s_at(tb));
         let mut d = target.obstacle_motion_bound(r_max, tb - ta);

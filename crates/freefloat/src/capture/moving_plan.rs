@@ -281,6 +281,7 @@ fn time_moving<'l>(
         theta0: tracked.theta0.clone(),
         dtheta0_ds: tracked.dtheta0_ds.clone(),
         law: TimeLaw::moving_end(length, 0.0, goal.t.max(1e-9), 0.0)?,
+        warp: None,
     };
     // End speed on the executed spline (module documentation, step 3).
     let u = end_tangent(&reference);

@@ -89,15 +89,19 @@ pub enum StageKind {
     TorqueLayer,
     /// The paper's greedy policy of eqs. 15–16 as written, one pass.
     GreedyPolicy,
+    /// The paper's greedy policy on the speed at each waypoint (a time warp at the same
+    /// duration, [`crate::layers::greedy_timing`]).
+    GreedyTiming,
 }
 
 impl StageKind {
     /// Every stage, in pipeline order.
-    pub const ALL: [StageKind; 4] = [
+    pub const ALL: [StageKind; 5] = [
         StageKind::CornerRounding,
         StageKind::EnergyLayer,
         StageKind::TorqueLayer,
         StageKind::GreedyPolicy,
+        StageKind::GreedyTiming,
     ];
 }
 

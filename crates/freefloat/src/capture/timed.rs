@@ -81,6 +81,7 @@ pub(crate) fn time_tracked<'l>(
         theta0: tracked.theta0.clone(),
         dtheta0_ds: tracked.dtheta0_ds.clone(),
         law,
+        warp: None,
     };
     let dt = options.simulation.sample_dt_s;
     let mut traj = sample_trajectory(&reference, dt)?;

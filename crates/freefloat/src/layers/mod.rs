@@ -19,6 +19,7 @@ pub mod arm_collision;
 pub mod clearance;
 pub mod energy;
 pub mod energy_layer;
+pub mod greedy_timing;
 pub mod joint_vec;
 pub mod kinematic;
 pub mod numerical_ik;

@@ -9,4 +9,5 @@ pub mod interpolation;
 pub mod plan_simulation;
 pub mod simulation;
 pub mod time_law;
+pub mod time_warp;
 pub mod torque_profile;

@@ -14,6 +14,7 @@ use super::interpolation::CubicSpline;
 use super::simulation::{simulate_grid, Integrator};
 use super::torque_profile::TorqueProfile;
 use super::time_law::TimeLaw;
+use super::time_warp::TimeWarp;
 use crate::error::{Error, Result};
 use crate::math::{Point2, Real};
 use crate::model::{base_reaction_map, inverse_dynamics, Data, Robot};
@@ -96,6 +97,9 @@ pub struct Reference<'l> {
     pub dtheta0_ds: Vec<Real>,
     /// The time law.
     pub law: TimeLaw,
+    /// A warp of the law's time (the greedy timing; `None`: the law as it is). It keeps the
+    /// law's duration.
+    pub warp: Option<TimeWarp>,
 }
 
 /// One reference state.
@@ -142,9 +146,27 @@ impl Reference<'_> {
         (q, full)
     }
 
+    /// `(s, ṡ, s̈)` at time t (s): the time law, through the warp when there is one.
+    pub fn path_at(&self, t: Real) -> (Real, Real, Real) {
+        match &self.warp {
+            None => self.law.eval(t),
+            Some(w) => {
+                let (u, du, ddu) = w.eval(t);
+                let (s, sd, sdd) = self.law.eval(u);
+                (s, sd * du, sdd * du * du + sd * ddu)
+            }
+        }
+    }
+
+    /// The time (s) at which the reference reaches arc length `s` (m).
+    pub fn time_at(&self, s: Real) -> Real {
+        let u = self.law.time_at(s);
+        self.warp.as_ref().map_or(u, |w| w.time_of(u))
+    }
+
     /// The state at time t (s); `data` is a workspace of the robot.
     pub fn state(&self, data: &mut Data, t: Real) -> Result<RefState> {
-        let (s, sd, sdd) = self.law.eval(t);
+        let (s, sd, sdd) = self.path_at(t);
         let n = self.n_joints();
         let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         self.spline.eval(s, &mut q, &mut d1, &mut d2);
@@ -233,11 +255,12 @@ pub fn sample_trajectory(reference: &Reference<'_>, sample_dt: Real) -> Result<T
     // switching times of a trapezoidal law (s̈ jumps).
     let mut knots: Vec<Real> = reference.s[1..reference.s.len().saturating_sub(1)]
         .iter()
-        .map(|&s| law.time_at(s))
+        .map(|&s| reference.time_at(s))
         .collect();
     if law.kind == super::time_law::TimeLawKind::Trapezoidal {
         let ta = super::time_law::TRAPEZOID_ACCEL_FRACTION * law.duration;
-        knots.extend([ta, law.duration - ta]);
+        let at = |u: Real| reference.warp.as_ref().map_or(u, |w| w.time_of(u));
+        knots.extend([at(ta), at(law.duration - ta)]);
     }
     for t in super::torque_profile::knot_sample_times(&knots, law.duration, sample_dt) {
         let st = reference.state(&mut data, t)?;

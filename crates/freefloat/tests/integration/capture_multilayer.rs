@@ -358,6 +358,7 @@ fn the_modelled_energy_of_a_tracked_path_is_its_executed_kinetic_energy_integral
         theta0: tracked.theta0.clone(),
         dtheta0_ds: tracked.dtheta0_ds.clone(),
         law: TimeLaw::new(*tracked.s.last().unwrap(), &law_options).unwrap(),
+        warp: None,
     };
     let traj = sample_trajectory(&reference, 0.005).unwrap();
     let robot = &layer.robot;
