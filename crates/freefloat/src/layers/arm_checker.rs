@@ -446,6 +446,14 @@ impl<'l> ArmChecker<'l> {
                     if window <= 0.0 || (offset * step).abs() > window + 1e-12 {
                         return Ok(c);
                     }
+                    // The preference acts near a singularity only: the nearest feasible
+                    // orientation (the first found) stays when it is comfortably regular, so
+                    // the orientation does not change node by node where nothing is gained.
+                    if preferred.is_none()
+                        && m >= super::kinematic::PREFERENCE_NEAR_SINGULAR * layer.options.manipulability_threshold
+                    {
+                        return Ok(c);
+                    }
                     if preferred.is_none_or(|(best, _)| m > best) {
                         preferred = Some((m, c));
                     }

@@ -51,6 +51,14 @@ pub struct KinematicOptions {
     pub manipulability_window_rad: Real,
 }
 
+/// The manipulability preference (`manipulability_window_rad`) acts at a node only when the
+/// feasible orientation nearest to the reference has a manipulability below this multiple of
+/// `manipulability_threshold` (near a singularity): picked node by node everywhere, the
+/// orientation turned between neighbouring nodes by up to twice the window and the torque rose
+/// up to 40-fold on generated problems (docs/decisions.md, "The paper's multi-layer
+/// optimization"); 5 × 0.01 m² is a link folded within about 10° of stretched.
+pub const PREFERENCE_NEAR_SINGULAR: Real = 5.0;
+
 impl Default for KinematicOptions {
     /// 36 orientations (10° apart), minimum flexibility 0.05, manipulability threshold 0.01 m²
     /// (the paper robot reaches about 0.56 m² at its best; 0.01 m² is a link folded within

@@ -459,3 +459,56 @@ fn bad_optimization_values_name_the_key_path() {
         assert!(err.contains(field), "{key}: {err}");
     }
 }
+
+#[test]
+fn the_greedy_timing_model_is_the_executed_motion_and_its_choice_lowers_all_three() {
+    // The greedy timing (eqs. 15-16 on the speed at each waypoint) against what the time warp
+    // executes: its model τ = A s̈ + B ṡ² at the unchanged profile against the free-floating
+    // inverse dynamics of the sampled trajectory (the oracle), and its choice, executed, against
+    // the unwarped motion on the same path and duration.
+    use freefloat::layers::greedy_timing::TimingModel;
+    let plan = run(&paper_capture());
+    let layer = paper_layer();
+    let checker = paper_checker(&layer);
+    let (tracked, _) = tracked_start(&checker, &plan.ee_path_kinematic);
+    let make = |warp| Reference {
+        arm: &layer,
+        spline: tracked.spline.clone(),
+        s: tracked.s.clone(),
+        theta0: tracked.theta0.clone(),
+        dtheta0_ds: tracked.dtheta0_ds.clone(),
+        law: TimeLaw::new(*tracked.s.last().unwrap(), &TimeLawOptions::default()).unwrap(),
+        warp,
+    };
+    let metrics = |r: &Reference<'_>| {
+        let traj = sample_trajectory(r, 0.005).unwrap();
+        let n = layer.robot.n_joints();
+        let nv = layer.robot.nv();
+        let peak = traj.tau.iter().fold(0.0, |m: Real, x| m.max(x.abs()));
+        let sq: Vec<Real> = traj.tau.chunks(n).map(|t| t.iter().map(|x| x * x).sum()).collect();
+        let integral: Real = (1..traj.t.len())
+            .map(|i| 0.5 * (traj.t[i] - traj.t[i - 1]) * (sq[i] + sq[i - 1]))
+            .sum();
+        let omega = traj.v.chunks(nv).fold(0.0, |m: Real, v| m.max(v[2].abs()));
+        (peak, integral, omega, *traj.t.last().unwrap(), traj.s.clone())
+    };
+    let plain = make(None);
+    let model = TimingModel::new(&plain, 1.0, 1.0).unwrap();
+    let unchanged = model.metrics(&vec![1.0; model.knots().len()]).unwrap();
+    let (peak, integral, omega, duration, _) = metrics(&plain);
+    for (m, x) in [(unchanged.peak_tau, peak), (unchanged.tau_squared, integral), (unchanged.peak_omega, omega)] {
+        // The model's grid (6 points per segment) against 5 ms samples.
+        assert!((m - x).abs() <= 0.03 * x, "model {m} vs executed {x}");
+    }
+    let choice = model.choose();
+    // Its own objective: never above the unchanged profile's, and all three lower when it moves.
+    assert!(choice.score <= 1.0 + 1e-12, "{}", choice.score);
+    let warp = choice.warp.clone().expect("paper_capture's path has speed to redistribute");
+    assert!(choice.after.peak_tau < choice.before.peak_tau);
+    assert!(choice.after.tau_squared < choice.before.tau_squared);
+    assert!(choice.after.peak_omega < choice.before.peak_omega);
+    let (p2, i2, o2, d2, s2) = metrics(&make(Some(warp)));
+    assert!((d2 - duration).abs() < 1e-9, "the warp keeps the duration: {d2} vs {duration}");
+    assert!(s2.windows(2).all(|w| w[1] >= w[0]) && (s2.last().unwrap() - tracked.s.last().unwrap()).abs() < 1e-9);
+    assert!(p2 < peak && i2 < integral && o2 < omega, "executed {p2} {i2} {o2} vs {peak} {integral} {omega}");
+}
