@@ -73,7 +73,7 @@ def _paper_overrides(*, hook: bool = True, repulsion: bool = True, manipulabilit
                      greedy: bool = True) -> dict[str, Any]:
     """The `paper` variant's overrides, or a rung of its ablation ladder with the later layers off."""
     out: dict[str, Any] = {"tracking": {"corner_radius_m": 0.0}}
-    out["optimization"] = ({"policy": "greedy", "stages": ["greedy_policy", "greedy_timing"], "keep_if_better": False} if greedy
+    out["optimization"] = ({"policy": "greedy", "stages": ["greedy_policy", "greedy_timing"], "keep_if_better": True} if greedy
                            else {"policy": "none"})
     out["optimization"]["tree_energy"] = {"enabled": hook}
     if repulsion:

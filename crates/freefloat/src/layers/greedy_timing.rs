@@ -45,8 +45,8 @@ use crate::trajectory::time_warp::TimeWarp;
 /// most this many): the speed is a slow function of the arc length, and each waypoint is one
 /// coordinate of a pass (the cost of a pass grows with the square of their number).
 pub const MAX_WAYPOINTS: usize = 24;
-/// Grid points of the model per segment between two of the policy's waypoints.
-pub const GRID_PER_SEGMENT: usize = 6;
+/// Grid points of the model between two tracked waypoints.
+pub const GRID_PER_WAYPOINT: usize = 4;
 /// First multiplicative step h of the dilation (25 %).
 pub const FIRST_STEP: Real = 0.25;
 /// Smallest step (0.5 %): below it the profile has converged.
@@ -118,12 +118,14 @@ impl TimingModel {
         let law = &reference.law;
         let k = reference.s.len();
         let m = k.div_ceil(MAX_WAYPOINTS).max(1);
-        let mut knots: Vec<Real> = (0..k).step_by(m).map(|j| law.time_at(reference.s[j])).collect();
-        if knots.last() != Some(&law.duration) {
-            knots.push(law.duration);
-        }
-        knots[0] = 0.0;
-        knots.dedup_by(|b, a| *b - *a <= 1e-9 * law.duration);
+        let times = |step: usize| {
+            let mut t: Vec<Real> = (0..k).step_by(step).map(|j| law.time_at(reference.s[j])).collect();
+            t.push(law.duration);
+            t[0] = 0.0;
+            t.dedup_by(|b, a| *b - *a <= 1e-9 * law.duration);
+            t
+        };
+        let (knots, passages) = (times(m), times(1));
         let mut model = TimingModel {
             n,
             duration: law.duration,
@@ -146,14 +148,16 @@ impl TimingModel {
         let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let zero = vec![0.0; robot.nv()];
         let mut h_prev = 0.0;
-        for j in 0..model.knots.len() - 1 {
-            let (u0, u1) = (model.knots[j], model.knots[j + 1]);
-            let h = (u1 - u0) / GRID_PER_SEGMENT as Real;
-            let last = j + 2 == model.knots.len();
-            for i in 0..GRID_PER_SEGMENT + usize::from(last) {
+        // The grid resolves every waypoint passage (the joint spline's q'' changes from one
+        // waypoint to the next, and with it the torque).
+        for j in 0..passages.len() - 1 {
+            let (u0, u1) = (passages[j], passages[j + 1]);
+            let h = (u1 - u0) / GRID_PER_WAYPOINT as Real;
+            let last = j + 2 == passages.len();
+            for i in 0..GRID_PER_WAYPOINT + usize::from(last) {
                 let u = u0 + i as Real * h;
                 // Trapezoid weights: a knot takes half of each segment beside it.
-                let w = match (i, last && i == GRID_PER_SEGMENT) {
+                let w = match (i, last && i == GRID_PER_WAYPOINT) {
                     (0, _) => 0.5 * (h_prev + h),
                     (_, true) => 0.5 * h,
                     _ => h,

@@ -497,7 +497,7 @@ fn the_greedy_timing_model_is_the_executed_motion_and_its_choice_lowers_all_thre
     let unchanged = model.metrics(&vec![1.0; model.knots().len()]).unwrap();
     let (peak, integral, omega, duration, _) = metrics(&plain);
     for (m, x) in [(unchanged.peak_tau, peak), (unchanged.tau_squared, integral), (unchanged.peak_omega, omega)] {
-        // The model's grid (6 points per segment) against 5 ms samples.
+        // The model's grid (4 points between waypoints) against 5 ms samples.
         assert!((m - x).abs() <= 0.03 * x, "model {m} vs executed {x}");
     }
     let choice = model.choose();
