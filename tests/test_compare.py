@@ -247,7 +247,9 @@ def test_variant_table_is_one_structure() -> None:
     # The default set stays issue 5's four; issue 13's variants and ladder rungs follow them.
     assert list(ALL) == ["unoptimized", "resolved-rate", "multi-layer", "multi-layer-dp"]
     assert list(VARIANTS) == [*ALL, "paper", "rounding-only", "paper-hook", "paper-hook-eq12", "paper-tree", "rounding-energy"]
-    assert VARIANTS["paper"].overrides["optimization"]["keep_if_better"] is False
+    # The paper's greedy policy on orientation and on speed, each kept only when it lowers J.
+    assert VARIANTS["paper"].overrides["optimization"]["stages"] == ["greedy_policy", "greedy_timing"]
+    assert VARIANTS["paper"].overrides["optimization"]["keep_if_better"] is True
     assert VARIANTS["rounding-only"].overrides["optimization"]["stages"] == ["corner_rounding"]
     assert VARIANTS["resolved-rate"].overrides["tracking"] == {"method": "resolved_rate"}
     assert VARIANTS["multi-layer"].overrides == {"optimization": {"policy": "greedy"}}

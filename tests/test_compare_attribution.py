@@ -66,9 +66,10 @@ def test_parts_add_up_to_the_total_and_rounding_only_keeps_the_tree(written: tup
     tree = doc["attribution"]["variants"]["rounding-only"]["parts"][0]
     assert tree["part"] == ca.TREE_PART
     assert all(v == 0.0 for v in tree["change"].values()), tree
-    # The paper variant's tree is grown with the hooks: one stage, the greedy policy, no gate.
+    # The paper variant's tree is grown with the hooks; then the greedy policy on orientation and
+    # on speed.
     paper = doc["stages"]["paper"]
-    assert [s["stage"] for s in paper] == ["greedy_policy"]
+    assert [s["stage"] for s in paper] == ["greedy_policy", "greedy_timing"]
 
 
 def test_every_variant_has_its_stage_reports_and_a_computed_reason(written: tuple[Path, dict]) -> None:

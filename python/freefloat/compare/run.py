@@ -64,8 +64,10 @@ class Variant:
 
 #: The paper's tree-side layers in the `paper` variant (docs/decisions.md, "The paper's
 #: multi-layer optimization"): eq. 12 as a tree cost term of this weight, and manipulability as a
-#: preference within this window of the reference orientation.
-PAPER_REPULSION_WEIGHT = 0.5
+#: preference within this window of the reference orientation. The weight was tuned on the 20
+#: generated problems of seed 1 (0.5 / 0.2 / 0.1 / 0.05: `paper` lowers all three on 13 / 14 /
+#: 15 / 15 of 17); each detour eq. 12 keeps is a corner of the path, where the torque peaks.
+PAPER_REPULSION_WEIGHT = 0.1
 PAPER_MANIPULABILITY_WINDOW_RAD = 0.35
 
 
@@ -73,6 +75,9 @@ def _paper_overrides(*, hook: bool = True, repulsion: bool = True, manipulabilit
                      greedy: bool = True) -> dict[str, Any]:
     """The `paper` variant's overrides, or a rung of its ablation ladder with the later layers off."""
     out: dict[str, Any] = {"tracking": {"corner_radius_m": 0.0}}
+    # The gate (keep a stage only when it lowers the executed objective J) guards against the
+    # orientation lattice's finite-difference model, which can disagree with the executed
+    # spline (docs/decisions.md).
     out["optimization"] = ({"policy": "greedy", "stages": ["greedy_policy", "greedy_timing"], "keep_if_better": True} if greedy
                            else {"policy": "none"})
     out["optimization"]["tree_energy"] = {"enabled": hook}
@@ -97,7 +102,7 @@ def _variants() -> dict[str, Variant]:
         Variant("multi-layer-dp", "multi-layer (DP)", "corner rounding, post-hoc energy layer, torque layer (DP), each kept only when it lowers J",
                 {"optimization": {"policy": "dp"}}, "tab:orange", "orange dashed", "--"),
         Variant("paper", "paper's layers", "the paper's layers in the paper's places: energy hook in tree growth, eq. 12 in the tree cost, "
-                "manipulability preference, greedy policy of eqs. 15-16; no corner rounding, no keep-if-better gate",
+                "manipulability preference near singularities, greedy policy of eqs. 15-16 on orientation and on speed; no corner rounding",
                 _paper_overrides(), "tab:green", "green"),
         Variant("rounding-only", "corner rounding only", "the 0.1 m corner arcs alone (kept only when they lower J)",
                 {"optimization": {"policy": "greedy", "stages": ["corner_rounding"]}}, "tab:purple", "purple dotted", ":"),

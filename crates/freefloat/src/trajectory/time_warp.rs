@@ -189,7 +189,7 @@ mod tests {
         let u = [0.0, 0.7, 1.5, 2.2, 3.0];
         let w = TimeWarp::new(&u, &[0.6, 1.3, 0.9, 1.6, 0.8]).unwrap();
         assert!((w.time_of(3.0) - 3.0).abs() < 1e-12, "t(T) = T");
-        assert_eq!(w.eval(0.0).0, 0.0);
+        assert!(w.eval(0.0).0.abs() < 1e-12);
         assert!((w.eval(3.0).0 - 3.0).abs() < 1e-11);
         // u(t(u)) = u, and du/dt, d²u/dt² against central differences of u(t).
         let h = 1e-4;
