@@ -31,6 +31,14 @@ SETTINGS = {
     "hook+manip+greedy": _paper_overrides(repulsion=False),
     "paper-no-lookahead": {**VARIANTS["paper"].overrides,
                            "optimization": {**VARIANTS["paper"].overrides["optimization"], "greedy_lookahead": False}},
+    # The greedy timing alone on the unoptimized tree; `paper` without its J gate, without the
+    # timing stage, and with the first eq. 12 weight (0.5).
+    "timing-only": {"optimization": {"policy": "greedy", "stages": ["greedy_timing"], "keep_if_better": True}},
+    "paper-no-gate": {**VARIANTS["paper"].overrides,
+                      "optimization": {**VARIANTS["paper"].overrides["optimization"], "keep_if_better": False}},
+    "paper-no-timing": {**VARIANTS["paper"].overrides,
+                        "optimization": {**VARIANTS["paper"].overrides["optimization"], "stages": ["greedy_policy"]}},
+    "paper-eq12-0.5": {**VARIANTS["paper"].overrides, "clearance": {"repulsion_weight": 0.5}},
     "rounding-only": VARIANTS["rounding-only"].overrides,
     "multi-layer": VARIANTS["multi-layer"].overrides,
 }

@@ -512,3 +512,47 @@ fn the_greedy_timing_model_is_the_executed_motion_and_its_choice_lowers_all_thre
     assert!(s2.windows(2).all(|w| w[1] >= w[0]) && (s2.last().unwrap() - tracked.s.last().unwrap()).abs() < 1e-9);
     assert!(p2 < peak && i2 < integral && o2 < omega, "executed {p2} {i2} {o2} vs {peak} {integral} {omega}");
 }
+
+#[test]
+fn the_manipulability_preference_keeps_the_nearest_orientation_away_from_singularities() {
+    // With the preference on, a node whose nearest feasible orientation is comfortably regular
+    // (manipulability ≥ 5× the threshold) keeps it; only near a singularity does the node move
+    // to the best orientation of the window.
+    use freefloat::layers::kinematic::PREFERENCE_NEAR_SINGULAR;
+    let plain = paper_layer();
+    let mut preferring = paper_layer();
+    preferring.options.manipulability_window_rad = 0.35;
+    let (a, b) = (paper_checker(&plain), paper_checker(&preferring));
+    let mut data = plain.data();
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let limit = PREFERENCE_NEAR_SINGULAR * plain.options.manipulability_threshold;
+    let (mut kept, mut near, mut moved) = (0, 0, 0);
+    // Points in the bounds, half of them near the arm's full reach (where it is near stretched).
+    let base = plain.arm.pose(Point2::origin(), 0.0, &Q_START).base;
+    let (_, reach) = plain.arm.reach_annulus();
+    for i in 0..600 {
+        let p = if i % 2 == 0 {
+            Point2::new(rng.random_range(0.4..2.3), rng.random_range(-1.2..1.0))
+        } else {
+            let (r, a): (Real, Real) = (rng.random_range(0.85..1.0) * reach, rng.random_range(-1.0..1.0));
+            base + Vector2::new(r * a.cos(), r * a.sin())
+        };
+        let (Ok(ca), Ok(cb)) = (a.node(&p), b.node(&p)) else {
+            continue;
+        };
+        let m = plain.candidate_manipulability(&mut data, &ca);
+        if m >= limit {
+            assert_eq!(ca.phi, cb.phi, "a regular node keeps its orientation at {p:?}");
+            kept += 1;
+        } else {
+            near += 1;
+            if ca.phi != cb.phi {
+                moved += 1;
+            }
+        }
+    }
+    assert!(kept > 100, "{kept} regular nodes");
+    // Near-singular nearest orientations are rare here (measured: 1 in 325 feasible nodes, none
+    // away from full reach): the preference seldom acts; where it does, it may move the node.
+    assert!(near < kept / 20, "{near} near-singular of {kept}; moved {moved}");
+}
