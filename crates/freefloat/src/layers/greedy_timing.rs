@@ -112,14 +112,21 @@ pub struct TimingChoice {
 impl TimingModel {
     /// The model of `reference` (its law, not warped), with the policy's waypoints at the law
     /// times of every m-th waypoint of `reference.s`.
-    pub fn new(reference: &Reference<'_>, weight_energy: Real, weight_torque: Real) -> Result<TimingModel> {
+    pub fn new(
+        reference: &Reference<'_>,
+        weight_energy: Real,
+        weight_torque: Real,
+    ) -> Result<TimingModel> {
         let robot: &Robot = reference.arm.robot();
         let n = robot.n_joints();
         let law = &reference.law;
         let k = reference.s.len();
         let m = k.div_ceil(MAX_WAYPOINTS).max(1);
         let times = |step: usize| {
-            let mut t: Vec<Real> = (0..k).step_by(step).map(|j| law.time_at(reference.s[j])).collect();
+            let mut t: Vec<Real> = (0..k)
+                .step_by(step)
+                .map(|j| law.time_at(reference.s[j]))
+                .collect();
             t.push(law.duration);
             t[0] = 0.0;
             t.dedup_by(|b, a| *b - *a <= 1e-9 * law.duration);
@@ -190,13 +197,16 @@ impl TimingModel {
 
     /// Metrics of the dilations `r` at the knots; `None` when not feasible.
     pub fn metrics(&self, r: &[Real]) -> Option<TimingMetrics> {
-        if r.iter().any(|x| !(DILATION_RANGE[0]..=DILATION_RANGE[1]).contains(x)) {
+        if r.iter()
+            .any(|x| !(DILATION_RANGE[0]..=DILATION_RANGE[1]).contains(x))
+        {
             return None;
         }
         let warp = TimeWarp::new(&self.knots, r).ok()?;
         let c = warp.scale();
         let n = self.n;
-        let (mut peak_tau, mut tau2, mut peak_omega, mut obj) = (0.0 as Real, 0.0, 0.0 as Real, 0.0);
+        let (mut peak_tau, mut tau2, mut peak_omega, mut obj) =
+            (0.0 as Real, 0.0, 0.0 as Real, 0.0);
         for i in 0..self.u.len() {
             let (ri, dri) = warp.dilation(self.u[i]);
             let p = self.sd[i] / ri;
@@ -205,7 +215,9 @@ impl TimingModel {
             let mut t2 = 0.0;
             for k in 0..n {
                 let tau = self.a[i * n + k] * sdd + self.b[i * n + k] * sd * sd;
-                if tau.abs() > self.tau_limit[k] || (self.d1[i * n + k] * sd).abs() > self.vel_limit[k] {
+                if tau.abs() > self.tau_limit[k]
+                    || (self.d1[i * n + k] * sd).abs() > self.vel_limit[k]
+                {
                     return None;
                 }
                 peak_tau = peak_tau.max(tau.abs());
@@ -235,7 +247,13 @@ impl TimingModel {
                 peak_omega: Real::NAN,
                 objective: Real::NAN,
             };
-            return TimingChoice { warp: None, before: nan, after: nan, score: Real::NAN, passes: 0 };
+            return TimingChoice {
+                warp: None,
+                before: nan,
+                after: nan,
+                score: Real::NAN,
+                passes: 0,
+            };
         };
         let score_of = |m: &TimingMetrics| score(m, &base);
         let mut best = score_of(&base);
@@ -270,7 +288,11 @@ impl TimingModel {
             && after.tau_squared < base.tau_squared
             && after.peak_omega < base.peak_omega;
         TimingChoice {
-            warp: if lowers_all { TimeWarp::new(&self.knots, &r).ok() } else { None },
+            warp: if lowers_all {
+                TimeWarp::new(&self.knots, &r).ok()
+            } else {
+                None
+            },
             before: base,
             after: if lowers_all { after } else { base },
             score: if lowers_all { best } else { 1.0 },
@@ -295,6 +317,12 @@ pub fn score(m: &TimingMetrics, base: &TimingMetrics) -> Real {
     ];
     let beta = SOFTMAX_SHARPNESS;
     let top = rho.iter().copied().fold(Real::NEG_INFINITY, Real::max);
-    let lse = top + rho.iter().map(|x| (beta * (x - top)).exp()).sum::<Real>().ln() / beta;
+    let lse = top
+        + rho
+            .iter()
+            .map(|x| (beta * (x - top)).exp())
+            .sum::<Real>()
+            .ln()
+            / beta;
     lse - (3.0 as Real).ln() / beta
 }

@@ -70,7 +70,11 @@ pub fn shortcut(checker: &dyn StateValidityChecker, path: &[Point2]) -> (Vec<Poi
     while i + 1 < path.len() {
         let mut j = path.len() - 1;
         while j > i + 1 {
-            let cheaper = !checker.has_edge_cost() || {
+            // A jump along the very segment the skipped states lie on is the same motion: its
+            // cost is the same integral, whatever a quadrature of the cost says (an estimate
+            // that differs by a split kept collinear vertices, each a kink of the orientation
+            // profile: issue 13, docs/decisions.md).
+            let cheaper = !checker.has_edge_cost() || on_segment(&path[i..=j]) || {
                 let along: Real = (i..j)
                     .map(|k| checker.edge_cost(&path[k], &path[k + 1]))
                     .sum();
@@ -90,6 +94,26 @@ pub fn shortcut(checker: &dyn StateValidityChecker, path: &[Point2]) -> (Vec<Poi
     (out, checks)
 }
 
+/// True when every inner point of `pts` lies on the segment from the first to the last (within
+/// 1e-9 m) and in order along it: the polyline is that segment.
+fn on_segment(pts: &[Point2]) -> bool {
+    let (a, b) = (pts[0], pts[pts.len() - 1]);
+    let d = b - a;
+    let len = d.norm();
+    if len == 0.0 {
+        return false;
+    }
+    let u = d / len;
+    let mut last = 0.0;
+    pts[1..pts.len() - 1].iter().all(|p| {
+        let r = p - a;
+        let along = r.dot(&u);
+        let ok = (r - u * along).norm() <= 1e-9 && along >= last - 1e-9 && along <= len + 1e-9;
+        last = along;
+        ok
+    })
+}
+
 /// Smallest distance (m) from the path's segments to an obstacle (∞ without obstacles).
 pub fn path_min_clearance(checker: &dyn StateValidityChecker, path: &[Point2]) -> Real {
     if path.len() == 1 {
@@ -98,4 +122,81 @@ pub fn path_min_clearance(checker: &dyn StateValidityChecker, path: &[Point2]) -
     path.windows(2)
         .map(|w| checker.motion_clearance(&w[0], &w[1]))
         .fold(Real::INFINITY, Real::min)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Bounds, World};
+
+    /// An empty world whose edge cost is a 3-point Simpson estimate of `∫ (1 + 1/(1 + x²)) ds`:
+    /// on a straight line the estimate of a long jump and of its halves differ.
+    struct Costly(World);
+
+    impl StateValidityChecker for Costly {
+        fn bounds(&self) -> Bounds {
+            StateValidityChecker::bounds(&self.0)
+        }
+        fn is_valid(&self, p: &Point2) -> bool {
+            self.0.is_valid(p)
+        }
+        fn is_motion_valid(&self, a: &Point2, b: &Point2) -> bool {
+            self.0.is_motion_valid(a, b)
+        }
+        fn clearance(&self, p: &Point2) -> Real {
+            self.0.clearance(p)
+        }
+        fn motion_clearance(&self, a: &Point2, b: &Point2) -> Real {
+            self.0.motion_clearance(a, b)
+        }
+        fn invalid_reason(&self, p: &Point2) -> Option<String> {
+            self.0.invalid_reason(p)
+        }
+        fn free_area(&self) -> Real {
+            self.0.free_area()
+        }
+        fn edge_cost(&self, a: &Point2, b: &Point2) -> Real {
+            let f = |p: Point2| 1.0 + 1.0 / (1.0 + p.x * p.x);
+            let m = Point2::from((a.coords + b.coords) * 0.5);
+            (b - a).norm() * (f(*a) + 4.0 * f(m) + f(*b)) / 6.0
+        }
+        fn has_edge_cost(&self) -> bool {
+            true
+        }
+    }
+
+    fn world() -> Costly {
+        let bounds = Bounds::new(Point2::new(-5.0, -5.0), Point2::new(5.0, 5.0)).unwrap();
+        Costly(World::new(bounds, vec![]).unwrap())
+    }
+
+    #[test]
+    fn collinear_states_are_shortcut_whatever_the_cost_estimate() {
+        let c = world();
+        let path = [
+            Point2::new(-2.0, 0.0),
+            Point2::new(0.0, 0.0),
+            Point2::new(2.0, 0.0),
+        ];
+        // The estimate prefers the split (Simpson of a bell over the whole line is too high).
+        let whole = c.edge_cost(&path[0], &path[2]);
+        let split = c.edge_cost(&path[0], &path[1]) + c.edge_cost(&path[1], &path[2]);
+        assert!(split < whole, "{split} vs {whole}");
+        let (out, _) = shortcut(&c, &path);
+        assert_eq!(out, vec![path[0], path[2]]);
+        // A real detour the cost prefers stays.
+        let detour = [
+            Point2::new(-2.0, 0.0),
+            Point2::new(0.0, 3.0),
+            Point2::new(2.0, 0.0),
+        ];
+        assert!(!on_segment(&detour));
+        // A point behind the start is not on the segment either (the polyline doubles back).
+        assert!(!on_segment(&[
+            Point2::new(0.0, 0.0),
+            Point2::new(-1.0, 0.0),
+            Point2::new(2.0, 0.0)
+        ]));
+    }
 }

@@ -129,7 +129,11 @@ impl TimeWarp {
         let tt = self.duration();
         let t = t.clamp(0.0, tt);
         let target = t / self.c;
-        let j = self.cum.partition_point(|&x| x <= target).clamp(1, self.u.len() - 1) - 1;
+        let j = self
+            .cum
+            .partition_point(|&x| x <= target)
+            .clamp(1, self.u.len() - 1)
+            - 1;
         let (mut lo, mut hi) = (0.0, 1.0);
         while hi - lo > 1e-13 {
             let mid = 0.5 * (lo + hi);

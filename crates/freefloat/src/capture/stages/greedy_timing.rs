@@ -62,7 +62,8 @@ impl<'l> Refine<'l> for GreedyTiming {
             warp: Some(warp),
         };
         let traj = sample_trajectory(&warped, inp.options.simulation.sample_dt_s)?;
-        let objective = executed_objective(&inp.layer.robot, &traj, o.weight_energy, o.weight_torque)?;
+        let objective =
+            executed_objective(&inp.layer.robot, &traj, o.weight_energy, o.weight_torque)?;
         timings.torque += t.elapsed().as_secs_f64();
         Ok(Some(Candidate {
             path: current.path.clone(),
@@ -99,8 +100,8 @@ impl<'l> Refine<'l> for GreedyTiming {
     }
 
     fn model(&self) -> (Real, Real) {
-        self.choice
-            .as_ref()
-            .map_or((Real::NAN, Real::NAN), |c| (c.before.objective, c.after.objective))
+        self.choice.as_ref().map_or((Real::NAN, Real::NAN), |c| {
+            (c.before.objective, c.after.objective)
+        })
     }
 }
