@@ -34,7 +34,8 @@ impl TimeWarp {
         let bad = k < 2
             || r.len() != k
             || u[0] != 0.0
-            || u.windows(2).any(|w| !(w[1] > w[0]))
+            || u.windows(2)
+                .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
             || r.iter().any(|x| !(x.is_finite() && *x > 0.0));
         if bad {
             return Err(Error::invalid(
