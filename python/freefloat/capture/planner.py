@@ -20,6 +20,7 @@ import math
 import re
 import tomllib
 from collections.abc import Callable, Mapping
+from concurrent.futures import Future
 from pathlib import Path
 from typing import Any
 
@@ -233,7 +234,14 @@ def _value_at(file: CaptureScenarioFile, key: str, fallback: Any) -> Any:
             node = node[int(part)]
         else:
             return fallback
-    return node
+    # A key the file leaves out is None in the model: the value in force is the core's (its
+    # rendering, a number where it is one).
+    if node is not None:
+        return node
+    try:
+        return float(fallback)
+    except (TypeError, ValueError):
+        return fallback
 
 
 def _seed(value: Any) -> int:
@@ -328,7 +336,10 @@ class TrajectoryCheck:
 
     @property
     def n_violations(self) -> int:
-        """The number of violations (:func:`violation_count`): samples closer than d_safe."""
+        """The number of violations (:func:`violation_count`) among the rows given: samples
+        closer than d_safe. Only the rows are known here, not the motion between them, so for a
+        plan's own ``trajectory.q`` this is the plan's ``summary["n_violations"]`` less the
+        samples whose only violation the final check found between them and the next sample."""
         return violation_count(self.collisions)
 
 
@@ -514,12 +525,13 @@ class CaptureResult:
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
               progress: Callable[[str], None] | None = None, figure_options: Any = None,
-              ablation: CaptureResult | None = None, *, force: bool = False) -> list[Path]:
+              ablation: CaptureResult | Future[CaptureResult] | None = None, *, force: bool = False) -> list[Path]:
         """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
         into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file;
         ``figure_options`` (a :class:`freefloat.FigureOptions`) sets formats, dpi and titles.
         Fig. 23b is written only with ``ablation``, which the caller plans
-        (:func:`plan_ablation`): writers only write.
+        (:func:`plan_ablation`; or its future, planned in another thread meanwhile): writers
+        only write.
         The files are written into a temporary folder and moved into place when complete; a
         previous plan output in ``out_dir`` is replaced whole, any other non-empty folder needs
         ``force=True`` (:mod:`freefloat._outputs`, docs/errors.md)."""
@@ -572,6 +584,7 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
     pruned = raw.get("pruned") or []
     tj = raw.get("trajectory") or {}
     sm = raw.get("simulation") or {}
+    collisions = [{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw.get("collisions") or []]
     return CaptureResult(
         status=str(raw["status"]),
         message=file_names(raw.get("message")),
@@ -592,8 +605,9 @@ def _result(raw: dict[str, Any], scenario: CaptureScenario, seed: int, whole_arm
                                    ee_error_m=_arr(sm.get("ee_error")), momentum_drift=_largest(sm.get("angular_momentum_drift")),
                                    linear_momentum_drift=_largest(sm.get("linear_momentum_drift")),
                                    min_clearance=_arr(raw.get("simulation_min_clearance"))),
-        collisions=[{**c, "obstacle": file_names(c.get("obstacle"))} for c in raw.get("collisions") or []],
-        summary=dict(raw.get("summary") or {}),
+        collisions=collisions,
+        # The one violation count (docs/capture-outputs.md), also in `result.summary`.
+        summary={**(raw.get("summary") or {}), "n_violations": violation_count(collisions)},
         stages=[dict(r) for r in raw.get("stages") or []],
         scenario=scenario,
         target=None if raw.get("target") is None else TargetTrace(
