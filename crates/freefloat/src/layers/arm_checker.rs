@@ -449,9 +449,9 @@ impl<'l> ArmChecker<'l> {
                     // The preference acts near a singularity only: the nearest feasible
                     // orientation (the first found) stays when it is comfortably regular, so
                     // the orientation does not change node by node where nothing is gained.
-                    if preferred.is_none()
-                        && m >= super::kinematic::PREFERENCE_NEAR_SINGULAR * layer.options.manipulability_threshold
-                    {
+                    let comfortable = super::kinematic::PREFERENCE_NEAR_SINGULAR
+                        * layer.options.manipulability_threshold;
+                    if preferred.is_none() && m >= comfortable {
                         return Ok(c);
                     }
                     if preferred.is_none_or(|(best, _)| m > best) {

@@ -62,6 +62,12 @@ impl<'l> Refine<'l> for GreedyTiming {
             warp: Some(warp),
         };
         let traj = sample_trajectory(&warped, inp.options.simulation.sample_dt_s)?;
+        // The model holds the limits on its grid; the samples between its points must too.
+        if !within_limits(&inp.layer.robot, &traj) {
+            self.skipped = Some("its executed samples exceed a joint velocity or torque limit");
+            timings.torque += t.elapsed().as_secs_f64();
+            return Ok(None);
+        }
         let objective =
             executed_objective(&inp.layer.robot, &traj, o.weight_energy, o.weight_torque)?;
         timings.torque += t.elapsed().as_secs_f64();
@@ -80,7 +86,7 @@ impl<'l> Refine<'l> for GreedyTiming {
 
     fn detail(&self) -> String {
         match (&self.choice, self.skipped) {
-            (_, Some(why)) => format!("did not run: {why}"),
+            (_, Some(why)) => format!("no proposal: {why}"),
             (Some(c), _) if c.warp.is_none() => format!(
                 "no change: {} pass(es) did not lower peak |τ|, ∫‖τ‖² dt and peak |ω0| together on its model (convergence rule)",
                 c.passes
@@ -104,4 +110,22 @@ impl<'l> Refine<'l> for GreedyTiming {
             (c.before.objective, c.after.objective)
         })
     }
+}
+
+/// Every sampled joint rate and torque within the robot's limits.
+fn within_limits(
+    robot: &crate::model::Robot,
+    traj: &crate::trajectory::plan_simulation::Trajectory,
+) -> bool {
+    let (n, nv) = (robot.n_joints(), robot.nv());
+    (0..n).all(|k| {
+        let body = robot.joint_body(k);
+        traj.v
+            .chunks_exact(nv)
+            .all(|v| v[3 + k].abs() <= body.velocity_limit)
+            && traj
+                .tau
+                .chunks_exact(n)
+                .all(|t| t[k].abs() <= body.torque_limit)
+    })
 }
