@@ -31,11 +31,6 @@ def test_a_trajectory_that_breaks_the_rate_limits_is_not_exact() -> None:
     assert "rad/s" in res.message and "limit" in res.message
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "merge bug, not fixed: since the reliability merge the inverse dynamics refuses the ~2e19 rad/s² "
-    "accelerations of a 1e-9 s motion (magnitude bound 1e12) and plan_capture raises "
-    "InvalidParameterError (`a_joints[0]`) instead of returning limits_violated; the time-law stage "
-    "must bound the rates before sampling"))
 def test_a_duration_shorter_than_one_sample_is_not_exact() -> None:
     # Issue 11: duration_s = 1e-9 was `exact` with one sample, the arm still at the start. Since
     # issue 12 the output rows always end at the duration (the knot-aligned rows of the torque
@@ -45,7 +40,20 @@ def test_a_duration_shorter_than_one_sample_is_not_exact() -> None:
     assert res.status == "limits_violated", res.message
     rate, _ = _limits(res)
     assert max(np.array(res.summary["peak_joint_rate_rad_s"]) / rate) > 1e6
-    assert "rad/s" in res.message and "limit" in res.message
+    assert "rad/s" in res.message and "limit" in res.message and "time_law.duration_s" in res.message
+
+
+def test_a_short_duration_or_a_stiff_feedback_is_a_status_not_an_exception() -> None:
+    # Issue 12: duration_s = 0.05 and simulation.kp = 1e12 raised NotPositiveDefiniteError from
+    # inside the capture. 0.05 s over the ~1.6 m path is ~30 m/s of end-effector speed: the rates
+    # break the 1 rad/s limits. kp = 1e12 N m/rad makes the feedback's rate ~1e6 /s, which RK4 at
+    # dt_s = 5 ms cannot integrate (stability needs rate * dt < 2.8).
+    res = ff.plan_capture(PAPER, time_law={"duration_s": 0.05})
+    assert res.status == "limits_violated", res.message
+    assert "time_law.duration_s" in res.message
+    res = ff.plan_capture(PAPER, simulation={"kp": 1e12})
+    assert res.status == "tolerance_not_reached", res.message
+    assert "simulation.kp" in res.message and "simulation.dt_s" in res.message
 
 
 def test_every_exact_plan_holds_the_tolerance_and_the_limits() -> None:

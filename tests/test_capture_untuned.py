@@ -16,13 +16,15 @@ from capture_helpers import ROOT
 PAPER = ROOT / "scenarios" / "paper_capture.toml"
 
 
-OTHER_BRANCH = pytest.mark.xfail(strict=True, reason=(
-    "issue 12 not done: every clear grasp configuration at the predicted attitude is on the other "
-    "elbow branch than the start's, and the planner keeps the start's branch (docs/decisions.md)"))
+TRACKING_FAILS = pytest.mark.xfail(strict=True, reason=(
+    "issue 12 not done: (1.6, 0.0) with seed 0 now reaches the grasp through an elbow-branch switch, but "
+    "tracking finds no clear continuous configuration at a waypoint in all 3 attempts (tracking_failed); "
+    "seeds 1 and 2 and the other two points plan exact"))
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-@pytest.mark.parametrize("point", [(1.5, 0.5), pytest.param((1.6, 0.0), marks=OTHER_BRANCH), pytest.param((1.2, 0.6), marks=OTHER_BRANCH)])
+@pytest.mark.parametrize("point,seed", [((1.5, 0.5), 0), ((1.5, 0.5), 1), ((1.5, 0.5), 2),
+                                        pytest.param((1.6, 0.0), 0, marks=TRACKING_FAILS), ((1.6, 0.0), 1), ((1.6, 0.0), 2),
+                                        ((1.2, 0.6), 0), ((1.2, 0.6), 1), ((1.2, 0.6), 2)])
 def test_moved_grasp_points_plan_exact(point: tuple[float, float], seed: int) -> None:
     sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": list(point)})
     result = ff.plan_capture(sc, seed=seed)
@@ -34,16 +36,6 @@ def test_moved_grasp_points_plan_exact(point: tuple[float, float], seed: int) ->
     assert check.min_clearance.min() >= sc.file.clearance.d_safe_m
     assert np.linalg.norm(result.trajectory.ee[-1] - np.array(point)) <= 1e-3
     assert s["sim_goal_error_m"] <= 1e-3
-
-
-@pytest.mark.parametrize("point", [(1.6, 0.0), (1.2, 0.6)])
-def test_grasp_points_only_reachable_on_the_other_branch_say_so(point: tuple[float, float]) -> None:
-    sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": list(point)}, planner={"max_iterations": 300})
-    result = ff.plan_capture(sc, seed=0)
-    assert result.status in ("no_solution", "timeout")
-    assert "[other_branch]" in result.message and "closest tree node" in result.message
-    s = result.summary_dict()
-    assert s["stopping_stage"] == "tree" and s["closest_approach_m"] > 1e-3 and sum(s["pruned_by_reason"].values()) > 0
 
 
 def test_every_status_has_a_stopping_stage() -> None:

@@ -61,7 +61,8 @@ def bench_capture(
         t = r["time_s"]["total"]
         ol = r["open_loop_goal_error_m"]
         typer.echo(f"{v}: {r['exact']}/{r['problems']} exact ({100 * r['exact_rate']:.1f} %, 95 % CI {100 * lo:.1f}–{100 * hi:.1f} %), "
-                   f"{r['exact_passing_checks']} pass every check; core time median {t['median']:.3f} s, p95 {t['p95']:.3f} s; "
+                   f"{r['exact_passing_checks']} pass every check; core time median {t['median']:.3f} s, p95 {t['p95']:.3f} s "
+                   f"(CPU median {r['cpu_s']['median']:.3f} s); "
                    f"open-loop goal error median {1e3 * (ol['median'] or float('nan')):.4f} mm, max {1e3 * (ol['max'] or float('nan')):.4f} mm")
         for reason, count in r["failures"].items():
             typer.echo(f"  {count} × {reason}")

@@ -18,6 +18,7 @@ import csv
 import json
 import math
 import re
+import time
 from collections import Counter
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -34,7 +35,7 @@ OPEN_LOOP_BOUND_M = 1e-3
 #: Default variants of the benchmark.
 DEFAULT_VARIANTS = ("unoptimized",)
 
-COLUMNS = (["problem", "variant", "status", "checks_ok", "attempts", "iterations"] + [f"time_{k}_s" for k in (*LAYERS, "total")]
+COLUMNS = (["problem", "variant", "status", "checks_ok", "attempts", "iterations"] + [f"time_{k}_s" for k in (*LAYERS, "total")] + ["cpu_s"]
            + ["goal_error_m", "open_loop_goal_error_m", "min_clearance_m", "n_violations", "peak_tau_nm", "tau_squared_integral_n2m2s",
               "peak_base_omega_rad_s", "path_length_m", "duration_s", "stage", "reason", "message", "grasp_orientations_start_branch", "file"])
 
@@ -143,12 +144,13 @@ def summarize(rows: list[dict[str, Any]], variants: Sequence[str]) -> dict[str, 
             "exact_rate": len(exact) / len(rs) if rs else math.nan,
             "exact_rate_wilson95": [lo, hi],
             "exact_passing_checks": sum(1 for r in exact if r["checks_ok"]),
-            # The planner keeps the start's elbow branch (docs/decisions.md): the rate among the
-            # problems whose grasp has a clear configuration on it, for the record.
+            # The rate among the problems whose grasp has a clear configuration on the start's
+            # elbow branch (the others need a branch switch), for the record.
             "problems_reachable_on_start_branch": len(same := [r for r in rs if (r["grasp_orientations_start_branch"] or 0) > 0]),
             "exact_on_start_branch_reachable": sum(1 for r in same if r["status"] == "exact"),
             "exact_failing_checks": [r["problem"] for r in exact if not r["checks_ok"]],
             "time_s": {k: _percentiles([_num(r[f"time_{k}_s"]) for r in rs]) for k in (*LAYERS, "total")},
+            "cpu_s": _percentiles([_num(r.get("cpu_s")) for r in rs]),
             "open_loop_goal_error_m": _percentiles([_num(r["open_loop_goal_error_m"]) for r in exact]),
             "min_clearance_m": _percentiles([_num(r["min_clearance_m"]) for r in exact]),
             "attempts": dict(Counter(str(r["attempts"]) for r in rs)),
@@ -220,8 +222,13 @@ def run(n: int, seed: int, out_dir: Path, robot: str | Path = DEFAULT_ROBOT, var
                 if time_limit_s is not None:
                     # Only when asked (a loaded machine): the planner's wall-clock limit per attempt.
                     overrides["planner"] = {**overrides.get("planner", {}), "time_limit_s": time_limit_s}
+                # CPU seconds of the plan besides the core's wall-clock stage times: on a shared,
+                # loaded machine the wall times measure the load, the CPU time the planner.
+                cpu = time.process_time()
                 result = plan_capture(p.scenario, **overrides)
+                cpu = time.process_time() - cpu
                 r = row(p, v, result)
+                r["cpu_s"] = cpu
                 rows.append(r)
                 w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in COLUMNS})
                 fh.flush()

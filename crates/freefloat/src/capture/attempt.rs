@@ -175,7 +175,7 @@ impl<'c> Attempt<'c> {
             }
             Stage::Time => {
                 let tracked = self.tracked.take().ok_or_else(|| order_error(stage))?;
-                let o = time(ctx, options, tracked, timings)?;
+                let o = time(ctx, options, tracked, index, &mut self.plan, timings)?;
                 self.best = self.record(Stage::Time, o);
                 if let Some(best) = &self.best {
                     self.refiners = refiners(options, best);
@@ -236,7 +236,7 @@ impl<'c> Attempt<'c> {
     ) -> Result<()> {
         let grown = self.grown.as_ref().ok_or_else(|| order_error(Stage::Refine))?;
         let best = self.best.as_mut().ok_or_else(|| order_error(Stage::Refine))?;
-        let track_fn = tracker(ctx, options);
+        let track_fn = tracker(ctx, options, grown);
         let whole_arm = options.whole_arm_checking;
         let inputs = StageInputs {
             checker: &grown.checker,

@@ -54,6 +54,47 @@ pub(crate) fn check_counts(duration: Real, options: &CaptureOptions) -> Result<(
     Ok(())
 }
 
+/// With a given duration (`time_law.duration_s`, which the law does not stretch): the peak joint
+/// rates (rad/s) of the timed path at its output rows and the duration (s), when a rate exceeds
+/// its limit; `None` otherwise and with a peak-speed timing (stretched to the limits). Computed
+/// from the spline and the law alone, before the inverse dynamics: a motion far over the rate
+/// limits (1e-9 s for the paper robot's path: ~1e9 rad/s) puts the dynamics' inputs past the
+/// model's magnitude bounds, and such a plan can only end `limits_violated` anyway.
+pub(crate) fn duration_rates_over_limits(
+    layer: &KinematicLayer,
+    tracked: &Tracked,
+    options: &CaptureOptions,
+) -> Result<Option<(Vec<Real>, Real)>> {
+    let TimeLawTiming::Duration(_) = options.time_law.timing else {
+        return Ok(None);
+    };
+    let robot = &layer.robot;
+    let n = robot.n_joints();
+    let length = *tracked.s.last().unwrap_or(&0.0);
+    let law = TimeLaw::new(length, &options.time_law)?;
+    check_counts(law.duration, options)?;
+    let knots: Vec<Real> = tracked.s[1..tracked.s.len().saturating_sub(1)]
+        .iter()
+        .map(|&s| law.time_at(s))
+        .collect();
+    let times = crate::trajectory::torque_profile::knot_sample_times(
+        &knots,
+        law.duration,
+        options.simulation.sample_dt_s,
+    );
+    let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut peaks = vec![0.0; n];
+    for t in times {
+        let (s, sd, _) = law.eval(t);
+        tracked.spline.eval(s, &mut q, &mut d1, &mut d2);
+        for k in 0..n {
+            peaks[k] = Real::max(peaks[k], (d1[k] * sd).abs());
+        }
+    }
+    let over = (0..n).any(|k| !(peaks[k] <= robot.joint_body(k).velocity_limit * (1.0 + 1e-9)));
+    Ok(over.then_some((peaks, law.duration)))
+}
+
 /// Peak |column `col`| over rows of `width`.
 pub(crate) fn peak(rows: &[Real], width: usize, col: usize) -> Real {
     rows.chunks_exact(width)
@@ -84,9 +125,17 @@ pub(crate) fn time_tracked<'l>(
     };
     let dt = options.simulation.sample_dt_s;
     let mut traj = sample_trajectory(&reference, dt)?;
-    let ratio = (0..robot.n_joints())
+    let rate_ratio = (0..robot.n_joints())
         .map(|k| peak(&traj.v, nv, 3 + k) / robot.joint_body(k).velocity_limit)
         .fold(0.0, Real::max);
+    // Without gravity the torques of a path run c times slower are exactly 1/c² of its torques
+    // (τ = H q̈ + C(q, q̇) q̇, both terms quadratic in the time scale), so √ of the torque ratio
+    // is the stretch that brings them within the limits.
+    let n = robot.n_joints();
+    let torque_ratio = (0..n)
+        .map(|k| peak(&traj.tau, n, k) / robot.joint_body(k).torque_limit)
+        .fold(0.0, Real::max);
+    let ratio = rate_ratio.max(torque_ratio.sqrt());
     let mut note = String::new();
     if ratio > 1.0 {
         if let TimeLawTiming::MaxEeSpeed(_) = options.time_law.timing {
@@ -94,8 +143,9 @@ pub(crate) fn time_tracked<'l>(
             reference.law = law.with_duration(law.duration * ratio * 1.01);
             traj = sample_trajectory(&reference, dt)?;
             note = format!(
-                "; duration stretched by {:.3} to respect the joint rate limits",
-                ratio * 1.01
+                "; duration stretched by {:.3} to respect the joint {} limits",
+                ratio * 1.01,
+                if rate_ratio >= torque_ratio.sqrt() { "rate" } else { "torque" }
             );
         }
     }

@@ -16,7 +16,7 @@
 //! spaced at most `ee_step` along the straight segment, with the orientation interpolated
 //! linearly from the canonical `φ_a` to `φ_b` and the (common) elbow branch kept; between those
 //! IK configurations the joints move linearly (the base follows the fixed centre of mass). The
-//! edge is valid iff both ends are valid with the same branch, the segment stays in the bounds,
+//! edge is valid iff both ends are valid, the segment stays in the bounds,
 //! out of keep-out zones and `d_safe` from inertial obstacles (exact segment distance), every IK
 //! configuration respects the joint limits with continuous joint angles, and every checked
 //! configuration is at least `d_safe + margin + δ` from every obstacle, where the checked
@@ -24,7 +24,9 @@
 //! consecutive ones ([`PlanarArm::motion_gains`](super::PlanarArm::motion_gains): `Σ_i g_i |Δq_i| ≤ δ`). Since the distance to an
 //! obstacle changes by at most the displacement of the body, every configuration of the motion
 //! is then at least `d_safe + margin` away: the test is conservative and exact for the motion it
-//! defines, not sampled.
+//! defines, not sampled. An edge whose ends are on different elbow branches (3 joints) moves the
+//! elbow angle γ linearly through the stretch instead of the orientation
+//! ([`super::elbow_chart`]; `switch_configurations`), checked the same way.
 //!
 //! **Base attitude.** Angular momentum conservation is not integrable, so the attitude at a node
 //! depends on the path. Each node gets a predicted attitude: the start attitude plus the change
@@ -185,6 +187,10 @@ pub const ALTERNATIVE_STEPS: usize = 2;
 
 /// Largest joint change (rad) between consecutive IK configurations of an edge motion.
 pub const MAX_JOINT_STEP: Real = 0.5;
+
+/// Largest change of the elbow angle γ (rad) between consecutive IK configurations of an edge
+/// that switches elbow branch ([`super::elbow_chart`]).
+pub const MAX_ELBOW_STEP: Real = 0.1;
 
 impl<'l> ArmChecker<'l> {
     /// A checker over `layer` with `settings`; keep-out zones and inertial obstacles are
@@ -498,7 +504,7 @@ impl<'l> ArmChecker<'l> {
         b: &Point2,
     ) -> Option<Vec<Candidate>> {
         if ca.branch != cb.branch {
-            return None;
+            return self.switch_configurations(ca, cb, a, b);
         }
         let len = (b - a).norm();
         let steps = ((len / self.s.ee_step_m).ceil() as usize).max(1);
@@ -539,6 +545,58 @@ impl<'l> ArmChecker<'l> {
         }
         // The end must be b's canonical configuration itself (same joint representatives).
         let last = self.layer.arm.within_limits(&cb.q, &prev)?;
+        if last != cb.q || (0..n).any(|k| (cb.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+            return None;
+        }
+        out.push(*cb);
+        Some(out)
+    }
+
+    /// The IK configurations of an edge motion `a → b` whose ends are on different elbow
+    /// branches: the end effector visits points at most `ee_step` apart on the straight segment
+    /// and the elbow angle γ moves linearly from `a`'s to `b`'s through the stretch (γ = 0) in
+    /// steps of at most [`MAX_ELBOW_STEP`], the wrist side kept ([`super::elbow_chart`]); `None`
+    /// when the sides differ, a configuration does not exist, leaves the limits or jumps, or the
+    /// arm has no elbow chart.
+    fn switch_configurations(
+        &self,
+        ca: &Candidate,
+        cb: &Candidate,
+        a: &Point2,
+        b: &Point2,
+    ) -> Option<Vec<Candidate>> {
+        let arm = &self.layer.arm;
+        let (ga, side) = super::elbow_chart::elbow_of(arm, &ca.q)?;
+        let (gb, side_b) = super::elbow_chart::elbow_of(arm, &cb.q)?;
+        if side != side_b {
+            return None;
+        }
+        let len = (b - a).norm();
+        let steps = ((len / self.s.ee_step_m).ceil() as usize)
+            .max(((gb - ga).abs() / MAX_ELBOW_STEP).ceil() as usize)
+            .max(1);
+        let (ta, tb) = (ca.pose.theta0, cb.pose.theta0);
+        let n = self.layer.n_joints();
+        let mut out = Vec::with_capacity(steps + 1);
+        out.push(*ca);
+        let mut prev = ca.q;
+        for i in 1..steps {
+            let u = i as Real / steps as Real;
+            let p = a + (b - a) * u;
+            let c = self.layer.configuration_elbow(
+                &p,
+                ga + u * (gb - ga),
+                side,
+                ta + u * (tb - ta),
+                &prev,
+            )?;
+            if (0..n).any(|k| (c.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+                return None;
+            }
+            prev = c.q;
+            out.push(c);
+        }
+        let last = arm.within_limits(&cb.q, &prev)?;
         if last != cb.q || (0..n).any(|k| (cb.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
             return None;
         }
@@ -598,12 +656,14 @@ impl<'l> ArmChecker<'l> {
         }
         // Goal-region connection: the edge may end in any feasible configuration at the grasp
         // point, nearest orientation to `a`'s first (the canonical one was tried above).
+        // Configurations on the other elbow branch connect through a branch switch
+        // (`switch_configurations`); the same branch is tried first.
         let mut alternatives = self.goal_configurations(b);
-        alternatives.retain(|c| c.branch == ca.branch && (c.q != cb.q || c.phi != cb.phi));
+        alternatives.retain(|c| c.q != cb.q || c.phi != cb.phi);
         alternatives.sort_by(|x, y| {
-            wrap(x.phi - ca.phi)
-                .abs()
-                .total_cmp(&wrap(y.phi - ca.phi).abs())
+            (x.branch != ca.branch)
+                .cmp(&(y.branch != ca.branch))
+                .then(wrap(x.phi - ca.phi).abs().total_cmp(&wrap(y.phi - ca.phi).abs()))
         });
         for c in alternatives {
             if self.edge_ok(&ca, &c, a, b) {
@@ -627,7 +687,11 @@ impl<'l> ArmChecker<'l> {
                 .lock()
                 .unwrap_or_else(|e| e.into_inner())
                 .contains(&kb);
-        if self.edge_ok(ca, &cb, a, b) {
+        // An end whose canonical configuration is on the other branch is first tried on `a`'s
+        // branch (the alternatives), then through a branch switch: the tree switches only where
+        // it must, not wherever the canonical order happens to change branch.
+        let switch_last = cb.branch != ca.branch && !b_fixed && *a != *b;
+        if !switch_last && self.edge_ok(ca, &cb, a, b) {
             self.fix(a, *ca);
             self.fix(b, cb);
             return true;
@@ -638,7 +702,7 @@ impl<'l> ArmChecker<'l> {
         let t0 = Instant::now();
         let alternatives = self.alternatives(b, ca, &cb);
         add_ns(&self.kinematic_ns, t0);
-        for c in alternatives {
+        for c in alternatives.into_iter().chain(switch_last.then_some(cb)) {
             if self.edge_ok(ca, &c, a, b) {
                 self.fix(a, *ca);
                 self.fix(b, c);
@@ -785,6 +849,29 @@ impl<'l> ArmChecker<'l> {
                     }
                 }
                 self.node(p).map(|c| c.phi).unwrap_or(fallback)
+            })
+            .collect()
+    }
+
+    /// The chart of each vertex of a path of the tree ([`super::tracking::VertexChart`]): the
+    /// branch and elbow coordinates of the configuration it was planned with (a final grasp
+    /// vertex: the one its incoming edge was accepted with), so that tracking follows a branch
+    /// switch where the tree made one.
+    pub fn path_charts(&self, path: &[Point2]) -> Vec<super::tracking::VertexChart> {
+        let choice = self.goal_choice.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        path.iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let c = (i > 0 && i + 1 == path.len() && self.in_goal(p))
+                    .then(|| choice.get(&(path[i - 1].x.to_bits(), path[i - 1].y.to_bits())))
+                    .flatten()
+                    .copied()
+                    .or_else(|| self.node(p).ok());
+                super::tracking::VertexChart {
+                    branch: c.map_or(self.s.branch, |c| c.branch),
+                    elbow: c.and_then(|c| super::elbow_chart::elbow_of(&self.layer.arm, &c.q)),
+                    theta0: c.map_or(self.s.theta_pred, |c| c.pose.theta0),
+                }
             })
             .collect()
     }

@@ -231,6 +231,29 @@ impl KinematicLayer {
         self.candidate(&q, phi, branch, theta0, reference)
     }
 
+    /// The configuration for point `p` in the elbow chart ([`super::elbow_chart`]): elbow angle
+    /// γ (rad) and wrist side (±1) at base attitude θ0, representatives closest to `reference`
+    /// inside the limits; its orientation is the one the configuration has, its branch the sign
+    /// of γ. `None` when out of reach, outside the limits, or for arms without the chart.
+    pub fn configuration_elbow(
+        &self,
+        p: &Point2,
+        gamma: Real,
+        side: Real,
+        theta0: Real,
+        reference: &[Real],
+    ) -> Option<Candidate> {
+        let q = super::elbow_chart::ik_elbow(&self.arm, p, gamma, side, theta0, &self.com)?;
+        let q = self.arm.within_limits(&q, reference)?;
+        let pose = self.arm.pose_com(&self.com, theta0, &q);
+        Some(Candidate {
+            q,
+            phi: pose.phi,
+            branch: self.arm.branch_of(&q),
+            pose,
+        })
+    }
+
     /// Like [`KinematicLayer::configuration`], and every body at least `threshold` (m) from
     /// every obstacle when given. With more than 3 joints the self-motion is sampled: the
     /// solution from `reference` first, then those from the fixed seeds, the first clear one.

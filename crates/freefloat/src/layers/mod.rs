@@ -17,6 +17,7 @@
 pub mod arm_checker;
 pub mod arm_collision;
 pub mod clearance;
+pub mod elbow_chart;
 pub mod energy;
 pub mod energy_layer;
 pub mod joint_vec;

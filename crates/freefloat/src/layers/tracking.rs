@@ -319,6 +319,54 @@ fn min_norm_position_step<R: AsRef<[Real]>>(rows: &[R; 3], e: [Real; 2]) -> Opti
     }))
 }
 
+/// How a vertex of a tracked path fixes the arm's redundancy: its elbow branch and, for a
+/// vertex at an end of a segment that switches branch, its elbow coordinates `(γ, side)`
+/// ([`super::elbow_chart`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VertexChart {
+    /// Elbow branch (±1).
+    pub branch: Real,
+    /// Elbow angle γ (rad) and wrist side (±1) of the vertex's planned configuration.
+    pub elbow: Option<(Real, Real)>,
+    /// Base attitude (rad) the vertex was planned at (the first guess of an elbow-chart
+    /// waypoint's attitude, whose configuration has no orientation to repair at another one).
+    pub theta0: Real,
+}
+
+/// Charts for the vertices of `path` from those of a planned path (`planned`, `charts`): a
+/// vertex of the planned path keeps its chart, any other (a refining stage moved or added it)
+/// takes the chart of the nearest planned vertex.
+pub fn charts_like(path: &[Point2], planned: &[Point2], charts: &[VertexChart]) -> Vec<VertexChart> {
+    path.iter()
+        .map(|p| {
+            planned
+                .iter()
+                .zip(charts)
+                .min_by(|(a, _), (b, _)| (*a - p).norm().total_cmp(&(*b - p).norm()))
+                .map(|(_, c)| *c)
+                .unwrap_or(VertexChart {
+                    branch: 1.0,
+                    elbow: None,
+                    theta0: 0.0,
+                })
+        })
+        .collect()
+}
+
+/// The chart of one waypoint: the orientation (planned φ, repaired) on a branch, or the elbow
+/// angle interpolated along a segment that switches branch.
+#[derive(Debug, Clone, Copy)]
+enum WaypointChart {
+    Orientation,
+    Elbow(Real, Real),
+}
+
+/// Most waypoints of a tracked path (bounds the allocation of a branch switch's fine spacing).
+const MAX_WAYPOINTS: usize = 20_000;
+
+/// Finest waypoint spacing (m) a branch-switching segment may ask for.
+const MIN_SWITCH_SPACING_M: Real = 1e-3;
+
 /// Tracks the end-effector `path` (vertices, m, inertial; the first is the start end-effector
 /// position) from the start joints `q_start` and attitude `theta_start`, with vertex
 /// orientations `phis` (rad) and elbow `branch`; bodies keep `clear_threshold` (m) when given,
@@ -336,16 +384,124 @@ pub fn track(
     final_orientations: Option<[Real; 2]>,
     options: &TrackingOptions,
 ) -> Result<Option<Tracked>> {
+    let charts = vec![
+        VertexChart {
+            branch,
+            elbow: None,
+            theta0: theta_start,
+        };
+        path.len()
+    ];
+    track_vertices(
+        layer,
+        path,
+        phis,
+        &charts,
+        q_start,
+        theta_start,
+        clear_threshold,
+        final_orientations,
+        options,
+    )
+}
+
+/// [`track`] with a chart per vertex: a segment whose two vertices are on different branches
+/// (both with elbow coordinates) is tracked in the elbow chart, γ linear in arc length along
+/// it, so the path switches branch there; the waypoints are then spaced finely enough that γ
+/// moves at most [`super::arm_checker::MAX_ELBOW_STEP`] between two of them (at least
+/// 1 mm apart). Other segments keep the orientation chart on their branch.
+#[allow(clippy::too_many_arguments)]
+pub fn track_vertices(
+    layer: &KinematicLayer,
+    path: &[Point2],
+    phis: &[Real],
+    vertices: &[VertexChart],
+    q_start: &[Real],
+    theta_start: Real,
+    clear_threshold: Option<Real>,
+    final_orientations: Option<[Real; 2]>,
+    options: &TrackingOptions,
+) -> Result<Option<Tracked>> {
     options.validate()?;
-    if path.len() < 2 || phis.len() != path.len() {
+    if path.len() < 2 || phis.len() != path.len() || vertices.len() != path.len() {
         return Err(Error::invalid(
             "tracking path",
-            format!("{} vertices, {} orientations", path.len(), phis.len()),
-            "at least 2 vertices, one orientation per vertex",
+            format!(
+                "{} vertices, {} orientations, {} charts",
+                path.len(),
+                phis.len(),
+                vertices.len()
+            ),
+            "at least 2 vertices, one orientation and one chart per vertex",
         ));
     }
-    let (s, targets, mut phi) = waypoints(path, phis, options.waypoint_spacing_m);
+    let seg: Vec<Real> = path.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    let switch: Vec<Option<((Real, Real), (Real, Real))>> = vertices
+        .windows(2)
+        .map(|w| match (w[0].elbow, w[1].elbow) {
+            (Some(ea), Some(eb)) if w[0].branch != w[1].branch && ea.1 == eb.1 => Some((ea, eb)),
+            _ => None,
+        })
+        .collect();
+    let mut spacing = options.waypoint_spacing_m;
+    for (k, sw) in switch.iter().enumerate() {
+        if let Some(((ga, _), (gb, _))) = sw {
+            let pieces = ((gb - ga).abs() / super::arm_checker::MAX_ELBOW_STEP).ceil();
+            if pieces > 0.0 {
+                spacing = spacing.min((seg[k] / pieces).max(MIN_SWITCH_SPACING_M));
+            }
+        }
+    }
+    let total: Real = seg.iter().sum();
+    if total / spacing > MAX_WAYPOINTS as Real {
+        return Ok(None);
+    }
+    let (s, targets, mut phi) = waypoints(path, phis, spacing);
     let k = s.len();
+    // Each waypoint's chart and branch: the segment it lies on (the last waypoint is the last
+    // vertex, in its orientation chart).
+    let mut charts = Vec::with_capacity(k);
+    let mut branches = Vec::with_capacity(k);
+    // First guess of the attitude at each waypoint: the start's (the orientation chart repairs
+    // the orientation where it is wrong); on a path that switches branch the planned one,
+    // interpolated between the vertices (an elbow-chart configuration has no orientation to
+    // repair, and neighbouring waypoints must be guessed at the same attitudes to be continuous).
+    let switching = switch.iter().any(Option::is_some);
+    let mut theta_guess = vec![theta_start; k];
+    {
+        let (mut seg_k, mut acc) = (0, 0.0);
+        for (j, &sj) in s.iter().enumerate() {
+            while seg_k + 1 < seg.len() && sj > acc + seg[seg_k] {
+                acc += seg[seg_k];
+                seg_k += 1;
+            }
+            let u = if seg[seg_k] > 0.0 {
+                ((sj - acc) / seg[seg_k]).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            match switch[seg_k] {
+                Some(((ga, side), (gb, _))) if j + 1 < k => {
+                    let g = ga + u * (gb - ga);
+                    charts.push(WaypointChart::Elbow(g, side));
+                    branches.push(if g >= 0.0 { 1.0 } else { -1.0 });
+                }
+                _ => {
+                    charts.push(WaypointChart::Orientation);
+                    let v = if j + 1 == k {
+                        vertices[vertices.len() - 1]
+                    } else {
+                        vertices[seg_k]
+                    };
+                    branches.push(v.branch);
+                }
+            }
+            if switching && j > 0 {
+                let (ta, tb) = (vertices[seg_k].theta0, vertices[seg_k + 1].theta0);
+                theta_guess[j] = ta + u * (tb - ta);
+            }
+        }
+    }
     let n = layer.n_joints();
     // A 2-joint arm's orientation is not free: every offset gives the same configuration.
     let offsets = if layer.arm.orientation_is_free() {
@@ -358,6 +514,42 @@ pub fn track(
     // (the orientation is the arm's redundancy; the planned one assumed a predicted attitude).
     let solve =
         |j: usize, phi_j: Real, theta: Real, reference: &[Real]| -> Option<(Real, Joints)> {
+            let branch = branches[j];
+            let approach_ok = |phi_c: Real| {
+                j + 1 < k
+                    || final_orientations.is_none_or(|[lo, hi]| {
+                        lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
+                    })
+            };
+            // The elbow chart around γ (0.02 rad steps up to ±0.4 rad), same wrist side: the
+            // first configuration that is reachable, clear and continuous.
+            let elbow_near = |gamma: Real, side: Real| -> Option<(Real, Joints)> {
+                (0..=40).find_map(|m| {
+                    let off = if m % 2 == 1 { (m / 2 + 1) as Real } else { -((m / 2) as Real) };
+                    let c = layer.configuration_elbow(
+                        &targets[j],
+                        gamma + 0.02 * off,
+                        side,
+                        theta,
+                        reference,
+                    )?;
+                    let clear = clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t));
+                    let continuous =
+                        (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
+                    (clear && continuous && approach_ok(c.phi)).then_some((c.phi, c.q))
+                })
+            };
+            // Last resort where the chart of the waypoint has nothing: the arm's shape kept from
+            // the previous waypoint (its elbow coordinates), so the joint path stays continuous.
+            let from_reference = || {
+                let (g, side) = super::elbow_chart::elbow_of(&layer.arm, reference)?;
+                elbow_near(g, side)
+            };
+            if let WaypointChart::Elbow(gamma, side) = charts[j] {
+                // The planned γ, else the nearest that is reachable and clear at this attitude
+                // (the switch moves a little along the segment).
+                return elbow_near(gamma, side).or_else(from_reference);
+            }
             let step = 2.5_f64.to_radians();
             for m in 0..=offsets {
                 let off = if m % 2 == 1 {
@@ -377,16 +569,12 @@ pub fn track(
                         (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
                     let phi_c = if offsets == 0 { c.phi } else { phi_j + off };
                     // The last waypoint keeps the allowed approach orientations.
-                    let approach_ok = j + 1 < k
-                        || final_orientations.is_none_or(|[lo, hi]| {
-                            lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
-                        });
-                    if continuous && approach_ok {
+                    if continuous && approach_ok(phi_c) {
                         return Some((phi_c, c.q));
                     }
                 }
             }
-            None
+            from_reference()
         };
     let mut joints = vec![Joints::from_slice(q_start); k];
     match options.method {
@@ -397,10 +585,14 @@ pub fn track(
             // neighbouring waypoints, which would make the joint path wiggle.
             let mut carry = 0.0;
             for j in 1..k {
-                let Some((f, q)) = solve(j, phi[j] + carry, theta_start, &joints[j - 1]) else {
+                let Some((f, q)) = solve(j, phi[j] + carry, theta_guess[j], &joints[j - 1]) else {
                     return Ok(None);
                 };
-                carry = f - phi[j];
+                // An elbow-chart waypoint's orientation is an output, not a shift to carry.
+                carry = match charts[j] {
+                    WaypointChart::Orientation => f - phi[j],
+                    WaypointChart::Elbow(..) => 0.0,
+                };
                 phi[j] = f;
                 joints[j] = q;
             }
@@ -408,7 +600,7 @@ pub fn track(
             // Attitude at which the IK is solved; moved towards the integrated attitude with an
             // under-relaxation factor that halves whenever the worst error grows (near folded
             // postures the plain fixed-point iteration can oscillate).
-            let mut theta_used = vec![theta_start; k];
+            let mut theta_used = theta_guess.clone();
             let mut lambda: Real = 1.0;
             let mut previous = Real::INFINITY;
             loop {
@@ -464,7 +656,10 @@ pub fn track(
                     let Some((f, _)) = solve(j, phi[j] + carry, theta, &q) else {
                         return Ok(None);
                     };
-                    carry = f - phi[j];
+                    carry = match charts[j] {
+                        WaypointChart::Orientation => f - phi[j],
+                        WaypointChart::Elbow(..) => 0.0,
+                    };
                     phi[j] = f;
                 }
                 for _ in 0..options.max_iterations {

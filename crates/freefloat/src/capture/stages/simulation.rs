@@ -35,8 +35,13 @@ pub(crate) fn simulate(
             return Ok(Outcome::stop(
                 CaptureStatus::ToleranceNotReached,
                 format!(
-                    "the forward simulation of the planned torques broke down ({e}); lower \
-                     simulation.dt_s (attempt {})",
+                    "the forward simulation of the planned torques broke down ({e}) with \
+                     simulation.kp = {} N m/rad, simulation.kd = {} N m s/rad and \
+                     simulation.dt_s = {} s: RK4 at that step cannot follow the feedback or \
+                     the motion (lower the gains or simulation.dt_s; attempt {})",
+                    options.simulation.kp,
+                    options.simulation.kd,
+                    options.simulation.dt_s,
                     attempt + 1
                 ),
             ));

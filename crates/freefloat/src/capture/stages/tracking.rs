@@ -11,7 +11,7 @@ use crate::capture::options::{CaptureOptions, OptimizationPolicy};
 use crate::capture::outcome::{Outcome, Stop};
 use crate::capture::result::{CapturePlan, CaptureStatus, Timings};
 use crate::error::Result;
-use crate::layers::tracking::{track, Tracked};
+use crate::layers::tracking::{charts_like, track_vertices, Tracked};
 use crate::layers::KinematicLayer;
 use crate::math::{Point2, Real};
 use std::time::Instant;
@@ -25,14 +25,19 @@ pub(crate) struct TrackedPath {
 }
 
 /// The tracking every stage uses (bodies keep `d_safe + δ` at every waypoint with whole-arm
-/// checking).
-pub(crate) fn tracker<'a>(ctx: &'a Context, options: &'a CaptureOptions) -> impl Fn(&[Point2], &[Real]) -> Result<Option<Tracked>> + 'a {
+/// checking), each vertex in the chart of the grown path's vertex nearest to it
+/// ([`charts_like`]: the grown path's own vertices switch branch where the tree did).
+pub(crate) fn tracker<'a>(
+    ctx: &'a Context,
+    options: &'a CaptureOptions,
+    grown: &'a Grown<'_>,
+) -> impl Fn(&[Point2], &[Real]) -> Result<Option<Tracked>> + 'a {
     move |path: &[Point2], phis: &[Real]| {
-        track(
+        track_vertices(
             &ctx.prep.layer,
             path,
             phis,
-            ctx.branch,
+            &charts_like(path, &grown.path, &grown.charts),
             &ctx.prep.q_start,
             ctx.prep.theta_start,
             options
@@ -63,7 +68,7 @@ pub(crate) fn track_path(
         plan.summary.corner_radius_m = radius;
         round_path_corners(&grown.checker, path, phis, radius)
     };
-    let track_fn: &TrackFn<'_> = &tracker(ctx, options);
+    let track_fn: &TrackFn<'_> = &tracker(ctx, options, grown);
     let t_track = Instant::now();
     let tracked = if path.len() >= 2 {
         track_fn(&path, &phis)?

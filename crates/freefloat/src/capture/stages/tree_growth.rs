@@ -14,6 +14,7 @@ use crate::capture::outcome::{Outcome, Stop};
 use crate::capture::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
 use crate::error::Result;
 use crate::layers::arm_checker::ArmCheckerSettings;
+use crate::layers::tracking::VertexChart;
 use crate::layers::{ArmChecker, PruneReason};
 use crate::math::{Point2, Real};
 use crate::planning::{Problem, Solution, Status};
@@ -79,6 +80,9 @@ pub(crate) struct Grown<'c> {
     pub checker: ArmChecker<'c>,
     pub path: Vec<Point2>,
     pub phis: Vec<Real>,
+    /// Each vertex's branch and elbow coordinates: where the tree switched elbow branch,
+    /// tracking switches too ([`crate::layers::elbow_chart`]).
+    pub charts: Vec<VertexChart>,
 }
 
 /// Grows the attempt's tree (or takes a copy of the one `cache` holds for it) into `plan`
@@ -209,10 +213,12 @@ pub(crate) fn grow<'c>(
     let path = solution.simplified_path;
     plan.ee_path_kinematic = path.clone();
     let phis = checker.path_orientations(&path, ctx.start_pose.phi);
+    let charts = checker.path_charts(&path);
     Ok(Outcome::Done(Grown {
         checker,
         path,
         phis,
+        charts,
     }))
 }
 
@@ -297,7 +303,7 @@ fn branch_note(ctx: &Context, options: &CaptureOptions, threshold: Real) -> Stri
         Ok(r) if r.at_predicted > 0 && r.at_predicted_start_branch == 0 => format!(
             "; every configuration of the grasp point that keeps every body {threshold} m clear \
              at its predicted attitude ({} of {} orientations) is on the other elbow branch than \
-             the start's, and the planner keeps the start's branch [other_branch]",
+             the start's, and no edge of the tree that switches branch reached one [other_branch]",
             r.at_predicted, r.orientation_samples
         ),
         Ok(r) if r.at_predicted == 0 && r.at_any > 0 => format!(
