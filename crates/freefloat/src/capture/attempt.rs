@@ -12,12 +12,14 @@ use super::stages::corner_rounding::CornerRounding;
 use super::stages::energy_layer::EnergyLayer;
 use super::stages::final_check::final_check;
 use super::stages::greedy_policy::GreedyPolicy;
+use super::stages::one_branch_skipped::OneBranchSkipped;
 use super::stages::simulation::simulate;
 use super::stages::time_law::time;
 use super::stages::torque_layer::TorqueLayer;
 use super::stages::tracking::{track_path, tracker, TrackedPath};
 use super::stages::tree_growth::{grow, AttemptSettings, Grown, TreeCache};
 use crate::error::{Error, Result};
+use crate::layers::tracking::VertexChart;
 use crate::math::Real;
 
 /// The stages of an attempt, in order (the dynamic ones are [`Stage::Refine`]).
@@ -55,13 +57,18 @@ pub fn dynamic_stages(options: &CaptureOptions) -> Vec<&'static str> {
         .optimization
         .stage_kinds()
         .iter()
-        .map(|k| match k {
-            StageKind::CornerRounding => "corner_rounding",
-            StageKind::EnergyLayer => "energy_layer",
-            StageKind::TorqueLayer => "torque_layer",
-            StageKind::GreedyPolicy => "greedy_policy",
-        })
+        .map(|k| stage_name(*k))
         .collect()
+}
+
+/// The report name of a dynamic stage.
+fn stage_name(k: StageKind) -> &'static str {
+    match k {
+        StageKind::CornerRounding => "corner_rounding",
+        StageKind::EnergyLayer => "energy_layer",
+        StageKind::TorqueLayer => "torque_layer",
+        StageKind::GreedyPolicy => "greedy_policy",
+    }
 }
 
 /// One attempt's state: what its stages produced so far.
@@ -178,7 +185,8 @@ impl<'c> Attempt<'c> {
                 let o = time(ctx, options, tracked, index, &mut self.plan, timings)?;
                 self.best = self.record(Stage::Time, o);
                 if let Some(best) = &self.best {
-                    self.refiners = refiners(options, best);
+                    let switches = self.grown.as_ref().is_some_and(|g| switches_branch(&g.charts));
+                    self.refiners = refiners(options, best, switches);
                     if !self.refiners.is_empty() {
                         self.plan.summary.corner_radius_m = if options.optimization.stage_kinds().contains(&StageKind::CornerRounding) {
                             corner_radius(options)
@@ -279,15 +287,29 @@ fn corner_radius(options: &CaptureOptions) -> Real {
         .unwrap_or(super::DYNAMIC_CORNER_RADIUS_M)
 }
 
+/// True when the vertices of a grown path are not all on one elbow branch.
+fn switches_branch(charts: &[VertexChart]) -> bool {
+    charts.windows(2).any(|w| w[0].branch != w[1].branch)
+}
+
 /// The dynamic stages of `options` (the names [`dynamic_stages`] lists), built from the first
-/// candidate (the energy layer starts from its vertices and tracked states).
-fn refiners<'c>(options: &CaptureOptions, first: &Candidate<'c>) -> Vec<Box<dyn Refine<'c> + Send + Sync>> {
+/// candidate (the energy layer starts from its vertices and tracked states). On a path that
+/// switches elbow branch (`switches`) the energy, torque and greedy stages are
+/// [`OneBranchSkipped`]: their models hold one branch for the whole path.
+fn refiners<'c>(
+    options: &CaptureOptions,
+    first: &Candidate<'c>,
+    switches: bool,
+) -> Vec<Box<dyn Refine<'c> + Send + Sync>> {
     let radius = corner_radius(options);
     options
         .optimization
         .stage_kinds()
         .iter()
         .map(|k| -> Box<dyn Refine<'c> + Send + Sync> {
+            if switches && *k != StageKind::CornerRounding {
+                return Box::new(OneBranchSkipped { name: stage_name(*k) });
+            }
             match k {
                 StageKind::CornerRounding => Box::new(CornerRounding { radius }),
                 StageKind::EnergyLayer => Box::new(EnergyLayer::new(first, radius)),

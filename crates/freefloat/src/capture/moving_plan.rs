@@ -108,6 +108,8 @@ fn checker_settings(ctx: &Context, problem: &CaptureProblem, margin: Real, goal:
         grasp_tolerance_m: problem.grasp.tolerance_m,
         approach_rad: Some(goal.approach),
         tree_energy: options.optimization.tree_energy,
+        // The moving-target plan tracks on the start's branch (one chart).
+        branch_switch: false,
     }
 }
 

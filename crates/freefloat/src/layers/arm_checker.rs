@@ -124,6 +124,10 @@ pub struct ArmCheckerSettings {
     pub approach_rad: Option<[Real; 2]>,
     /// The paper's energy layer as a tree-growth hook ([`super::tree_energy`]).
     pub tree_energy: TreeEnergyOptions,
+    /// Edges may switch elbow branch (3-joint arms, [`super::elbow_chart`]). Off, every edge
+    /// keeps one branch; the capture pipeline turns it on only for the trees grown after a tree
+    /// without a path (docs/decisions.md, "A branch switch only after a tree without a path").
+    pub branch_switch: bool,
 }
 
 /// The whole-arm checker (see the module documentation).
@@ -504,6 +508,9 @@ impl<'l> ArmChecker<'l> {
         b: &Point2,
     ) -> Option<Vec<Candidate>> {
         if ca.branch != cb.branch {
+            if !self.s.branch_switch {
+                return None;
+            }
             return self.switch_configurations(ca, cb, a, b);
         }
         let len = (b - a).norm();
@@ -645,7 +652,10 @@ impl<'l> ArmChecker<'l> {
         if !self.in_goal(b) {
             return self.connect(a, &ca, b, cb);
         }
-        if self.edge_ok(&ca, &cb, a, b) {
+        // A canonical grasp configuration on the other branch is tried after the same-branch
+        // alternatives (the tree switches branch only where it must).
+        let switch_last = cb.branch != ca.branch && self.s.branch_switch && *a != *b;
+        if !switch_last && self.edge_ok(&ca, &cb, a, b) {
             if *a != *b {
                 self.record_goal_choice(a, cb);
             }
@@ -655,11 +665,15 @@ impl<'l> ArmChecker<'l> {
             return false;
         }
         // Goal-region connection: the edge may end in any feasible configuration at the grasp
-        // point, nearest orientation to `a`'s first (the canonical one was tried above).
-        // Configurations on the other elbow branch connect through a branch switch
-        // (`switch_configurations`); the same branch is tried first.
+        // point, nearest orientation to `a`'s first (the canonical one was tried above unless
+        // it switches branch). With `branch_switch`, configurations on the other elbow branch
+        // connect through a branch switch (`switch_configurations`) after every same-branch one.
         let mut alternatives = self.goal_configurations(b);
-        alternatives.retain(|c| c.q != cb.q || c.phi != cb.phi);
+        let switch = self.s.branch_switch;
+        alternatives.retain(|c| (switch || c.branch == ca.branch) && (c.q != cb.q || c.phi != cb.phi));
+        if switch_last {
+            alternatives.push(cb);
+        }
         alternatives.sort_by(|x, y| {
             (x.branch != ca.branch)
                 .cmp(&(y.branch != ca.branch))
@@ -690,7 +704,7 @@ impl<'l> ArmChecker<'l> {
         // An end whose canonical configuration is on the other branch is first tried on `a`'s
         // branch (the alternatives), then through a branch switch: the tree switches only where
         // it must, not wherever the canonical order happens to change branch.
-        let switch_last = cb.branch != ca.branch && !b_fixed && *a != *b;
+        let switch_last = cb.branch != ca.branch && self.s.branch_switch && !b_fixed && *a != *b;
         if !switch_last && self.edge_ok(ca, &cb, a, b) {
             self.fix(a, *ca);
             self.fix(b, cb);

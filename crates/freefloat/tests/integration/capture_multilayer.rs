@@ -159,6 +159,7 @@ fn paper_checker(layer: &KinematicLayer) -> ArmChecker<'_> {
             grasp_tolerance_m: 0.001,
             approach_rad: None,
             tree_energy: freefloat::layers::tree_energy::TreeEnergyOptions::default(),
+            branch_switch: false,
         },
     )
     .unwrap()

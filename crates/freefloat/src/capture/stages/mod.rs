@@ -9,5 +9,6 @@ pub(crate) mod corner_rounding;
 pub(crate) mod energy_layer;
 pub(crate) mod torque_layer;
 pub(crate) mod greedy_policy;
+pub(crate) mod one_branch_skipped;
 pub(crate) mod final_check;
 pub(crate) mod simulation;

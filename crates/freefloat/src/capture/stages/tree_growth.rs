@@ -22,12 +22,14 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// What distinguishes the attempts' trees: the seed, the checker margin and the iteration budget.
+/// What distinguishes the attempts' trees: the seed, the checker margin, the iteration budget
+/// and whether edges may switch elbow branch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub(crate) struct TreeKey {
     pub seed: u64,
     pub margin_bits: u64,
     pub max_iterations: Option<u64>,
+    pub branch_switch: bool,
 }
 
 /// One attempt's inputs to the tree stage.
@@ -38,8 +40,19 @@ pub(crate) struct AttemptSettings {
     pub seed: u64,
     /// Checker margin (m).
     pub margin: Real,
-    /// Attempts before this one whose tree missed the grasp (each doubles the budget).
+    /// Attempts before this one whose tree missed the grasp (each doubles the budget; after
+    /// one, edges may switch elbow branch: [`AttemptSettings::branch_switch`]).
     pub tree_failures: u32,
+}
+
+impl AttemptSettings {
+    /// Edges of this attempt's tree may switch elbow branch: only after a tree without a path.
+    /// A path on the start's branch needs no chart change in tracking and keeps every dynamic
+    /// layer's one-branch model valid, so it is looked for first (docs/decisions.md, "A branch
+    /// switch only after a tree without a path").
+    pub fn branch_switch(&self) -> bool {
+        self.tree_failures > 0
+    }
 }
 
 /// A grown tree: the planner's solution, the checker after it, and what it cost (s).
@@ -107,6 +120,7 @@ pub(crate) fn grow<'c>(
         seed: attempt.seed,
         margin_bits: attempt.margin.to_bits(),
         max_iterations: termination.max_iterations,
+        branch_switch: attempt.branch_switch(),
     };
     let cached = cache.and_then(|c| c.get(&key));
     // A tree taken from the cache cost this run nothing: its layer times are not added.
@@ -114,7 +128,10 @@ pub(crate) fn grow<'c>(
     let grown = match cached {
         Some(t) => t,
         None => {
-            let checker = ArmChecker::new(&ctx.prep.layer, checker_settings(ctx, options, attempt.margin))?;
+            let checker = ArmChecker::new(
+                &ctx.prep.layer,
+                checker_settings(ctx, options, attempt.margin, attempt.branch_switch()),
+            )?;
             let query = Problem::new(ctx.start_pose.ee, g.point, g.tolerance_m)?;
             let t_plan = Instant::now();
             let solution = options
@@ -222,8 +239,14 @@ pub(crate) fn grow<'c>(
     }))
 }
 
-/// The whole-arm checker's settings for an attempt with `margin` (m).
-fn checker_settings(ctx: &Context, options: &CaptureOptions, margin: Real) -> ArmCheckerSettings {
+/// The whole-arm checker's settings for an attempt with `margin` (m), edges switching elbow
+/// branch when `branch_switch`.
+fn checker_settings(
+    ctx: &Context,
+    options: &CaptureOptions,
+    margin: Real,
+    branch_switch: bool,
+) -> ArmCheckerSettings {
     let prep = &ctx.prep;
     let g = &ctx.problem.grasp;
     ArmCheckerSettings {
@@ -248,6 +271,7 @@ fn checker_settings(ctx: &Context, options: &CaptureOptions, margin: Real) -> Ar
         grasp_tolerance_m: g.tolerance_m,
         approach_rad: g.approach_rad,
         tree_energy: options.optimization.tree_energy,
+        branch_switch,
     }
 }
 
