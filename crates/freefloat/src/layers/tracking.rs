@@ -353,6 +353,19 @@ pub fn charts_like(path: &[Point2], planned: &[Point2], charts: &[VertexChart]) 
         .collect()
 }
 
+/// The distance (m) every body keeps at a tracking waypoint: `preferred_m` wherever a clear,
+/// continuous configuration has it, else at least `least_m` (for the capture pipeline d_safe + δ
+/// and d_safe: the tree kept d_safe + margin + δ at its predicted attitudes, the tracked attitude
+/// can differ by more than the margin covers, and the final exact check holds every sample to
+/// d_safe whatever tracking kept).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaypointClearance {
+    /// Distance kept wherever a clear, continuous configuration has it (m).
+    pub preferred_m: Real,
+    /// Distance kept at every waypoint (m).
+    pub least_m: Real,
+}
+
 /// The chart of one waypoint: the orientation (planned φ, repaired) on a branch, or the elbow
 /// angle interpolated along a segment that switches branch.
 #[derive(Debug, Clone, Copy)]
@@ -399,7 +412,10 @@ pub fn track(
         &charts,
         q_start,
         theta_start,
-        clear_threshold,
+        clear_threshold.map(|t| WaypointClearance {
+            preferred_m: t,
+            least_m: t,
+        }),
         final_orientations,
         options,
     )
@@ -409,7 +425,9 @@ pub fn track(
 /// (both with elbow coordinates) is tracked in the elbow chart, γ linear in arc length along
 /// it, so the path switches branch there; the waypoints are then spaced finely enough that γ
 /// moves at most [`super::arm_checker::MAX_ELBOW_STEP`] between two of them (at least
-/// 1 mm apart). Other segments keep the orientation chart on their branch.
+/// 1 mm apart). Other segments keep the orientation chart on their branch. Bodies keep
+/// `clearance` at every waypoint when given (the preferred distance where a configuration has
+/// it, [`WaypointClearance`]).
 #[allow(clippy::too_many_arguments)]
 pub fn track_vertices(
     layer: &KinematicLayer,
@@ -418,7 +436,7 @@ pub fn track_vertices(
     vertices: &[VertexChart],
     q_start: &[Real],
     theta_start: Real,
-    clear_threshold: Option<Real>,
+    clearance: Option<WaypointClearance>,
     final_orientations: Option<[Real; 2]>,
     options: &TrackingOptions,
 ) -> Result<Option<Tracked>> {
@@ -512,8 +530,12 @@ pub fn track_vertices(
     // The configuration of waypoint j at attitude θ0: the planned orientation if it is reachable
     // (and clear), else the nearest orientation that is, searched in 2.5° steps up to ±90°
     // (the orientation is the arm's redundancy; the planned one assumed a predicted attitude).
-    let solve =
-        |j: usize, phi_j: Real, theta: Real, reference: &[Real]| -> Option<(Real, Joints)> {
+    let solve_with = |j: usize,
+                      phi_j: Real,
+                      theta: Real,
+                      reference: &[Real],
+                      clear_threshold: Option<Real>|
+     -> Option<(Real, Joints)> {
             let branch = branches[j];
             let approach_ok = |phi_c: Real| {
                 j + 1 < k
@@ -576,6 +598,14 @@ pub fn track_vertices(
             }
             from_reference()
         };
+    // The preferred distance first; the least one only where no configuration keeps that.
+    let solve = |j: usize, phi_j: Real, theta: Real, reference: &[Real]| {
+        solve_with(j, phi_j, theta, reference, clearance.map(|c| c.preferred_m)).or_else(|| {
+            clearance
+                .filter(|c| c.least_m < c.preferred_m)
+                .and_then(|c| solve_with(j, phi_j, theta, reference, Some(c.least_m)))
+        })
+    };
     let mut joints = vec![Joints::from_slice(q_start); k];
     match options.method {
         TrackingMethod::Momentum => {

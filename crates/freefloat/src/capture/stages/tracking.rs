@@ -11,7 +11,7 @@ use crate::capture::options::{CaptureOptions, OptimizationPolicy};
 use crate::capture::outcome::{Outcome, Stop};
 use crate::capture::result::{CapturePlan, CaptureStatus, Timings};
 use crate::error::Result;
-use crate::layers::tracking::{charts_like, track_vertices, Tracked};
+use crate::layers::tracking::{charts_like, track_vertices, Tracked, WaypointClearance};
 use crate::layers::KinematicLayer;
 use crate::math::{Point2, Real};
 use std::time::Instant;
@@ -25,7 +25,7 @@ pub(crate) struct TrackedPath {
 }
 
 /// The tracking every stage uses (bodies keep `d_safe + δ` at every waypoint with whole-arm
-/// checking), each vertex in the chart of the grown path's vertex nearest to it
+/// checking, at least `d_safe` where no configuration keeps `d_safe + δ`), each vertex in the chart of the grown path's vertex nearest to it
 /// ([`charts_like`]: the grown path's own vertices switch branch where the tree did).
 pub(crate) fn tracker<'a>(
     ctx: &'a Context,
@@ -40,9 +40,10 @@ pub(crate) fn tracker<'a>(
             &charts_like(path, &grown.path, &grown.charts),
             &ctx.prep.q_start,
             ctx.prep.theta_start,
-            options
-                .whole_arm_checking
-                .then_some(options.clearance.d_safe_m + options.checker.delta_m),
+            options.whole_arm_checking.then_some(WaypointClearance {
+                preferred_m: options.clearance.d_safe_m + options.checker.delta_m,
+                least_m: options.clearance.d_safe_m,
+            }),
             ctx.problem.grasp.approach_rad,
             &options.tracking,
         )

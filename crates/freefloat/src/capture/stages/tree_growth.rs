@@ -217,7 +217,7 @@ pub(crate) fn grow<'c>(
                 pruned_counts(&plan.pruned)
             );
             plan.ee_path = solution.path.clone();
-            message += &branch_note(ctx, options, checker.body_threshold());
+            message += &branch_note(ctx, options, checker.body_threshold(), attempt.branch_switch());
             // Another seed grows another (larger) tree: retry while attempts are left; a
             // planner time limit that ran out ends the capture.
             return Ok(Outcome::Stop(if timed_out {
@@ -320,14 +320,21 @@ fn goal_explanation(ctx: &Context, options: &CaptureOptions, d_safe: Real) -> St
 /// What the grasp point's reachability says about a tree that did not reach it: empty when it
 /// has a configuration the checker accepts on the start's elbow branch (the tree could have
 /// connected), else why not.
-fn branch_note(ctx: &Context, options: &CaptureOptions, threshold: Real) -> String {
+fn branch_note(ctx: &Context, options: &CaptureOptions, threshold: Real, branch_switch: bool) -> String {
+    let tree = if !crate::layers::elbow_chart::has_elbow_chart(&ctx.prep.layer.arm) {
+        "the planner keeps the start's branch (a branch switch needs the 3-joint elbow chart)"
+    } else if branch_switch {
+        "no edge of the tree that switches branch reached one"
+    } else {
+        "this tree kept the start's branch (trees after one without a path may switch branch)"
+    };
     let problem = &ctx.problem;
     match crate::capture::reachability::goal_reachability(problem, options, problem.grasp.point, threshold)
     {
         Ok(r) if r.at_predicted > 0 && r.at_predicted_start_branch == 0 => format!(
             "; every configuration of the grasp point that keeps every body {threshold} m clear \
              at its predicted attitude ({} of {} orientations) is on the other elbow branch than \
-             the start's, and no edge of the tree that switches branch reached one [other_branch]",
+             the start's, and {tree} [other_branch]",
             r.at_predicted, r.orientation_samples
         ),
         Ok(r) if r.at_predicted == 0 && r.at_any > 0 => format!(
