@@ -17,25 +17,39 @@ PAPER = ROOT / "scenarios" / "paper_capture.toml"
 
 
 TRACKING_FAILS = pytest.mark.xfail(strict=True, reason=(
-    "issue 12 not done: (1.6, 0.0) with seed 0 now reaches the grasp through an elbow-branch switch, but "
-    "tracking finds no clear continuous configuration at a waypoint in all 3 attempts (tracking_failed); "
-    "seeds 1 and 2 and the other two points plan exact"))
+    "issue 12 not done: (1.6, 0.0) with seed 0 reaches the grasp on the third tree through an elbow-branch "
+    "switch, but the base turns to -0.14 rad on the path's last segment, past what the tree's attitude "
+    "prediction and margin cover: at a waypoint every continuous configuration keeps only 0.04 m of the "
+    "0.05 m d_safe (tracking_failed); seeds 1 and 2 and the other two points plan exact "
+    "(benches/moved_grasp_points.py)"))
+
+#: One plan per point in `make test` (seed 0: the scenario's seed is 1, so none was tuned for);
+#: every point with seeds 0-2 is benches/moved_grasp_points.py (9 plans, ~25 s of CPU).
+POINTS = [(1.5, 0.5), pytest.param((1.6, 0.0), marks=TRACKING_FAILS), (1.2, 0.6)]
 
 
-@pytest.mark.parametrize("point,seed", [((1.5, 0.5), 0), ((1.5, 0.5), 1), ((1.5, 0.5), 2),
-                                        pytest.param((1.6, 0.0), 0, marks=TRACKING_FAILS), ((1.6, 0.0), 1), ((1.6, 0.0), 2),
-                                        ((1.2, 0.6), 0), ((1.2, 0.6), 1), ((1.2, 0.6), 2)])
-def test_moved_grasp_points_plan_exact(point: tuple[float, float], seed: int) -> None:
+def check_moved_point(point: tuple[float, float], seed: int) -> str:
+    """Plans paper_capture with the grasp moved to `point`; '' when the plan is exact and passes
+    the result checks, else what failed."""
     sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": list(point)})
     result = ff.plan_capture(sc, seed=seed)
-    assert result.status == "exact", result.message
+    if result.status != "exact":
+        return f"{result.status}: {result.message}"
     s = result.summary
-    assert s["goal_error_m"] <= 1e-3
     check = sc.check_trajectory(result.trajectory.q)
-    assert check.collisions == [] and check.joint_limits_ok
-    assert check.min_clearance.min() >= sc.file.clearance.d_safe_m
-    assert np.linalg.norm(result.trajectory.ee[-1] - np.array(point)) <= 1e-3
-    assert s["sim_goal_error_m"] <= 1e-3
+    failed = [name for name, ok in (
+        ("goal error", s["goal_error_m"] <= 1e-3),
+        ("collisions", check.collisions == [] and check.joint_limits_ok),
+        ("clearance", check.min_clearance.min() >= sc.file.clearance.d_safe_m),
+        ("final point", np.linalg.norm(result.trajectory.ee[-1] - np.array(point)) <= 1e-3),
+        ("open-loop goal error", s["sim_goal_error_m"] <= 1e-3)) if not ok]
+    return ", ".join(failed)
+
+
+@pytest.mark.parametrize("point", POINTS)
+def test_moved_grasp_points_plan_exact(point: tuple[float, float]) -> None:
+    failed = check_moved_point(point, seed=0)
+    assert failed == ""
 
 
 def test_every_status_has_a_stopping_stage() -> None:
