@@ -670,7 +670,8 @@ impl<'l> ArmChecker<'l> {
         // connect through a branch switch (`switch_configurations`) after every same-branch one.
         let mut alternatives = self.goal_configurations(b);
         let switch = self.s.branch_switch;
-        alternatives.retain(|c| (switch || c.branch == ca.branch) && (c.q != cb.q || c.phi != cb.phi));
+        alternatives
+            .retain(|c| (switch || c.branch == ca.branch) && (c.q != cb.q || c.phi != cb.phi));
         if switch_last {
             alternatives.push(cb);
         }

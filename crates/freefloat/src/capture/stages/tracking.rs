@@ -25,8 +25,9 @@ pub(crate) struct TrackedPath {
 }
 
 /// The tracking every stage uses (bodies keep `d_safe + δ` at every waypoint with whole-arm
-/// checking, at least `d_safe` where no configuration keeps `d_safe + δ`), each vertex in the chart of the grown path's vertex nearest to it
-/// ([`charts_like`]: the grown path's own vertices switch branch where the tree did).
+/// checking, at least `d_safe` where no configuration keeps `d_safe + δ`), each vertex in the
+/// chart of the grown path's vertex nearest to it ([`charts_like`]: the grown path's own
+/// vertices switch branch where the tree did).
 pub(crate) fn tracker<'a>(
     ctx: &'a Context,
     options: &'a CaptureOptions,

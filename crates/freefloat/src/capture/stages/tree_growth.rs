@@ -217,7 +217,8 @@ pub(crate) fn grow<'c>(
                 pruned_counts(&plan.pruned)
             );
             plan.ee_path = solution.path.clone();
-            message += &branch_note(ctx, options, checker.body_threshold(), attempt.branch_switch());
+            let switch = attempt.branch_switch();
+            message += &branch_note(ctx, options, checker.body_threshold(), switch);
             // Another seed grows another (larger) tree: retry while attempts are left; a
             // planner time limit that ran out ends the capture.
             return Ok(Outcome::Stop(if timed_out {
@@ -320,7 +321,12 @@ fn goal_explanation(ctx: &Context, options: &CaptureOptions, d_safe: Real) -> St
 /// What the grasp point's reachability says about a tree that did not reach it: empty when it
 /// has a configuration the checker accepts on the start's elbow branch (the tree could have
 /// connected), else why not.
-fn branch_note(ctx: &Context, options: &CaptureOptions, threshold: Real, branch_switch: bool) -> String {
+fn branch_note(
+    ctx: &Context,
+    options: &CaptureOptions,
+    threshold: Real,
+    branch_switch: bool,
+) -> String {
     let tree = if !crate::layers::elbow_chart::has_elbow_chart(&ctx.prep.layer.arm) {
         "the planner keeps the start's branch (a branch switch needs the 3-joint elbow chart)"
     } else if branch_switch {
