@@ -196,6 +196,10 @@ pub const MAX_JOINT_STEP: Real = 0.5;
 /// that switches elbow branch ([`super::elbow_chart`]).
 pub const MAX_ELBOW_STEP: Real = 0.1;
 
+/// Largest change of the end-effector orientation (rad) between consecutive IK configurations
+/// of an edge on one branch.
+pub const MAX_ORIENTATION_STEP: Real = 0.1;
+
 impl<'l> ArmChecker<'l> {
     /// A checker over `layer` with `settings`; keep-out zones and inertial obstacles are
     /// compiled once (they were validated by the pipeline).
@@ -514,8 +518,14 @@ impl<'l> ArmChecker<'l> {
             return self.switch_configurations(ca, cb, a, b);
         }
         let len = (b - a).norm();
-        let steps = ((len / self.s.ee_step_m).ceil() as usize).max(1);
         let dphi = wrap(cb.phi - ca.phi);
+        // Steps of at most `ee_step` along the segment and MAX_ORIENTATION_STEP of orientation:
+        // a short edge that turns the end effector far (the goal connection from a node a few
+        // mm from the grasp to a grasp orientation 40° away) is a continuous self-motion, which
+        // one step of IK would call a jump.
+        let steps = ((len / self.s.ee_step_m).ceil() as usize)
+            .max((dphi.abs() / MAX_ORIENTATION_STEP).ceil() as usize)
+            .max(1);
         let (ta, tb) = (ca.pose.theta0, cb.pose.theta0);
         let mut out = Vec::with_capacity(steps + 1);
         out.push(*ca);
