@@ -18,9 +18,9 @@ PAPER = ROOT / "scenarios" / "paper_capture.toml"
 
 TRACKING_FAILS = pytest.mark.xfail(strict=True, reason=(
     "issue 12 not done: (1.6, 0.0) with seed 0 reaches the grasp on the third tree through an elbow-branch "
-    "switch, but the base turns to -0.14 rad on the path's last segment, past what the tree's attitude "
-    "prediction and margin cover: at a waypoint every continuous configuration keeps only 0.04 m of the "
-    "0.05 m d_safe (tracking_failed); seeds 1 and 2 and the other two points plan exact "
+    "switch and ends tracking_failed: the tracked base attitude leaves what the tree's prediction and margin "
+    "cover (measured at c0b9e94: -0.14 rad on the last segment, where every continuous configuration keeps "
+    "0.04 m of the 0.05 m d_safe); seeds 1 and 2 and the other two points plan exact "
     "(benches/moved_grasp_points.py)"))
 
 #: One plan per point in `make test` (seed 0: the scenario's seed is 1, so none was tuned for);
