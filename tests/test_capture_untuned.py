@@ -58,3 +58,22 @@ def test_every_status_has_a_stopping_stage() -> None:
     from freefloat.capture.planner import STATUSES, STOPPING_STAGE
 
     assert set(STOPPING_STAGE) == set(STATUSES)
+
+
+def test_a_switching_plan_skips_the_one_branch_stages_and_stays_exact() -> None:
+    """(1.2, 0.6) is clear only on the other elbow branch: the plan switches branch (the elbow
+    joint changes sign along the trajectory), corner rounding runs, and the energy and torque
+    stages, whose models hold one branch, report that they were skipped instead of optimizing
+    the wrong branch (docs/decisions.md, "A branch switch only after a tree without a path")."""
+    sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": [1.2, 0.6]}, optimization={"policy": "dp"})
+    result = ff.plan_capture(sc, seed=0)
+    assert result.status == "exact", result.message
+    q2 = result.trajectory.q[:, 4]
+    assert q2.min() < -0.1 and q2.max() > 0.1
+    check = sc.check_trajectory(result.trajectory.q)
+    assert check.collisions == [] and check.min_clearance.min() >= sc.file.clearance.d_safe_m
+    assert result.summary["sim_goal_error_m"] <= 1e-3
+    stages = {s["name"]: s for s in result.stages}
+    assert stages["corner_rounding"]["detail"].startswith("arcs")
+    for name in ("energy_layer", "torque_layer"):
+        assert stages[name]["detail"].startswith("skipped: the path switches elbow branch") and not stages[name]["kept"]
