@@ -80,6 +80,10 @@ def test_a_tracking_tolerance_above_the_grasp_tolerance_is_an_error() -> None:
     with pytest.raises(ff.ScenarioError) as err:
         ff.plan_capture(ROOT / "scenarios" / "capture_cluttered.toml", tracking={"tolerance_m": 1.0})
     assert err.value.key_path == "grasp.tolerance_m"
+    # The file leaves grasp.tolerance_m out: the message shows the value in force (the
+    # documented default, 1 mm), not None, and names the tracking tolerance that is too large.
+    assert err.value.value == pytest.approx(1e-3)
+    assert "tracking.tolerance_m = 1 m" in str(err.value)
 
 
 def test_a_start_at_the_grasp_point_is_already_at_goal() -> None:
@@ -99,17 +103,18 @@ def test_the_overall_time_limit_is_validated() -> None:
     assert err.value.key_path == "time_limit_s"
 
 
-@pytest.mark.parametrize(("override", "key"), [
-    ({"time_law": {"duration_s": 1e9}}, "time_law.duration_s"),
-    ({"time_law": {"max_ee_speed_m_s": 1e-12}}, "time_law.max_ee_speed_m_s"),
-    ({"simulation": {"dt_s": 1e-7, "sample_dt_s": 1e-7}}, "time_law.max_ee_speed_m_s"),
+@pytest.mark.parametrize(("override", "key", "allowed"), [
+    ({"time_law": {"duration_s": 1e9}}, "time_law.duration_s", "at most 1e6 trajectory samples"),
+    ({"time_law": {"max_ee_speed_m_s": 1e-12}}, "time_law.max_ee_speed_m_s", "at most 1e6 trajectory samples"),
+    # The motion is of a usual length (~30 s): the message names the step the user lowered.
+    ({"simulation": {"dt_s": 1e-7, "sample_dt_s": 1e-7}}, "invalid value for `simulation.sample_dt_s`: 1e-7", "the limit is 1e6"),
 ])
-def test_sample_and_step_counts_are_bounded_before_any_work(override: dict, key: str) -> None:
+def test_sample_and_step_counts_are_bounded_before_any_work(override: dict, key: str, allowed: str) -> None:
     # Issue 11: these aborted the process (TB-sized arrays) or ran for minutes.
     with pytest.raises(ff.InvalidInputError) as err:
         ff.plan_capture(PAPER, **override)
     text = str(err.value)
-    assert key in text and "at most" in text and str(PAPER) in text
+    assert key in text and allowed in text and str(PAPER) in text, text
 
 
 @pytest.mark.parametrize("key", ["ee_step_m", "delta_m"])
