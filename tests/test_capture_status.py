@@ -56,6 +56,19 @@ def test_a_short_duration_or_a_stiff_feedback_is_a_status_not_an_exception() -> 
     assert "simulation.kp" in res.message and "simulation.dt_s" in res.message
 
 
+def test_an_absurd_end_effector_speed_is_stretched_to_the_rate_limits() -> None:
+    # Issue 11: max_ee_speed_m_s = 1e12 was refused naming the inverse dynamics' inner key
+    # (`a_joints[0]`): at ~1e-11 s the accelerations leave the model's range. A speed timing is
+    # stretched to the joint rate limits (docs), now before the dynamics: a plan at the limits.
+    res = ff.plan_capture(PAPER, time_law={"max_ee_speed_m_s": 1e12})
+    assert res.status == "exact", res.message
+    rate, tau = _limits(res)
+    peaks = np.array(res.summary["peak_joint_rate_rad_s"])
+    assert np.all(peaks <= rate * (1 + 1e-9)) and peaks.max() / rate.max() > 0.9  # at, not far below, the limit
+    assert "duration stretched by" in res.message and "rate" in res.message
+    assert res.summary["goal_error_m"] <= 1e-3 and np.all(np.array(res.summary["peak_tau_nm"]) <= tau * (1 + 1e-9))
+
+
 def test_every_exact_plan_holds_the_tolerance_and_the_limits() -> None:
     res = ff.plan_capture(PAPER)
     assert res.status == "exact", res.message

@@ -85,19 +85,22 @@ pub(crate) fn duration_rates_over_limits(
         return Ok(None);
     };
     let robot = &layer.robot;
-    let n = robot.n_joints();
     let length = *tracked.s.last().unwrap_or(&0.0);
     let law = TimeLaw::new(length, &options.time_law)?;
     check_counts(law.duration, options)?;
+    let peaks = rate_peaks(tracked, &law, options.simulation.sample_dt_s, robot.n_joints());
+    let over = (0..robot.n_joints()).any(|k| !(peaks[k] <= robot.joint_body(k).velocity_limit * (1.0 + 1e-9)));
+    Ok(over.then_some((peaks, law.duration)))
+}
+
+/// The peak joint rates (rad/s) of `tracked` timed by `law`, at the output rows `sample_dt` apart
+/// (the rows `sample_trajectory` writes), from the spline and the law alone: no dynamics.
+fn rate_peaks(tracked: &Tracked, law: &TimeLaw, sample_dt: Real, n: usize) -> Vec<Real> {
     let knots: Vec<Real> = tracked.s[1..tracked.s.len().saturating_sub(1)]
         .iter()
         .map(|&s| law.time_at(s))
         .collect();
-    let times = crate::trajectory::torque_profile::knot_sample_times(
-        &knots,
-        law.duration,
-        options.simulation.sample_dt_s,
-    );
+    let times = crate::trajectory::torque_profile::knot_sample_times(&knots, law.duration, sample_dt);
     let (mut q, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut peaks = vec![0.0; n];
     for t in times {
@@ -107,8 +110,7 @@ pub(crate) fn duration_rates_over_limits(
             peaks[k] = Real::max(peaks[k], (d1[k] * sd).abs());
         }
     }
-    let over = (0..n).any(|k| !(peaks[k] <= robot.joint_body(k).velocity_limit * (1.0 + 1e-9)));
-    Ok(over.then_some((peaks, law.duration)))
+    peaks
 }
 
 /// Peak |column `col`| over rows of `width`.
@@ -129,8 +131,23 @@ pub(crate) fn time_tracked<'l>(
     let robot = &layer.robot;
     let nv = robot.nv();
     let length = *tracked.s.last().unwrap_or(&0.0);
-    let law = TimeLaw::new(length, &options.time_law)?;
+    let mut law = TimeLaw::new(length, &options.time_law)?;
     check_counts(law.duration, options)?;
+    // A speed so high that the joint rates exceed their limits is stretched to them before the
+    // inverse dynamics runs (issue 11: at 1e12 m/s the accelerations leave the model's range);
+    // the stretch after the sampling below then only has the torques left to bring in.
+    let mut pre_stretch = 1.0;
+    if let TimeLawTiming::MaxEeSpeed(_) = options.time_law.timing {
+        let peaks = rate_peaks(tracked, &law, options.simulation.sample_dt_s, robot.n_joints());
+        let kinematic_ratio = (0..robot.n_joints())
+            .map(|k| peaks[k] / robot.joint_body(k).velocity_limit)
+            .fold(0.0, Real::max);
+        if kinematic_ratio > 1.0 {
+            pre_stretch = kinematic_ratio * 1.01;
+            check_counts(law.duration * pre_stretch, options)?;
+            law = law.with_duration(law.duration * pre_stretch);
+        }
+    }
     let mut reference = Reference {
         arm: layer,
         spline: tracked.spline.clone(),
@@ -154,6 +171,9 @@ pub(crate) fn time_tracked<'l>(
         .fold(0.0, Real::max);
     let ratio = rate_ratio.max(torque_ratio.sqrt());
     let mut note = String::new();
+    if pre_stretch > 1.0 {
+        note = format!("; duration stretched by {pre_stretch:.3} to respect the joint rate limits");
+    }
     if ratio > 1.0 {
         if let TimeLawTiming::MaxEeSpeed(_) = options.time_law.timing {
             check_counts(law.duration * ratio * 1.01, options)?;
@@ -161,8 +181,14 @@ pub(crate) fn time_tracked<'l>(
             traj = sample_trajectory(&reference, dt)?;
             note = format!(
                 "; duration stretched by {:.3} to respect the joint {} limits",
-                ratio * 1.01,
-                if rate_ratio >= torque_ratio.sqrt() { "rate" } else { "torque" }
+                pre_stretch * ratio * 1.01,
+                if pre_stretch > 1.0 {
+                    "rate and torque"
+                } else if rate_ratio >= torque_ratio.sqrt() {
+                    "rate"
+                } else {
+                    "torque"
+                }
             );
         }
     }
