@@ -14,6 +14,7 @@ mod defaults;
 mod input;
 mod maps;
 mod moving_check;
+mod moving_connect;
 mod moving_plan;
 mod options;
 mod outcome;

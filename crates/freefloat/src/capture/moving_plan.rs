@@ -27,6 +27,7 @@
 
 use super::context::Context;
 use super::moving_check::{check_moving_between, check_moving_samples};
+use super::moving_connect::connect_to_goal;
 use super::options::CaptureOptions;
 use super::stages::final_check::verdict as final_verdict;
 use super::stages::tracking::record_waypoints;
@@ -53,6 +54,12 @@ pub const RETIME_ROUNDS: usize = 6;
 /// How much later the next capture time is after a tree that did not reach the pre-grasp
 /// point (s): a goal and a target pose different enough to matter.
 pub const RETRY_TIME_STEP_S: Real = 2.0;
+
+/// Capture times one attempt (one iteration budget and margin) tries: a tree that misses the
+/// pre-grasp point moves to the next capture time with the same budget, since a goal elsewhere
+/// (another pre-grasp point, another target pose) is more often reached than the same goal
+/// with a larger tree (docs/decisions.md, "Capture of a moving target").
+pub const TIMES_PER_ATTEMPT: u32 = 3;
 
 /// The goal of one capture time.
 struct Goal {
@@ -130,13 +137,24 @@ struct Screener<'a> {
     target: &'a Target,
     times: Vec<Real>,
     verdicts: Vec<Option<Verdict>>,
+    /// The checker margin the verdicts were computed with (m): the screen asks what the tree
+    /// of the next attempt will ask, and a doubled margin clears the cache.
+    margin: Real,
 }
 
 impl<'a> Screener<'a> {
     fn new(ctx: &'a Context, problem: &'a CaptureProblem, target: &'a Target) -> Self {
         let times = target.capture_times();
         let verdicts = vec![None; times.len()];
-        Screener { ctx, problem, target, times, verdicts }
+        Screener { ctx, problem, target, times, verdicts, margin: ctx.options.checker.margin_m }
+    }
+
+    /// Screens with checker margin `margin` (m) from now on.
+    fn set_margin(&mut self, margin: Real) {
+        if margin != self.margin {
+            self.margin = margin;
+            self.verdicts.iter_mut().for_each(|v| *v = None);
+        }
     }
 
     fn verdict(&mut self, i: usize) -> Result<Verdict> {
@@ -174,7 +192,7 @@ impl<'a> Screener<'a> {
         let mut at_grasp = goal_at(target, t);
         at_grasp.pre = at_grasp.grasp;
         let clear = |g: &Goal| -> Result<bool> {
-            let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, options.checker.margin_m, g))?;
+            let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, self.margin, g))?;
             Ok(checker.goal_configurations(&g.pre).iter().any(|c| c.branch == ctx.branch))
         };
         Ok(if clear(&at_grasp)? && clear(&goal)? { Verdict::Ok } else { Verdict::NoConfiguration })
@@ -387,6 +405,11 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
     let mut rounds = 0usize;
     let mut stretch = 1.0;
     let mut tree_failures: u32 = 0;
+    // Trees grown (each its own seed) and misses in the current attempt.
+    let mut trees: u64 = 0;
+    let mut misses: u32 = 0;
+    // (capture time, why it failed) of every round, for the final message.
+    let mut tried: Vec<(Real, &str)> = Vec::new();
     while attempt < options.checker.max_attempts && rounds <= RETIME_ROUNDS {
         let Some(t_cap) = next else { break };
         if let Some(t) = over_time() {
@@ -398,10 +421,12 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         let goal = goal_at(target, t_cap);
         let frozen = frozen_layer(problem, options, layer.com, target, t_cap)?;
         let checker = ArmChecker::new(&frozen, checker_settings(&ctx, problem, margin, &goal))?;
-        let seed = options.seed.wrapping_add(attempt as u64);
+        let seed = options.seed.wrapping_add(trees);
+        trees += 1;
         let query = Problem::new(start_pose.ee, goal.pre, problem.grasp.tolerance_m)?;
         let t_plan = Instant::now();
-        // A retry after a tree without a path doubles the iteration budget (as plan.rs does).
+        // Each attempt whose trees all missed doubles the next one's iteration budget (as
+        // plan.rs does after a miss).
         let mut termination = options.termination;
         if let Some(n) = termination.max_iterations.filter(|_| tree_failures > 0) {
             termination.max_iterations = Some(n.saturating_mul(1 << tree_failures.min(6)));
@@ -433,6 +458,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             );
             next = screener.next_ok(t_cap + 1e-9, &straight)?;
             rounds += 1;
+            tried.push((t_cap, "pre-grasp point invalid"));
             last = Some(plan);
             continue;
         }
@@ -445,10 +471,21 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             );
             next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?;
             rounds += 1;
+            tried.push((t_cap, "start end effector blocked"));
             last = Some(plan);
             continue;
         }
-        if solution.status != Status::Exact {
+        // A tree that stopped short: its nodes connected to the pre-grasp point directly
+        // (moving_connect.rs).
+        let connected = if solution.status == Status::Exact {
+            None
+        } else {
+            let t_connect = Instant::now();
+            let c = connect_to_goal(&checker, &solution.tree, goal.pre);
+            timings.tree += t_connect.elapsed().as_secs_f64();
+            c
+        };
+        if solution.status != Status::Exact && connected.is_none() {
             // A larger tree with the next seed, to a goal RETRY_TIME_STEP_S later (another
             // pre-grasp point and target pose).
             next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?.or(Some(t_cap));
@@ -456,12 +493,17 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 "capture at t = {t_cap} s: the planner did not reach the pre-grasp point ({:.4}, {:.4}) ({:?}, {} iterations, attempt {})",
                 goal.pre.x, goal.pre.y, solution.status, solution.stats.iterations, attempt + 1
             );
-            attempt += 1;
-            tree_failures += 1;
+            misses += 1;
+            if misses >= TIMES_PER_ATTEMPT {
+                misses = 0;
+                attempt += 1;
+                tree_failures += 1;
+            }
+            tried.push((t_cap, "tree"));
             last = Some(plan);
             continue;
         }
-        let mut path = solution.simplified_path.clone();
+        let mut path = connected.unwrap_or_else(|| solution.simplified_path.clone());
         let mut phis = checker.path_orientations(&path, start_pose.phi);
         if let Some(p) = path.last_mut() {
             *p = goal.pre;
@@ -489,7 +531,11 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         let Some(tracked) = tracked.filter(|t| t.converged) else {
             plan.status = CaptureStatus::TrackingFailed;
             plan.message = format!("capture at t = {t_cap} s: tracking found no configuration within tracking.tolerance_m at a waypoint (attempt {})", attempt + 1);
+            // Tracking fails where the goal is (its configuration), rarely because of the
+            // path's shape: the next capture time.
             attempt += 1;
+            next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?.or(Some(t_cap));
+            tried.push((t_cap, "tracking"));
             last = Some(plan);
             continue;
         };
@@ -505,7 +551,8 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 rounds += 1;
                 next = screener.next_ok(needed, &straight)?;
                 plan.message = format!("capture at t = {t_cap} s: the path of {:.3} m needs {needed:.2} s at time_law.max_ee_speed_m_s", plan.summary.path_length_m);
-                last = Some(plan);
+                tried.push((t_cap, "path too long"));
+            last = Some(plan);
                 continue;
             }
             Err(None) => {
@@ -516,7 +563,8 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                     "capture at t = {t_cap} s: no minimum-jerk motion of the {:.3} m path ends at the grasp point's speed {:.4} m/s within time_law.max_ee_speed_m_s = {v_max} m/s",
                     plan.summary.path_length_m, goal.velocity.norm()
                 );
-                last = Some(plan);
+                tried.push((t_cap, "end speed"));
+            last = Some(plan);
                 continue;
             }
         };
@@ -542,6 +590,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             stretch *= ratio * 1.05;
             rounds += 1;
             plan.message = format!("capture at t = {t_cap} s: the motion breaks a joint rate limit by {ratio:.3}; slower motion next");
+            tried.push((t_cap, "joint rates"));
             last = Some(plan);
             continue;
         }
@@ -621,7 +670,9 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             // obstacles stood still at the capture time while the tree grew.
             margin *= 2.0;
             attempt += 1;
+            screener.set_margin(margin);
             next = screener.next_ok(t_cap + 1e-9, &straight)?;
+            tried.push((t_cap, "collision"));
             last = Some(plan);
             continue;
         }
@@ -655,7 +706,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         );
         return finish(plan, timings);
     }
-    let plan = last.unwrap_or_else(|| {
+    let mut plan = last.unwrap_or_else(|| {
         outcome(
             CaptureStatus::UnreachableGoal,
             format!(
@@ -665,5 +716,9 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             ),
         )
     });
+    if !tried.is_empty() {
+        let list: Vec<String> = tried.iter().map(|(t, why)| format!("{t} s {why}")).collect();
+        plan.message = format!("{} (capture times tried: {})", plan.message, list.join(", "));
+    }
     finish(plan, timings)
 }
