@@ -70,11 +70,19 @@ struct Goal {
     approach: [Real; 2],
 }
 
-fn goal_at(target: &Target, t: Real) -> Goal {
+/// Fractions of `approach_length_m` the screen tries, longest first: where the full segment's
+/// pre-grasp point is blocked or has no clear configuration (a grasp point moving against its
+/// grasp direction puts the pre-grasp point towards the target's face), a shorter final segment
+/// often is clear; the relative speed at capture (the segment's tangent error times the grasp
+/// speed) is checked as always.
+pub const APPROACH_FRACTIONS: [Real; 3] = [1.0, 0.5, 0.25];
+
+/// The goal at `t` with a final segment of `length` m.
+fn goal_at(target: &Target, t: Real, length: Real) -> Goal {
     let st = target.state_at(t);
     let speed = st.grasp_velocity.norm();
     let pre = if speed > 0.0 {
-        st.grasp - st.grasp_velocity * (target.approach_length / speed)
+        st.grasp - st.grasp_velocity * (length / speed)
     } else {
         st.grasp
     };
@@ -126,6 +134,7 @@ enum Verdict {
     TooFast,
     EeBlocked,
     NoConfiguration,
+    StartBlocked,
 }
 
 /// The screen of the candidate capture times (module documentation, step 1), evaluated lazily
@@ -137,6 +146,10 @@ struct Screener<'a> {
     target: &'a Target,
     times: Vec<Real>,
     verdicts: Vec<Option<Verdict>>,
+    /// The final segment's length of each time that passed (m).
+    lengths: Vec<Real>,
+    /// How many of [`APPROACH_FRACTIONS`] the screen tries.
+    fractions: usize,
     /// The checker margin the verdicts were computed with (m): the screen asks what the tree
     /// of the next attempt will ask, and a doubled margin clears the cache.
     margin: Real,
@@ -146,7 +159,16 @@ impl<'a> Screener<'a> {
     fn new(ctx: &'a Context, problem: &'a CaptureProblem, target: &'a Target) -> Self {
         let times = target.capture_times();
         let verdicts = vec![None; times.len()];
-        Screener { ctx, problem, target, times, verdicts, margin: ctx.options.checker.margin_m }
+        let lengths = vec![target.approach_length; times.len()];
+        Screener { ctx, problem, target, times, verdicts, lengths, fractions: APPROACH_FRACTIONS.len(), margin: ctx.options.checker.margin_m }
+    }
+
+    /// Screens full-length final segments only from now on.
+    fn full_length_only(&mut self) {
+        if self.fractions > 1 {
+            self.fractions = 1;
+            self.verdicts.iter_mut().for_each(|v| *v = None);
+        }
     }
 
     /// Screens with checker margin `margin` (m) from now on.
@@ -161,41 +183,70 @@ impl<'a> Screener<'a> {
         if let Some(v) = self.verdicts[i] {
             return Ok(v);
         }
-        let v = self.evaluate(self.times[i])?;
+        let (v, length) = self.evaluate(self.times[i])?;
         self.verdicts[i] = Some(v);
+        self.lengths[i] = length;
         Ok(v)
     }
 
-    fn evaluate(&self, t: Real) -> Result<Verdict> {
+    /// The goal of the screened time `t` (one of the window's times), with its final segment.
+    fn goal(&self, t: Real) -> Goal {
+        let length = self.times.iter().position(|&x| x == t).map_or(self.target.approach_length, |i| self.lengths[i]);
+        goal_at(self.target, t, length)
+    }
+
+    /// The verdict at `t` and the final segment's length it holds for (m).
+    fn evaluate(&self, t: Real) -> Result<(Verdict, Real)> {
         let (ctx, problem, target) = (self.ctx, self.problem, self.target);
         let options = &ctx.options;
         let layer = &ctx.prep.layer;
+        let full = target.approach_length;
         let (r_min, r_max) = layer.arm.reach_annulus();
-        let goal = goal_at(target, t);
-        let r = (goal.grasp - layer.com).norm();
-        if r > r_max || r < r_min || (goal.pre - layer.com).norm() > r_max {
-            return Ok(Verdict::OutOfReach);
+        let at_grasp = goal_at(target, t, 0.0);
+        let r = (at_grasp.grasp - layer.com).norm();
+        if r > r_max || r < r_min {
+            return Ok((Verdict::OutOfReach, full));
         }
-        if goal.velocity.norm() > max_speed(options) {
-            return Ok(Verdict::TooFast);
+        if at_grasp.velocity.norm() > max_speed(options) {
+            return Ok((Verdict::TooFast, full));
+        }
+        // The tree starts from the start configuration in the world frozen at `t`: a target
+        // that stands on the arm's start posture then (it drifts or turns there) blocks every
+        // motion out of the start.
+        let d_safe = options.clearance.d_safe_m;
+        let at_t = target.arm_obstacles_at(t)?;
+        let threshold = d_safe + self.margin + options.checker.delta_m;
+        if at_t.closest(&layer.arm, &ctx.start_pose).is_some_and(|c| c.distance < threshold && c.obstacle < at_t.len()) {
+            return Ok((Verdict::StartBlocked, full));
         }
         let frozen = frozen_layer(problem, options, layer.com, target, t)?;
         let base = layer.arm.base_for(&layer.com, ctx.prep.theta_start, &ctx.prep.q_start);
-        let d_safe = options.clearance.d_safe_m;
         let ee_clear = |p: &Point2| frozen.obstacles.point_distance(p, &base, ctx.prep.theta_start) >= d_safe;
-        if !(ee_clear(&goal.grasp) && ee_clear(&goal.pre)) {
-            return Ok(Verdict::EeBlocked);
+        if !ee_clear(&at_grasp.grasp) {
+            return Ok((Verdict::EeBlocked, full));
         }
         // The whole-arm checker's goal rule at the grasp point and at the pre-grasp point (the
         // tree's goal), with the approach orientations, on the start's elbow branch (the tree's
         // motions keep it).
-        let mut at_grasp = goal_at(target, t);
-        at_grasp.pre = at_grasp.grasp;
         let clear = |g: &Goal| -> Result<bool> {
             let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, self.margin, g))?;
             Ok(checker.goal_configurations(&g.pre).iter().any(|c| c.branch == ctx.branch))
         };
-        Ok(if clear(&at_grasp)? && clear(&goal)? { Verdict::Ok } else { Verdict::NoConfiguration })
+        if !clear(&at_grasp)? {
+            return Ok((Verdict::NoConfiguration, full));
+        }
+        let mut verdict = Verdict::EeBlocked;
+        for &fraction in &APPROACH_FRACTIONS[..self.fractions] {
+            let goal = goal_at(target, t, fraction * full);
+            if (goal.pre - layer.com).norm() > r_max || !ee_clear(&goal.pre) {
+                continue;
+            }
+            if clear(&goal)? {
+                return Ok((Verdict::Ok, fraction * full));
+            }
+            verdict = Verdict::NoConfiguration;
+        }
+        Ok((verdict, full))
     }
 
     /// The first clear time `≥ from` that also satisfies `admissible` (checked before the
@@ -214,8 +265,8 @@ impl<'a> Screener<'a> {
     }
 
     /// Counts of every verdict over the whole window (screens what is left).
-    fn counts(&mut self) -> Result<[usize; 5]> {
-        let mut c = [0usize; 5];
+    fn counts(&mut self) -> Result<[usize; 6]> {
+        let mut c = [0usize; 6];
         for i in 0..self.times.len() {
             c[self.verdict(i)? as usize] += 1;
         }
@@ -364,13 +415,13 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
     let n_times = screener.times.len();
     // Earliest time the end effector could get there at the allowed speed (the rest-to-rest
     // duration of the straight line): a first guess, corrected once the path is known.
-    let straight = |t: Real| 1.875 * (goal_at(target, t).grasp - start_pose.ee).norm() / v_max <= t;
+    let straight = |t: Real| 1.875 * (target.state_at(t).grasp - start_pose.ee).norm() / v_max <= t;
     let t_screen = Instant::now();
     let first = screener.next_ok(0.0, &straight)?;
     timings.kinematic += t_screen.elapsed().as_secs_f64();
     if first.is_none() {
         let t_screen = Instant::now();
-        let [ok, out_of_reach, too_fast, ee_blocked, no_configuration] = screener.counts()?;
+        let [ok, out_of_reach, too_fast, ee_blocked, no_configuration, start_blocked] = screener.counts()?;
         timings.kinematic += t_screen.elapsed().as_secs_f64();
         if ok == 0 {
             let msg = format!(
@@ -379,11 +430,13 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                  outside the reach annulus, {too_fast} moving faster than \
                  time_law.max_ee_speed_m_s = {v_max} m/s, {ee_blocked} with the end effector or \
                  its pre-grasp point closer than d_safe to an obstacle, {no_configuration} without a \
-                 clear configuration within target.approach_tolerance_rad of the grasp direction",
+                 clear configuration within target.approach_tolerance_rad of the grasp direction, \
+                 {start_blocked} with the target then closer to the arm's start posture than \
+                 d_safe + checker margin + delta",
                 target.step
             );
             // Too fast wherever it is in reach: the spin (or drift) is the reason.
-            let status = if too_fast > 0 && ee_blocked + no_configuration == 0 {
+            let status = if too_fast > 0 && ee_blocked + no_configuration + start_blocked == 0 {
                 CaptureStatus::LimitsViolated
             } else {
                 CaptureStatus::UnreachableGoal
@@ -418,7 +471,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             plan.message = format!("the capture ran {t:.3} s, past time_limit_s = {} s", options.time_limit_s.unwrap_or(Real::INFINITY));
             return finish(plan, timings);
         }
-        let goal = goal_at(target, t_cap);
+        let goal = screener.goal(t_cap);
         let frozen = frozen_layer(problem, options, layer.com, target, t_cap)?;
         let checker = ArmChecker::new(&frozen, checker_settings(&ctx, problem, margin, &goal))?;
         let seed = options.seed.wrapping_add(trees);
@@ -671,7 +724,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             margin *= 2.0;
             attempt += 1;
             screener.set_margin(margin);
-            next = screener.next_ok(t_cap + 1e-9, &straight)?;
+            next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?.or(screener.next_ok(t_cap + 1e-9, &straight)?);
             tried.push((t_cap, "collision"));
             last = Some(plan);
             continue;
@@ -697,7 +750,16 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 "capture at t = {t_cap} s: the end effector moves {:.3e} m/s (simulation {:.3e} m/s) relative to the grasp point; target.velocity_tolerance_m_s = {tol_v} m/s",
                 s.capture_relative_speed_m_s, s.sim_capture_relative_speed_m_s
             );
-            return finish(plan, timings);
+            // The executed spline's end tangent misses the grasp point's velocity: on a
+            // shortened final segment, only full-length ones from now on; the next time.
+            if (goal.pre - goal.grasp).norm() < 0.999 * target.approach_length {
+                screener.full_length_only();
+            }
+            rounds += 1;
+            next = screener.next_ok(t_cap + 1e-9, &straight)?;
+            tried.push((t_cap, "relative speed"));
+            last = Some(plan);
+            continue;
         }
         plan.status = CaptureStatus::Exact;
         plan.message = format!(
