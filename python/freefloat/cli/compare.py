@@ -55,7 +55,7 @@ def compare_command(
         fail(err)
     names, skipped = supported_variants(sc, names)
     if skipped:
-        typer.echo(f"moving target: skipping {', '.join(skipped)} (the dynamic stages are not built for a moving grasp point)", err=True)
+        typer.echo(f"moving target: skipping {', '.join(skipped)} (the dynamic stages re-time with a rest-to-rest law, which cannot end at a moving grasp point's velocity)", err=True)
     if not names:
         fail(ValueError("no variant of --variants can plan a moving target; use unoptimized or resolved-rate"))
     out = out if out is not None else Path("out") / "compare" / sc.name

@@ -190,8 +190,10 @@ def moving_target(sc: CaptureScenario) -> bool:
 
 
 def supported_variants(sc: CaptureScenario, names: Sequence[str]) -> tuple[tuple[str, ...], tuple[str, ...]]:
-    """(the variants of ``names`` that can plan ``sc``, the ones skipped): a moving target
-    (issue 14) has no dynamic stages yet, so the multi-layer variants are skipped for it."""
+    """(the variants of ``names`` that can plan ``sc``, the ones skipped): on a moving target
+    (issue 14) the multi-layer variants (``optimization.policy`` greedy or dp) are skipped, since
+    the dynamic stages re-time every candidate with the rest-to-rest law, which cannot end at the
+    grasp point's velocity (the core refuses the policy, naming why)."""
     if not moving_target(sc):
         return tuple(names), ()
     ok = tuple(n for n in names if VARIANTS[n].overrides.get("optimization", {}).get("policy", "none") == "none")
@@ -223,7 +225,7 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
     names, skipped = supported_variants(sc, names)
     if not names:
         raise InvalidParameterError(f"invalid value for `variants`: {', '.join(skipped)}; allowed on a moving target: unoptimized, "
-                                    "resolved-rate (the dynamic stages are not built for a moving grasp point)")
+                                    "resolved-rate (the dynamic stages re-time with a rest-to-rest law, which cannot end at a moving grasp point's velocity)")
     if candidate in skipped:  # a moving target skips it: compare against what ran instead
         candidate = next((n for n in names if n != baseline), baseline)
     if baseline not in names:

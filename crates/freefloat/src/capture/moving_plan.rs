@@ -2,10 +2,14 @@
 //!
 //! 1. **Capture times.** The candidate times of `target.capture_window_s` are screened: the grasp
 //!    point at `T` must lie in the reach annulus, move no faster than
-//!    `time_law.max_ee_speed_m_s`, have its end effector and its pre-grasp point `d_safe` clear of
-//!    every obstacle (the target's placed at `T`), and have a clear, non-singular configuration
-//!    with the end-effector orientation within `approach_tolerance_rad` of the grasp direction
-//!    (the whole-arm checker's goal rule, with the target frozen at `T`).
+//!    `time_law.max_ee_speed_m_s`, the target frozen at `T` must keep the arm's start posture
+//!    `d_safe + margin + δ` clear (else no tree motion leaves the start), the grasp point must be
+//!    `d_safe` clear and have a clear, non-singular configuration with the end-effector
+//!    orientation within `approach_tolerance_rad` of the grasp direction (the whole-arm
+//!    checker's goal rule at the margin of the coming attempt, target frozen at `T`), and so must
+//!    the pre-grasp point of a final segment of `approach_length_m`, or else of one of
+//!    [`APPROACH_FRACTIONS`] of it (a grasp point moving against its grasp direction puts the
+//!    full segment's pre-grasp point at the target's face).
 //! 2. **Path.** For the earliest screened `T` the motion can reach, the tree (unchanged, with the
 //!    whole-arm checker) plans the end-effector path to the *pre-grasp* point
 //!    `p_pre = g(T) − approach_length v̂_g(T)` in the world where the target's obstacles stand
@@ -22,6 +26,12 @@
 //!    ([`super::moving_check`]). `exact` also needs the end effector within `grasp.tolerance_m`
 //!    and its velocity within `target.velocity_tolerance_m_s` of the grasp point's at `T`, in the
 //!    trajectory and in the forward simulation of the written torques.
+//! 5. **Retries.** Each goal is a capture time: a tree that misses the pre-grasp point (and
+//!    cannot be connected to it, [`super::moving_connect`]), a tracking failure, a collision
+//!    (with a doubled margin) and a relative speed above the tolerance (after which only
+//!    full-length final segments are screened) move on to a later time. An attempt (one
+//!    iteration budget) tries [`TIMES_PER_ATTEMPT`] times before the next doubles the budget.
+//!    A failure's message lists every capture time tried and why it failed.
 //!
 //! Why not a space-time tree: docs/decisions.md ("Capture of a moving target").
 

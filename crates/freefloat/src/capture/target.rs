@@ -397,8 +397,13 @@ pub(crate) fn grasp_of(
             return Err(Error::invalid(
                 "optimization.policy",
                 format!("{:?}", options.optimization.policy).to_lowercase(),
-                "none with a moving target (the dynamic stages move the path's vertices, and the \
-                 final segment along the grasp point's velocity must stay; not built yet)",
+                "none with a moving target: every dynamic stage (corner rounding, energy layer, \
+                 torque layer, greedy and dp policies) re-times its candidates with the \
+                 rest-to-rest law of capture/timed.rs, which ends at rest and so misses a moving \
+                 grasp point by its whole speed, scores the objective from t = 0 instead of over \
+                 the motion before the capture time, and tests clearance against the target \
+                 frozen at the capture time only; a moving-end timing of the candidates is not \
+                 built",
             ));
         }
         if let TimeLawTiming::Duration(d) = options.time_law.timing {
