@@ -324,25 +324,28 @@ fn a_static_target_plans_exactly_like_the_same_fixed_grasp_file() {
 
 #[test]
 fn a_target_drifting_against_its_grasp_direction_is_captured_on_a_shortened_final_segment() {
-    // No spin, attitude 0: the handle 0.28 m left of the centre faces the arm, the grasp
-    // direction +x points into the debris' face at x = −0.17 m (a gap of 0.11 m). The debris
-    // drifts towards the arm (−x) at 2 mm/s, so the end effector must arrive moving −x: the
-    // full 8 cm segment upstream of the handle would end 3 cm from the face (closer than
-    // d_safe); half of it ends 7 cm away.
-    let mut spec = tumbling(0.0, [-0.002, 0.0]);
-    spec["target"]["angle_rad"] = json!(0.0);
-    spec["target"]["grasp_point_m"] = json!([-0.28, 0.0]);
+    // No spin, attitude 0.2 rad: the handle 0.3 m from the centre faces the arm and the grasp
+    // direction points into the debris' face 0.13 m behind the handle. The debris drifts at
+    // 2 mm/s against the grasp direction, so the end effector must arrive moving out of the
+    // face: the full 8 cm segment upstream of the handle would end 5 cm from the face, closer
+    // than d_safe + the checker's 1 cm margin for the last link there.
+    let a = 0.2_f64;
+    let v = [-0.002 * a.cos(), -0.002 * a.sin()];
+    let mut spec = tumbling(0.0, v);
+    spec["target"]["angle_rad"] = json!(a);
     let p = plan(&spec);
     assert_eq!(p.status, CaptureStatus::Exact, "{}", p.message);
+    let full = 0.08;
+    assert!(0.13 - full < D_SAFE + 0.01, "the layout this test is about");
     let n = p.ee_path.len();
     let seg = p.ee_path[n - 1] - p.ee_path[n - 2];
-    let full = 0.08;
-    assert!(0.11 - full < D_SAFE && 0.11 - 0.5 * full >= D_SAFE, "the layout this test is about");
     assert!(seg.norm() > 0.0 && seg.norm() <= 0.5 * full + 1e-9, "final segment {} m", seg.norm());
-    // Along the grasp point's velocity (−x), ending at the handle where it is at the capture.
-    assert!(seg.y.abs() <= 1e-9 * seg.norm() && seg.x < 0.0, "{seg:?}");
+    // Along the grasp point's velocity, ending at the handle where it is at the capture.
+    let cross = seg.x * v[1] - seg.y * v[0];
+    assert!(cross.abs() <= 1e-9 * seg.norm() && seg.x * v[0] + seg.y * v[1] > 0.0, "{seg:?}");
     let t = p.summary.capture_time_s;
-    let handle = [CENTER[0] - 0.002 * t - 0.28, CENTER[1]];
+    let r = rot(a, GRASP_BODY);
+    let handle = [CENTER[0] + v[0] * t + r[0], CENTER[1] + v[1] * t + r[1]];
     let end = p.ee_path[n - 1];
     assert!((end.x - handle[0]).abs() < 1e-9 && (end.y - handle[1]).abs() < 1e-9, "{end:?} vs {handle:?}");
     assert!(p.summary.capture_relative_speed_m_s <= 1e-3, "{}", p.summary.capture_relative_speed_m_s);
