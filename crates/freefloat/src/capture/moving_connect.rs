@@ -8,9 +8,6 @@
 //! [`CONNECT_CANDIDATES`]) with the checker's own motion test — the whole-arm test of every
 //! edge, with the goal's approach orientations — and the path is the tree's branch to the first
 //! node that connects, shortcut with the same test.
-//!
-//! A tree to the grasp point itself often succeeds where the one to the pre-grasp point did not
-//! (the fixed-grasp rule); [`splice_via`] then makes its path end through the pre-grasp point.
 
 use crate::layers::ArmChecker;
 use crate::math::{Point2, Real};
@@ -66,17 +63,4 @@ fn shortcut(checker: &ArmChecker, path: Vec<Point2>) -> Vec<Point2> {
         checker.is_motion_valid(a, b);
     }
     out
-}
-
-/// `path` (ending at the checker's goal) made to end `…, v, via, goal`: the last vertex `v`
-/// from which both edges `v → via` and `via → goal` pass the checker's motion test (the second
-/// with the goal's approach orientations, recorded for `via`). `None` when no vertex does.
-pub(crate) fn splice_via(checker: &ArmChecker, path: &[Point2], via: Point2) -> Option<Vec<Point2>> {
-    let (&goal, before) = path.split_last()?;
-    let k = (0..before.len())
-        .rev()
-        .find(|&k| checker.is_motion_valid(&before[k], &via) && checker.is_motion_valid(&via, &goal))?;
-    let mut out = before[..=k].to_vec();
-    out.extend([via, goal]);
-    Some(out)
 }

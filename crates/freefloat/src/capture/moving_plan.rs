@@ -37,7 +37,7 @@
 
 use super::context::Context;
 use super::moving_check::{check_moving_between, check_moving_samples};
-use super::moving_connect::{connect_to_goal, splice_via};
+use super::moving_connect::connect_to_goal;
 use super::options::CaptureOptions;
 use super::stages::final_check::verdict as final_verdict;
 use super::stages::tracking::record_waypoints;
@@ -134,43 +134,6 @@ fn checker_settings(ctx: &Context, problem: &CaptureProblem, margin: Real, goal:
         approach_rad: Some(goal.approach),
         tree_energy: options.optimization.tree_energy,
     }
-}
-
-/// Seed offset of the tree to the grasp point ([`via_pre_grasp`]) from the attempt's own.
-pub const VIA_SEED_OFFSET: u64 = 1 << 32;
-
-/// A path to the grasp point entered through the pre-grasp point, and its vertex orientations:
-/// a tree to the grasp point itself (the checker's goal rule with the approach orientations,
-/// as a fixed grasp is planned), whose path is then spliced through the pre-grasp point
-/// ([`splice_via`]). Measured: a goal 8 cm upstream of the grasp point that no tree reached was
-/// in several problems reached this way. `None`: no tree path, or no vertex of it connects.
-fn via_pre_grasp(
-    ctx: &Context,
-    problem: &CaptureProblem,
-    frozen: &KinematicLayer,
-    margin: Real,
-    goal: &Goal,
-    termination: &crate::planning::Termination,
-    seed: u64,
-) -> Result<Option<(Vec<Point2>, Vec<Real>)>> {
-    if goal.pre == goal.grasp {
-        return Ok(None);
-    }
-    let at_grasp = Goal { t: goal.t, grasp: goal.grasp, velocity: goal.velocity, pre: goal.grasp, approach: goal.approach };
-    let checker = ArmChecker::new(frozen, checker_settings(ctx, problem, margin, &at_grasp))?;
-    let query = Problem::new(ctx.start_pose.ee, goal.grasp, problem.grasp.tolerance_m)?;
-    let solution = ctx.options.planner.solve(&query, &checker, termination, seed)?;
-    if solution.status != Status::Exact {
-        return Ok(None);
-    }
-    let mut path = solution.simplified_path.clone();
-    if let Some(p) = path.last_mut() {
-        *p = goal.grasp;
-    }
-    Ok(splice_via(&checker, &path, goal.pre).map(|path| {
-        let phis = checker.path_orientations(&path, ctx.start_pose.phi);
-        (path, phis)
-    }))
 }
 
 /// What the screen says of one candidate capture time.
@@ -585,17 +548,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             timings.tree += t_connect.elapsed().as_secs_f64();
             c
         };
-        // Else a tree to the grasp point itself, entered through the pre-grasp point
-        // (moving_connect.rs).
-        let via = if solution.status != Status::Exact && connected.is_none() {
-            let t_via = Instant::now();
-            let v = via_pre_grasp(&ctx, problem, &frozen, margin, &goal, &termination, seed.wrapping_add(VIA_SEED_OFFSET))?;
-            timings.tree += t_via.elapsed().as_secs_f64();
-            v
-        } else {
-            None
-        };
-        if solution.status != Status::Exact && connected.is_none() && via.is_none() {
+        if solution.status != Status::Exact && connected.is_none() {
             // A larger tree with the next seed, to a goal RETRY_TIME_STEP_S later (another
             // pre-grasp point and target pose).
             next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?.or(Some(t_cap));
@@ -613,21 +566,15 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             last = Some(plan);
             continue;
         }
-        let (path, phis) = match via {
-            Some(x) => x,
-            None => {
-                let mut path = connected.unwrap_or_else(|| solution.simplified_path.clone());
-                let mut phis = checker.path_orientations(&path, start_pose.phi);
-                if let Some(p) = path.last_mut() {
-                    *p = goal.pre;
-                }
-                if goal.pre != goal.grasp {
-                    path.push(goal.grasp);
-                    phis.push(*phis.last().unwrap_or(&start_pose.phi));
-                }
-                (path, phis)
-            }
-        };
+        let mut path = connected.unwrap_or_else(|| solution.simplified_path.clone());
+        let mut phis = checker.path_orientations(&path, start_pose.phi);
+        if let Some(p) = path.last_mut() {
+            *p = goal.pre;
+        }
+        if goal.pre != goal.grasp {
+            path.push(goal.grasp);
+            phis.push(*phis.last().unwrap_or(&start_pose.phi));
+        }
         plan.ee_path_kinematic = path.clone();
         plan.ee_path = path.clone();
         plan.summary.path_length_m = crate::planning::path_length(&path);
