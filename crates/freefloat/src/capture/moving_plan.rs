@@ -615,7 +615,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 next = screener.next_ok(needed, &straight)?;
                 plan.message = format!("capture at t = {t_cap} s: the path of {:.3} m needs {needed:.2} s at time_law.max_ee_speed_m_s", plan.summary.path_length_m);
                 tried.push((t_cap, "path too long"));
-            last = Some(plan);
+                last = Some(plan);
                 continue;
             }
             Err(None) => {
@@ -627,7 +627,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                     plan.summary.path_length_m, goal.velocity.norm()
                 );
                 tried.push((t_cap, "end speed"));
-            last = Some(plan);
+                last = Some(plan);
                 continue;
             }
         };
