@@ -247,7 +247,9 @@ def test_variant_table_is_one_structure() -> None:
     # The default set stays issue 5's four; issue 13's variants and ladder rungs follow them.
     assert list(ALL) == ["unoptimized", "resolved-rate", "multi-layer", "multi-layer-dp"]
     assert list(VARIANTS) == [*ALL, "paper", "rounding-only", "paper-hook", "paper-hook-eq12", "paper-tree", "rounding-energy"]
-    assert VARIANTS["paper"].overrides["optimization"]["keep_if_better"] is False
+    # The paper's greedy policy on orientation and on speed, each kept only when it lowers J.
+    assert VARIANTS["paper"].overrides["optimization"]["stages"] == ["greedy_policy", "greedy_timing"]
+    assert VARIANTS["paper"].overrides["optimization"]["keep_if_better"] is True
     assert VARIANTS["rounding-only"].overrides["optimization"]["stages"] == ["corner_rounding"]
     assert VARIANTS["resolved-rate"].overrides["tracking"] == {"method": "resolved_rate"}
     assert VARIANTS["multi-layer"].overrides == {"optimization": {"policy": "greedy"}}
@@ -277,10 +279,12 @@ def test_cli_end_to_end(tmp_path: Path) -> None:
     assert verdict.exit_code == 0, verdict.output
     data = json.loads((tmp_path / "v" / "metrics.json").read_text())
     assert data["comparable"] and data["candidate"] == "resolved-rate"
-    worse = [k for k in data["not_improved"] if not data["changes"][k]["unchanged"]]
-    same = [k for k in data["not_improved"] if data["changes"][k]["unchanged"]]
+    # The terminal names the metrics by their labels (metrics.json's), not their keys.
+    label = {m["key"]: m["label"] for m in data["metrics"]}
+    worse = [label[k] for k in data["not_improved"] if not data["changes"][k]["unchanged"]]
+    same = [label[k] for k in data["not_improved"] if data["changes"][k]["unchanged"]]
     assert "resolved-rate vs unoptimized: " in verdict.output
-    assert all(k in verdict.output for k in data["not_improved"])
+    assert all(label[k] in verdict.output for k in data["not_improved"])
     if worse:
         assert f"worse {', '.join(worse)}" in verdict.output
     if same:

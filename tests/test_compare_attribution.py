@@ -66,9 +66,10 @@ def test_parts_add_up_to_the_total_and_rounding_only_keeps_the_tree(written: tup
     tree = doc["attribution"]["variants"]["rounding-only"]["parts"][0]
     assert tree["part"] == ca.TREE_PART
     assert all(v == 0.0 for v in tree["change"].values()), tree
-    # The paper variant's tree is grown with the hooks: one stage, the greedy policy, no gate.
+    # The paper variant's tree is grown with the hooks; then the greedy policy on orientation and
+    # on speed.
     paper = doc["stages"]["paper"]
-    assert [s["stage"] for s in paper] == ["greedy_policy"]
+    assert [s["stage"] for s in paper] == ["greedy_policy", "greedy_timing"]
 
 
 def test_every_variant_has_its_stage_reports_and_a_computed_reason(written: tuple[Path, dict]) -> None:
@@ -87,6 +88,10 @@ def test_rejection_reasons_come_from_the_numbers() -> None:
     assert "disagree" in disagree.reason and "-25.0 %" in disagree.reason and "+52.8 %" in disagree.reason
     no_model = StageDecision("corner_rounding", "corner rounding", 0.875, 1.22, False, "")
     assert "no model of its own" in no_model.reason
+    # The torque layer of multi-layer on paper_capture (measured on main): its lattice model gives
+    # the plan it started from +inf and its choice 3.133, executed 3.47 -> 4.878. It has a model.
+    unscored = StageDecision("torque_layer", "torque layer", 3.47, 4.878, False, "", model_before=math.inf, model_after=3.133)
+    assert "no model of its own" not in unscored.reason and "no finite objective (inf)" in unscored.reason
     ungated = StageDecision("greedy_policy", "greedy", 1.0, 1.2, True, "", 2.0, 1.9, gated=False)
     assert ungated.verdict == "kept (no gate; raised the objective)"
 

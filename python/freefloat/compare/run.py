@@ -26,6 +26,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from freefloat import figure_style
 from freefloat.json_output import strict_json
 from freefloat.capture.planner import CaptureResult, CaptureScenario, load_capture_scenario, plan_capture
 from freefloat.capture.stages import plan_variants
@@ -64,8 +65,10 @@ class Variant:
 
 #: The paper's tree-side layers in the `paper` variant (docs/decisions.md, "The paper's
 #: multi-layer optimization"): eq. 12 as a tree cost term of this weight, and manipulability as a
-#: preference within this window of the reference orientation.
-PAPER_REPULSION_WEIGHT = 0.5
+#: preference within this window of the reference orientation. The weight was tuned on the 20
+#: generated problems of seed 1 (0.5 / 0.2 / 0.1 / 0.05: `paper` lowers all three on 13 / 14 /
+#: 15 / 15 of 17); each detour eq. 12 keeps is a corner of the path, where the torque peaks.
+PAPER_REPULSION_WEIGHT = 0.1
 PAPER_MANIPULABILITY_WINDOW_RAD = 0.35
 
 
@@ -73,7 +76,10 @@ def _paper_overrides(*, hook: bool = True, repulsion: bool = True, manipulabilit
                      greedy: bool = True) -> dict[str, Any]:
     """The `paper` variant's overrides, or a rung of its ablation ladder with the later layers off."""
     out: dict[str, Any] = {"tracking": {"corner_radius_m": 0.0}}
-    out["optimization"] = ({"policy": "greedy", "stages": ["greedy_policy"], "keep_if_better": False} if greedy
+    # The gate (keep a stage only when it lowers the executed objective J) guards against the
+    # orientation lattice's finite-difference model, which can disagree with the executed
+    # spline (docs/decisions.md).
+    out["optimization"] = ({"policy": "greedy", "stages": ["greedy_policy", "greedy_timing"], "keep_if_better": True} if greedy
                            else {"policy": "none"})
     out["optimization"]["tree_energy"] = {"enabled": hook}
     if repulsion:
@@ -97,7 +103,7 @@ def _variants() -> dict[str, Variant]:
         Variant("multi-layer-dp", "multi-layer (DP)", "corner rounding, post-hoc energy layer, torque layer (DP), each kept only when it lowers J",
                 {"optimization": {"policy": "dp"}}, "tab:orange", "orange dashed", "--"),
         Variant("paper", "paper's layers", "the paper's layers in the paper's places: energy hook in tree growth, eq. 12 in the tree cost, "
-                "manipulability preference, greedy policy of eqs. 15-16; no corner rounding, no keep-if-better gate",
+                "manipulability preference near singularities, greedy policy of eqs. 15-16 on orientation and on speed; no corner rounding",
                 _paper_overrides(), "tab:green", "green"),
         Variant("rounding-only", "corner rounding only", "the 0.1 m corner arcs alone (kept only when they lower J)",
                 {"optimization": {"policy": "greedy", "stages": ["corner_rounding"]}}, "tab:purple", "purple dotted", ":"),
@@ -166,6 +172,18 @@ def _tree_key(overrides: dict[str, Any]) -> str:
     tree = {k: v for k, v in overrides.items() if k not in ("tracking", "time_law", "simulation", "optimization")}
     tree["tree_energy"] = overrides.get("optimization", {}).get("tree_energy")
     return json.dumps(tree, sort_keys=True)
+
+
+#: The timings of the tree phase (the tree and the checks it makes): a variant that shares its
+#: group's tree spends none of them.
+TREE_TIMINGS = ("tree", "clearance", "kinematic")
+
+
+def tree_owners(names: Sequence[str]) -> dict[str, str]:
+    """Per variant, the variant that grew the tree it uses: the first of ``names`` with the same
+    tree options (:func:`_plan_by_tree` plans the groups so)."""
+    first: dict[str, str] = {}
+    return {n: first.setdefault(_tree_key(VARIANTS[n].overrides), n) for n in names}
 
 
 def _plan_by_tree(sc: CaptureScenario, names: Sequence[str], seed: int | None,
@@ -304,6 +322,12 @@ class Comparison:
             if r.result is not None:
                 keys.update(dict.fromkeys(r.result.timings_s))
         return list(keys)
+
+    def tree_grown_by(self, variant: str, key: str) -> str | None:
+        """For a tree-phase timing (``tree``, ``clearance``, ``kinematic``) of a variant that
+        shared another variant's tree: that variant (this one spent none of it); else None."""
+        owner = tree_owners(list(self.runs))[variant]
+        return owner if key in TREE_TIMINGS and owner != variant else None
 
     def value(self, variant: str, key: str) -> float:
         return self.runs[variant].metrics.get(key, math.nan)
@@ -480,6 +504,13 @@ class Comparison:
             parts.append("--no-figures")
         if not gif:
             parts.append("--no-gif")
+        opts = figure_style.current()  # the figure options the output is written with
+        if opts.formats != figure_style.FigureOptions().formats:
+            parts += ["--format", ",".join(opts.formats)]
+        if opts.dpi != figure_style.DEFAULT_DPI:
+            parts += ["--dpi", str(opts.dpi)]
+        if not opts.titles:
+            parts.append("--no-titles")
         return shlex.join(parts)
 
     # ---- files ----

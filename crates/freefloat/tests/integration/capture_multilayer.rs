@@ -358,6 +358,7 @@ fn the_modelled_energy_of_a_tracked_path_is_its_executed_kinetic_energy_integral
         theta0: tracked.theta0.clone(),
         dtheta0_ds: tracked.dtheta0_ds.clone(),
         law: TimeLaw::new(*tracked.s.last().unwrap(), &law_options).unwrap(),
+        warp: None,
     };
     let traj = sample_trajectory(&reference, 0.005).unwrap();
     let robot = &layer.robot;
@@ -457,4 +458,101 @@ fn bad_optimization_values_name_the_key_path() {
         let err = read_capture(&spec.to_string()).unwrap_err().to_string();
         assert!(err.contains(field), "{key}: {err}");
     }
+}
+
+#[test]
+fn the_greedy_timing_model_is_the_executed_motion_and_its_choice_lowers_all_three() {
+    // The greedy timing (eqs. 15-16 on the speed at each waypoint) against what the time warp
+    // executes: its model τ = A s̈ + B ṡ² at the unchanged profile against the free-floating
+    // inverse dynamics of the sampled trajectory (the oracle), and its choice, executed, against
+    // the unwarped motion on the same path and duration.
+    use freefloat::layers::greedy_timing::TimingModel;
+    let plan = run(&paper_capture());
+    let layer = paper_layer();
+    let checker = paper_checker(&layer);
+    let (tracked, _) = tracked_start(&checker, &plan.ee_path_kinematic);
+    let make = |warp| Reference {
+        arm: &layer,
+        spline: tracked.spline.clone(),
+        s: tracked.s.clone(),
+        theta0: tracked.theta0.clone(),
+        dtheta0_ds: tracked.dtheta0_ds.clone(),
+        law: TimeLaw::new(*tracked.s.last().unwrap(), &TimeLawOptions::default()).unwrap(),
+        warp,
+    };
+    let metrics = |r: &Reference<'_>| {
+        let traj = sample_trajectory(r, 0.005).unwrap();
+        let n = layer.robot.n_joints();
+        let nv = layer.robot.nv();
+        let peak = traj.tau.iter().fold(0.0, |m: Real, x| m.max(x.abs()));
+        let sq: Vec<Real> = traj.tau.chunks(n).map(|t| t.iter().map(|x| x * x).sum()).collect();
+        let integral: Real = (1..traj.t.len())
+            .map(|i| 0.5 * (traj.t[i] - traj.t[i - 1]) * (sq[i] + sq[i - 1]))
+            .sum();
+        let omega = traj.v.chunks(nv).fold(0.0, |m: Real, v| m.max(v[2].abs()));
+        (peak, integral, omega, *traj.t.last().unwrap(), traj.s.clone())
+    };
+    let plain = make(None);
+    let model = TimingModel::new(&plain, 1.0, 1.0).unwrap();
+    let unchanged = model.metrics(&vec![1.0; model.knots().len()]).unwrap();
+    let (peak, integral, omega, duration, _) = metrics(&plain);
+    for (m, x) in [(unchanged.peak_tau, peak), (unchanged.tau_squared, integral), (unchanged.peak_omega, omega)] {
+        // The model's grid (4 points between waypoints) against 5 ms samples.
+        assert!((m - x).abs() <= 0.03 * x, "model {m} vs executed {x}");
+    }
+    let choice = model.choose();
+    // Its own objective: never above the unchanged profile's, and all three lower when it moves.
+    assert!(choice.score <= 1.0 + 1e-12, "{}", choice.score);
+    let warp = choice.warp.clone().expect("paper_capture's path has speed to redistribute");
+    assert!(choice.after.peak_tau < choice.before.peak_tau);
+    assert!(choice.after.tau_squared < choice.before.tau_squared);
+    assert!(choice.after.peak_omega < choice.before.peak_omega);
+    let (p2, i2, o2, d2, s2) = metrics(&make(Some(warp)));
+    assert!((d2 - duration).abs() < 1e-9, "the warp keeps the duration: {d2} vs {duration}");
+    assert!(s2.windows(2).all(|w| w[1] >= w[0]) && (s2.last().unwrap() - tracked.s.last().unwrap()).abs() < 1e-9);
+    assert!(p2 < peak && i2 < integral && o2 < omega, "executed {p2} {i2} {o2} vs {peak} {integral} {omega}");
+}
+
+#[test]
+fn the_manipulability_preference_keeps_the_nearest_orientation_away_from_singularities() {
+    // With the preference on, a node whose nearest feasible orientation is comfortably regular
+    // (manipulability ≥ 5× the threshold) keeps it; only near a singularity does the node move
+    // to the best orientation of the window.
+    use freefloat::layers::kinematic::PREFERENCE_NEAR_SINGULAR;
+    let plain = paper_layer();
+    let mut preferring = paper_layer();
+    preferring.options.manipulability_window_rad = 0.35;
+    let (a, b) = (paper_checker(&plain), paper_checker(&preferring));
+    let mut data = plain.data();
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let limit = PREFERENCE_NEAR_SINGULAR * plain.options.manipulability_threshold;
+    let (mut kept, mut near, mut moved) = (0, 0, 0);
+    // Points in the bounds, half of them near the arm's full reach (where it is near stretched).
+    let base = plain.arm.pose(Point2::origin(), 0.0, &Q_START).base;
+    let (_, reach) = plain.arm.reach_annulus();
+    for i in 0..600 {
+        let p = if i % 2 == 0 {
+            Point2::new(rng.random_range(0.4..2.3), rng.random_range(-1.2..1.0))
+        } else {
+            let (r, a): (Real, Real) = (rng.random_range(0.85..1.0) * reach, rng.random_range(-1.0..1.0));
+            base + Vector2::new(r * a.cos(), r * a.sin())
+        };
+        let (Ok(ca), Ok(cb)) = (a.node(&p), b.node(&p)) else {
+            continue;
+        };
+        let m = plain.candidate_manipulability(&mut data, &ca);
+        if m >= limit {
+            assert_eq!(ca.phi, cb.phi, "a regular node keeps its orientation at {p:?}");
+            kept += 1;
+        } else {
+            near += 1;
+            if ca.phi != cb.phi {
+                moved += 1;
+            }
+        }
+    }
+    assert!(kept > 100, "{kept} regular nodes");
+    // Near-singular nearest orientations are rare here (measured: 1 in 325 feasible nodes, none
+    // away from full reach): the preference seldom acts; where it does, it may move the node.
+    assert!(near < kept / 20, "{near} near-singular of {kept}; moved {moved}");
 }
