@@ -299,6 +299,11 @@ fn moving_target_input_errors_name_the_key() {
     assert!(e.contains("target.obstacles[1]"), "{e}");
     let e = err(&|s| s["target"]["spin"] = json!(1.0));
     assert!(e.contains("target") && e.contains("spin"), "{e}");
+    // The dynamic stages cannot time a moving end: the refusal says why.
+    for policy in ["greedy", "dp"] {
+        let e = err(&|s| s["optimization"] = json!({"policy": policy}));
+        assert!(e.contains("optimization.policy") && e.contains(policy) && e.contains("rest-to-rest"), "{e}");
+    }
 }
 
 #[test]
