@@ -16,34 +16,40 @@ from capture_helpers import ROOT
 PAPER = ROOT / "scenarios" / "paper_capture.toml"
 
 
-OTHER_BRANCH = pytest.mark.xfail(strict=True, reason=(
-    "issue 12 not done: every clear grasp configuration at the predicted attitude is on the other "
-    "elbow branch than the start's, and the planner keeps the start's branch (docs/decisions.md)"))
+TRACKING_FAILS = pytest.mark.xfail(strict=True, reason=(
+    "issue 12 not done: (1.6, 0.0) with seed 0 reaches the grasp on the third tree through an elbow-branch "
+    "switch and ends tracking_failed: the tracked base attitude leaves what the tree's prediction and margin "
+    "cover (measured at c0b9e94: -0.14 rad on the last segment, where every continuous configuration keeps "
+    "0.04 m of the 0.05 m d_safe); seeds 1 and 2 and the other two points plan exact "
+    "(benches/moved_grasp_points.py)"))
+
+#: One plan per point in `make test` (seed 0: the scenario's seed is 1, so none was tuned for);
+#: every point with seeds 0-2 is benches/moved_grasp_points.py (9 plans, ~25 s of CPU).
+POINTS = [(1.5, 0.5), pytest.param((1.6, 0.0), marks=TRACKING_FAILS), (1.2, 0.6)]
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-@pytest.mark.parametrize("point", [(1.5, 0.5), pytest.param((1.6, 0.0), marks=OTHER_BRANCH), pytest.param((1.2, 0.6), marks=OTHER_BRANCH)])
-def test_moved_grasp_points_plan_exact(point: tuple[float, float], seed: int) -> None:
+def check_moved_point(point: tuple[float, float], seed: int) -> str:
+    """Plans paper_capture with the grasp moved to `point`; '' when the plan is exact and passes
+    the result checks, else what failed."""
     sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": list(point)})
     result = ff.plan_capture(sc, seed=seed)
-    assert result.status == "exact", result.message
+    if result.status != "exact":
+        return f"{result.status}: {result.message}"
     s = result.summary
-    assert s["goal_error_m"] <= 1e-3
     check = sc.check_trajectory(result.trajectory.q)
-    assert check.collisions == [] and check.joint_limits_ok
-    assert check.min_clearance.min() >= sc.file.clearance.d_safe_m
-    assert np.linalg.norm(result.trajectory.ee[-1] - np.array(point)) <= 1e-3
-    assert s["sim_goal_error_m"] <= 1e-3
+    failed = [name for name, ok in (
+        ("goal error", s["goal_error_m"] <= 1e-3),
+        ("collisions", check.collisions == [] and check.joint_limits_ok),
+        ("clearance", check.min_clearance.min() >= sc.file.clearance.d_safe_m),
+        ("final point", np.linalg.norm(result.trajectory.ee[-1] - np.array(point)) <= 1e-3),
+        ("open-loop goal error", s["sim_goal_error_m"] <= 1e-3)) if not ok]
+    return ", ".join(failed)
 
 
-@pytest.mark.parametrize("point", [(1.6, 0.0), (1.2, 0.6)])
-def test_grasp_points_only_reachable_on_the_other_branch_say_so(point: tuple[float, float]) -> None:
-    sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": list(point)}, planner={"max_iterations": 300})
-    result = ff.plan_capture(sc, seed=0)
-    assert result.status in ("no_solution", "timeout")
-    assert "[other_branch]" in result.message and "closest tree node" in result.message
-    s = result.summary_dict()
-    assert s["stopping_stage"] == "tree" and s["closest_approach_m"] > 1e-3 and sum(s["pruned_by_reason"].values()) > 0
+@pytest.mark.parametrize("point", POINTS)
+def test_moved_grasp_points_plan_exact(point: tuple[float, float]) -> None:
+    failed = check_moved_point(point, seed=0)
+    assert failed == ""
 
 
 def test_every_status_has_a_stopping_stage() -> None:
@@ -52,3 +58,22 @@ def test_every_status_has_a_stopping_stage() -> None:
     from freefloat.capture.planner import STATUSES, STOPPING_STAGE
 
     assert set(STOPPING_STAGE) == set(STATUSES)
+
+
+def test_a_switching_plan_skips_the_one_branch_stages_and_stays_exact() -> None:
+    """(1.2, 0.6) is clear only on the other elbow branch: the plan switches branch (the elbow
+    joint changes sign along the trajectory), corner rounding runs, and the energy and torque
+    stages, whose models hold one branch, report that they were skipped instead of optimizing
+    the wrong branch (docs/decisions.md, "A branch switch only after a tree without a path")."""
+    sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": [1.2, 0.6]}, optimization={"policy": "dp"})
+    result = ff.plan_capture(sc, seed=0)
+    assert result.status == "exact", result.message
+    q2 = result.trajectory.q[:, 4]
+    assert q2.min() < -0.1 and q2.max() > 0.1
+    check = sc.check_trajectory(result.trajectory.q)
+    assert check.collisions == [] and check.min_clearance.min() >= sc.file.clearance.d_safe_m
+    assert result.summary["sim_goal_error_m"] <= 1e-3
+    stages = {s["name"]: s for s in result.stages}
+    assert stages["corner_rounding"]["detail"].startswith("arcs")
+    for name in ("energy_layer", "torque_layer"):
+        assert stages[name]["detail"].startswith("skipped: the path switches elbow branch") and not stages[name]["kept"]

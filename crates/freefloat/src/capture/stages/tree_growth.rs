@@ -14,6 +14,7 @@ use crate::capture::outcome::{Outcome, Stop};
 use crate::capture::result::{CapturePlan, CaptureStatus, Timings, TreeOutput};
 use crate::error::Result;
 use crate::layers::arm_checker::ArmCheckerSettings;
+use crate::layers::tracking::VertexChart;
 use crate::layers::{ArmChecker, PruneReason};
 use crate::math::{Point2, Real};
 use crate::planning::{Problem, Solution, Status};
@@ -21,12 +22,14 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// What distinguishes the attempts' trees: the seed, the checker margin and the iteration budget.
+/// What distinguishes the attempts' trees: the seed, the checker margin, the iteration budget
+/// and whether edges may switch elbow branch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub(crate) struct TreeKey {
     pub seed: u64,
     pub margin_bits: u64,
     pub max_iterations: Option<u64>,
+    pub branch_switch: bool,
 }
 
 /// One attempt's inputs to the tree stage.
@@ -37,8 +40,19 @@ pub(crate) struct AttemptSettings {
     pub seed: u64,
     /// Checker margin (m).
     pub margin: Real,
-    /// Attempts before this one whose tree missed the grasp (each doubles the budget).
+    /// Attempts before this one whose tree missed the grasp (each doubles the budget; after
+    /// one, edges may switch elbow branch: [`AttemptSettings::branch_switch`]).
     pub tree_failures: u32,
+}
+
+impl AttemptSettings {
+    /// Edges of this attempt's tree may switch elbow branch: only after a tree without a path.
+    /// A path on the start's branch needs no chart change in tracking and keeps every dynamic
+    /// layer's one-branch model valid, so it is looked for first (docs/decisions.md, "A branch
+    /// switch only after a tree without a path").
+    pub fn branch_switch(&self) -> bool {
+        self.tree_failures > 0
+    }
 }
 
 /// A grown tree: the planner's solution, the checker after it, and what it cost (s).
@@ -79,6 +93,9 @@ pub(crate) struct Grown<'c> {
     pub checker: ArmChecker<'c>,
     pub path: Vec<Point2>,
     pub phis: Vec<Real>,
+    /// Each vertex's branch and elbow coordinates: where the tree switched elbow branch,
+    /// tracking switches too ([`crate::layers::elbow_chart`]).
+    pub charts: Vec<VertexChart>,
 }
 
 /// Grows the attempt's tree (or takes a copy of the one `cache` holds for it) into `plan`
@@ -103,6 +120,7 @@ pub(crate) fn grow<'c>(
         seed: attempt.seed,
         margin_bits: attempt.margin.to_bits(),
         max_iterations: termination.max_iterations,
+        branch_switch: attempt.branch_switch(),
     };
     let cached = cache.and_then(|c| c.get(&key));
     // A tree taken from the cache cost this run nothing: its layer times are not added.
@@ -110,7 +128,10 @@ pub(crate) fn grow<'c>(
     let grown = match cached {
         Some(t) => t,
         None => {
-            let checker = ArmChecker::new(&ctx.prep.layer, checker_settings(ctx, options, attempt.margin))?;
+            let checker = ArmChecker::new(
+                &ctx.prep.layer,
+                checker_settings(ctx, options, attempt.margin, attempt.branch_switch()),
+            )?;
             let query = Problem::new(ctx.start_pose.ee, g.point, g.tolerance_m)?;
             let t_plan = Instant::now();
             let solution = options
@@ -196,7 +217,8 @@ pub(crate) fn grow<'c>(
                 pruned_counts(&plan.pruned)
             );
             plan.ee_path = solution.path.clone();
-            message += &branch_note(ctx, options, checker.body_threshold());
+            let switch = attempt.branch_switch();
+            message += &branch_note(ctx, options, checker.body_threshold(), switch);
             // Another seed grows another (larger) tree: retry while attempts are left; a
             // planner time limit that ran out ends the capture.
             return Ok(Outcome::Stop(if timed_out {
@@ -209,15 +231,23 @@ pub(crate) fn grow<'c>(
     let path = solution.simplified_path;
     plan.ee_path_kinematic = path.clone();
     let phis = checker.path_orientations(&path, ctx.start_pose.phi);
+    let charts = checker.path_charts(&path);
     Ok(Outcome::Done(Grown {
         checker,
         path,
         phis,
+        charts,
     }))
 }
 
-/// The whole-arm checker's settings for an attempt with `margin` (m).
-fn checker_settings(ctx: &Context, options: &CaptureOptions, margin: Real) -> ArmCheckerSettings {
+/// The whole-arm checker's settings for an attempt with `margin` (m), edges switching elbow
+/// branch when `branch_switch`.
+fn checker_settings(
+    ctx: &Context,
+    options: &CaptureOptions,
+    margin: Real,
+    branch_switch: bool,
+) -> ArmCheckerSettings {
     let prep = &ctx.prep;
     let g = &ctx.problem.grasp;
     ArmCheckerSettings {
@@ -242,6 +272,7 @@ fn checker_settings(ctx: &Context, options: &CaptureOptions, margin: Real) -> Ar
         grasp_tolerance_m: g.tolerance_m,
         approach_rad: g.approach_rad,
         tree_energy: options.optimization.tree_energy,
+        branch_switch,
     }
 }
 
@@ -290,14 +321,26 @@ fn goal_explanation(ctx: &Context, options: &CaptureOptions, d_safe: Real) -> St
 /// What the grasp point's reachability says about a tree that did not reach it: empty when it
 /// has a configuration the checker accepts on the start's elbow branch (the tree could have
 /// connected), else why not.
-fn branch_note(ctx: &Context, options: &CaptureOptions, threshold: Real) -> String {
+fn branch_note(
+    ctx: &Context,
+    options: &CaptureOptions,
+    threshold: Real,
+    branch_switch: bool,
+) -> String {
+    let tree = if !crate::layers::elbow_chart::has_elbow_chart(&ctx.prep.layer.arm) {
+        "the planner keeps the start's branch (a branch switch needs the 3-joint elbow chart)"
+    } else if branch_switch {
+        "no edge of the tree that switches branch reached one"
+    } else {
+        "this tree kept the start's branch (trees after one without a path may switch branch)"
+    };
     let problem = &ctx.problem;
     match crate::capture::reachability::goal_reachability(problem, options, problem.grasp.point, threshold)
     {
         Ok(r) if r.at_predicted > 0 && r.at_predicted_start_branch == 0 => format!(
             "; every configuration of the grasp point that keeps every body {threshold} m clear \
              at its predicted attitude ({} of {} orientations) is on the other elbow branch than \
-             the start's, and the planner keeps the start's branch [other_branch]",
+             the start's, and {tree} [other_branch]",
             r.at_predicted, r.orientation_samples
         ),
         Ok(r) if r.at_predicted == 0 && r.at_any > 0 => format!(
