@@ -2,10 +2,14 @@
 //!
 //! 1. **Capture times.** The candidate times of `target.capture_window_s` are screened: the grasp
 //!    point at `T` must lie in the reach annulus, move no faster than
-//!    `time_law.max_ee_speed_m_s`, have its end effector and its pre-grasp point `d_safe` clear of
-//!    every obstacle (the target's placed at `T`), and have a clear, non-singular configuration
-//!    with the end-effector orientation within `approach_tolerance_rad` of the grasp direction
-//!    (the whole-arm checker's goal rule, with the target frozen at `T`).
+//!    `time_law.max_ee_speed_m_s`, the target frozen at `T` must keep the arm's start posture
+//!    `d_safe + margin + δ` clear (else no tree motion leaves the start), the grasp point must be
+//!    `d_safe` clear and have a clear, non-singular configuration with the end-effector
+//!    orientation within `approach_tolerance_rad` of the grasp direction (the whole-arm
+//!    checker's goal rule at the margin of the coming attempt, target frozen at `T`), and so must
+//!    the pre-grasp point of a final segment of `approach_length_m`, or else of one of
+//!    [`APPROACH_FRACTIONS`] of it (a grasp point moving against its grasp direction puts the
+//!    full segment's pre-grasp point at the target's face).
 //! 2. **Path.** For the earliest screened `T` the motion can reach, the tree (unchanged, with the
 //!    whole-arm checker) plans the end-effector path to the *pre-grasp* point
 //!    `p_pre = g(T) − approach_length v̂_g(T)` in the world where the target's obstacles stand
@@ -22,11 +26,18 @@
 //!    ([`super::moving_check`]). `exact` also needs the end effector within `grasp.tolerance_m`
 //!    and its velocity within `target.velocity_tolerance_m_s` of the grasp point's at `T`, in the
 //!    trajectory and in the forward simulation of the written torques.
+//! 5. **Retries.** Each goal is a capture time: a tree that misses the pre-grasp point (and
+//!    cannot be connected to it, [`super::moving_connect`]), a tracking failure, a collision
+//!    (with a doubled margin) and a relative speed above the tolerance (after which only
+//!    full-length final segments are screened) move on to a later time. An attempt (one
+//!    iteration budget) tries [`TIMES_PER_ATTEMPT`] times before the next doubles the budget.
+//!    A failure's message lists every capture time tried and why it failed.
 //!
 //! Why not a space-time tree: docs/decisions.md ("Capture of a moving target").
 
 use super::context::Context;
 use super::moving_check::{check_moving_between, check_moving_samples};
+use super::moving_connect::connect_to_goal;
 use super::options::CaptureOptions;
 use super::stages::final_check::verdict as final_verdict;
 use super::stages::tracking::record_waypoints;
@@ -54,6 +65,12 @@ pub const RETIME_ROUNDS: usize = 6;
 /// point (s): a goal and a target pose different enough to matter.
 pub const RETRY_TIME_STEP_S: Real = 2.0;
 
+/// Capture times one attempt (one iteration budget and margin) tries: a tree that misses the
+/// pre-grasp point moves to the next capture time with the same budget, since a goal elsewhere
+/// (another pre-grasp point, another target pose) is more often reached than the same goal
+/// with a larger tree (docs/decisions.md, "Capture of a moving target").
+pub const TIMES_PER_ATTEMPT: u32 = 3;
+
 /// The goal of one capture time.
 struct Goal {
     t: Real,
@@ -63,11 +80,19 @@ struct Goal {
     approach: [Real; 2],
 }
 
-fn goal_at(target: &Target, t: Real) -> Goal {
+/// Fractions of `approach_length_m` the screen tries, longest first: where the full segment's
+/// pre-grasp point is blocked or has no clear configuration (a grasp point moving against its
+/// grasp direction puts the pre-grasp point towards the target's face), a shorter final segment
+/// often is clear; the relative speed at capture (the segment's tangent error times the grasp
+/// speed) is checked as always.
+pub const APPROACH_FRACTIONS: [Real; 3] = [1.0, 0.5, 0.25];
+
+/// The goal at `t` with a final segment of `length` m.
+fn goal_at(target: &Target, t: Real, length: Real) -> Goal {
     let st = target.state_at(t);
     let speed = st.grasp_velocity.norm();
     let pre = if speed > 0.0 {
-        st.grasp - st.grasp_velocity * (target.approach_length / speed)
+        st.grasp - st.grasp_velocity * (length / speed)
     } else {
         st.grasp
     };
@@ -121,6 +146,7 @@ enum Verdict {
     TooFast,
     EeBlocked,
     NoConfiguration,
+    StartBlocked,
 }
 
 /// The screen of the candidate capture times (module documentation, step 1), evaluated lazily
@@ -132,54 +158,107 @@ struct Screener<'a> {
     target: &'a Target,
     times: Vec<Real>,
     verdicts: Vec<Option<Verdict>>,
+    /// The final segment's length of each time that passed (m).
+    lengths: Vec<Real>,
+    /// How many of [`APPROACH_FRACTIONS`] the screen tries.
+    fractions: usize,
+    /// The checker margin the verdicts were computed with (m): the screen asks what the tree
+    /// of the next attempt will ask, and a doubled margin clears the cache.
+    margin: Real,
 }
 
 impl<'a> Screener<'a> {
     fn new(ctx: &'a Context, problem: &'a CaptureProblem, target: &'a Target) -> Self {
         let times = target.capture_times();
         let verdicts = vec![None; times.len()];
-        Screener { ctx, problem, target, times, verdicts }
+        let lengths = vec![target.approach_length; times.len()];
+        Screener { ctx, problem, target, times, verdicts, lengths, fractions: APPROACH_FRACTIONS.len(), margin: ctx.options.checker.margin_m }
+    }
+
+    /// Screens full-length final segments only from now on.
+    fn full_length_only(&mut self) {
+        if self.fractions > 1 {
+            self.fractions = 1;
+            self.verdicts.iter_mut().for_each(|v| *v = None);
+        }
+    }
+
+    /// Screens with checker margin `margin` (m) from now on.
+    fn set_margin(&mut self, margin: Real) {
+        if margin != self.margin {
+            self.margin = margin;
+            self.verdicts.iter_mut().for_each(|v| *v = None);
+        }
     }
 
     fn verdict(&mut self, i: usize) -> Result<Verdict> {
         if let Some(v) = self.verdicts[i] {
             return Ok(v);
         }
-        let v = self.evaluate(self.times[i])?;
+        let (v, length) = self.evaluate(self.times[i])?;
         self.verdicts[i] = Some(v);
+        self.lengths[i] = length;
         Ok(v)
     }
 
-    fn evaluate(&self, t: Real) -> Result<Verdict> {
+    /// The goal of the screened time `t` (one of the window's times), with its final segment.
+    fn goal(&self, t: Real) -> Goal {
+        let length = self.times.iter().position(|&x| x == t).map_or(self.target.approach_length, |i| self.lengths[i]);
+        goal_at(self.target, t, length)
+    }
+
+    /// The verdict at `t` and the final segment's length it holds for (m).
+    fn evaluate(&self, t: Real) -> Result<(Verdict, Real)> {
         let (ctx, problem, target) = (self.ctx, self.problem, self.target);
         let options = &ctx.options;
         let layer = &ctx.prep.layer;
+        let full = target.approach_length;
         let (r_min, r_max) = layer.arm.reach_annulus();
-        let goal = goal_at(target, t);
-        let r = (goal.grasp - layer.com).norm();
-        if r > r_max || r < r_min || (goal.pre - layer.com).norm() > r_max {
-            return Ok(Verdict::OutOfReach);
+        let at_grasp = goal_at(target, t, 0.0);
+        let r = (at_grasp.grasp - layer.com).norm();
+        if r > r_max || r < r_min {
+            return Ok((Verdict::OutOfReach, full));
         }
-        if goal.velocity.norm() > max_speed(options) {
-            return Ok(Verdict::TooFast);
+        if at_grasp.velocity.norm() > max_speed(options) {
+            return Ok((Verdict::TooFast, full));
+        }
+        // The tree starts from the start configuration in the world frozen at `t`: a target
+        // that stands on the arm's start posture then (it drifts or turns there) blocks every
+        // motion out of the start.
+        let d_safe = options.clearance.d_safe_m;
+        let at_t = target.arm_obstacles_at(t)?;
+        let threshold = d_safe + self.margin + options.checker.delta_m;
+        if at_t.closest(&layer.arm, &ctx.start_pose).is_some_and(|c| c.distance < threshold && c.obstacle < at_t.len()) {
+            return Ok((Verdict::StartBlocked, full));
         }
         let frozen = frozen_layer(problem, options, layer.com, target, t)?;
         let base = layer.arm.base_for(&layer.com, ctx.prep.theta_start, &ctx.prep.q_start);
-        let d_safe = options.clearance.d_safe_m;
         let ee_clear = |p: &Point2| frozen.obstacles.point_distance(p, &base, ctx.prep.theta_start) >= d_safe;
-        if !(ee_clear(&goal.grasp) && ee_clear(&goal.pre)) {
-            return Ok(Verdict::EeBlocked);
+        if !ee_clear(&at_grasp.grasp) {
+            return Ok((Verdict::EeBlocked, full));
         }
         // The whole-arm checker's goal rule at the grasp point and at the pre-grasp point (the
         // tree's goal), with the approach orientations, on the start's elbow branch (the tree's
         // motions keep it).
-        let mut at_grasp = goal_at(target, t);
-        at_grasp.pre = at_grasp.grasp;
         let clear = |g: &Goal| -> Result<bool> {
-            let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, options.checker.margin_m, g))?;
+            let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, self.margin, g))?;
             Ok(checker.goal_configurations(&g.pre).iter().any(|c| c.branch == ctx.branch))
         };
-        Ok(if clear(&at_grasp)? && clear(&goal)? { Verdict::Ok } else { Verdict::NoConfiguration })
+        if !clear(&at_grasp)? {
+            return Ok((Verdict::NoConfiguration, full));
+        }
+        let mut verdict = Verdict::EeBlocked;
+        for &fraction in &APPROACH_FRACTIONS[..self.fractions] {
+            let goal = goal_at(target, t, fraction * full);
+            if (goal.pre - layer.com).norm() > r_max || !ee_clear(&goal.pre) {
+                continue;
+            }
+            if clear(&goal)? {
+                return Ok((Verdict::Ok, fraction * full));
+            }
+            verdict = Verdict::NoConfiguration;
+        }
+        Ok((verdict, full))
     }
 
     /// The first clear time `≥ from` that also satisfies `admissible` (checked before the
@@ -198,8 +277,8 @@ impl<'a> Screener<'a> {
     }
 
     /// Counts of every verdict over the whole window (screens what is left).
-    fn counts(&mut self) -> Result<[usize; 5]> {
-        let mut c = [0usize; 5];
+    fn counts(&mut self) -> Result<[usize; 6]> {
+        let mut c = [0usize; 6];
         for i in 0..self.times.len() {
             c[self.verdict(i)? as usize] += 1;
         }
@@ -349,13 +428,13 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
     let n_times = screener.times.len();
     // Earliest time the end effector could get there at the allowed speed (the rest-to-rest
     // duration of the straight line): a first guess, corrected once the path is known.
-    let straight = |t: Real| 1.875 * (goal_at(target, t).grasp - start_pose.ee).norm() / v_max <= t;
+    let straight = |t: Real| 1.875 * (target.state_at(t).grasp - start_pose.ee).norm() / v_max <= t;
     let t_screen = Instant::now();
     let first = screener.next_ok(0.0, &straight)?;
     timings.kinematic += t_screen.elapsed().as_secs_f64();
     if first.is_none() {
         let t_screen = Instant::now();
-        let [ok, out_of_reach, too_fast, ee_blocked, no_configuration] = screener.counts()?;
+        let [ok, out_of_reach, too_fast, ee_blocked, no_configuration, start_blocked] = screener.counts()?;
         timings.kinematic += t_screen.elapsed().as_secs_f64();
         if ok == 0 {
             let msg = format!(
@@ -364,11 +443,13 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                  outside the reach annulus, {too_fast} moving faster than \
                  time_law.max_ee_speed_m_s = {v_max} m/s, {ee_blocked} with the end effector or \
                  its pre-grasp point closer than d_safe to an obstacle, {no_configuration} without a \
-                 clear configuration within target.approach_tolerance_rad of the grasp direction",
+                 clear configuration within target.approach_tolerance_rad of the grasp direction, \
+                 {start_blocked} with the target then closer to the arm's start posture than \
+                 d_safe + checker margin + delta",
                 target.step
             );
             // Too fast wherever it is in reach: the spin (or drift) is the reason.
-            let status = if too_fast > 0 && ee_blocked + no_configuration == 0 {
+            let status = if too_fast > 0 && ee_blocked + no_configuration + start_blocked == 0 {
                 CaptureStatus::LimitsViolated
             } else {
                 CaptureStatus::UnreachableGoal
@@ -390,6 +471,11 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
     let mut rounds = 0usize;
     let mut stretch = 1.0;
     let mut tree_failures: u32 = 0;
+    // Trees grown (each its own seed) and misses in the current attempt.
+    let mut trees: u64 = 0;
+    let mut misses: u32 = 0;
+    // (capture time, why it failed) of every round, for the final message.
+    let mut tried: Vec<(Real, &str)> = Vec::new();
     while attempt < options.checker.max_attempts && rounds <= RETIME_ROUNDS {
         let Some(t_cap) = next else { break };
         if let Some(t) = over_time() {
@@ -398,13 +484,15 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             plan.message = format!("the capture ran {t:.3} s, past time_limit_s = {} s", options.time_limit_s.unwrap_or(Real::INFINITY));
             return finish(plan, timings);
         }
-        let goal = goal_at(target, t_cap);
+        let goal = screener.goal(t_cap);
         let frozen = frozen_layer(problem, options, layer.com, target, t_cap)?;
         let checker = ArmChecker::new(&frozen, checker_settings(&ctx, problem, margin, &goal))?;
-        let seed = options.seed.wrapping_add(attempt as u64);
+        let seed = options.seed.wrapping_add(trees);
+        trees += 1;
         let query = Problem::new(start_pose.ee, goal.pre, problem.grasp.tolerance_m)?;
         let t_plan = Instant::now();
-        // A retry after a tree without a path doubles the iteration budget (as plan.rs does).
+        // Each attempt whose trees all missed doubles the next one's iteration budget (as
+        // plan.rs does after a miss).
         let mut termination = options.termination;
         if let Some(n) = termination.max_iterations.filter(|_| tree_failures > 0) {
             termination.max_iterations = Some(n.saturating_mul(1 << tree_failures.min(6)));
@@ -436,6 +524,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             );
             next = screener.next_ok(t_cap + 1e-9, &straight)?;
             rounds += 1;
+            tried.push((t_cap, "pre-grasp point invalid"));
             last = Some(plan);
             continue;
         }
@@ -448,10 +537,21 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             );
             next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?;
             rounds += 1;
+            tried.push((t_cap, "start end effector blocked"));
             last = Some(plan);
             continue;
         }
-        if solution.status != Status::Exact {
+        // A tree that stopped short: its nodes connected to the pre-grasp point directly
+        // (moving_connect.rs).
+        let connected = if solution.status == Status::Exact {
+            None
+        } else {
+            let t_connect = Instant::now();
+            let c = connect_to_goal(&checker, &solution.tree, goal.pre);
+            timings.tree += t_connect.elapsed().as_secs_f64();
+            c
+        };
+        if solution.status != Status::Exact && connected.is_none() {
             // A larger tree with the next seed, to a goal RETRY_TIME_STEP_S later (another
             // pre-grasp point and target pose).
             next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?.or(Some(t_cap));
@@ -459,12 +559,17 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 "capture at t = {t_cap} s: the planner did not reach the pre-grasp point ({:.4}, {:.4}) ({:?}, {} iterations, attempt {})",
                 goal.pre.x, goal.pre.y, solution.status, solution.stats.iterations, attempt + 1
             );
-            attempt += 1;
-            tree_failures += 1;
+            misses += 1;
+            if misses >= TIMES_PER_ATTEMPT {
+                misses = 0;
+                attempt += 1;
+                tree_failures += 1;
+            }
+            tried.push((t_cap, "tree"));
             last = Some(plan);
             continue;
         }
-        let mut path = solution.simplified_path.clone();
+        let mut path = connected.unwrap_or_else(|| solution.simplified_path.clone());
         let mut phis = checker.path_orientations(&path, start_pose.phi);
         if let Some(p) = path.last_mut() {
             *p = goal.pre;
@@ -492,7 +597,11 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         let Some(tracked) = tracked.filter(|t| t.converged) else {
             plan.status = CaptureStatus::TrackingFailed;
             plan.message = format!("capture at t = {t_cap} s: tracking found no configuration within tracking.tolerance_m at a waypoint (attempt {})", attempt + 1);
+            // Tracking fails where the goal is (its configuration), rarely because of the
+            // path's shape: the next capture time.
             attempt += 1;
+            next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?.or(Some(t_cap));
+            tried.push((t_cap, "tracking"));
             last = Some(plan);
             continue;
         };
@@ -508,6 +617,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 rounds += 1;
                 next = screener.next_ok(needed, &straight)?;
                 plan.message = format!("capture at t = {t_cap} s: the path of {:.3} m needs {needed:.2} s at time_law.max_ee_speed_m_s", plan.summary.path_length_m);
+                tried.push((t_cap, "path too long"));
                 last = Some(plan);
                 continue;
             }
@@ -519,6 +629,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                     "capture at t = {t_cap} s: no minimum-jerk motion of the {:.3} m path ends at the grasp point's speed {:.4} m/s within time_law.max_ee_speed_m_s = {v_max} m/s",
                     plan.summary.path_length_m, goal.velocity.norm()
                 );
+                tried.push((t_cap, "end speed"));
                 last = Some(plan);
                 continue;
             }
@@ -545,6 +656,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             stretch *= ratio * 1.05;
             rounds += 1;
             plan.message = format!("capture at t = {t_cap} s: the motion breaks a joint rate limit by {ratio:.3}; slower motion next");
+            tried.push((t_cap, "joint rates"));
             last = Some(plan);
             continue;
         }
@@ -624,7 +736,9 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             // obstacles stood still at the capture time while the tree grew.
             margin *= 2.0;
             attempt += 1;
-            next = screener.next_ok(t_cap + 1e-9, &straight)?;
+            screener.set_margin(margin);
+            next = screener.next_ok(t_cap + RETRY_TIME_STEP_S, &straight)?.or(screener.next_ok(t_cap + 1e-9, &straight)?);
+            tried.push((t_cap, "collision"));
             last = Some(plan);
             continue;
         }
@@ -649,7 +763,16 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 "capture at t = {t_cap} s: the end effector moves {:.3e} m/s (simulation {:.3e} m/s) relative to the grasp point; target.velocity_tolerance_m_s = {tol_v} m/s",
                 s.capture_relative_speed_m_s, s.sim_capture_relative_speed_m_s
             );
-            return finish(plan, timings);
+            // The executed spline's end tangent misses the grasp point's velocity: on a
+            // shortened final segment, only full-length ones from now on; the next time.
+            if (goal.pre - goal.grasp).norm() < 0.999 * target.approach_length {
+                screener.full_length_only();
+            }
+            rounds += 1;
+            next = screener.next_ok(t_cap + 1e-9, &straight)?;
+            tried.push((t_cap, "relative speed"));
+            last = Some(plan);
+            continue;
         }
         plan.status = CaptureStatus::Exact;
         plan.message = format!(
@@ -658,7 +781,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         );
         return finish(plan, timings);
     }
-    let plan = last.unwrap_or_else(|| {
+    let mut plan = last.unwrap_or_else(|| {
         outcome(
             CaptureStatus::UnreachableGoal,
             format!(
@@ -668,5 +791,9 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             ),
         )
     });
+    if !tried.is_empty() {
+        let list: Vec<String> = tried.iter().map(|(t, why)| format!("{t} s {why}")).collect();
+        plan.message = format!("{} (capture times tried: {})", plan.message, list.join(", "));
+    }
     finish(plan, timings)
 }
