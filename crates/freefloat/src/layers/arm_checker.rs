@@ -192,6 +192,13 @@ pub const ALTERNATIVE_STEPS: usize = 2;
 /// Largest joint change (rad) between consecutive IK configurations of an edge motion.
 pub const MAX_JOINT_STEP: Real = 0.5;
 
+/// Continuity of an edge: a joint that would have to jump more than [`MAX_JOINT_STEP`] between
+/// consecutive configurations `a`, `b` (a 2π representative switch at a joint limit, or a
+/// near-singular flip) makes the edge invalid.
+fn jumps(a: &Joints, b: &Joints, n: usize) -> bool {
+    (0..n).any(|k| (a[k] - b[k]).abs() > MAX_JOINT_STEP)
+}
+
 /// Largest change of the elbow angle γ (rad) between consecutive IK configurations of an edge
 /// that switches elbow branch ([`super::elbow_chart`]).
 pub const MAX_ELBOW_STEP: Real = 0.1;
@@ -560,9 +567,7 @@ impl<'l> ArmChecker<'l> {
                 ta + u * (tb - ta),
                 &reference,
             )?;
-            // Continuity: a joint that would have to jump (a 2π representative switch at a
-            // joint limit, or a near-singular flip) makes the edge invalid.
-            if (0..n).any(|k| (c.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+            if jumps(&c.q, &prev, n) {
                 return None;
             }
             prev = c.q;
@@ -570,7 +575,7 @@ impl<'l> ArmChecker<'l> {
         }
         // The end must be b's canonical configuration itself (same joint representatives).
         let last = self.layer.arm.within_limits(&cb.q, &prev)?;
-        if last != cb.q || (0..n).any(|k| (cb.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+        if last != cb.q || jumps(&cb.q, &prev, n) {
             return None;
         }
         out.push(*cb);
@@ -615,14 +620,14 @@ impl<'l> ArmChecker<'l> {
                 ta + u * (tb - ta),
                 &prev,
             )?;
-            if (0..n).any(|k| (c.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+            if jumps(&c.q, &prev, n) {
                 return None;
             }
             prev = c.q;
             out.push(c);
         }
         let last = arm.within_limits(&cb.q, &prev)?;
-        if last != cb.q || (0..n).any(|k| (cb.q[k] - prev[k]).abs() > MAX_JOINT_STEP) {
+        if last != cb.q || jumps(&cb.q, &prev, n) {
             return None;
         }
         out.push(*cb);
