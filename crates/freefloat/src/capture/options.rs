@@ -34,14 +34,16 @@ pub struct CheckerOptions {
 }
 
 impl Default for CheckerOptions {
-    /// Margin 1 cm, δ = 1 cm, end-effector step 2 cm, 3 attempts, straight-line attitude
-    /// prediction.
+    /// Margin 1 cm, δ = 1 cm, end-effector step 2 cm, 5 attempts (iteration budgets 1, 2, 4, 8,
+    /// 16 × `planner.max_iterations`: the 4th and 5th turned 7 of the 20 failures of the
+    /// 200-problem 3-joint set into exact plans and cost nothing where 3 sufficed; decisions.md),
+    /// straight-line attitude prediction.
     fn default() -> Self {
         CheckerOptions {
             margin_m: 0.01,
             delta_m: 0.01,
             ee_step_m: 0.02,
-            max_attempts: 3,
+            max_attempts: 5,
             predict_attitude: true,
         }
     }
