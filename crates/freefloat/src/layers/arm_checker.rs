@@ -573,9 +573,14 @@ impl<'l> ArmChecker<'l> {
             prev = c.q;
             out.push(c);
         }
-        // The end must be b's canonical configuration itself (same joint representatives).
-        let last = self.layer.arm.within_limits(&cb.q, &prev)?;
-        if last != cb.q || jumps(&cb.q, &prev, n) {
+        self.end_edge(out, &prev, cb)
+    }
+
+    /// The edge `out` (ending at `prev`) closed at `b`'s candidate `cb`, which must be `b`'s
+    /// canonical configuration itself (same joint representatives) and one step away.
+    fn end_edge(&self, mut out: Vec<Candidate>, prev: &Joints, cb: &Candidate) -> Option<Vec<Candidate>> {
+        let last = self.layer.arm.within_limits(&cb.q, prev)?;
+        if last != cb.q || jumps(&cb.q, prev, self.layer.n_joints()) {
             return None;
         }
         out.push(*cb);
@@ -626,12 +631,7 @@ impl<'l> ArmChecker<'l> {
             prev = c.q;
             out.push(c);
         }
-        let last = arm.within_limits(&cb.q, &prev)?;
-        if last != cb.q || jumps(&cb.q, &prev, n) {
-            return None;
-        }
-        out.push(*cb);
-        Some(out)
+        self.end_edge(out, &prev, cb)
     }
 
     /// True when the joint-linear motion between two configurations keeps every body
