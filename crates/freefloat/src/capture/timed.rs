@@ -113,6 +113,12 @@ fn rate_peaks(tracked: &Tracked, law: &TimeLaw, sample_dt: Real, n: usize) -> Ve
     peaks
 }
 
+/// The largest `value(k) / limit(k)` over the robot's joints (0 for none): how many times too
+/// fast (or too strong) a timing is.
+fn largest_ratio(robot: &Robot, value: impl Fn(usize) -> Real, limit: impl Fn(usize) -> Real) -> Real {
+    (0..robot.n_joints()).map(|k| value(k) / limit(k)).fold(0.0, Real::max)
+}
+
 /// Peak |column `col`| over rows of `width`.
 pub(crate) fn peak(rows: &[Real], width: usize, col: usize) -> Real {
     rows.chunks_exact(width)
@@ -139,9 +145,7 @@ pub(crate) fn time_tracked<'l>(
     let mut pre_stretch = 1.0;
     if let TimeLawTiming::MaxEeSpeed(_) = options.time_law.timing {
         let peaks = rate_peaks(tracked, &law, options.simulation.sample_dt_s, robot.n_joints());
-        let kinematic_ratio = (0..robot.n_joints())
-            .map(|k| peaks[k] / robot.joint_body(k).velocity_limit)
-            .fold(0.0, Real::max);
+        let kinematic_ratio = largest_ratio(robot, |k| peaks[k], |k| robot.joint_body(k).velocity_limit);
         if kinematic_ratio > 1.0 {
             pre_stretch = kinematic_ratio * 1.01;
             check_counts(law.duration * pre_stretch, options)?;
@@ -159,16 +163,12 @@ pub(crate) fn time_tracked<'l>(
     };
     let dt = options.simulation.sample_dt_s;
     let mut traj = sample_trajectory(&reference, dt)?;
-    let rate_ratio = (0..robot.n_joints())
-        .map(|k| peak(&traj.v, nv, 3 + k) / robot.joint_body(k).velocity_limit)
-        .fold(0.0, Real::max);
+    let rate_ratio = largest_ratio(robot, |k| peak(&traj.v, nv, 3 + k), |k| robot.joint_body(k).velocity_limit);
     // Without gravity the torques of a path run c times slower are exactly 1/c² of its torques
     // (τ = H q̈ + C(q, q̇) q̇, both terms quadratic in the time scale), so √ of the torque ratio
     // is the stretch that brings them within the limits.
     let n = robot.n_joints();
-    let torque_ratio = (0..n)
-        .map(|k| peak(&traj.tau, n, k) / robot.joint_body(k).torque_limit)
-        .fold(0.0, Real::max);
+    let torque_ratio = largest_ratio(robot, |k| peak(&traj.tau, n, k), |k| robot.joint_body(k).torque_limit);
     let ratio = rate_ratio.max(torque_ratio.sqrt());
     let mut note = String::new();
     if pre_stretch > 1.0 {
