@@ -181,7 +181,7 @@ TREE_TIMINGS = ("tree", "clearance", "kinematic")
 
 def tree_owners(names: Sequence[str]) -> dict[str, str]:
     """Per variant, the variant that grew the tree it uses: the first of ``names`` with the same
-    tree options (:func:`_plan_by_tree` plans the groups so)."""
+    tree options (the groups :func:`_plan_by_tree` plans, each growing its tree once)."""
     first: dict[str, str] = {}
     return {n: first.setdefault(_tree_key(VARIANTS[n].overrides), n) for n in names}
 
@@ -190,9 +190,10 @@ def _plan_by_tree(sc: CaptureScenario, names: Sequence[str], seed: int | None,
                   progress: Callable[[str], None] | None) -> list[tuple[CaptureResult, float]]:
     """Plans the variants in groups that grow the same tree (one tree per attempt and group),
     in the order of ``names``."""
+    owners = tree_owners(names)  # one group per tree, planned by its first variant
     groups: dict[str, list[int]] = {}
     for i, n in enumerate(names):
-        groups.setdefault(_tree_key(VARIANTS[n].overrides), []).append(i)
+        groups.setdefault(owners[n], []).append(i)
     planned: list[tuple[CaptureResult, float] | None] = [None] * len(names)
     for members in groups.values():
         results = plan_variants(sc, [VARIANTS[names[i]].overrides for i in members], seed=seed, progress=progress,
