@@ -43,7 +43,7 @@ fn name(obstacles: &ArmObstacles, arm: &PlanarArm, j: usize) -> String {
 
 /// Smallest distance of any body of `pose` to a target obstacle of `obstacles` (self columns
 /// left out: they are the fixed check's), with the body and obstacle.
-fn closest(obstacles: &ArmObstacles, arm: &PlanarArm, pose: &ArmPose, d: &mut Vec<Real>) -> Option<(usize, usize, Real)> {
+pub(crate) fn closest_target_obstacle(obstacles: &ArmObstacles, arm: &PlanarArm, pose: &ArmPose, d: &mut Vec<Real>) -> Option<(usize, usize, Real)> {
     obstacles.body_distances(arm, pose, d);
     let cols = obstacles.columns(arm);
     let mut best: Option<(usize, usize, Real)> = None;
@@ -136,7 +136,7 @@ pub fn check_moving_between(
         let (q, _) = reference.config_at(s);
         let pose = arm.pose_com(&layer.com, reference.theta_at(s), &q);
         let obstacles = target.arm_obstacles_at(time)?;
-        let (body, j, v) = closest(&obstacles, arm, &pose, &mut d).unwrap_or((0, 0, Real::INFINITY));
+        let (body, j, v) = closest_target_obstacle(&obstacles, arm, &pose, &mut d).unwrap_or((0, 0, Real::INFINITY));
         Ok((body, j, v, obstacles))
     };
     for (i, w) in t.windows(2).enumerate() {

@@ -38,6 +38,7 @@
 use super::context::Context;
 use super::moving_check::{check_moving_between, check_moving_samples};
 use super::moving_connect::connect_to_goal;
+use super::moving_wait::{wait_point, WaitPoint};
 use super::options::CaptureOptions;
 use super::stages::final_check::verdict as final_verdict;
 use super::stages::tracking::record_waypoints;
@@ -54,7 +55,7 @@ use crate::math::{Point2, Real, Vector2};
 use crate::model::{ee_jacobian, Data};
 use crate::planning::{Problem, Status};
 use crate::trajectory::plan_simulation::{sample_trajectory, simulate_plan, Reference, Trajectory};
-use crate::trajectory::time_law::{TimeLaw, TimeLawTiming, MAX_END_SPEED_RATIO};
+use crate::trajectory::time_law::{FirstLeg, TimeLaw, TimeLawTiming, MAX_END_SPEED_RATIO};
 use std::time::Instant;
 
 /// Re-planning rounds allowed on top of `checker.max_attempts` when a capture time turns out
@@ -113,9 +114,11 @@ fn frozen_layer(problem: &CaptureProblem, options: &CaptureOptions, com: Point2,
     KinematicLayer::new(problem.robot.clone(), obstacles, options.kinematic, com)
 }
 
-fn checker_settings(ctx: &Context, problem: &CaptureProblem, margin: Real, goal: &Goal) -> ArmCheckerSettings {
+/// The whole-arm checker's settings for the tree to `goal`, grown from the start or, after a
+/// first leg, from the wait point `from` (moving_wait.rs).
+fn checker_settings(ctx: &Context, problem: &CaptureProblem, margin: Real, goal: &Goal, from: Option<&WaitPoint>) -> ArmCheckerSettings {
     let options = &ctx.options;
-    ArmCheckerSettings {
+    let start = ArmCheckerSettings {
         bounds: ctx.prep.bounds,
         keep_out: problem.keep_out.clone(),
         clearance: options.clearance,
@@ -135,6 +138,16 @@ fn checker_settings(ctx: &Context, problem: &CaptureProblem, margin: Real, goal:
         tree_energy: options.optimization.tree_energy,
         // The moving-target plan tracks on the start's branch (one chart).
         branch_switch: false,
+    };
+    match from {
+        None => start,
+        Some(w) => ArmCheckerSettings {
+            start: w.ee,
+            q_start: w.config.q,
+            phi_start: w.config.phi,
+            theta_pred: w.config.pose.theta0,
+            ..start
+        },
     }
 }
 
@@ -241,7 +254,7 @@ impl<'a> Screener<'a> {
         // tree's goal), with the approach orientations, on the start's elbow branch (the tree's
         // motions keep it).
         let clear = |g: &Goal| -> Result<bool> {
-            let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, self.margin, g))?;
+            let checker = ArmChecker::new(&frozen, checker_settings(ctx, problem, self.margin, g, None))?;
             Ok(checker.goal_configurations(&g.pre).iter().any(|c| c.branch == ctx.branch))
         };
         if !clear(&at_grasp)? {
@@ -343,17 +356,22 @@ fn ee_velocity(robot: &crate::model::Robot, data: &mut Data, q: &[Real], v: &[Re
 }
 
 /// The timed trajectory for `tracked` captured at `goal.t`: the moving-end law over
-/// `[T − D, T]`, `D` = [`motion_duration`] stretched by `stretch`. `Err(Some(t))`: the capture
-/// needs a time of at least `t`; `Err(None)`: no law ends at the grasp speed (faster than
-/// `v_max`).
+/// `[T − D, T]`, `D` = [`motion_duration`] stretched by `stretch`; with a first leg of
+/// `first_leg` m (a wait point, moving_wait.rs) that leg rest-to-rest from t = 0 at
+/// `time_law.max_ee_speed_m_s` (stretched alike), a rest, and the moving-end law over the rest of
+/// the path. `Err(Some(t))`: the capture needs a time of at least `t`; `Err(None)`: no law ends
+/// at the grasp speed (faster than `v_max`).
 fn time_moving<'l>(
     layer: &'l KinematicLayer,
     tracked: &Tracked,
     goal: &Goal,
     options: &CaptureOptions,
     stretch: Real,
+    first_leg: Option<Real>,
 ) -> Result<std::result::Result<(Reference<'l>, Trajectory, Real), Option<Real>>> {
-    let length = *tracked.s.last().unwrap_or(&0.0);
+    let total = *tracked.s.last().unwrap_or(&0.0);
+    let leg = first_leg.filter(|&l| l > 0.0 && l < total);
+    let length = total - leg.unwrap_or(0.0);
     let v_max = max_speed(options);
     let mut reference = Reference {
         arm: layer,
@@ -361,7 +379,7 @@ fn time_moving<'l>(
         s: tracked.s.clone(),
         theta0: tracked.theta0.clone(),
         dtheta0_ds: tracked.dtheta0_ds.clone(),
-        law: TimeLaw::moving_end(length, 0.0, goal.t.max(1e-9), 0.0)?,
+        law: TimeLaw::moving_end(total, 0.0, goal.t.max(1e-9), 0.0)?,
         warp: None,
     };
     // End speed on the executed spline (module documentation, step 3).
@@ -374,11 +392,15 @@ fn time_moving<'l>(
     if ve > 0.0 && ve * d > MAX_END_SPEED_RATIO * length * 0.999 {
         return Ok(Err(None));
     }
-    if d > goal.t {
-        return Ok(Err(Some(d)));
+    let d1 = leg.map_or(0.0, |l| 1.875 * l / v_max * stretch);
+    if d + d1 > goal.t {
+        return Ok(Err(Some(d + d1)));
     }
     check_counts(goal.t, options)?;
-    reference.law = TimeLaw::moving_end(length, goal.t - d, goal.t, ve)?;
+    reference.law = match leg {
+        None => TimeLaw::moving_end(length, goal.t - d, goal.t, ve)?,
+        Some(l) => TimeLaw::moving_end_after_leg(total, FirstLeg { length: l, duration: d1 }, goal.t - d, goal.t, ve)?,
+    };
     let traj = sample_trajectory(&reference, options.simulation.sample_dt_s)?;
     Ok(Ok((reference, traj, ve)))
 }
@@ -476,6 +498,9 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
     let mut misses: u32 = 0;
     // (capture time, why it failed) of every round, for the final message.
     let mut tried: Vec<(Real, &str)> = Vec::new();
+    // After a collision with the target while the arm rested at its start posture, the arm
+    // waits away from it (moving_wait.rs).
+    let mut wait_mode = false;
     while attempt < options.checker.max_attempts && rounds <= RETIME_ROUNDS {
         let Some(t_cap) = next else { break };
         if let Some(t) = over_time() {
@@ -486,10 +511,18 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         }
         let goal = screener.goal(t_cap);
         let frozen = frozen_layer(problem, options, layer.com, target, t_cap)?;
-        let checker = ArmChecker::new(&frozen, checker_settings(&ctx, problem, margin, &goal))?;
+        let t_wait = Instant::now();
+        let wait = if wait_mode {
+            wait_point(&ctx, target, &checker_settings(&ctx, problem, margin, &goal, None), t_cap)?
+        } else {
+            None
+        };
+        timings.kinematic += t_wait.elapsed().as_secs_f64();
+        let checker = ArmChecker::new(&frozen, checker_settings(&ctx, problem, margin, &goal, wait.as_ref()))?;
         let seed = options.seed.wrapping_add(trees);
         trees += 1;
-        let query = Problem::new(start_pose.ee, goal.pre, problem.grasp.tolerance_m)?;
+        let tree_start = wait.map_or(start_pose.ee, |w| w.ee);
+        let query = Problem::new(tree_start, goal.pre, problem.grasp.tolerance_m)?;
         let t_plan = Instant::now();
         // Each attempt whose trees all missed doubles the next one's iteration budget (as
         // plan.rs does after a miss).
@@ -570,9 +603,14 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             continue;
         }
         let mut path = connected.unwrap_or_else(|| solution.simplified_path.clone());
-        let mut phis = checker.path_orientations(&path, start_pose.phi);
+        let mut phis = checker.path_orientations(&path, wait.map_or(start_pose.phi, |w| w.config.phi));
         if let Some(p) = path.last_mut() {
             *p = goal.pre;
+        }
+        // With a wait point the path starts with the straight first leg to it.
+        if wait.is_some() {
+            path.insert(0, start_pose.ee);
+            phis.insert(0, start_pose.phi);
         }
         if goal.pre != goal.grasp {
             path.push(goal.grasp);
@@ -607,7 +645,8 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         };
         record_waypoints(&mut plan, &frozen, &tracked);
         let t_law = Instant::now();
-        let timed = time_moving(layer, &tracked, &goal, options, stretch)?;
+        let first_leg = wait.map(|w| (w.ee - start_pose.ee).norm());
+        let timed = time_moving(layer, &tracked, &goal, options, stretch, first_leg)?;
         timings.time_law += t_law.elapsed().as_secs_f64();
         let (reference, traj, ve) = match timed {
             Ok(x) => x,
@@ -668,11 +707,15 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         let moving = check_moving_samples(arm, target, &traj.t, &traj.q, d_safe)?;
         let moving_between = check_moving_between(layer, &reference, target, &traj.t, d_safe, delta)?;
         timings.time_law += t_check.elapsed().as_secs_f64();
+        // The target hit the arm before it left its start posture: no timing of this path
+        // avoids that (moving_wait.rs).
+        let hit_at_rest = reference.law.first_leg.is_none()
+            && moving.collisions.iter().chain(&moving_between).any(|c| traj.t[c.sample] < reference.law.start);
         let per_sample: Vec<Real> = fixed.min_clearance.iter().zip(&moving.min_clearance).map(|(a, b)| a.min(*b)).collect();
         super::summary::trajectory_summary(&mut plan.summary, &traj, robot, &problem.q0, goal.grasp, &per_sample, &options.clearance);
         let s = &mut plan.summary;
         s.duration_s = reference.law.duration;
-        s.motion_start_s = reference.law.start;
+        s.motion_start_s = if reference.law.first_leg.is_some() { 0.0 } else { reference.law.start };
         s.min_clearance_moving_m = moving.min_clearance.iter().copied().fold(Real::INFINITY, Real::min);
         let mut data = Data::new(robot);
         let nq = robot.nq();
@@ -732,6 +775,15 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 c.map_or(0, |c| c.sample),
                 attempt + 1
             );
+            if hit_at_rest && !wait_mode {
+                // The same capture time, waiting away from the start posture (next seed).
+                wait_mode = true;
+                attempt += 1;
+                next = Some(t_cap);
+                tried.push((t_cap, "collision at the start posture"));
+                last = Some(plan);
+                continue;
+            }
             // Another tree (next seed), more margin and the next capture time: the target's
             // obstacles stood still at the capture time while the tree grew.
             margin *= 2.0;
@@ -775,8 +827,12 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             continue;
         }
         plan.status = CaptureStatus::Exact;
+        let waited = match (wait, plan.trajectory.t.is_empty()) {
+            (Some(w), false) => format!(", waiting at ({:.4}, {:.4}) m until t = {:.2} s", w.ee.x, w.ee.y, reference.law.start),
+            _ => String::new(),
+        };
         plan.message = format!(
-            "captured the moving grasp point at t = {t_cap} s (motion from t = {:.2} s) within {:.2e} m and {:.2e} m/s; every body at least {d_safe} m from every fixed and moving obstacle (attempt {}, margin {margin} m, end speed {ve:.4} m/s)",
+            "captured the moving grasp point at t = {t_cap} s (motion from t = {:.2} s{waited}) within {:.2e} m and {:.2e} m/s; every body at least {d_safe} m from every fixed and moving obstacle (attempt {}, margin {margin} m, end speed {ve:.4} m/s)",
             s.motion_start_s, s.goal_error_m, s.capture_relative_speed_m_s, attempt + 1
         );
         return finish(plan, timings);

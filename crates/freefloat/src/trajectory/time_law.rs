@@ -15,6 +15,11 @@
 //! `s = L P(u) + v_e D Q(u)` with `P = 10u³ − 15u⁴ + 6u⁵` and `Q = −4u³ + 7u⁴ − 3u⁵` (the quintic
 //! with `Q(0) = Q'(0) = Q''(0) = Q(1) = Q''(1) = 0`, `Q'(1) = 1`). It is monotone iff
 //! `λ = v_e D / L ≤ 2.5` ([`MAX_END_SPEED_RATIO`]).
+//!
+//! A capture that must leave its start posture before a target's appendage sweeps it (issue 14,
+//! `capture/moving_wait.rs`) first runs a rest-to-rest minimum-jerk leg of `ℓ₁` m over
+//! `[0, D₁]` ([`FirstLeg`]), rests at `s = ℓ₁` until `start`, then runs the moving-end law above
+//! over the remaining `L − ℓ₁`.
 
 use crate::error::{Error, Result};
 use crate::math::Real;
@@ -98,6 +103,30 @@ pub struct TimeLaw {
     /// Rest until this time (s), then move over `[start, T]`; 0 for every law but a moving
     /// target's.
     pub start: Real,
+    /// A rest-to-rest leg from `t = 0` before the rest (a capture that waits away from its
+    /// start posture); `None` for every other law.
+    pub first_leg: Option<FirstLeg>,
+}
+
+/// The first leg of a moving-end law with a wait: rest-to-rest minimum jerk over `[0, duration]`
+/// to `s = length`, at rest there until the law's `start`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstLeg {
+    /// Arc length of the leg (m), `0 < length < L`.
+    pub length: Real,
+    /// Its duration (s), `0 < duration ≤ start`.
+    pub duration: Real,
+}
+
+/// `(s, ṡ, s̈)` of the rest-to-rest minimum-jerk law of `l` m over `d` s at `t ∈ [0, d]`.
+fn min_jerk(l: Real, d: Real, t: Real) -> (Real, Real, Real) {
+    let u = t / d;
+    let (u2, u3) = (u * u, u * u * u);
+    (
+        l * (10.0 * u3 - 15.0 * u3 * u + 6.0 * u3 * u2),
+        l / d * (30.0 * u2 - 60.0 * u3 + 30.0 * u2 * u2),
+        l / (d * d) * (60.0 * u - 180.0 * u2 + 120.0 * u3),
+    )
 }
 
 impl TimeLaw {
@@ -128,6 +157,7 @@ impl TimeLaw {
             duration,
             end_speed: 0.0,
             start: 0.0,
+            first_leg: None,
         })
     }
 
@@ -156,7 +186,23 @@ impl TimeLaw {
             duration: end,
             end_speed,
             start,
+            first_leg: None,
         })
+    }
+
+    /// [`Self::moving_end`] over `[start, end]` for the last `length − leg.length` m, after
+    /// `leg` (rest-to-rest from t = 0) and a rest; `Err` unless `0 < leg.length < length` and
+    /// `0 < leg.duration ≤ start`, and as [`Self::moving_end`] for the rest.
+    pub fn moving_end_after_leg(length: Real, leg: FirstLeg, start: Real, end: Real, end_speed: Real) -> Result<TimeLaw> {
+        if !(leg.length > 0.0 && leg.length < length && leg.duration > 0.0 && leg.duration <= start) {
+            return Err(Error::invalid(
+                "moving-end time law",
+                format!("a first leg of {} m over {} s before a rest until {start} s, of {length} m", leg.length, leg.duration),
+                "0 < first leg < length (m) and 0 < its duration <= the rest's end (s)",
+            ));
+        }
+        let rest = TimeLaw::moving_end(length - leg.length, start, end, end_speed)?;
+        Ok(TimeLaw { length, first_leg: Some(leg), ..rest })
     }
 
     /// The same law stretched to `duration` (s).
@@ -192,8 +238,15 @@ impl TimeLaw {
         if tt <= 0.0 || t >= tt {
             return (l, self.end_speed, 0.0);
         }
+        // After a first leg the moving-end law covers what is left of the path.
+        let (s0, l) = match self.first_leg {
+            Some(_) if t <= 0.0 => return (0.0, 0.0, 0.0),
+            Some(leg) if t < leg.duration => return min_jerk(leg.length, leg.duration, t),
+            Some(leg) => (leg.length, l - leg.length),
+            None => (0.0, l),
+        };
         if t <= self.start {
-            return (0.0, 0.0, 0.0);
+            return (s0, 0.0, 0.0);
         }
         if self.end_speed != 0.0 || self.start != 0.0 {
             // Minimum jerk with an end speed (module documentation).
@@ -204,21 +257,13 @@ impl TimeLaw {
             let p = (10.0 * u3 - 15.0 * u3 * u + 6.0 * u3 * u2, 30.0 * u2 - 60.0 * u3 + 30.0 * u2 * u2, 60.0 * u - 180.0 * u2 + 120.0 * u3);
             let q = (-4.0 * u3 + 7.0 * u3 * u - 3.0 * u3 * u2, -12.0 * u2 + 28.0 * u3 - 15.0 * u2 * u2, -24.0 * u + 84.0 * u2 - 60.0 * u3);
             return (
-                l * p.0 + ve * d * q.0,
+                s0 + l * p.0 + ve * d * q.0,
                 l / d * p.1 + ve * q.1,
                 l / (d * d) * p.2 + ve / d * q.2,
             );
         }
         match self.kind {
-            TimeLawKind::MinJerk => {
-                let u = t / tt;
-                let (u2, u3) = (u * u, u * u * u);
-                (
-                    l * (10.0 * u3 - 15.0 * u3 * u + 6.0 * u3 * u2),
-                    l / tt * (30.0 * u2 - 60.0 * u3 + 30.0 * u2 * u2),
-                    l / (tt * tt) * (60.0 * u - 180.0 * u2 + 120.0 * u3),
-                )
-            }
+            TimeLawKind::MinJerk => min_jerk(l, tt, t),
             TimeLawKind::Trapezoidal => {
                 let ta = TRAPEZOID_ACCEL_FRACTION * tt;
                 let v = l / (tt - ta);
@@ -233,5 +278,39 @@ impl TimeLaw {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_first_leg_rests_then_ends_at_the_end_speed_continuously() {
+        // 0.3 m over [0, 6] s, rest until 20 s, then 0.7 m more ending at 0.02 m/s at 35 s.
+        let leg = FirstLeg { length: 0.3, duration: 6.0 };
+        let law = TimeLaw::moving_end_after_leg(1.0, leg, 20.0, 35.0, 0.02).unwrap();
+        let at = |t: Real| law.eval(t);
+        assert_eq!(at(0.0), (0.0, 0.0, 0.0));
+        for t in [6.0, 12.0, 20.0] {
+            let (s, v, a) = at(t);
+            assert!((s - 0.3).abs() < 1e-12 && v.abs() < 1e-12 && a.abs() < 1e-12, "{t}: {s} {v} {a}");
+        }
+        let (s, v, a) = at(35.0 - 1e-12);
+        assert!((s - 1.0).abs() < 1e-9 && (v - 0.02).abs() < 1e-9 && a.abs() < 1e-6, "{s} {v} {a}");
+        // ṡ and s̈ are the derivatives of s (central differences), and s never decreases.
+        let h = 1e-6;
+        let mut last = 0.0;
+        for i in 1..350 {
+            let t = i as Real * 0.1;
+            let (s, v, a) = at(t);
+            assert!(s >= last - 1e-12, "monotone at {t}");
+            last = s;
+            let dv = (at(t + h).0 - at(t - h).0) / (2.0 * h);
+            let da = (at(t + h).1 - at(t - h).1) / (2.0 * h);
+            assert!((dv - v).abs() < 1e-6 && (da - a).abs() < 1e-5, "{t}: {dv} vs {v}, {da} vs {a}");
+        }
+        assert!(TimeLaw::moving_end_after_leg(1.0, FirstLeg { length: 0.3, duration: 21.0 }, 20.0, 35.0, 0.02).is_err());
+        assert!(TimeLaw::moving_end_after_leg(1.0, FirstLeg { length: 1.0, duration: 6.0 }, 20.0, 35.0, 0.02).is_err());
     }
 }
