@@ -501,6 +501,8 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
     // After a collision with the target while the arm rested at its start posture, the arm
     // waits away from it (moving_wait.rs).
     let mut wait_mode = false;
+    // Wait points whose trees missed (the next tree starts from another).
+    let mut wait_skip = 0usize;
     while attempt < options.checker.max_attempts && rounds <= RETIME_ROUNDS {
         let Some(t_cap) = next else { break };
         if let Some(t) = over_time() {
@@ -513,7 +515,7 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
         let frozen = frozen_layer(problem, options, layer.com, target, t_cap)?;
         let t_wait = Instant::now();
         let wait = if wait_mode {
-            wait_point(&ctx, target, &checker_settings(&ctx, problem, margin, &goal, None), t_cap)?
+            wait_point(&ctx, target, &checker_settings(&ctx, problem, margin, &goal, None), &frozen, options, t_cap, v_max, wait_skip)?
         } else {
             None
         };
@@ -593,6 +595,9 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
                 goal.pre.x, goal.pre.y, solution.status, solution.stats.iterations, attempt + 1
             );
             misses += 1;
+            if wait.is_some() {
+                wait_skip += 1;
+            }
             if misses >= TIMES_PER_ATTEMPT {
                 misses = 0;
                 attempt += 1;

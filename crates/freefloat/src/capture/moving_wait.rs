@@ -10,19 +10,25 @@
 //!
 //! Candidate wait points lie around the shoulder at a few fractions of the reach and angles
 //! around the start end effector's direction, nearest to the start end effector first (the
-//! shortest first leg); the first whose configuration on the start's elbow branch (the
-//! whole-arm checker's goal rule against the fixed obstacles, at the attitude predicted from the
-//! start) keeps `d_safe + margin + δ` plus the target's motion between checked times from every
-//! target obstacle over `[0, T]` is taken.
+//! shortest first leg). A candidate is taken when a configuration there on the start's elbow
+//! branch (the whole-arm checker's goal rule against the fixed obstacles, at the attitude
+//! predicted from the start) keeps `d_safe + margin + δ` plus the target's motion between
+//! checked times from every target obstacle over `[0, T]`, and the first leg tracks (the
+//! free-floating tracking in the world the tree plans in, the target frozen at `T`) with every
+//! waypoint as clear of the target over the leg's duration. The tree starts from the tracked
+//! configuration at `W` (the one the whole path's tracking arrives with).
 
 use super::context::Context;
 use super::moving_check::closest_target_obstacle;
+use super::options::CaptureOptions;
 use super::target::Target;
 use crate::error::Result;
 use crate::layers::arm_checker::ArmCheckerSettings;
 use crate::layers::kinematic::Candidate;
-use crate::layers::ArmChecker;
+use crate::layers::tracking::track;
+use crate::layers::{ArmChecker, ArmObstacles, ArmPose, KinematicLayer};
 use crate::math::{Point2, Real, Vector2};
+use crate::trajectory::time_law::{TimeLaw, TimeLawKind, TimeLawOptions, TimeLawTiming};
 
 /// Fractions of the reach (from the shoulder) of the candidate wait points.
 pub const WAIT_RADII: [Real; 4] = [0.3, 0.45, 0.6, 0.75];
@@ -49,9 +55,21 @@ pub(crate) struct WaitPoint {
 }
 
 /// The first candidate wait point whose configuration stays clear of the target over `[0, until]`
-/// (module documentation), `None` when none does. `settings` is the whole-arm checker's for the
-/// fixed obstacles (its grasp and approach are replaced per candidate).
-pub(crate) fn wait_point(ctx: &Context, target: &Target, settings: &ArmCheckerSettings, until: Real) -> Result<Option<WaitPoint>> {
+/// and whose first leg tracks clear (module documentation), `None` when none does. `settings` is
+/// the whole-arm checker's for the fixed obstacles (its grasp and approach are replaced per
+/// candidate); `frozen` the world with the target at the capture time; `v_max` the time law's
+/// peak end-effector speed (m/s), which sets the first leg's duration; the first `skip` wait
+/// points that pass are passed over (their trees missed).
+pub(crate) fn wait_point(
+    ctx: &Context,
+    target: &Target,
+    settings: &ArmCheckerSettings,
+    frozen: &KinematicLayer,
+    options: &CaptureOptions,
+    until: Real,
+    v_max: Real,
+    mut skip: usize,
+) -> Result<Option<WaitPoint>> {
     let layer = &ctx.prep.layer;
     let start = &ctx.start_pose;
     let shoulder = start.joints[0];
@@ -79,14 +97,42 @@ pub(crate) fn wait_point(ctx: &Context, target: &Target, settings: &ArmCheckerSe
     let threshold = settings.clearance.d_safe_m + settings.margin_m + settings.delta_m
         + target.obstacle_motion_bound(reach, 0.5 * WAIT_CHECK_DT_S);
     let mut d = Vec::new();
+    let mut clear_over = |pose: &ArmPose, placed: &[ArmObstacles]| {
+        placed.iter().all(|o| closest_target_obstacle(o, &layer.arm, pose, &mut d).is_none_or(|(_, _, v)| v >= threshold))
+    };
+    let d_safe = options.clearance.d_safe_m;
     for p in points {
         let s = ArmCheckerSettings { grasp: p, approach_rad: None, ..settings.clone() };
         let checker = ArmChecker::new(layer, s)?;
-        let found = checker.goal_configurations(&p).into_iter().find(|c| {
-            c.branch == ctx.branch
-                && placed.iter().all(|o| closest_target_obstacle(o, &layer.arm, &c.pose, &mut d).is_none_or(|(_, _, v)| v >= threshold))
-        });
-        if let Some(config) = found {
+        for c in checker.goal_configurations(&p) {
+            if c.branch != ctx.branch || !clear_over(&c.pose, &placed) {
+                continue;
+            }
+            let whole_arm = options.whole_arm_checking.then_some(d_safe + options.checker.delta_m);
+            let leg = [start.ee, p];
+            let tracked = track(frozen, &leg, &[start.phi, c.phi], ctx.branch, &ctx.prep.q_start, ctx.prep.theta_start, whole_arm, None, &options.tracking)?;
+            let Some(tracked) = tracked.filter(|t| t.converged) else { continue };
+            // Each waypoint of the leg against the target over the times the arm is between its
+            // neighbours (the leg's rest-to-rest law at v_max from t = 0).
+            let law = TimeLaw::new(*tracked.s.last().unwrap_or(&0.0), &TimeLawOptions { kind: TimeLawKind::MinJerk, timing: TimeLawTiming::MaxEeSpeed(v_max) })?;
+            let m = tracked.joints.len();
+            let index = |t: Real| ((t / WAIT_CHECK_DT_S).floor().max(0.0) as usize).min(placed.len() - 1);
+            let poses: Vec<ArmPose> = (0..m).map(|j| layer.arm.pose_com(&layer.com, tracked.theta0[j], &tracked.joints[j])).collect();
+            let leg_clear = (0..m).all(|j| {
+                let (a, b) = (law.time_at(tracked.s[j.saturating_sub(1)]), law.time_at(tracked.s[(j + 1).min(m - 1)]));
+                clear_over(&poses[j], &placed[index(a)..=index(b + WAIT_CHECK_DT_S)])
+            });
+            let Some(end) = poses.last().copied() else { continue };
+            if !leg_clear || !clear_over(&end, &placed) {
+                continue;
+            }
+            if skip > 0 {
+                skip -= 1;
+                // One configuration per wait point: the next is another point.
+                break;
+            }
+            let j = tracked.joints.len() - 1;
+            let config = Candidate { q: tracked.joints[j], phi: c.phi, branch: c.branch, pose: end };
             return Ok(Some(WaitPoint { ee: p, config }));
         }
     }
