@@ -41,7 +41,7 @@ def compare_command(
 
     from freefloat._progress import Progress
     from freefloat.capture.planner import is_capture_scenario, load_capture_scenario
-    from freefloat.compare.run import ALL, ablation_variants, compare, parse_variants, supported_variants
+    from freefloat.compare.run import ALL, ablation_variants, compare, parse_variants
     from freefloat.figure_style import options as style_options
 
     fig_opts = figure_options(formats, dpi, titles)
@@ -53,11 +53,6 @@ def compare_command(
         sc = load_capture_scenario(scenario)
     except FreefloatError as err:
         fail(err)
-    names, skipped = supported_variants(sc, names)
-    if skipped:
-        typer.echo(f"moving target: skipping {', '.join(skipped)} (the dynamic stages re-time with a rest-to-rest law, which cannot end at a moving grasp point's velocity)", err=True)
-    if not names:
-        fail(ValueError("no variant of --variants can plan a moving target; use unoptimized or resolved-rate"))
     out = out if out is not None else Path("out") / "compare" / sc.name
     check_dir_path(out, "--out", "compare", force)  # before the (long) planning
     with Progress("compare", total=len(ablation_variants(names) if ablation else names)) as bar:

@@ -208,17 +208,6 @@ def moving_target(sc: CaptureScenario) -> bool:
     return sc.file.target is not None and sc.file.target.moving
 
 
-def supported_variants(sc: CaptureScenario, names: Sequence[str]) -> tuple[tuple[str, ...], tuple[str, ...]]:
-    """(the variants of ``names`` that can plan ``sc``, the ones skipped): on a moving target
-    (issue 14) the multi-layer variants (``optimization.policy`` greedy or dp) are skipped, since
-    the dynamic stages re-time every candidate with the rest-to-rest law, which cannot end at the
-    grasp point's velocity (the core refuses the policy, naming why)."""
-    if not moving_target(sc):
-        return tuple(names), ()
-    ok = tuple(n for n in names if VARIANTS[n].overrides.get("optimization", {}).get("policy", "none") == "none")
-    return ok, tuple(n for n in names if n not in ok)
-
-
 def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
             baseline: str = BASELINE, candidate: str = CANDIDATE, noise_band_pct: float = NOISE_BAND_PCT,
             progress: Callable[[str], None] | None = None, ablation: bool = False) -> Comparison:
@@ -241,14 +230,6 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
         if value not in VARIANTS:
             raise InvalidParameterError(f"invalid value for `{key}`: {value!r}; allowed: {', '.join(VARIANTS)}")
     sc = scenario_or_path if isinstance(scenario_or_path, CaptureScenario) else load_capture_scenario(scenario_or_path)
-    names, skipped = supported_variants(sc, names)
-    if not names:
-        raise InvalidParameterError(f"invalid value for `variants`: {', '.join(skipped)}; allowed on a moving target: unoptimized, "
-                                    "resolved-rate (the dynamic stages re-time with a rest-to-rest law, which cannot end at a moving grasp point's velocity)")
-    if candidate in skipped:  # a moving target skips it: compare against what ran instead
-        candidate = next((n for n in names if n != baseline), baseline)
-    if baseline not in names:
-        baseline = names[0]
     # One tree per attempt for every variant (they differ only after it); each plan is the one
     # plan_capture gives that variant alone.
     if moving_target(sc):

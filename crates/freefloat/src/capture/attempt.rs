@@ -266,6 +266,7 @@ impl<'c> Attempt<'c> {
             },
             approach_rad: ctx.problem.grasp.approach_rad,
             seed: self.settings.seed,
+            time: None,
         };
         let stage = self.refiners[self.refined].as_mut();
         run_stage(
@@ -282,7 +283,7 @@ impl<'c> Attempt<'c> {
 }
 
 /// The corner radius of the dynamic stages (m).
-fn corner_radius(options: &CaptureOptions) -> Real {
+pub(crate) fn corner_radius(options: &CaptureOptions) -> Real {
     options
         .tracking
         .corner_radius_m
@@ -298,7 +299,7 @@ fn switches_branch(charts: &[VertexChart]) -> bool {
 /// candidate (the energy layer starts from its vertices and tracked states). On a path that
 /// switches elbow branch (`switches`) the energy, torque and greedy stages are
 /// [`OneBranchSkipped`]: their models hold one branch for the whole path.
-fn refiners<'c>(
+pub(crate) fn refiners<'c>(
     options: &CaptureOptions,
     first: &Candidate<'c>,
     switches: bool,

@@ -25,6 +25,10 @@ pub(crate) struct Candidate<'l> {
 /// Tracks a path with vertex orientations; `None` when tracking finds no configuration.
 pub(crate) type TrackFn<'a> = dyn Fn(&[Point2], &[Real]) -> Result<Option<Tracked>> + 'a;
 
+/// Times a converged tracking another way than [`score`] (a moving target's moving-end law,
+/// moving_stages.rs); `None` when no timing of it passes.
+pub(crate) type TimeFn<'a, 'l> = dyn Fn(&Tracked) -> Result<Option<Timed<'l>>> + 'a;
+
 /// Times, samples and scores a converged tracking (time counted in `timings.dynamics`).
 pub(crate) fn score<'l>(
     layer: &'l KinematicLayer,

@@ -16,6 +16,7 @@ mod maps;
 mod moving_check;
 mod moving_connect;
 mod moving_plan;
+mod moving_stages;
 mod moving_wait;
 mod options;
 mod outcome;

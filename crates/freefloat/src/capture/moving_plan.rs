@@ -39,6 +39,10 @@ use super::context::Context;
 use super::moving_check::{check_moving_between, check_moving_samples};
 use super::moving_connect::connect_to_goal;
 use super::moving_wait::{wait_point, WaitPoint};
+use super::candidate::Candidate;
+use super::moving_stages::refine_moving;
+use super::options::OptimizationPolicy;
+use super::timed::{executed_objective, Timed};
 use super::options::CaptureOptions;
 use super::stages::final_check::verdict as final_verdict;
 use super::stages::tracking::record_waypoints;
@@ -405,6 +409,57 @@ fn time_moving<'l>(
     Ok(Ok((reference, traj, ve)))
 }
 
+/// The moving-end timing of `tracked` ([`time_moving`]) when it keeps the joint rate and torque
+/// limits, ends within `tolerance` m and `target.velocity_tolerance_m_s` of the grasp point and
+/// passes the exact checks against the fixed and the target's obstacles; `None` otherwise (a
+/// dynamic stage's proposal that is not a valid plan, moving_stages.rs).
+#[allow(clippy::too_many_arguments)]
+fn timed_checked<'l>(
+    layer: &'l KinematicLayer,
+    target: &Target,
+    tracked: &Tracked,
+    goal: &Goal,
+    options: &CaptureOptions,
+    stretch: Real,
+    first_leg: Option<Real>,
+    tolerance: Real,
+) -> Result<Option<Timed<'l>>> {
+    let Ok((reference, traj, _)) = time_moving(layer, tracked, goal, options, stretch, first_leg)? else {
+        return Ok(None);
+    };
+    let robot = &layer.robot;
+    let (n, nq, nv) = (robot.n_joints(), robot.nq(), robot.nv());
+    let within = (0..n).all(|k| {
+        let body = robot.joint_body(k);
+        peak(&traj.v, nv, 3 + k) <= body.velocity_limit && peak(&traj.tau, n, k) <= body.torque_limit
+    });
+    let rows = traj.t.len();
+    if !within || rows == 0 {
+        return Ok(None);
+    }
+    let mut data = Data::new(robot);
+    let v_ee = ee_velocity(robot, &mut data, &traj.q[(rows - 1) * nq..], &traj.v[(rows - 1) * nv..])?;
+    let ee = Point2::new(traj.ee[2 * (rows - 1)], traj.ee[2 * (rows - 1) + 1]);
+    if !((ee - goal.grasp).norm() <= tolerance && (v_ee - goal.velocity).norm() <= target.velocity_tolerance) {
+        return Ok(None);
+    }
+    let (d_safe, delta) = (options.clearance.d_safe_m, options.checker.delta_m);
+    let fixed = check_configurations(&layer.arm, &layer.obstacles, &traj.q, d_safe);
+    if !(fixed.collisions.is_empty() && fixed.joint_limits_ok) {
+        return Ok(None);
+    }
+    let (between, limits_ok) = check_between(layer, &reference, &layer.obstacles, &traj.s, d_safe, delta);
+    if !(between.is_empty() && limits_ok) {
+        return Ok(None);
+    }
+    if !check_moving_samples(&layer.arm, target, &traj.t, &traj.q, d_safe)?.collisions.is_empty()
+        || !check_moving_between(layer, &reference, target, &traj.t, d_safe, delta)?.is_empty()
+    {
+        return Ok(None);
+    }
+    Ok(Some(Timed { reference, traj, note: String::new() }))
+}
+
 /// Plans the capture of the moving `target` (module documentation). `Err` only for bad input.
 pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOptions, target: &Target) -> Result<CapturePlan> {
     let t_total = Instant::now();
@@ -704,6 +759,26 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             last = Some(plan);
             continue;
         }
+        // The multi-layer stages of `optimization.policy` (moving_stages.rs), each proposal timed
+        // by this plan's moving-end law and exactly checked.
+        let o = &options.optimization.torque;
+        let objective = executed_objective(robot, &traj, o.weight_energy, o.weight_torque)?;
+        plan.summary.executed_objective = objective;
+        let (reference, traj, ve) = if options.optimization.policy == OptimizationPolicy::None {
+            (reference, traj, ve)
+        } else {
+            let whole_arm = options.whole_arm_checking.then_some(d_safe + delta);
+            let track_fn = |p: &[Point2], ph: &[Real]| track(&frozen, p, ph, ctx.branch, &prep.q_start, prep.theta_start, whole_arm, Some(goal.approach), &options.tracking);
+            let time_fn = |tr: &Tracked| -> Result<Option<Timed<'_>>> { timed_checked(layer, target, tr, &goal, options, stretch, first_leg, problem.grasp.tolerance_m) };
+            let first = Candidate { path: path.clone(), phis: phis.clone(), tracked, timed: Timed { reference, traj, note: String::new() }, objective };
+            let best = refine_moving(options, &checker, &frozen, ctx.branch, goal.approach, &track_fn, &time_fn, first, seed, &mut plan, &mut timings)?;
+            plan.summary.executed_objective = best.objective;
+            plan.ee_path = best.path.clone();
+            plan.summary.path_length_m = crate::planning::path_length(&best.path);
+            record_waypoints(&mut plan, &frozen, &best.tracked);
+            let ve = best.timed.reference.law.end_speed;
+            (best.timed.reference, best.timed.traj, ve)
+        };
 
         // Exact checks: fixed obstacles, then the target's at the time of each sample.
         let t_check = Instant::now();

@@ -8,7 +8,7 @@
 //! model's objective, so a report can say why a stage was rejected and what share of a change it
 //! made.
 
-use super::candidate::{keep_better, Candidate, TrackFn};
+use super::candidate::{candidate, keep_better, Candidate, TimeFn, TrackFn};
 use super::options::CaptureOptions;
 use super::result::{CaptureSummary, Timings};
 use crate::error::Result;
@@ -57,6 +57,40 @@ pub(crate) struct StageInputs<'a, 'l> {
     pub tracking_threshold: Real,
     pub approach_rad: Option<[Real; 2]>,
     pub seed: u64,
+    /// A moving target's timing of a proposal (moving_stages.rs: the moving-end law with its
+    /// exact checks); `None`: the rest-to-rest law of `capture/timed.rs`.
+    pub time: Option<&'a TimeFn<'a, 'l>>,
+}
+
+/// Tracks and scores a proposal of a dynamic stage: timed by `inp.time` when given (a moving
+/// target), else as [`candidate`] does; `None` when its tracking or its timing fails.
+pub(crate) fn candidate_of<'l>(
+    inp: &StageInputs<'_, 'l>,
+    path: Vec<crate::math::Point2>,
+    phis: Vec<Real>,
+    timings: &mut Timings,
+) -> Result<Option<Candidate<'l>>> {
+    let Some(time) = inp.time else {
+        return candidate(inp.layer, inp.track, path, phis, inp.options, timings);
+    };
+    let t = Instant::now();
+    let tracked = (inp.track)(&path, &phis)?;
+    timings.tracking += t.elapsed().as_secs_f64();
+    let Some(tracked) = tracked.filter(|t| t.converged) else {
+        return Ok(None);
+    };
+    let t = Instant::now();
+    let timed = time(&tracked)?;
+    let o = &inp.options.optimization.torque;
+    let out = match timed {
+        Some(timed) => {
+            let objective = super::timed::executed_objective(&inp.layer.robot, &timed.traj, o.weight_energy, o.weight_torque)?;
+            Some(Candidate { path, phis, tracked, timed, objective })
+        }
+        None => None,
+    };
+    timings.dynamics += t.elapsed().as_secs_f64();
+    Ok(out)
 }
 
 /// A dynamic stage: proposes a plan from the current one.

@@ -393,19 +393,6 @@ pub(crate) fn grasp_of(
                  matched-velocity capture ends moving)",
             ));
         }
-        if options.optimization.policy != super::options::OptimizationPolicy::None {
-            return Err(Error::invalid(
-                "optimization.policy",
-                format!("{:?}", options.optimization.policy).to_lowercase(),
-                "none with a moving target: every dynamic stage (corner rounding, energy layer, \
-                 torque layer, greedy and dp policies) re-times its candidates with the \
-                 rest-to-rest law of capture/timed.rs, which ends at rest and so misses a moving \
-                 grasp point by its whole speed, scores the objective from t = 0 instead of over \
-                 the motion before the capture time, and tests clearance against the target \
-                 frozen at the capture time only; a moving-end timing of the candidates is not \
-                 built",
-            ));
-        }
         if let TimeLawTiming::Duration(d) = options.time_law.timing {
             return Err(Error::invalid(
                 "time_law.duration_s",

@@ -299,11 +299,35 @@ fn moving_target_input_errors_name_the_key() {
     assert!(e.contains("target.obstacles[1]"), "{e}");
     let e = err(&|s| s["target"]["spin"] = json!(1.0));
     assert!(e.contains("target") && e.contains("spin"), "{e}");
-    // The dynamic stages cannot time a moving end: the refusal says why.
-    for policy in ["greedy", "dp"] {
-        let e = err(&|s| s["optimization"] = json!({"policy": policy}));
-        assert!(e.contains("optimization.policy") && e.contains(policy) && e.contains("rest-to-rest"), "{e}");
-    }
+}
+
+#[test]
+fn the_multi_layer_stages_refine_the_moving_capture_and_it_stays_exact() {
+    // optimization.policy = greedy: corner rounding, energy layer and torque layer, each proposal
+    // timed by the moving-end law and kept only when exact and of lower executed objective.
+    let mut spec = tumbling(SPIN, [0.0, 0.0]);
+    spec["optimization"] = json!({"policy": "greedy"});
+    let p = plan(&spec);
+    let base = debris();
+    assert_eq!(p.status, CaptureStatus::Exact, "{}", p.message);
+    let names: Vec<&str> = p.stages.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["corner_rounding", "energy_layer", "torque_layer"]);
+    // The same tree and capture time as the unoptimized plan (the stages run after the
+    // timing), so the gate can only lower its executed objective.
+    assert_eq!(p.summary.capture_time_s, base.summary.capture_time_s);
+    assert!(p.summary.executed_objective <= base.summary.executed_objective * (1.0 + 1e-9), "{} vs {}", p.summary.executed_objective, base.summary.executed_objective);
+    // At the capture and at every sample, by this file's geometry and kinematics.
+    let tr = &p.trajectory;
+    let n = tr.t.len();
+    let (g, vg) = grasp(*tr.t.last().unwrap(), SPIN);
+    let (pts, v_ee) = arm(row(&tr.q, 6, n - 1), row(&tr.v, 6, n - 1));
+    assert!(((pts[3][0] - g[0]).powi(2) + (pts[3][1] - g[1]).powi(2)).sqrt() <= 1e-3);
+    assert!(((v_ee[0] - vg[0]).powi(2) + (v_ee[1] - vg[1]).powi(2)).sqrt() <= 1e-3);
+    let worst = (0..n).map(|i| {
+        let (c, a) = target_pose(tr.t[i], SPIN);
+        clearance(row(&tr.q, 6, i), c, a)
+    }).fold(f64::INFINITY, f64::min);
+    assert!(worst >= D_SAFE, "closest approach {worst} m < d_safe");
 }
 
 #[test]

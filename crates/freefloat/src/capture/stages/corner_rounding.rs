@@ -2,8 +2,8 @@
 //! ([`crate::planning::round_corners`]), the orientation profile kept. At a corner the path's
 //! velocity direction jumps, which no arm configuration can follow without a torque spike.
 
-use crate::capture::candidate::{candidate, Candidate};
-use crate::capture::refine::{Refine, StageInputs, StageReport};
+use crate::capture::candidate::Candidate;
+use crate::capture::refine::{candidate_of, Refine, StageInputs, StageReport};
 use crate::capture::result::{CaptureSummary, Timings};
 use crate::error::Result;
 use crate::layers::ArmChecker;
@@ -71,7 +71,7 @@ impl<'l> Refine<'l> for CornerRounding {
         if path.len() == current.path.len() {
             return Ok(None);
         }
-        candidate(inp.layer, inp.track, path, phis, inp.options, timings)
+        candidate_of(inp, path, phis, timings)
     }
 
     fn detail(&self) -> String {

@@ -7,9 +7,9 @@
 //! rounded).
 
 use super::corner_rounding::round_path_corners;
-use crate::capture::candidate::{candidate, Candidate};
+use crate::capture::candidate::Candidate;
 use crate::capture::options::OptimizationOptions;
-use crate::capture::refine::{Refine, StageInputs, StageReport};
+use crate::capture::refine::{candidate_of, Refine, StageInputs, StageReport};
 use crate::capture::result::{CaptureSummary, Timings};
 use crate::error::Result;
 use crate::layers::energy_layer::{energy_layer, EnergyInput, EnergyLayerOutput, EnergyOptions};
@@ -82,7 +82,7 @@ impl<'l> Refine<'l> for EnergyLayer {
         } else {
             (e.path, e.phis)
         };
-        candidate(inp.layer, inp.track, path, phis, inp.options, timings)
+        candidate_of(inp, path, phis, timings)
     }
 
     fn detail(&self) -> String {

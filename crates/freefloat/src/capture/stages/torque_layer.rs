@@ -4,9 +4,9 @@
 //! the further its orientations move, the less its model holds. Each round starts from the last
 //! kept tracking; a round that does not lower the executed objective halves the window.
 
-use crate::capture::candidate::{candidate, Candidate};
+use crate::capture::candidate::Candidate;
 use crate::capture::options::OptimizationPolicy;
-use crate::capture::refine::{Refine, StageInputs, StageReport};
+use crate::capture::refine::{candidate_of, Refine, StageInputs, StageReport};
 use crate::capture::result::{CaptureSummary, Timings};
 use crate::error::Result;
 use crate::layers::torque::{
@@ -97,7 +97,9 @@ pub(crate) fn torque_round<'l>(
     timings: &mut Timings,
 ) -> Result<(Option<Candidate<'l>>, (Real, Real))> {
     let t = Instant::now();
-    let chosen = torque_stage(inp, &best.tracked, window, selection)?;
+    // A moving target's plan keeps its own law (rest, moving end): the waypoints' times are its.
+    let law = inp.time.map(|_| best.timed.reference.law);
+    let chosen = torque_stage(inp, &best.tracked, law, window, selection)?;
     let model = (chosen.unchanged_objective, chosen.objective);
     timings.torque += t.elapsed().as_secs_f64();
     if summary.torque_objective.is_nan() && !matches!(selection, Selection::Paper { .. }) {
@@ -121,7 +123,7 @@ pub(crate) fn torque_round<'l>(
     );
     // The candidate's path is the merged one, so its vertex orientations are what it tracked
     // (same geometry as the path before; the waypoints are vertices of it now).
-    Ok((candidate(inp.layer, inp.track, path, phis, inp.options, timings)?, model))
+    Ok((candidate_of(inp, path, phis, timings)?, model))
 }
 
 /// `path` with its waypoints (arc lengths `s`, points `targets`, which lie on it) inserted as
@@ -163,17 +165,21 @@ fn with_waypoint_orientations(
     )
 }
 
-/// The torque layer on the waypoints of `tracked`, timed by the time law of the tracked length
-/// (before any stretching for the joint rate limits).
+/// The torque layer on the waypoints of `tracked`, timed by `law` or else by the time law of the
+/// tracked length (before any stretching for the joint rate limits).
 fn torque_stage(
     inp: &StageInputs<'_, '_>,
     tracked: &Tracked,
+    law: Option<TimeLaw>,
     window: usize,
     selection: Selection,
 ) -> Result<TorqueLayerOutput> {
     let time_law: &TimeLawOptions = &inp.options.time_law;
     let length = *tracked.s.last().unwrap_or(&0.0);
-    let law = TimeLaw::new(length, time_law)?;
+    let law = match law {
+        Some(law) => law,
+        None => TimeLaw::new(length, time_law)?,
+    };
     let times: Vec<Real> = tracked.s.iter().map(|&s| law.time_at(s)).collect();
     let w = TorqueWaypoints {
         targets: &tracked.targets,
