@@ -779,6 +779,8 @@ pub(crate) fn plan_moving_capture(problem: &CaptureProblem, options: &CaptureOpt
             let ve = best.timed.reference.law.end_speed;
             (best.timed.reference, best.timed.traj, ve)
         };
+        // A kept proposal has its own samples.
+        let rows = traj.t.len();
 
         // Exact checks: fixed obstacles, then the target's at the time of each sample.
         let t_check = Instant::now();
