@@ -77,3 +77,24 @@ def test_a_switching_plan_skips_the_one_branch_stages_and_stays_exact() -> None:
     assert stages["corner_rounding"]["detail"].startswith("arcs")
     for name in ("energy_layer", "torque_layer"):
         assert stages[name]["detail"].startswith("skipped: the path switches elbow branch") and not stages[name]["kept"]
+
+
+def test_the_greedy_timing_runs_on_a_switching_plan() -> None:
+    """The greedy timing re-times the tracked joint spline (a time warp) and holds no elbow
+    branch, so the `paper` variant's timing stage runs on a switching path, where its greedy
+    policy (a one-branch orientation lattice) is skipped; the plan stays exact and checked."""
+    from freefloat.compare.run import VARIANTS
+
+    sc = ff.load_capture_scenario(PAPER).with_overrides(grasp={"point_m": [1.2, 0.6]}, **VARIANTS["paper"].overrides)
+    result = ff.plan_capture(sc, seed=0)
+    assert result.status == "exact", result.message
+    q2 = result.trajectory.q[:, 4]
+    assert q2.min() < -0.1 and q2.max() > 0.1
+    stages = {s["name"]: s for s in result.stages}
+    assert stages["greedy_policy"]["detail"].startswith("skipped: the path switches elbow branch")
+    timing = stages["greedy_timing"]
+    assert not timing["detail"].startswith("skipped"), timing["detail"]
+    assert np.isfinite(timing["objective_after"])
+    check = sc.check_trajectory(result.trajectory.q)
+    assert check.collisions == [] and check.min_clearance.min() >= sc.file.clearance.d_safe_m
+    assert result.summary["sim_goal_error_m"] <= 1e-3

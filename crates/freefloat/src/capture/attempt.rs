@@ -296,7 +296,7 @@ fn switches_branch(charts: &[VertexChart]) -> bool {
 
 /// The dynamic stages of `options` (the names [`dynamic_stages`] lists), built from the first
 /// candidate (the energy layer starts from its vertices and tracked states). On a path that
-/// switches elbow branch (`switches`) the energy, torque and greedy stages are
+/// switches elbow branch (`switches`) the energy, torque and greedy-policy stages are
 /// [`OneBranchSkipped`]: their models hold one branch for the whole path.
 fn refiners<'c>(
     options: &CaptureOptions,
@@ -309,7 +309,10 @@ fn refiners<'c>(
         .stage_kinds()
         .iter()
         .map(|k| -> Box<dyn Refine<'c> + Send + Sync> {
-            if switches && *k != StageKind::CornerRounding {
+            // Corner rounding re-tracks the rounded path in the charts of its vertices, and the
+            // greedy timing re-times the joint spline that was tracked: neither models a branch.
+            let branch_free = matches!(k, StageKind::CornerRounding | StageKind::GreedyTiming);
+            if switches && !branch_free {
                 return Box::new(OneBranchSkipped { name: stage_name(*k) });
             }
             match k {

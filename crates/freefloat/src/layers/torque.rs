@@ -7,7 +7,8 @@
 //! `±M` steps of the orientation `φ̄_j` the tracking reached with the energy layer's vertex
 //! orientations. A lattice orientation is feasible when its configuration exists at the
 //! waypoint's predicted base attitude (from the tracking), respects the joint limits, keeps every
-//! body clear by the checker's threshold, is non-singular, and does not jump (≤ 0.5 rad per
+//! body clear by the checker's threshold (the tracked orientation, offset 0, as tracking
+//! accepted it), is non-singular, and does not jump (≤ 0.5 rad per
 //! joint) from the tracked configuration; waypoint 0 has only the start configuration, the last
 //! keeps the approach range. The sequence changes its orientation step by at most one lattice
 //! step per waypoint and by at most `R` steps in all ([`super::torque_select`]: a smooth
@@ -201,13 +202,18 @@ fn candidates(
                     }
                 }
             }
+            // Offset 0 is the tracked configuration itself, which tracking may have accepted
+            // below the threshold (its fallback to d_safe): it is admitted as it is, so that the
+            // lattice always holds the unchanged profile (its objective is the model's "before",
+            // and the choice can never be forced off a waypoint it would rather keep).
+            let threshold = (step != 0).then_some(w.threshold);
             let Some(c) = layer.configuration_clear(
                 &w.targets[j],
                 phi,
                 w.branch,
                 w.theta0[j],
                 &w.joints[j],
-                Some(w.threshold),
+                threshold,
             ) else {
                 continue;
             };

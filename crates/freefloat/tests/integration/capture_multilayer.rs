@@ -424,8 +424,15 @@ fn greedy_and_dp_plans_are_exact_and_dp_reaches_at_most_the_greedy_objective() {
         assert!(plan.summary.goal_error_m <= 1e-3);
         let s = &plan.summary;
         assert!(s.torque_objective.is_finite() && s.torque_objective > 0.0);
+        // The torque layer's lattice holds the profile it starts from (offset 0 at every
+        // waypoint, the tracked configurations, even where tracking kept less than the
+        // checker's threshold), so its model of that plan is finite, and the exact DP over the
+        // lattice cannot choose worse than keeping it.
+        let torque = plan.stages.iter().find(|r| r.name == "torque_layer").unwrap();
+        assert!(torque.model_before.is_finite(), "{policy}: {torque:?}");
         if policy == "dp" {
             assert!(s.torque_objective <= s.greedy_objective + 1e-12 * s.greedy_objective);
+            assert!(torque.model_after <= torque.model_before, "{torque:?}");
         } else {
             assert!(s.greedy_objective.is_nan());
         }

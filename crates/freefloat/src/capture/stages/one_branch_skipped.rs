@@ -3,7 +3,8 @@
 //! branch for the whole path, so on a switching path their configurations are not the tracked
 //! ones (with paper_capture's tree switching branch, the greedy and DP torque objectives were
 //! NaN). The stage reports that it was skipped and proposes nothing; the plan stays the
-//! tracked, timed one.
+//! tracked, timed one. Corner rounding and the greedy timing (a time warp of the tracked joint
+//! spline) hold no branch and run on such paths.
 
 use crate::capture::candidate::Candidate;
 use crate::capture::refine::{Refine, StageInputs, StageReport};
