@@ -60,6 +60,7 @@ pub(crate) struct WaitPoint {
 /// candidate); `frozen` the world with the target at the capture time; `v_max` the time law's
 /// peak end-effector speed (m/s), which sets the first leg's duration; the first `skip` wait
 /// points that pass are passed over (their trees missed).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn wait_point(
     ctx: &Context,
     target: &Target,
