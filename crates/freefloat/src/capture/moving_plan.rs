@@ -32,6 +32,10 @@
 //!    full-length final segments are screened) move on to a later time. An attempt (one
 //!    iteration budget) tries [`TIMES_PER_ATTEMPT`] times before the next doubles the budget.
 //!    A failure's message lists every capture time tried and why it failed.
+//!    A collision while the arm still rests at its start posture is retried at the same time
+//!    from a wait point away from the target's sweep ([`super::moving_wait`]).
+//! 6. **Multi-layer stages** (`optimization.policy`): run on the timed plan, each proposal timed
+//!    by the same moving-end law and exactly checked ([`super::moving_stages`]).
 //!
 //! Why not a space-time tree: docs/decisions.md ("Capture of a moving target").
 
