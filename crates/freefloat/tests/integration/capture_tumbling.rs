@@ -147,9 +147,19 @@ fn placed_box(b: &[f64; 4], c: [f64; 2], a: f64) -> Vec<[f64; 2]> {
 /// the target's boxes at pose (c, a) and to the fixed fragment.
 fn clearance(q: &[f64], c: [f64; 2], a: f64) -> f64 {
     let (pts, _) = arm(q, &[0.0; 6]);
+    let mut d = clearance_to(q, &BOXES, c, a);
+    for k in 0..3 {
+        d = d.min(capture_support::capsule_disc(pts[k], pts[k + 1], 0.03, FRAGMENT.0, FRAGMENT.1));
+    }
+    d
+}
+
+/// Smallest distance of every body of `q` to the body-frame `boxes` at pose (c, a).
+fn clearance_to(q: &[f64], boxes: &[[f64; 4]], c: [f64; 2], a: f64) -> f64 {
+    let (pts, _) = arm(q, &[0.0; 6]);
     let base = placed_box(&[-0.5, -0.5, 0.5, 0.5], [q[0], q[1]], q[2]);
     let mut d = f64::INFINITY;
-    for b in &BOXES {
+    for b in boxes {
         let poly = placed_box(b, c, a);
         d = d.min(poly_poly(&base, &poly));
         for k in 0..3 {
@@ -165,9 +175,6 @@ fn clearance(q: &[f64], c: [f64; 2], a: f64) -> f64 {
             };
             d = d.min(sd - 0.03);
         }
-    }
-    for k in 0..3 {
-        d = d.min(capture_support::capsule_disc(pts[k], pts[k + 1], 0.03, FRAGMENT.0, FRAGMENT.1));
     }
     d
 }
@@ -379,3 +386,41 @@ fn a_target_drifting_against_its_grasp_direction_is_captured_on_a_shortened_fina
     assert!((end.x - handle[0]).abs() < 1e-9 && (end.y - handle[1]).abs() < 1e-9, "{end:?} vs {handle:?}");
     assert!(p.summary.capture_relative_speed_m_s <= 1e-3, "{}", p.summary.capture_relative_speed_m_s);
 }
+
+/// Generated problem 72 of seed 0 (`freefloat bench capture --moving 5`): a box debris spinning at
+/// −4.9°/s whose panel sweeps through the arm's start posture twice before the handle faces the arm.
+const SWEEP_BOXES: [[f64; 4]; 3] = [[-0.1549, -0.1017, 0.1549, 0.1017], [0.1549, -0.03, 0.414, 0.03], [0.414, -0.1983, 0.464, 0.1983]];
+const SWEEP_CENTER: [f64; 2] = [1.9612, 0.5005];
+const SWEEP_ANGLE0: f64 = 3.931331;
+const SWEEP_SPIN: f64 = -0.085512;
+
+#[test]
+fn a_panel_sweeping_the_resting_start_posture_is_avoided_by_waiting_away() {
+    let boxes: Vec<Value> = SWEEP_BOXES.iter().map(|b| json!({"kind": "rect", "min": [b[0], b[1]], "max": [b[2], b[3]]})).collect();
+    let spec = json!({
+        "robot": capture_support::paper_robot(),
+        "start": {"base_xy_m": [0.0, 0.0], "base_theta_rad": 0.0, "joints_rad": [0.842564, -0.172958, -0.074478]},
+        "target": {"center_m": SWEEP_CENTER, "angle_rad": SWEEP_ANGLE0, "spin_rad_s": SWEEP_SPIN,
+                   "grasp_point_m": [-0.2955, 0.0], "grasp_direction_rad": 0.0, "obstacles": boxes}
+    });
+    let p = plan(&spec);
+    assert_eq!(p.status, CaptureStatus::Exact, "{}", p.message);
+    assert!(p.message.contains("waiting at") && p.summary.motion_start_s == 0.0, "{}", p.message);
+    let tr = &p.trajectory;
+    let pose = |t: f64| (SWEEP_CENTER, SWEEP_ANGLE0 + SWEEP_SPIN * t);
+    // Resting at the start posture until the capture would have been hit (this file's geometry).
+    let start = row(&tr.q, 6, 0);
+    let t_cap = *tr.t.last().unwrap();
+    let rest = (0..=(t_cap * 10.0) as usize).map(|i| {
+        let (c, a) = pose(i as f64 * 0.1);
+        clearance_to(start, &SWEEP_BOXES, c, a)
+    }).fold(f64::INFINITY, f64::min);
+    assert!(rest < D_SAFE, "the start posture keeps {rest} m: no sweep to avoid");
+    // The plan keeps d_safe at every sample, the target where it is then.
+    let worst = (0..tr.t.len()).map(|i| {
+        let (c, a) = pose(tr.t[i]);
+        clearance_to(row(&tr.q, 6, i), &SWEEP_BOXES, c, a)
+    }).fold(f64::INFINITY, f64::min);
+    assert!(worst >= D_SAFE, "closest approach {worst} m < d_safe");
+}
+
