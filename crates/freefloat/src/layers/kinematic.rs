@@ -8,8 +8,11 @@
 //!
 //! - flexibility = fraction of grid orientations with at least one feasible branch (Fig. 12);
 //! - manipulability = `sqrt(det(J* J*ᵀ))` of the two position rows of the generalized Jacobian
-//!   `J*` (m²), computed by [`generalized_jacobian()`]; below the threshold a configuration counts
-//!   as singular and is not used (Fig. 14).
+//!   `J*` (m²); below the threshold a configuration counts as singular and is not used (Fig. 14).
+//!
+//! `J*` and the base attitude rate come from the closed-form planar momentum maps of
+//! [`PlanarMomentum`] (equal to the model's `generalized_jacobian` and `base_reaction_map` to
+//! rounding, a fraction of their cost: they run for every IK configuration the layer tests).
 //!
 //! The base attitude θ0 and the system centre of mass are inputs: the base position follows from
 //! them (zero momentum, [`PlanarArm::base_for`]).
@@ -25,9 +28,10 @@ use super::arm_collision::ArmObstacles;
 use super::joint_vec::Joints;
 use super::numerical_ik::{self, SELF_MOTION_SEEDS};
 use super::planar_arm::{wrap, ArmPose, PlanarArm};
+use super::planar_momentum::PlanarMomentum;
 use crate::error::{Error, Result};
 use crate::math::{Point2, Real};
-use crate::model::{base_reaction_map, generalized_jacobian, Data, Robot};
+use crate::model::{Data, Robot};
 use crate::trajectory::plan_simulation::ArmPlacement;
 use std::f64::consts::TAU;
 
@@ -149,6 +153,8 @@ pub struct KinematicLayer {
     pub com: Point2,
     /// Fixed seeds of the numerical IK that sample the self-motion (empty with a closed form).
     seeds: Vec<Joints>,
+    /// The zero-momentum maps in closed form.
+    momentum: PlanarMomentum,
 }
 
 impl KinematicLayer {
@@ -166,7 +172,9 @@ impl KinematicLayer {
         } else {
             numerical_ik::self_motion_seeds(&arm, SELF_MOTION_SEEDS)
         };
+        let momentum = PlanarMomentum::new(&robot, &arm);
         Ok(KinematicLayer {
+            momentum,
             robot,
             arm,
             obstacles,
@@ -296,41 +304,38 @@ impl KinematicLayer {
         })
     }
 
-    /// Manipulability `sqrt(det(J* J*ᵀ))` (m²) of the position rows of the generalized Jacobian
-    /// at full configuration `q_full` (`[x0, y0, θ0, q1..qn]`).
-    pub fn manipulability(&self, data: &mut Data, q_full: &[Real]) -> Result<Real> {
-        generalized_jacobian(&self.robot, data, q_full)?;
-        let j = &data.jstar;
-        let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
-        for k in 0..self.n_joints() {
-            a += j[(0, k)] * j[(0, k)];
-            b += j[(0, k)] * j[(1, k)];
-            c += j[(1, k)] * j[(1, k)];
+    /// `[θ0, q]` of a full configuration `[x0, y0, θ0, q1..qn]`, its length checked.
+    fn split_full<'q>(&self, q_full: &'q [Real]) -> Result<(Real, &'q [Real])> {
+        let n = self.n_joints();
+        if q_full.len() != 3 + n {
+            return Err(Error::invalid(
+                "q",
+                format!("{} values", q_full.len()),
+                format!("[x0, y0, theta0] and {n} joint angles"),
+            ));
         }
-        Ok((a * c - b * b).max(0.0).sqrt())
+        Ok((q_full[2], &q_full[3..]))
+    }
+
+    /// Manipulability `sqrt(det(J* J*ᵀ))` (m²) of the position rows of the generalized Jacobian
+    /// at full configuration `q_full` (`[x0, y0, θ0, q1..qn]`). `_data` is not needed by the
+    /// closed form ([`PlanarMomentum`]); the callers' scratch stays in the signature.
+    pub fn manipulability(&self, _data: &mut Data, q_full: &[Real]) -> Result<Real> {
+        let (_, q) = self.split_full(q_full)?;
+        Ok(self.momentum.manipulability(&self.arm, q))
     }
 
     /// The generalized Jacobian J* of the planar end-effector twist at `q_full`: rows ẋ, ẏ
     /// (m/rad) and the turn rate φ̇ (rad/rad) per joint rate, at zero momentum.
-    pub fn twist_jacobian(&self, data: &mut Data, q_full: &[Real]) -> Result<[Joints; 3]> {
-        generalized_jacobian(&self.robot, data, q_full)?;
-        let j = &data.jstar;
-        Ok(std::array::from_fn(|r| {
-            Joints::from_fn(self.n_joints(), |k| j[(r, k)])
-        }))
+    pub fn twist_jacobian(&self, _data: &mut Data, q_full: &[Real]) -> Result<[Joints; 3]> {
+        let (theta0, q) = self.split_full(q_full)?;
+        Ok(self.momentum.twist_jacobian(&self.arm, theta0, q))
     }
 
     /// The attitude row of the zero-momentum base reaction at joints q: `θ̇0 = r(q) · q̇`
     /// (independent of the base pose).
-    pub fn attitude_rate(&self, data: &mut Data, q: &[Real]) -> Joints {
-        let n = self.n_joints();
-        let mut full = [0.0; 3 + super::joint_vec::MAX_JOINTS];
-        full[3..3 + n].copy_from_slice(&q[..n]);
-        // A finite q of the right length: the model cannot reject it.
-        if base_reaction_map(&self.robot, data, &full[..3 + n]).is_err() {
-            return Joints::zeros(n);
-        }
-        Joints::from_fn(n, |k| -data.base_map[(2, k)])
+    pub fn attitude_rate(&self, _data: &mut Data, q: &[Real]) -> Joints {
+        self.momentum.attitude_rate(&self.arm, q)
     }
 
     /// Base attitude change (rad) when the joints move in a straight line from `qa` to `qb` at
@@ -356,10 +361,8 @@ impl KinematicLayer {
     }
 
     /// Manipulability (m²) of a candidate.
-    pub fn candidate_manipulability(&self, data: &mut Data, c: &Candidate) -> Real {
-        let full = full_q(&c.pose, &c.q);
-        // The candidate's q is finite and of the right length: the model cannot reject it.
-        self.manipulability(data, &full).unwrap_or(0.0)
+    pub fn candidate_manipulability(&self, _data: &mut Data, c: &Candidate) -> Real {
+        self.momentum.manipulability(&self.arm, &c.q)
     }
 
     /// True when every body is at least `threshold` (m) from every obstacle.

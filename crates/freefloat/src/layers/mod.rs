@@ -26,6 +26,7 @@ pub mod kinematic;
 pub mod numerical_ik;
 pub mod path_energy;
 pub mod planar_arm;
+pub mod planar_momentum;
 pub mod torque;
 pub mod torque_select;
 pub mod tracking;

@@ -10,6 +10,7 @@ mod common;
 mod capture_collision;
 mod capture_kinematics;
 mod capture_layering;
+mod capture_momentum_maps;
 mod capture_multilayer;
 mod capture_pipeline;
 mod capture_self_collision;
