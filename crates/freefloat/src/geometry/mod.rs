@@ -10,11 +10,13 @@ mod convert;
 mod obstacle;
 mod outline;
 mod polygon;
+mod rounded_distance;
 mod world;
 
 pub use bounds::Bounds;
 pub use obstacle::Obstacle;
 pub use polygon::{segment_enters_interior, ConvexPolygon2};
+pub use rounded_distance::RoundedConvex;
 pub use world::World;
 
 // The capture layers place obstacles in the base frame and query distances to link shapes.

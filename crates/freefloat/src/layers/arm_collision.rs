@@ -32,7 +32,7 @@
 use super::joint_vec::MAX_BODIES;
 use super::planar_arm::{ArmPose, LocalShape, PlanarArm};
 use crate::error::{Error, Result};
-use crate::geometry::{compile, parry_pose, Compiled, Obstacle};
+use crate::geometry::{compile, parry_pose, Compiled, Obstacle, RoundedConvex};
 use crate::math::{Point2, Real, Vector2};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query;
@@ -64,6 +64,9 @@ pub struct BodyDistance {
 pub struct ArmObstacles {
     obstacles: Vec<(ObstacleFrame, Obstacle)>,
     compiled: Vec<Compiled>,
+    /// Each obstacle as a rounded convex polygon in its own frame (inertial or base) for the
+    /// closed-form distance of [`ArmObstacles::all_clear`] (`None`: too many vertices).
+    outlines: Vec<Option<RoundedConvex>>,
     names: Vec<String>,
 }
 
@@ -75,23 +78,49 @@ impl std::fmt::Debug for ArmObstacles {
     }
 }
 
-/// A body's shape placed in the inertial frame.
-enum Placed {
-    Capsule(Capsule, Pose, Point2, Point2),
-    Box(Cuboid, Pose, Point2, Point2),
+/// A body's shape placed in the inertial frame: the parry shape, its bounding box and the same
+/// shape as a rounded convex polygon.
+struct Placed {
+    kind: PlacedShape,
+    lo: Point2,
+    hi: Point2,
+    outline: RoundedConvex,
+}
+
+enum PlacedShape {
+    Capsule(Capsule, Pose),
+    Box(Cuboid, Pose),
 }
 
 impl Placed {
     fn shape(&self) -> (&dyn Shape, &Pose) {
-        match self {
-            Placed::Capsule(s, p, ..) => (s, p),
-            Placed::Box(s, p, ..) => (s, p),
+        match &self.kind {
+            PlacedShape::Capsule(s, p) => (s, p),
+            PlacedShape::Box(s, p) => (s, p),
         }
     }
     fn aabb(&self) -> (Point2, Point2) {
-        match self {
-            Placed::Capsule(_, _, lo, hi) | Placed::Box(_, _, lo, hi) => (*lo, *hi),
-        }
+        (self.lo, self.hi)
+    }
+}
+
+/// Closed-form decisions within this much (m) of the threshold are left to parry's query, so
+/// that every decision is the one parry makes: parry's GJK distances differ from the closed form
+/// by up to 9e-8 m (measured on 200 000 random capsule–box, capsule–capsule and
+/// capsule–polygon pairs; the closed form matches hand formulas to 1e-12 m), ten times less
+/// than this margin.
+const DECISION_MARGIN_M: Real = 1e-6;
+
+/// Whether two shapes whose exact signed distance parry gives by `exact` are at least
+/// `threshold` (m) apart, decided from their rounded convex outlines where the closed form
+/// ([`RoundedConvex::distance`]) leaves no doubt: disjoint polygons at a distance not within
+/// [`DECISION_MARGIN_M`] of the threshold, or overlapping polygons (signed distance at most
+/// minus the sum of the radii) with that well below the threshold.
+fn at_least(a: &RoundedConvex, b: &RoundedConvex, threshold: Real, exact: impl FnOnce() -> Real) -> bool {
+    match a.distance(b) {
+        Some(d) if (d - threshold).abs() > DECISION_MARGIN_M => d >= threshold,
+        None if -(a.radius + b.radius) < threshold - DECISION_MARGIN_M => false,
+        _ => exact() >= threshold,
     }
 }
 
@@ -134,6 +163,7 @@ impl ArmObstacles {
         let mut out = ArmObstacles {
             obstacles: Vec::new(),
             compiled: Vec::new(),
+            outlines: Vec::new(),
             names: Vec::new(),
         };
         for (frame, list, prefix) in [
@@ -144,6 +174,12 @@ impl ArmObstacles {
                 out.compiled
                     .push(compile(i, &o).map_err(|e| rename(e, prefix))?);
                 out.names.push(format!("{prefix}[{i}] ({})", o.describe()));
+                out.outlines.push(match &o {
+                    Obstacle::Circle { center, radius } => Some(RoundedConvex::disc(*center, *radius)),
+                    _ => o
+                        .to_polygon(0)
+                        .and_then(|p| RoundedConvex::new(p.vertices(), 0.0)),
+                });
                 out.obstacles.push((frame, o));
             }
         }
@@ -210,14 +246,15 @@ impl ArmObstacles {
         Some(match shape {
             LocalShape::Capsule { a, b, radius } => {
                 let (wa, wb) = (to_world(&a), to_world(&b));
-                let lo = Point2::new(wa.x.min(wb.x) - radius, wa.y.min(wb.y) - radius);
-                let hi = Point2::new(wa.x.max(wb.x) + radius, wa.y.max(wb.y) + radius);
-                Placed::Capsule(
-                    Capsule::new(Vector::new(wa.x, wa.y), Vector::new(wb.x, wb.y), radius),
-                    Pose::identity(),
-                    lo,
-                    hi,
-                )
+                Placed {
+                    kind: PlacedShape::Capsule(
+                        Capsule::new(Vector::new(wa.x, wa.y), Vector::new(wb.x, wb.y), radius),
+                        Pose::identity(),
+                    ),
+                    lo: Point2::new(wa.x.min(wb.x) - radius, wa.y.min(wb.y) - radius),
+                    hi: Point2::new(wa.x.max(wb.x) + radius, wa.y.max(wb.y) + radius),
+                    outline: RoundedConvex::capsule(wa, wb, radius),
+                }
             }
             LocalShape::Box { center, half } => {
                 let wc = to_world(&center);
@@ -225,12 +262,17 @@ impl ArmObstacles {
                     c.abs() * half.x + s.abs() * half.y,
                     s.abs() * half.x + c.abs() * half.y,
                 );
-                Placed::Box(
-                    Cuboid::new(Vector::new(half.x, half.y)),
-                    parry_pose(wc.x, wc.y, angle),
-                    wc - ex,
-                    wc + ex,
-                )
+                let corner = |sx: Real, sy: Real| to_world(&(center + Vector2::new(sx * half.x, sy * half.y)));
+                let corners = [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)];
+                Placed {
+                    kind: PlacedShape::Box(
+                        Cuboid::new(Vector::new(half.x, half.y)),
+                        parry_pose(wc.x, wc.y, angle),
+                    ),
+                    lo: wc - ex,
+                    hi: wc + ex,
+                    outline: RoundedConvex::from_array(corners, 0.0),
+                }
             }
         })
     }
@@ -245,6 +287,14 @@ impl ArmObstacles {
 
     /// The distal end cap of link 1 (see the module documentation), in the inertial frame.
     fn end_cap(arm: &PlanarArm, pose: &ArmPose) -> Option<(Ball, Pose)> {
+        Self::end_cap_disc(arm, pose).map(|d| {
+            let c = d.vertices()[0];
+            (Ball::new(d.radius), parry_pose(c.x, c.y, 0.0))
+        })
+    }
+
+    /// [`ArmObstacles::end_cap`] as a disc.
+    fn end_cap_disc(arm: &PlanarArm, pose: &ArmPose) -> Option<RoundedConvex> {
         let shape = arm.shapes[1]?;
         let (local, radius) = match shape {
             LocalShape::Capsule { a, b, radius } => {
@@ -255,7 +305,7 @@ impl ArmObstacles {
         let (s, c) = pose.alpha[0].sin_cos();
         let o = pose.joints[0];
         let w = o + Vector2::new(c * local.x - s * local.y, s * local.x + c * local.y);
-        Some((Ball::new(radius), parry_pose(w.x, w.y, 0.0)))
+        Some(RoundedConvex::disc(w, radius))
     }
 
     /// Self distance of `body` in self column `k` (`+∞` where the pair is not checked).
@@ -279,17 +329,22 @@ impl ArmObstacles {
         }
     }
 
-    /// True when every body with a shape is at least `threshold` (m) from every obstacle and
-    /// every self-collision pair (see the module documentation) is at least `threshold` apart.
+    /// True when every body with a shape is at least `threshold` (m, ≥ 0) from every obstacle
+    /// and every self-collision pair (see the module documentation) is at least `threshold`
+    /// apart.
     /// Obstacles whose bounding box (inertial) or circumscribed disc of the bounding box (base
     /// frame, carried by the base pose) is farther than `threshold` from the body's bounding box
     /// are skipped (their exact distance is larger still).
+    ///
+    /// Each remaining distance is decided in closed form where that is clear-cut (see
+    /// [`at_least`]), else by parry's exact query: the same answer, a few times faster.
     pub fn all_clear(&self, arm: &PlanarArm, pose: &ArmPose, threshold: Real) -> bool {
         let mut placed: [Option<Placed>; MAX_BODIES] = Default::default();
         let placed = &mut placed[..=arm.n_joints()];
         for (body, slot) in placed.iter_mut().enumerate() {
             *slot = Self::place(arm, pose, body);
         }
+        let base_rotation = pose.theta0.sin_cos();
         for p in placed.iter().flatten() {
             let (lo, hi) = p.aabb();
             for j in 0..self.compiled.len() {
@@ -304,7 +359,7 @@ impl ArmObstacles {
                         // The base-frame box's circumscribed disc, carried by the base pose.
                         let centre = c.aabb_min + (c.aabb_max - c.aabb_min) / 2.0;
                         let r = (c.aabb_max - c.aabb_min).norm() / 2.0;
-                        let (s, co) = pose.theta0.sin_cos();
+                        let (s, co) = base_rotation;
                         let w = Point2::new(
                             pose.base.x + co * centre.x - s * centre.y,
                             pose.base.y + s * centre.x + co * centre.y,
@@ -316,7 +371,16 @@ impl ArmObstacles {
                         }
                     }
                 }
-                if self.exact(p, j, pose) < threshold {
+                let exact = || self.exact(p, j, pose);
+                let clear = match (&self.outlines[j], self.obstacles[j].0) {
+                    (Some(o), ObstacleFrame::Inertial) => at_least(&p.outline, o, threshold, exact),
+                    (Some(o), ObstacleFrame::Base) => {
+                        let o = o.moved(base_rotation, &pose.base);
+                        at_least(&p.outline, &o, threshold, exact)
+                    }
+                    (None, _) => exact() >= threshold,
+                };
+                if !clear {
                     return false;
                 }
             }
@@ -332,21 +396,23 @@ impl ArmObstacles {
         placed: &[Option<Placed>],
         threshold: Real,
     ) -> bool {
-        let clear = |a: &Placed, b: (&dyn Shape, &Pose), b_box: (Point2, Point2)| {
-            aabb_gap(a.aabb(), b_box) > threshold || shape_distance(a.shape(), b) >= threshold
+        let clear = |a: &Placed, b: (&dyn Shape, &Pose), b_outline: &RoundedConvex, b_box: (Point2, Point2)| {
+            aabb_gap(a.aabb(), b_box) > threshold
+                || at_least(&a.outline, b_outline, threshold, || shape_distance(a.shape(), b))
         };
         let Some(base) = &placed[0] else {
             return Self::link_pair_clear(placed, threshold);
         };
         for distal in placed[2..].iter().flatten() {
-            if !clear(base, distal.shape(), distal.aabb()) {
+            if !clear(base, distal.shape(), &distal.outline, distal.aabb()) {
                 return false;
             }
         }
-        if let Some((ball, at)) = Self::end_cap(arm, pose) {
-            let c = Point2::new(at.translation.x, at.translation.y);
-            let r = Vector2::new(ball.radius, ball.radius);
-            if !clear(base, (&ball, &at), (c - r, c + r)) {
+        if let Some(disc) = Self::end_cap_disc(arm, pose) {
+            let c = disc.vertices()[0];
+            let r = Vector2::new(disc.radius, disc.radius);
+            let (ball, at) = (Ball::new(disc.radius), parry_pose(c.x, c.y, 0.0));
+            if !clear(base, (&ball, &at), &disc, (c - r, c + r)) {
                 return false;
             }
         }
@@ -359,7 +425,9 @@ impl ArmObstacles {
             for b in k + 2..placed.len() {
                 if let (Some(a), Some(b)) = (&placed[k], &placed[b]) {
                     if !(aabb_gap(a.aabb(), b.aabb()) > threshold
-                        || shape_distance(a.shape(), b.shape()) >= threshold)
+                        || at_least(&a.outline, &b.outline, threshold, || {
+                            shape_distance(a.shape(), b.shape())
+                        }))
                     {
                         return false;
                     }

@@ -352,10 +352,20 @@ impl KinematicLayer {
             (0..n).map(|k| r[k] * dq[k]).sum()
         };
         let h = 1.0 / panels as Real;
+        // A panel's right end is the next panel's left end: reused where the two abscissae
+        // `i h + h` and `(i + 1) h` are the same number (the sum is bit for bit the plain one).
+        let mut right: Option<(Real, Real)> = None;
         (0..panels)
             .map(|i| {
                 let u0 = i as Real * h;
-                h / 6.0 * (f(u0) + 4.0 * f(u0 + h / 2.0) + f(u0 + h))
+                let left = match right {
+                    Some((u, value)) if u == u0 => value,
+                    _ => f(u0),
+                };
+                let mid = f(u0 + h / 2.0);
+                let end = f(u0 + h);
+                right = Some((u0 + h, end));
+                h / 6.0 * (left + 4.0 * mid + end)
             })
             .sum()
     }

@@ -29,8 +29,8 @@
 //! centres of mass and a −z joint).
 
 use super::joint_vec::{ArmVec, Joints};
-use super::planar_arm::{ArmPose, PlanarArm};
-use crate::math::{Point2, Real, Vector2};
+use super::planar_arm::PlanarArm;
+use crate::math::{Real, Vector2};
 use crate::model::Robot;
 
 /// The constants of the closed-form momentum maps of one arm (see the module documentation).
@@ -40,14 +40,47 @@ pub struct PlanarMomentum {
     izz: ArmVec<Real>,
 }
 
-/// `a × J b = a · b` with `J` the quarter turn; `J v`.
+/// The bodies of one configuration with the base frame at the origin: each body's rotation as
+/// (sin, cos) of its absolute angle, its centre of mass and (links) its joint, m.
+struct Bodies {
+    rotation: ArmVec<(Real, Real)>,
+    com: ArmVec<Vector2>,
+    joint: ArmVec<Vector2>,
+}
+
+fn rotate((s, c): (Real, Real), v: &Vector2) -> Vector2 {
+    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+}
+
+/// `J v`, `J` the quarter turn.
 fn perp(v: &Vector2) -> Vector2 {
     Vector2::new(-v.y, v.x)
 }
 
-fn rotate(angle: Real, v: &Vector2) -> Vector2 {
-    let (s, c) = angle.sin_cos();
-    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
+impl Bodies {
+    /// One sin/cos per body: body k's angle is `θ0 + c_k + Σ_{i≤k} s_i q_i`
+    /// ([`PlanarArm::body_angles`]).
+    fn new(arm: &PlanarArm, theta0: Real, q: &[Real]) -> Bodies {
+        let n = arm.n_joints();
+        let mut rotation = ArmVec::filled(n + 1, (0.0, 1.0));
+        let mut com = ArmVec::filled(n + 1, Vector2::zeros());
+        let mut joint = ArmVec::filled(n + 1, Vector2::zeros());
+        rotation[0] = theta0.sin_cos();
+        com[0] = rotate(rotation[0], &arm.com[0]);
+        let mut p = rotate(rotation[0], &arm.mount);
+        let alpha = arm.body_angles(theta0, q);
+        for k in 1..=n {
+            rotation[k] = alpha[k - 1].sin_cos();
+            joint[k] = p;
+            com[k] = p + rotate(rotation[k], &arm.com[k]);
+            p += rotate(rotation[k], &arm.r[k - 1]);
+        }
+        Bodies {
+            rotation,
+            com,
+            joint,
+        }
+    }
 }
 
 impl PlanarMomentum {
@@ -60,34 +93,23 @@ impl PlanarMomentum {
         }
     }
 
-    /// Centre of mass of body k (base k = 0, link k on joint k) of `pose`, m.
-    fn body_com(arm: &PlanarArm, pose: &ArmPose, k: usize) -> Point2 {
-        if k == 0 {
-            pose.base + rotate(pose.theta0, &arm.com[0])
-        } else {
-            pose.joints[k - 1] + rotate(pose.alpha[k - 1], &arm.com[k])
-        }
-    }
-
     /// The attitude row `r(q)` of the zero-momentum base reaction, `θ̇0 = r · q̇` (rad/rad).
     pub fn attitude_rate(&self, arm: &PlanarArm, q: &[Real]) -> Joints {
-        // Any base pose gives the same row; θ0 = 0, base at the origin.
-        let pose = arm.pose(Point2::origin(), 0.0, q);
-        self.attitude_rate_at(arm, &pose)
+        // Any base pose gives the same row; θ0 = 0.
+        self.attitude_rate_of(arm, &Bodies::new(arm, 0.0, q))
     }
 
-    fn attitude_rate_at(&self, arm: &PlanarArm, pose: &ArmPose) -> Joints {
+    fn attitude_rate_of(&self, arm: &PlanarArm, b: &Bodies) -> Joints {
         let n = arm.n_joints();
-        let coms = ArmVec::from_fn(n + 1, |k| Self::body_com(arm, pose, k).coords);
-        let c: Vector2 = (0..=n).map(|k| arm.mass[k] * coms[k]).sum::<Vector2>() / arm.total_mass;
+        let c: Vector2 = (0..=n).map(|k| arm.mass[k] * b.com[k]).sum::<Vector2>() / arm.total_mass;
         // term(k, o) = I_k + m_k (p_k − c)·(p_k − o): body k's share of the inertia about o.
         let term = |k: usize, o: &Vector2| -> Real {
-            self.izz[k] + arm.mass[k] * (coms[k] - c).dot(&(coms[k] - o))
+            self.izz[k] + arm.mass[k] * (b.com[k] - c).dot(&(b.com[k] - o))
         };
-        let a0: Real = (0..=n).map(|k| term(k, &pose.base.coords)).sum();
+        // The base frame's origin is at 0.
+        let a0: Real = (0..=n).map(|k| term(k, &Vector2::zeros())).sum();
         Joints::from_fn(n, |i| {
-            let joint = pose.joints[i].coords;
-            let ai: Real = (i + 1..=n).map(|k| term(k, &joint)).sum();
+            let ai: Real = (i + 1..=n).map(|k| term(k, &b.joint[i + 1])).sum();
             -arm.sign[i] * ai / a0
         })
     }
@@ -97,10 +119,9 @@ impl PlanarMomentum {
     /// momentum.
     pub fn twist_jacobian(&self, arm: &PlanarArm, theta0: Real, q: &[Real]) -> [Joints; 3] {
         let n = arm.n_joints();
-        let pose = arm.pose(Point2::origin(), theta0, q);
-        let r = self.attitude_rate_at(arm, &pose);
-        let angle = |k: usize| if k == 0 { theta0 } else { pose.alpha[k - 1] };
-        let w = ArmVec::from_fn(n + 1, |k| perp(&rotate(angle(k), &arm.virt[k])));
+        let b = Bodies::new(arm, theta0, q);
+        let r = self.attitude_rate_of(arm, &b);
+        let w = ArmVec::from_fn(n + 1, |k| perp(&rotate(b.rotation[k], &arm.virt[k])));
         // tail[i] = Σ_{k>i} W_k (the links from joint i + 1 outwards), tail[0] over every link.
         let mut tail = ArmVec::filled(n + 1, Vector2::zeros());
         for k in (0..n).rev() {
