@@ -16,7 +16,7 @@
 use crate::math::{Point2, Real};
 
 /// Most vertices a shape may have here (larger polygons use the general query).
-pub const MAX_VERTICES: usize = 16;
+pub const MAX_VERTICES: usize = 8;
 
 /// A convex polygon of 1 to [`MAX_VERTICES`] vertices (in order, either orientation) grown by
 /// `radius` (m).
@@ -147,6 +147,8 @@ impl RoundedConvex {
             let d = (self.vertices[0] - other.vertices[0]).norm();
             return (d > 0.0).then_some(d);
         }
+        // Squared distances compared, one square root at the end (the same number: the root is
+        // monotonic and correctly rounded).
         if !(self.separated_by_own_axes(other) || other.separated_by_own_axes(self)) {
             return None;
         }
@@ -155,12 +157,12 @@ impl RoundedConvex {
             for p in a.vertices() {
                 for i in 0..b.edges() {
                     let (s, e) = b.edge(i);
-                    best = best.min(point_segment(p, &s, &e));
+                    best = best.min(point_segment_squared(p, &s, &e));
                 }
             }
             best
         };
-        Some(one_way(self, other).min(one_way(other, self)))
+        Some(one_way(self, other).min(one_way(other, self)).sqrt())
     }
 
     /// Signed distance (m) of the rounded shapes when their polygons are disjoint (negative when
@@ -171,8 +173,8 @@ impl RoundedConvex {
     }
 }
 
-/// Distance (m) from `p` to the segment `a b` (a point when `a = b`).
-fn point_segment(p: &Point2, a: &Point2, b: &Point2) -> Real {
+/// Squared distance (m²) from `p` to the segment `a b` (a point when `a = b`).
+fn point_segment_squared(p: &Point2, a: &Point2, b: &Point2) -> Real {
     let ab = b - a;
     let len2 = ab.norm_squared();
     let t = if len2 > 0.0 {
@@ -180,5 +182,5 @@ fn point_segment(p: &Point2, a: &Point2, b: &Point2) -> Real {
     } else {
         0.0
     };
-    (p - (a + ab * t)).norm()
+    (p - (a + ab * t)).norm_squared()
 }

@@ -241,7 +241,7 @@ impl ArmObstacles {
         } else {
             (pose.joints[body - 1], pose.alpha[body - 1])
         };
-        let (s, c) = angle.sin_cos();
+        let (s, c) = pose.rotation[body];
         let to_world = |v: &Vector2| origin + Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y);
         Some(match shape {
             LocalShape::Capsule { a, b, radius } => {
@@ -302,7 +302,7 @@ impl ArmObstacles {
             }
             LocalShape::Box { center, half } => (center + Vector2::new(half.x, 0.0), half.y),
         };
-        let (s, c) = pose.alpha[0].sin_cos();
+        let (s, c) = pose.rotation[1];
         let o = pose.joints[0];
         let w = o + Vector2::new(c * local.x - s * local.y, s * local.x + c * local.y);
         Some(RoundedConvex::disc(w, radius))
@@ -344,7 +344,7 @@ impl ArmObstacles {
         for (body, slot) in placed.iter_mut().enumerate() {
             *slot = Self::place(arm, pose, body);
         }
-        let base_rotation = pose.theta0.sin_cos();
+        let base_rotation = pose.rotation[0];
         for p in placed.iter().flatten() {
             let (lo, hi) = p.aabb();
             for j in 0..self.compiled.len() {

@@ -60,6 +60,9 @@ pub struct ArmPose {
     pub joints: ArmVec<Point2>,
     /// Absolute body angles `α_1..α_n` (rad).
     pub alpha: Joints,
+    /// `(sin, cos)` of θ0 and of each `α_k` (base first): computed once per pose, for the
+    /// collision shapes placed from it.
+    pub rotation: ArmVec<(Real, Real)>,
     /// End-effector point (m).
     pub ee: Point2,
     /// End-effector orientation φ: inertial direction of the last link vector (rad).
@@ -112,7 +115,11 @@ fn two_link_ik(w: &Vector2, l1: Real, l2: Real, branch: Real) -> Option<[Real; 2
 }
 
 fn rot(a: Real, v: &Vector2) -> Vector2 {
-    let (s, c) = a.sin_cos();
+    rot_sc(a.sin_cos(), v)
+}
+
+/// `v` turned by the angle of `(sin, cos)`.
+fn rot_sc((s, c): (Real, Real), v: &Vector2) -> Vector2 {
     Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
@@ -312,15 +319,16 @@ impl PlanarArm {
 
     /// System centre of mass minus base position (m) for θ0 and q.
     pub fn com_offset(&self, theta0: Real, q: &[Real]) -> Vector2 {
-        // One sin/cos per body angle (this runs in the inner loop of the IK).
-        let rot_sc =
-            |(s, c): (Real, Real), v: &Vector2| Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y);
         let alpha = self.body_angles(theta0, q);
-        let sc0 = theta0.sin_cos();
-        let mut p = rot_sc(sc0, &self.mount);
-        let mut sum = self.mass[0] * rot_sc(sc0, &self.com[0]);
+        self.com_offset_of(&self.rotations(theta0, &alpha))
+    }
+
+    /// [`PlanarArm::com_offset`] from the `(sin, cos)` of θ0 and the body angles.
+    fn com_offset_of(&self, rotation: &ArmVec<(Real, Real)>) -> Vector2 {
+        let mut p = rot_sc(rotation[0], &self.mount);
+        let mut sum = self.mass[0] * rot_sc(rotation[0], &self.com[0]);
         for k in 0..self.n_joints() {
-            let sc = alpha[k].sin_cos();
+            let sc = rotation[k + 1];
             sum += self.mass[k + 1] * (p + rot_sc(sc, &self.com[k + 1]));
             p += rot_sc(sc, &self.r[k]);
         }
@@ -334,27 +342,53 @@ impl PlanarArm {
 
     /// Placement of every body with the base at `base` (m) and attitude θ0 (rad).
     pub fn pose(&self, base: Point2, theta0: Real, q: &[Real]) -> ArmPose {
-        let n = self.n_joints();
         let alpha = self.body_angles(theta0, q);
+        self.pose_from(base, theta0, alpha, self.rotations(theta0, &alpha))
+    }
+
+    /// `(sin, cos)` of θ0 and of each body angle.
+    fn rotations(&self, theta0: Real, alpha: &Joints) -> ArmVec<(Real, Real)> {
+        ArmVec::from_fn(self.n_joints() + 1, |k| {
+            if k == 0 {
+                theta0.sin_cos()
+            } else {
+                alpha[k - 1].sin_cos()
+            }
+        })
+    }
+
+    fn pose_from(
+        &self,
+        base: Point2,
+        theta0: Real,
+        alpha: Joints,
+        rotation: ArmVec<(Real, Real)>,
+    ) -> ArmPose {
+        let n = self.n_joints();
         let mut joints = ArmVec::filled(n, Point2::origin());
-        let mut p = base + rot(theta0, &self.mount);
+        let mut p = base + rot_sc(rotation[0], &self.mount);
         for k in 0..n {
             joints[k] = p;
-            p += rot(alpha[k], &self.r[k]);
+            p += rot_sc(rotation[k + 1], &self.r[k]);
         }
         ArmPose {
             base,
             theta0,
             joints,
             alpha,
+            rotation,
             ee: p,
             phi: wrap(alpha[n - 1] + self.beta[n - 1]),
         }
     }
 
-    /// Placement with the base where the centre of mass `com` puts it.
+    /// Placement with the base where the centre of mass `com` puts it (the same numbers as
+    /// `pose(base_for(com, θ0, q), θ0, q)`, one sin/cos per body instead of two).
     pub fn pose_com(&self, com: &Point2, theta0: Real, q: &[Real]) -> ArmPose {
-        self.pose(self.base_for(com, theta0, q), theta0, q)
+        let alpha = self.body_angles(theta0, q);
+        let rotation = self.rotations(theta0, &alpha);
+        let base = com - self.com_offset_of(&rotation);
+        self.pose_from(base, theta0, alpha, rotation)
     }
 
     /// Closed-form joint angles (rad, wrapped into (−π, π]) putting the end effector at `p` (m)
