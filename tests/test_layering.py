@@ -25,7 +25,7 @@ ALLOWED = {
     "cli": {"campaign", "capture", "compare", "robot", "planning"},
 }
 #: The flat modules kept at the top: shared infrastructure, no capability of their own.
-TOP_LEVEL = {"__init__", "__main__", "_args", "_outputs", "_progress", "_repr", "_toml", "errors",
+TOP_LEVEL = {"__init__", "__main__", "_args", "_outputs", "_parallel", "_progress", "_repr", "_toml", "errors",
              "figure_style", "json_output", "machine"}
 
 

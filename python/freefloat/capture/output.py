@@ -80,59 +80,91 @@ def write_summary(result: CaptureResult, path: Path, files: list[str]) -> Path:
 
 def write_all(result: CaptureResult, out: Path, *, figures: bool = True, gif: bool = True,
               progress: Callable[[str], None] | None = None, figure_options: FigureOptions | None = None,
-              ablation: CaptureResult | Future[CaptureResult] | None = None) -> list[Path]:
+              ablation: CaptureResult | Future[CaptureResult] | Callable[[], CaptureResult] | None = None,
+              workers: int = 1) -> list[Path]:
     """Writes every output of a run into ``out``; figures need a trajectory (status ``exact``),
     the tree and pruned-node figures are written for any status that grew a tree. Figures are
     written with ``figure_options`` (default: the current :func:`freefloat.figure_options`).
     Writers only write: Fig. 23b is drawn when the caller planned the ablation (``ablation``, the
     same scenario and seed with ``whole_arm_checking=False``, :func:`freefloat.capture.plan_ablation`),
-    or a future of it (planned in another thread while the figures before Fig. 23b are drawn)."""
-    with figure_style.options(figure_options or figure_style.current()):
-        return _write_all(result, out, figures=figures, gif=gif, progress=progress, ablation=ablation)
+    or a future of it (planned in another thread while the figures before Fig. 23b are drawn),
+    or a function that plans it (called where Fig. 23b is drawn).
+
+    ``workers > 1`` draws the figures, the GIF and the CSV in that many forked processes at once
+    (:mod:`freefloat._parallel`; the same files as in series). A future ``ablation`` is then
+    awaited before the processes start (a forked child cannot wait for its parent's thread):
+    pass the function instead, as ``freefloat plan`` does."""
+    opts = figure_options or figure_style.current()
+    if workers > 1 and isinstance(ablation, Future):
+        ablation = ablation.result()
+    with figure_style.options(opts):
+        return _write_all(result, out, figures=figures, gif=gif, progress=progress, ablation=ablation, workers=workers)
+
+
+#: Rough CPU seconds of each output on paper_capture (docs/benchmarks.md, "Session 7: speed"):
+#: the parallel writer starts the costliest first.
+_COST = {"csv": 0.15, "fig11": 0.55, "fig12": 0.35, "fig13": 0.3, "fig14": 0.65, "fig15": 0.2, "fig16": 0.4,
+         "fig17": 0.35, "fig23a": 0.2, "fig23b": 0.5, "gif": 0.4}
 
 
 def _write_all(result: CaptureResult, out: Path, *, figures: bool, gif: bool, progress: Callable[[str], None] | None,
-               ablation: CaptureResult | Future[CaptureResult] | None) -> list[Path]:
+               ablation: CaptureResult | Future[CaptureResult] | Callable[[], CaptureResult] | None,
+               workers: int) -> list[Path]:
+    from freefloat import _parallel
     from freefloat.capture import animation
     from freefloat.capture import plots as cp
 
-    def step(label: str) -> None:
-        if progress is not None:
-            progress(label)
-
     out.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
-    step("trajectory.csv")
-    written.append(write_csv(result, out / "trajectory.csv"))
+    # (label, cost key, job): each job writes one output and returns its path.
+    jobs: list[tuple[str, str, Callable[[], Path]]] = [("trajectory.csv", "csv", lambda: write_csv(result, out / "trajectory.csv"))]
     if figures and len(result.tree.nodes):
-        step("Fig. 11 tree expansion")
-        written.append(cp.plot_tree_expansion(result, out / "fig11_tree_expansion.png"))
-        step("Fig. 12 flexibility map")
+        # The maps of Figs. 12 and 14, computed once before the jobs share them.
         maps = cp.default_maps(result.scenario)
-        written.append(cp.plot_flexibility(result, maps, out / "fig12_flexibility.png"))
-        step("Fig. 13 pruned nodes")
-        written.append(cp.plot_pruned(result, out / "fig13_pruned.png"))
-        step("Fig. 14 manipulability")
-        written.append(cp.plot_manipulability(result, maps, out / "fig14_manipulability.png"))
+        jobs += [
+            ("Fig. 11 tree expansion", "fig11", lambda: cp.plot_tree_expansion(result, out / "fig11_tree_expansion.png")),
+            ("Fig. 12 flexibility map", "fig12", lambda: cp.plot_flexibility(result, maps, out / "fig12_flexibility.png")),
+            ("Fig. 13 pruned nodes", "fig13", lambda: cp.plot_pruned(result, out / "fig13_pruned.png")),
+            ("Fig. 14 manipulability", "fig14", lambda: cp.plot_manipulability(result, maps, out / "fig14_manipulability.png")),
+        ]
     if figures and result.solved:
-        step("Fig. 15 planned path")
-        written.append(cp.plot_path(result, out / "fig15_path.png"))
+        jobs.append(("Fig. 15 planned path", "fig15", lambda: cp.plot_path(result, out / "fig15_path.png")))
         if cp.optimized(result):
-            step("Fig. 16 energy distribution")
-            written.append(cp.plot_energy_map(result, out / "fig16_energy_map.png"))
-            step("Fig. 17 path after the dynamic layers")
-            written.append(cp.plot_dynamic_path(result, out / "fig17_dynamic_path.png"))
-        step("Fig. 23a arm snapshots")
-        written.append(cp.plot_snapshots(result, out / "fig23a_snapshots.png"))
+            jobs += [
+                ("Fig. 16 energy distribution", "fig16", lambda: cp.plot_energy_map(result, out / "fig16_energy_map.png")),
+                ("Fig. 17 path after the dynamic layers", "fig17", lambda: cp.plot_dynamic_path(result, out / "fig17_dynamic_path.png")),
+            ]
+        jobs.append(("Fig. 23a arm snapshots", "fig23a", lambda: cp.plot_snapshots(result, out / "fig23a_snapshots.png")))
         if ablation is not None:
-            step("Fig. 23b plan without whole-arm checking")
-            planned = ablation.result() if isinstance(ablation, Future) else ablation
-            written.append(cp.plot_ablation(planned, out / "fig23b_no_whole_arm.png"))
+            def fig23b() -> Path:
+                planned = ablation.result() if isinstance(ablation, Future) else ablation() if callable(ablation) else ablation
+                return cp.plot_ablation(planned, out / "fig23b_no_whole_arm.png")
+
+            jobs.append(("Fig. 23b plan without whole-arm checking", "fig23b", fig23b))
     if gif and result.solved:
-        step("capture.gif")
-        written.append(animation.write_gif([(result.scenario_name, result)], out / GIF))
+        jobs.append(("capture.gif", "gif", lambda: animation.write_gif([(result.scenario_name, result)], out / GIF)))
+    if workers > 1:
+        figure_style.pyplot()  # imported once here, inherited by every worker
+    labels = [label for label, _, _ in jobs]
+    if progress is not None:
+        progress(labels[0])
+    written: list[Path] = []
+    # A worker draws under the figure options of this call, as a job run here does.
+    opts = figure_style.current()
+
+    def styled(job: Callable[[], Path]) -> Callable[[], Path]:
+        def run() -> Path:
+            with figure_style.options(opts):
+                return job()
+        return run
+
+    results = _parallel.run_ordered([styled(job) for _, _, job in jobs], workers, costs=[_COST[key] for _, key, _ in jobs])
+    for i, path in enumerate(results):
+        written.append(path)
+        if progress is not None and i + 1 < len(labels):
+            progress(labels[i + 1])
     # Each figure's other formats and its caption (figure_style.save) are outputs too.
     written = [f for p in written for f in (figure_style.written_files(p) if p.stem in _FIGURE_STEMS and p.suffix != ".gif" else [p])]
-    step("summary.json")
+    if progress is not None:
+        progress("summary.json")
     written.append(write_summary(result, out / "summary.json", [p.name for p in written] + ["summary.json"]))
     return written

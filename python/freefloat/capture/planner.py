@@ -525,13 +525,16 @@ class CaptureResult:
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True,
               progress: Callable[[str], None] | None = None, figure_options: Any = None,
-              ablation: CaptureResult | Future[CaptureResult] | None = None, *, force: bool = False) -> list[Path]:
+              ablation: CaptureResult | Future[CaptureResult] | Callable[[], CaptureResult] | None = None, *,
+              force: bool = False, workers: int = 1) -> list[Path]:
         """Writes ``trajectory.csv``, ``summary.json`` and (optionally) the figures and the GIF
         into ``out_dir``; returns the paths written. ``progress(label)`` is called before each file;
         ``figure_options`` (a :class:`freefloat.FigureOptions`) sets formats, dpi and titles.
         Fig. 23b is written only with ``ablation``, which the caller plans
-        (:func:`plan_ablation`; or its future, planned in another thread meanwhile): writers
-        only write.
+        (:func:`plan_ablation`; or its future, planned in another thread meanwhile; or a
+        function planning it where the figure is drawn): writers only write. ``workers > 1``
+        draws the figures in that many forked processes at once (the same files;
+        :func:`freefloat.capture.output.write_all`).
         The files are written into a temporary folder and moved into place when complete; a
         previous plan output in ``out_dir`` is replaced whole, any other non-empty folder needs
         ``force=True`` (:mod:`freefloat._outputs`, docs/errors.md)."""
@@ -541,7 +544,7 @@ class CaptureResult:
         final = Path(out_dir)
         with _outputs.staged_dir(final, "plan", force) as tmp:
             written = capture_output.write_all(self, tmp, figures=figures, gif=gif, progress=progress,
-                                               figure_options=figure_options, ablation=ablation)
+                                               figure_options=figure_options, ablation=ablation, workers=workers)
         return [final / p.relative_to(tmp) for p in written]
 
 

@@ -5,7 +5,7 @@ of scenario. Exit codes: 0 exact, 1 another planner status, 2 bad input."""
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
+import functools
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +13,7 @@ import numpy as np
 import typer
 
 from freefloat._outputs import check_dir_path, check_file_path, write_text_atomic
+from freefloat._parallel import default_workers
 from freefloat.errors import InvalidInputError
 from freefloat.json_output import strict_json
 
@@ -58,14 +59,13 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
                 bar.step(label)
 
             ablation = None
-            with ThreadPoolExecutor(max_workers=1) as pool:
-                if figures and result.solved:
-                    from freefloat.capture.planner import plan_ablation
+            if figures and result.solved:
+                from freefloat.capture.planner import plan_ablation
 
-                    # The core plans the Fig. 23b ablation without the GIL, on the other core,
-                    # while the figures before it are drawn.
-                    ablation = pool.submit(plan_ablation, result)
-                written = result.write(out, figures=figures, gif=gif, progress=tick, ablation=ablation, force=force)
+                # Planned by the worker that draws Fig. 23b, while the others draw theirs.
+                ablation = functools.partial(plan_ablation, result)
+            written = result.write(out, figures=figures, gif=gif, progress=tick, ablation=ablation, force=force,
+                                   workers=default_workers())
             bar.advance(bar.label)
     if json_out is not None:
         write_text_atomic(json_out, strict_json(result.to_dict()))

@@ -12,6 +12,7 @@ import typer
 
 from freefloat.cli.util import DPI_HELP, FORMAT_HELP, TITLES_HELP, fail, figure_options, guarded
 from freefloat._outputs import check_dir_path
+from freefloat._parallel import default_workers
 from freefloat.errors import FreefloatError
 
 
@@ -79,7 +80,7 @@ def compare_command(
     labels = comparison.output_steps(figures=figures, gif=gif)
     with Progress("writing", total=len(labels)) as bar, style_options(fig_opts):
         started[0] = False
-        written = comparison.write(out, figures=figures, gif=gif, progress=tick, force=force)
+        written = comparison.write(out, figures=figures, gif=gif, progress=tick, force=force, workers=default_workers())
         bar.advance(bar.label)
     console = Console(width=max(120, Console().width))
     console.print(Markdown(comparison.to_markdown()))

@@ -524,20 +524,23 @@ class Comparison:
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True, report: bool = True, *,
               variant_figures: bool = False, progress: Callable[[str], None] | None = None,
-              force: bool = False) -> list[Path]:
+              force: bool = False, workers: int = 1) -> list[Path]:
         """Writes metrics.md/.csv/.json, each variant's trajectory.csv and summary.json in
         ``out_dir/<variant>/`` (and its capture figures with ``variant_figures``), the comparison
         figures, the animation and ``report.html``; returns the paths written. Everything is
         written into a temporary folder and moved into place when complete (an interrupted
         compare leaves no complete-looking output); a previous compare output in ``out_dir`` is
-        replaced whole, any other non-empty folder needs ``force=True`` (docs/errors.md)."""
+        replaced whole, any other non-empty folder needs ``force=True`` (docs/errors.md).
+        ``workers > 1`` writes the figures, the animation and the variants' files in that many
+        forked processes at once (the same files as in series)."""
         from freefloat import _outputs
         from freefloat.compare import output as compare_output
 
         final = Path(out_dir)
         with _outputs.staged_dir(final, "compare", force) as tmp:
             written = compare_output.write_all(self, tmp, figures=figures, gif=gif, report=report,
-                                               variant_figures=variant_figures, progress=progress, final_dir=final)
+                                               variant_figures=variant_figures, progress=progress, final_dir=final,
+                                               workers=workers)
         return [final / p.relative_to(tmp) for p in written]
 
     def __repr__(self) -> str:

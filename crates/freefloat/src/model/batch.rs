@@ -31,16 +31,34 @@ where
         let mut data = Data::new(robot);
         return (0..rows).try_for_each(|r| f(&mut data, r, &mut []).map_err(|e| with_row(e, r)));
     }
+    let block = |(chunk, block): (usize, &mut [Real])| {
+        let mut data = Data::new(robot);
+        for (i, row) in block.chunks_mut(out_stride).enumerate() {
+            let r = chunk * ROWS_PER_TASK + i;
+            f(&mut data, r, row).map_err(|e| with_row(e, r))?;
+        }
+        Ok(())
+    };
+    // One task's worth of rows, or a process forked after the thread pool started (its workers
+    // do not exist in the child: `freefloat plan --out` draws figures in forked processes): in
+    // the calling thread. The rows are computed by the same function either way.
+    if rows <= ROWS_PER_TASK || !pool_usable() {
+        return out
+            .chunks_mut(out_stride * ROWS_PER_TASK)
+            .enumerate()
+            .try_for_each(block);
+    }
     out.par_chunks_mut(out_stride * ROWS_PER_TASK)
         .enumerate()
-        .try_for_each(|(chunk, block)| {
-            let mut data = Data::new(robot);
-            for (i, row) in block.chunks_mut(out_stride).enumerate() {
-                let r = chunk * ROWS_PER_TASK + i;
-                f(&mut data, r, row).map_err(|e| with_row(e, r))?;
-            }
-            Ok(())
-        })
+        .try_for_each(block)
+}
+
+/// True when rayon's global pool was started by this process (or not yet at all): the process
+/// id of its first use is recorded, and a forked child sees its parent's.
+fn pool_usable() -> bool {
+    static POOL_PROCESS: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+    let me = std::process::id();
+    *POOL_PROCESS.get_or_init(|| me) == me
 }
 
 /// Adds the batch row to the field an error names.
