@@ -159,25 +159,44 @@ class CaptureProblem:
 
 
 def plan_variants(scenario_or_path: CaptureScenario | str | Path, overrides: Sequence[Mapping[str, Any]], *,
-                  seed: int | None = None, progress: Any = None, labels: Sequence[str] | None = None) -> list[tuple[CaptureResult, float]]:
+                  seed: int | None = None, progress: Any = None, labels: Sequence[str] | None = None,
+                  workers: int = 1) -> list[tuple[CaptureResult, float]]:
     """Plans the scenario once per entry of ``overrides`` (keyword overrides of
     :func:`freefloat.plan_capture` that agree on everything the tree reads and differ only in
     ``tracking``, ``optimization`` (the energy hook ``optimization.tree_energy`` excepted),
     ``time_law`` or ``simulation``), growing each attempt's tree once for all of them: the tree
     is the first entry's. Returns each result
     with the wall time of its own call (s; the first variant's includes the trees it grew).
-    ``progress(label)`` is called before each plan with ``labels[i]``."""
+    ``progress(label)`` is called before each plan with ``labels[i]``.
+
+    ``workers > 1``: after the first entry (which grows the trees), the others are planned in
+    that many threads at once (the core plans without the GIL; each plan is the same as in
+    series, its wall time overlaps the others')."""
     import time
+    from concurrent.futures import ThreadPoolExecutor
 
     base, base_spec = _spec(scenario_or_path, seed, None, dict(overrides[0]) if overrides else {})
     variants = _native(base, _core.CaptureVariants, json.dumps(base_spec))
-    out = []
-    for i, o in enumerate(overrides):
-        if progress is not None:
-            progress(labels[i] if labels is not None else f"variant {i + 1}")
+
+    def plan(o: Mapping[str, Any]) -> tuple[CaptureResult, float]:
         sc, spec = _spec(base, seed, None, o)
         t0 = time.perf_counter()
         raw = _native(sc, variants.plan, json.dumps(spec))
-        out.append((_result(dict(raw), sc, int(spec["planner"]["seed"]), bool(spec["whole_arm_checking"])),
-                    time.perf_counter() - t0))
+        return (_result(dict(raw), sc, int(spec["planner"]["seed"]), bool(spec["whole_arm_checking"])),
+                time.perf_counter() - t0)
+
+    def label(i: int) -> None:
+        if progress is not None:
+            progress(labels[i] if labels is not None else f"variant {i + 1}")
+
+    out = []
+    with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+        for i, o in enumerate(overrides):
+            label(i)
+            if i == 0 or workers <= 1:
+                out.append(plan(o))
+                continue
+            if i == 1:
+                rest = [pool.submit(plan, x) for x in overrides[1:]]
+            out.append(rest[i - 1].result())
     return out

@@ -72,7 +72,7 @@ def compare_command(
 
         try:
             comparison = compare(sc, variants=names, seed=seed, baseline=baseline, candidate=candidate, progress=tick,
-                                 ablation=ablation)
+                                 ablation=ablation, workers=default_workers())
         except FreefloatError as err:
             bar.close(failed=True)
             fail(err)

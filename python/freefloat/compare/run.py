@@ -187,7 +187,7 @@ def tree_owners(names: Sequence[str]) -> dict[str, str]:
 
 
 def _plan_by_tree(sc: CaptureScenario, names: Sequence[str], seed: int | None,
-                  progress: Callable[[str], None] | None) -> list[tuple[CaptureResult, float]]:
+                  progress: Callable[[str], None] | None, workers: int = 1) -> list[tuple[CaptureResult, float]]:
     """Plans the variants in groups that grow the same tree (one tree per attempt and group),
     in the order of ``names``."""
     owners = tree_owners(names)  # one group per tree, planned by its first variant
@@ -197,7 +197,7 @@ def _plan_by_tree(sc: CaptureScenario, names: Sequence[str], seed: int | None,
     planned: list[tuple[CaptureResult, float] | None] = [None] * len(names)
     for members in groups.values():
         results = plan_variants(sc, [VARIANTS[names[i]].overrides for i in members], seed=seed, progress=progress,
-                                labels=[f"planning {names[i]}" for i in members])
+                                labels=[f"planning {names[i]}" for i in members], workers=workers)
         for i, r in zip(members, results):
             planned[i] = r
     return [p for p in planned if p is not None]
@@ -221,14 +221,15 @@ def supported_variants(sc: CaptureScenario, names: Sequence[str]) -> tuple[tuple
 
 def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
             baseline: str = BASELINE, candidate: str = CANDIDATE, noise_band_pct: float = NOISE_BAND_PCT,
-            progress: Callable[[str], None] | None = None, ablation: bool = False) -> Comparison:
+            progress: Callable[[str], None] | None = None, ablation: bool = False, workers: int = 1) -> Comparison:
     """Plans every variant on the same scenario and seed (default: the scenario's) and computes
     their metrics. A variant whose plan fails keeps its status and NaN motion metrics; bad input
     (a bad scenario, an unknown variant name) raises :class:`~freefloat.InvalidInputError`.
     ``candidate`` is judged against ``baseline`` metric by metric, a change within
     ``noise_band_pct`` % counting as unchanged; ``progress(label)`` is called before each plan.
     Each attempt's tree is grown once and shared by the variants, so a variant's ``wall_time_s``
-    is the time of its own stages (the first variant's includes the trees).
+    is the time of its own stages (the first variant's includes the trees). ``workers > 1``
+    plans the variants that share a tree in that many threads once it is grown (the same plans).
     The machine and its load are recorded with the timings (:func:`freefloat.machine.machine_info`)."""
     from freefloat.machine import machine_info
 
@@ -261,7 +262,7 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
             t0 = time.perf_counter()
             planned.append((plan_capture(sc, seed=seed, **VARIANTS[n].overrides), time.perf_counter() - t0))
     else:
-        planned = _plan_by_tree(sc, names, seed, progress)
+        planned = _plan_by_tree(sc, names, seed, progress, workers)
     runs: dict[str, VariantRun] = {}
     for name, (result, wall) in zip(names, planned):
         runs[name] = VariantRun(VARIANTS[name], result.status, result.message, result, variant_metrics(result), wall)
