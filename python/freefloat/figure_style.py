@@ -144,6 +144,17 @@ def pyplot() -> Any:
     return plt
 
 
+def preload_pyplot() -> Any:
+    """Starts importing :func:`pyplot` in a background thread and returns the thread (join it
+    before drawing). The commands start it before planning: the core plans without the GIL, so
+    the import (about 0.35 s) costs no wall time."""
+    import threading
+
+    thread = threading.Thread(target=pyplot, name="freefloat-import-pyplot", daemon=True)
+    thread.start()
+    return thread
+
+
 def title(target: Any, text: str, **kwargs: Any) -> None:
     """A short title on an Axes or a Figure (suptitle), only when titles are on."""
     if not current().titles:

@@ -35,6 +35,11 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
         planner_over["time_limit_s"] = time_limit
     if max_iterations is not None:
         planner_over["max_iterations"] = max_iterations
+    preload = None
+    if out is not None and (figures or gif):
+        from freefloat.figure_style import preload_pyplot
+
+        preload = preload_pyplot()
     try:
         sc = load_capture_scenario(scenario)
         with Progress(f"planning {sc.name}") as bar:
@@ -44,6 +49,8 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2) from None
     written: list[Path] = []
+    if preload is not None:
+        preload.join()
     if out is not None:
         from freefloat.capture.plots import optimized
 

@@ -61,6 +61,9 @@ def compare_command(
         fail(ValueError("no variant of --variants can plan a moving target; use unoptimized or resolved-rate"))
     out = out if out is not None else Path("out") / "compare" / sc.name
     check_dir_path(out, "--out", "compare", force)  # before the (long) planning
+    from freefloat.figure_style import preload_pyplot
+
+    preload = preload_pyplot() if figures or gif else None
     with Progress("compare", total=len(ablation_variants(names) if ablation else names)) as bar:
         started = [False]
 
@@ -77,6 +80,8 @@ def compare_command(
             bar.close(failed=True)
             fail(err)
         bar.advance(bar.label)
+    if preload is not None:
+        preload.join()
     labels = comparison.output_steps(figures=figures, gif=gif)
     with Progress("writing", total=len(labels)) as bar, style_options(fig_opts):
         started[0] = False
