@@ -265,6 +265,27 @@ def test_figures_and_gif_are_real_images(planned: dict[str, Path]) -> None:
         assert np.mean(first != last) > 0.001  # the arm moves between the first and last frame
 
 
+
+def test_figures_drawn_in_parallel_are_the_bytes_drawn_in_series(planned: dict[str, Path], tmp_path: Path) -> None:
+    """`freefloat plan --out` draws in forked workers (one per core); the same plan written in
+    this process, one file after the other, gives the same files (summary.json aside: it
+    holds the plan's wall times)."""
+    import filecmp
+
+    from freefloat.capture.planner import plan_ablation
+
+    parallel = planned["paper_capture.toml"]
+    res = ff.plan_capture(ROOT / "scenarios" / "paper_capture.toml")
+    serial = tmp_path / "serial"
+    res.write(serial, ablation=plan_ablation(res), workers=1)
+    names = sorted(p.name for p in parallel.iterdir())
+    assert names == sorted(p.name for p in serial.iterdir()) and "fig23b_no_whole_arm.png" in names
+    differ = [n for n in names if n != "summary.json" and not filecmp.cmp(parallel / n, serial / n, shallow=False)]
+    assert differ == []
+    files = json.loads((parallel / "summary.json").read_text())["files"]
+    assert files == json.loads((serial / "summary.json").read_text())["files"]
+
+
 # ---- bad input that reaches the planner ----
 
 
