@@ -116,7 +116,12 @@ const DECISION_MARGIN_M: Real = 1e-6;
 /// ([`RoundedConvex::distance`]) leaves no doubt: disjoint polygons at a distance not within
 /// [`DECISION_MARGIN_M`] of the threshold, or overlapping polygons (signed distance at most
 /// minus the sum of the radii) with that well below the threshold.
-fn at_least(a: &RoundedConvex, b: &RoundedConvex, threshold: Real, exact: impl FnOnce() -> Real) -> bool {
+fn at_least(
+    a: &RoundedConvex,
+    b: &RoundedConvex,
+    threshold: Real,
+    exact: impl FnOnce() -> Real,
+) -> bool {
     match a.distance(b) {
         Some(d) if (d - threshold).abs() > DECISION_MARGIN_M => d >= threshold,
         None if -(a.radius + b.radius) < threshold - DECISION_MARGIN_M => false,
@@ -175,7 +180,9 @@ impl ArmObstacles {
                     .push(compile(i, &o).map_err(|e| rename(e, prefix))?);
                 out.names.push(format!("{prefix}[{i}] ({})", o.describe()));
                 out.outlines.push(match &o {
-                    Obstacle::Circle { center, radius } => Some(RoundedConvex::disc(*center, *radius)),
+                    Obstacle::Circle { center, radius } => {
+                        Some(RoundedConvex::disc(*center, *radius))
+                    }
                     _ => o
                         .to_polygon(0)
                         .and_then(|p| RoundedConvex::new(p.vertices(), 0.0)),
@@ -262,8 +269,15 @@ impl ArmObstacles {
                     c.abs() * half.x + s.abs() * half.y,
                     s.abs() * half.x + c.abs() * half.y,
                 );
-                let corner = |sx: Real, sy: Real| to_world(&(center + Vector2::new(sx * half.x, sy * half.y)));
-                let corners = [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)];
+                let corner = |sx: Real, sy: Real| {
+                    to_world(&(center + Vector2::new(sx * half.x, sy * half.y)))
+                };
+                let corners = [
+                    corner(-1.0, -1.0),
+                    corner(1.0, -1.0),
+                    corner(1.0, 1.0),
+                    corner(-1.0, 1.0),
+                ];
                 Placed {
                     kind: PlacedShape::Box(
                         Cuboid::new(Vector::new(half.x, half.y)),
@@ -396,9 +410,14 @@ impl ArmObstacles {
         placed: &[Option<Placed>],
         threshold: Real,
     ) -> bool {
-        let clear = |a: &Placed, b: (&dyn Shape, &Pose), b_outline: &RoundedConvex, b_box: (Point2, Point2)| {
+        let clear = |a: &Placed,
+                     b: (&dyn Shape, &Pose),
+                     b_outline: &RoundedConvex,
+                     b_box: (Point2, Point2)| {
             aabb_gap(a.aabb(), b_box) > threshold
-                || at_least(&a.outline, b_outline, threshold, || shape_distance(a.shape(), b))
+                || at_least(&a.outline, b_outline, threshold, || {
+                    shape_distance(a.shape(), b)
+                })
         };
         let Some(base) = &placed[0] else {
             return Self::link_pair_clear(placed, threshold);

@@ -31,7 +31,10 @@ fn segment_segment(a: Point2, b: Point2, c: Point2, d: Point2) -> Real {
         let t = ((p - s).dot(&(e - s)) / (e - s).norm_squared()).clamp(0.0, 1.0);
         (p - (s + (e - s) * t)).norm()
     };
-    ps(a, c, d).min(ps(b, c, d)).min(ps(c, a, b)).min(ps(d, a, b))
+    ps(a, c, d)
+        .min(ps(b, c, d))
+        .min(ps(c, a, b))
+        .min(ps(d, a, b))
 }
 
 #[test]
@@ -47,14 +50,21 @@ fn rounded_convex_distances_match_hand_formulas() {
         let core = hand + 0.13;
         match got {
             Some(g) => assert!((g - hand).abs() < 1e-12, "capsule-disc {g} vs {hand}"),
-            None => assert!(core.abs() < 1e-12, "capsule-disc overlap reported at core distance {core}"),
+            None => assert!(
+                core.abs() < 1e-12,
+                "capsule-disc overlap reported at core distance {core}"
+            ),
         }
         // Capsule against capsule.
         let hand = segment_segment(a, b, c, d);
         match RoundedConvex::capsule(a, b, 0.02).distance(&RoundedConvex::capsule(c, d, 0.05)) {
             Some(g) => {
                 apart += 1;
-                assert!((g - (hand - 0.07)).abs() < 1e-12, "capsule-capsule {g} vs {}", hand - 0.07);
+                assert!(
+                    (g - (hand - 0.07)).abs() < 1e-12,
+                    "capsule-capsule {g} vs {}",
+                    hand - 0.07
+                );
             }
             None => {
                 overlapping += 1;
@@ -63,25 +73,47 @@ fn rounded_convex_distances_match_hand_formulas() {
         }
         // Segment against the unit box [0, 0.5]²: inside or crossing is an overlap, outside the
         // distance to the nearest of its four edges.
-        let corners = [Point2::new(0.0, 0.0), Point2::new(0.5, 0.0), Point2::new(0.5, 0.5), Point2::new(0.0, 0.5)];
+        let corners = [
+            Point2::new(0.0, 0.0),
+            Point2::new(0.5, 0.0),
+            Point2::new(0.5, 0.5),
+            Point2::new(0.0, 0.5),
+        ];
         let square = RoundedConvex::from_array(corners, 0.0);
         let inside = |q: Point2| (0.0..=0.5).contains(&q.x) && (0.0..=0.5).contains(&q.y);
-        let edge = (0..4).map(|i| segment_segment(a, b, corners[i], corners[(i + 1) % 4])).fold(Real::INFINITY, Real::min);
+        let edge = (0..4)
+            .map(|i| segment_segment(a, b, corners[i], corners[(i + 1) % 4]))
+            .fold(Real::INFINITY, Real::min);
         match RoundedConvex::capsule(a, b, 0.0).distance(&square) {
-            Some(g) => assert!(!inside(a) && !inside(b) && (g - edge).abs() < 1e-12, "segment-box {g} vs {edge}"),
-            None => assert!(inside(a) || inside(b) || edge < 1e-12, "segment {edge} from the box reported overlapping"),
+            Some(g) => assert!(
+                !inside(a) && !inside(b) && (g - edge).abs() < 1e-12,
+                "segment-box {g} vs {edge}"
+            ),
+            None => assert!(
+                inside(a) || inside(b) || edge < 1e-12,
+                "segment {edge} from the box reported overlapping"
+            ),
         }
     }
-    assert!(apart > 100 && overlapping > 100, "both cases drawn: {apart} apart, {overlapping} overlapping");
+    assert!(
+        apart > 100 && overlapping > 100,
+        "both cases drawn: {apart} apart, {overlapping} overlapping"
+    );
 }
 
 fn random_obstacle(rng: &mut ChaCha8Rng) -> Obstacle {
     let c = Point2::new(rng.random_range(0.4..2.0), rng.random_range(-1.2..1.2));
     match rng.random_range(0..4) {
-        0 => Obstacle::Circle { center: c, radius: rng.random_range(0.03..0.3) },
+        0 => Obstacle::Circle {
+            center: c,
+            radius: rng.random_range(0.03..0.3),
+        },
         1 => {
             let h = Vector2::new(rng.random_range(0.03..0.3), rng.random_range(0.03..0.3));
-            Obstacle::Rect { min: c - h, max: c + h }
+            Obstacle::Rect {
+                min: c - h,
+                max: c + h,
+            }
         }
         2 => Obstacle::RotatedRect {
             center: c,
@@ -106,36 +138,63 @@ fn random_obstacle(rng: &mut ChaCha8Rng) -> Obstacle {
 #[test]
 fn all_clear_decides_as_the_exact_distances_do() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let arms = [capture_support::paper_robot(), capture_support::planar_robot(4, 0.4)];
+    let arms = [
+        capture_support::paper_robot(),
+        capture_support::planar_robot(4, 0.4),
+    ];
     let mut near = 0;
     for spec in arms {
         let arm = PlanarArm::from_robot(&robot(spec)).unwrap();
         let n = arm.n_joints();
         for _ in 0..600 {
-            let inertial = (0..rng.random_range(1..5)).map(|_| random_obstacle(&mut rng)).collect();
+            let inertial = (0..rng.random_range(1..5))
+                .map(|_| random_obstacle(&mut rng))
+                .collect();
             // Base-frame panels beside the base (the generator's solar arrays), sometimes none.
             let base = (0..rng.random_range(0..3))
                 .map(|_| {
                     let y = if rng.random_bool(0.5) { 0.8 } else { -0.8 };
                     let h = Vector2::new(rng.random_range(0.1..0.4), rng.random_range(0.05..0.3));
                     let c = Point2::new(rng.random_range(-0.3..0.6), y);
-                    Obstacle::Rect { min: c - h, max: c + h }
+                    Obstacle::Rect {
+                        min: c - h,
+                        max: c + h,
+                    }
                 })
                 .collect();
             let obstacles = ArmObstacles::new(inertial, base).unwrap();
             let q: Vec<Real> = (0..n).map(|_| rng.random_range(-PI..PI)).collect();
-            let pose = arm.pose(Point2::new(rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2)), rng.random_range(-0.6..0.6), &q);
+            let pose = arm.pose(
+                Point2::new(rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2)),
+                rng.random_range(-0.6..0.6),
+                &q,
+            );
             let mut d = Vec::new();
             obstacles.body_distances(&arm, &pose, &mut d);
             let min = d.iter().copied().fold(Real::INFINITY, Real::min);
-            for t in [0.0, 0.01, 0.07, 0.2, min - 5e-7, min + 5e-7, min - 3e-6, min + 3e-6, min - 0.01, min + 0.01] {
+            for t in [
+                0.0,
+                0.01,
+                0.07,
+                0.2,
+                min - 5e-7,
+                min + 5e-7,
+                min - 3e-6,
+                min + 3e-6,
+                min - 0.01,
+                min + 0.01,
+            ] {
                 // all_clear's thresholds are d_safe + margin + δ ≥ 0: its bounding-box skips are
                 // lower bounds of the distance only then. Within 5e-7 m all_clear asks parry
                 // (layers/arm_collision.rs, DECISION_MARGIN_M), 3e-6 m away it decides in closed
                 // form; not closer than parry's own error (up to 1e-7 m) to the minimum.
                 if t.is_finite() && t >= 0.0 {
                     near += usize::from((t - min).abs() < 1e-5);
-                    assert_eq!(obstacles.all_clear(&arm, &pose, t), min >= t, "threshold {t}, exact minimum {min}, q {q:?}");
+                    assert_eq!(
+                        obstacles.all_clear(&arm, &pose, t),
+                        min >= t,
+                        "threshold {t}, exact minimum {min}, q {q:?}"
+                    );
                 }
             }
         }

@@ -70,13 +70,21 @@ fn closed_form_momentum_maps_equal_the_rigid_body_model() {
         for _ in 0..50 {
             let theta0: Real = rng.random_range(-4.0..4.0);
             let q: Vec<Real> = (0..n).map(|_| rng.random_range(-7.0..7.0)).collect();
-            let mut full = vec![rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), theta0];
+            let mut full = vec![
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                theta0,
+            ];
             full.extend_from_slice(&q);
             base_reaction_map(&r, &mut data, &full).unwrap();
             let rate = layer.attitude_rate(&mut data, &q);
             for k in 0..n {
                 let want = -data.base_map[(2, k)];
-                assert!((rate[k] - want).abs() < 1e-12, "{name}: r[{k}] = {} vs {want}", rate[k]);
+                assert!(
+                    (rate[k] - want).abs() < 1e-12,
+                    "{name}: r[{k}] = {} vs {want}",
+                    rate[k]
+                );
             }
             generalized_jacobian(&r, &mut data, &full).unwrap();
             let want_j = data.jstar.clone();
@@ -84,7 +92,11 @@ fn closed_form_momentum_maps_equal_the_rigid_body_model() {
             for (row, got) in rows.iter().enumerate() {
                 for k in 0..n {
                     let want = want_j[(row, k)];
-                    assert!((got[k] - want).abs() < 1e-12, "{name}: J*[{row}, {k}] = {} vs {want}", got[k]);
+                    assert!(
+                        (got[k] - want).abs() < 1e-12,
+                        "{name}: J*[{row}, {k}] = {} vs {want}",
+                        got[k]
+                    );
                 }
             }
             // sqrt(det(J Jᵀ)) of the model's two position rows, by hand.
@@ -96,7 +108,10 @@ fn closed_form_momentum_maps_equal_the_rigid_body_model() {
             }
             let want_m = (a * c - b * b).max(0.0).sqrt();
             let got_m = layer.manipulability(&mut data, &full).unwrap();
-            assert!((got_m - want_m).abs() < 1e-12, "{name}: manipulability {got_m} vs {want_m}");
+            assert!(
+                (got_m - want_m).abs() < 1e-12,
+                "{name}: manipulability {got_m} vs {want_m}"
+            );
         }
     }
 }
@@ -105,6 +120,9 @@ fn closed_form_momentum_maps_equal_the_rigid_body_model() {
 fn a_full_configuration_of_the_wrong_length_is_an_error_naming_it() {
     let layer = layer(robot(capture_support::paper_robot()));
     let mut data = layer.data();
-    let err = layer.manipulability(&mut data, &[0.0, 0.0, 0.0, 0.1]).unwrap_err().to_string();
+    let err = layer
+        .manipulability(&mut data, &[0.0, 0.0, 0.0, 0.1])
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("q") && err.contains("4 values"), "{err}");
 }
