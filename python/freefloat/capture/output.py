@@ -142,7 +142,7 @@ def _write_all(result: CaptureResult, out: Path, *, figures: bool, gif: bool, pr
             jobs.append(("Fig. 23b plan without whole-arm checking", "fig23b", fig23b))
     if gif and result.solved:
         jobs.append(("capture.gif", "gif", lambda: animation.write_gif([(result.scenario_name, result)], out / GIF)))
-    if workers > 1:
+    if workers > 1 and len(jobs) > 1:
         figure_style.pyplot()  # imported once here, inherited by every worker
     labels = [label for label, _, _ in jobs]
     if progress is not None:
