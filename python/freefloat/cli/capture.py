@@ -5,7 +5,7 @@ of scenario. Exit codes: 0 exact, 1 another planner status, 2 bad input."""
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
+import functools
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +13,7 @@ import numpy as np
 import typer
 
 from freefloat._outputs import check_dir_path, check_file_path, write_text_atomic
+from freefloat._parallel import default_workers
 from freefloat.errors import InvalidInputError
 from freefloat.json_output import strict_json
 
@@ -34,6 +35,11 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
         planner_over["time_limit_s"] = time_limit
     if max_iterations is not None:
         planner_over["max_iterations"] = max_iterations
+    preload = None
+    if out is not None and (figures or gif):
+        from freefloat.figure_style import preload_pyplot
+
+        preload = preload_pyplot()
     try:
         sc = load_capture_scenario(scenario)
         with Progress(f"planning {sc.name}") as bar:
@@ -43,6 +49,8 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
         typer.echo(f"error: {err}", err=True)
         raise typer.Exit(2) from None
     written: list[Path] = []
+    if preload is not None:
+        preload.join()
     if out is not None:
         from freefloat.capture.plots import optimized
 
@@ -58,14 +66,13 @@ def run(scenario: Path, *, out: Path | None, seed: int | None, planner: str | No
                 bar.step(label)
 
             ablation = None
-            with ThreadPoolExecutor(max_workers=1) as pool:
-                if figures and result.solved:
-                    from freefloat.capture.planner import plan_ablation
+            if figures and result.solved:
+                from freefloat.capture.planner import plan_ablation
 
-                    # The core plans the Fig. 23b ablation without the GIL, on the other core,
-                    # while the figures before it are drawn.
-                    ablation = pool.submit(plan_ablation, result)
-                written = result.write(out, figures=figures, gif=gif, progress=tick, ablation=ablation, force=force)
+                # Planned by the worker that draws Fig. 23b, while the others draw theirs.
+                ablation = functools.partial(plan_ablation, result)
+            written = result.write(out, figures=figures, gif=gif, progress=tick, ablation=ablation, force=force,
+                                   workers=default_workers())
             bar.advance(bar.label)
     if json_out is not None:
         write_text_atomic(json_out, strict_json(result.to_dict()))

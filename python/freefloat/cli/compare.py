@@ -12,6 +12,7 @@ import typer
 
 from freefloat.cli.util import DPI_HELP, FORMAT_HELP, TITLES_HELP, fail, figure_options, guarded
 from freefloat._outputs import check_dir_path
+from freefloat._parallel import default_workers
 from freefloat.errors import FreefloatError
 
 
@@ -55,6 +56,9 @@ def compare_command(
         fail(err)
     out = out if out is not None else Path("out") / "compare" / sc.name
     check_dir_path(out, "--out", "compare", force)  # before the (long) planning
+    from freefloat.figure_style import preload_pyplot
+
+    preload = preload_pyplot() if figures or gif else None
     with Progress("compare", total=len(ablation_variants(names) if ablation else names)) as bar:
         started = [False]
 
@@ -66,15 +70,17 @@ def compare_command(
 
         try:
             comparison = compare(sc, variants=names, seed=seed, baseline=baseline, candidate=candidate, progress=tick,
-                                 ablation=ablation)
+                                 ablation=ablation, workers=default_workers())
         except FreefloatError as err:
             bar.close(failed=True)
             fail(err)
         bar.advance(bar.label)
+    if preload is not None:
+        preload.join()
     labels = comparison.output_steps(figures=figures, gif=gif)
     with Progress("writing", total=len(labels)) as bar, style_options(fig_opts):
         started[0] = False
-        written = comparison.write(out, figures=figures, gif=gif, progress=tick, force=force)
+        written = comparison.write(out, figures=figures, gif=gif, progress=tick, force=force, workers=default_workers())
         bar.advance(bar.label)
     console = Console(width=max(120, Console().width))
     console.print(Markdown(comparison.to_markdown()))

@@ -187,7 +187,7 @@ def tree_owners(names: Sequence[str]) -> dict[str, str]:
 
 
 def _plan_by_tree(sc: CaptureScenario, names: Sequence[str], seed: int | None,
-                  progress: Callable[[str], None] | None) -> list[tuple[CaptureResult, float]]:
+                  progress: Callable[[str], None] | None, workers: int = 1) -> list[tuple[CaptureResult, float]]:
     """Plans the variants in groups that grow the same tree (one tree per attempt and group),
     in the order of ``names``."""
     owners = tree_owners(names)  # one group per tree, planned by its first variant
@@ -197,7 +197,7 @@ def _plan_by_tree(sc: CaptureScenario, names: Sequence[str], seed: int | None,
     planned: list[tuple[CaptureResult, float] | None] = [None] * len(names)
     for members in groups.values():
         results = plan_variants(sc, [VARIANTS[names[i]].overrides for i in members], seed=seed, progress=progress,
-                                labels=[f"planning {names[i]}" for i in members])
+                                labels=[f"planning {names[i]}" for i in members], workers=workers)
         for i, r in zip(members, results):
             planned[i] = r
     return [p for p in planned if p is not None]
@@ -210,14 +210,15 @@ def moving_target(sc: CaptureScenario) -> bool:
 
 def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | Sequence[str] = ALL, seed: int | None = None,
             baseline: str = BASELINE, candidate: str = CANDIDATE, noise_band_pct: float = NOISE_BAND_PCT,
-            progress: Callable[[str], None] | None = None, ablation: bool = False) -> Comparison:
+            progress: Callable[[str], None] | None = None, ablation: bool = False, workers: int = 1) -> Comparison:
     """Plans every variant on the same scenario and seed (default: the scenario's) and computes
     their metrics. A variant whose plan fails keeps its status and NaN motion metrics; bad input
     (a bad scenario, an unknown variant name) raises :class:`~freefloat.InvalidInputError`.
     ``candidate`` is judged against ``baseline`` metric by metric, a change within
     ``noise_band_pct`` % counting as unchanged; ``progress(label)`` is called before each plan.
     Each attempt's tree is grown once and shared by the variants, so a variant's ``wall_time_s``
-    is the time of its own stages (the first variant's includes the trees).
+    is the time of its own stages (the first variant's includes the trees). ``workers > 1``
+    plans the variants that share a tree in that many threads once it is grown (the same plans).
     The machine and its load are recorded with the timings (:func:`freefloat.machine.machine_info`)."""
     from freefloat.machine import machine_info
 
@@ -242,7 +243,7 @@ def compare(scenario_or_path: CaptureScenario | str | Path, *, variants: str | S
             t0 = time.perf_counter()
             planned.append((plan_capture(sc, seed=seed, **VARIANTS[n].overrides), time.perf_counter() - t0))
     else:
-        planned = _plan_by_tree(sc, names, seed, progress)
+        planned = _plan_by_tree(sc, names, seed, progress, workers)
     runs: dict[str, VariantRun] = {}
     for name, (result, wall) in zip(names, planned):
         runs[name] = VariantRun(VARIANTS[name], result.status, result.message, result, variant_metrics(result), wall)
@@ -505,20 +506,23 @@ class Comparison:
 
     def write(self, out_dir: str | Path, figures: bool = True, gif: bool = True, report: bool = True, *,
               variant_figures: bool = False, progress: Callable[[str], None] | None = None,
-              force: bool = False) -> list[Path]:
+              force: bool = False, workers: int = 1) -> list[Path]:
         """Writes metrics.md/.csv/.json, each variant's trajectory.csv and summary.json in
         ``out_dir/<variant>/`` (and its capture figures with ``variant_figures``), the comparison
         figures, the animation and ``report.html``; returns the paths written. Everything is
         written into a temporary folder and moved into place when complete (an interrupted
         compare leaves no complete-looking output); a previous compare output in ``out_dir`` is
-        replaced whole, any other non-empty folder needs ``force=True`` (docs/errors.md)."""
+        replaced whole, any other non-empty folder needs ``force=True`` (docs/errors.md).
+        ``workers > 1`` writes the figures, the animation and the variants' files in that many
+        forked processes at once (the same files as in series)."""
         from freefloat import _outputs
         from freefloat.compare import output as compare_output
 
         final = Path(out_dir)
         with _outputs.staged_dir(final, "compare", force) as tmp:
             written = compare_output.write_all(self, tmp, figures=figures, gif=gif, report=report,
-                                               variant_figures=variant_figures, progress=progress, final_dir=final)
+                                               variant_figures=variant_figures, progress=progress, final_dir=final,
+                                               workers=workers)
         return [final / p.relative_to(tmp) for p in written]
 
     def __repr__(self) -> str:

@@ -7,9 +7,11 @@
 mod capture_support;
 mod common;
 
+mod capture_clearance_decisions;
 mod capture_collision;
 mod capture_kinematics;
 mod capture_layering;
+mod capture_momentum_maps;
 mod capture_multilayer;
 mod capture_pipeline;
 mod capture_self_collision;
