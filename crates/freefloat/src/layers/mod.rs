@@ -23,6 +23,7 @@ pub mod energy_layer;
 pub mod greedy_timing;
 pub mod joint_vec;
 pub mod kinematic;
+mod momentum_passes;
 pub mod numerical_ik;
 pub mod path_energy;
 pub mod planar_arm;

@@ -32,11 +32,11 @@
 use super::arm_checker::MAX_JOINT_STEP;
 use super::joint_vec::Joints;
 use super::kinematic::{full_q, KinematicLayer};
+use super::momentum_passes::{errors, integrate_base, momentum_tracking, Chosen, Solved, Solvers, Waypoints};
 use super::planar_arm::{unwrap_angles, wrap};
 use crate::error::{Error, Result};
 use crate::math::{Matrix3, Point2, Real, Vector3};
 use crate::trajectory::interpolation::CubicSpline;
-use crate::trajectory::simulation::reduced_kinematics;
 
 /// The tracking method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -221,48 +221,6 @@ pub fn waypoints(
         });
     }
     (s_out, p_out, phi_out)
-}
-
-/// Integrates the base attitude along the spline through `joints` at knots `s` (uniform),
-/// returning θ0 and dθ0/ds at every knot.
-fn integrate_base(
-    layer: &KinematicLayer,
-    s: &[Real],
-    joints: &[Joints],
-    theta_start: Real,
-) -> Result<(CubicSpline, Vec<Real>, Vec<Real>)> {
-    let n = layer.n_joints();
-    let flat: Vec<Real> = joints.iter().flat_map(|q| q.iter()).copied().collect();
-    let spline = CubicSpline::new(s, &flat, n)?;
-    let mut dq = vec![0.0; flat.len()];
-    let (mut v, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for (j, &sj) in s.iter().enumerate() {
-        spline.eval(sj, &mut v, &mut d1, &mut d2);
-        dq[j * n..(j + 1) * n].copy_from_slice(&d1);
-    }
-    let start = layer.arm.pose_com(&layer.com, theta_start, &joints[0]);
-    let q0 = full_q(&start, &joints[0]);
-    let ds = s[1] - s[0];
-    let r = reduced_kinematics(&layer.robot, &q0, &flat, &dq, ds)?;
-    let nq = layer.robot.nq();
-    let nv = layer.robot.nv();
-    let theta: Vec<Real> = (0..s.len()).map(|j| r.q[j * nq + 2]).collect();
-    let dtheta: Vec<Real> = (0..s.len()).map(|j| r.v[j * nv + 2]).collect();
-    Ok((spline, theta, dtheta))
-}
-
-fn errors(
-    layer: &KinematicLayer,
-    targets: &[Point2],
-    joints: &[Joints],
-    theta: &[Real],
-) -> Vec<Real> {
-    targets
-        .iter()
-        .zip(joints)
-        .zip(theta)
-        .map(|((p, q), th)| (layer.arm.pose_com(&layer.com, *th, q).ee - p).norm())
-        .collect()
 }
 
 /// Largest joint change of one resolved-rate step (rad).
@@ -527,6 +485,32 @@ pub fn track_vertices(
     } else {
         0
     };
+    let continuous =
+        |q: &Joints, reference: &[Real]| (0..n).all(|i| (q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
+    // The last waypoint keeps the allowed approach orientations.
+    let approach_ok = |j: usize, phi_c: Real| {
+        j + 1 < k
+            || final_orientations.is_none_or(|[lo, hi]| {
+                lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
+            })
+    };
+    // The configuration of waypoint j at elbow coordinates (γ, side), if reachable, clear and
+    // continuous.
+    let elbow_at = |j: usize,
+                    gamma: Real,
+                    side: Real,
+                    theta: Real,
+                    reference: &[Real],
+                    clear_threshold: Option<Real>|
+     -> Option<Solved> {
+        let c = layer.configuration_elbow(&targets[j], gamma, side, theta, reference)?;
+        let clear = clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t));
+        (clear && continuous(&c.q, reference) && approach_ok(j, c.phi)).then_some(Solved {
+            phi: c.phi,
+            q: c.q,
+            chosen: Chosen::Elbow(gamma, side),
+        })
+    };
     // The configuration of waypoint j at attitude θ0: the planned orientation if it is reachable
     // (and clear), else the nearest orientation that is, searched in 2.5° steps up to ±90°
     // (the orientation is the arm's redundancy; the planned one assumed a predicted attitude).
@@ -535,30 +519,14 @@ pub fn track_vertices(
                       theta: Real,
                       reference: &[Real],
                       clear_threshold: Option<Real>|
-     -> Option<(Real, Joints)> {
+     -> Option<Solved> {
             let branch = branches[j];
-            let approach_ok = |phi_c: Real| {
-                j + 1 < k
-                    || final_orientations.is_none_or(|[lo, hi]| {
-                        lo + (phi_c - lo).rem_euclid(std::f64::consts::TAU) <= hi
-                    })
-            };
             // The elbow chart around γ (0.02 rad steps up to ±0.4 rad), same wrist side: the
             // first configuration that is reachable, clear and continuous.
-            let elbow_near = |gamma: Real, side: Real| -> Option<(Real, Joints)> {
+            let elbow_near = |gamma: Real, side: Real| -> Option<Solved> {
                 (0..=40).find_map(|m| {
                     let off = if m % 2 == 1 { (m / 2 + 1) as Real } else { -((m / 2) as Real) };
-                    let c = layer.configuration_elbow(
-                        &targets[j],
-                        gamma + 0.02 * off,
-                        side,
-                        theta,
-                        reference,
-                    )?;
-                    let clear = clear_threshold.is_none_or(|t| layer.is_clear(&c.pose, t));
-                    let continuous =
-                        (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
-                    (clear && continuous && approach_ok(c.phi)).then_some((c.phi, c.q))
+                    elbow_at(j, gamma + 0.02 * off, side, theta, reference, clear_threshold)
                 })
             };
             // Last resort where the chart of the waypoint has nothing: the arm's shape kept from
@@ -587,12 +555,14 @@ pub fn track_vertices(
                     reference,
                     clear_threshold,
                 ) {
-                    let continuous =
-                        (0..n).all(|i| (c.q[i] - reference[i]).abs() <= MAX_JOINT_STEP);
                     let phi_c = if offsets == 0 { c.phi } else { phi_j + off };
                     // The last waypoint keeps the allowed approach orientations.
-                    if continuous && approach_ok(phi_c) {
-                        return Some((phi_c, c.q));
+                    if continuous(&c.q, reference) && approach_ok(j, phi_c) {
+                        return Some(Solved {
+                            phi: phi_c,
+                            q: c.q,
+                            chosen: Chosen::Orientation(phi_c),
+                        });
                     }
                 }
             }
@@ -606,66 +576,45 @@ pub fn track_vertices(
                 .and_then(|c| solve_with(j, phi_j, theta, reference, Some(c.least_m)))
         })
     };
+    // A chart coordinate held at the preferred clearance (momentum_passes.rs): the waypoint's
+    // configuration then moves smoothly with the attitude. Not at the least one: waypoints held
+    // at d_safe leave the motion between them hugging d_safe, and the final check rejects it.
+    let hold = |j: usize, chosen: Chosen, theta: Real, reference: &[Real]| -> Option<Solved> {
+        let least = clearance.map(|c| c.preferred_m);
+        match chosen {
+            Chosen::Elbow(g, side) => elbow_at(j, g, side, theta, reference, least),
+            Chosen::Orientation(f) => {
+                let c = layer.configuration_clear(&targets[j], f, branches[j], theta, reference, least)?;
+                let phi_c = if offsets == 0 { c.phi } else { f };
+                (continuous(&c.q, reference) && approach_ok(j, phi_c)).then_some(Solved {
+                    phi: phi_c,
+                    q: c.q,
+                    chosen: Chosen::Orientation(phi_c),
+                })
+            }
+        }
+    };
     let mut joints = vec![Joints::from_slice(q_start); k];
     match options.method {
         TrackingMethod::Momentum => {
-            // Initial guess: IK at the start attitude, joint representatives continuous. An
-            // orientation shift forced at one waypoint is carried to the next (the search starts
-            // there), so the shift persists instead of flipping back and forth between
-            // neighbouring waypoints, which would make the joint path wiggle.
-            let mut carry = 0.0;
-            for j in 1..k {
-                let Some((f, q)) = solve(j, phi[j] + carry, theta_guess[j], &joints[j - 1]) else {
-                    return Ok(None);
-                };
-                // An elbow-chart waypoint's orientation is an output, not a shift to carry.
-                carry = match charts[j] {
-                    WaypointChart::Orientation => f - phi[j],
-                    WaypointChart::Elbow(..) => 0.0,
-                };
-                phi[j] = f;
-                joints[j] = q;
-            }
-            let mut iterations = 0;
-            // Attitude at which the IK is solved; moved towards the integrated attitude with an
-            // under-relaxation factor that halves whenever the worst error grows (near folded
-            // postures the plain fixed-point iteration can oscillate).
-            let mut theta_used = theta_guess.clone();
-            let mut lambda: Real = 1.0;
-            let mut previous = Real::INFINITY;
-            loop {
-                let (spline, theta, dtheta) = integrate_base(layer, &s, &joints, theta_start)?;
-                let err = errors(layer, &targets, &joints, &theta);
-                let worst = err.iter().copied().fold(0.0, Real::max);
-                if worst <= options.tolerance_m || iterations >= options.max_iterations {
-                    return Ok(Some(Tracked {
-                        s,
-                        targets,
-                        phi,
-                        joints,
-                        theta0: theta,
-                        dtheta0_ds: dtheta,
-                        ee_error: err,
-                        spline,
-                        iterations,
-                        converged: worst <= options.tolerance_m,
-                    }));
-                }
-                if worst > previous {
-                    lambda = (lambda * 0.5).max(1.0 / 16.0);
-                }
-                previous = worst;
-                iterations += 1;
-                for j in 1..k {
-                    theta_used[j] += lambda * (theta[j] - theta_used[j]);
-                    let reference = joints[j - 1];
-                    let Some((f, q)) = solve(j, phi[j], theta_used[j], &reference) else {
-                        return Ok(None);
-                    };
-                    phi[j] = f;
-                    joints[j] = q;
-                }
-            }
+            // The passes as planned first; where they fail, held and marched
+            // (momentum_passes.rs): a path they track is tracked as it always was.
+            let elbow: Vec<bool> =
+                charts.iter().map(|c| matches!(c, WaypointChart::Elbow(..))).collect();
+            let w = Waypoints {
+                s: &s,
+                targets: &targets,
+                phi: &phi,
+                elbow: &elbow,
+                theta_guess: &theta_guess,
+            };
+            let solvers = Solvers {
+                search: &solve,
+                hold: &hold,
+                tolerance_m: options.tolerance_m,
+                max_iterations: options.max_iterations,
+            };
+            momentum_tracking(layer, &w, q_start, theta_start, &solvers)
         }
         TrackingMethod::ResolvedRate => {
             let mut theta = theta_start;
@@ -683,7 +632,7 @@ pub fn track_vertices(
                     // The same orientation repair as the momentum method's, at the attitude
                     // reached so far: where the planned orientation has no clear configuration,
                     // the nearest one that has is the target (carried to the next waypoint).
-                    let Some((f, _)) = solve(j, phi[j] + carry, theta, &q) else {
+                    let Some(Solved { phi: f, .. }) = solve(j, phi[j] + carry, theta, &q) else {
                         return Ok(None);
                     };
                     carry = match charts[j] {
