@@ -3,24 +3,24 @@
 //! waypoint at the attitude the integrated base motion gives, until every waypoint error is
 //! within the tolerance.
 //!
-//! Two ways to run them ([`Passes`]):
+//! Three runs, each tried only where the one before fails ([`momentum_tracking`]):
 //!
-//! - **planned** (the method as first written, tried first): the first pass at the attitudes
-//!   the caller guesses, and every pass re-searches a waypoint's orientation where the one it
-//!   had is no longer reachable, clear (at the preferred distance) and continuous.
-//! - **marched and held** (the fallback when the planned passes fail): the first pass marches
-//!   along the waypoints with the attitude of each one predicted from the previous one
-//!   (`θ_j = θ_{j−1} + Δθ(q_{j−1} → q_j)`, a straight joint motion, iterated twice), so that it
-//!   solves near the attitudes the motion really produces instead of the start's; and each
-//!   correction pass first keeps a waypoint's chart coordinate (its orientation, or its elbow
-//!   angle where the chart had to change) at the least clearance before searching again. A
-//!   search picks from a grid (2.5° of orientation, 0.02 rad of elbow angle) and can pick
-//!   another grid point from pass to pass as the attitude moves by a milliradian; the fixed-point
-//!   iteration then has no fixed point and oscillates at 0.3–3 mm (generated 3-joint problems
-//!   0085, 0162, 0197 of seed 0). A held coordinate makes each waypoint's configuration a smooth
-//!   function of the attitude, so the iteration contracts.
+//! - **planned** (the method as first written): the first pass at the attitudes the caller
+//!   guesses, and every pass re-searches a waypoint's orientation where the one it had is no
+//!   longer reachable, clear and continuous.
+//! - **held**: the correction passes again from the planned run's last complete pass, each
+//!   waypoint first keeping its chart coordinate (its orientation, or its elbow angle where the
+//!   chart had to change) before searching. A search picks from a grid (2.5° of orientation,
+//!   0.02 rad of elbow angle) and can pick another grid point from pass to pass as the attitude
+//!   moves by a milliradian; the fixed-point iteration then has no fixed point and oscillates at
+//!   0.3–3 mm (generated 3-joint problems 0085, 0162, 0197 of seed 0). A held coordinate makes
+//!   each waypoint's configuration a smooth function of the attitude, so the iteration contracts.
+//! - **marched and held**: a first pass that marches along the waypoints with the attitude of
+//!   each one predicted from the previous one (`θ_j = θ_{j−1} + Δθ(q_{j−1} → q_j)`, a straight
+//!   joint motion, iterated twice), so that it solves near the attitudes the motion really
+//!   produces instead of the guessed ones; then held corrections.
 //!
-//! Both keep every waypoint reachable, continuous with the previous one and clear of the
+//! All three keep every waypoint reachable, continuous with the previous one and clear of the
 //! obstacles at the clearance the caller's solvers ask; the final exact check of the trajectory
 //! is the same whichever produced it.
 
@@ -55,7 +55,7 @@ pub(super) struct Solved {
 pub(super) type SearchFn<'a> = dyn Fn(usize, Real, Real, &[Real]) -> Option<Solved> + 'a;
 
 /// `(j, chosen, θ0, reference)` → the configuration of waypoint j with the chart coordinate
-/// `chosen` held, at the least clearance, continuous with `reference`; `None` where it has none.
+/// `chosen` held, clear and continuous with `reference`; `None` where it has none.
 pub(super) type HoldFn<'a> = dyn Fn(usize, Chosen, Real, &[Real]) -> Option<Solved> + 'a;
 
 /// How a first pass guesses each waypoint's attitude ([module documentation](self)).

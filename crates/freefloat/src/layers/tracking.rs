@@ -10,9 +10,11 @@
 //!
 //! - **momentum** (the paper's method, no Jacobian inverse): start with the inverse kinematics at
 //!   the start attitude; then repeat: integrate the zero-momentum base motion along the current
-//!   joint spline ([`reduced_kinematics`], RK4), measure the end-effector error at every waypoint
+//!   joint spline (`reduced_kinematics`, RK4), measure the end-effector error at every waypoint
 //!   with the base pose so obtained, and re-solve the analytic IK of every waypoint at that base
-//!   pose; stop when every error is ≤ the tolerance.
+//!   pose; stop when every error is ≤ the tolerance. Where these passes fail, passes that hold
+//!   each waypoint's chart coordinate and a marching first pass (`momentum_passes.rs`),
+//!   then other orientation profiles along the same path (`PROFILE_BENDS`).
 //! - **resolved_rate** (classical baseline): step along the waypoints with
 //!   `Δq = J*⁺ e` — with the pose task (default) the whole generalized Jacobian and
 //!   `e = (p_j − ee, φ_j − φ)`, the planned orientation repaired like the momentum method's where
@@ -385,7 +387,9 @@ pub fn track(
 /// moves at most [`super::arm_checker::MAX_ELBOW_STEP`] between two of them (at least
 /// 1 mm apart). Other segments keep the orientation chart on their branch. Bodies keep
 /// `clearance` at every waypoint when given (the preferred distance where a configuration has
-/// it, [`WaypointClearance`]).
+/// it, [`WaypointClearance`]). Where the momentum method does not converge on the planned
+/// orientation profile, the profiles of `PROFILE_BENDS` are tried in order (the first that
+/// converges is the tracking; none: the planned profile's result).
 #[allow(clippy::too_many_arguments)]
 pub fn track_vertices(
     layer: &KinematicLayer,
@@ -397,6 +401,71 @@ pub fn track_vertices(
     clearance: Option<WaypointClearance>,
     final_orientations: Option<[Real; 2]>,
     options: &TrackingOptions,
+) -> Result<Option<Tracked>> {
+    let track = |bend: [Real; 2]| {
+        track_bent(
+            layer,
+            path,
+            phis,
+            vertices,
+            q_start,
+            theta_start,
+            clearance,
+            final_orientations,
+            options,
+            bend,
+        )
+    };
+    let planned = track([0.0, 0.0])?;
+    if planned.as_ref().is_some_and(|t| t.converged)
+        || options.method != TrackingMethod::Momentum
+        || !layer.arm.orientation_is_free()
+    {
+        return Ok(planned);
+    }
+    for bend in PROFILE_BENDS {
+        let bent = track(bend)?;
+        if bent.as_ref().is_some_and(|t| t.converged) {
+            return Ok(bent);
+        }
+    }
+    Ok(planned)
+}
+
+/// Orientation profiles the momentum method tries, in order, where the planned one cannot be
+/// tracked: `[a, b]` adds `a sin(π u) + b u` (rad) to the orientation asked at the waypoint at
+/// arc-length fraction `u` (a bump keeps both end orientations, a ramp turns the last one).
+/// Why: the base attitude a motion produces depends on the whole joint path (angular momentum
+/// is not integrable), so the tracked attitude near the grasp can differ from the tree's
+/// prediction by more than the checker's margin, and no orientation near the planned one is
+/// clear there (generated 4-joint problems 0011 and 0020 of seed 0: 0.047 m of the 0.05 m
+/// d_safe at best, at 0.15 rad of attitude). Another orientation profile along the same
+/// end-effector path moves the joints another way and the base with them; the path, its
+/// clearance checks and the final exact check are unchanged.
+const PROFILE_BENDS: [[Real; 2]; 8] = [
+    [0.3, 0.0],
+    [-0.3, 0.0],
+    [0.0, 0.3],
+    [0.0, -0.3],
+    [0.6, 0.0],
+    [-0.6, 0.0],
+    [1.0, 0.0],
+    [-1.0, 0.0],
+];
+
+/// [`track_vertices`] with the orientation profile bent by `bend` ([`PROFILE_BENDS`]).
+#[allow(clippy::too_many_arguments)]
+fn track_bent(
+    layer: &KinematicLayer,
+    path: &[Point2],
+    phis: &[Real],
+    vertices: &[VertexChart],
+    q_start: &[Real],
+    theta_start: Real,
+    clearance: Option<WaypointClearance>,
+    final_orientations: Option<[Real; 2]>,
+    options: &TrackingOptions,
+    bend: [Real; 2],
 ) -> Result<Option<Tracked>> {
     options.validate()?;
     if path.len() < 2 || phis.len() != path.len() || vertices.len() != path.len() {
@@ -434,6 +503,13 @@ pub fn track_vertices(
     }
     let (s, targets, mut phi) = waypoints(path, phis, spacing);
     let k = s.len();
+    if bend != [0.0, 0.0] {
+        let total = s[k - 1];
+        for j in 1..k {
+            let u = s[j] / total;
+            phi[j] += bend[0] * (std::f64::consts::PI * u).sin() + bend[1] * u;
+        }
+    }
     // Each waypoint's chart and branch: the segment it lies on (the last waypoint is the last
     // vertex, in its orientation chart).
     let mut charts = Vec::with_capacity(k);
