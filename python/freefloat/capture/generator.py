@@ -234,13 +234,16 @@ def _one(rng: np.random.Generator, robot: Robot, robot_path: Path, reachable: bo
 
 
 def generate_capture_problems(n: int, seed: int = 0, robot: str | Path = DEFAULT_ROBOT, out_dir: str | Path | None = None, *,
-                              reachable: bool = True) -> list[GeneratedProblem]:
+                              reachable: bool = True, first: int = 0) -> list[GeneratedProblem]:
     """``n`` capture problems for the planar robot file ``robot`` (default the paper's 3-joint
-    arm), problem ``i`` drawn from ``numpy.random.default_rng([seed, i])``. With ``out_dir`` each
-    is written as ``out_dir/<name>.toml`` (the robot referred to by a relative path). See the
-    module documentation for what is drawn and what "reachable" means."""
+    arm), problems ``first`` to ``first + n - 1``, problem ``i`` drawn from
+    ``numpy.random.default_rng([seed, i])`` (so ``first=85, n=1`` is problem 85 of a run of 200).
+    With ``out_dir`` each is written as ``out_dir/<name>.toml`` (the robot referred to by a
+    relative path). See the module documentation for what is drawn and what "reachable" means."""
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= int(n) <= MAX_PROBLEMS:
         raise InvalidParameterError(f"invalid value for `n`: {n!r}; allowed: an integer from 1 to {MAX_PROBLEMS}")
+    if isinstance(first, bool) or not isinstance(first, (int, np.integer)) or not 0 <= int(first) <= MAX_PROBLEMS:
+        raise InvalidParameterError(f"invalid value for `first`: {first!r}; allowed: an integer from 0 to {MAX_PROBLEMS}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**63:
         raise InvalidParameterError(f"invalid value for `seed`: {seed!r}; allowed: an integer from 0 to 2^63 - 1")
     robot_path = Path(robot).resolve()
@@ -254,7 +257,7 @@ def generate_capture_problems(n: int, seed: int = 0, robot: str | Path = DEFAULT
         out.mkdir(parents=True, exist_ok=True)
     problems = []
     tag = "gen" if reachable else "gen-unreachable"
-    for i in range(int(n)):
+    for i in range(int(first), int(first) + int(n)):
         rng = np.random.default_rng([int(seed), i])
         draw, grasp, reach = _one(rng, rob, robot_path, reachable)
         name = f"{tag}-{rob.name}-s{int(seed)}-{i:04d}"
