@@ -17,11 +17,12 @@ PAPER = ROOT / "scenarios" / "paper_capture.toml"
 
 
 TRACKING_FAILS = pytest.mark.xfail(strict=True, reason=(
-    "issue 12 not done: (1.6, 0.0) with seed 0 reaches the grasp on the third tree through an elbow-branch "
-    "switch and ends tracking_failed: the tracked base attitude leaves what the tree's prediction and margin "
-    "cover (measured at c0b9e94: -0.14 rad on the last segment, where every continuous configuration keeps "
-    "0.04 m of the 0.05 m d_safe); seeds 1 and 2 and the other two points plan exact "
-    "(benches/moved_grasp_points.py)"))
+    "issue 12 not done: (1.6, 0.0) with seed 0 reaches the grasp on the third and fourth trees through an "
+    "elbow-branch switch and tracking finds no clear configuration there: the tracked base attitude leaves what "
+    "the tree's prediction and margin cover (about -0.13 rad at the waypoint where it stops, "
+    "measured in session 7); neither the held passes, the marching first pass nor the eight bent "
+    "orientation profiles of session 7 rescue it, and the fifth tree does not reach the grasp, so it ends "
+    "no_solution; seeds 1 and 2 and the other two points plan exact (benches/moved_grasp_points.py)"))
 
 #: One plan per point in `make test` (seed 0: the scenario's seed is 1, so none was tuned for);
 #: every point with seeds 0-2 is benches/moved_grasp_points.py (9 plans, ~25 s of CPU).
