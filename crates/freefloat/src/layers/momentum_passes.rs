@@ -166,8 +166,15 @@ fn first_pass(
         let sol = match how {
             FirstPass::Guessed => (solvers.search)(j, asked, st.theta_used[j], &reference)?,
             FirstPass::Marched => {
-                let (theta, sol) =
-                    march(layer, &mut data, j, asked, st.theta_used[j - 1], &reference, solvers)?;
+                let (theta, sol) = march(
+                    layer,
+                    &mut data,
+                    j,
+                    asked,
+                    st.theta_used[j - 1],
+                    &reference,
+                    solvers,
+                )?;
                 st.theta_used[j] = theta;
                 sol
             }
@@ -262,7 +269,8 @@ fn march(
     let mut theta = theta_prev;
     for _ in 0..2 {
         theta = theta_prev + layer.attitude_change(data, reference, &sol.q);
-        sol = hold(j, sol.chosen, theta, reference).or_else(|| search(j, asked, theta, reference))?;
+        sol =
+            hold(j, sol.chosen, theta, reference).or_else(|| search(j, asked, theta, reference))?;
     }
     Some((theta, sol))
 }
