@@ -32,6 +32,9 @@ def test_same_seed_same_problems_and_a_prefix_of_a_longer_run(problems: list[ff.
     again = ff.generate_capture_problems(6, seed=3)
     assert [p.document for p in again] == [p.document | {"robot": a.document["robot"]} for p, a in zip(problems, again)]
     assert ff.generate_capture_problems(2, seed=3)[1].document["grasp"] == problems[1].document["grasp"]
+    # Problem i alone is problem i of a run (its own generator state).
+    (alone,) = ff.generate_capture_problems(1, seed=3, first=4)
+    assert alone.name == problems[4].name and alone.document == problems[4].document | {"robot": alone.document["robot"]}
     other = ff.generate_capture_problems(2, seed=4)
     assert other[0].document["grasp"] != problems[0].document["grasp"]
 
@@ -59,7 +62,8 @@ def test_problems_are_scenario_files_with_clear_starts_and_reachable_grasps(prob
 
 def test_bad_generator_input_names_the_field() -> None:
     for kwargs, field in (({"n": 0}, "`n`"), ({"n": 10**6}, "`n`"), ({"n": 1, "seed": -1}, "`seed`"),
-                          ({"n": 1, "robot": "nowhere.toml"}, "`robot`"), ({"n": 1, "robot": ROOT / "robots" / "spatial_7dof.toml"}, "`robot`")):
+                          ({"n": 1, "robot": "nowhere.toml"}, "`robot`"), ({"n": 1, "robot": ROOT / "robots" / "spatial_7dof.toml"}, "`robot`"),
+                          ({"n": 1, "first": -1}, "`first`"), ({"n": 1, "first": 2.5}, "`first`")):
         with pytest.raises(ff.InvalidParameterError) as err:
             ff.generate_capture_problems(**kwargs)
         assert field in str(err.value)
