@@ -530,6 +530,9 @@ impl<'l> ArmChecker<'l> {
             if !self.s.branch_switch {
                 return None;
             }
+            if super::branch_excursion::has_excursion(&self.layer.arm) {
+                return self.excursion_configurations(ca, cb, a, b);
+            }
             return self.switch_configurations(ca, cb, a, b);
         }
         let len = (b - a).norm();
@@ -632,6 +635,27 @@ impl<'l> ArmChecker<'l> {
             out.push(c);
         }
         self.end_edge(out, &prev, cb)
+    }
+
+    /// The IK configurations of a 2-joint edge `a → b` whose ends are on different branches: the
+    /// excursion at `a` ([`super::branch_excursion`]) to `a`'s configuration on `b`'s branch at
+    /// its predicted attitude, then the straight segment on that branch.
+    fn excursion_configurations(
+        &self,
+        ca: &Candidate,
+        cb: &Candidate,
+        a: &Point2,
+        b: &Point2,
+    ) -> Option<Vec<Candidate>> {
+        use super::branch_excursion::{at_predicted_attitude, configurations};
+        let s = &self.s;
+        let prediction = s.predict_attitude.then_some((s.theta_pred, &s.q_start[..]));
+        let turned =
+            at_predicted_attitude(self.layer, a, cb.branch, ca.pose.theta0, &ca.q, prediction)?;
+        let mut out = configurations(self.layer, ca, &turned, MAX_JOINT_STEP)?;
+        let segment = self.edge_configurations(&turned, cb, a, b)?;
+        out.extend(segment.into_iter().skip(1));
+        Some(out)
     }
 
     /// True when the joint-linear motion between two configurations keeps every body

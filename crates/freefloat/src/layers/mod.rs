@@ -16,10 +16,12 @@
 
 pub mod arm_checker;
 pub mod arm_collision;
+pub mod branch_excursion;
 pub mod clearance;
 pub mod elbow_chart;
 pub mod energy;
 pub mod energy_layer;
+pub mod excursion_waypoints;
 pub mod greedy_timing;
 pub mod joint_vec;
 pub mod kinematic;

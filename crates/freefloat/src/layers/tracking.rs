@@ -30,9 +30,10 @@
 //! becomes the position task, the momentum method keeps the orientation its IK gives).
 
 use super::arm_checker::MAX_JOINT_STEP;
+use super::excursion_waypoints::{at_parameter, ExcursionTracker};
 use super::joint_vec::Joints;
 use super::kinematic::{full_q, KinematicLayer};
-use super::planar_arm::{unwrap_angles, wrap};
+use super::planar_arm::wrap;
 use crate::error::{Error, Result};
 use crate::math::{Matrix3, Point2, Real, Vector3};
 use crate::trajectory::interpolation::CubicSpline;
@@ -178,49 +179,8 @@ pub fn waypoints(
     phis: &[Real],
     spacing: Real,
 ) -> (Vec<Real>, Vec<Point2>, Vec<Real>) {
-    let seg: Vec<Real> = path.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
-    let total: Real = seg.iter().sum();
-    let count = ((total / spacing).ceil() as usize).max(1);
-    let mut s_out = Vec::with_capacity(count + 1);
-    let mut p_out = Vec::with_capacity(count + 1);
-    let mut phi_out = Vec::with_capacity(count + 1);
-    let unwrapped = unwrap_angles(phis);
-    let mut k = 0;
-    let mut acc = 0.0;
-    for j in 0..=count {
-        let s = total * j as Real / count as Real;
-        while k + 1 < seg.len() && s > acc + seg[k] {
-            acc += seg[k];
-            k += 1;
-        }
-        let u = if seg.is_empty() || seg[k] == 0.0 {
-            0.0
-        } else {
-            ((s - acc) / seg[k]).clamp(0.0, 1.0)
-        };
-        let (a, b) = if path.len() > 1 {
-            (path[k], path[k + 1])
-        } else {
-            (path[0], path[0])
-        };
-        s_out.push(s);
-        p_out.push(if j == count {
-            path[path.len() - 1]
-        } else {
-            a + (b - a) * u
-        });
-        let (fa, fb) = if phis.len() > 1 {
-            (unwrapped[k], unwrapped[k + 1])
-        } else {
-            (unwrapped[0], unwrapped[0])
-        };
-        phi_out.push(if j == count {
-            unwrapped[unwrapped.len() - 1]
-        } else {
-            fa + (fb - fa) * u
-        });
-    }
-    (s_out, p_out, phi_out)
+    let l = super::excursion_waypoints::layout(path, phis, &[], spacing);
+    (l.s, l.targets, l.phi)
 }
 
 /// Integrates the base attitude along the spline through `joints` at knots `s` (uniform),
@@ -366,12 +326,14 @@ pub struct WaypointClearance {
     pub least_m: Real,
 }
 
-/// The chart of one waypoint: the orientation (planned φ, repaired) on a branch, or the elbow
-/// angle interpolated along a segment that switches branch.
+/// The chart of one waypoint: the orientation (planned φ, repaired) on a branch, the elbow
+/// angle interpolated along a segment that switches branch (3 joints), or the fraction of the
+/// branch excursion that begins a segment (2 joints).
 #[derive(Debug, Clone, Copy)]
 enum WaypointChart {
     Orientation,
     Elbow(Real, Real),
+    Excursion(usize, Real),
 }
 
 /// Most waypoints of a tracked path (bounds the allocation of a branch switch's fine spacing).
@@ -470,54 +432,61 @@ pub fn track_vertices(
             }
         }
     }
-    let total: Real = seg.iter().sum();
+    // A 2-joint arm switches branch by an excursion at the start of the segment
+    // ([`super::branch_excursion`]); its waypoints are spaced so that ψ and γ move at most
+    // MAX_ELBOW_STEP between two.
+    let Some(excursions) = super::excursion_waypoints::plan(layer, path, vertices) else {
+        return Ok(None);
+    };
+    for e in excursions.iter().flatten() {
+        spacing = spacing.min((e.length / e.pieces as Real).max(MIN_SWITCH_SPACING_M));
+    }
+    let total: Real =
+        seg.iter().sum::<Real>() + excursions.iter().flatten().map(|e| e.length).sum::<Real>();
     if total / spacing > MAX_WAYPOINTS as Real {
         return Ok(None);
     }
-    let (s, targets, mut phi) = waypoints(path, phis, spacing);
+    let layout = super::excursion_waypoints::layout(path, phis, &excursions, spacing);
+    let (s, targets, mut phi) = (layout.s.clone(), layout.targets.clone(), layout.phi.clone());
     let k = s.len();
     // Each waypoint's chart and branch: the segment it lies on (the last waypoint is the last
-    // vertex, in its orientation chart).
+    // vertex, in its orientation chart; after an excursion, the segment's end vertex's branch).
     let mut charts = Vec::with_capacity(k);
     let mut branches = Vec::with_capacity(k);
     // First guess of the attitude at each waypoint: the start's (the orientation chart repairs
     // the orientation where it is wrong); on a path that switches branch the planned one,
     // interpolated between the vertices (an elbow-chart configuration has no orientation to
     // repair, and neighbouring waypoints must be guessed at the same attitudes to be continuous).
-    let switching = switch.iter().any(Option::is_some);
+    let switching =
+        switch.iter().any(Option::is_some) || excursions.iter().any(Option::is_some);
     let mut theta_guess = vec![theta_start; k];
-    {
-        let (mut seg_k, mut acc) = (0, 0.0);
-        for (j, &sj) in s.iter().enumerate() {
-            while seg_k + 1 < seg.len() && sj > acc + seg[seg_k] {
-                acc += seg[seg_k];
-                seg_k += 1;
+    for (j, place) in layout.place.iter().enumerate() {
+        let (seg_k, u) = (place.segment, place.u);
+        match (place.excursion, switch[seg_k]) {
+            (Some(v), _) => {
+                charts.push(WaypointChart::Excursion(seg_k, v));
+                branches.push(vertices[seg_k + 1].branch);
             }
-            let u = if seg[seg_k] > 0.0 {
-                ((sj - acc) / seg[seg_k]).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            match switch[seg_k] {
-                Some(((ga, side), (gb, _))) if j + 1 < k => {
-                    let g = ga + u * (gb - ga);
-                    charts.push(WaypointChart::Elbow(g, side));
-                    branches.push(if g >= 0.0 { 1.0 } else { -1.0 });
-                }
-                _ => {
-                    charts.push(WaypointChart::Orientation);
-                    let v = if j + 1 == k {
-                        vertices[vertices.len() - 1]
-                    } else {
-                        vertices[seg_k]
-                    };
-                    branches.push(v.branch);
-                }
+            (None, Some(((ga, side), (gb, _)))) if j + 1 < k => {
+                let g = ga + u * (gb - ga);
+                charts.push(WaypointChart::Elbow(g, side));
+                branches.push(if g >= 0.0 { 1.0 } else { -1.0 });
             }
-            if switching && j > 0 {
-                let (ta, tb) = (vertices[seg_k].theta0, vertices[seg_k + 1].theta0);
-                theta_guess[j] = ta + u * (tb - ta);
+            _ => {
+                charts.push(WaypointChart::Orientation);
+                let v = if j + 1 == k {
+                    vertices[vertices.len() - 1]
+                } else if excursions[seg_k].is_some() {
+                    vertices[seg_k + 1]
+                } else {
+                    vertices[seg_k]
+                };
+                branches.push(v.branch);
             }
+        }
+        if switching && j > 0 {
+            let (ta, tb) = (vertices[seg_k].theta0, vertices[seg_k + 1].theta0);
+            theta_guess[j] = ta + u * (tb - ta);
         }
     }
     let n = layer.n_joints();
@@ -606,6 +575,28 @@ pub fn track_vertices(
                 .and_then(|c| solve_with(j, phi_j, theta, reference, Some(c.least_m)))
         })
     };
+    // A waypoint inside the excursion of segment e (at fraction v, the attitudes `thetas` at the
+    // waypoints): the excursion's chart motion is fixed at its first waypoint of each pass, from
+    // the attitudes at its two ends; bodies keep at least the least distance (it has no
+    // alternative configuration to prefer).
+    let least = clearance.map(|c| c.least_m);
+    let excursion_waypoint = |ex: &mut ExcursionTracker<'_>,
+                              j: usize,
+                              e: usize,
+                              v: Real,
+                              thetas: &[Real],
+                              reference: &Joints|
+     -> Option<(Real, Joints, Point2)> {
+        if j == 1 || !matches!(charts[j - 1], WaypointChart::Excursion(p, _) if p == e) {
+            let (a, b) = layout.spans[e]?;
+            ex.begin(e, at_parameter(&s, thetas, a), at_parameter(&s, thetas, b), reference)?;
+        }
+        ex.waypoint(e, v, thetas[j], reference, MAX_JOINT_STEP, least)
+    };
+    let mut excursion = ExcursionTracker::new(layer, path, vertices);
+    // The end-effector point each waypoint's error is measured against: the target on the
+    // straight parts, where the excursion's joint path puts it inside an excursion.
+    let mut goals = targets.clone();
     let mut joints = vec![Joints::from_slice(q_start); k];
     match options.method {
         TrackingMethod::Momentum => {
@@ -615,13 +606,24 @@ pub fn track_vertices(
             // neighbouring waypoints, which would make the joint path wiggle.
             let mut carry = 0.0;
             for j in 1..k {
-                let Some((f, q)) = solve(j, phi[j] + carry, theta_guess[j], &joints[j - 1]) else {
+                let solved = match charts[j] {
+                    WaypointChart::Excursion(e, v) => {
+                        excursion_waypoint(&mut excursion, j, e, v, &theta_guess, &joints[j - 1])
+                            .map(|(f, q, p)| {
+                                goals[j] = p;
+                                (f, q)
+                            })
+                    }
+                    _ => solve(j, phi[j] + carry, theta_guess[j], &joints[j - 1]),
+                };
+                let Some((f, q)) = solved else {
                     return Ok(None);
                 };
-                // An elbow-chart waypoint's orientation is an output, not a shift to carry.
+                // An elbow-chart or excursion waypoint's orientation is an output, not a shift
+                // to carry.
                 carry = match charts[j] {
                     WaypointChart::Orientation => f - phi[j],
-                    WaypointChart::Elbow(..) => 0.0,
+                    WaypointChart::Elbow(..) | WaypointChart::Excursion(..) => 0.0,
                 };
                 phi[j] = f;
                 joints[j] = q;
@@ -635,12 +637,12 @@ pub fn track_vertices(
             let mut previous = Real::INFINITY;
             loop {
                 let (spline, theta, dtheta) = integrate_base(layer, &s, &joints, theta_start)?;
-                let err = errors(layer, &targets, &joints, &theta);
+                let err = errors(layer, &goals, &joints, &theta);
                 let worst = err.iter().copied().fold(0.0, Real::max);
                 if worst <= options.tolerance_m || iterations >= options.max_iterations {
                     return Ok(Some(Tracked {
                         s,
-                        targets,
+                        targets: goals,
                         phi,
                         joints,
                         theta0: theta,
@@ -656,10 +658,23 @@ pub fn track_vertices(
                 }
                 previous = worst;
                 iterations += 1;
+                // Every attitude first: an excursion's chart motion needs those at its ends.
                 for j in 1..k {
                     theta_used[j] += lambda * (theta[j] - theta_used[j]);
+                }
+                for j in 1..k {
                     let reference = joints[j - 1];
-                    let Some((f, q)) = solve(j, phi[j], theta_used[j], &reference) else {
+                    let solved = match charts[j] {
+                        WaypointChart::Excursion(e, v) => {
+                            excursion_waypoint(&mut excursion, j, e, v, &theta_used, &reference)
+                                .map(|(f, q, p)| {
+                                    goals[j] = p;
+                                    (f, q)
+                                })
+                        }
+                        _ => solve(j, phi[j], theta_used[j], &reference),
+                    };
+                    let Some((f, q)) = solved else {
                         return Ok(None);
                     };
                     phi[j] = f;
@@ -679,6 +694,26 @@ pub fn track_vertices(
             let lever = layer.arm.len[n - 1];
             let mut carry = 0.0;
             for j in 1..k {
+                if let WaypointChart::Excursion(e, v) = charts[j] {
+                    // The excursion's joint path, its end at the attitude reached when it
+                    // begins (the waypoints after it correct the end effector's drift).
+                    if j == 1 || !matches!(charts[j - 1], WaypointChart::Excursion(p, _) if p == e) {
+                        if excursion.begin(e, theta, theta, &q).is_none() {
+                            return Ok(None);
+                        }
+                    }
+                    let Some((f, q_next, _)) =
+                        excursion.waypoint(e, v, theta, &q, MAX_JOINT_STEP, None)
+                    else {
+                        return Ok(None);
+                    };
+                    theta += layer.attitude_change(&mut data, &q, &q_next);
+                    q = q_next;
+                    phi[j] = f;
+                    goals[j] = layer.arm.pose_com(&layer.com, theta, &q).ee;
+                    joints[j] = q;
+                    continue;
+                }
                 if pose_task {
                     // The same orientation repair as the momentum method's, at the attitude
                     // reached so far: where the planned orientation has no clear configuration,
@@ -688,7 +723,7 @@ pub fn track_vertices(
                     };
                     carry = match charts[j] {
                         WaypointChart::Orientation => f - phi[j],
-                        WaypointChart::Elbow(..) => 0.0,
+                        WaypointChart::Elbow(..) | WaypointChart::Excursion(..) => 0.0,
                     };
                     phi[j] = f;
                 }
@@ -735,11 +770,11 @@ pub fn track_vertices(
                 joints[j] = qq;
             }
             let (spline, theta0, dtheta) = integrate_base(layer, &s, &joints, theta_start)?;
-            let err = errors(layer, &targets, &joints, &theta0);
+            let err = errors(layer, &goals, &joints, &theta0);
             let worst = err.iter().copied().fold(0.0, Real::max);
             Ok(Some(Tracked {
                 s,
-                targets,
+                targets: goals,
                 phi,
                 joints,
                 theta0,
