@@ -412,6 +412,9 @@ impl<'l> ArmChecker<'l> {
 
     /// The canonical configuration at `p` at its predicted attitude (module documentation).
     fn canonical(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        if !self.layer.arm.orientation_is_free() {
+            return self.canonical_two_joint(p);
+        }
         let s = &self.s;
         let layer = self.layer;
         let mut data = layer.data();
@@ -426,6 +429,52 @@ impl<'l> ArmChecker<'l> {
             cand = self.search(&mut data, p, theta)?;
         }
         Ok(cand)
+    }
+
+    /// The canonical configuration of a 2-joint arm at `p`: the preferred branch, else the other,
+    /// each at its own predicted attitude. One fixed point over both branches (the rule for
+    /// free orientations) flips between them where a branch is clear at the other's attitude but
+    /// not at its own, and ended at an attitude neither configuration predicts (0.3 rad off on
+    /// generated problems, which tracking then found in collision).
+    fn canonical_two_joint(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        let s = &self.s;
+        let layer = self.layer;
+        let mut data = layer.data();
+        let mut saw_config = false;
+        for br in [s.branch, -s.branch] {
+            let c = self.at_predicted(&mut data, p, br);
+            let Some(c) = c.filter(|c| self.config_clear(c) && self.approach_ok(p, c.phi)) else {
+                continue;
+            };
+            saw_config = true;
+            if layer.candidate_manipulability(&mut data, &c) >= layer.options.manipulability_threshold
+            {
+                return Ok(c);
+            }
+        }
+        Err(if saw_config {
+            PruneReason::Singular
+        } else {
+            PruneReason::NoIk
+        })
+    }
+
+    /// The configuration at `p` on `branch` (2 joints: the orientation follows) at its predicted
+    /// attitude (the start's without `predict_attitude`).
+    fn at_predicted(&self, data: &mut Data, p: &Point2, branch: Real) -> Option<Candidate> {
+        let s = &self.s;
+        if !s.predict_attitude {
+            return self.layer.configuration(p, 0.0, branch, s.theta_pred, &s.q_start);
+        }
+        crate::capture::reachability_at_predicted(
+            self.layer,
+            data,
+            p,
+            0.0,
+            branch,
+            s.theta_pred,
+            &s.q_start,
+        )
     }
 
     /// The canonical configuration at `p` for base attitude θ0.
@@ -647,12 +696,9 @@ impl<'l> ArmChecker<'l> {
         a: &Point2,
         b: &Point2,
     ) -> Option<Vec<Candidate>> {
-        use super::branch_excursion::{at_predicted_attitude, configurations};
-        let s = &self.s;
-        let prediction = s.predict_attitude.then_some((s.theta_pred, &s.q_start[..]));
-        let turned =
-            at_predicted_attitude(self.layer, a, cb.branch, ca.pose.theta0, &ca.q, prediction)?;
-        let mut out = configurations(self.layer, ca, &turned, MAX_JOINT_STEP)?;
+        let turned = self.at_predicted(&mut self.layer.data(), a, cb.branch)?;
+        let mut out =
+            super::branch_excursion::configurations(self.layer, ca, &turned, MAX_JOINT_STEP)?;
         let segment = self.edge_configurations(&turned, cb, a, b)?;
         out.extend(segment.into_iter().skip(1));
         Some(out)
@@ -795,10 +841,26 @@ impl<'l> ArmChecker<'l> {
     fn alternatives(&self, b: &Point2, ca: &Candidate, cb: &Candidate) -> Vec<Candidate> {
         let s = &self.s;
         let layer = self.layer;
+        let mut data = layer.data();
+        if !layer.arm.orientation_is_free() {
+            // A 2-joint arm's one alternative is `b` on `a`'s branch (every orientation of the
+            // grid is the same configuration), at its predicted attitude to the fixed point: one
+            // pass from the other branch's attitude can be 0.3 rad off, which tracking then
+            // finds in collision.
+            return (ca.branch != cb.branch)
+                .then(|| self.at_predicted(&mut data, b, ca.branch))
+                .flatten()
+                .filter(|c| {
+                    self.config_clear(c)
+                        && layer.candidate_manipulability(&mut data, c)
+                            >= layer.options.manipulability_threshold
+                })
+                .into_iter()
+                .collect();
+        }
         let n = layer.options.orientation_samples;
         let step = std::f64::consts::TAU / n as Real;
         let base = (ca.phi / step).round();
-        let mut data = layer.data();
         let mut out = Vec::new();
         for j in 0..=2 * ALTERNATIVE_STEPS {
             let offset = if j % 2 == 1 {

@@ -21,7 +21,7 @@
 use super::joint_vec::Joints;
 use super::kinematic::{Candidate, KinematicLayer};
 use super::planar_arm::{wrap, PlanarArm};
-use crate::math::{Point2, Real};
+use crate::math::Real;
 
 /// True when the arm switches branch by an excursion (2 joints, closed-form IK).
 pub fn has_excursion(arm: &PlanarArm) -> bool {
@@ -106,36 +106,6 @@ impl Excursion {
         let (l1, l2) = (arm.virt[1].norm(), arm.virt[2].norm());
         l2 * self.dgamma.abs() + (l1 + l2) * self.dpsi.abs()
     }
-}
-
-/// The configuration at `p` on `branch`, at the base attitude the checker predicts for it
-/// (`prediction = Some((θ_start, q_start))`: the start attitude plus the change of a straight
-/// joint motion from the start, a few fixed-point passes as for the canonical configurations),
-/// else at `theta0`; representatives nearest `reference`. `None` out of reach or outside the
-/// limits.
-pub fn at_predicted_attitude(
-    layer: &KinematicLayer,
-    p: &Point2,
-    branch: Real,
-    theta0: Real,
-    reference: &[Real],
-    prediction: Option<(Real, &[Real])>,
-) -> Option<Candidate> {
-    let mut c = layer.configuration(p, 0.0, branch, theta0, reference)?;
-    let Some((theta_start, q_start)) = prediction else {
-        return Some(c);
-    };
-    let mut data = layer.data();
-    let mut theta = theta0;
-    for _ in 0..4 {
-        let next = theta_start + layer.attitude_change(&mut data, q_start, &c.q);
-        if (next - theta).abs() < 1e-4 {
-            break;
-        }
-        theta = next;
-        c = layer.configuration(p, 0.0, branch, theta, reference)?;
-    }
-    Some(c)
 }
 
 /// The configurations of the excursion from `ca` to `cb` (same end-effector point, different
