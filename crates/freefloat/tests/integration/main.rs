@@ -7,6 +7,7 @@
 mod capture_support;
 mod common;
 
+mod capture_branch_excursion;
 mod capture_collision;
 mod capture_kinematics;
 mod capture_layering;
