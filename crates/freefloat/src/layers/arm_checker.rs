@@ -580,7 +580,7 @@ impl<'l> ArmChecker<'l> {
                 return None;
             }
             if super::branch_excursion::has_excursion(&self.layer.arm) {
-                return self.excursion_configurations(ca, cb, a, b);
+                return self.excursion_edge(ca, cb, a, b).map(|(_, confs)| confs);
             }
             return self.switch_configurations(ca, cb, a, b);
         }
@@ -686,22 +686,48 @@ impl<'l> ArmChecker<'l> {
         self.end_edge(out, &prev, cb)
     }
 
-    /// The IK configurations of a 2-joint edge `a → b` whose ends are on different branches: the
-    /// excursion at `a` ([`super::branch_excursion`]) to `a`'s configuration on `b`'s branch at
-    /// its predicted attitude, then the straight segment on that branch.
-    fn excursion_configurations(
+    /// The motion of a 2-joint edge `a → b` whose ends are on different branches: the excursion
+    /// at `a` ([`super::branch_excursion`]) to `a`'s configuration on `b`'s branch, then the
+    /// straight segment on that branch; else the segment on `a`'s branch, then the excursion at
+    /// `b` (a switch needs both configurations of its point clear, which only one end may have).
+    /// The first whose configurations exist and keep every body clear, with whether its
+    /// excursion is at `b`, or `None`.
+    fn excursion_edge(
         &self,
         ca: &Candidate,
         cb: &Candidate,
         a: &Point2,
         b: &Point2,
-    ) -> Option<Vec<Candidate>> {
-        let turned = self.at_predicted(&mut self.layer.data(), a, cb.branch)?;
-        let mut out =
-            super::branch_excursion::configurations(self.layer, ca, &turned, MAX_JOINT_STEP)?;
-        let segment = self.edge_configurations(&turned, cb, a, b)?;
-        out.extend(segment.into_iter().skip(1));
-        Some(out)
+    ) -> Option<(bool, Vec<Candidate>)> {
+        let mut data = self.layer.data();
+        let excursion = |from: &Candidate, to: &Candidate| {
+            super::branch_excursion::configurations(self.layer, from, to, MAX_JOINT_STEP)
+        };
+        [false, true].into_iter().find_map(|at_b| {
+            let confs = if at_b {
+                let turned = self.at_predicted(&mut data, b, ca.branch)?;
+                let mut out = self.edge_configurations(ca, &turned, a, b)?;
+                out.extend(excursion(&turned, cb)?.into_iter().skip(1));
+                out
+            } else {
+                let turned = self.at_predicted(&mut data, a, cb.branch)?;
+                let mut out = excursion(ca, &turned)?;
+                out.extend(self.edge_configurations(&turned, cb, a, b)?.into_iter().skip(1));
+                out
+            };
+            self.edge_clear(&confs).then_some((at_b, confs))
+        })
+    }
+
+    /// For consecutive path vertices `a → b` of a 2-joint arm on different branches: true when
+    /// the edge switches at `b` ([`ArmChecker::excursion_edge`]).
+    fn switches_at_end(&self, a: &Point2, b: &Point2, cb: &Candidate) -> bool {
+        let Ok(ca) = self.node(a) else {
+            return false;
+        };
+        ca.branch != cb.branch
+            && super::branch_excursion::has_excursion(&self.layer.arm)
+            && self.excursion_edge(&ca, cb, a, b).is_some_and(|(at_b, _)| at_b)
     }
 
     /// True when the joint-linear motion between two configurations keeps every body
@@ -995,6 +1021,8 @@ impl<'l> ArmChecker<'l> {
                     branch: c.map_or(self.s.branch, |c| c.branch),
                     elbow: c.and_then(|c| super::elbow_chart::elbow_of(&self.layer.arm, &c.q)),
                     theta0: c.map_or(self.s.theta_pred, |c| c.pose.theta0),
+                    switch_on_arrival: i > 0
+                        && c.is_some_and(|c| self.switches_at_end(&path[i - 1], p, &c)),
                 }
             })
             .collect()

@@ -1,5 +1,5 @@
 //! The waypoints of a tracked path, uniform in its path parameter `s`, where a segment may begin
-//! with a branch excursion of the 2-joint arm ([`super::branch_excursion`]). `s` is the
+//! or end with a branch excursion of the 2-joint arm ([`super::branch_excursion`]). `s` is the
 //! end-effector arc length along the straight segments and [`Excursion::length`] across each
 //! excursion, so the time law ([`crate::trajectory::time_law`]) times the excursion like a
 //! stretch of path of that length and the joint path stays smooth in `s` through the stretch
@@ -12,20 +12,22 @@ use super::planar_arm::unwrap_angles;
 use super::tracking::VertexChart;
 use crate::math::{Point2, Real};
 
-/// The excursion that begins a segment: its length on the path parameter (m) and the fewest
-/// waypoint intervals across it ([`Excursion::pieces`]).
+/// The excursion of a segment: its length on the path parameter (m), the fewest waypoint
+/// intervals across it ([`Excursion::pieces`]) and where it is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExcursionPlan {
     /// Length on the path parameter (m).
     pub length: Real,
     /// Fewest waypoint intervals across it.
     pub pieces: usize,
+    /// At the segment's end vertex ([`VertexChart::switch_on_arrival`]), else at its start.
+    pub at_end: bool,
 }
 
-/// The excursion at the start of each segment of `path` whose two vertices are on different
-/// branches (2-joint arm; none for other arms), sized from the configurations of the
-/// segment's start vertex on both branches at its planned attitude. `None` when such a vertex
-/// has no configuration on both branches (the path cannot switch there).
+/// The excursion of each segment of `path` whose two vertices are on different branches
+/// (2-joint arm; none for other arms), sized from the configurations of its point on both
+/// branches at the planned attitude of that vertex. `None` when such a point has no
+/// configuration on both branches (the path cannot switch there).
 pub fn plan(
     layer: &KinematicLayer,
     path: &[Point2],
@@ -42,12 +44,19 @@ pub fn plan(
             if va.branch == vb.branch {
                 return Some(None);
             }
-            let qa = layer.configuration(&path[k], 0.0, va.branch, va.theta0, &zeros)?;
-            let qb = layer.configuration(&path[k], 0.0, vb.branch, va.theta0, &zeros)?;
+            let at_end = vb.switch_on_arrival;
+            let (p, theta) = if at_end {
+                (&path[k + 1], vb.theta0)
+            } else {
+                (&path[k], va.theta0)
+            };
+            let qa = layer.configuration(p, 0.0, va.branch, theta, &zeros)?;
+            let qb = layer.configuration(p, 0.0, vb.branch, theta, &zeros)?;
             let e = Excursion::between(&layer.arm, &qa.q, &qb.q)?;
             Some(Some(ExcursionPlan {
                 length: e.length(&layer.arm),
                 pieces: e.pieces(),
+                at_end,
             }))
         })
         .collect()
@@ -58,7 +67,8 @@ pub fn plan(
 pub struct Place {
     /// The segment (index of its start vertex).
     pub segment: usize,
-    /// Fraction of the segment's straight part (0 inside its excursion).
+    /// Fraction of the segment's straight part (inside an excursion: 0 at the start, 1 at the
+    /// end).
     pub u: Real,
     /// Fraction of the segment's excursion, when the waypoint is inside it.
     pub excursion: Option<Real>,
@@ -69,11 +79,11 @@ pub struct Place {
 pub struct Layout {
     /// Path parameter of each waypoint (m), uniform from 0.
     pub s: Vec<Real>,
-    /// End-effector point on the straight parts; inside an excursion, its start vertex (the
-    /// point the excursion leaves from and returns to).
+    /// End-effector point on the straight parts; inside an excursion, its vertex (the point the
+    /// excursion leaves from and returns to).
     pub targets: Vec<Point2>,
     /// Orientation interpolated (shortest way) between the vertex orientations; inside an
-    /// excursion, its start vertex's.
+    /// excursion, its vertex's.
     pub phi: Vec<Real>,
     /// Where each waypoint lies.
     pub place: Vec<Place>,
@@ -82,7 +92,7 @@ pub struct Layout {
 }
 
 /// Waypoints at most `spacing` (m) apart in the path parameter along `path`, the segments
-/// beginning with the `excursions` given (one entry per segment).
+/// with the `excursions` given (one entry per segment, or none).
 pub fn layout(
     path: &[Point2],
     phis: &[Real],
@@ -90,16 +100,32 @@ pub fn layout(
     spacing: Real,
 ) -> Layout {
     let seg: Vec<Real> = path.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
-    let exc: Vec<Real> = (0..seg.len())
-        .map(|k| excursions.get(k).copied().flatten().map_or(0.0, |e| e.length))
-        .collect();
-    let total: Real = seg.iter().sum::<Real>() + exc.iter().sum::<Real>();
+    // Each segment: an excursion at its start (`exc`), its straight part, one at its end (`post`).
+    let length = |k: usize, at_end: bool| {
+        excursions
+            .get(k)
+            .copied()
+            .flatten()
+            .filter(|e| e.at_end == at_end)
+            .map_or(0.0, |e| e.length)
+    };
+    let exc: Vec<Real> = (0..seg.len()).map(|k| length(k, false)).collect();
+    let post: Vec<Real> = (0..seg.len()).map(|k| length(k, true)).collect();
+    let total: Real =
+        seg.iter().sum::<Real>() + exc.iter().sum::<Real>() + post.iter().sum::<Real>();
     let count = ((total / spacing).ceil() as usize).max(1);
     let mut spans = Vec::with_capacity(seg.len());
     let mut start = 0.0;
     for k in 0..seg.len() {
-        spans.push((exc[k] > 0.0).then_some((start, start + exc[k])));
-        start += exc[k] + seg[k];
+        let before = start + exc[k] + seg[k];
+        spans.push(if exc[k] > 0.0 {
+            Some((start, start + exc[k]))
+        } else if post[k] > 0.0 {
+            Some((before, before + post[k]))
+        } else {
+            None
+        });
+        start = before + post[k];
     }
     let unwrapped = unwrap_angles(phis);
     let mut out = Layout {
@@ -112,8 +138,8 @@ pub fn layout(
     let (mut k, mut acc) = (0, 0.0);
     for j in 0..=count {
         let s = total * j as Real / count as Real;
-        while k + 1 < seg.len() && s > acc + exc[k] + seg[k] {
-            acc += exc[k] + seg[k];
+        while k + 1 < seg.len() && s > acc + exc[k] + seg[k] + post[k] {
+            acc += exc[k] + seg[k] + post[k];
             k += 1;
         }
         out.s.push(s);
@@ -130,6 +156,16 @@ pub fn layout(
         }
         // On the straight part after the excursion (exactly `x` without one).
         let y = x - exc.get(k).map_or(0.0, |e| e.min(x));
+        if !seg.is_empty() && post[k] > 0.0 && y > seg[k] && j != count {
+            out.targets.push(path[k + 1]);
+            out.phi.push(unwrapped[k + 1]);
+            out.place.push(Place {
+                segment: k,
+                u: 1.0,
+                excursion: Some((y - seg[k]) / post[k]),
+            });
+            continue;
+        }
         let u = if seg.is_empty() || seg[k] == 0.0 {
             0.0
         } else {
@@ -185,16 +221,23 @@ pub struct ExcursionTracker<'a> {
     layer: &'a KinematicLayer,
     path: &'a [Point2],
     vertices: &'a [VertexChart],
+    plans: &'a [Option<ExcursionPlan>],
     ends: Vec<Option<Excursion>>,
 }
 
 impl<'a> ExcursionTracker<'a> {
-    /// A tracker for the excursions of `path` with vertex charts `vertices`.
-    pub fn new(layer: &'a KinematicLayer, path: &'a [Point2], vertices: &'a [VertexChart]) -> Self {
+    /// A tracker for the excursions `plans` of `path` with vertex charts `vertices`.
+    pub fn new(
+        layer: &'a KinematicLayer,
+        path: &'a [Point2],
+        vertices: &'a [VertexChart],
+        plans: &'a [Option<ExcursionPlan>],
+    ) -> Self {
         ExcursionTracker {
             layer,
             path,
             vertices,
+            plans,
             ends: vec![None; path.len().saturating_sub(1)],
         }
     }
@@ -203,7 +246,8 @@ impl<'a> ExcursionTracker<'a> {
     /// `theta_b` (rad) at its two ends, representatives nearest `reference`; `None` when its
     /// point has no configuration on one of the branches there.
     pub fn begin(&mut self, e: usize, theta_a: Real, theta_b: Real, reference: &[Real]) -> Option<()> {
-        let (layer, p) = (self.layer, &self.path[e]);
+        let at_end = self.plans[e]?.at_end;
+        let (layer, p) = (self.layer, &self.path[e + usize::from(at_end)]);
         let (va, vb) = (self.vertices[e], self.vertices[e + 1]);
         let ca = layer.configuration(p, 0.0, va.branch, theta_a, reference)?;
         let cb = layer.configuration(p, 0.0, vb.branch, theta_b, &ca.q)?;

@@ -291,6 +291,9 @@ pub struct VertexChart {
     /// Base attitude (rad) the vertex was planned at (the first guess of an elbow-chart
     /// waypoint's attitude, whose configuration has no orientation to repair at another one).
     pub theta0: Real,
+    /// A 2-joint arm reaches this vertex on the previous vertex's branch and switches here
+    /// ([`super::branch_excursion`]); otherwise a switch is at the start of the segment.
+    pub switch_on_arrival: bool,
 }
 
 /// Charts for the vertices of `path` from those of a planned path (`planned`, `charts`): a
@@ -308,6 +311,7 @@ pub fn charts_like(path: &[Point2], planned: &[Point2], charts: &[VertexChart]) 
                     branch: 1.0,
                     elbow: None,
                     theta0: 0.0,
+                    switch_on_arrival: false,
                 })
         })
         .collect()
@@ -364,6 +368,7 @@ pub fn track(
             branch,
             elbow: None,
             theta0: theta_start,
+            switch_on_arrival: false,
         };
         path.len()
     ];
@@ -432,7 +437,7 @@ pub fn track_vertices(
             }
         }
     }
-    // A 2-joint arm switches branch by an excursion at the start of the segment
+    // A 2-joint arm switches branch by an excursion at the start or the end of the segment
     // ([`super::branch_excursion`]); its waypoints are spaced so that ψ and γ move at most
     // MAX_ELBOW_STEP between two.
     let Some(excursions) = super::excursion_waypoints::plan(layer, path, vertices) else {
@@ -450,15 +455,18 @@ pub fn track_vertices(
     let (s, targets, mut phi) = (layout.s.clone(), layout.targets.clone(), layout.phi.clone());
     let k = s.len();
     // Each waypoint's chart and branch: the segment it lies on (the last waypoint is the last
-    // vertex, in its orientation chart; after an excursion, the segment's end vertex's branch).
+    // vertex, in its orientation chart; after an excursion, the segment's end vertex's branch,
+    // before one its start vertex's).
     let mut charts = Vec::with_capacity(k);
     let mut branches = Vec::with_capacity(k);
     // First guess of the attitude at each waypoint: the start's (the orientation chart repairs
-    // the orientation where it is wrong); on a path that switches branch the planned one,
-    // interpolated between the vertices (an elbow-chart configuration has no orientation to
-    // repair, and neighbouring waypoints must be guessed at the same attitudes to be continuous).
-    let switching =
-        switch.iter().any(Option::is_some) || excursions.iter().any(Option::is_some);
+    // the orientation where it is wrong); on a path that switches branch, and for a 2-joint arm,
+    // the planned one, interpolated between the vertices (an elbow-chart configuration or a
+    // 2-joint arm has no orientation to repair, and neighbouring waypoints must be guessed at
+    // the same attitudes to be continuous).
+    let switching = switch.iter().any(Option::is_some)
+        || excursions.iter().any(Option::is_some)
+        || !layer.arm.orientation_is_free();
     let mut theta_guess = vec![theta_start; k];
     for (j, place) in layout.place.iter().enumerate() {
         let (seg_k, u) = (place.segment, place.u);
@@ -476,7 +484,7 @@ pub fn track_vertices(
                 charts.push(WaypointChart::Orientation);
                 let v = if j + 1 == k {
                     vertices[vertices.len() - 1]
-                } else if excursions[seg_k].is_some() {
+                } else if excursions[seg_k].is_some_and(|e| !e.at_end) {
                     vertices[seg_k + 1]
                 } else {
                     vertices[seg_k]
@@ -593,7 +601,7 @@ pub fn track_vertices(
         }
         ex.waypoint(e, v, thetas[j], reference, MAX_JOINT_STEP, least)
     };
-    let mut excursion = ExcursionTracker::new(layer, path, vertices);
+    let mut excursion = ExcursionTracker::new(layer, path, vertices, &excursions);
     // The end-effector point each waypoint's error is measured against: the target on the
     // straight parts, where the excursion's joint path puts it inside an excursion.
     let mut goals = targets.clone();
