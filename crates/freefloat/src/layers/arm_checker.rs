@@ -26,7 +26,9 @@
 //! is then at least `d_safe + margin` away: the test is conservative and exact for the motion it
 //! defines, not sampled. An edge whose ends are on different elbow branches (3 joints) moves the
 //! elbow angle γ linearly through the stretch instead of the orientation
-//! ([`super::elbow_chart`]; `switch_configurations`), checked the same way.
+//! ([`super::elbow_chart`]; `switch_configurations`), checked the same way; with 2 joints it is
+//! an excursion through the stretched arm at one of its ends plus the segment on the other
+//! branch ([`super::branch_excursion`]; `excursion_edge`).
 //!
 //! **Base attitude.** Angular momentum conservation is not integrable, so the attitude at a node
 //! depends on the path. Each node gets a predicted attitude: the start attitude plus the change

@@ -460,14 +460,13 @@ pub fn track_vertices(
     let mut charts = Vec::with_capacity(k);
     let mut branches = Vec::with_capacity(k);
     // First guess of the attitude at each waypoint: the start's (the orientation chart repairs
-    // the orientation where it is wrong); on a path that switches branch, and for a 2-joint arm,
-    // the planned one, interpolated between the vertices (an elbow-chart configuration or a
-    // 2-joint arm has no orientation to repair, and neighbouring waypoints must be guessed at
-    // the same attitudes to be continuous).
-    let switching = switch.iter().any(Option::is_some)
-        || excursions.iter().any(Option::is_some)
-        || !layer.arm.orientation_is_free();
-    let mut theta_guess = vec![theta_start; k];
+    // the orientation where it is wrong); on a path that switches branch the planned one,
+    // interpolated between the vertices (an elbow-chart or excursion configuration has no
+    // orientation to repair, and neighbouring waypoints must be guessed at the same attitudes
+    // to be continuous).
+    let switching =
+        switch.iter().any(Option::is_some) || excursions.iter().any(Option::is_some);
+    let mut planned = vec![theta_start; k];
     for (j, place) in layout.place.iter().enumerate() {
         let (seg_k, u) = (place.segment, place.u);
         match (place.excursion, switch[seg_k]) {
@@ -492,11 +491,16 @@ pub fn track_vertices(
                 branches.push(v.branch);
             }
         }
-        if switching && j > 0 {
+        if j > 0 {
             let (ta, tb) = (vertices[seg_k].theta0, vertices[seg_k + 1].theta0);
-            theta_guess[j] = ta + u * (tb - ta);
+            planned[j] = ta + u * (tb - ta);
         }
     }
+    let mut theta_guess = if switching {
+        planned.clone()
+    } else {
+        vec![theta_start; k]
+    };
     let n = layer.n_joints();
     // A 2-joint arm's orientation is not free: every offset gives the same configuration.
     let offsets = if layer.arm.orientation_is_free() {
@@ -612,8 +616,13 @@ pub fn track_vertices(
             // orientation shift forced at one waypoint is carried to the next (the search starts
             // there), so the shift persists instead of flipping back and forth between
             // neighbouring waypoints, which would make the joint path wiggle.
+            // A 2-joint arm cannot repair an orientation where the start's attitude is wrong: when
+            // the start's attitudes leave a waypoint without a clear, continuous configuration, it
+            // starts again from the planned ones (a grasp planned 1 rad of base turn away).
+            let mut retry = (!switching && !layer.arm.orientation_is_free()).then_some(planned);
             let mut carry = 0.0;
-            for j in 1..k {
+            let mut j = 1;
+            while j < k {
                 let solved = match charts[j] {
                     WaypointChart::Excursion(e, v) => {
                         excursion_waypoint(&mut excursion, j, e, v, &theta_guess, &joints[j - 1])
@@ -625,6 +634,13 @@ pub fn track_vertices(
                     _ => solve(j, phi[j] + carry, theta_guess[j], &joints[j - 1]),
                 };
                 let Some((f, q)) = solved else {
+                    if let Some(planned) = retry.take() {
+                        theta_guess = planned;
+                        phi.clone_from(&layout.phi);
+                        carry = 0.0;
+                        j = 1;
+                        continue;
+                    }
                     return Ok(None);
                 };
                 // An elbow-chart or excursion waypoint's orientation is an output, not a shift
@@ -635,6 +651,7 @@ pub fn track_vertices(
                 };
                 phi[j] = f;
                 joints[j] = q;
+                j += 1;
             }
             let mut iterations = 0;
             // Attitude at which the IK is solved; moved towards the integrated attitude with an

@@ -327,8 +327,12 @@ fn branch_note(
     threshold: Real,
     branch_switch: bool,
 ) -> String {
-    let tree = if !crate::layers::elbow_chart::has_elbow_chart(&ctx.prep.layer.arm) {
-        "the planner keeps the start's branch (a branch switch needs the 3-joint elbow chart)"
+    let arm = &ctx.prep.layer.arm;
+    let tree = if !crate::layers::elbow_chart::has_elbow_chart(arm)
+        && !crate::layers::branch_excursion::has_excursion(arm)
+    {
+        "the planner keeps the start's branch (a branch switch needs the 3-joint elbow chart \
+         or the 2-joint excursion)"
     } else if branch_switch {
         "no edge of the tree that switches branch reached one"
     } else {
