@@ -332,7 +332,7 @@ pub struct WaypointClearance {
 
 /// The chart of one waypoint: the orientation (planned φ, repaired) on a branch, the elbow
 /// angle interpolated along a segment that switches branch (3 joints), or the fraction of the
-/// branch excursion that begins a segment (2 joints).
+/// branch excursion at the start or end of a segment (2 joints).
 #[derive(Debug, Clone, Copy)]
 enum WaypointChart {
     Orientation,
