@@ -245,7 +245,13 @@ impl<'a> ExcursionTracker<'a> {
     /// Fixes the chart motion of segment `e`'s excursion for base attitudes `theta_a` and
     /// `theta_b` (rad) at its two ends, representatives nearest `reference`; `None` when its
     /// point has no configuration on one of the branches there.
-    pub fn begin(&mut self, e: usize, theta_a: Real, theta_b: Real, reference: &[Real]) -> Option<()> {
+    pub fn begin(
+        &mut self,
+        e: usize,
+        theta_a: Real,
+        theta_b: Real,
+        reference: &[Real],
+    ) -> Option<()> {
         let at_end = self.plans[e]?.at_end;
         let (layer, p) = (self.layer, &self.path[e + usize::from(at_end)]);
         let (va, vb) = (self.vertices[e], self.vertices[e + 1]);

@@ -722,10 +722,10 @@ pub fn track_vertices(
                 if let WaypointChart::Excursion(e, v) = charts[j] {
                     // The excursion's joint path, its end at the attitude reached when it
                     // begins (the waypoints after it correct the end effector's drift).
-                    if j == 1 || !matches!(charts[j - 1], WaypointChart::Excursion(p, _) if p == e) {
-                        if excursion.begin(e, theta, theta, &q).is_none() {
-                            return Ok(None);
-                        }
+                    let first =
+                        j == 1 || !matches!(charts[j - 1], WaypointChart::Excursion(p, _) if p == e);
+                    if first && excursion.begin(e, theta, theta, &q).is_none() {
+                        return Ok(None);
                     }
                     let Some((f, q_next, _)) =
                         excursion.waypoint(e, v, theta, &q, MAX_JOINT_STEP, None)

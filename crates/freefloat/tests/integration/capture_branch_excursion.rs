@@ -42,7 +42,10 @@ fn the_chart_is_the_closed_form_ik_and_an_excursion_passes_the_stretch() {
         let q = [q1, q2];
         let (psi, gamma) = chart_of(&arm, &q);
         let back = joints_of(&arm, psi, gamma);
-        assert!((back[0] - q1).abs() < 1e-12 && (back[1] - q2).abs() < 1e-12, "{back:?}");
+        assert!(
+            (back[0] - q1).abs() < 1e-12 && (back[1] - q2).abs() < 1e-12,
+            "{back:?}"
+        );
         // The end effector is the shoulder's virtual point + r(γ) along θ0 + ψ, r(γ) the span
         // of two virtual links at angle γ (law of cosines).
         let pose = arm.pose_com(&com, theta0, &q);
@@ -53,7 +56,10 @@ fn the_chart_is_the_closed_form_ik_and_an_excursion_passes_the_stretch() {
         // The branch is the sign of γ; the closed-form IK of that point on it gives q back.
         assert_eq!(arm.branch_of(&q), gamma.signum());
         let ik = arm.ik(&pose.ee, 0.0, gamma.signum(), theta0, &com).unwrap();
-        assert!((0..2).all(|k| wrap(ik[k] - q[k]).abs() < 1e-9), "{ik:?} vs {q:?}");
+        assert!(
+            (0..2).all(|k| wrap(ik[k] - q[k]).abs() < 1e-9),
+            "{ik:?} vs {q:?}"
+        );
     }
     // From a point on one branch to the same point on the other: the span reaches L1 + L2
     // half way (γ = 0), and the motion ends at the other configuration.
@@ -93,25 +99,41 @@ fn a_grasp_only_on_the_other_branch_plans_exact_through_an_excursion() {
     let com = Point2::origin() + arm.com_offset(0.0, &[0.3, 1.0]);
     for i in -6..=6 {
         let theta = 0.05 * i as Real;
-        let q = arm.ik(&Point2::new(1.6, 0.0), 0.0, 1.0, theta, &com).unwrap();
+        let q = arm
+            .ik(&Point2::new(1.6, 0.0), 0.0, 1.0, theta, &com)
+            .unwrap();
         let pose = arm.pose_com(&com, theta, &q);
         let (a, b, e) = (pose.joints[0], pose.joints[1], pose.ee);
-        let d = capsule_disc([a.x, a.y], [b.x, b.y], 0.03, disc, radius)
-            .min(capsule_disc([b.x, b.y], [e.x, e.y], 0.03, disc, radius));
-        assert!(d < 0.05, "the start's branch clears the disc at θ0 = {theta}: {d} m");
+        let d = capsule_disc([a.x, a.y], [b.x, b.y], 0.03, disc, radius).min(capsule_disc(
+            [b.x, b.y],
+            [e.x, e.y],
+            0.03,
+            disc,
+            radius,
+        ));
+        assert!(
+            d < 0.05,
+            "the start's branch clears the disc at θ0 = {theta}: {d} m"
+        );
     }
     let plan = plan_capture(&problem, &options).unwrap();
     assert_eq!(plan.status, CaptureStatus::Exact, "{}", plan.message);
     let s = &plan.summary;
     // The first attempt's tree keeps the start's branch and cannot reach the grasp.
     assert!(s.attempts >= 2, "{s:?}");
-    assert!(s.goal_error_m <= 1e-3 && s.sim_goal_error_m <= 1e-3, "{s:?}");
+    assert!(
+        s.goal_error_m <= 1e-3 && s.sim_goal_error_m <= 1e-3,
+        "{s:?}"
+    );
     let q = &plan.trajectory.q;
     let rows: Vec<&[Real]> = q.chunks_exact(5).collect();
     // It switched: the elbow angle changes sign, through the stretched arm.
     let (first, last) = (rows[0][4], rows[rows.len() - 1][4]);
     assert!(first > 0.0 && last < 0.0, "q2 from {first} to {last}");
-    let stretched = rows.iter().map(|r| r[4].abs()).fold(Real::INFINITY, Real::min);
+    let stretched = rows
+        .iter()
+        .map(|r| r[4].abs())
+        .fold(Real::INFINITY, Real::min);
     assert!(stretched < 0.05, "closest to the stretch: q2 = {stretched}");
     // Every body at every sample at least d_safe = 0.05 m from the disc, by the test's own
     // forward kinematics: link k is the capsule of radius 3 cm on its 0.75 m axis.
