@@ -582,6 +582,8 @@ impl<'l> ArmChecker<'l> {
                 return None;
             }
             if super::branch_excursion::has_excursion(&self.layer.arm) {
+                // The first of its two forms that is clear (its clearance test counts in the
+                // kinematic layer's time).
                 return self.excursion_edge(ca, cb, a, b).map(|(_, confs)| confs);
             }
             return self.switch_configurations(ca, cb, a, b);
