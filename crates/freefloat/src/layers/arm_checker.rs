@@ -984,6 +984,16 @@ impl<'l> ArmChecker<'l> {
                 }
             }
         }
+        if !layer.arm.orientation_is_free() {
+            // A 2-joint arm has the same configurations at every grid orientation: one of each
+            // (the goal connection tried each failing switch to the grasp 36 times).
+            let mut seen: Vec<Joints> = Vec::new();
+            out.retain(|c| {
+                let first = !seen.contains(&c.q);
+                seen.push(c.q);
+                first
+            });
+        }
         add_ns(&self.kinematic_ns, t0);
         *slot = Some(out.clone());
         out
