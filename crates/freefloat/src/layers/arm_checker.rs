@@ -26,7 +26,9 @@
 //! is then at least `d_safe + margin` away: the test is conservative and exact for the motion it
 //! defines, not sampled. An edge whose ends are on different elbow branches (3 joints) moves the
 //! elbow angle γ linearly through the stretch instead of the orientation
-//! ([`super::elbow_chart`]; `switch_configurations`), checked the same way.
+//! ([`super::elbow_chart`]; `switch_configurations`), checked the same way; with 2 joints it is
+//! an excursion through the stretched arm at one of its ends plus the segment on the other
+//! branch ([`super::branch_excursion`]; `excursion_edge`).
 //!
 //! **Base attitude.** Angular momentum conservation is not integrable, so the attitude at a node
 //! depends on the path. Each node gets a predicted attitude: the start attitude plus the change
@@ -412,6 +414,9 @@ impl<'l> ArmChecker<'l> {
 
     /// The canonical configuration at `p` at its predicted attitude (module documentation).
     fn canonical(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        if !self.layer.arm.orientation_is_free() {
+            return self.canonical_two_joint(p);
+        }
         let s = &self.s;
         let layer = self.layer;
         let mut data = layer.data();
@@ -426,6 +431,52 @@ impl<'l> ArmChecker<'l> {
             cand = self.search(&mut data, p, theta)?;
         }
         Ok(cand)
+    }
+
+    /// The canonical configuration of a 2-joint arm at `p`: the preferred branch, else the other,
+    /// each at its own predicted attitude. One fixed point over both branches (the rule for
+    /// free orientations) flips between them where a branch is clear at the other's attitude but
+    /// not at its own, and ended at an attitude neither configuration predicts (0.3 rad off on
+    /// generated problems, which tracking then found in collision).
+    fn canonical_two_joint(&self, p: &Point2) -> Result<Candidate, PruneReason> {
+        let s = &self.s;
+        let layer = self.layer;
+        let mut data = layer.data();
+        let mut saw_config = false;
+        for br in [s.branch, -s.branch] {
+            let c = self.at_predicted(&mut data, p, br);
+            let Some(c) = c.filter(|c| self.config_clear(c) && self.approach_ok(p, c.phi)) else {
+                continue;
+            };
+            saw_config = true;
+            if layer.candidate_manipulability(&mut data, &c) >= layer.options.manipulability_threshold
+            {
+                return Ok(c);
+            }
+        }
+        Err(if saw_config {
+            PruneReason::Singular
+        } else {
+            PruneReason::NoIk
+        })
+    }
+
+    /// The configuration at `p` on `branch` (2 joints: the orientation follows) at its predicted
+    /// attitude (the start's without `predict_attitude`).
+    fn at_predicted(&self, data: &mut Data, p: &Point2, branch: Real) -> Option<Candidate> {
+        let s = &self.s;
+        if !s.predict_attitude {
+            return self.layer.configuration(p, 0.0, branch, s.theta_pred, &s.q_start);
+        }
+        crate::capture::reachability_at_predicted(
+            self.layer,
+            data,
+            p,
+            0.0,
+            branch,
+            s.theta_pred,
+            &s.q_start,
+        )
     }
 
     /// The canonical configuration at `p` for base attitude θ0.
@@ -530,6 +581,11 @@ impl<'l> ArmChecker<'l> {
             if !self.s.branch_switch {
                 return None;
             }
+            if super::branch_excursion::has_excursion(&self.layer.arm) {
+                // The first of its two forms that is clear (its clearance test counts in the
+                // kinematic layer's time).
+                return self.excursion_edge(ca, cb, a, b).map(|(_, confs)| confs);
+            }
             return self.switch_configurations(ca, cb, a, b);
         }
         let len = (b - a).norm();
@@ -632,6 +688,50 @@ impl<'l> ArmChecker<'l> {
             out.push(c);
         }
         self.end_edge(out, &prev, cb)
+    }
+
+    /// The motion of a 2-joint edge `a → b` whose ends are on different branches: the excursion
+    /// at `a` ([`super::branch_excursion`]) to `a`'s configuration on `b`'s branch, then the
+    /// straight segment on that branch; else the segment on `a`'s branch, then the excursion at
+    /// `b` (a switch needs both configurations of its point clear, which only one end may have).
+    /// The first whose configurations exist and keep every body clear, with whether its
+    /// excursion is at `b`, or `None`.
+    fn excursion_edge(
+        &self,
+        ca: &Candidate,
+        cb: &Candidate,
+        a: &Point2,
+        b: &Point2,
+    ) -> Option<(bool, Vec<Candidate>)> {
+        let mut data = self.layer.data();
+        let excursion = |from: &Candidate, to: &Candidate| {
+            super::branch_excursion::configurations(self.layer, from, to, MAX_JOINT_STEP)
+        };
+        [false, true].into_iter().find_map(|at_b| {
+            let confs = if at_b {
+                let turned = self.at_predicted(&mut data, b, ca.branch)?;
+                let mut out = self.edge_configurations(ca, &turned, a, b)?;
+                out.extend(excursion(&turned, cb)?.into_iter().skip(1));
+                out
+            } else {
+                let turned = self.at_predicted(&mut data, a, cb.branch)?;
+                let mut out = excursion(ca, &turned)?;
+                out.extend(self.edge_configurations(&turned, cb, a, b)?.into_iter().skip(1));
+                out
+            };
+            self.edge_clear(&confs).then_some((at_b, confs))
+        })
+    }
+
+    /// For consecutive path vertices `a → b` of a 2-joint arm on different branches: true when
+    /// the edge switches at `b` ([`ArmChecker::excursion_edge`]).
+    fn switches_at_end(&self, a: &Point2, b: &Point2, cb: &Candidate) -> bool {
+        let Ok(ca) = self.node(a) else {
+            return false;
+        };
+        ca.branch != cb.branch
+            && super::branch_excursion::has_excursion(&self.layer.arm)
+            && self.excursion_edge(&ca, cb, a, b).is_some_and(|(at_b, _)| at_b)
     }
 
     /// True when the joint-linear motion between two configurations keeps every body
@@ -771,10 +871,26 @@ impl<'l> ArmChecker<'l> {
     fn alternatives(&self, b: &Point2, ca: &Candidate, cb: &Candidate) -> Vec<Candidate> {
         let s = &self.s;
         let layer = self.layer;
+        let mut data = layer.data();
+        if !layer.arm.orientation_is_free() {
+            // A 2-joint arm's one alternative is `b` on `a`'s branch (every orientation of the
+            // grid is the same configuration), at its predicted attitude to the fixed point: one
+            // pass from the other branch's attitude can be 0.3 rad off, which tracking then
+            // finds in collision.
+            return (ca.branch != cb.branch)
+                .then(|| self.at_predicted(&mut data, b, ca.branch))
+                .flatten()
+                .filter(|c| {
+                    self.config_clear(c)
+                        && layer.candidate_manipulability(&mut data, c)
+                            >= layer.options.manipulability_threshold
+                })
+                .into_iter()
+                .collect();
+        }
         let n = layer.options.orientation_samples;
         let step = std::f64::consts::TAU / n as Real;
         let base = (ca.phi / step).round();
-        let mut data = layer.data();
         let mut out = Vec::new();
         for j in 0..=2 * ALTERNATIVE_STEPS {
             let offset = if j % 2 == 1 {
@@ -868,6 +984,16 @@ impl<'l> ArmChecker<'l> {
                 }
             }
         }
+        if !layer.arm.orientation_is_free() {
+            // A 2-joint arm has the same configurations at every grid orientation: one of each
+            // (the goal connection tried each failing switch to the grasp 36 times).
+            let mut seen: Vec<Joints> = Vec::new();
+            out.retain(|c| {
+                let first = !seen.contains(&c.q);
+                seen.push(c.q);
+                first
+            });
+        }
         add_ns(&self.kinematic_ns, t0);
         *slot = Some(out.clone());
         out
@@ -909,6 +1035,8 @@ impl<'l> ArmChecker<'l> {
                     branch: c.map_or(self.s.branch, |c| c.branch),
                     elbow: c.and_then(|c| super::elbow_chart::elbow_of(&self.layer.arm, &c.q)),
                     theta0: c.map_or(self.s.theta_pred, |c| c.pose.theta0),
+                    switch_on_arrival: i > 0
+                        && c.is_some_and(|c| self.switches_at_end(&path[i - 1], p, &c)),
                 }
             })
             .collect()

@@ -23,6 +23,13 @@
 //! All three keep every waypoint reachable, continuous with the previous one and clear of the
 //! obstacles at the clearance the caller's solvers ask; the final exact check of the trajectory
 //! is the same whichever produced it.
+//!
+//! A 2-joint arm's branch excursion ([`super::excursion_waypoints`]) is solved by its own
+//! solver, which needs the attitudes of the whole pass (its chart motion is fixed from the
+//! attitudes at its two ends), so every correction pass updates all attitudes before it solves;
+//! the marching first pass, which knows an attitude only once it reaches it, is not run on a
+//! path with an excursion. A 2-joint arm whose first pass fails at the guessed attitudes tries
+//! the caller's retry guesses once (`Waypoints::retry`).
 
 use super::joint_vec::Joints;
 use super::kinematic::{full_q, KinematicLayer};
@@ -58,6 +65,10 @@ pub(super) type SearchFn<'a> = dyn Fn(usize, Real, Real, &[Real]) -> Option<Solv
 /// `chosen` held, clear and continuous with `reference`; `None` where it has none.
 pub(super) type HoldFn<'a> = dyn Fn(usize, Chosen, Real, &[Real]) -> Option<Solved> + 'a;
 
+/// `(j, θ0 of every waypoint, reference)` → the orientation, joints and end-effector point of
+/// excursion waypoint j, continuous with `reference`; `None` where it has none.
+pub(super) type ExcursionFn<'a> = dyn Fn(usize, &[Real], &Joints) -> Option<(Real, Joints, Point2)> + 'a;
+
 /// How a first pass guesses each waypoint's attitude ([module documentation](self)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum FirstPass {
@@ -75,17 +86,24 @@ pub(super) struct Waypoints<'a> {
     pub targets: &'a [Point2],
     /// Orientation asked at each waypoint (rad).
     pub phi: &'a [Real],
-    /// True for a waypoint of a segment tracked in the elbow chart (its orientation is an
-    /// output, not a shift to carry to the next waypoint).
+    /// True for a waypoint of a segment tracked in the elbow chart or of a branch excursion
+    /// (its orientation is an output, not a shift to carry to the next waypoint).
     pub elbow: &'a [bool],
+    /// True for a waypoint of a branch excursion (solved by [`Solvers::excursion`]).
+    pub excursion: &'a [bool],
     /// Attitude guess of each waypoint for the first pass as planned (rad).
     pub theta_guess: &'a [Real],
+    /// Attitudes and orientations to start the first pass again from once, when it finds no
+    /// configuration for a waypoint at `theta_guess` (a 2-joint arm cannot repair an
+    /// orientation where the start's attitude is wrong).
+    pub retry: Option<(&'a [Real], &'a [Real])>,
 }
 
 /// The solvers and the stop rule of the passes.
 pub(super) struct Solvers<'a> {
     pub search: &'a SearchFn<'a>,
     pub hold: &'a HoldFn<'a>,
+    pub excursion: &'a ExcursionFn<'a>,
     /// Largest end-effector error allowed at a waypoint (m).
     pub tolerance_m: Real,
     /// Largest number of correction passes of one run.
@@ -99,6 +117,9 @@ struct PassState {
     joints: Vec<Joints>,
     chosen: Vec<Chosen>,
     theta_used: Vec<Real>,
+    /// The point each waypoint's error is measured against: its target, or inside an excursion
+    /// the point the excursion's joint path puts the end effector at.
+    goals: Vec<Point2>,
 }
 
 /// The momentum method's tracking from joints `q_start` and attitude `theta_start`: the passes
@@ -114,7 +135,11 @@ pub(super) fn momentum_tracking(
     solvers: &Solvers<'_>,
 ) -> Result<Option<Tracked>> {
     let converged = |t: &Option<Tracked>| t.as_ref().is_some_and(|t| t.converged);
-    let first = first_pass(layer, w, q_start, FirstPass::Guessed, solvers);
+    let first = first_pass(layer, w, (w.theta_guess, w.phi), q_start, FirstPass::Guessed, solvers)
+        .or_else(|| {
+            let retry = w.retry?;
+            first_pass(layer, w, retry, q_start, FirstPass::Guessed, solvers)
+        });
     let (planned, last) = match first {
         Some(st) => corrections(layer, w, theta_start, st, false, solvers)?,
         None => (None, None),
@@ -130,7 +155,12 @@ pub(super) fn momentum_tracking(
         }
         fallback = fallback.or(held);
     }
-    if let Some(st) = first_pass(layer, w, q_start, FirstPass::Marched, solvers) {
+    let marched = if w.excursion.contains(&true) {
+        None
+    } else {
+        first_pass(layer, w, (w.theta_guess, w.phi), q_start, FirstPass::Marched, solvers)
+    };
+    if let Some(st) = marched {
         let (marched, _) = corrections(layer, w, theta_start, st, true, solvers)?;
         if converged(&marched) {
             return Ok(marched);
@@ -140,20 +170,23 @@ pub(super) fn momentum_tracking(
     Ok(fallback)
 }
 
-/// The first pass: every waypoint solved in order, each continuous with the previous one.
+/// The first pass from the attitude and orientation guesses `(θ0, φ)`: every waypoint solved in
+/// order, each continuous with the previous one.
 fn first_pass(
     layer: &KinematicLayer,
     w: &Waypoints<'_>,
+    (theta_guess, phi): (&[Real], &[Real]),
     q_start: &[Real],
     how: FirstPass,
     solvers: &Solvers<'_>,
 ) -> Option<PassState> {
     let k = w.s.len();
     let mut st = PassState {
-        phi: w.phi.to_vec(),
+        phi: phi.to_vec(),
         joints: vec![Joints::from_slice(q_start); k],
-        chosen: vec![Chosen::Orientation(w.phi[0]); k],
-        theta_used: w.theta_guess.to_vec(),
+        chosen: vec![Chosen::Orientation(phi[0]); k],
+        theta_used: theta_guess.to_vec(),
+        goals: w.targets.to_vec(),
     };
     let mut data = layer.data();
     // An orientation shift forced at one waypoint is carried to the next (the search starts
@@ -162,6 +195,12 @@ fn first_pass(
     let mut carry = 0.0;
     for j in 1..k {
         let reference = st.joints[j - 1];
+        if w.excursion[j] {
+            let (phi_j, q, goal) = (solvers.excursion)(j, &st.theta_used, &reference)?;
+            (st.phi[j], st.joints[j], st.goals[j]) = (phi_j, q, goal);
+            carry = 0.0;
+            continue;
+        }
         let asked = st.phi[j] + carry;
         let sol = match how {
             FirstPass::Guessed => (solvers.search)(j, asked, st.theta_used[j], &reference)?,
@@ -208,14 +247,14 @@ fn corrections(
     let mut previous = Real::INFINITY;
     loop {
         let (spline, theta, dtheta) = integrate_base(layer, w.s, &st.joints, theta_start)?;
-        let err = errors(layer, w.targets, &st.joints, &theta);
+        let err = errors(layer, &st.goals, &st.joints, &theta);
         let worst = err.iter().copied().fold(0.0, Real::max);
         if worst <= solvers.tolerance_m || iterations >= solvers.max_iterations {
             let last = st.clone();
             return Ok((
                 Some(Tracked {
                     s: w.s.to_vec(),
-                    targets: w.targets.to_vec(),
+                    targets: st.goals,
                     phi: st.phi,
                     joints: st.joints,
                     theta0: theta,
@@ -234,8 +273,20 @@ fn corrections(
         previous = worst;
         iterations += 1;
         let complete = st.clone();
+        // Every attitude first: an excursion's chart motion needs those at its ends.
         for j in 1..k {
             st.theta_used[j] += lambda * (theta[j] - st.theta_used[j]);
+        }
+        for j in 1..k {
+            if w.excursion[j] {
+                let Some((phi_j, q, goal)) =
+                    (solvers.excursion)(j, &st.theta_used, &st.joints[j - 1])
+                else {
+                    return Ok((None, Some(complete)));
+                };
+                (st.phi[j], st.joints[j], st.goals[j]) = (phi_j, q, goal);
+                continue;
+            }
             let (reference, phi_j, t) = (st.joints[j - 1], st.phi[j], st.theta_used[j]);
             let held = || (solvers.hold)(j, st.chosen[j], t, &reference);
             let sol = if hold { held() } else { None }
