@@ -672,8 +672,6 @@ fn track_bent(
     let mut excursion = ExcursionTracker::new(layer, path, vertices, &excursions);
     // The end-effector point each waypoint's error is measured against: the target on the
     // straight parts, where the excursion's joint path puts it inside an excursion.
-    // The end-effector point each waypoint's error is measured against: the target on the
-    // straight parts, where the excursion's joint path puts it inside an excursion.
     let mut goals = targets.clone();
     let mut joints = vec![Joints::from_slice(q_start); k];
     match options.method {
