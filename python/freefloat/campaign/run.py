@@ -23,6 +23,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from freefloat.campaign.interrupt import interrupt_between_runs
 from freefloat.campaign.spec import Run, capture_planner_section, load_campaign
 from freefloat.campaign.store import Store
 from freefloat.errors import FreefloatError
@@ -146,7 +147,8 @@ def run_campaign(
 ) -> CampaignOutcome:
     """Runs the campaign's runs that the store in ``out_dir`` does not hold yet; returns what
     it did and the summary of every run of the grid. ``progress(done, total, failed)`` is
-    called once before the first run and after each."""
+    called once before the first run and after each. Ctrl-C (SIGINT, in the main thread) raises
+    KeyboardInterrupt after the run that finishes next is stored; a second one at once."""
     out = Path(out_dir)
     spec, runs = load_campaign(spec_path, worlds_dir=out / "worlds")
     out.mkdir(parents=True, exist_ok=True)
@@ -166,17 +168,9 @@ def run_campaign(
             try:
                 by_key = {f"freefloat-run-{r.key}": r for r in todo}
                 futures = client.map(execute, [r.model_dump() for r in todo], key=list(by_key), pure=False)
-                for fut in as_completed(futures):
-                    run = by_key[fut.key]
-                    try:
-                        result = fut.result()
-                    except Exception as err:  # noqa: BLE001 - any worker error is that run's failure, reported, not a traceback
-                        failures.append(f"{run.label} seed {run.seed} on {run.world}: {type(err).__name__}: {err}")
-                    else:
-                        store.add(run, result, session, result.get("worker"))
-                        ran += 1
-                    if progress:
-                        progress(already + ran, len(runs), len(failures))
+                with interrupt_between_runs() as check_interrupt:
+                    ran, failures = _collect(as_completed(futures), by_key, store, session, already, len(runs), progress,
+                                             check_interrupt)
             finally:
                 client.close()
                 if cluster is not None:
@@ -184,6 +178,26 @@ def run_campaign(
         summary = summarize(store.rows(r.key for r in runs))
     write_summary_csv(out / "summary.csv", summary)
     return CampaignOutcome(len(runs), already, ran, failures, summary, out / STORE_NAME)
+
+
+def _collect(finished: Any, by_key: dict[str, Run], store: Store, session: str, already: int, total: int,
+             progress: Callable[[int, int, int], None] | None, check_interrupt: Callable[[], None]) -> tuple[int, list[str]]:
+    """Stores each run as its future finishes; returns the runs stored and the failures. An
+    interruption (``check_interrupt`` raises) is taken after a run is stored."""
+    ran, failures = 0, []
+    for fut in finished:
+        run = by_key[fut.key]
+        try:
+            result = fut.result()
+        except Exception as err:  # noqa: BLE001 - any worker error is that run's failure, reported, not a traceback
+            failures.append(f"{run.label} seed {run.seed} on {run.world}: {type(err).__name__}: {err}")
+        else:
+            store.add(run, result, session, result.get("worker"))
+            ran += 1
+        if progress:
+            progress(already + ran, total, len(failures))
+        check_interrupt()
+    return ran, failures
 
 
 #: Summary metrics: (store column, name in the summary).
