@@ -6,7 +6,7 @@ use super::candidate::Candidate;
 use super::context::Context;
 use super::options::{CaptureOptions, StageKind};
 use super::outcome::{Outcome, Stop};
-use super::refine::{run_stage, Refine, StageInputs};
+use super::refine::{run_stage, stage_thresholds, Refine, StageInputs};
 use super::result::{CapturePlan, CaptureStatus, Timings};
 use super::stages::corner_rounding::CornerRounding;
 use super::stages::energy_layer::EnergyLayer;
@@ -247,23 +247,15 @@ impl<'c> Attempt<'c> {
         let grown = self.grown.as_ref().ok_or_else(|| order_error(Stage::Refine))?;
         let best = self.best.as_mut().ok_or_else(|| order_error(Stage::Refine))?;
         let track_fn = tracker(ctx, options, grown);
-        let whole_arm = options.whole_arm_checking;
+        let (threshold, tracking_threshold) = stage_thresholds(options, &grown.checker);
         let inputs = StageInputs {
             checker: &grown.checker,
             layer: &ctx.prep.layer,
             track: &track_fn,
             options,
             branch: ctx.branch,
-            threshold: if whole_arm {
-                grown.checker.body_threshold()
-            } else {
-                Real::NEG_INFINITY
-            },
-            tracking_threshold: if whole_arm {
-                options.clearance.d_safe_m + options.checker.delta_m
-            } else {
-                Real::NEG_INFINITY
-            },
+            threshold,
+            tracking_threshold,
             approach_rad: ctx.problem.grasp.approach_rad,
             seed: self.settings.seed,
             time: None,

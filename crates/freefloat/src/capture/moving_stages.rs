@@ -17,7 +17,7 @@
 use super::attempt::{corner_radius, refiners};
 use super::candidate::{Candidate, TimeFn, TrackFn};
 use super::options::{CaptureOptions, StageKind};
-use super::refine::{run_stage, StageInputs};
+use super::refine::{run_stage, stage_thresholds, StageInputs};
 use super::result::{CapturePlan, Timings};
 use crate::error::Result;
 use crate::layers::{ArmChecker, KinematicLayer};
@@ -48,15 +48,15 @@ pub(crate) fn refine_moving<'l>(
     if options.optimization.stage_kinds().contains(&StageKind::CornerRounding) {
         plan.summary.corner_radius_m = corner_radius(options);
     }
-    let whole_arm = options.whole_arm_checking;
+    let (threshold, tracking_threshold) = stage_thresholds(options, checker);
     let inputs = StageInputs {
         checker,
         layer,
         track,
         options,
         branch,
-        threshold: if whole_arm { checker.body_threshold() } else { Real::NEG_INFINITY },
-        tracking_threshold: if whole_arm { options.clearance.d_safe_m + options.checker.delta_m } else { Real::NEG_INFINITY },
+        threshold,
+        tracking_threshold,
         approach_rad: Some(approach),
         seed,
         time: Some(time),

@@ -62,6 +62,16 @@ pub(crate) struct StageInputs<'a, 'l> {
     pub time: Option<&'a TimeFn<'a, 'l>>,
 }
 
+/// `(threshold, tracking_threshold)` of [`StageInputs`]: the checker's body threshold and
+/// `d_safe + δ` with whole-arm checking, −∞ (no clearance asked) without.
+pub(crate) fn stage_thresholds(options: &CaptureOptions, checker: &ArmChecker<'_>) -> (Real, Real) {
+    if options.whole_arm_checking {
+        (checker.body_threshold(), options.clearance.d_safe_m + options.checker.delta_m)
+    } else {
+        (Real::NEG_INFINITY, Real::NEG_INFINITY)
+    }
+}
+
 /// Tracks and scores a proposal of a dynamic stage: timed by `inp.time` when given (a moving
 /// target), else as [`candidate`] does; `None` when its tracking or its timing fails.
 pub(crate) fn candidate_of<'l>(
